@@ -1,0 +1,6 @@
+# A separate project that uses an installed GARRT: find_package(garrt) and garrt::core.
+cmake_minimum_required(VERSION 3.16)
+project(garrt_consumer LANGUAGES CXX)
+find_package(garrt 0.1 REQUIRED)
+add_executable(garrt-consumer main.cpp)
+target_link_libraries(garrt-consumer PRIVATE garrt::core)

@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// Exceptions for misuse and bad input, and the internal-invariant assertion.
+///
+/// Bad parameters throw garrt::InvalidArgument naming the function and the parameter; bad files
+/// throw garrt::ParseError whose message names the file, line and field, e.g.
+/// "grasps.csv:17: column qw: not a number: 'abc'". Outcomes an algorithm may legitimately fail to
+/// reach are returned as values, never thrown.
+
+#include <cassert>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace garrt {
+
+/// A function was called with parameters outside its domain.
+class InvalidArgument : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// A file (or a string standing for one) could not be read: the message names file, line and field.
+class ParseError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// An input/output operation on the file system failed (cannot open, cannot rename, disk full).
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+template <class... Args>
+std::string concat(Args&&... args) {
+  std::ostringstream os;
+  os.precision(17);
+  (os << ... << std::forward<Args>(args));
+  return os.str();
+}
+}  // namespace detail
+
+/// Throws InvalidArgument with "<where>: <what...>" when `condition` is false.
+template <class... Args>
+inline void check_arg(bool condition, const char* where, Args&&... what) {
+  if (!condition) throw InvalidArgument(detail::concat(where, ": ", std::forward<Args>(what)...));
+}
+
+}  // namespace garrt
+
+/// Internal invariant on a hot path; compiled out under NDEBUG.
+#define GARRT_ASSERT(expr) assert(expr)

@@ -1,0 +1,4 @@
+#pragma once
+/// @file Umbrella header of garrt::geometry.
+#include "garrt/geometry/pose.hpp"
+#include "garrt/geometry/quaternion.hpp"

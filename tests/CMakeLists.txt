@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# garrt_add_test(<module> <sources...>): one GoogleTest executable per module, every TEST listed
+# in ctest as "<module>.<Suite>.<Name>" and labelled "unit".
+function(garrt_add_test module)
+  set(target test_${module})
+  add_executable(${target} ${ARGN})
+  target_link_libraries(${target} PRIVATE garrt::core GTest::gtest GTest::gmock GTest::gtest_main garrt_build_flags)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${target} PRIVATE
+    GARRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GARRT_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    GARRT_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    GARRT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${target} TEST_PREFIX "${module}." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(stats)
+add_subdirectory(geometry)
+add_subdirectory(density)
+add_subdirectory(io)
+if(GARRT_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()

@@ -1,0 +1,118 @@
+#include "garrt/density/density_json.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace {
+
+using garrt::density::parse_density;
+
+const char* kValid = R"({
+  "format": "garrt-density", "version": 1, "units": "cm", "frame": "object",
+  "orientation_model": "antipodal-vmf",
+  "components": [
+    { "weight": 0.5,
+      "position": { "mean": [200, 200, 200], "covariance": [[1,0.1,0.1],[0.1,1,0.1],[0.1,0.1,1]] },
+      "orientation": { "mean": [0, 0.707, 0.707, 0], "kappa": 200 } },
+    { "weight": 1.5,
+      "position": { "mean": [1, 2, 3], "covariance": [[2,0,0],[0,2,0],[0,0,2]] },
+      "orientation": { "mean": [-1, 0, 0, 0], "kappa": 0 } } ],
+  "fit": { "seed": 7 } })";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+// The message must name the source, the JSON path and the problem.
+void expect_error(const std::string& text, const std::string& path, const std::string& what) {
+  try {
+    parse_density(text, "d.json");
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const garrt::ParseError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("d.json: ", 0), 0u) << msg;
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+  }
+}
+
+TEST(DensityJson, ParsesAndNormalises) {
+  const auto doc = parse_density(kValid, "d.json");
+  const auto& m = doc.mixture;
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.component(0).weight(), 0.25);
+  EXPECT_NEAR(m.component(0).orientation().mean().norm(), 1.0, 1e-15);
+  EXPECT_EQ(m.component(1).orientation().mean(), Eigen::Vector4d(1, 0, 0, 0));  // w ≥ 0 (antipodal)
+  EXPECT_EQ(m.orientation_model(), garrt::density::OrientationModel::kAntipodalVmf);
+  EXPECT_EQ(m.units(), "cm");
+  EXPECT_EQ(doc.fit["seed"], 7);
+}
+
+TEST(DensityJson, RoundTripIsExact) {
+  const auto doc = parse_density(kValid, "d.json");
+  const auto again = parse_density(garrt::density::to_json(doc.mixture, doc.fit).dump(), "again");
+  for (std::size_t j = 0; j < doc.mixture.size(); ++j) {
+    const auto& a = doc.mixture.component(j);
+    const auto& b = again.mixture.component(j);
+    EXPECT_EQ(a.weight(), b.weight());
+    EXPECT_EQ(a.position().mean(), b.position().mean());
+    EXPECT_EQ(a.position().covariance(), b.position().covariance());
+    EXPECT_EQ(a.orientation().mean(), b.orientation().mean());
+    EXPECT_EQ(a.kappa(), b.kappa());
+  }
+  EXPECT_EQ(again.fit, doc.fit);
+}
+
+TEST(DensityJson, WritesAtomicallyAndReadsBack) {
+  const auto dir = std::filesystem::temp_directory_path() / ("garrt_density_json_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto doc = parse_density(kValid, "d.json");
+  garrt::density::write_density(dir / "out.json", doc.mixture, doc.fit);
+  const auto back = garrt::density::read_density(dir / "out.json");
+  EXPECT_EQ(back.mixture.component(1).position().mean(), doc.mixture.component(1).position().mean());
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u);  // no temporary left behind
+  EXPECT_THROW(garrt::density::read_density(dir / "missing.json"), garrt::IoError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DensityJson, ShippedSpecsAreValid) {
+  for (const char* name : {"validation", "op", "oo", "opo"}) {
+    const auto doc = garrt::density::read_density(std::string(GARRT_DATA_DIR) + "/synthetic/" + name + ".json");
+    EXPECT_EQ(doc.mixture.size(), 3u) << name;
+    EXPECT_EQ(doc.mixture.orientation_model(), garrt::density::OrientationModel::kVmf) << name;
+    for (const auto& c : doc.mixture.components()) EXPECT_NEAR(c.weight(), 1.0 / 3.0, 1e-15) << name;
+  }
+}
+
+TEST(DensityJson, BadInputNamesTheField) {
+  expect_error("{ not json", "invalid JSON", "parse error");
+  expect_error("[]", "(root)", "expected a JSON object");
+  expect_error(replace(kValid, "\"garrt-density\"", "\"other\""), "format", "garrt-density");
+  expect_error(replace(kValid, "\"version\": 1", "\"version\": 2"), "version", "unsupported");
+  expect_error(replace(kValid, "\"antipodal-vmf\"", "\"fisher\""), "orientation_model", "fisher");
+  expect_error(replace(kValid, "\"weight\": 0.5", "\"weight\": 0"), "components[0].weight", "must be > 0");
+  expect_error(replace(kValid, "\"weight\": 1.5", "\"weight\": -1"), "components[1].weight", "must be > 0");
+  expect_error(replace(kValid, "\"weight\": 0.5", "\"weight\": \"a\""), "components[0].weight", "expected a number");
+  expect_error(replace(kValid, "\"kappa\": 200", "\"kappa\": -1"), "components[0].orientation.kappa", "must be >= 0");
+  expect_error(replace(kValid, "[0, 0.707, 0.707, 0]", "[0, 0, 0, 0]"), "components[0].orientation.mean",
+               "zero-length");
+  expect_error(replace(kValid, "[0, 0.707, 0.707, 0]", "[0, 0.707, 0.707]"), "components[0].orientation.mean",
+               "array of 4");
+  expect_error(replace(kValid, "[[2,0,0],[0,2,0],[0,0,2]]", "[[2,0,0],[0,-2,0],[0,0,2]]"),
+               "components[1].position.covariance", "not positive definite");
+  expect_error(replace(kValid, "[[2,0,0],[0,2,0],[0,0,2]]", "[[1,2,0],[2,1,0],[0,0,1]]"),
+               "components[1].position.covariance", "not positive definite");
+  expect_error(replace(kValid, "[[2,0,0],[0,2,0],[0,0,2]]", "[[2,1,0],[0,2,0],[0,0,2]]"),
+               "components[1].position.covariance", "not symmetric");
+  expect_error(replace(kValid, "\"mean\": [1, 2, 3]", "\"mean\": [1, 2, 1e999]"), "invalid JSON", "");
+  expect_error(replace(kValid, "\"mean\": [1, 2, 3], ", ""), "components[1].position", "missing field 'mean'");
+  expect_error(R"({"format": "garrt-density", "version": 1, "components": []})", "components", "non-empty");
+}
+
+}  // namespace

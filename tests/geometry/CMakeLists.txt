@@ -1,0 +1,1 @@
+garrt_add_test(geometry test_quaternion.cpp test_pose.cpp)

@@ -1,0 +1,231 @@
+#include "garrt/io/atomic_file.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using garrt::io::AtomicFile;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+namespace {
+
+/// A fresh directory under the system temporary directory, unique per test, removed afterwards.
+class AtomicFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::random_device device;
+    dir_ = fs::temp_directory_path() /
+           (std::string("garrt-io-") + info->test_suite_name() + "-" + info->name() + "-" + std::to_string(device()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  /// Names of the entries of dir_.
+  std::vector<std::string> entries() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+    return names;
+  }
+
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+
+  static void put(const fs::path& p, const std::string& contents) {
+    std::ofstream out(p, std::ios::binary);
+    out << contents;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(AtomicFileTest, TargetNotCreatedUntilCommit) {
+  const fs::path target = dir_ / "out.txt";
+  AtomicFile file(target);
+  EXPECT_EQ(file.target(), target);
+  file.stream() << "hello\n";
+  file.stream().flush();
+  EXPECT_FALSE(fs::exists(target));
+  // The data is in the temporary, beside the target.
+  const std::vector<std::string> before = entries();
+  ASSERT_EQ(before.size(), 1u);
+  EXPECT_THAT(before[0], StartsWith("out.txt.tmp-"));
+  EXPECT_EQ(file.temporary().parent_path(), dir_);
+  EXPECT_EQ(file.temporary().filename().string(), before[0]);
+  file.commit();
+  ASSERT_TRUE(fs::exists(target));
+  EXPECT_EQ(slurp(target), "hello\n");
+  EXPECT_EQ(entries(), std::vector<std::string>{"out.txt"});
+}
+
+TEST_F(AtomicFileTest, TemporaryNameHasSixteenHexDigits) {
+  AtomicFile file(dir_ / "a.csv");
+  const std::string name = file.temporary().filename().string();
+  ASSERT_EQ(name.size(), std::string("a.csv.tmp-").size() + 16);
+  EXPECT_EQ(name.find_first_not_of("0123456789abcdef", std::string("a.csv.tmp-").size()), std::string::npos);
+}
+
+TEST_F(AtomicFileTest, TemporaryNamesDiffer) {
+  std::set<fs::path> names;
+  std::vector<std::unique_ptr<AtomicFile>> files;
+  for (int i = 0; i < 50; ++i) {
+    files.push_back(std::make_unique<AtomicFile>(dir_ / "same.txt"));
+    names.insert(files.back()->temporary());
+  }
+  EXPECT_EQ(names.size(), 50u);
+}
+
+TEST_F(AtomicFileTest, TemporaryRemovedOnDestructionWithoutCommit) {
+  const fs::path target = dir_ / "out.txt";
+  {
+    AtomicFile file(target);
+    file.stream() << "partial";
+    file.stream().flush();
+    EXPECT_EQ(entries().size(), 1u);
+  }
+  EXPECT_TRUE(entries().empty());
+  EXPECT_FALSE(fs::exists(target));
+}
+
+TEST_F(AtomicFileTest, ExistingTargetUntouchedWhenAbandoned) {
+  const fs::path target = dir_ / "density.json";
+  put(target, "old contents");
+  try {
+    AtomicFile file(target);
+    file.stream() << "new contents, half written";
+    throw std::runtime_error("interrupted");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(slurp(target), "old contents");
+  EXPECT_EQ(entries(), std::vector<std::string>{"density.json"});
+}
+
+TEST_F(AtomicFileTest, ExistingTargetReplacedOnCommit) {
+  const fs::path target = dir_ / "density.json";
+  put(target, "old contents that are longer than the new ones");
+  AtomicFile file(target);
+  file.stream() << "new";
+  EXPECT_EQ(slurp(target), "old contents that are longer than the new ones");
+  file.commit();
+  EXPECT_EQ(slurp(target), "new");
+  EXPECT_EQ(entries(), std::vector<std::string>{"density.json"});
+}
+
+TEST_F(AtomicFileTest, ErrorWhenDirectoryDoesNotExist) {
+  const fs::path target = dir_ / "no-such-dir" / "out.csv";
+  try {
+    AtomicFile file(target);
+    FAIL() << "expected IoError";
+  } catch (const garrt::IoError& e) {
+    EXPECT_THAT(e.what(), StartsWith(target.string() + ": cannot create temporary file '"));
+    EXPECT_THAT(e.what(), HasSubstr(std::strerror(ENOENT)));
+  }
+  EXPECT_TRUE(entries().empty());
+}
+
+TEST_F(AtomicFileTest, EmptyTargetIsInvalid) {
+  EXPECT_THROW({ AtomicFile file{fs::path{}}; }, garrt::InvalidArgument);
+  EXPECT_TRUE(entries().empty());
+}
+
+TEST_F(AtomicFileTest, CommitReportsStreamFailureAndLeavesNothing) {
+  const fs::path target = dir_ / "out.txt";
+  put(target, "old");
+  AtomicFile file(target);
+  file.stream() << "data";
+  file.stream().setstate(std::ios::badbit);  // what a full disk does to the stream
+  try {
+    file.commit();
+    FAIL() << "expected IoError";
+  } catch (const garrt::IoError& e) {
+    EXPECT_THAT(e.what(), StartsWith(target.string() + ": write failed"));
+  }
+  EXPECT_EQ(slurp(target), "old");
+  EXPECT_EQ(entries(), std::vector<std::string>{"out.txt"});
+}
+
+TEST_F(AtomicFileTest, CommitReportsRenameFailure) {
+  // A non-empty directory in the way: rename(2) cannot replace it.
+  const fs::path target = dir_ / "taken";
+  fs::create_directory(target);
+  put(target / "inside", "x");
+  AtomicFile file(target);
+  file.stream() << "data";
+  try {
+    file.commit();
+    FAIL() << "expected IoError";
+  } catch (const garrt::IoError& e) {
+    EXPECT_THAT(e.what(), StartsWith(target.string() + ": cannot rename '" + file.temporary().string() + "' onto it: "));
+  }
+  EXPECT_EQ(entries(), std::vector<std::string>{"taken"});
+  EXPECT_TRUE(fs::is_directory(target));
+}
+
+TEST_F(AtomicFileTest, CommitTwiceIsMisuse) {
+  AtomicFile file(dir_ / "out.txt");
+  file.commit();
+  EXPECT_THROW(file.commit(), garrt::InvalidArgument);
+  EXPECT_EQ(entries(), std::vector<std::string>{"out.txt"});
+}
+
+TEST_F(AtomicFileTest, WriteFileAtomicallyKeepsBytes) {
+  const std::string contents("a\r\nb\0c\n\xff", 9);
+  const fs::path target = dir_ / "bytes.bin";
+  garrt::io::write_file_atomically(target, contents);
+  EXPECT_EQ(slurp(target), contents);
+  EXPECT_EQ(garrt::io::read_text_file(target), contents);
+  EXPECT_EQ(entries(), std::vector<std::string>{"bytes.bin"});
+}
+
+TEST_F(AtomicFileTest, WriteFileAtomicallyMissingDirectory) {
+  EXPECT_THROW(garrt::io::write_file_atomically(dir_ / "missing" / "f.txt", "x"), garrt::IoError);
+}
+
+TEST_F(AtomicFileTest, ReadLargeFile) {
+  std::string contents;
+  for (int i = 0; i < 200000; ++i) contents += std::to_string(i) + "\n";  // > several read chunks
+  put(dir_ / "big.txt", contents);
+  EXPECT_EQ(garrt::io::read_text_file(dir_ / "big.txt"), contents);
+}
+
+TEST_F(AtomicFileTest, ReadEmptyFile) {
+  put(dir_ / "empty.txt", "");
+  EXPECT_EQ(garrt::io::read_text_file(dir_ / "empty.txt"), "");
+}
+
+TEST_F(AtomicFileTest, ReadMissingFileNamesPathAndReason) {
+  const fs::path path = dir_ / "missing.csv";
+  try {
+    garrt::io::read_text_file(path);
+    FAIL() << "expected IoError";
+  } catch (const garrt::IoError& e) {
+    EXPECT_EQ(std::string(e.what()), path.string() + ": cannot open: " + std::strerror(ENOENT));
+  }
+}
+
+TEST_F(AtomicFileTest, ReadDirectoryIsAnError) {
+  try {
+    garrt::io::read_text_file(dir_);
+    FAIL() << "expected IoError";
+  } catch (const garrt::IoError& e) {
+    EXPECT_EQ(std::string(e.what()), dir_.string() + ": cannot open: " + std::strerror(EISDIR));
+  }
+}
+
+}  // namespace

@@ -1,0 +1,67 @@
+#pragma once
+// Shared plumbing of the command-line tools: exit codes (DESIGN.md) and error reporting.
+//   0 success · 2 bad usage or bad input (the message names file, line and field) · 1 the work failed.
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "garrt/error.hpp"
+
+namespace garrt::tools {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// Parses the command line; returns an exit code to stop with, or -1 to go on.
+inline int parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+  return -1;
+}
+
+/// Runs the tool body, mapping exceptions to exit codes: bad input (ParseError, InvalidArgument)
+/// → 2, anything else (an output that cannot be written, a failed computation) → 1.
+template <class Body>
+int run(const std::string& tool, Body&& body) {
+  try {
+    return body();
+  } catch (const ParseError& e) {
+    std::cerr << tool << ": error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const InvalidArgument& e) {
+    std::cerr << tool << ": error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << tool << ": error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}
+
+/// Reads an input file with `reader`, reporting a missing or unreadable file as bad input (2).
+template <class Reader>
+auto read_input(Reader&& reader) -> decltype(reader()) {
+  try {
+    return reader();
+  } catch (const IoError& e) {
+    throw ParseError(e.what());
+  }
+}
+
+inline int default_threads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(n);
+}
+
+}  // namespace garrt::tools
