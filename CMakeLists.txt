@@ -31,6 +31,7 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)              # Boost.Math is header-only
 find_package(nlohmann_json 3.9 REQUIRED)
+find_package(Threads REQUIRED)
 
 # Warning and sanitizer flags, applied to this project's own targets only (never exported).
 add_library(garrt_build_flags INTERFACE)
@@ -74,9 +75,17 @@ set(GARRT_CORE_HEADERS
   include/garrt/io/atomic_file.hpp
   include/garrt/io/csv.hpp
   include/garrt/io/pose_csv.hpp
-)
-set(GARRT_PLANNING_HEADERS
-  include/garrt/planning/build_info.hpp
+  include/garrt/io/sha256.hpp
+  include/garrt/dpmm.hpp
+  include/garrt/dpmm/data.hpp
+  include/garrt/dpmm/diagnostics.hpp
+  include/garrt/dpmm/fit.hpp
+  include/garrt/dpmm/fit_io.hpp
+  include/garrt/dpmm/gibbs.hpp
+  include/garrt/dpmm/options.hpp
+  include/garrt/dpmm/priors.hpp
+  include/garrt/dpmm/state.hpp
+  include/garrt/dpmm/summary.hpp
 )
 add_library(garrt_core INTERFACE)
 add_library(garrt::core ALIAS garrt_core)
@@ -84,7 +93,7 @@ set_target_properties(garrt_core PROPERTIES EXPORT_NAME core)
 target_include_directories(garrt_core INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(garrt_core INTERFACE Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json)
+target_link_libraries(garrt_core INTERFACE Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(garrt_core INTERFACE cxx_std_17)
 target_sources(garrt_core INTERFACE FILE_SET HEADERS BASE_DIRS include FILES ${GARRT_CORE_HEADERS})
 
@@ -94,26 +103,8 @@ if(GARRT_BUILD_PLANNING)
   find_package(ompl REQUIRED)   # lowercase; gives OMPL_INCLUDE_DIRS / OMPL_LIBRARIES only
   find_package(fcl REQUIRED)
   find_package(urdfdom REQUIRED)
-  add_library(garrt_planning src/planning/build_info.cpp)
-  target_sources(garrt_planning PUBLIC FILE_SET HEADERS BASE_DIRS include FILES ${GARRT_PLANNING_HEADERS})
-  add_library(garrt::planning ALIAS garrt_planning)
-  set_target_properties(garrt_planning PROPERTIES EXPORT_NAME planning POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(garrt_planning PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_include_directories(garrt_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(garrt_planning PUBLIC garrt::core PRIVATE ${OMPL_LIBRARIES} fcl urdfdom::urdfdom_model
-                        $<BUILD_INTERFACE:garrt_build_flags>)
-  # urdfdom's CMake package has no version file: ask dpkg-free pkg-config data if present.
-  set(GARRT_URDFDOM_VERSION "unknown")
-  find_package(PkgConfig QUIET)
-  if(PKG_CONFIG_FOUND)
-    pkg_check_modules(GARRT_URDFDOM_PC QUIET urdfdom)
-    if(GARRT_URDFDOM_PC_VERSION)
-      set(GARRT_URDFDOM_VERSION "${GARRT_URDFDOM_PC_VERSION}")
-    endif()
-  endif()
-  target_compile_definitions(garrt_planning PRIVATE GARRT_URDFDOM_VERSION="${GARRT_URDFDOM_VERSION}")
+  find_package(yaml-cpp REQUIRED)
+  add_subdirectory(src)
 endif()
 
 # ---------------------------------------------------------------------------------------------

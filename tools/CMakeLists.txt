@@ -7,4 +7,5 @@ function(garrt_add_tool name)
 endfunction()
 
 find_package(Threads REQUIRED)
-garrt_add_tool(garrt-sample Threads::Threads)
+garrt_add_tool(garrt-sample)
+garrt_add_tool(garrt-fit)

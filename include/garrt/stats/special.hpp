@@ -26,6 +26,8 @@ inline double log_gamma(double x) {
 /// log cosh(x), exact for every finite x: |x| + log1p(e^{−2|x|}) − log 2 (no overflow at |x| > 710).
 inline double log_cosh(double x) {
   const double a = std::fabs(x);
+  // Beyond |x| = 19, log1p(e^{−2|x|}) < 3e-17 is below half an ulp of |x| − log 2: skip it.
+  if (a > 19.0) return a - kLog2;
   return a + std::log1p(std::exp(-2.0 * a)) - kLog2;
 }
 
@@ -50,6 +52,7 @@ inline double log_sum_exp(It first, It last) {
 
 /// Logistic function 1/(1 + e^{−x}), stable for large |x|.
 inline double logistic(double x) {
+  if (x > 40.0) return 1.0;  // 1 − σ(x) < 4.3e-18: below the resolution of a 53-bit uniform
   if (x >= 0) return 1.0 / (1.0 + std::exp(-x));
   const double e = std::exp(x);
   return e / (1.0 + e);

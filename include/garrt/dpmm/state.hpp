@@ -1,0 +1,147 @@
+#pragma once
+/// @file
+/// The sampler's state: per component the sufficient statistics (n, Σy, Σyyᵀ, Σ s q) and the
+/// parameters (μ, S, m, κ) with the caches the assignment sweep needs; the hyperparameters; and
+/// per point the assignment c_i and the latent quaternion sign s_i.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "garrt/stats/bessel.hpp"
+#include "garrt/stats/special.hpp"
+
+namespace garrt::dpmm {
+
+/// Sufficient statistics of the points assigned to a component, updated incrementally.
+struct ClusterStats {
+  int n = 0;
+  Eigen::Vector3d sum_y = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_yy = Eigen::Matrix3d::Zero();
+  Eigen::Vector4d sum_q = Eigen::Vector4d::Zero();  ///< Σ s_i q_i
+
+  void add(const Eigen::Vector3d& y, const Eigen::Vector4d& sq) {
+    ++n;
+    sum_y += y;
+    sum_yy.noalias() += y * y.transpose();
+    sum_q += sq;
+  }
+  void remove(const Eigen::Vector3d& y, const Eigen::Vector4d& sq) {
+    --n;
+    sum_y -= y;
+    sum_yy.noalias() -= y * y.transpose();
+    sum_q -= sq;
+  }
+  /// Σ (y_i − μ)(y_i − μ)ᵀ.
+  Eigen::Matrix3d scatter_about(const Eigen::Vector3d& mu) const {
+    const Eigen::Matrix3d s = sum_yy - mu * sum_y.transpose() - sum_y * mu.transpose() + n * mu * mu.transpose();
+    return 0.5 * (s + s.transpose());
+  }
+};
+
+/// Parameters of one component, with what the hot loop needs precomputed: the upper Cholesky
+/// factor U of the precision (S = UᵀU, so (y−μ)ᵀS(y−μ) = |U(y−μ)|²), the Gaussian log normaliser,
+/// κm and log C₄(κ).
+struct ClusterParams {
+  Eigen::Vector3d mu = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d precision = Eigen::Matrix3d::Identity();
+  Eigen::Vector4d m = Eigen::Vector4d(1, 0, 0, 0);
+  double kappa = 1.0;
+
+  // caches
+  Eigen::Matrix3d u = Eigen::Matrix3d::Identity();
+  double log_norm_pos = 0.0;
+  Eigen::Vector4d kappa_m = Eigen::Vector4d(1, 0, 0, 0);
+  double log_norm_ori = 0.0;
+  double log_det_precision = 0.0;
+
+  /// Recomputes the caches after μ, S, m or κ changed. Returns false if S is not positive definite.
+  bool refresh() {
+    Eigen::LLT<Eigen::Matrix3d> llt(precision);
+    if (llt.info() != Eigen::Success) return false;
+    u = llt.matrixU();
+    log_det_precision = 2.0 * (u.diagonal().array().log().sum());
+    log_norm_pos = -1.5 * stats::kLog2Pi + 0.5 * log_det_precision;
+    kappa_m = kappa * m;
+    log_norm_ori = stats::log_vmf_normalizer(4, kappa);
+    return std::isfinite(log_norm_pos);
+  }
+
+  /// log N(y | μ, S⁻¹).
+  double log_lik_position(const Eigen::Vector3d& y) const {
+    const Eigen::Vector3d d = y - mu;
+    const double z0 = u(0, 0) * d[0] + u(0, 1) * d[1] + u(0, 2) * d[2];
+    const double z1 = u(1, 1) * d[1] + u(1, 2) * d[2];
+    const double z2 = u(2, 2) * d[2];
+    return log_norm_pos - 0.5 * (z0 * z0 + z1 * z1 + z2 * z2);
+  }
+  /// κ mᵀq.
+  double orientation_dot(const Eigen::Vector4d& q) const { return kappa_m.dot(q); }
+  /// log f(q | m, κ): the antipodal C₄ cosh(κmᵀq) or the plain C₄ exp(κmᵀq).
+  double log_lik_orientation(const Eigen::Vector4d& q, bool antipodal) const {
+    const double t = orientation_dot(q);
+    return log_norm_ori + (antipodal ? stats::log_cosh(t) : t);
+  }
+};
+
+/// A component: statistics and parameters.
+struct Cluster {
+  ClusterStats stats;
+  ClusterParams params;
+};
+
+/// Hyperparameters (DESIGN.md table): λ, R (precision of the means), W and β (Wishart of the
+/// precisions), α (DP concentration).
+struct Hyper {
+  Eigen::Vector3d lambda = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d w = Eigen::Matrix3d::Identity();
+  double beta = 3.0;
+  double alpha = 1.0;
+};
+
+/// One chain's whole state. Components live in slots that are reused, so a point's assignment
+/// (a slot index) never needs relabelling when another component empties.
+struct ChainState {
+  std::vector<Cluster> slots;        ///< occupied and free component slots
+  std::vector<std::int32_t> active;  ///< indices of the occupied slots
+  std::vector<std::int32_t> free;    ///< indices of the free slots
+  std::vector<std::int32_t> assign;  ///< c_i, a slot index
+  std::vector<std::int8_t> sign;     ///< s_i ∈ {+1, −1} (always +1 under the plain vMF)
+  Hyper hyper;
+
+  int k() const { return static_cast<int>(active.size()); }
+  Cluster& cluster(std::int32_t slot) { return slots[static_cast<std::size_t>(slot)]; }
+  const Cluster& cluster(std::int32_t slot) const { return slots[static_cast<std::size_t>(slot)]; }
+
+  /// A new occupied slot holding `params` and no points.
+  std::int32_t open(const ClusterParams& params) {
+    std::int32_t s;
+    if (!free.empty()) {
+      s = free.back();
+      free.pop_back();
+    } else {
+      s = static_cast<std::int32_t>(slots.size());
+      slots.emplace_back();
+    }
+    slots[static_cast<std::size_t>(s)].stats = ClusterStats{};
+    slots[static_cast<std::size_t>(s)].params = params;
+    active.push_back(s);
+    return s;
+  }
+  /// Frees an (empty) occupied slot.
+  void close(std::int32_t s) {
+    for (std::size_t i = 0; i < active.size(); ++i) {
+      if (active[i] == s) {
+        active[i] = active.back();
+        active.pop_back();
+        break;
+      }
+    }
+    free.push_back(s);
+  }
+};
+
+}  // namespace garrt::dpmm

@@ -1,0 +1,152 @@
+#include "garrt/dpmm/fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include "garrt/density/density_json.hpp"
+#include "garrt/density/sampling.hpp"
+
+namespace {
+
+using garrt::dpmm::FitOptions;
+
+std::vector<garrt::geometry::Pose> sample(const std::string& name, std::size_t n, std::uint64_t seed,
+                                          std::vector<std::size_t>* labels = nullptr) {
+  const auto m = garrt::density::read_density(std::string(GARRT_DATA_DIR) + "/synthetic/" + name + ".json").mixture;
+  garrt::density::SampleOptions so;
+  so.count = n;
+  so.seed = seed;
+  std::vector<garrt::geometry::Pose> p;
+  for (const auto& s : garrt::density::sample_poses(m, so).samples) {
+    p.push_back(s.pose);
+    if (labels) labels->push_back(s.component);
+  }
+  return p;
+}
+
+void expect_same(const garrt::dpmm::FitResult& a, const garrt::dpmm::FitResult& b) {
+  ASSERT_EQ(a.summary.mixture.size(), b.summary.mixture.size());
+  for (std::size_t j = 0; j < a.summary.mixture.size(); ++j) {
+    const auto& x = a.summary.mixture.component(j);
+    const auto& y = b.summary.mixture.component(j);
+    EXPECT_EQ(x.weight(), y.weight());
+    EXPECT_EQ(x.position().mean(), y.position().mean());
+    EXPECT_EQ(x.position().covariance(), y.position().covariance());
+    EXPECT_EQ(x.orientation().mean(), y.orientation().mean());
+    EXPECT_EQ(x.kappa(), y.kappa());
+  }
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (std::size_t i = 0; i < a.trace.size(); ++i) EXPECT_EQ(a.trace[i].log_posterior, b.trace[i].log_posterior);
+}
+
+FitOptions quick() {
+  FitOptions o;
+  o.iterations = 300;
+  o.chains = 2;
+  return o;
+}
+
+TEST(Fit, FindsTheThreeValidationClusters) {
+  const auto poses = sample("validation", 300, 3);
+  const auto r = garrt::dpmm::fit(poses, quick());
+  ASSERT_EQ(r.summary.mixture.size(), 3u);
+  // Every true mean is matched by a fitted one within 0.5 cm (σ = 1 cm, ~100 points each).
+  for (const Eigen::Vector3d& truth : {Eigen::Vector3d(200, 200, 200), Eigen::Vector3d(100, 100, 100), Eigen::Vector3d(1, 1, 1)}) {
+    double best = 1e9;
+    for (const auto& c : r.summary.mixture.components()) best = std::min(best, (c.position().mean() - truth).norm());
+    EXPECT_LT(best, 0.5) << truth.transpose();
+  }
+  for (const auto& c : r.summary.mixture.components()) {
+    EXPECT_NEAR(c.weight(), 1.0 / 3.0, 0.1);
+    EXPECT_GT(c.kappa(), 100.0);
+    EXPECT_LT(c.kappa(), 400.0);
+  }
+  EXPECT_EQ(r.iterations, 300);
+  EXPECT_EQ(r.burn_in, 150);
+  EXPECT_EQ(r.trace.size(), 600u);
+}
+
+TEST(Fit, SameResultWhateverTheThreads) {
+  const auto poses = sample("op", 200, 4);
+  FitOptions o = quick();
+  o.iterations = 100;
+  o.threads = 1;
+  const auto a = garrt::dpmm::fit(poses, o);
+  o.threads = 2;
+  const auto b = garrt::dpmm::fit(poses, o);
+  expect_same(a, b);
+  o.seed = 2;
+  const auto c = garrt::dpmm::fit(poses, o);
+  EXPECT_NE(a.trace.back().log_posterior, c.trace.back().log_posterior);
+}
+
+TEST(Fit, FlippingQuaternionSignsChangesNothing) {
+  auto poses = sample("oo", 200, 5);
+  FitOptions o = quick();
+  o.iterations = 100;
+  const auto a = garrt::dpmm::fit(poses, o);
+  for (std::size_t i = 0; i < poses.size(); i += 3) poses[i].orientation = -poses[i].orientation;
+  const auto b = garrt::dpmm::fit(poses, o);
+  expect_same(a, b);
+}
+
+TEST(Fit, BinderSummaryRefitsThePartition) {
+  std::vector<std::size_t> truth;
+  const auto poses = sample("validation", 240, 6, &truth);
+  FitOptions o = quick();
+  o.summary = garrt::dpmm::Summary::kBinder;
+  const auto r = garrt::dpmm::fit(poses, o);
+  ASSERT_EQ(r.summary.mixture.size(), 3u);
+  // The Binder partition reproduces the true labels up to renaming.
+  std::map<std::pair<int, std::size_t>, int> pairs;
+  for (std::size_t i = 0; i < truth.size(); ++i) pairs[{r.summary.labels[i], truth[i]}]++;
+  EXPECT_EQ(pairs.size(), 3u);
+  EXPECT_EQ(r.record["summary"]["kind"], "binder");
+}
+
+TEST(Fit, AutoStopsOnRhat) {
+  const auto poses = sample("validation", 300, 7);
+  FitOptions o;
+  o.min_iterations = 200;
+  o.max_iterations = 3000;
+  o.check_every = 100;
+  o.rhat_target = 1.02;
+  const auto r = garrt::dpmm::fit(poses, o);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.iterations, 3000);
+  EXPECT_EQ(r.iterations % 100, 0);
+  for (const char* q : {"k", "log_posterior", "alpha"}) EXPECT_LT(r.record["diagnostics"]["rhat"][q].get<double>(), 1.02) << q;
+}
+
+TEST(Fit, DegenerateInputGivesAWellDefinedFit) {
+  const garrt::geometry::Pose p{Eigen::Vector3d(1, 2, 3), Eigen::Vector4d(0, 1, 0, 0)};
+  const garrt::geometry::Pose p2{Eigen::Vector3d(2, 3, 4), Eigen::Vector4d(0, 0, 1, 0)};
+  FitOptions o = quick();
+  o.iterations = 60;
+  for (const auto& set : {std::vector<garrt::geometry::Pose>{p}, std::vector<garrt::geometry::Pose>{p, p},
+                          std::vector<garrt::geometry::Pose>(50, p), std::vector<garrt::geometry::Pose>{p, p2, p, p2}}) {
+    const auto r = garrt::dpmm::fit(set, o);
+    ASSERT_GE(r.summary.mixture.size(), 1u);
+    for (const auto& c : r.summary.mixture.components()) {
+      EXPECT_TRUE(c.position().mean().allFinite());
+      EXPECT_TRUE(c.position().covariance().allFinite());
+      EXPECT_TRUE(std::isfinite(c.kappa()));
+      EXPECT_TRUE(c.orientation().mean().allFinite());
+    }
+    EXPECT_LT((r.summary.mixture.component(0).position().mean() - Eigen::Vector3d(1, 2, 3)).norm(), set.size() == 4 ? 2.0 : 1e-3);
+    for (const auto& row : r.trace) EXPECT_TRUE(std::isfinite(row.log_posterior));
+  }
+  EXPECT_THROW(garrt::dpmm::fit({}, o), garrt::InvalidArgument);
+}
+
+TEST(Fit, RejectsBadOptions) {
+  const auto poses = sample("validation", 10, 8);
+  FitOptions o = quick();
+  o.kappa_prior_a = 1.0;
+  o.kappa_prior_b = 2.0;
+  EXPECT_THROW(garrt::dpmm::fit(poses, o), garrt::InvalidArgument);
+  o = quick();
+  o.chains = 0;
+  EXPECT_THROW(garrt::dpmm::fit(poses, o), garrt::InvalidArgument);
+}
+
+}  // namespace

@@ -1,0 +1,125 @@
+#include "garrt/dpmm/priors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <vector>
+
+#include "garrt/stats/wishart.hpp"
+#include "stat_test_util.hpp"
+
+namespace {
+
+using garrt::dpmm::AlphaConditional;
+using garrt::dpmm::BetaConditional;
+using garrt::dpmm::KappaPrior;
+
+// ∫ g by Simpson on w = log κ over a wide grid: an integration independent of the prior's table.
+double integrate_log(const std::function<double(double)>& log_density, double lo, double hi, int n = 200000) {
+  double s = 0.0;
+  const double h = (hi - lo) / n;
+  for (int i = 0; i <= n; ++i) {
+    const double w = lo + i * h;
+    const double c = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+    s += c * std::exp(log_density(std::exp(w)) + w);
+  }
+  return s * h / 3.0;
+}
+
+TEST(KappaPrior, IsNormalisedAndRejectsImproperSettings) {
+  for (auto [a, b] : {std::pair{5.0, 4.7}, std::pair{1.0, 0.99}, std::pair{2.0, 0.5}}) {
+    const KappaPrior p(a, b);
+    EXPECT_NEAR(integrate_log([&](double k) { return p.log_pdf(k); }, -16.0, std::log(40.0 / (a - b)) + 3.0), 1.0, 1e-4)
+        << a << "," << b;
+  }
+  EXPECT_THROW(KappaPrior(1.0, 1.0), garrt::InvalidArgument);
+  EXPECT_THROW(KappaPrior(1.0, 0.0), garrt::InvalidArgument);
+}
+
+TEST(KappaPrior, DrawsMatchItsQuantiles) {
+  const KappaPrior p(5.0, 4.7);
+  // Quantiles of the CDF integrated independently (Simpson on a fine grid, then bisection).
+  auto cdf = [&](double k) { return integrate_log([&](double x) { return p.log_pdf(x); }, -16.0, std::log(k), 20000); };
+  auto quantile = [&](double u) {
+    double lo = 1e-7, hi = 1e4;
+    for (int i = 0; i < 60; ++i) {
+      const double m = std::sqrt(lo * hi);
+      (cdf(m) < u ? lo : hi) = m;
+    }
+    return std::sqrt(lo * hi);
+  };
+  garrt::stats::Engine g(3);
+  std::vector<double> xs(20000);
+  for (double& x : xs) x = p.sample(g);
+  EXPECT_TRUE(garrt::testing::matches_quantiles(xs, quantile, 10));
+}
+
+// The collapsed β conditional log p(S | β) must satisfy the candidate's formula
+// log p(S | β) = log p(S | β, W) + log p(W) − log p(W | S, β) for every W, computed here with the
+// independent Wishart density (itself checked against scipy).
+TEST(BetaConditional, SatisfiesTheCandidateFormula) {
+  garrt::stats::Engine g(4);
+  Eigen::Matrix3d cov_y;
+  cov_y << 2.0, 0.3, 0.1, 0.3, 1.0, -0.2, 0.1, -0.2, 0.5;
+  std::vector<Eigen::Matrix3d> s;
+  for (int j = 0; j < 4; ++j) s.push_back(garrt::stats::Wishart<3>(6.0, cov_y.inverse() / 6.0).sample(g));
+  BetaConditional bc;
+  bc.k = 4;
+  for (const auto& m : s) {
+    bc.sum_log_det += std::log(m.determinant());
+    bc.sum_s += m;
+  }
+  bc.d_cov_inv = 3.0 * cov_y.inverse();
+  Eigen::Matrix3d w_any;
+  w_any << 1.5, 0.2, 0.0, 0.2, 0.8, 0.1, 0.0, 0.1, 0.6;
+  auto direct = [&](double u) {
+    const double beta = 2.0 + std::exp(u);
+    double v = garrt::dpmm::log_beta_prior(beta) + u;  // prior of u
+    for (const auto& m : s) v += garrt::stats::Wishart<3>(beta, (beta * w_any).inverse()).log_pdf(m);
+    v += garrt::stats::Wishart<3>(3.0, cov_y / 3.0).log_pdf(w_any);
+    v -= garrt::stats::Wishart<3>(3.0 + 4 * beta, (bc.d_cov_inv + beta * bc.sum_s).inverse()).log_pdf(w_any);
+    return v;
+  };
+  const double offset = bc(0.0).value - direct(0.0);
+  for (double u : {-3.0, -1.0, 0.5, 2.0, 4.0}) {
+    EXPECT_NEAR(bc(u).value - direct(u), offset, 1e-9 * (1 + std::fabs(direct(u)))) << u;
+    const double h = 1e-5;
+    EXPECT_NEAR(bc(u).slope, (bc(u + h).value - bc(u - h).value) / (2 * h), 1e-5 * (1 + std::fabs(bc(u).slope))) << u;
+  }
+}
+
+TEST(AlphaConditional, MatchesTheFormulaAndItsDerivative) {
+  const AlphaConditional ac{4, 500};
+  for (double v : {-3.0, -0.5, 0.0, 1.2, 3.0}) {
+    const double a = std::exp(v);
+    // α^{k−3/2} e^{−1/(2α)} Γ(α)/Γ(n+α) · α (Jacobian of v = log α).
+    const double want = (4 - 1.5) * v - 0.5 / a + std::lgamma(a) - std::lgamma(500 + a) + v;
+    EXPECT_NEAR(ac(v).value, want, 1e-9 * std::fabs(want));
+    const double h = 1e-5;
+    EXPECT_NEAR(ac(v).slope, (ac(v + h).value - ac(v - h).value) / (2 * h), 1e-5 * (1 + std::fabs(ac(v).slope)));
+  }
+}
+
+TEST(Hyperpriors, IntegrateToOne) {
+  // p(β) on (2, ∞) and p(α) on (0, ∞), integrated on a log grid.
+  double sb = 0.0, sa = 0.0;
+  const int n = 400000;
+  const double lo = -30.0, hi = 30.0, h = (hi - lo) / n;
+  for (int i = 0; i <= n; ++i) {
+    const double u = lo + i * h;
+    const double c = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+    sb += c * std::exp(garrt::dpmm::log_beta_prior(2.0 + std::exp(u)) + u);
+    sa += c * std::exp(garrt::dpmm::log_alpha_prior(std::exp(u)) + u);
+  }
+  EXPECT_NEAR(sb * h / 3, 1.0, 1e-6);
+  EXPECT_NEAR(sa * h / 3, 1.0, 1e-6);
+}
+
+TEST(LogCrp, MatchesTheSequentialChineseRestaurant) {
+  // Seating 1,2,3 | 4,5 one at a time: α/α · 1/(1+α) · 2/(2+α) · α/(3+α) · 1/(4+α).
+  const double a = 0.7;
+  const double want = std::log(1.0 / (1 + a) * 2.0 / (2 + a) * a / (3 + a) * 1.0 / (4 + a));
+  EXPECT_NEAR(garrt::dpmm::log_crp(a, std::vector<int>{3, 2}, 5), want, 1e-13);
+}
+
+}  // namespace

@@ -1,0 +1,121 @@
+// garrt-fit — fit a Dirichlet-process Gaussian × vMF mixture to wrist poses (thesis ch. 3).
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "garrt/density/density_json.hpp"
+#include "garrt/dpmm/fit.hpp"
+#include "garrt/dpmm/fit_io.hpp"
+#include "garrt/io/pose_csv.hpp"
+#include "garrt/io/sha256.hpp"
+#include "tool_common.hpp"
+
+int main(int argc, char** argv) {
+  garrt::dpmm::FitOptions o;
+  std::string input, output, assignments, trace, mode = "joint", combine = "product", summary = "final";
+  std::string orientation = "antipodal-vmf", iterations = "auto", units = "cm";
+  std::optional<double> min_quality;
+  std::vector<double> kappa_prior;
+  int burn_in = -1;
+  bool quiet = false;
+  o.threads = garrt::tools::default_threads();
+  CLI::App app{"Fit a Dirichlet-process mixture of 3-D Gaussians x von Mises-Fisher distributions on unit\n"
+               "quaternions to wrist poses, by Gibbs sampling; the number of components is inferred.",
+               "garrt-fit"};
+  app.add_option("poses", input, "pose CSV: x,y,z,qw,qx,qy,qz[,quality][,...]")->required();
+  app.add_option("-o,--output", output, "density JSON to write")->required();
+  app.add_option("--min-quality", min_quality, "fit only rows with quality >= Q (needs a quality column)");
+  app.add_option("--mode", mode, "what decides assignments: joint, position or orientation")
+      ->check(CLI::IsMember({"joint", "position", "orientation"}));
+  app.add_option("--combine", combine, "product (joint likelihood) or thesis (normalised, mixed 0.5/0.5)")
+      ->check(CLI::IsMember({"product", "thesis"}));
+  app.add_option("--orientation-model", orientation, "antipodal-vmf (q = -q) or vmf (the thesis's)")
+      ->check(CLI::IsMember({"antipodal-vmf", "vmf"}));
+  app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
+  app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(CLI::PositiveNumber);
+  app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain")->check(CLI::PositiveNumber);
+  app.add_option("--burn-in", burn_in, "iterations discarded per chain (default: half)")->check(CLI::NonNegativeNumber);
+  app.add_option("--chains", o.chains, "independent chains")->check(CLI::Range(1, 64));
+  app.add_option("--threads", o.threads, "threads (the result does not depend on it)")->check(CLI::Range(1, 1024));
+  app.add_option("--seed", o.seed, "seed of every random stream");
+  app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
+      ->delimiter(',')->expected(2);
+  app.add_option("--auxiliary", o.auxiliary, "auxiliary components m (Neal's algorithm 8)")->check(CLI::Range(1, 50));
+  app.add_option("--min-weight", o.min_weight, "drop components lighter than this")->check(CLI::Range(0.0, 0.999));
+  app.add_option("--summary", summary, "final (best chain's last state) or binder (least Binder loss)")
+      ->check(CLI::IsMember({"final", "binder"}));
+  app.add_option("--units", units, "length unit recorded in the density");
+  app.add_option("--assignments", assignments, "CSV: input columns + cluster + membership probabilities");
+  app.add_option("--trace", trace, "CSV: iteration, chain, K, alpha, log-likelihood, log-posterior, seconds");
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.footer("Examples:\n"
+             "  garrt-fit grasps.csv -o density.json --min-quality 0.7\n"
+             "  garrt-fit poses.csv -o d.json --iterations 15000 --kappa-prior 5,4.7 --combine thesis --trace t.csv\n"
+             "Exit status: 0 success, 2 bad usage or bad input, 1 no convergence (the density is still\n"
+             "written, with fit.diagnostics.converged = false) or another failure.");
+  if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
+
+  return garrt::tools::run("garrt-fit", [&] {
+    o.mode = garrt::dpmm::mode_from_string(mode);
+    o.combine = garrt::dpmm::combine_from_string(combine);
+    o.summary = garrt::dpmm::summary_from_string(summary);
+    o.orientation_model = garrt::density::orientation_model_from_string(orientation);
+    if (iterations != "auto") {
+      std::size_t used = 0;
+      int n = 0;
+      try {
+        n = std::stoi(iterations, &used);
+      } catch (const std::exception&) {
+      }
+      garrt::check_arg(used == iterations.size() && n > 0, "--iterations", "expected a positive number or auto, got '",
+                       iterations, "'");
+      o.iterations = n;
+    }
+    if (burn_in >= 0) o.burn_in = burn_in;
+    if (!kappa_prior.empty()) {
+      o.kappa_prior_a = kappa_prior[0];
+      o.kappa_prior_b = kappa_prior[1];
+    }
+    const std::string text = garrt::tools::read_input([&] { return garrt::io::read_text_file(input); });
+    const auto table = garrt::io::parse_pose_csv(text, input);
+    const auto rows = garrt::dpmm::select_rows(table, min_quality, input);
+    std::vector<garrt::geometry::Pose> poses;
+    for (std::size_t r : rows) poses.push_back(table.poses[r]);
+    const bool tty = !quiet && ::isatty(STDERR_FILENO);
+    const auto result = garrt::dpmm::fit(poses, o, units, [&](const garrt::dpmm::Progress& p) {
+      if (!tty) return;
+      const double eta = p.seconds / p.iteration * (p.max_iteration - p.iteration);
+      std::fprintf(stderr, "\rgarrt-fit: iteration %d/%d  K=%d  log-posterior %.1f  %.0fs, at most %.0fs to go ",
+                   p.iteration, p.max_iteration, p.k, p.log_posterior, p.seconds, eta);
+    });
+    if (tty) std::fprintf(stderr, "\n");
+    nlohmann::json record = result.record;
+    record["data"] = {{"file", input}, {"sha256", garrt::io::sha256_hex(text)}, {"rows", table.size()},
+                      {"fitted", rows.size()}};
+    if (min_quality) record["data"]["min_quality"] = *min_quality;
+    garrt::density::write_density(output, result.summary.mixture, record);
+    if (!trace.empty()) garrt::dpmm::write_trace_csv(trace, result.trace);
+    if (!assignments.empty()) garrt::dpmm::write_assignments_csv(assignments, table, rows, result.summary.mixture);
+    if (!quiet) {
+      std::cerr << "garrt-fit: " << rows.size() << " poses, " << o.chains << " chains x " << result.iterations
+                << " iterations in " << result.seconds << " s; K = " << result.summary.mixture.size()
+                << " (R-hat K " << record["diagnostics"]["rhat"]["k"] << ", log-posterior "
+                << record["diagnostics"]["rhat"]["log_posterior"] << ") -> " << output << '\n';
+      for (std::size_t j = 0; j < result.summary.mixture.size(); ++j) {
+        const auto& c = result.summary.mixture.component(j);
+        std::fprintf(stderr, "  %zu  weight %.3f  mean (%.3f, %.3f, %.3f)  kappa %.1f\n", j, c.weight(),
+                     c.position().mean()[0], c.position().mean()[1], c.position().mean()[2], c.kappa());
+      }
+    }
+    if (!result.converged) {
+      std::cerr << "garrt-fit: did not converge: split R-hat still >= " << o.rhat_target << " after "
+                << result.iterations << " iterations (raise --max-iterations)\n";
+      return garrt::tools::kExitFailure;
+    }
+    return garrt::tools::kExitOk;
+  });
+}
