@@ -16,7 +16,7 @@
 
 int main(int argc, char** argv) {
   garrt::dpmm::FitOptions o;
-  std::string input, output, assignments, trace, mode = "joint", combine = "product", summary = "final";
+  std::string input, output, assignments, trace, mode = "joint", combine = "product", summary = "binder";
   std::string orientation = "antipodal-vmf", iterations = "auto", units = "cm";
   std::optional<double> min_quality;
   std::vector<double> kappa_prior;
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')->expected(2);
   app.add_option("--auxiliary", o.auxiliary, "auxiliary components m (Neal's algorithm 8)")->check(CLI::Range(1, 50));
   app.add_option("--min-weight", o.min_weight, "drop components lighter than this")->check(CLI::Range(0.0, 0.999));
-  app.add_option("--summary", summary, "final (best chain's last state) or binder (least Binder loss)")
+  app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; n <= 4000) or final (best chain's last state)")
       ->check(CLI::IsMember({"final", "binder"}));
   app.add_option("--units", units, "length unit recorded in the density");
   app.add_option("--assignments", assignments, "CSV: input columns + cluster + membership probabilities");
@@ -55,8 +55,8 @@ int main(int argc, char** argv) {
   app.footer("Examples:\n"
              "  garrt-fit grasps.csv -o density.json --min-quality 0.7\n"
              "  garrt-fit poses.csv -o d.json --iterations 15000 --kappa-prior 5,4.7 --combine thesis --trace t.csv\n"
-             "Exit status: 0 success, 2 bad usage or bad input, 1 no convergence (the density is still\n"
-             "written, with fit.diagnostics.converged = false) or another failure.");
+             "Exit status: 0 success, 2 bad usage or bad input, 1 no convergence under --iterations auto\n"
+             "(the density is still written, with fit.diagnostics.converged = false) or another failure.");
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-fit", [&] {
@@ -112,9 +112,11 @@ int main(int argc, char** argv) {
       }
     }
     if (!result.converged) {
-      std::cerr << "garrt-fit: did not converge: split R-hat still >= " << o.rhat_target << " after "
-                << result.iterations << " iterations (raise --max-iterations)\n";
-      return garrt::tools::kExitFailure;
+      std::cerr << "garrt-fit: " << (o.iterations ? "warning" : "did not converge") << ": split R-hat still >= "
+                << o.rhat_target << " after " << result.iterations << " iterations per chain"
+                << (o.iterations ? " (fit.diagnostics.converged = false)\n" : "; raise --max-iterations\n");
+      // A fixed --iterations is the user's choice: report, do not fail. Under auto it is a failure.
+      if (!o.iterations) return garrt::tools::kExitFailure;
     }
     return garrt::tools::kExitOk;
   });

@@ -40,6 +40,7 @@ void expect_same(const garrt::dpmm::FitResult& a, const garrt::dpmm::FitResult& 
 
 FitOptions quick() {
   FitOptions o;
+  o.summary = garrt::dpmm::Summary::kFinal;
   o.iterations = 300;
   o.chains = 2;
   return o;
@@ -136,6 +137,17 @@ TEST(Fit, DegenerateInputGivesAWellDefinedFit) {
     for (const auto& row : r.trace) EXPECT_TRUE(std::isfinite(row.log_posterior));
   }
   EXPECT_THROW(garrt::dpmm::fit({}, o), garrt::InvalidArgument);
+}
+
+TEST(Fit, BinderFallsBackToFinalForLargeN) {
+  const auto poses = sample("validation", 120, 9);
+  FitOptions o = quick();
+  o.iterations = 40;
+  o.summary = garrt::dpmm::Summary::kBinder;
+  o.max_binder_points = 100;
+  const auto r = garrt::dpmm::fit(poses, o);
+  EXPECT_EQ(r.record["summary"]["kind"], "final");
+  EXPECT_TRUE(r.record["summary"].contains("note"));
 }
 
 TEST(Fit, RejectsBadOptions) {

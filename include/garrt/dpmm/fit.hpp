@@ -52,7 +52,7 @@ struct FitResult {
   Summarised summary;           ///< the density and each point's component in it
   nlohmann::json record;        ///< settings, seed, iterations, timings, R̂/ESS, posterior of K
   std::vector<TraceRow> trace;  ///< every iteration of every chain
-  bool converged = true;        ///< auto mode: R̂ below target before max_iterations; fixed: R̂ check passed
+  bool converged = true;        ///< R̂ of K, log-posterior and α below target at the end of the run
   int iterations = 0;           ///< per chain
   int burn_in = 0;
   double seconds = 0.0;
@@ -97,12 +97,10 @@ inline FitResult fit(const std::vector<geometry::Pose>& poses, const FitOptions&
   const auto t0 = std::chrono::steady_clock::now();
   const FitData data = make_fit_data(poses, opt.orientation_model);
   const KappaPrior kprior(opt.kappa_prior_a, opt.kappa_prior_b);
-  const bool keep_partitions = opt.summary == Summary::kBinder;
-  if (keep_partitions) {
-    check_arg(static_cast<int>(data.size()) <= opt.max_binder_points, "garrt::dpmm::fit",
-              "the Binder summary needs an n x n similarity matrix: n = ", data.size(), " exceeds ",
-              opt.max_binder_points, "; use --summary final");
-  }
+  // The Binder summary needs an n × n similarity matrix: past max_binder_points, use `final`.
+  const bool binder_fallback = opt.summary == Summary::kBinder && static_cast<int>(data.size()) > opt.max_binder_points;
+  const Summary summary_kind = binder_fallback ? Summary::kFinal : opt.summary;
+  const bool keep_partitions = summary_kind == Summary::kBinder;
   std::vector<detail::ChainRun> runs;
   runs.reserve(opt.chains);
   for (int c = 0; c < opt.chains; ++c) {
@@ -218,7 +216,7 @@ inline FitResult fit(const std::vector<geometry::Pose>& poses, const FitOptions&
   FitResult result{summarise_state(runs[best].sampler.state(), data, opt.orientation_model, opt.min_weight, units),
                    {}, std::move(all), converged, iterations, burn_in, 0.0};
   std::size_t binder_index = 0, binder_candidates = 0;
-  if (opt.summary == Summary::kBinder) {
+  if (summary_kind == Summary::kBinder) {
     std::vector<std::vector<std::int32_t>> parts;
     for (auto& r : runs)
       for (std::size_t i = 0; i < r.partitions.size(); ++i)
@@ -264,12 +262,14 @@ inline FitResult fit(const std::vector<geometry::Pose>& poses, const FitOptions&
   nlohmann::json kp = nlohmann::json::object();
   for (const auto& [k, cnt] : k_posterior) kp[std::to_string(k)] = cnt / std::max(post_draws, 1.0);
   j["posterior_k_above_min_weight"] = kp;
-  j["summary"] = {{"kind", std::string(to_string(opt.summary))},
+  j["summary"] = {{"kind", std::string(to_string(summary_kind))},
                   {"best_chain", best},
                   {"components", result.summary.mixture.size()},
                   {"dropped_below_min_weight", result.summary.dropped}};
-  if (opt.summary == Summary::kBinder) {
-    j["summary"]["binder_candidates"] = binder_candidates;
+  if (summary_kind == Summary::kBinder) j["summary"]["binder_candidates"] = binder_candidates;
+  if (binder_fallback) {
+    j["summary"]["note"] = "binder requested, but n = " + std::to_string(data.size()) + " > " +
+                           std::to_string(opt.max_binder_points) + ": final used instead";
   }
   j["data_regularisation"] = data.regularisation;
   return result;

@@ -86,7 +86,8 @@ inline void write_assignments_csv(const std::filesystem::path& path, const io::P
                      p.orientation[3]})
       fields.push_back(io::format_double(v));
     if (table.has_quality()) fields.push_back(io::format_double(table.quality[r]));
-    for (const auto& e : table.extra_values[r]) fields.push_back(e);
+    if (r < table.extra_values.size())
+      for (const auto& e : table.extra_values[r]) fields.push_back(e);
     const auto pm = membership(m, p);
     fields.push_back(std::to_string(std::max_element(pm.begin(), pm.end()) - pm.begin()));
     for (double v : pm) fields.push_back(io::format_double(v));

@@ -72,7 +72,10 @@ struct FitOptions {
   double kappa_prior_b = 0.99;
   int auxiliary = 3;            ///< m of Neal's algorithm 8
   double min_weight = 0.05;     ///< summary: components lighter than this are dropped
-  Summary summary = Summary::kFinal;
+  /// Binder by default: its components are refitted by maximum likelihood to the consensus
+  /// partition, so they carry no single-draw noise (docs/validation.md). Above max_binder_points
+  /// the fit falls back to `final` and says so in its record.
+  Summary summary = Summary::kBinder;
   int max_binder_points = 4000; ///< the Binder summary needs an n×n similarity matrix
   int max_stored_partitions = 400;  ///< per chain, for the Binder summary (thinned evenly)
 

@@ -1,0 +1,138 @@
+// garrt-fit end to end: bad and degenerate input, thread invariance, the files it writes.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class GarrtFit : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("garrt_fit_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  struct Result {
+    int code;
+    std::string err;
+  };
+  Result fit(const std::string& args) const {
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string cmd = std::string(GARRT_FIT_EXE) + " " + args + " 2>" + err.string() + " >/dev/null";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(err);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  std::string sample(std::size_t n, int seed) const {
+    const fs::path out = dir_ / ("s" + std::to_string(n) + "_" + std::to_string(seed) + ".csv");
+    const std::string cmd = std::string(GARRT_SAMPLE_EXE) + " " + GARRT_DATA_DIR + "/synthetic/validation.json -n " +
+                            std::to_string(n) + " --seed " + std::to_string(seed) + " -q -o " + out.string();
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    return out.string();
+  }
+  fs::path dir_;
+};
+
+constexpr const char* kHeader = "x,y,z,qw,qx,qy,qz\n";
+
+TEST_F(GarrtFit, BadInputExitsTwoNamingTheProblem) {
+  const fs::path out = dir_ / "d.json";
+  const struct {
+    std::string file, text, args, expect;
+  } cases[] = {
+      {"empty.csv", "", "", "empty file"},
+      {"header.csv", kHeader, "", "no poses to fit"},
+      {"zeroq.csv", std::string(kHeader) + "1,2,3,0,0,0,0\n", "", "quaternion length 0"},
+      {"nan.csv", std::string(kHeader) + "1,nan,3,1,0,0,0\n", "", "column y: not finite"},
+      {"inf.csv", std::string(kHeader) + "1,2,inf,1,0,0,0\n", "", "column z: not finite"},
+      {"word.csv", std::string(kHeader) + "1,2,abc,1,0,0,0\n", "", "column z: not a number: 'abc'"},
+      {"noq.csv", std::string(kHeader) + "1,2,3,1,0,0,0\n", "--min-quality 0.7", "no 'quality' column"},
+      {"lowq.csv", "x,y,z,qw,qx,qy,qz,quality\n1,2,3,1,0,0,0,0.2\n", "--min-quality 0.7", "no pose has quality >= 0.7"},
+  };
+  for (const auto& c : cases) {
+    const auto r = fit(write(c.file, c.text) + " -o " + out.string() + " --iterations 10 --chains 1 " + c.args);
+    EXPECT_EQ(r.code, 2) << c.file << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.file << ": " << r.err;
+    EXPECT_NE(r.err.find(c.file), std::string::npos) << "the message names the file: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.file;
+  }
+  EXPECT_EQ(fit((dir_ / "missing.csv").string() + " -o " + out.string()).code, 2);
+  EXPECT_EQ(fit(sample(20, 1) + " -o " + out.string() + " --kappa-prior 1,2").code, 2);
+  EXPECT_EQ(fit(sample(20, 1) + " -o " + out.string() + " --iterations many").code, 2);
+  EXPECT_EQ(fit(sample(20, 1) + " -o " + out.string() + " --mode sideways").code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(GarrtFit, DegenerateInputGivesAWellDefinedFitWithoutNaN) {
+  const std::string p = "1,2,3,0,1,0,0\n";
+  const struct {
+    std::string file, text;
+  } cases[] = {
+      {"one.csv", std::string(kHeader) + p},
+      {"two.csv", std::string(kHeader) + p + p},
+      {"same.csv", std::string(kHeader) + p + p + p + p + p + p + p + p},
+      {"line.csv", std::string(kHeader) + "0,0,0,1,0,0,0\n1,1,1,1,0,0,0\n2,2,2,1,0,0,0\n3,3,3,0.8,0.6,0,0\n"},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = dir_ / (c.file + ".json");
+    const auto r = fit(write(c.file, c.text) + " -o " + out.string() + " --iterations 60 --chains 2 --assignments " +
+                       (dir_ / (c.file + ".a.csv")).string());
+    ASSERT_EQ(r.code, 0) << c.file << ": " << r.err;
+    const std::string text = slurp(out);
+    EXPECT_EQ(text.find("null"), std::string::npos) << c.file << ": NaN or Inf written as null";
+    EXPECT_EQ(text.find("nan"), std::string::npos) << c.file;
+    const auto j = nlohmann::json::parse(text);
+    EXPECT_GE(j["components"].size(), 1u);
+    EXPECT_GT(j["fit"]["data_regularisation"].get<double>(), 0.0) << c.file;
+    const std::string a = slurp(dir_ / (c.file + ".a.csv"));
+    EXPECT_EQ(a.find("nan"), std::string::npos) << c.file;
+  }
+}
+
+TEST_F(GarrtFit, SameComponentsWhateverTheThreadsAndAllFilesWritten) {
+  const std::string data = sample(200, 3);
+  const fs::path a = dir_ / "a.json", b = dir_ / "b.json", trace = dir_ / "t.csv", assign = dir_ / "as.csv";
+  ASSERT_EQ(fit(data + " -o " + a.string() + " --iterations 200 --threads 1 --seed 9 --trace " + trace.string() +
+                " --assignments " + assign.string()).code, 0);
+  ASSERT_EQ(fit(data + " -o " + b.string() + " --iterations 200 --threads 2 --seed 9").code, 0);
+  const auto ja = nlohmann::json::parse(slurp(a)), jb = nlohmann::json::parse(slurp(b));
+  EXPECT_EQ(ja["components"], jb["components"]);
+  EXPECT_EQ(ja["components"].size(), 3u);
+  EXPECT_EQ(ja["fit"]["data"]["fitted"], 200);
+  EXPECT_EQ(ja["fit"]["data"]["sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(ja["fit"]["seed"], 9);
+  EXPECT_EQ(ja["fit"]["summary"]["kind"], "binder");
+  const std::string t = slurp(trace);
+  EXPECT_EQ(t.substr(0, t.find('\n')), "iteration,chain,k,k_above_min_weight,alpha,log_likelihood,log_posterior,seconds");
+  EXPECT_EQ(std::count(t.begin(), t.end(), '\n'), 1 + 4 * 200);
+  const std::string s = slurp(assign);
+  EXPECT_EQ(s.substr(0, s.find('\n')), "x,y,z,qw,qx,qy,qz,component,cluster,p0,p1,p2");
+  EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 201);
+}
+
+}  // namespace
