@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_stats bench_stats.cpp)
 target_link_libraries(bench_stats PRIVATE garrt::core benchmark::benchmark garrt_build_flags)
+add_executable(bench_dpmm bench_dpmm.cpp)
+target_link_libraries(bench_dpmm PRIVATE garrt::core benchmark::benchmark garrt_build_flags)
+target_compile_definitions(bench_dpmm PRIVATE GARRT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -259,8 +259,9 @@ def write_report(results, sk, mstudy):
             L.append("| %s | %d | %.3f | %.1f | %s | %d | %.3f | %.2f |" % (name, len(g["comps"]), g["ari"], g["secs"], kind, s["k"], s["ari"], s["secs"]))
     L.append("\n## Choice of m, the number of auxiliary components\n")
     L.append("Default fit of each data set with m auxiliary components; iterations per chain until split-R̂ < 1.01, "
-             "wall time, and bulk ESS of the log-posterior per second (higher is better). The default m = 3 is "
-             "chosen from this table.\n")
+             "wall time, and bulk ESS of the log-posterior per second (higher is better); one run each, so "
+             "differences of a factor 2 are within run-to-run noise. m = 1 mixes clearly worst; m = 2–10 are "
+             "alike within that noise, and m = 3 is kept as the default because each iteration's cost grows with m.\n")
     L.append("| m | " + " | ".join("%s: K, iterations, s, ESS/s" % n for n in SEEDS) + " |")
     L.append("|---|" + "---|" * len(SEEDS))
     for m in (1, 2, 3, 5, 10):
