@@ -1,8 +1,6 @@
 // garrt-fit end to end: bad and degenerate input, thread invariance, the files it writes.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,43 +9,15 @@
 #include <sstream>
 #include <string>
 
+#include "tool_test_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-class GarrtFit : public ::testing::Test {
+class GarrtFit : public garrt::testing::ToolTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("garrt_fit_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  struct Result {
-    int code;
-    std::string err;
-  };
-  Result fit(const std::string& args) const {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(GARRT_FIT_EXE) + " " + args + " 2>" + err.string() + " >/dev/null";
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(err);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-  static std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  garrt::testing::CommandResult fit(const std::string& args) const { return run_tool(GARRT_FIT_EXE, args); }
   std::string sample(std::size_t n, int seed) const {
     const fs::path out = dir_ / ("s" + std::to_string(n) + "_" + std::to_string(seed) + ".csv");
     const std::string cmd = std::string(GARRT_SAMPLE_EXE) + " " + GARRT_DATA_DIR + "/synthetic/validation.json -n " +
@@ -55,7 +25,6 @@ class GarrtFit : public ::testing::Test {
     EXPECT_EQ(std::system(cmd.c_str()), 0);
     return out.string();
   }
-  fs::path dir_;
 };
 
 constexpr const char* kHeader = "x,y,z,qw,qx,qy,qz\n";

@@ -1,8 +1,6 @@
 // garrt-sample end to end: the binary is run as a user would run it.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,54 +12,17 @@
 #include "garrt/density/density_json.hpp"
 #include "garrt/io/pose_csv.hpp"
 #include "stat_test_util.hpp"
+#include "tool_test_util.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int code;
-  std::string err;
-};
-
-class GarrtSample : public ::testing::Test {
+class GarrtSample : public garrt::testing::ToolTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("garrt_sample_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  RunResult run(const std::string& args) const {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(GARRT_SAMPLE_EXE) + " " + args + " 2>" + err.string() + " >/dev/null";
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(err);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    fs::remove(err);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-  static std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  std::size_t files_in_dir() const {
-    std::size_t n = 0;
-    for (const auto& e : fs::directory_iterator(dir_)) n += e.is_regular_file();
-    return n;
-  }
+  garrt::testing::CommandResult run(const std::string& args) const { return run_tool(GARRT_SAMPLE_EXE, args); }
   static std::string spec(const std::string& name) { return std::string(GARRT_DATA_DIR) + "/synthetic/" + name + ".json"; }
 
-  fs::path dir_;
 };
 
 TEST_F(GarrtSample, SameSeedSameBytesWhateverTheThreads) {
@@ -98,14 +59,14 @@ TEST_F(GarrtSample, BadInputExitsTwoAndWritesNothing) {
   const fs::path out = dir_ / "out.csv";
   for (const auto& c : cases) {
     const std::string in = write(c.name, c.text);
-    const RunResult r = run(in + " -n 10 -o " + out.string());
+    const auto r = run(in + " -n 10 -o " + out.string());
     EXPECT_EQ(r.code, 2) << c.name;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(c.name), std::string::npos) << "message should name the file: " << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.name;
   }
   // A missing file: exit 2, named.
-  const RunResult missing = run((dir_ / "nope.json").string() + " -n 10 -o " + out.string());
+  const auto missing = run((dir_ / "nope.json").string() + " -n 10 -o " + out.string());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("nope.json"), std::string::npos) << missing.err;
   EXPECT_FALSE(fs::exists(out));
@@ -124,7 +85,7 @@ TEST_F(GarrtSample, AnExistingOutputSurvivesAFailedRun) {
 }
 
 TEST_F(GarrtSample, HelpAndUnwritableOutput) {
-  const RunResult help = run("--help");
+  const auto help = run("--help");
   EXPECT_EQ(help.code, 0);
   EXPECT_EQ(run(spec("validation") + " -n 10 -o /nonexistent-dir/x.csv").code, 1);
 }
