@@ -86,6 +86,22 @@ set(GARRT_CORE_HEADERS
   include/garrt/dpmm/priors.hpp
   include/garrt/dpmm/state.hpp
   include/garrt/dpmm/summary.hpp
+  include/garrt/motion.hpp
+  include/garrt/motion/analysis.hpp
+  include/garrt/motion/butterworth.hpp
+  include/garrt/motion/cohort.hpp
+  include/garrt/motion/euler.hpp
+  include/garrt/motion/kinematics.hpp
+  include/garrt/motion/measures.hpp
+  include/garrt/motion/recording.hpp
+  include/garrt/motion/segmentation.hpp
+  include/garrt/motion/smoothness.hpp
+  include/garrt/motion/targets.hpp
+  include/garrt/motion/trials_csv.hpp
+  include/garrt/motion/units.hpp
+  include/garrt/motion/detail/fft.hpp
+  include/garrt/motion/detail/format.hpp
+  include/garrt/motion/detail/header_comment.hpp
 )
 add_library(garrt_core INTERFACE)
 add_library(garrt::core ALIAS garrt_core)

@@ -4,3 +4,7 @@ target_link_libraries(bench_stats PRIVATE garrt::core benchmark::benchmark garrt
 add_executable(bench_dpmm bench_dpmm.cpp)
 target_link_libraries(bench_dpmm PRIVATE garrt::core benchmark::benchmark garrt_build_flags)
 target_compile_definitions(bench_dpmm PRIVATE GARRT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+if(GARRT_BUILD_PLANNING)
+  add_subdirectory(robot)
+endif()

@@ -1,9 +1,31 @@
 # garrt::planning — compiled; OMPL, FCL, urdfdom, yaml-cpp. Sources and public headers are listed.
 set(GARRT_PLANNING_SOURCES
   planning/build_info.cpp
+  robot/robot_model.cpp
+  robot/opw_kinematics.cpp
+  robot/numerical_ik.cpp
+  scene/shape.cpp
+  scene/scene.cpp
+  scene/collision_world.cpp
+  scene/render.cpp
+  grasp/mug.cpp
+  grasp/gripper.cpp
 )
 set(GARRT_PLANNING_HEADERS
   ${PROJECT_SOURCE_DIR}/include/garrt/planning/build_info.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/robot.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/robot/robot_model.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/robot/ik_solutions.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/robot/opw_kinematics.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/robot/numerical_ik.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/robot/inverse_kinematics.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/scene.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/scene/shape.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/scene/scene.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/scene/collision_world.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/scene/render.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/grasp/mug.hpp
+  ${PROJECT_SOURCE_DIR}/include/garrt/grasp/gripper.hpp
 )
 
 add_library(garrt_planning ${GARRT_PLANNING_SOURCES})

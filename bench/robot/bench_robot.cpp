@@ -1,0 +1,157 @@
+// Micro-benchmarks of robot kinematics and collision checking (docs/benchmarks.md records them).
+//   build/bench/robot/bench_robot --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//
+// Every benchmark cycles through 1024 precomputed inputs, so that no single easy case dominates.
+// The counter "allocs" is the number of heap allocations per call (operator new is counted below).
+
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "garrt/robot/numerical_ik.hpp"
+#include "garrt/robot/opw_kinematics.hpp"
+#include "garrt/robot/robot_model.hpp"
+#include "garrt/scene/collision_world.hpp"
+#include "garrt/scene/scene.hpp"
+
+namespace {
+std::atomic<std::size_t> g_allocations{0};
+}  // namespace
+
+// GCC sees operator delete's std::free inlined next to calls of the replaced operator new and
+// cannot tell that the latter allocates with std::malloc: the pair is consistent.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
+// Counting replacements of the global allocation functions (the benchmark's own allocations happen
+// outside the timed loops).
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+constexpr std::size_t kInputs = 1024;
+
+const garrt::robot::RobotModel& up6() {
+  static const garrt::robot::RobotModel m = garrt::robot::RobotModel::load(std::string(GARRT_DATA_DIR) + "/robots/up6/up6.urdf");
+  return m;
+}
+
+std::vector<Eigen::VectorXd> random_configurations(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Eigen::VectorXd> out;
+  for (std::size_t k = 0; k < kInputs; ++k) {
+    Eigen::VectorXd q(6);
+    for (std::size_t i = 0; i < 6; ++i) {
+      std::uniform_real_distribution<double> u(up6().active_joint(i).lower, up6().active_joint(i).upper);
+      q[static_cast<Eigen::Index>(i)] = u(rng);
+    }
+    out.push_back(q);
+  }
+  return out;
+}
+
+void report_allocations(benchmark::State& state, std::size_t before) {
+  state.counters["allocs"] =
+      benchmark::Counter(static_cast<double>(g_allocations.load() - before), benchmark::Counter::kAvgIterations);
+}
+
+void BM_OpwSolve(benchmark::State& state) {
+  const auto opw = *garrt::robot::OpwKinematics::from_model(up6());
+  std::vector<Eigen::Isometry3d> targets;
+  for (const auto& q : random_configurations(1)) targets.push_back(up6().tip_pose(q));
+  garrt::robot::IkSolutions sols;
+  std::size_t i = 0, found = 0;
+  const std::size_t before = g_allocations.load();
+  for (auto _ : state) {
+    found += opw.solve(targets[i++ % kInputs], sols);
+    benchmark::DoNotOptimize(sols);
+  }
+  report_allocations(state, before);
+  state.counters["solutions"] = benchmark::Counter(static_cast<double>(found), benchmark::Counter::kAvgIterations);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_OpwSolve);
+
+void BM_ForwardKinematicsAllLinks(benchmark::State& state) {
+  const auto qs = random_configurations(2);
+  std::vector<Eigen::Isometry3d> poses;
+  up6().forward_kinematics(qs[0], poses);
+  std::size_t i = 0;
+  const std::size_t before = g_allocations.load();
+  for (auto _ : state) {
+    up6().forward_kinematics(qs[i++ % kInputs], poses);
+    benchmark::DoNotOptimize(poses.data());
+  }
+  report_allocations(state, before);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ForwardKinematicsAllLinks);
+
+void BM_NumericalIk(benchmark::State& state) {
+  const auto qs = random_configurations(3);
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  std::vector<Eigen::VectorXd> seeds;
+  for (const auto& q : qs) {
+    Eigen::VectorXd s = q;
+    for (Eigen::Index k = 0; k < 6; ++k) s[k] += noise(rng);
+    seeds.push_back(s);
+  }
+  std::size_t i = 0, converged = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % kInputs;
+    converged += garrt::robot::solve_numerical_ik(up6(), up6().tip_pose(qs[k]), seeds[k]).converged;
+  }
+  state.counters["converged"] = benchmark::Counter(static_cast<double>(converged), benchmark::Counter::kAvgIterations);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_NumericalIk);
+
+/// Collision check per state in scene envN; range(1) = 1 keeps only collision-free states.
+void BM_CollisionCheck(benchmark::State& state) {
+  const auto scene = garrt::scene::load_scene(std::string(GARRT_DATA_DIR) + "/scenes/env" + std::to_string(state.range(0)) + ".yaml");
+  garrt::scene::CollisionWorld world(scene);
+  std::vector<Eigen::VectorXd> qs;
+  for (const auto& q : random_configurations(5)) {
+    if (state.range(1) == 0 || !world.in_collision(q)) qs.push_back(q);
+  }
+  std::size_t i = 0, hits = 0;
+  const std::size_t before = g_allocations.load();
+  for (auto _ : state) hits += world.in_collision(qs[i++ % qs.size()]);
+  report_allocations(state, before);
+  state.counters["in_collision"] = benchmark::Counter(static_cast<double>(hits), benchmark::Counter::kAvgIterations);
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(std::to_string(qs.size()) + " states");
+}
+BENCHMARK(BM_CollisionCheck)->ArgNames({"env", "free_only"})->Args({1, 0})->Args({1, 1})->Args({3, 0})->Args({3, 1})->Args({5, 0})->Args({5, 1});
+
+void BM_Clearance(benchmark::State& state) {
+  const auto scene = garrt::scene::load_scene(std::string(GARRT_DATA_DIR) + "/scenes/env" + std::to_string(state.range(0)) + ".yaml");
+  garrt::scene::CollisionWorld world(scene);
+  std::vector<Eigen::VectorXd> qs;
+  for (const auto& q : random_configurations(6)) {
+    if (!world.in_collision(q)) qs.push_back(q);
+  }
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : state) sum += world.clearance(qs[i++ % qs.size()]);
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Clearance)->ArgName("env")->Arg(1)->Arg(5);
+
+}  // namespace
+
+BENCHMARK_MAIN();

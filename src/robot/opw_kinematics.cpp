@@ -1,0 +1,367 @@
+// OPW analytic inverse kinematics (Brandstötter, Angerer, Hofbaur 2014) and the extraction of its
+// parameters from a URDF chain.
+
+#include "garrt/robot/opw_kinematics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "garrt/error.hpp"
+
+namespace garrt::robot {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+constexpr double kLimitTolerance = 1e-12;
+constexpr int kMaxAlternatives = 8;
+
+Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+/// Closest points of the lines p + s·u and q + t·v (u, v unit, not parallel).
+void closest_points(const Eigen::Vector3d& p, const Eigen::Vector3d& u, const Eigen::Vector3d& q,
+                    const Eigen::Vector3d& v, Eigen::Vector3d& on_first, Eigen::Vector3d& on_second) {
+  const Eigen::Vector3d w = p - q;
+  const double b = u.dot(v), d = u.dot(w), e = v.dot(w);
+  const double den = 1.0 - b * b;
+  const double s = (b * e - d) / den, t = (e - b * d) / den;
+  on_first = p + s * u;
+  on_second = q + t * v;
+}
+
+double line_distance(const Eigen::Vector3d& point, const Eigen::Vector3d& p, const Eigen::Vector3d& u) {
+  const Eigen::Vector3d w = point - p;
+  return (w - w.dot(u) * u).norm();
+}
+
+/// A point spread over [0, 1)^6 for the n-th verification configuration (Weyl sequence).
+double weyl(int n, int i) {
+  static constexpr double kAlpha[6] = {0.41421356237309515, 0.7320508075688772, 0.2360679774997898,
+                                       0.6457513110645907, 0.3166247903554,     0.6055512754639891};
+  const double x = n * kAlpha[i];
+  return x - std::floor(x);
+}
+
+struct Extraction {
+  std::optional<OpwParameters> parameters;
+  std::string why;
+};
+
+Extraction extract(const RobotModel& model, const OpwExtractionOptions& opt) {
+  Extraction out;
+  const double tol = opt.tolerance;
+  auto fail = [&](std::string why) {
+    out.why = std::move(why);
+    return out;
+  };
+  if (model.dof() != 6) return fail("the chain has " + std::to_string(model.dof()) + " active joints, not 6");
+  for (std::size_t i = 0; i < 6; ++i) {
+    if (!model.active_joint(i).is_revolute()) return fail("joint '" + model.active_joint(i).name + "' is not revolute");
+  }
+  const int flange = opt.flange_link.empty() ? -1 : model.link_index(opt.flange_link);
+  const int after6 = model.active_joint(5).child_link;
+  if (flange >= 0) {
+    check_arg(model.is_ancestor(after6, flange) && model.is_ancestor(flange, model.tip_link()),
+              "garrt::robot::OpwKinematics::from_model", "flange link '", opt.flange_link,
+              "' must lie on the chain after joint '", model.active_joint(5).name, "' and before the tip '",
+              model.tip_name(), "'");
+  }
+
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  std::vector<Eigen::Isometry3d> frames;
+  std::vector<Eigen::Vector3d> k;
+  model.joint_frames(zero, frames, k);
+  std::vector<Eigen::Vector3d> pt(6);
+  for (int i = 0; i < 6; ++i) pt[static_cast<std::size_t>(i)] = frames[static_cast<std::size_t>(i)].translation();
+
+  OpwParameters p;
+  // Base frame O: z along axis 1, origin the foot of the model origin on axis 1.
+  const Eigen::Vector3d z = k[0];
+  const Eigen::Vector3d origin = pt[0] + (-pt[0]).dot(z) * z;
+  if (std::abs(z.dot(k[1])) > tol) return fail("axis 2 is not perpendicular to axis 1");
+  if (k[1].cross(k[2]).norm() > tol) return fail("axes 2 and 3 are not parallel");
+  Eigen::Vector3d y = k[1];
+  Eigen::Vector3d x = y.cross(z);
+
+  // Wrist centre: intersection of axes 4, 5 and 6.
+  if (k[3].cross(k[4]).norm() < 1e-6) return fail("axes 4 and 5 are parallel");
+  Eigen::Vector3d c45, c54;
+  closest_points(pt[3], k[3], pt[4], k[4], c45, c54);
+  if ((c45 - c54).norm() > tol) return fail("axes 4 and 5 do not intersect (no spherical wrist)");
+  const Eigen::Vector3d wrist = 0.5 * (c45 + c54);
+  if (line_distance(wrist, pt[5], k[5]) > tol) return fail("axis 6 does not pass through the wrist centre");
+  if (std::abs(k[3].dot(k[2])) > tol) return fail("axis 4 is not perpendicular to axis 3");
+  if (std::abs(k[4].dot(k[3])) > tol) return fail("axis 5 is not perpendicular to axis 4");
+  if (std::abs(k[5].dot(k[4])) > tol) return fail("axis 6 is not perpendicular to axis 5");
+
+  auto xz = [&](const Eigen::Vector3d& v) { return Eigen::Vector2d((v - origin).dot(x), (v - origin).dot(z)); };
+  Eigen::Vector2d j2 = xz(pt[1]);
+  // a1 ≥ 0 by the choice of y's sign; with a1 = 0, put the wrist centre at x ≥ 0.
+  if (j2.x() < -tol || (std::abs(j2.x()) <= tol && xz(wrist).x() < 0.0)) {
+    y = -y;
+    x = -x;
+    j2 = xz(pt[1]);
+  }
+  p.a1 = j2.x();
+  p.c1 = j2.y();
+  p.b = (wrist - origin).dot(y);
+  const Eigen::Vector2d j3 = xz(pt[2]);
+  const Eigen::Vector2d cw = xz(wrist);
+  const Eigen::Vector2d v23 = j3 - j2;
+  p.c2 = v23.norm();
+  if (p.c2 <= tol) return fail("axes 2 and 3 coincide (c2 = 0)");
+  const double o2 = std::atan2(v23.x(), v23.y());
+  const Eigen::Vector2d v3c = cw - j3;
+  Eigen::Vector2d u4(k[3].dot(x), k[3].dot(z));
+  if (u4.dot(v3c) < 0.0) u4 = -u4;
+  p.c3 = u4.dot(v3c);
+  const double phi = std::atan2(u4.x(), u4.y());
+  p.a2 = v3c.dot(Eigen::Vector2d(std::cos(phi), -std::sin(phi)));
+  const Eigen::Vector3d u4w = u4.x() * x + u4.y() * z;
+
+  p.signs[0] = k[0].dot(z) > 0 ? 1 : -1;
+  p.signs[1] = k[1].dot(y) > 0 ? 1 : -1;
+  p.signs[2] = k[2].dot(y) > 0 ? 1 : -1;
+  p.signs[3] = k[3].dot(u4w) > 0 ? 1 : -1;
+  p.offsets[0] = 0.0;
+  p.offsets[1] = o2;
+  p.offsets[2] = phi - o2;
+
+  Eigen::Matrix3d base_R_opw;
+  base_R_opw.col(0) = x;
+  base_R_opw.col(1) = y;
+  base_R_opw.col(2) = z;
+  const Eigen::Matrix3d opw_R_c = rot_y(phi);
+  const Eigen::Vector3d v5c = opw_R_c.transpose() * (base_R_opw.transpose() * k[4]);
+  const double o4 = std::atan2(-v5c.x(), v5c.y());
+  p.offsets[3] = o4;
+  p.signs[4] = 1;
+
+  const Eigen::Vector3d flange_point =
+      flange >= 0 ? model.link_pose(zero, flange).translation() : model.link_pose(zero, model.tip_link()).translation();
+  Eigen::Vector3d u6 = k[5];
+  if ((flange_point - wrist).dot(u6) < 0.0) u6 = -u6;
+  p.c4 = (flange_point - wrist).dot(u6);
+  if (flange >= 0 && line_distance(flange_point, wrist, u6) > tol) {
+    return fail("the flange link's origin is not on axis 6");
+  }
+  const Eigen::Vector3d w = (opw_R_c * rot_z(o4)).transpose() * (base_R_opw.transpose() * u6);
+  if (std::abs(w.y()) > tol) return fail("axis 6 is not in the plane normal to axis 5");
+  p.offsets[4] = std::atan2(w.x(), w.z());
+  p.signs[5] = k[5].dot(u6) > 0 ? 1 : -1;
+  p.offsets[5] = 0.0;
+
+  p.base_T_opw.setIdentity();
+  p.base_T_opw.linear() = base_R_opw;
+  p.base_T_opw.translation() = origin;
+
+  // e_T_tip from the zero configuration.
+  Joints6 lower, upper;
+  std::array<bool, 6> wraps{};
+  for (std::size_t i = 0; i < 6; ++i) {
+    const Joint& j = model.active_joint(i);
+    lower[static_cast<Eigen::Index>(i)] = j.lower;
+    upper[static_cast<Eigen::Index>(i)] = j.upper;
+    wraps[i] = j.type == JointType::kContinuous;
+  }
+  if (std::hypot(p.a2, p.c3) <= tol) return fail("the wrist centre lies on axis 3 (k = 0)");
+  {
+    const OpwKinematics probe(p, lower, upper, wraps);
+    const Eigen::Isometry3d base_T_e = p.base_T_opw * probe.canonical_forward(probe.to_canonical(Joints6::Zero()));
+    p.e_T_tip = base_T_e.inverse() * model.tip_pose(zero);
+  }
+
+  // Verify: OPW forward kinematics must reproduce the model at spread configurations.
+  const OpwKinematics opw(p, lower, upper, wraps);
+  for (int n = 0; n <= 64; ++n) {
+    Joints6 q = Joints6::Zero();
+    if (n > 0) {
+      for (int i = 0; i < 6; ++i) {
+        const double lo = std::max(lower[i], -kPi), hi = std::min(upper[i], kPi);
+        q[i] = lo + (hi - lo) * weyl(n, i);
+      }
+    }
+    const Eigen::Isometry3d a = opw.forward(q), b = model.tip_pose(q);
+    const double dp = (a.translation() - b.translation()).norm();
+    const double dr = Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+    if (dp > 10 * tol || dr > 10 * tol) {
+      std::ostringstream os;
+      os << "OPW forward kinematics differs from the model by " << dp << " m, " << dr << " rad";
+      return fail(os.str());
+    }
+  }
+  out.parameters = p;
+  return out;
+}
+
+}  // namespace
+
+OpwKinematics::OpwKinematics(const OpwParameters& parameters, const Joints6& lower, const Joints6& upper,
+                             const std::array<bool, 6>& wraps)
+    : p_(parameters), lower_(lower), upper_(upper), wraps_(wraps) {
+  const char* where = "garrt::robot::OpwKinematics";
+  for (double v : {p_.a1, p_.a2, p_.b, p_.c1, p_.c2, p_.c3, p_.c4}) check_arg(std::isfinite(v), where, "non-finite parameter");
+  check_arg(p_.c2 > 0.0, where, "c2 must be > 0, got ", p_.c2);
+  k_ = std::hypot(p_.a2, p_.c3);
+  check_arg(k_ > 0.0, where, "sqrt(a2^2 + c3^2) must be > 0");
+  psi3_ = std::atan2(p_.a2, p_.c3);
+  for (int i = 0; i < 6; ++i) {
+    check_arg(p_.signs[static_cast<std::size_t>(i)] == 1 || p_.signs[static_cast<std::size_t>(i)] == -1, where,
+              "sign of joint ", i + 1, " must be +1 or -1");
+    check_arg(std::isfinite(p_.offsets[static_cast<std::size_t>(i)]), where, "offset of joint ", i + 1, " not finite");
+    check_arg(std::isfinite(lower_[i]) && std::isfinite(upper_[i]) && lower_[i] <= upper_[i], where, "joint ", i + 1,
+              ": need finite lower <= upper");
+  }
+  check_arg(p_.base_T_opw.matrix().allFinite() && p_.e_T_tip.matrix().allFinite(), where, "non-finite frame");
+  opw_T_base_ = p_.base_T_opw.inverse();
+  tip_T_e_ = p_.e_T_tip.inverse();
+}
+
+std::optional<OpwKinematics> OpwKinematics::from_model(const RobotModel& model, const OpwExtractionOptions& options) {
+  const Extraction e = extract(model, options);
+  if (!e.parameters) return std::nullopt;
+  Joints6 lower, upper;
+  std::array<bool, 6> wraps{};
+  for (std::size_t i = 0; i < 6; ++i) {
+    lower[static_cast<Eigen::Index>(i)] = model.active_joint(i).lower;
+    upper[static_cast<Eigen::Index>(i)] = model.active_joint(i).upper;
+    wraps[i] = model.active_joint(i).type == JointType::kContinuous;
+  }
+  return OpwKinematics(*e.parameters, lower, upper, wraps);
+}
+
+std::string OpwKinematics::why_not_opw(const RobotModel& model, const OpwExtractionOptions& options) {
+  return extract(model, options).why;
+}
+
+Joints6 OpwKinematics::to_canonical(const Joints6& q) const {
+  Joints6 t;
+  for (int i = 0; i < 6; ++i) t[i] = p_.signs[static_cast<std::size_t>(i)] * q[i] + p_.offsets[static_cast<std::size_t>(i)];
+  return t;
+}
+
+Eigen::Isometry3d OpwKinematics::canonical_forward(const Joints6& t) const {
+  const double s1 = std::sin(t[0]), c1 = std::cos(t[0]);
+  const double cx1 = p_.a1 + p_.c2 * std::sin(t[1]) + k_ * std::sin(t[1] + t[2] + psi3_);
+  const double cz1 = p_.c1 + p_.c2 * std::cos(t[1]) + k_ * std::cos(t[1] + t[2] + psi3_);
+  const Eigen::Vector3d wrist(cx1 * c1 - p_.b * s1, cx1 * s1 + p_.b * c1, cz1);
+  const Eigen::Matrix3d r = rot_z(t[0]) * rot_y(t[1] + t[2]) * rot_z(t[3]) * rot_y(t[4]) * rot_z(t[5]);
+  Eigen::Isometry3d e = Eigen::Isometry3d::Identity();
+  e.linear() = r;
+  e.translation() = wrist + p_.c4 * r.col(2);
+  return e;
+}
+
+Eigen::Isometry3d OpwKinematics::forward(const Joints6& q) const {
+  return p_.base_T_opw * canonical_forward(to_canonical(q)) * p_.e_T_tip;
+}
+
+void OpwKinematics::emit(const Joints6& theta, IkSolutions& out) const {
+  // q_i = sign_i·(θ_i − offset_i), then every representative q_i + 2πn within the limits.
+  std::array<std::array<double, kMaxAlternatives>, 6> alt{};
+  std::array<int, 6> count{};
+  for (int i = 0; i < 6; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const double q = std::remainder(p_.signs[si] * (theta[i] - p_.offsets[si]), kTwoPi);
+    if (wraps_[si]) {
+      alt[si][0] = q;
+      count[si] = 1;
+      continue;
+    }
+    const double lo = lower_[i], hi = upper_[i];
+    const double n_min = std::ceil((lo - kLimitTolerance - q) / kTwoPi);
+    const double n_max = std::floor((hi + kLimitTolerance - q) / kTwoPi);
+    for (double n = n_min; n <= n_max && count[si] < kMaxAlternatives; n += 1.0) {
+      alt[si][static_cast<std::size_t>(count[si]++)] = std::clamp(q + n * kTwoPi, lo, hi);
+    }
+    if (count[si] == 0) return;
+  }
+  std::array<int, 6> idx{};
+  for (;;) {
+    Joints6 q;
+    for (int i = 0; i < 6; ++i) q[i] = alt[static_cast<std::size_t>(i)][static_cast<std::size_t>(idx[static_cast<std::size_t>(i)])];
+    out.push_back(q);
+    int i = 5;
+    while (i >= 0 && ++idx[static_cast<std::size_t>(i)] == count[static_cast<std::size_t>(i)]) idx[static_cast<std::size_t>(i--)] = 0;
+    if (i < 0) break;
+  }
+}
+
+std::size_t OpwKinematics::solve(const Eigen::Isometry3d& base_T_tip, IkSolutions& out) const {
+  out.clear();
+  if (!base_T_tip.matrix().allFinite()) return 0;
+  const Eigen::Isometry3d t = opw_T_base_ * base_T_tip * tip_T_e_;
+  const Eigen::Matrix3d& r = t.linear();
+  const Eigen::Vector3d c = t.translation() - p_.c4 * r.col(2);
+
+  double d2 = c.x() * c.x() + c.y() * c.y() - p_.b * p_.b;
+  if (d2 < 0.0) {
+    if (d2 < -1e-18) return 0;
+    d2 = 0.0;
+  }
+  const double d = std::sqrt(d2);
+  const double phi0 = std::atan2(c.y(), c.x());
+  const double v = c.z() - p_.c1;
+  const double c2 = p_.c2, k = k_;
+
+  for (int side = 0; side < 2; ++side) {
+    if (side == 1 && d == 0.0 && p_.b == 0.0) break;  // wrist centre on axis 1: both sides coincide
+    const double cx1 = side == 0 ? d : -d;
+    const double theta1 = phi0 - std::atan2(p_.b, cx1);
+    // Arm plane: from axis 2 to the wrist centre (law of cosines, Brandstötter et al. eqs. 6–9).
+    const double h = cx1 - p_.a1;
+    const double s2 = h * h + v * v;
+    double cg = (s2 - c2 * c2 - k * k) / (2.0 * c2 * k);
+    if (cg > 1.0 + 1e-12 || cg < -1.0 - 1e-12) continue;
+    cg = std::clamp(cg, -1.0, 1.0);
+    const double s = std::sqrt(s2);
+    if (s == 0.0) continue;
+    const double gamma = std::acos(cg);
+    const double alpha = std::atan2(h, v);
+    const double cb = std::clamp((s2 + c2 * c2 - k * k) / (2.0 * s * c2), -1.0, 1.0);
+    const double beta = std::acos(cb);
+    for (int elbow = 0; elbow < 2; ++elbow) {
+      if (elbow == 1 && (gamma == 0.0 || gamma == kPi)) break;  // stretched or folded: one solution
+      const double e = elbow == 0 ? 1.0 : -1.0;
+      const double theta3 = e * gamma - psi3_;
+      const double theta2 = alpha - e * beta;
+      // Wrist: ZYZ angles of c_R_e = (O_R_c)ᵀ·O_R_e with O_R_c = Rz(θ1)·Ry(θ2 + θ3).
+      const double s1 = std::sin(theta1), co1 = std::cos(theta1);
+      const double s23 = std::sin(theta2 + theta3), c23 = std::cos(theta2 + theta3);
+      Eigen::Matrix3d r0c;
+      r0c << co1 * c23, -s1, co1 * s23, s1 * c23, co1, s1 * s23, -s23, 0.0, c23;
+      const Eigen::Matrix3d m = r0c.transpose() * r;
+      const double sb = std::hypot(m(0, 2), m(1, 2));
+      Joints6 th;
+      th[0] = theta1;
+      th[1] = theta2;
+      th[2] = theta3;
+      if (sb > 1e-12) {
+        th[3] = std::atan2(m(1, 2), m(0, 2));
+        th[4] = std::atan2(sb, m(2, 2));
+        th[5] = std::atan2(m(2, 1), -m(2, 0));
+        emit(th, out);
+        th[3] += kPi;
+        th[4] = -th[4];
+        th[5] += kPi;
+        emit(th, out);
+      } else {
+        th[3] = p_.offsets[3];  // q4 = 0: only θ4 ± θ6 is determined here
+        if (m(2, 2) > 0.0) {
+          th[4] = 0.0;
+          th[5] = std::atan2(m(1, 0), m(0, 0)) - th[3];
+        } else {
+          th[4] = kPi;
+          th[5] = th[3] - std::atan2(-m(0, 1), m(1, 1));
+        }
+        emit(th, out);
+      }
+    }
+  }
+  return out.size();
+}
+
+}  // namespace garrt::robot

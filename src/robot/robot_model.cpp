@@ -1,0 +1,555 @@
+// RobotModel: URDF loading with urdfdom (TinyXML for line numbers) and forward kinematics.
+
+#include "garrt/robot/robot_model.hpp"
+
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "garrt/error.hpp"
+#include "garrt/io/atomic_file.hpp"
+
+namespace garrt::robot {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Collects urdfdom's console_bridge messages while a parse runs, instead of printing them.
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && error.empty()) error = text;
+  }
+  std::string error;
+};
+
+/// Lines of the elements of a URDF, for messages (urdfdom reports none).
+struct XmlLines {
+  std::map<std::string, int> link, joint;
+  std::map<std::string, std::vector<int>> collision;  // per link, one per <collision>
+  std::map<std::string, int> joint_limit;
+  int robot = 0;
+};
+
+std::string trim_message(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ' || s.back() == '.')) s.pop_back();
+  return s;
+}
+
+/// urdfdom formats some messages with the offending attribute text as the printf format (a '%' in
+/// a number becomes a conversion), so attribute values containing '%' are refused before it sees them.
+void reject_percent(const TiXmlElement* e, const std::string& source) {
+  for (; e != nullptr; e = e->NextSiblingElement()) {
+    for (const TiXmlAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
+      if (std::string(a->Value()).find('%') != std::string::npos) {
+        throw ParseError(detail::concat(source, ":", e->Row(), ": ", e->Value(), ".", a->Name(), ": '%' is not allowed in URDF attribute values"));
+      }
+    }
+    reject_percent(e->FirstChildElement(), source);
+  }
+}
+
+XmlLines index_xml(const std::string& xml, const std::string& source) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
+  if (doc.Error()) {
+    throw ParseError(detail::concat(source, ":", doc.ErrorRow(), ": XML: ", trim_message(doc.ErrorDesc())));
+  }
+  XmlLines lines;
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) throw ParseError(source + ":1: robot: no <robot> element (not a URDF file)");
+  reject_percent(robot, source);
+  lines.robot = robot->Row();
+  for (const TiXmlElement* e = robot->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (name == nullptr) continue;
+    const std::string tag = e->Value();
+    if (tag == "link") {
+      lines.link[name] = e->Row();
+      auto& rows = lines.collision[name];
+      for (const TiXmlElement* c = e->FirstChildElement("collision"); c != nullptr; c = c->NextSiblingElement("collision")) {
+        rows.push_back(c->Row());
+      }
+    } else if (tag == "joint") {
+      lines.joint[name] = e->Row();
+      if (const TiXmlElement* l = e->FirstChildElement("limit")) lines.joint_limit[name] = l->Row();
+    }
+  }
+  return lines;
+}
+
+/// "<source>:<line>" for the element that urdfdom's message names in brackets ("joint [x] ...").
+std::string locate_message(const std::string& message, const XmlLines& lines, const std::string& source) {
+  const auto open = message.find('['), close = message.find(']');
+  if (open != std::string::npos && close != std::string::npos && close > open) {
+    const std::string name = message.substr(open + 1, close - open - 1);
+    for (const auto* table : {&lines.joint, &lines.link}) {
+      const auto it = table->find(name);
+      if (it != table->end()) return detail::concat(source, ":", it->second);
+    }
+  }
+  return detail::concat(source, ":", lines.robot);
+}
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  t.linear() = q.normalized().toRotationMatrix();
+  return t;
+}
+
+bool finite(const urdf::Pose& p) {
+  return std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.position.z) &&
+         std::isfinite(p.rotation.x) && std::isfinite(p.rotation.y) && std::isfinite(p.rotation.z) &&
+         std::isfinite(p.rotation.w);
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
+RobotModel RobotModel::load(const std::filesystem::path& urdf, const RobotModelOptions& options) {
+  return parse(io::read_text_file(urdf), urdf.string(), options);
+}
+
+RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& source, const RobotModelOptions& options) {
+  const std::string xml(urdf_xml);
+  const XmlLines lines = index_xml(xml, source);
+
+  urdf::ModelInterfaceSharedPtr parsed;
+  {
+    // console_bridge's handler is process-global: serialise the swap.
+    static std::mutex mutex;
+    const std::lock_guard<std::mutex> lock(mutex);
+    CapturingHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    try {
+      parsed = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      console_bridge::restorePreviousOutputHandler();
+      throw ParseError(detail::concat(source, ":", lines.robot, ": URDF: ", trim_message(e.what())));
+    }
+    console_bridge::restorePreviousOutputHandler();
+    // urdfdom returns a model after some errors (a <collision> it cannot parse is dropped): any
+    // logged error rejects the file.
+    if (!parsed || !handler.error.empty()) {
+      const std::string why = handler.error.empty() ? std::string("urdfdom rejected the file") : trim_message(handler.error);
+      throw ParseError(locate_message(why, lines, source) + ": URDF: " + why);
+    }
+  }
+
+  RobotModel m;
+  m.name_ = parsed->getName();
+  m.source_ = source;
+  auto link_line = [&](const std::string& n) {
+    const auto it = lines.link.find(n);
+    return it == lines.link.end() ? 0 : it->second;
+  };
+  auto joint_line = [&](const std::string& n) {
+    const auto it = lines.joint.find(n);
+    return it == lines.joint.end() ? 0 : it->second;
+  };
+  auto fail_at = [&](int line, const std::string& what) -> void {
+    throw ParseError(detail::concat(source, ":", line, ": ", what));
+  };
+
+  // Links in a stable order (the order of the file), then joints.
+  std::vector<std::pair<int, std::string>> link_order;
+  for (const auto& [name, link] : parsed->links_) link_order.emplace_back(link_line(name), name);
+  std::sort(link_order.begin(), link_order.end());
+  std::map<std::string, int> link_index;
+  for (const auto& [line, name] : link_order) {
+    const urdf::LinkConstSharedPtr ul = parsed->getLink(name);
+    Link l;
+    l.name = name;
+    l.line = line;
+    const auto rows_it = lines.collision.find(name);
+    std::size_t k = 0;
+    for (const auto& c : ul->collision_array) {
+      const int row = (rows_it != lines.collision.end() && k < rows_it->second.size()) ? rows_it->second[k] : line;
+      ++k;
+      if (!c || !c->geometry) fail_at(row, "link '" + name + "': collision: missing <geometry>");
+      if (!finite(c->origin)) fail_at(row, "link '" + name + "': collision: origin: not finite");
+      scene::Shape shape;
+      shape.pose = to_isometry(c->origin);
+      switch (c->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+          shape.geometry = scene::Box{Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z)};
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& cy = static_cast<const urdf::Cylinder&>(*c->geometry);
+          shape.geometry = scene::Cylinder{cy.radius, cy.length};
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          const auto& s = static_cast<const urdf::Sphere&>(*c->geometry);
+          shape.geometry = scene::Sphere{s.radius};
+          break;
+        }
+        default:
+          fail_at(row, "link '" + name +
+                           "': collision: geometry: only box, cylinder and sphere are supported (mesh collision "
+                           "geometry is not; approximate it with primitives)");
+      }
+      const std::string why = scene::validate(shape.geometry);
+      if (!why.empty()) fail_at(row, "link '" + name + "': collision: geometry: " + why);
+      l.collision.push_back(std::move(shape));
+    }
+    link_index[name] = static_cast<int>(m.links_.size());
+    m.links_.push_back(std::move(l));
+  }
+
+  std::vector<std::pair<int, std::string>> joint_order;
+  for (const auto& [name, joint] : parsed->joints_) joint_order.emplace_back(joint_line(name), name);
+  std::sort(joint_order.begin(), joint_order.end());
+  for (const auto& [line, name] : joint_order) {
+    const urdf::JointConstSharedPtr uj = parsed->getJoint(name);
+    Joint j;
+    j.name = name;
+    j.line = line;
+    const std::string what = "joint '" + name + "'";
+    switch (uj->type) {
+      case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
+      case urdf::Joint::CONTINUOUS: j.type = JointType::kContinuous; break;
+      case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
+      case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
+      default: fail_at(line, what + ": type: only revolute, continuous, prismatic and fixed joints are supported");
+    }
+    j.parent_link = link_index.at(uj->parent_link_name);
+    j.child_link = link_index.at(uj->child_link_name);
+    if (!finite(uj->parent_to_joint_origin_transform)) fail_at(line, what + ": origin: not finite");
+    j.origin = to_isometry(uj->parent_to_joint_origin_transform);
+    if (j.is_moving()) {
+      const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
+      if (!axis.allFinite() || axis.norm() < 1e-12) fail_at(line, what + ": axis: must be a non-zero vector");
+      j.axis = axis.normalized();
+    }
+    const auto limit_it = lines.joint_limit.find(name);
+    const int limit_line = limit_it == lines.joint_limit.end() ? line : limit_it->second;
+    if (j.type == JointType::kContinuous) {
+      j.lower = -kPi;
+      j.upper = kPi;
+    } else if (j.type != JointType::kFixed) {
+      if (!uj->limits) fail_at(line, what + ": limit: missing <limit lower upper>");
+      j.lower = uj->limits->lower;
+      j.upper = uj->limits->upper;
+      if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.lower <= j.upper)) {
+        fail_at(limit_line, detail::concat(what, ": limit: need finite lower <= upper, got lower ", j.lower, ", upper ", j.upper));
+      }
+    }
+    if (uj->limits) {
+      j.max_velocity = uj->limits->velocity;
+      if (!std::isfinite(j.max_velocity) || j.max_velocity < 0.0) fail_at(limit_line, what + ": limit: velocity must be >= 0");
+    }
+    if (uj->mimic) {
+      j.mimic = uj->mimic->joint_name;
+      j.mimic_multiplier = uj->mimic->multiplier;
+      j.mimic_offset = uj->mimic->offset;
+    }
+    m.links_[static_cast<std::size_t>(j.child_link)].parent_joint = static_cast<int>(m.joints_.size());
+    m.joints_.push_back(std::move(j));
+  }
+  const auto root_it = link_index.find(parsed->getRoot()->name);
+  m.root_ = root_it->second;
+  m.finalize(options);
+  return m;
+}
+
+void RobotModel::finalize(const RobotModelOptions& options) {
+  auto fail = [&](int line, const std::string& what) { throw ParseError(detail::concat(source_, ":", line, ": ", what)); };
+
+  // Topological order from the root.
+  std::vector<std::vector<int>> children(links_.size());
+  for (const auto& j : joints_) children[static_cast<std::size_t>(j.parent_link)].push_back(j.child_link);
+  order_.clear();
+  std::vector<int> stack{root_};
+  while (!stack.empty()) {
+    const int l = stack.back();
+    stack.pop_back();
+    order_.push_back(l);
+    const auto& c = children[static_cast<std::size_t>(l)];
+    for (auto it = c.rbegin(); it != c.rend(); ++it) stack.push_back(*it);
+  }
+
+  // Tip.
+  std::string tip = options.tip;
+  if (tip.empty()) {
+    if (find_link("tcp") >= 0) {
+      tip = "tcp";
+    } else if (find_link("tool0") >= 0) {
+      tip = "tool0";
+    } else {
+      std::vector<std::string> leaves;
+      for (std::size_t i = 0; i < links_.size(); ++i) {
+        if (children[i].empty()) leaves.push_back(links_[i].name);
+      }
+      if (leaves.size() != 1) {
+        fail(0, "tip: no link named 'tcp' or 'tool0' and " + std::to_string(leaves.size()) +
+                    " leaf links (" + join(leaves) + "): name the tip link");
+      }
+      tip = leaves.front();
+    }
+  }
+  tip_ = find_link(tip);
+  if (tip_ < 0) {
+    std::vector<std::string> names;
+    for (const auto& l : links_) names.push_back(l.name);
+    fail(0, "tip: unknown link '" + tip + "' (links: " + join(names) + ")");
+  }
+
+  // Active joints: non-fixed joints on the root → tip path, root first.
+  active_.clear();
+  for (int l = tip_; links_[static_cast<std::size_t>(l)].parent_joint >= 0;) {
+    const int ji = links_[static_cast<std::size_t>(l)].parent_joint;
+    if (joints_[static_cast<std::size_t>(ji)].is_moving()) active_.push_back(ji);
+    l = joints_[static_cast<std::size_t>(ji)].parent_link;
+  }
+  std::reverse(active_.begin(), active_.end());
+  for (std::size_t i = 0; i < active_.size(); ++i) {
+    Joint& j = joints_[static_cast<std::size_t>(active_[i])];
+    if (!j.mimic.empty()) fail(j.line, "joint '" + j.name + "': mimic: a joint on the kinematic chain cannot mimic another");
+    j.active_index = static_cast<int>(i);
+  }
+  // Passive joints: every other moving joint, at 0 clamped into its limits.
+  passive_joints_.clear();
+  passive_values_.clear();
+  for (std::size_t ji = 0; ji < joints_.size(); ++ji) {
+    Joint& j = joints_[ji];
+    if (!j.is_moving() || j.active_index >= 0) continue;
+    j.passive_index = static_cast<int>(passive_joints_.size());
+    passive_joints_.push_back(static_cast<int>(ji));
+    passive_values_.push_back(std::clamp(0.0, j.lower, j.upper));
+  }
+  for (const int ji : passive_joints_) {
+    const Joint& j = joints_[static_cast<std::size_t>(ji)];
+    if (j.mimic.empty()) continue;
+    const int src = find_joint(j.mimic);
+    if (src < 0) fail(j.line, "joint '" + j.name + "': mimic: unknown joint '" + j.mimic + "'");
+    const Joint& s = joints_[static_cast<std::size_t>(src)];
+    if (s.passive_index < 0 || !s.mimic.empty()) {
+      fail(j.line, "joint '" + j.name + "': mimic: '" + j.mimic + "' must be a passive joint that mimics no other");
+    }
+    joints_[static_cast<std::size_t>(ji)].mimic_index = src;
+  }
+}
+
+std::vector<std::string> RobotModel::active_joint_names() const {
+  std::vector<std::string> out;
+  for (const int ji : active_) out.push_back(joints_[static_cast<std::size_t>(ji)].name);
+  return out;
+}
+
+int RobotModel::find_link(std::string_view name) const {
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (links_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int RobotModel::find_joint(std::string_view name) const {
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    if (joints_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int RobotModel::link_index(std::string_view name) const {
+  const int i = find_link(name);
+  if (i < 0) {
+    std::vector<std::string> names;
+    for (const auto& l : links_) names.push_back(l.name);
+    throw InvalidArgument("unknown link '" + std::string(name) + "' (links: " + join(names) + ")");
+  }
+  return i;
+}
+
+bool RobotModel::is_ancestor(int ancestor, int link) const {
+  for (int l = link; l >= 0;) {
+    if (l == ancestor) return true;
+    const int ji = links_[static_cast<std::size_t>(l)].parent_joint;
+    if (ji < 0) break;
+    l = joints_[static_cast<std::size_t>(ji)].parent_link;
+  }
+  return false;
+}
+
+Eigen::VectorXd RobotModel::lower_limits() const {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(dof()));
+  for (std::size_t i = 0; i < dof(); ++i) v[static_cast<Eigen::Index>(i)] = active_joint(i).lower;
+  return v;
+}
+
+Eigen::VectorXd RobotModel::upper_limits() const {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(dof()));
+  for (std::size_t i = 0; i < dof(); ++i) v[static_cast<Eigen::Index>(i)] = active_joint(i).upper;
+  return v;
+}
+
+int RobotModel::first_violated_limit(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance) const {
+  if (static_cast<std::size_t>(q.size()) != dof()) return 0;
+  for (std::size_t i = 0; i < dof(); ++i) {
+    const Joint& j = active_joint(i);
+    const double v = q[static_cast<Eigen::Index>(i)];
+    if (!std::isfinite(v)) return static_cast<int>(i);
+    if (j.type == JointType::kContinuous) continue;
+    if (v < j.lower - tolerance || v > j.upper + tolerance) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+bool RobotModel::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance) const {
+  return static_cast<std::size_t>(q.size()) == dof() && first_violated_limit(q, tolerance) < 0;
+}
+
+void RobotModel::set_passive_position(std::string_view joint, double value) {
+  const int ji = find_joint(joint);
+  check_arg(ji >= 0, "garrt::robot::RobotModel::set_passive_position", "unknown joint '", joint, "'");
+  const Joint& j = joints_[static_cast<std::size_t>(ji)];
+  check_arg(j.passive_index >= 0, "garrt::robot::RobotModel::set_passive_position", "joint '", joint,
+            "' is not passive (it is fixed or on the kinematic chain)");
+  check_arg(j.mimic.empty(), "garrt::robot::RobotModel::set_passive_position", "joint '", joint, "' mimics '", j.mimic,
+            "'; set that joint instead");
+  check_arg(std::isfinite(value) && value >= j.lower - 1e-12 && value <= j.upper + 1e-12,
+            "garrt::robot::RobotModel::set_passive_position", "joint '", joint, "': ", value, " is outside [", j.lower,
+            ", ", j.upper, "]");
+  passive_values_[static_cast<std::size_t>(j.passive_index)] = std::clamp(value, j.lower, j.upper);
+}
+
+double RobotModel::passive_position(std::string_view joint) const {
+  const int ji = find_joint(joint);
+  check_arg(ji >= 0, "garrt::robot::RobotModel::passive_position", "unknown joint '", joint, "'");
+  const Joint& j = joints_[static_cast<std::size_t>(ji)];
+  check_arg(j.passive_index >= 0, "garrt::robot::RobotModel::passive_position", "joint '", joint, "' is not passive");
+  return joint_value(j, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dof())));
+}
+
+void RobotModel::set_passive_to_lower_limits() {
+  for (std::size_t k = 0; k < passive_joints_.size(); ++k) {
+    passive_values_[k] = joints_[static_cast<std::size_t>(passive_joints_[k])].lower;
+  }
+}
+
+double RobotModel::joint_value(const Joint& j, const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  if (j.active_index >= 0) return q[j.active_index];
+  if (j.passive_index < 0) return 0.0;
+  if (j.mimic.empty()) return passive_values_[static_cast<std::size_t>(j.passive_index)];
+  const Joint& s = joints_[static_cast<std::size_t>(j.mimic_index)];
+  return j.mimic_multiplier * passive_values_[static_cast<std::size_t>(s.passive_index)] + j.mimic_offset;
+}
+
+Eigen::Isometry3d RobotModel::joint_motion(const Joint& j, double value) const {
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+  if (j.is_revolute()) {
+    m.linear() = Eigen::AngleAxisd(value, j.axis).toRotationMatrix();
+  } else if (j.type == JointType::kPrismatic) {
+    m.translation() = value * j.axis;
+  }
+  return m;
+}
+
+void RobotModel::forward_kinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                    std::vector<Eigen::Isometry3d>& base_T_link) const {
+  GARRT_ASSERT(static_cast<std::size_t>(q.size()) == dof());
+  if (base_T_link.size() != links_.size()) base_T_link.resize(links_.size());
+  for (const int l : order_) {
+    const int ji = links_[static_cast<std::size_t>(l)].parent_joint;
+    if (ji < 0) {
+      base_T_link[static_cast<std::size_t>(l)].setIdentity();
+      continue;
+    }
+    const Joint& j = joints_[static_cast<std::size_t>(ji)];
+    const Eigen::Isometry3d& parent = base_T_link[static_cast<std::size_t>(j.parent_link)];
+    if (j.is_moving()) {
+      base_T_link[static_cast<std::size_t>(l)] = parent * j.origin * joint_motion(j, joint_value(j, q));
+    } else {
+      base_T_link[static_cast<std::size_t>(l)] = parent * j.origin;
+    }
+  }
+}
+
+Eigen::Isometry3d RobotModel::link_pose(const Eigen::Ref<const Eigen::VectorXd>& q, int link) const {
+  check_arg(static_cast<std::size_t>(q.size()) == dof(), "garrt::robot::RobotModel::link_pose", "q has ", q.size(),
+            " entries, the model has ", dof(), " active joints");
+  check_arg(link >= 0 && static_cast<std::size_t>(link) < links_.size(), "garrt::robot::RobotModel::link_pose",
+            "link index ", link, " out of range");
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int l = link; links_[static_cast<std::size_t>(l)].parent_joint >= 0;) {
+    const Joint& j = joints_[static_cast<std::size_t>(links_[static_cast<std::size_t>(l)].parent_joint)];
+    t = (j.is_moving() ? j.origin * joint_motion(j, joint_value(j, q)) : j.origin) * t;
+    l = j.parent_link;
+  }
+  return t;
+}
+
+void RobotModel::joint_frames(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Eigen::Isometry3d>& base_T_joint,
+                              std::vector<Eigen::Vector3d>& base_axis) const {
+  std::vector<Eigen::Isometry3d> poses;
+  forward_kinematics(q, poses);
+  base_T_joint.resize(dof());
+  base_axis.resize(dof());
+  for (std::size_t i = 0; i < dof(); ++i) {
+    const Joint& j = active_joint(i);
+    // The joint frame is origin-placed in the parent link; the axis does not move with the joint.
+    base_T_joint[i] = poses[static_cast<std::size_t>(j.parent_link)] * j.origin;
+    base_axis[i] = base_T_joint[i].linear() * j.axis;
+  }
+}
+
+Eigen::MatrixXd RobotModel::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, int link) const {
+  check_arg(link >= 0 && static_cast<std::size_t>(link) < links_.size(), "garrt::robot::RobotModel::jacobian",
+            "link index ", link, " out of range");
+  std::vector<Eigen::Isometry3d> frames;
+  std::vector<Eigen::Vector3d> axes;
+  joint_frames(q, frames, axes);
+  const Eigen::Vector3d p = link_pose(q, link).translation();
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(6, static_cast<Eigen::Index>(dof()));
+  for (std::size_t i = 0; i < dof(); ++i) {
+    const Joint& j = active_joint(i);
+    if (!is_ancestor(j.child_link, link)) continue;
+    const auto c = static_cast<Eigen::Index>(i);
+    if (j.is_revolute()) {
+      jac.block<3, 1>(0, c) = axes[i].cross(p - frames[i].translation());
+      jac.block<3, 1>(3, c) = axes[i];
+    } else {
+      jac.block<3, 1>(0, c) = axes[i];
+    }
+  }
+  return jac;
+}
+
+Eigen::VectorXd from_file_units(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& values) {
+  check_arg(static_cast<std::size_t>(values.size()) == model.dof(), "garrt::robot::from_file_units", "got ",
+            values.size(), " values, the model has ", model.dof(), " active joints");
+  Eigen::VectorXd q = values;
+  for (std::size_t i = 0; i < model.dof(); ++i) {
+    if (model.active_joint(i).is_revolute()) q[static_cast<Eigen::Index>(i)] *= kPi / 180.0;
+  }
+  return q;
+}
+
+Eigen::VectorXd to_file_units(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  check_arg(static_cast<std::size_t>(q.size()) == model.dof(), "garrt::robot::to_file_units", "got ", q.size(),
+            " values, the model has ", model.dof(), " active joints");
+  Eigen::VectorXd v = q;
+  for (std::size_t i = 0; i < model.dof(); ++i) {
+    if (model.active_joint(i).is_revolute()) v[static_cast<Eigen::Index>(i)] *= 180.0 / kPi;
+  }
+  return v;
+}
+
+}  // namespace garrt::robot

@@ -1,0 +1,280 @@
+// Scene files: parsing, validation and the start-configuration checks.
+
+#include "garrt/scene/scene.hpp"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "garrt/error.hpp"
+#include "garrt/io/atomic_file.hpp"
+#include "yaml_reader.hpp"
+
+namespace garrt::scene {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// "<file>: <message>" with the file of the referenced document, under the scene's field.
+[[noreturn]] void fail_referenced(const detail::YamlReader& r, const YAML::Node& at, const std::string& field,
+                                  const std::exception& e) {
+  r.fail(at, field, e.what());
+}
+
+std::filesystem::path resolve(const std::filesystem::path& scene, const std::string& relative) {
+  const std::filesystem::path p(relative);
+  if (p.is_absolute()) return p;
+  return scene.parent_path() / p;
+}
+
+std::string joint_value_text(const robot::Joint& j, double v) {
+  std::ostringstream os;
+  os.precision(6);
+  if (j.is_revolute()) {
+    os << v * 180.0 / kPi << " deg";
+  } else {
+    os << v << " m";
+  }
+  return os.str();
+}
+
+std::string number_text(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+std::string limit_text(const robot::Joint& j) {
+  return "[" + joint_value_text(j, j.lower) + ", " + joint_value_text(j, j.upper) + "]";
+}
+
+Shape read_obstacle_shape(const detail::YamlReader& r, const YAML::Node& o, const std::string& field) {
+  int kinds = 0;
+  Shape s;
+  if (r.has(o, "box")) {
+    ++kinds;
+    s.geometry = Box{r.positive3(o["box"], field + ".box")};
+  }
+  if (r.has(o, "cylinder")) {
+    ++kinds;
+    const YAML::Node c = o["cylinder"];
+    r.check_keys(c, field + ".cylinder", {"radius", "length"});
+    s.geometry = Cylinder{r.positive(r.require(c, field + ".cylinder", "radius"), field + ".cylinder.radius"),
+                          r.positive(r.require(c, field + ".cylinder", "length"), field + ".cylinder.length")};
+  }
+  if (r.has(o, "sphere")) {
+    ++kinds;
+    const YAML::Node c = o["sphere"];
+    r.check_keys(c, field + ".sphere", {"radius"});
+    s.geometry = Sphere{r.positive(r.require(c, field + ".sphere", "radius"), field + ".sphere.radius")};
+  }
+  if (kinds != 1) r.fail(o, field, "needs exactly one of box, cylinder, sphere");
+  s.pose = r.has(o, "pose") ? r.pose(o["pose"], field + ".pose") : Eigen::Isometry3d::Identity();
+  return s;
+}
+
+std::string pair_list(const std::vector<Contact>& contacts) {
+  std::string out;
+  for (std::size_t i = 0; i < contacts.size() && i < 4; ++i) {
+    out += (i ? ", " : "") + contacts[i].first + " with " + contacts[i].second;
+  }
+  if (contacts.size() > 4) out += ", ... (" + std::to_string(contacts.size()) + " pairs)";
+  return out;
+}
+
+}  // namespace
+
+std::vector<Shape> Scene::object_world_shapes() const {
+  std::vector<Shape> out;
+  if (!object) return out;
+  for (auto s : object->model.collision_shapes()) {
+    s.pose = object->world_T_object * s.pose;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+Scene load_scene(const std::filesystem::path& path, const SceneLoadOptions& options) {
+  return parse_scene(io::read_text_file(path), path, options);
+}
+
+Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, const SceneLoadOptions& options) {
+  const detail::YamlReader r(source.string());
+  const YAML::Node root = r.load(std::string(yaml));
+  r.check_keys(root, "", {"format", "version", "name", "description", "robot", "gripper", "start", "object", "obstacles",
+                          "collision"});
+  if (r.has(root, "format") || r.has(root, "version")) r.check_format(root, "garrt-scene");
+
+  Scene scene;
+  scene.source = source;
+  scene.name = r.has(root, "name") ? r.string(root["name"], "name") : source.stem().string();
+
+  // Robot.
+  const YAML::Node robot = r.require(root, "", "robot");
+  r.check_keys(robot, "robot", {"urdf", "base", "tip"});
+  const YAML::Node urdf = r.require(robot, "robot", "urdf");
+  scene.urdf_path = resolve(source, r.string(urdf, "robot.urdf"));
+  robot::RobotModelOptions model_options;
+  if (r.has(robot, "tip")) model_options.tip = r.string(robot["tip"], "robot.tip");
+  try {
+    scene.robot = robot::RobotModel::load(scene.urdf_path, model_options);
+  } catch (const ParseError& e) {
+    const std::string what = e.what();
+    const auto at = what.find(": tip: ");
+    if (r.has(robot, "tip") && at != std::string::npos) r.fail(robot["tip"], "robot.tip", what.substr(at + 7));
+    fail_referenced(r, urdf, "robot.urdf", e);
+  } catch (const IoError& e) {
+    fail_referenced(r, urdf, "robot.urdf", e);
+  }
+  if (r.has(robot, "base")) scene.world_T_base = r.pose(robot["base"], "robot.base");
+
+  // Gripper.
+  if (r.has(root, "gripper")) {
+    const YAML::Node g = root["gripper"];
+    r.check_keys(g, "gripper", {"model", "opening"});
+    const YAML::Node model = r.require(g, "gripper", "model");
+    scene.gripper_path = resolve(source, r.string(model, "gripper.model"));
+    try {
+      scene.gripper = grasp::read_gripper(scene.gripper_path);
+    } catch (const ParseError& e) {
+      fail_referenced(r, model, "gripper.model", e);
+    } catch (const IoError& e) {
+      fail_referenced(r, model, "gripper.model", e);
+    }
+    const std::string mismatch = grasp::compare_with_model(*scene.gripper, scene.robot);
+    if (!mismatch.empty()) {
+      r.fail(model, "gripper.model", "does not match " + scene.urdf_path.string() + ": " + mismatch);
+    }
+    scene.gripper_opening = scene.gripper->stroke();
+    if (r.has(g, "opening")) {
+      const YAML::Node o = g["opening"];
+      scene.gripper_opening = r.number(o, "gripper.opening");
+      if (scene.gripper_opening < 0.0 || scene.gripper_opening > scene.gripper->stroke() + 1e-12) {
+        r.fail(o, "gripper.opening", "must be in [0, " + number_text(scene.gripper->stroke()) + "] m, got " +
+                                         number_text(scene.gripper_opening));
+      }
+    }
+    scene.gripper->apply_opening(scene.robot, scene.gripper_opening);
+  }
+
+  // Start configuration.
+  const YAML::Node start = r.require(root, "", "start");
+  scene.start_line = r.line(start);
+  const std::vector<double> values = r.numbers(start, "start");
+  const auto& model = scene.robot;
+  if (values.size() != model.dof()) {
+    std::string names;
+    for (const auto& n : model.active_joint_names()) names += (names.empty() ? "" : ", ") + n;
+    r.fail(start, "start", garrt::detail::concat("expected ", model.dof(), " joint values (", names, "), got ", values.size()));
+  }
+  scene.start = robot::from_file_units(model, Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
+  const int bad = model.first_violated_limit(scene.start, 1e-12);
+  if (bad >= 0) {
+    const auto& j = model.active_joint(static_cast<std::size_t>(bad));
+    r.fail(start[static_cast<std::size_t>(bad)], "start[" + std::to_string(bad) + "]",
+           j.name + " = " + joint_value_text(j, scene.start[bad]) + " is outside its limits " + limit_text(j));
+  }
+
+  // Names must be unique across links, obstacles and the object (they name pairs in messages).
+  std::set<std::string> names;
+  for (const auto& l : model.links()) names.insert(l.name);
+
+  // Object.
+  if (r.has(root, "object")) {
+    const YAML::Node o = root["object"];
+    r.check_keys(o, "object", {"name", "model", "pose", "density", "graspmap"});
+    SceneObject obj;
+    obj.name = r.has(o, "name") ? r.string(o["name"], "object.name") : std::string("object");
+    if (!names.insert(obj.name).second) r.fail(o, "object.name", "'" + obj.name + "' is already the name of a link");
+    const YAML::Node m = r.require(o, "object", "model");
+    obj.model_path = resolve(source, r.string(m, "object.model"));
+    try {
+      obj.model = grasp::read_mug(obj.model_path);
+    } catch (const ParseError& e) {
+      fail_referenced(r, m, "object.model", e);
+    } catch (const IoError& e) {
+      fail_referenced(r, m, "object.model", e);
+    }
+    obj.world_T_object = r.has(o, "pose") ? r.pose(o["pose"], "object.pose") : Eigen::Isometry3d::Identity();
+    if (r.has(o, "density")) obj.density_path = resolve(source, r.string(o["density"], "object.density"));
+    if (r.has(o, "graspmap")) obj.graspmap_path = resolve(source, r.string(o["graspmap"], "object.graspmap"));
+    scene.object = std::move(obj);
+  }
+
+  // Obstacles.
+  if (r.has(root, "obstacles")) {
+    const YAML::Node list = root["obstacles"];
+    if (!list.IsSequence()) r.fail(list, "obstacles", "expected a sequence of obstacles");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node o = list[i];
+      const std::string field = "obstacles[" + std::to_string(i) + "]";
+      r.check_keys(o, field, {"name", "box", "cylinder", "sphere", "pose", "colour"});
+      Obstacle ob;
+      ob.name = r.string(r.require(o, field, "name"), field + ".name");
+      if (ob.name.empty()) r.fail(o["name"], field + ".name", "must not be empty");
+      if (!names.insert(ob.name).second) {
+        r.fail(o["name"], field + ".name", "'" + ob.name + "' is already used (by a link, the object or an obstacle)");
+      }
+      ob.shape = read_obstacle_shape(r, o, field);
+      if (r.has(o, "colour")) {
+        ob.colour = r.string(o["colour"], field + ".colour");
+        const bool hex = ob.colour.size() == 7 && ob.colour[0] == '#' &&
+                         ob.colour.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string::npos;
+        if (!hex) r.fail(o["colour"], field + ".colour", "expected \"#rrggbb\", got '" + ob.colour + "'");
+      }
+      ob.line = r.line(o);
+      scene.obstacles.push_back(std::move(ob));
+    }
+  }
+
+  if (r.has(root, "collision")) {
+    const YAML::Node c = root["collision"];
+    r.check_keys(c, "collision", {"padding"});
+    if (r.has(c, "padding")) {
+      scene.collision.padding = r.number(c["padding"], "collision.padding");
+      if (scene.collision.padding < 0.0 || scene.collision.padding > 0.5) {
+        r.fail(c["padding"], "collision.padding", "must be in [0, 0.5] m");
+      }
+    }
+  }
+
+  if (options.check_start) {
+    CollisionWorld world(scene);
+    const std::vector<Contact> hits = world.contacts(scene.start);
+    if (!hits.empty()) r.fail_line(scene.start_line, "start", "the start configuration is in collision: " + pair_list(hits));
+  }
+  return scene;
+}
+
+Eigen::VectorXd parse_joint_values(std::string_view text, const robot::RobotModel& model, const std::string& what) {
+  std::string s(text);
+  for (char& c : s) {
+    if (c == ',') c = ' ';
+  }
+  std::istringstream is(s);
+  std::vector<double> v;
+  std::string token;
+  while (is >> token) {
+    std::size_t used = 0;
+    double x = 0.0;
+    try {
+      x = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    check_arg(used == token.size() && std::isfinite(x), what.c_str(), "not a number: '", token, "'");
+    v.push_back(x);
+  }
+  check_arg(v.size() == model.dof(), what.c_str(), "expected ", model.dof(), " joint values, got ", v.size());
+  const Eigen::VectorXd q = robot::from_file_units(model, Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  const int bad = model.first_violated_limit(q, 1e-12);
+  if (bad >= 0) {
+    const auto& j = model.active_joint(static_cast<std::size_t>(bad));
+    throw InvalidArgument(what + ": " + j.name + " = " + joint_value_text(j, q[bad]) + " is outside its limits " + limit_text(j));
+  }
+  return q;
+}
+
+}  // namespace garrt::scene

@@ -1,0 +1,158 @@
+#pragma once
+// Private helper of the YAML readers (scene, object, gripper): typed field access whose errors
+// read "<file>:<line>: <field>: <what>" with the line of the offending node (yaml-cpp Mark).
+// Not installed; yaml-cpp stays out of the public headers.
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "garrt/error.hpp"
+
+namespace garrt::scene::detail {
+
+class YamlReader {
+ public:
+  explicit YamlReader(std::string source) : source_(std::move(source)) {}
+
+  const std::string& source() const { return source_; }
+
+  /// Parses a document; syntax errors become "<file>:<line>: YAML: <what>".
+  YAML::Node load(const std::string& text) const {
+    try {
+      YAML::Node root = YAML::Load(text);
+      if (!root.IsDefined() || root.IsNull()) throw ParseError(source_ + ":1: document: empty file");
+      if (!root.IsMap()) fail(root, "document", "expected a mapping of fields");
+      return root;
+    } catch (const YAML::ParserException& e) {
+      throw ParseError(garrt::detail::concat(source_, ":", e.mark.line + 1, ": YAML: ", e.msg));
+    }
+  }
+
+  int line(const YAML::Node& node) const {
+    const YAML::Mark m = node.Mark();
+    return m.is_null() ? 0 : m.line + 1;
+  }
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& what) const {
+    throw ParseError(garrt::detail::concat(source_, ":", line(at), ": ", field, ": ", what));
+  }
+  [[noreturn]] void fail_line(int line_number, const std::string& field, const std::string& what) const {
+    throw ParseError(garrt::detail::concat(source_, ":", line_number, ": ", field, ": ", what));
+  }
+
+  void expect_map(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsMap()) fail(node, field, "expected a mapping");
+  }
+
+  /// Fails on keys not in `allowed` (catches typos such as "bxo:").
+  void check_keys(const YAML::Node& map, const std::string& field, std::initializer_list<const char*> allowed) const {
+    expect_map(map, field);
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      bool ok = false;
+      std::string list;
+      for (const char* a : allowed) {
+        ok = ok || key == a;
+        list += (list.empty() ? "" : ", ") + std::string(a);
+      }
+      if (!ok) fail(it->first, join(field, key), "unknown field (expected one of: " + list + ")");
+    }
+  }
+
+  /// The member `key` of `map`, failing at the map's line when it is missing.
+  YAML::Node require(const YAML::Node& map, const std::string& field, const char* key) const {
+    const YAML::Node n = map[key];
+    if (!n.IsDefined() || n.IsNull()) fail(map, join(field, key), "missing");
+    return n;
+  }
+
+  static bool has(const YAML::Node& map, const char* key) {
+    const YAML::Node n = map[key];
+    return n.IsDefined() && !n.IsNull();
+  }
+
+  double number(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "expected a number");
+    double x = 0.0;
+    if (!YAML::convert<double>::decode(node, x)) fail(node, field, "not a number: '" + node.Scalar() + "'");
+    if (!std::isfinite(x)) fail(node, field, "not finite: '" + node.Scalar() + "'");
+    return x;
+  }
+
+  double positive(const YAML::Node& node, const std::string& field) const {
+    const double x = number(node, field);
+    if (!(x > 0.0)) fail(node, field, garrt::detail::concat("must be > 0, got ", x));
+    return x;
+  }
+
+  int integer(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "expected an integer");
+    long long v = 0;
+    if (!YAML::convert<long long>::decode(node, v)) fail(node, field, "not an integer: '" + node.Scalar() + "'");
+    if (v < -1000000000LL || v > 1000000000LL) fail(node, field, "out of range: '" + node.Scalar() + "'");
+    return static_cast<int>(v);
+  }
+
+  std::string string(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "expected a string");
+    return node.Scalar();
+  }
+
+  std::vector<double> numbers(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsSequence()) fail(node, field, "expected a sequence of numbers [a, b, ...]");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < node.size(); ++i) out.push_back(number(node[i], index(field, i)));
+    return out;
+  }
+
+  Eigen::Vector3d vector3(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsSequence() || node.size() != 3) fail(node, field, "expected a sequence of 3 numbers [x, y, z]");
+    return Eigen::Vector3d(number(node[0], index(field, 0)), number(node[1], index(field, 1)),
+                           number(node[2], index(field, 2)));
+  }
+
+  Eigen::Vector3d positive3(const YAML::Node& node, const std::string& field) const {
+    const Eigen::Vector3d v = vector3(node, field);
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!(v[static_cast<Eigen::Index>(i)] > 0.0)) fail(node[i], index(field, i), "must be > 0");
+    }
+    return v;
+  }
+
+  /// { xyz: [x, y, z] (m), rpy: [roll, pitch, yaw] (degrees, URDF order R = Rz·Ry·Rx) }, both optional.
+  Eigen::Isometry3d pose(const YAML::Node& node, const std::string& field) const {
+    check_keys(node, field, {"xyz", "rpy"});
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    if (has(node, "xyz")) t.translation() = vector3(node["xyz"], join(field, "xyz"));
+    if (has(node, "rpy")) {
+      const Eigen::Vector3d rpy = vector3(node["rpy"], join(field, "rpy")) * (3.14159265358979323846 / 180.0);
+      t.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                       .toRotationMatrix();
+    }
+    return t;
+  }
+
+  /// Checks "format: <format>" and "version: 1".
+  void check_format(const YAML::Node& root, const char* format) const {
+    const YAML::Node f = require(root, "", "format");
+    if (string(f, "format") != format) fail(f, "format", std::string("expected '") + format + "', got '" + f.Scalar() + "'");
+    const YAML::Node v = require(root, "", "version");
+    if (integer(v, "version") != 1) fail(v, "version", "unsupported version '" + v.Scalar() + "' (this build reads 1)");
+  }
+
+  static std::string join(const std::string& field, const std::string& key) { return field.empty() ? key : field + "." + key; }
+  static std::string index(const std::string& field, std::size_t i) { return field + "[" + std::to_string(i) + "]"; }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace garrt::scene::detail

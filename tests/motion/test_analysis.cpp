@@ -1,0 +1,258 @@
+#include "garrt/motion/analysis.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "motion/synthetic_trial.hpp"
+
+namespace {
+
+using namespace garrt::motion;
+namespace syn = garrt::motion::testing;
+using ::testing::HasSubstr;
+
+TargetTable targets() {
+  TargetTable t;
+  t.source = "targets.csv";
+  t.entries.push_back({"", "NC", {Eigen::Vector3d(5.0, 40.0, 0.0), garrt::geometry::identity_quaternion()}, 0});
+  return t;
+}
+
+TrialResult analyse(const TrialRecording& t, const TargetTable& tt = targets(), const AnalysisOptions& o = {},
+                    TrialSignals* s = nullptr) {
+  return analyse_trial(t, syn::header(), tt, o, s);
+}
+
+void erase_frames(SensorTrack& s, std::size_t begin, std::size_t end) {
+  auto cut = [&](auto& v) { v.erase(v.begin() + static_cast<std::ptrdiff_t>(begin), v.begin() + static_cast<std::ptrdiff_t>(end)); };
+  cut(s.frame);
+  cut(s.time_s);
+  cut(s.position);
+  cut(s.orientation);
+  cut(s.line);
+}
+
+SensorTrack& track(TrialRecording& t, const char* name) { return t.sensor_or_add(name); }
+
+TEST(Analysis, AcceptedTrialEventsMeasuresAndPose) {
+  const syn::SyntheticTrialSpec spec;
+  const TrialRecording trial = syn::make_trial(spec);
+  TrialSignals signals;
+  const TrialResult r = analyse(trial, targets(), {}, &signals);
+  ASSERT_TRUE(r.accepted()) << status_code(r.status) << ": " << r.detail;
+  EXPECT_TRUE(r.detail.empty());
+  const auto want = syn::expected_events(spec);
+  EXPECT_NEAR(r.events.onset_s * spec.fs, static_cast<double>(want.onset), 1.0 + 1e-9);
+  EXPECT_NEAR(r.events.offset_s * spec.fs, static_cast<double>(want.offset), 1.0 + 1e-9);
+  EXPECT_NEAR(r.events.closure_s * spec.fs, static_cast<double>(want.closure), 1.0 + 1e-9);
+  EXPECT_NEAR(r.events.peak_speed_s, spec.t0 + 0.5 * spec.T, 1.0 / spec.fs);
+  EXPECT_EQ(r.events.closure_threshold, 0.01);
+  // Measures of a single minimum-jerk reach.
+  const double distance = (spec.end - spec.start).norm();
+  EXPECT_NEAR(r.measures.peak_speed, 1.875 * distance / spec.T, 0.01 * 1.875 * distance / spec.T);
+  EXPECT_NEAR(r.measures.movement_time_s, (syn::falling_crossing(0.1) - syn::rising_crossing(0.1)) * spec.T, 2.0 / spec.fs);
+  EXPECT_EQ(r.measures.velocity_peaks, 1);
+  EXPECT_EQ(r.measures.movement_units, 1);
+  EXPECT_NEAR(r.measures.path_length_ratio, 1.0, 1e-3);
+  EXPECT_NEAR(r.measures.trunk_displacement, spec.trunk_shift, 0.05 * spec.trunk_shift);
+  EXPECT_LT(r.measures.sparc, -1.0);
+  EXPECT_GT(r.measures.sparc, -2.0);
+  EXPECT_TRUE(std::isfinite(r.measures.ldlj));
+  EXPECT_NEAR(r.measures.hand_peak_angular_speed_deg_s, 1.875 * spec.hand_angle / spec.H * 180.0 / 3.141592653589793,
+              0.02 * 1.875 * spec.hand_angle / spec.H * 180.0 / 3.141592653589793);
+  // Final pose: the wrist is at rest at `end` by closure time; target-centred = minus the target.
+  ASSERT_TRUE(r.target_T_wrist.has_value());
+  EXPECT_LT((r.target_T_wrist->position - (spec.end - Eigen::Vector3d(5.0, 40.0, 0.0))).norm(), 1e-3);
+  EXPECT_LT(garrt::geometry::rotation_angle(r.target_T_wrist->orientation, spec.wrist_orientation), 1e-6);
+  EXPECT_GE(r.target_T_wrist->orientation[0], 0.0);
+  // Signals for figures.
+  EXPECT_EQ(signals.time_s.size(), trial.sensors[0].size());
+  EXPECT_EQ(signals.wrist_speed.size(), signals.time_s.size());
+  EXPECT_NEAR(*std::max_element(signals.wrist_speed.begin(), signals.wrist_speed.end()), r.measures.peak_speed, 1e-12);
+}
+
+TEST(Analysis, TargetFrameWithRotationAndUnits) {
+  // A target rotated 90° about z and given in metres: the pose is expressed in its frame, in cm.
+  const syn::SyntheticTrialSpec spec;
+  TargetTable t;
+  t.units = LengthUnit::m;
+  const garrt::geometry::Quaternion rz = garrt::geometry::from_axis_angle(Eigen::Vector3d::UnitZ(), 3.141592653589793 / 2);
+  t.entries.push_back({"S1", "NC", {Eigen::Vector3d(0.05, 0.40, 0.0), rz}, 0});
+  const TrialResult r = analyse(syn::make_trial(spec), t);
+  ASSERT_TRUE(r.accepted()) << r.detail;
+  const garrt::geometry::Pose world_T_target{Eigen::Vector3d(5.0, 40.0, 0.0), rz};
+  const garrt::geometry::Pose want = world_T_target.inverse() * garrt::geometry::Pose{spec.end, spec.wrist_orientation};
+  EXPECT_LT((r.target_T_wrist->position - want.position).norm(), 1e-3);
+  EXPECT_LT(garrt::geometry::rotation_angle(r.target_T_wrist->orientation, want.orientation), 1e-6);
+}
+
+TEST(Analysis, ShortGapsAreInterpolated) {
+  TrialRecording t = syn::make_trial({});
+  erase_frames(track(t, "M2"), 100, 104);  // 4 frames ≤ 0.05 s · 120 = 6
+  erase_frames(track(t, "M1"), 30, 36);    // 6 frames
+  const TrialResult r = analyse(t);
+  ASSERT_TRUE(r.accepted()) << r.detail;
+  const TrialResult full = analyse(syn::make_trial({}));
+  EXPECT_NEAR(r.events.onset_s, full.events.onset_s, 1e-9);
+  EXPECT_NEAR(r.measures.peak_speed, full.measures.peak_speed, 0.01 * full.measures.peak_speed);
+}
+
+TEST(Analysis, RejectsWithReasons) {
+  struct Case {
+    const char* what;
+    TrialStatus status;
+    const char* detail;
+    std::function<void(TrialRecording&)> spoil;
+  };
+  const std::vector<Case> cases = {
+      {"missing sensor", TrialStatus::missing_sensor, "sensor M5 has no rows",
+       [](TrialRecording& t) { t.sensors.pop_back(); }},
+      {"empty sensor", TrialStatus::recording_failure, "sensor M1 has no valid sample (7 rows",
+       [](TrialRecording& t) {
+         SensorTrack& s = track(t, "M1");
+         erase_frames(s, 0, s.size());
+         s.missing = 7;
+       }},
+      {"time not increasing", TrialStatus::time_not_increasing, "sensor M2: time 0.8333333",
+       [](TrialRecording& t) { track(t, "M2").time_s[101] = track(t, "M2").time_s[100]; }},
+      {"frame not increasing", TrialStatus::time_not_increasing, "sensor M1: frame 99 does not follow frame 99",
+       [](TrialRecording& t) { track(t, "M1").frame[100] = 99; }},
+      {"gap", TrialStatus::gap, "sensor M2: 20 frames (0.1667 s) missing after t = 0.825 s",
+       [](TrialRecording& t) { erase_frames(track(t, "M2"), 100, 120); }},
+      {"late sensor", TrialStatus::gap, "sensor M5 starts 30 frames (0.25 s) after the other sensors",
+       [](TrialRecording& t) { erase_frames(track(t, "M5"), 0, 30); }},
+      {"early end", TrialStatus::gap, "sensor M1 ends 40 frames",
+       [](TrialRecording& t) {
+         SensorTrack& s = track(t, "M1");
+         erase_frames(s, s.size() - 40, s.size());
+       }},
+      {"sampling", TrialStatus::sampling_mismatch, "sensor M2: 0.01667 s between frames 0 and 1",
+       [](TrialRecording& t) {
+         for (double& x : track(t, "M2").time_s) x *= 2.0;
+       }},
+      {"jump", TrialStatus::recording_failure, "sensor M2 jumps 50 cm",
+       [](TrialRecording& t) { track(t, "M2").position[10] += Eigen::Vector3d(50, 0, 0); }},
+      {"flip", TrialStatus::recording_failure, "sensor M1 turns 180 deg",
+       [](TrialRecording& t) {
+         auto& q = track(t, "M1").orientation[10];
+         q = garrt::geometry::multiply(garrt::geometry::from_axis_angle(Eigen::Vector3d::UnitX(), 3.141592653589793), q);
+       }},
+      {"too short", TrialStatus::too_short, "9 frames; the zero-phase filter needs more than 9",
+       [](TrialRecording& t) {
+         for (SensorTrack& s : t.sensors) erase_frames(s, 9, s.size());
+       }},
+      {"unknown target", TrialStatus::unknown_target, "target 'XX' is not in targets.csv for subject 'S1'",
+       [](TrialRecording& t) { t.target = "XX"; }},
+      {"inconsistent", TrialStatus::inconsistent_metadata, "column target",
+       [](TrialRecording& t) { t.problem = "column target is 'NC' on line 4 but 'FC' on line 5"; }},
+  };
+  for (const Case& c : cases) {
+    TrialRecording t = syn::make_trial({});
+    c.spoil(t);
+    const TrialResult r = analyse(t);
+    EXPECT_EQ(r.status, c.status) << c.what << ": " << r.detail;
+    EXPECT_THAT(r.detail, HasSubstr(c.detail)) << c.what;
+    EXPECT_FALSE(r.target_T_wrist.has_value()) << c.what;
+  }
+}
+
+TEST(Analysis, RejectsKinematicFailures) {
+  {  // No movement: the wrist stays put.
+    syn::SyntheticTrialSpec s;
+    s.end = s.start;
+    s.jitter_cm = 0.04;
+    const TrialResult r = analyse(syn::make_trial(s));
+    EXPECT_EQ(r.status, TrialStatus::no_movement) << r.detail;
+    EXPECT_THAT(r.detail, HasSubstr("peak wrist speed"));
+  }
+  {  // The recording starts during the movement.
+    TrialRecording t = syn::make_trial({});
+    for (SensorTrack& s : t.sensors) erase_frames(s, 0, 90);
+    EXPECT_EQ(analyse(t).status, TrialStatus::movement_at_start);
+  }
+  {  // The recording ends during the movement.
+    TrialRecording t = syn::make_trial({});
+    for (SensorTrack& s : t.sensors) erase_frames(s, 150, s.size());
+    const TrialResult r = analyse(t);
+    EXPECT_EQ(r.status, TrialStatus::no_offset) << r.detail;
+    EXPECT_TRUE(std::isfinite(r.events.onset_s));  // what was found before is kept
+    EXPECT_TRUE(std::isnan(r.events.offset_s));
+  }
+  {  // The hand keeps turning: no closure.
+    syn::SyntheticTrialSpec s;
+    s.H = 5.0;  // still turning fast at the end of the 2.5 s recording
+    s.hand_angle = 8.0;
+    const TrialResult r = analyse(syn::make_trial(s));
+    EXPECT_EQ(r.status, TrialStatus::no_closure) << r.detail;
+    EXPECT_TRUE(std::isfinite(r.measures.sparc));  // measures were computed
+  }
+  {  // The hand does not rotate at all.
+    syn::SyntheticTrialSpec s;
+    s.hand_angle = 0.0;
+    const TrialResult r = analyse(syn::make_trial(s));
+    EXPECT_EQ(r.status, TrialStatus::no_closure);
+    EXPECT_THAT(r.detail, HasSubstr("does not rotate"));
+  }
+}
+
+TEST(Analysis, TrunkSensorOptional) {
+  TrialRecording t = syn::make_trial({});
+  t.sensors.pop_back();
+  AnalysisOptions o;
+  o.trunk_sensor.clear();
+  const TrialResult r = analyse(t, targets(), o);
+  ASSERT_TRUE(r.accepted()) << r.detail;
+  EXPECT_TRUE(std::isnan(r.measures.trunk_displacement));
+}
+
+TEST(Analysis, InvalidOptionsThrow) {
+  AnalysisOptions o;
+  o.filter_order = 0;
+  EXPECT_THROW(analyse(syn::make_trial({}), targets(), o), garrt::InvalidArgument);
+  o = {};
+  o.wrist_sensor.clear();
+  EXPECT_THROW(analyse(syn::make_trial({}), targets(), o), garrt::InvalidArgument);
+  o = {};
+  o.cutoff_hz = 70.0;
+  EXPECT_THROW(analyse(syn::make_trial({}), targets(), o), garrt::InvalidArgument);
+}
+
+TEST(Analysis, WholeRecordingFromFiles) {
+  const std::filesystem::path dir = std::filesystem::path(GARRT_BINARY_DIR) / "motion_test_analysis";
+  std::filesystem::create_directories(dir);
+  Recording rec;
+  rec.header = syn::header();
+  rec.trials.push_back(syn::make_trial({}, "S1", "1"));
+  rec.trials.push_back(syn::make_trial({}, "S1", "2"));
+  rec.trials[1].target = "FR";
+  write_recording(dir / "rec.csv", rec);
+  write_targets(dir / "targets.csv", targets());
+  const TrialAnalysis a = analyse_files(dir / "rec.csv", dir / "targets.csv");
+  ASSERT_EQ(a.trials.size(), 2u);
+  EXPECT_EQ(a.accepted_count(), 1u);
+  EXPECT_EQ(a.trials[1].status, TrialStatus::unknown_target);
+  EXPECT_EQ(a.units, LengthUnit::cm);
+  EXPECT_EQ(a.sampling_rate_hz, 120.0);
+  EXPECT_EQ(a.trials[0].first_line, 4u);
+  // A file that cannot be parsed is an error naming line and column.
+  garrt::io::write_file_atomically(dir / "bad.csv",
+                                   "# sampling_rate_hz: 120\n# units: cm\n"
+                                   "subject,group,affected_side,trial,target,sensor,frame,time_s,x,y,z,qw,qx,qy,qz\n"
+                                   "S,g,,1,NC,M2,0,0,1,2,3,1,0,0,0\nS,g,,1,NC,M2,1,0.0083,1,2,3,one,0,0,0\n");
+  try {
+    analyse_files(dir / "bad.csv", dir / "targets.csv");
+    ADD_FAILURE() << "no ParseError";
+  } catch (const garrt::ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "bad.csv").string() + ":5: column qw: not a number: 'one'");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,7 @@
+garrt_add_test(robot
+  test_robot_model.cpp
+  test_ik_solutions.cpp
+  test_opw_kinematics.cpp
+  test_numerical_ik.cpp
+  test_inverse_kinematics.cpp)
+target_link_libraries(test_robot PRIVATE garrt::planning)

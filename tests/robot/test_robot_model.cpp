@@ -1,0 +1,314 @@
+// RobotModel: URDF loading, forward kinematics against hand-computed poses and the DH oracle,
+// Jacobian, passive joints, and bad input.
+
+#include "garrt/robot/robot_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "garrt/error.hpp"
+#include "robot/robot_test_util.hpp"
+
+namespace garrt::robot {
+namespace {
+
+using test::deg;
+
+class Up6 : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { model_ = new RobotModel(RobotModel::load(test::up6_urdf())); }
+  static void TearDownTestSuite() { delete model_; }
+  static const RobotModel& m() { return *model_; }
+  static Eigen::VectorXd q(std::initializer_list<double> degrees) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(degrees.size()));
+    Eigen::Index i = 0;
+    for (double d : degrees) v[i++] = deg(d);
+    return v;
+  }
+  static RobotModel* model_;
+};
+RobotModel* Up6::model_ = nullptr;
+
+TEST_F(Up6, LoadsTheChainJointsAndLimits) {
+  EXPECT_EQ(m().name(), "motoman_up6");
+  ASSERT_EQ(m().dof(), 6u);
+  EXPECT_EQ(m().active_joint_names(),
+            (std::vector<std::string>{"joint_s", "joint_l", "joint_u", "joint_r", "joint_b", "joint_t"}));
+  EXPECT_EQ(m().tip_name(), "tcp");
+  EXPECT_EQ(m().links()[static_cast<std::size_t>(m().root_link())].name, "base_link");
+  const double lower[] = {-170, -90, -170, -180, -135, -350}, upper[] = {170, 155, 190, 180, 135, 350};
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(m().active_joint(i).lower, deg(lower[i]), 1e-15) << i;
+    EXPECT_NEAR(m().active_joint(i).upper, deg(upper[i]), 1e-15) << i;
+    EXPECT_GT(m().active_joint(i).max_velocity, 0.0);
+  }
+  // The fingers are passive, the right one mimics the left.
+  const auto& fl = m().joints()[static_cast<std::size_t>(m().find_joint("finger_left_joint"))];
+  const auto& fr = m().joints()[static_cast<std::size_t>(m().find_joint("finger_right_joint"))];
+  EXPECT_EQ(fl.type, JointType::kPrismatic);
+  EXPECT_GE(fl.passive_index, 0);
+  EXPECT_EQ(fr.mimic, "finger_left_joint");
+  EXPECT_GT(fl.line, 0);
+  // Collision primitives came through.
+  const auto& palm = m().links()[static_cast<std::size_t>(m().link_index("gripper_palm"))];
+  ASSERT_EQ(palm.collision.size(), 1u);
+  EXPECT_TRUE(std::get<scene::Box>(palm.collision[0].geometry).size.isApprox(Eigen::Vector3d(0.046, 0.15, 0.07)));
+  EXPECT_EQ(m().links()[static_cast<std::size_t>(m().link_index("link_s"))].collision.size(), 2u);
+}
+
+// Hand-computed TCP poses (docs/robot.md): S at the origin, L axis at (0.15, 0, 0.45), U 0.57 above
+// it, R axis 0.13 above U, wrist centre 0.64 along the forearm, flange 0.095 and TCP 0.14 further.
+struct HandCase {
+  std::vector<double> q_deg;
+  Eigen::Vector3d p;
+  Eigen::Matrix3d r;  // columns: TCP x, y, z in the base frame
+};
+
+TEST_F(Up6, ForwardKinematicsMatchesHandComputedPoses) {
+  auto cols = [](Eigen::Vector3d x, Eigen::Vector3d y, Eigen::Vector3d z) {
+    Eigen::Matrix3d r;
+    r << x, y, z;
+    return r;
+  };
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  const std::vector<HandCase> cases = {
+      // Zero: tool along +x at the height of the R axis; flange x points down.
+      {{0, 0, 0, 0, 0, 0}, {0.15 + 0.64 + 0.095 + 0.14, 0, 0.45 + 0.57 + 0.13}, cols(-Z, Y, X)},
+      // S = 90: everything turned a quarter about z.
+      {{90, 0, 0, 0, 0, 0}, {0, 1.025, 1.15}, cols(-Z, -X, Y)},
+      // L = 90: upper arm horizontal forwards, forearm pointing down, its offset now along +x.
+      {{0, 90, 0, 0, 0, 0}, {0.15 + 0.57 + 0.13, 0, 0.45 - 0.64 - 0.235}, cols(-X, Y, -Z)},
+      // U = 90: forearm raised upright, offset pointing backwards.
+      {{0, 0, 90, 0, 0, 0}, {0.15 - 0.13, 0, 0.45 + 0.57 + 0.64 + 0.235}, cols(X, Y, Z)},
+      // B = -90: tool pointing down from the wrist centre.
+      {{0, 0, 0, 0, -90, 0}, {0.79, 0, 1.15 - 0.235}, cols(-X, Y, -Z)},
+      // R = 90, B = -90: the wrist bends sideways, tool along +y.
+      {{0, 0, 0, 90, -90, 0}, {0.79, 0.235, 1.15}, cols(-X, Z, Y)},
+      // T = 90 at zero: TCP in place, rotated a quarter about the tool axis.
+      {{0, 0, 0, 0, 0, 90}, {1.025, 0, 1.15}, cols(Y, Z, X)},
+  };
+  for (const auto& c : cases) {
+    Eigen::VectorXd q(6);
+    for (int i = 0; i < 6; ++i) q[i] = deg(c.q_deg[static_cast<std::size_t>(i)]);
+    const Eigen::Isometry3d t = m().tip_pose(q);
+    EXPECT_LT((t.translation() - c.p).norm(), 1e-12) << "q = " << q.transpose() << "\n" << t.translation().transpose();
+    EXPECT_LT((t.linear() - c.r).norm(), 1e-12) << "q = " << q.transpose() << "\n" << t.linear();
+  }
+}
+
+TEST_F(Up6, ForwardKinematicsMatchesTheModifiedDhOracle) {
+  struct Row {
+    double q[6], r[9], p[3];
+  };
+  const Row rows[] = {
+#include "fk_oracle.inc"
+  };
+  for (const auto& row : rows) {
+    Eigen::VectorXd q(6);
+    for (int i = 0; i < 6; ++i) q[i] = deg(row.q[i]);
+    const Eigen::Isometry3d t = m().tip_pose(q);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> r(row.r);
+    EXPECT_LT((t.translation() - Eigen::Vector3d(row.p[0], row.p[1], row.p[2])).norm(), 1e-12) << q.transpose();
+    EXPECT_LT((t.linear() - r).norm(), 1e-12) << q.transpose();
+  }
+}
+
+TEST_F(Up6, AllLinkPosesAgreeWithLinkPose) {
+  std::mt19937_64 rng(7);
+  std::vector<Eigen::Isometry3d> poses;
+  for (int n = 0; n < 50; ++n) {
+    const Eigen::VectorXd q = test::random_configuration(m(), rng);
+    m().forward_kinematics(q, poses);
+    ASSERT_EQ(poses.size(), m().links().size());
+    for (std::size_t l = 0; l < poses.size(); ++l) {
+      EXPECT_TRUE(poses[l].isApprox(m().link_pose(q, static_cast<int>(l)), 1e-14));
+    }
+  }
+}
+
+TEST_F(Up6, JacobianMatchesFiniteDifferences) {
+  std::mt19937_64 rng(11);
+  for (int n = 0; n < 20; ++n) {
+    const Eigen::VectorXd q = test::random_configuration(m(), rng);
+    const Eigen::MatrixXd j = m().jacobian(q, m().tip_link());
+    const Eigen::Isometry3d t0 = m().tip_pose(q);
+    for (int c = 0; c < 6; ++c) {
+      const double h = 1e-6;
+      Eigen::VectorXd qp = q, qm = q;
+      qp[c] += h;
+      qm[c] -= h;
+      const Eigen::Isometry3d tp = m().tip_pose(qp), tm = m().tip_pose(qm);
+      const Eigen::Vector3d v = (tp.translation() - tm.translation()) / (2 * h);
+      const Eigen::AngleAxisd d(tp.linear() * tm.linear().transpose());
+      const Eigen::Vector3d w = d.angle() * d.axis() / (2 * h);
+      EXPECT_LT((j.block<3, 1>(0, c) - v).norm(), 1e-7);
+      EXPECT_LT((j.block<3, 1>(3, c) - w).norm(), 1e-7);
+    }
+    (void)t0;
+  }
+}
+
+TEST_F(Up6, PassiveFingerJointsMoveTheFingersAndMimic) {
+  RobotModel g = m();
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  g.set_passive_position("finger_left_joint", 0.02);
+  EXPECT_DOUBLE_EQ(g.passive_position("finger_right_joint"), 0.02);
+  const Eigen::Isometry3d flange = g.link_pose(q, g.link_index("flange"));
+  const Eigen::Vector3d left = flange.inverse() * g.link_pose(q, g.link_index("finger_left")).translation();
+  const Eigen::Vector3d right = flange.inverse() * g.link_pose(q, g.link_index("finger_right")).translation();
+  EXPECT_NEAR(left.y(), 0.02, 1e-15);
+  EXPECT_NEAR(right.y(), -0.02, 1e-15);
+  EXPECT_NEAR(left.z(), 0.07, 1e-15);
+  EXPECT_THROW(g.set_passive_position("finger_left_joint", 0.05), InvalidArgument);    // beyond the stroke
+  EXPECT_THROW(g.set_passive_position("finger_right_joint", 0.01), InvalidArgument);   // mimics
+  EXPECT_THROW(g.set_passive_position("joint_s", 0.1), InvalidArgument);               // active
+  EXPECT_THROW(g.set_passive_position("no_such_joint", 0.1), InvalidArgument);
+  g.set_passive_to_lower_limits();
+  EXPECT_DOUBLE_EQ(g.passive_position("finger_left_joint"), 0.0);
+}
+
+TEST_F(Up6, LimitsAndFileUnits) {
+  EXPECT_TRUE(m().within_limits(q({0, 0, 0, 0, -90, 0})));
+  EXPECT_TRUE(m().within_limits(q({170, 155, 190, 180, 135, 350})));
+  EXPECT_FALSE(m().within_limits(q({0, 156, 0, 0, 0, 0})));
+  EXPECT_EQ(m().first_violated_limit(q({0, 0, -171, 0, 0, 0})), 2);
+  EXPECT_FALSE(m().within_limits(Eigen::VectorXd::Zero(5)));
+  Eigen::VectorXd nan = Eigen::VectorXd::Zero(6);
+  nan[3] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(m().first_violated_limit(nan), 3);
+  Eigen::VectorXd d(6);
+  d << 10, 20, 30, 40, 50, 60;
+  EXPECT_TRUE(from_file_units(m(), d).isApprox(q({10, 20, 30, 40, 50, 60}), 1e-15));
+  EXPECT_TRUE(to_file_units(m(), from_file_units(m(), d)).isApprox(d, 1e-14));
+  EXPECT_THROW(from_file_units(m(), Eigen::VectorXd::Zero(3)), InvalidArgument);
+  EXPECT_THROW(m().link_pose(Eigen::VectorXd::Zero(3), 0), InvalidArgument);
+  EXPECT_THROW(m().link_index("nope"), InvalidArgument);
+}
+
+TEST(RobotModelLoad, ExplicitTipShortensTheChain) {
+  RobotModelOptions o;
+  o.tip = "link_b";
+  const RobotModel m = RobotModel::load(test::up6_urdf(), o);
+  EXPECT_EQ(m.dof(), 5u);
+  EXPECT_EQ(m.tip_name(), "link_b");
+}
+
+// ---- bad input: every message names the file, a line and the element/field --------------------
+
+std::string parse_error(const std::string& xml, const RobotModelOptions& o = {}) {
+  try {
+    RobotModel::parse(xml, "bad.urdf", o);
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(RobotModelLoad, MalformedXmlNamesTheLine) {
+  const std::string e = parse_error("<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n");
+  EXPECT_NE(e.find("bad.urdf:"), std::string::npos) << e;
+  EXPECT_NE(e.find("XML"), std::string::npos) << e;
+  EXPECT_EQ(parse_error("").find("bad.urdf:"), 0u);
+  EXPECT_NE(parse_error("<notrobot/>").find("no <robot> element"), std::string::npos);
+}
+
+TEST(RobotModelLoad, UrdfdomErrorsAreLocated) {
+  // A revolute joint without <limit>: urdfdom rejects it; the message points at the joint's line.
+  const std::string xml = R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="revolute">
+    <parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+  </joint>
+</robot>)";
+  const std::string e = parse_error(xml);
+  EXPECT_NE(e.find("bad.urdf:4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("URDF"), std::string::npos) << e;
+  // A joint naming a link that does not exist.
+  const std::string xml2 = R"(<robot name="r">
+  <link name="a"/>
+  <joint name="j" type="fixed"><parent link="a"/><child link="ghost"/></joint>
+</robot>)";
+  EXPECT_NE(parse_error(xml2).find("bad.urdf:"), std::string::npos) << parse_error(xml2);
+}
+
+TEST(RobotModelLoad, UnsupportedGeometryAndLimitsAreRejected) {
+  const std::string mesh = R"(<robot name="r">
+  <link name="a"/>
+  <link name="b">
+    <collision><geometry><mesh filename="b.stl"/></geometry></collision>
+  </link>
+  <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>
+</robot>)";
+  const std::string e = parse_error(mesh);
+  EXPECT_NE(e.find("bad.urdf:4: link 'b': collision: geometry: only box, cylinder and sphere"), std::string::npos) << e;
+
+  const std::string inverted = R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="revolute">
+    <parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="1" upper="-1" velocity="1" effort="1"/>
+  </joint>
+</robot>)";
+  const std::string e2 = parse_error(inverted);
+  EXPECT_NE(e2.find("bad.urdf:6: joint 'j': limit: need finite lower <= upper"), std::string::npos) << e2;
+
+  const std::string planar = R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="planar"><parent link="a"/><child link="b"/></joint>
+</robot>)";
+  EXPECT_NE(parse_error(planar).find("bad.urdf:4: joint 'j': type"), std::string::npos) << parse_error(planar);
+
+  const std::string zero_box = R"(<robot name="r">
+  <link name="a"><collision><geometry><box size="0 1 1"/></geometry></collision></link>
+</robot>)";
+  EXPECT_NE(parse_error(zero_box).find("bad.urdf:2: link 'a': collision: geometry: box size"), std::string::npos)
+      << parse_error(zero_box);
+}
+
+TEST(RobotModelLoad, ErrorsUrdfdomOnlyLogsStillReject) {
+  // urdfdom drops a <collision> whose box size it cannot parse and returns a model: we refuse it.
+  const std::string bad_size = R"(<robot name="r">
+  <link name="a"><collision><geometry><box size="1 x 1"/></geometry></collision></link>
+</robot>)";
+  const std::string e = parse_error(bad_size);
+  EXPECT_NE(e.find("bad.urdf:"), std::string::npos) << e;
+  EXPECT_NE(e.find("URDF"), std::string::npos) << e;
+  // '%' would reach urdfdom's printf formats: refused up front, with its line.
+  const std::string percent = "<robot name=\"r\">\n  <link name=\"a\"><collision><geometry><box size=\"1 %n 1\"/>"
+                              "</geometry></collision></link>\n</robot>";
+  EXPECT_NE(parse_error(percent).find("bad.urdf:2: box.size: '%' is not allowed"), std::string::npos) << parse_error(percent);
+}
+
+TEST(RobotModelLoad, UnknownTipNamesTheLinks) {
+  RobotModelOptions o;
+  o.tip = "tool9";
+  std::string e;
+  try {
+    RobotModel::load(test::up6_urdf(), o);
+  } catch (const ParseError& ex) {
+    e = ex.what();
+  }
+  EXPECT_NE(e.find("up6.urdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("tip: unknown link 'tool9'"), std::string::npos) << e;
+  EXPECT_NE(e.find("link_s"), std::string::npos) << e;
+}
+
+TEST(RobotModelLoad, AmbiguousTipAsksForAName) {
+  const std::string tree = R"(<robot name="r">
+  <link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="j2" type="fixed"><parent link="a"/><child link="c"/></joint>
+</robot>)";
+  EXPECT_NE(parse_error(tree).find("name the tip link"), std::string::npos) << parse_error(tree);
+}
+
+TEST(RobotModelLoad, MissingFileIsAnIoError) {
+  EXPECT_THROW(RobotModel::load("/nonexistent/robot.urdf"), IoError);
+}
+
+}  // namespace
+}  // namespace garrt::robot

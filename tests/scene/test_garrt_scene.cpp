@@ -1,0 +1,106 @@
+// garrt-scene end to end: the binary run as a user would run it; exit codes 0 / 2 / 1.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "robot/robot_test_util.hpp"
+
+namespace {
+
+struct RunResult {
+  int code;
+  std::string err;
+};
+
+class GarrtScene : public ::testing::Test {
+ protected:
+  GarrtScene() : dir_("garrt_scene") {}
+  RunResult run(const std::string& args) const {
+    const auto err = dir_.path() / "stderr.txt";
+    const std::string cmd = std::string(GARRT_SCENE_EXE) + " " + args + " 2>" + err.string() + " >/dev/null";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(err);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::filesystem::remove(err);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+  }
+  static std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  std::size_t files() const {
+    std::size_t n = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir_.path())) n += e.is_regular_file();
+    return n;
+  }
+  garrt::test::TempDir dir_;
+};
+
+TEST_F(GarrtScene, DrawsTheStartAndAGivenConfiguration) {
+  const auto svg = dir_.path() / "env3.svg", obj = dir_.path() / "env3.obj";
+  const RunResult r = run(garrt::test::scene_file(3) + " -o " + svg.string() + " --obj " + obj.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("collision-free, clearance"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(svg).rfind("<?xml", 0), 0u);
+  EXPECT_EQ(slurp(obj).rfind("# GARRT scene export", 0), 0u);
+  const RunResult moved = run(garrt::test::scene_file(1) + " --joints 0,40,-20,0,-70,0 -q -o " + svg.string());
+  EXPECT_EQ(moved.code, 0) << moved.err;
+  EXPECT_EQ(moved.err, "");
+  // A configuration in collision is drawn (red) and reported, not refused.
+  const RunResult hit = run(garrt::test::scene_file(1) + " --joints 0,0,-160,0,0,0 -o " + svg.string());
+  EXPECT_EQ(hit.code, 0) << hit.err;
+  EXPECT_NE(hit.err.find("IN COLLISION"), std::string::npos) << hit.err;
+  EXPECT_NE(slurp(svg).find("#d62728"), std::string::npos);
+}
+
+TEST_F(GarrtScene, BadInputExitsTwoAndWritesNothing) {
+  const auto svg = dir_.path() / "out.svg";
+  auto expect_bad = [&](const std::string& args, const std::string& message) {
+    const RunResult r = run(args + " -o " + svg.string());
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+    EXPECT_FALSE(std::filesystem::exists(svg));
+  };
+  expect_bad(garrt::test::scene_file(1) + " --joints 0,0,0", "--joints: expected 6 joint values, got 3");
+  expect_bad(garrt::test::scene_file(1) + " --joints 0,0,0,0,200,0", "--joints: joint_b = 200 deg is outside its limits");
+  expect_bad((dir_.path() / "missing.yaml").string(), "missing.yaml: cannot open");
+  const std::string bad = dir_.write("bad.yaml", "robot: { urdf: " + garrt::test::up6_urdf() + " }\nstart: [0, 0, 0, 0, -90]\n");
+  expect_bad(bad, "bad.yaml:2: start: expected 6 joint values");
+  expect_bad(dir_.write("syntax.yaml", "robot: { urdf: x\nstart: [0,\n"), "syntax.yaml:");
+  expect_bad(dir_.write("tip.yaml", "robot: { urdf: " + garrt::test::up6_urdf() + ", tip: hand }\nstart: [0, 0, 0, 0, -90, 0]\n"),
+             "tip.yaml:1: robot.tip: unknown link 'hand'");
+  const std::string urdf = dir_.write("broken.urdf", "<robot name=\"r\"><link name=\"a\"></robot>");
+  expect_bad(dir_.write("b2.yaml", "robot: { urdf: broken.urdf }\nstart: []\n"), "b2.yaml:1: robot.urdf: ");
+  const std::string hit = dir_.write("hit.yaml", "robot: { urdf: " + garrt::test::up6_urdf() +
+                                                     " }\nstart: [0, 0, 0, 0, 0, 0]\nobstacles:\n"
+                                                     "  - { name: wall, box: [0.1, 1, 1], pose: { xyz: [1.0, 0, 1.1] } }\n");
+  expect_bad(hit, "hit.yaml:2: start: the start configuration is in collision");
+  // --allow-collision draws it anyway.
+  const RunResult allowed = run(hit + " --allow-collision -o " + svg.string());
+  EXPECT_EQ(allowed.code, 0) << allowed.err;
+  EXPECT_NE(allowed.err.find("IN COLLISION"), std::string::npos);
+  std::filesystem::remove(svg);
+  EXPECT_EQ(run("--nonsense").code, 2);
+  EXPECT_EQ(run("").code, 2);
+  (void)urdf;
+}
+
+TEST_F(GarrtScene, UnwritableOutputExitsOneAndLeavesNoTemporary) {
+  const RunResult r = run(garrt::test::scene_file(1) + " -o " + (dir_.path() / "no_dir" / "x.svg").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(files(), 0u);
+}
+
+TEST_F(GarrtScene, HelpExitsZero) {
+  const RunResult r = run("--help");
+  EXPECT_EQ(r.code, 0);
+}
+
+}  // namespace

@@ -1,0 +1,90 @@
+// garrt-cohort — generate the SYNTHETIC reach-to-grasp cohort (recordings, targets, truth).
+
+#include <cstdint>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "garrt/motion/cohort.hpp"
+#include "tool_common.hpp"
+
+namespace {
+
+struct Options {
+  std::string output = "recordings.csv";
+  std::string targets = "targets.csv";
+  std::string truth;
+  std::uint64_t seed = 1;
+  int patients = 15;
+  int controls = 13;
+  int repetitions = 20;
+  std::vector<std::string> sensors = {"M1", "M2", "M5"};
+  bool no_defects = false;
+  bool exact = false;
+  int threads = garrt::tools::default_threads();
+  bool quiet = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  CLI::App app{"Generate a SYNTHETIC reach-to-grasp cohort: patients after stroke and healthy controls reaching to "
+               "four targets (NC, FC, FL, FR), five-sensor tracker recordings at 120 Hz (garrt long CSV format).",
+               "garrt-cohort"};
+  app.add_option("-o,--output", opt.output, "recordings CSV to write");
+  app.add_option("--targets", opt.targets, "targets CSV to write (shared and per-subject target poses)");
+  app.add_option("--truth", opt.truth, "truth CSV to write (cluster, defect, events, generated final pose per trial)");
+  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same files, byte for byte");
+  app.add_option("--patients", opt.patients, "number of patients")->check(CLI::Range(0, 1000));
+  app.add_option("--controls", opt.controls, "number of controls")->check(CLI::Range(0, 1000));
+  app.add_option("--repetitions", opt.repetitions,
+                 "repetitions per target and subject (1..20); fewer give an exact subset of the full cohort")
+      ->check(CLI::Range(1, 20));
+  app.add_option("--sensors", opt.sensors, "sensors to write, from M1..M5 (the analysis needs M1, M2, M5)")
+      ->delimiter(',');
+  app.add_flag("--no-defects", opt.no_defects, "no defective trials (drop-outs, no wait, no movement, time glitch)");
+  app.add_flag("--exact", opt.exact, "shortest exact numbers instead of 0.01 cm / 1e-4 / 0.1 ms (files twice as large)");
+  app.add_option("--threads", opt.threads, "worker threads (the output does not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  app.add_flag("-q,--quiet", opt.quiet, "print nothing but errors");
+  app.footer(
+      "Examples:\n"
+      "  garrt-cohort --repetitions 2 -o data/recordings/recordings.csv --targets data/recordings/targets.csv \\\n"
+      "               --truth data/recordings/truth.csv          # the bundled cohort (seed 1)\n"
+      "  garrt-cohort -o cohort-full.csv --targets targets.csv --truth truth-full.csv   # 28 x 4 x 20 trials\n"
+      "Exit status: 0 success, 2 bad usage, 1 failure (e.g. an output cannot be written).");
+  if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
+
+  return garrt::tools::run("garrt-cohort", [&] {
+    garrt::motion::CohortSpec spec;
+    spec.seed = opt.seed;
+    spec.patients = opt.patients;
+    spec.controls = opt.controls;
+    spec.repetitions_per_target = opt.repetitions;
+    spec.sensors = opt.sensors;
+    spec.defects = !opt.no_defects;
+    spec.threads = opt.threads;
+    const garrt::motion::SyntheticCohort cohort = garrt::motion::generate_cohort(spec);
+    const garrt::motion::RecordingWriteOptions format =
+        opt.exact ? garrt::motion::RecordingWriteOptions{} : garrt::motion::cohort_write_options();
+    garrt::motion::write_recording(opt.output, cohort.recording, format);
+    garrt::motion::write_targets(opt.targets, cohort.targets);
+    if (!opt.truth.empty()) garrt::motion::write_truth_csv(opt.truth, cohort.truth);
+    if (!opt.quiet) {
+      std::map<std::string, int> defects;
+      for (const auto& t : cohort.truth) {
+        if (!t.defect.empty()) ++defects[t.defect];
+      }
+      std::cerr << "garrt-cohort: " << cohort.recording.trials.size() << " trials (" << opt.patients << " patients, "
+                << opt.controls << " controls, 4 targets x " << opt.repetitions << ", seed " << opt.seed << ") -> "
+                << opt.output << ", " << opt.targets << (opt.truth.empty() ? "" : ", " + opt.truth) << '\n';
+      std::cerr << "  defective trials:";
+      if (defects.empty()) std::cerr << " none";
+      for (const auto& [name, n] : defects) std::cerr << ' ' << name << ' ' << n;
+      std::cerr << '\n';
+    }
+    return garrt::tools::kExitOk;
+  });
+}
