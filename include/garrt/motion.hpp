@@ -8,6 +8,7 @@
 #include "garrt/motion/butterworth.hpp"
 #include "garrt/motion/cohort.hpp"
 #include "garrt/motion/euler.hpp"
+#include "garrt/motion/group_analysis.hpp"
 #include "garrt/motion/kinematics.hpp"
 #include "garrt/motion/measures.hpp"
 #include "garrt/motion/recording.hpp"

@@ -1,0 +1,83 @@
+// garrt-stroke — analyse reach-to-grasp recordings and fit one grasp density per group (thesis ch. 5).
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "garrt/motion/group_analysis.hpp"
+#include "tool_common.hpp"
+
+int main(int argc, char** argv) {
+  garrt::motion::GroupAnalysisOptions o;
+  std::string recordings, targets, output, iterations = "auto";
+  std::vector<double> kappa_prior;
+  bool quiet = false;
+  o.fit.threads = garrt::tools::default_threads();
+  CLI::App app{"Analyse reach-to-grasp recordings (filtering, segmentation, measures, final wrist pose in the\n"
+               "target-centred frame) and fit one Dirichlet-process Gaussian x vMF density per group; writes\n"
+               "trials.csv, clusters.csv, composition.csv, subjects.csv, distances.csv, profiles.csv, summary.md.",
+               "garrt-stroke"};
+  app.add_option("recordings", recordings, "recordings CSV (long format, docs/motion.md)")->required();
+  app.add_option("--targets", targets, "targets CSV: subject,target,x,y,z,qw,qx,qy,qz")->required();
+  app.add_option("-o,--output", output, "report directory (created if missing)")->required();
+  app.add_option("--group-by", o.group_by, "trial label forming the groups")
+      ->check(CLI::IsMember({"group", "affected_side", "target", "subject"}));
+  app.add_option("--seed", o.fit.seed, "seed of every random stream");
+  app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
+  app.add_option("--chains", o.fit.chains, "independent chains")->check(CLI::Range(1, 64));
+  app.add_option("--threads", o.fit.threads, "threads (the result does not depend on it)")->check(CLI::Range(1, 1024));
+  app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
+      ->delimiter(',')->expected(2);
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.footer("Examples:\n"
+             "  garrt-stroke data/recordings/recordings.csv --targets data/recordings/targets.csv -o report\n"
+             "  garrt-stroke rec.csv --targets t.csv -o report --kappa-prior 5,4.7 --iterations 2000 --seed 3\n"
+             "Exit status: 0 success, 2 bad usage or bad input (file, line and column named), 1 a fit did not\n"
+             "converge under --iterations auto (the report is still written) or another failure.");
+  if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
+
+  return garrt::tools::run("garrt-stroke", [&] {
+    if (iterations != "auto") {
+      std::size_t used = 0;
+      int n = 0;
+      try {
+        n = std::stoi(iterations, &used);
+      } catch (const std::exception&) {
+      }
+      garrt::check_arg(used == iterations.size() && n > 0, "--iterations", "expected a positive number or auto, got '",
+                       iterations, "'");
+      o.fit.iterations = n;
+    }
+    if (!kappa_prior.empty()) {
+      o.fit.kappa_prior_a = kappa_prior[0];
+      o.fit.kappa_prior_b = kappa_prior[1];
+    }
+    const auto table = garrt::tools::read_input([&] { return garrt::motion::read_targets(targets); });
+    const auto rec = garrt::tools::read_input([&] { return garrt::motion::read_recording(recordings); });
+    const garrt::motion::TrialAnalysis trials = garrt::motion::analyse_recording(rec, table);
+    const bool tty = !quiet && ::isatty(STDERR_FILENO);
+    const auto groups = garrt::motion::analyse_groups(trials, o, [&](const garrt::dpmm::Progress& p) {
+      if (tty) std::fprintf(stderr, "\rgarrt-stroke: iteration %d/%d  K=%d  %.0fs ", p.iteration, p.max_iteration, p.k, p.seconds);
+    });
+    if (tty) std::fprintf(stderr, "\n");
+    garrt::motion::write_group_report(output, trials, groups, &rec, &table);
+    bool converged = true;
+    for (const auto& g : groups.groups) converged = converged && g.fit.converged;
+    if (!quiet) {
+      std::cerr << "garrt-stroke: " << trials.trials.size() << " trials, " << trials.accepted_count() << " accepted -> "
+                << output << '\n';
+      for (const auto& g : groups.groups) {
+        std::cerr << "  " << g.group << ": " << g.trials.size() << " poses, K = " << g.fit.summary.mixture.size() << ", "
+                  << g.fit.iterations << " iterations" << (g.fit.converged ? "" : " (not converged)") << '\n';
+      }
+    }
+    if (!converged && !o.fit.iterations) {
+      std::cerr << "garrt-stroke: did not converge: split R-hat still above target; raise --iterations\n";
+      return garrt::tools::kExitFailure;
+    }
+    return garrt::tools::kExitOk;
+  });
+}
