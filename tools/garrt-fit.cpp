@@ -64,17 +64,7 @@ int main(int argc, char** argv) {
     o.combine = garrt::dpmm::combine_from_string(combine);
     o.summary = garrt::dpmm::summary_from_string(summary);
     o.orientation_model = garrt::density::orientation_model_from_string(orientation);
-    if (iterations != "auto") {
-      std::size_t used = 0;
-      int n = 0;
-      try {
-        n = std::stoi(iterations, &used);
-      } catch (const std::exception&) {
-      }
-      garrt::check_arg(used == iterations.size() && n > 0, "--iterations", "expected a positive number or auto, got '",
-                       iterations, "'");
-      o.iterations = n;
-    }
+    o.iterations = garrt::dpmm::parse_iterations(iterations);
     if (burn_in >= 0) o.burn_in = burn_in;
     if (!kappa_prior.empty()) {
       o.kappa_prior_a = kappa_prior[0];

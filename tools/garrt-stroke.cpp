@@ -40,17 +40,7 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-stroke", [&] {
-    if (iterations != "auto") {
-      std::size_t used = 0;
-      int n = 0;
-      try {
-        n = std::stoi(iterations, &used);
-      } catch (const std::exception&) {
-      }
-      garrt::check_arg(used == iterations.size() && n > 0, "--iterations", "expected a positive number or auto, got '",
-                       iterations, "'");
-      o.fit.iterations = n;
-    }
+    o.fit.iterations = garrt::dpmm::parse_iterations(iterations);
     if (!kappa_prior.empty()) {
       o.fit.kappa_prior_a = kappa_prior[0];
       o.fit.kappa_prior_b = kappa_prior[1];

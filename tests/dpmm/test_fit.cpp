@@ -150,6 +150,14 @@ TEST(Fit, BinderFallsBackToFinalForLargeN) {
   EXPECT_TRUE(r.record["summary"].contains("note"));
 }
 
+TEST(FitOptions, ParsesIterationCounts) {
+  EXPECT_EQ(garrt::dpmm::parse_iterations("auto"), std::nullopt);
+  EXPECT_EQ(garrt::dpmm::parse_iterations("15000"), 15000);
+  for (const char* bad : {"0", "-3", "12x", "", "many", "1e3"}) {
+    EXPECT_THROW(garrt::dpmm::parse_iterations(bad), garrt::InvalidArgument) << bad;
+  }
+}
+
 TEST(Fit, RejectsBadOptions) {
   const auto poses = sample("validation", 10, 8);
   FitOptions o = quick();

@@ -52,6 +52,21 @@ inline Summary summary_from_string(std::string_view s) {
   throw InvalidArgument(garrt::detail::concat("summary must be final or binder, got '", s, "'"));
 }
 
+/// Parses an iteration count as given on a command line: "auto" (std::nullopt) or a positive integer.
+/// @throws InvalidArgument naming `option` otherwise.
+inline std::optional<int> parse_iterations(const std::string& text, const char* option = "--iterations") {
+  if (text == "auto") return std::nullopt;
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  check_arg(used == text.size() && n > 0, option, "expected a positive number or auto, got '", text, "'");
+  return n;
+}
+
 /// Every setting of a fit. Defaults are the ones chosen by validation (docs/validation.md).
 struct FitOptions {
   Mode mode = Mode::kJoint;
