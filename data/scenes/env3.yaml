@@ -8,7 +8,7 @@ robot:
   urdf: ../robots/up6/up6.urdf
   base: { xyz: [0, 0, 0], rpy: [0, 0, 0] }
   tip: tcp
-gripper: { model: ../robots/up6/gripper.yaml, opening: 0.060 }
+gripper: { model: ../robots/up6/gripper.yaml, opening: 0.100 }
 start: [0, 0, 0, 0, -90, 0]            # degrees: S, L, U, R, B, T (tool pointing down)
 object:
   name: mug

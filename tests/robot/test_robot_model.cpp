@@ -160,7 +160,7 @@ TEST_F(Up6, PassiveFingerJointsMoveTheFingersAndMimic) {
   EXPECT_NEAR(left.y(), 0.02, 1e-15);
   EXPECT_NEAR(right.y(), -0.02, 1e-15);
   EXPECT_NEAR(left.z(), 0.07, 1e-15);
-  EXPECT_THROW(g.set_passive_position("finger_left_joint", 0.05), InvalidArgument);    // beyond the stroke
+  EXPECT_THROW(g.set_passive_position("finger_left_joint", 0.051), InvalidArgument);   // beyond the stroke
   EXPECT_THROW(g.set_passive_position("finger_right_joint", 0.01), InvalidArgument);   // mimics
   EXPECT_THROW(g.set_passive_position("joint_s", 0.1), InvalidArgument);               // active
   EXPECT_THROW(g.set_passive_position("no_such_joint", 0.1), InvalidArgument);

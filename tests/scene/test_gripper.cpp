@@ -17,7 +17,7 @@ TEST(Gripper, BundledFileDescribesTheHgpl) {
   EXPECT_EQ(g.name(), "FESTO HGPL-25-60-A");
   EXPECT_TRUE(g.palm_size().isApprox(Eigen::Vector3d(0.046, 0.150, 0.070)));
   EXPECT_TRUE(g.finger_size().isApprox(Eigen::Vector3d(0.020, 0.012, 0.090)));
-  EXPECT_DOUBLE_EQ(g.stroke(), 0.060);
+  EXPECT_DOUBLE_EQ(g.stroke(), 0.100);
   EXPECT_DOUBLE_EQ(g.tcp_offset(), 0.140);
   EXPECT_NEAR(g.fingertip_offset(), 0.020, 1e-15);
   EXPECT_EQ(g.urdf().mount_link, "flange");
@@ -42,7 +42,7 @@ TEST(Gripper, FingerPadsAreOpeningApartInTheTcpFrame) {
   // Mount-frame shapes are the TCP-frame ones shifted by the TCP offset.
   const auto mount = g.shapes(0.06, true);
   EXPECT_NEAR(mount[1].pose.translation().z() - left.pose.translation().z(), 0.14, 1e-15);
-  EXPECT_THROW(g.shapes(0.07), InvalidArgument);
+  EXPECT_THROW(g.shapes(0.11), InvalidArgument);
   EXPECT_THROW(g.pad(FingerSide::kLeft, -0.01), InvalidArgument);
 }
 
@@ -59,7 +59,7 @@ TEST(Gripper, AgreesWithTheUrdfAndDrivesItsFingers) {
   EXPECT_NE(compare_with_model(other, m).find("tcp"), std::string::npos);
   const Gripper fat("x", g.palm_size(), Eigen::Vector3d(0.02, 0.02, 0.09), g.stroke(), 0.14, g.urdf());
   EXPECT_NE(compare_with_model(fat, m).find("finger box"), std::string::npos);
-  EXPECT_THROW(g.apply_opening(m, 0.1), InvalidArgument);
+  EXPECT_THROW(g.apply_opening(m, 0.12), InvalidArgument);
 }
 
 TEST(Gripper, BadFilesNameLineAndField) {

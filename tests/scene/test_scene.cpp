@@ -83,8 +83,8 @@ TEST_P(ShippedScene, LoadsWithAFreeStartAndAReachableMug) {
   EXPECT_TRUE(s.robot.within_limits(s.start));
   EXPECT_NEAR(s.start[4], deg(-90), 1e-15);
   ASSERT_TRUE(s.gripper.has_value());
-  EXPECT_DOUBLE_EQ(s.gripper_opening, 0.06);
-  EXPECT_DOUBLE_EQ(s.robot.passive_position("finger_left_joint"), 0.03);
+  EXPECT_DOUBLE_EQ(s.gripper_opening, 0.10);
+  EXPECT_DOUBLE_EQ(s.robot.passive_position("finger_left_joint"), 0.05);
   ASSERT_TRUE(s.object.has_value());
   EXPECT_EQ(s.object->name, "mug");
   EXPECT_EQ(s.object->density_path.filename(), "density.json");
@@ -237,8 +237,8 @@ TEST_F(BadScene, Obstacles) {
 
 TEST_F(BadScene, GripperOpeningAndPadding) {
   const std::string wide = error_of("robot: { urdf: " + test::up6_urdf() + " }\ngripper: { model: " + test::up6_gripper() +
-                                    ", opening: 0.08 }\n" + good_tail());
-  EXPECT_NE(wide.find("bad.yaml:2: gripper.opening: must be in [0, 0.06"), std::string::npos) << wide;
+                                    ", opening: 0.12 }\n" + good_tail());
+  EXPECT_NE(wide.find("bad.yaml:2: gripper.opening: must be in [0, 0.1"), std::string::npos) << wide;
   const std::string pad = error_of(robot() + good_tail() + "collision: { padding: -1 }\n");
   EXPECT_NE(pad.find("bad.yaml:4: collision.padding"), std::string::npos) << pad;
   const std::string fmt = error_of("format: garrt-density\nversion: 1\n" + robot() + good_tail());

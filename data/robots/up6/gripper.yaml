@@ -6,7 +6,7 @@ version: 1
 name: FESTO HGPL-25-60-A
 palm: [0.046, 0.15, 0.07]     # box from the mount face (z = 0) to z = palm[2]
 finger: [0.02, 0.012, 0.09]  # each finger box from the palm's far face; inner faces at y = ±opening/2
-stroke: 0.06                # largest opening between the finger faces
+stroke: 0.1                # largest opening between the finger faces
 tcp: 0.14                   # TCP distance from the mount face along z
 urdf:                       # how the gripper appears in up6.urdf
   mount_link: flange

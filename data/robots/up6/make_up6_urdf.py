@@ -38,7 +38,11 @@ JOINTS = [
 # Gripper frame = flange frame: z out of the flange, jaws travel along y.
 PALM = (0.046, 0.150, 0.070)    # body 46 x 150 x 60 mm plus a 10 mm adapter plate (estimate)
 FINGER = (0.020, 0.012, 0.090)  # each finger: 20 mm wide (x), 12 mm thick (y), 90 mm long (z) (estimate)
-STROKE = 0.060                  # total stroke: largest opening between the finger faces (data sheet)
+# Largest opening between the finger faces. The HGPL-25-60-A's jaws travel 60 mm; the thesis's grasp
+# map also holds the 82 mm mug body (its Table 9 clusters 1 and 3), which needs the fingers to open
+# wider than that, so the model opens 0..100 mm (our choice, as if the fingers were mounted on the
+# 100 mm stroke variant of the same gripper family; docs/robot.md).
+STROKE = 0.100
 TCP = 0.140                     # TCP on the gripper axis, 20 mm short of the fingertips (our choice)
 
 # --- Collision primitives per link, in the link frame (estimates from photographs and drawings) -----

@@ -111,14 +111,14 @@
     <child link="finger_left"/>
     <origin xyz="0 0 0.07" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="0.03" velocity="0.1" effort="100"/>
+    <limit lower="0" upper="0.05" velocity="0.1" effort="100"/>
   </joint>
   <joint name="finger_right_joint" type="prismatic">
     <parent link="gripper_palm"/>
     <child link="finger_right"/>
     <origin xyz="0 0 0.07" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0" upper="0.03" velocity="0.1" effort="100"/>
+    <limit lower="0" upper="0.05" velocity="0.1" effort="100"/>
     <mimic joint="finger_left_joint" multiplier="1" offset="0"/>
   </joint>
   <joint name="joint_tcp" type="fixed">
