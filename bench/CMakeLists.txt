@@ -7,4 +7,6 @@ target_compile_definitions(bench_dpmm PRIVATE GARRT_DATA_DIR="${PROJECT_SOURCE_D
 
 if(GARRT_BUILD_PLANNING)
   add_subdirectory(robot)
+  add_subdirectory(grasp)
+  add_subdirectory(planning)
 endif()

@@ -1,0 +1,1 @@
+# Grasp grading and grade look-up benchmarks.

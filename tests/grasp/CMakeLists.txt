@@ -1,0 +1,1 @@
+# Grasp quality, graspability maps and grade look-up (garrt::planning).

@@ -1,0 +1,1 @@
+# GA-RRT planner, goal regions, metrics and experiments (garrt::planning).
