@@ -1,11 +1,16 @@
 // garrt-scene — check a scene file and draw it with the robot at a configuration.
 
+#include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
 #include "garrt/robot/robot_model.hpp"
 #include "garrt/scene/collision_world.hpp"
@@ -20,6 +25,8 @@ struct Options {
   std::string joints;
   std::string svg;
   std::string obj;
+  std::string results;
+  int run = -1;
   double scale = 260.0;
   bool allow_collision = false;
   bool quiet = false;
@@ -34,6 +41,72 @@ std::string degrees_text(const garrt::robot::RobotModel& model, const Eigen::Vec
   return os.str();
 }
 
+/// Joint waypoints (file units: degrees) of one run of a garrt-plan results file; run < 0 takes the
+/// first successful run.
+std::vector<Eigen::VectorXd> read_plan_path(const std::string& file, int run, const garrt::robot::RobotModel& model,
+                                            int& chosen) {
+  std::ifstream in(file);
+  if (!in) throw garrt::IoError(file + ": cannot be read");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw garrt::ParseError(file + ": not JSON: " + e.what());
+  }
+  if (!doc.is_object() || doc.value("format", "") != "garrt-plan-results" || !doc.contains("runs") ||
+      !doc["runs"].is_array()) {
+    throw garrt::ParseError(file + ": format: not a garrt-plan results file");
+  }
+  const auto& runs = doc["runs"];
+  chosen = run;
+  if (run < 0) {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (runs[i].value("success", false)) {
+        chosen = static_cast<int>(i);
+        break;
+      }
+    }
+    if (chosen < 0) throw garrt::ParseError(file + ": runs: no successful run to draw");
+  }
+  if (static_cast<std::size_t>(chosen) >= runs.size()) {
+    throw garrt::ParseError(file + ": --run " + std::to_string(chosen) + ": the file has " +
+                            std::to_string(runs.size()) + " runs");
+  }
+  const auto& path = runs[static_cast<std::size_t>(chosen)].value("path", nlohmann::json::array());
+  if (!path.is_array() || path.empty()) {
+    throw garrt::ParseError(file + ": runs[" + std::to_string(chosen) + "].path: empty (the run found no path)");
+  }
+  std::vector<Eigen::VectorXd> out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const std::string where = file + ": runs[" + std::to_string(chosen) + "].path[" + std::to_string(i) + "]";
+    if (!path[i].is_array() || path[i].size() != model.dof()) {
+      throw garrt::ParseError(where + ": expected " + std::to_string(model.dof()) + " joint values");
+    }
+    Eigen::VectorXd v(static_cast<Eigen::Index>(model.dof()));
+    for (std::size_t j = 0; j < model.dof(); ++j) {
+      if (!path[i][j].is_number()) throw garrt::ParseError(where + ": not a number");
+      v[static_cast<Eigen::Index>(j)] = path[i][j].get<double>();
+    }
+    out.push_back(garrt::robot::from_file_units(model, v));
+  }
+  return out;
+}
+
+/// TCP positions (world frame) along a joint-space polyline, every ~1 degree of joint motion.
+std::vector<Eigen::Vector3d> tip_trace(const garrt::scene::Scene& scene, const std::vector<Eigen::VectorXd>& path) {
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const double span = (path[i + 1] - path[i]).cwiseAbs().maxCoeff();
+    const int steps = std::max(1, static_cast<int>(std::ceil(span * 180.0 / 3.141592653589793)));
+    for (int k = 0; k < steps; ++k) {
+      const Eigen::VectorXd q = path[i] + (path[i + 1] - path[i]) * (static_cast<double>(k) / steps);
+      out.push_back(scene.world_T_base * scene.robot.tip_pose(q).translation());
+    }
+  }
+  out.push_back(scene.world_T_base * scene.robot.tip_pose(path.back()).translation());
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -45,6 +118,10 @@ int main(int argc, char** argv) {
                  "scene's start");
   app.add_option("-o,--output", opt.svg, "SVG file to write");
   app.add_option("--obj", opt.obj, "OBJ file to write (world frame, metres)");
+  app.add_option("--path", opt.results,
+                 "garrt-plan results JSON: draw the robot at the end of a run's path and the TCP's trace along it");
+  app.add_option("--run", opt.run, "which run of --path to draw (0-based; default: the first successful one)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--scale", opt.scale, "SVG pixels per metre")->check(CLI::Range(10.0, 5000.0));
   app.add_flag("--allow-collision", opt.allow_collision,
                "accept a start configuration in collision (colliding bodies are drawn red)");
@@ -53,6 +130,7 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  garrt-scene data/scenes/env3.yaml -o env3.svg\n"
       "  garrt-scene data/scenes/env1.yaml --joints 0,30,10,0,-60,0 -o pose.svg --obj pose.obj\n"
+      "  garrt-scene data/scenes/env4.yaml --path results.json --run 3 -o plan.svg\n"
       "Prints the configuration's collision status and clearance. Exit status: 0 success, 2 bad usage or\n"
       "bad input (an invalid scene, a start in collision, joint values outside the limits), 1 failure\n"
       "(e.g. the output cannot be written).");
@@ -62,8 +140,15 @@ int main(int argc, char** argv) {
     garrt::scene::SceneLoadOptions load;
     load.check_start = !opt.allow_collision;
     const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(opt.scene, load); });
-    const Eigen::VectorXd q =
-        opt.joints.empty() ? scene.start : garrt::scene::parse_joint_values(opt.joints, scene.robot, "--joints");
+    if (!opt.results.empty() && !opt.joints.empty()) throw garrt::InvalidArgument("--path and --joints exclude each other");
+    std::vector<Eigen::VectorXd> path;
+    int run = -1;
+    if (!opt.results.empty()) {
+      path = garrt::tools::read_input([&] { return read_plan_path(opt.results, opt.run, scene.robot, run); });
+    }
+    const Eigen::VectorXd q = !path.empty() ? path.back()
+                              : opt.joints.empty() ? scene.start
+                                                   : garrt::scene::parse_joint_values(opt.joints, scene.robot, "--joints");
 
     garrt::scene::CollisionWorld world(scene);
     const auto contacts = world.contacts(q);
@@ -75,6 +160,9 @@ int main(int argc, char** argv) {
       garrt::scene::SvgOptions so;
       so.pixels_per_metre = opt.scale;
       so.title = scene.name + " (" + scene.source.filename().string() + ")";
+      if (!path.empty()) {
+        so.polylines.push_back({tip_trace(scene, path), "#d95f02", "TCP path (run " + std::to_string(run) + ")"});
+      }
       so.subtitle = "joints (deg) " + degrees_text(scene.robot, q) +
                     (contacts.empty() ? std::string() : "  -  IN COLLISION");
       garrt::io::AtomicFile out(opt.svg);

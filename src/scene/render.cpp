@@ -174,7 +174,8 @@ std::string escape(const std::string& s) {
   return out;
 }
 
-void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>& items, double ppm, bool labels) {
+void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>& items, double ppm, bool labels,
+                const std::vector<SvgPolyline>& polylines) {
   const View& v = p.view;
   auto project = [&](const Eigen::Vector3d& w, double& x, double& y) {
     x = p.x0 + (w.dot(v.right) - p.min_right) * ppm;
@@ -288,6 +289,19 @@ void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>&
       first = false;
     }
     os << "\" fill=\"none\" stroke=\"#1f6f66\" stroke-width=\"1\" stroke-dasharray=\"3,2\"/>\n";
+  }
+  for (const auto& line : polylines) {
+    if (line.points.empty()) continue;
+    os << "<polyline points=\"";
+    for (std::size_t k = 0; k < line.points.size(); ++k) {
+      double x = 0, y = 0;
+      project(line.points[k], x, y);
+      os << (k ? " " : "") << fmt(x) << ',' << fmt(y);
+    }
+    os << "\" fill=\"none\" stroke=\"" << line.colour << "\" stroke-width=\"1.6\"/>\n";
+    double x = 0, y = 0;
+    project(line.points.front(), x, y);
+    os << "<circle cx=\"" << fmt(x) << "\" cy=\"" << fmt(y) << "\" r=\"2.5\" fill=\"" << line.colour << "\"/>\n";
   }
   if (labels) {
     // Names at the items' centres, moved down until they do not overlap earlier names.
@@ -416,7 +430,9 @@ void write_svg(std::ostream& os, const std::vector<RenderItem>& items, const Svg
     os << "<text x=\"" << fmt(margin) << "\" y=\"37\" font-family=\"sans-serif\" font-size=\"11\" fill=\"#444\">"
        << escape(options.subtitle) << "</text>\n";
   }
-  for (const Panel* p : {&side, &front, &top, &oblique}) draw_panel(os, *p, items, ppm, options.labels && p == &top);
+  for (const Panel* p : {&side, &front, &top, &oblique}) {
+    draw_panel(os, *p, items, ppm, options.labels && p == &top, options.polylines);
+  }
   // Legend: scale bar and colours.
   double x = margin;
   const double y = legend_y;
@@ -435,7 +451,16 @@ void write_svg(std::ostream& os, const std::vector<RenderItem>& items, const Svg
   }
   os << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(y - 4) << "\" x2=\"" << fmt(x + 14) << "\" y2=\"" << fmt(y - 4)
      << "\" stroke=\"#1f6f66\" stroke-dasharray=\"3,2\"/>\n<text x=\"" << fmt(x + 18) << "\" y=\"" << fmt(y)
-     << "\">object outline</text>\n</g>\n</svg>\n";
+     << "\">object outline</text>\n";
+  x += 110;
+  for (const auto& line : options.polylines) {
+    if (line.label.empty()) continue;
+    os << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(y - 4) << "\" x2=\"" << fmt(x + 14) << "\" y2=\"" << fmt(y - 4)
+       << "\" stroke=\"" << line.colour << "\" stroke-width=\"1.6\"/>\n<text x=\"" << fmt(x + 18) << "\" y=\"" << fmt(y)
+       << "\">" << escape(line.label) << "</text>\n";
+    x += 30 + 6.0 * static_cast<double>(line.label.size());
+  }
+  os << "</g>\n</svg>\n";
 }
 
 void write_obj(std::ostream& os, const std::vector<RenderItem>& items) {

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -58,6 +59,37 @@ TEST_F(GarrtScene, DrawsTheStartAndAGivenConfiguration) {
   EXPECT_EQ(hit.code, 0) << hit.err;
   EXPECT_NE(hit.err.find("IN COLLISION"), std::string::npos) << hit.err;
   EXPECT_NE(slurp(svg).find("#d62728"), std::string::npos);
+}
+
+TEST_F(GarrtScene, DrawsAPlannedPathFromAResultsFile) {
+  // A results file in the garrt-plan format with a failed run and a three-waypoint run.
+  const std::string results = dir_.write(
+      "results.json",
+      R"({"format": "garrt-plan-results", "version": 1, "runs": [{"success": false, "path": []},
+          {"success": true, "path": [[0, 0, 0, 0, -90, 0], [10, 20, 0, 0, -80, 0], [20, 25, 0, 0, -70, 0]]}]})");
+  const auto svg = dir_.path() / "plan.svg";
+  const RunResult r = run(garrt::test::scene_file(1) + " --path " + results + " -o " + svg.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The robot is drawn at the last waypoint, the first successful run is chosen, the trace is drawn.
+  EXPECT_NE(r.err.find("configuration [20.0, 25.0, 0.0, 0.0, -70.0, 0.0]"), std::string::npos) << r.err;
+  const std::string text = slurp(svg);
+  EXPECT_NE(text.find("TCP path (run 1)"), std::string::npos);
+  std::size_t lines = 0;
+  for (std::size_t at = text.find("<polyline"); at != std::string::npos; at = text.find("<polyline", at + 1)) ++lines;
+  EXPECT_EQ(lines, 4u);  // one per view
+  // A run without a path, a run out of range, a file of another format: exit 2, nothing written.
+  std::filesystem::remove(svg);
+  const RunResult empty = run(garrt::test::scene_file(1) + " --path " + results + " --run 0 -o " + svg.string());
+  EXPECT_EQ(empty.code, 2);
+  EXPECT_NE(empty.err.find("runs[0].path: empty"), std::string::npos) << empty.err;
+  const RunResult beyond = run(garrt::test::scene_file(1) + " --path " + results + " --run 5 -o " + svg.string());
+  EXPECT_EQ(beyond.code, 2);
+  EXPECT_NE(beyond.err.find("the file has 2 runs"), std::string::npos) << beyond.err;
+  const std::string other = dir_.write("other.json", R"({"format": "garrt-density"})");
+  const RunResult wrong = run(garrt::test::scene_file(1) + " --path " + other + " -o " + svg.string());
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.err.find("not a garrt-plan results file"), std::string::npos) << wrong.err;
+  EXPECT_FALSE(std::filesystem::exists(svg));
 }
 
 TEST_F(GarrtScene, BadInputExitsTwoAndWritesNothing) {

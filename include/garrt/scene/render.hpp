@@ -40,12 +40,20 @@ struct RenderItem {
 std::vector<RenderItem> render_items(const Scene& scene, const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const std::vector<std::string>& highlight = {}, int segments = 24);
 
+/// A world-frame polyline drawn over the scene in every view (e.g. the TCP's path).
+struct SvgPolyline {
+  std::vector<Eigen::Vector3d> points;  ///< world frame, m
+  std::string colour = "#d95f02";       ///< "#rrggbb"
+  std::string label;                    ///< shown in the legend when not empty
+};
+
 /// Settings of write_svg().
 struct SvgOptions {
   double pixels_per_metre = 260.0;
   std::string title;     ///< first line above the views
   std::string subtitle;  ///< second line (e.g. the joint values)
   bool labels = true;    ///< names of obstacles and the object in the top view
+  std::vector<SvgPolyline> polylines;  ///< drawn on top of the meshes, start marked by a dot
 };
 
 /// Writes the three views as one SVG document. @throws InvalidArgument if `items` is empty.
