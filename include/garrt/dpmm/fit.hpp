@@ -5,6 +5,7 @@
 /// JSON record of everything needed to repeat and judge the fit.
 
 #include <chrono>
+#include <exception>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -165,12 +166,25 @@ inline FitResult fit(const std::vector<geometry::Pose>& poses, const FitOptions&
     const int to = std::min(cap, done + block);
     const int nthreads = std::min(opt.threads, opt.chains);
     std::vector<std::thread> pool;
+    // An exception must not escape a worker (std::terminate): keep it and rethrow after the join.
+    std::vector<std::exception_ptr> failed(static_cast<std::size_t>(nthreads));
     for (int t = 1; t < nthreads; ++t)
       pool.emplace_back([&, t] {
-        for (int c = t; c < opt.chains; c += nthreads) run_chain(c, done, to);
+        try {
+          for (int c = t; c < opt.chains; c += nthreads) run_chain(c, done, to);
+        } catch (...) {
+          failed[static_cast<std::size_t>(t)] = std::current_exception();
+        }
       });
-    for (int c = 0; c < opt.chains; c += nthreads) run_chain(c, done, to);
+    try {
+      for (int c = 0; c < opt.chains; c += nthreads) run_chain(c, done, to);
+    } catch (...) {
+      failed[0] = std::current_exception();
+    }
     for (auto& th : pool) th.join();
+    for (const auto& e : failed) {
+      if (e) std::rethrow_exception(e);
+    }
     done = to;
     if (progress) {
       const auto& last = runs[0].trace.back();

@@ -12,6 +12,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -205,7 +206,17 @@ class GibbsSampler {
   template <class URBG>
   Eigen::Matrix3d sample_precision(const ClusterStats& st, const Eigen::Vector3d& mu, URBG& g) const {
     const Hyper& h = state_.hyper;
-    return stats::Wishart<3>(h.beta + st.n, inverse_spd(h.beta * h.w + st.scatter_about(mu))).sample(g);
+    Eigen::Matrix3d m = h.beta * h.w + st.scatter_about(mu);
+    // Points of a component on a line or a plane (a graspability map's grasps often are) let S_j,
+    // and through Σ S_j the hyper-parameter W, run away towards singular matrices until the draws
+    // fail in floating point. A floor of 1e-8 of the data's variance under m's spectrum stops the
+    // feedback: it bounds a component's precision at ~1e8 / var(y) and leaves every well-posed
+    // case bit-identical (the floor is never reached there).
+    const double floor = 1e-8 * data_->cov.trace() / 3.0;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(m, Eigen::EigenvaluesOnly);
+    if (!(es.eigenvalues()[0] >= floor)) m += floor * Eigen::Matrix3d::Identity();
+    return stats::Wishart<3>(h.beta + st.n, inverse_spd(m)).sample(g);
   }
   /// m_j | κ_j, points ~ vMF(v/|v|, |v|), v = m₀ t + κ_j Σ s_i q_i (conjugate; exact draw).
   template <class URBG>
@@ -307,10 +318,22 @@ class GibbsSampler {
     return state_.sign[i] > 0 ? data_->q[i] : Eigen::Vector4d(-data_->q[i]);
   }
 
+  /// Inverse of a symmetric positive-definite 3 × 3 matrix. Points of a component that lie on a line
+  /// or a plane (a graspability map's grasps often do) drive its precision, and through Σ S_j the
+  /// hyper-parameter W, towards singularity until a sum such as βW + scatter is no longer positive
+  /// definite in floating point. Then a ridge of 1e-12, 1e-10, ... times the mean diagonal is added:
+  /// it bounds the precision at ~1e12 relative to the matrix's scale and changes nothing where the
+  /// matrix is numerically SPD.
   static Eigen::Matrix3d inverse_spd(const Eigen::Matrix3d& a) {
-    const Eigen::Matrix3d s = 0.5 * (a + a.transpose());
+    Eigen::Matrix3d s = 0.5 * (a + a.transpose());
     Eigen::LLT<Eigen::Matrix3d> llt(s);
-    if (llt.info() != Eigen::Success) throw InvalidArgument("garrt::dpmm: a scale matrix is not positive definite");
+    const double scale = s.diagonal().cwiseAbs().sum() / 3.0;
+    for (double ridge = 1e-12; llt.info() != Eigen::Success && ridge <= 1e-4 && scale > 0.0; ridge *= 100.0) {
+      llt.compute(s + ridge * scale * Eigen::Matrix3d::Identity());
+    }
+    if (llt.info() != Eigen::Success || !std::isfinite(scale)) {
+      throw InvalidArgument("garrt::dpmm: a scale matrix is not positive definite");
+    }
     Eigen::Matrix3d inv = llt.solve(Eigen::Matrix3d::Identity());
     return 0.5 * (inv + inv.transpose());
   }
