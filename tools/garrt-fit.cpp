@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
       ->delimiter(',')->expected(2);
   app.add_option("--auxiliary", o.auxiliary, "auxiliary components m (Neal's algorithm 8)")->check(CLI::Range(1, 50));
+  app.add_option("--initial-clusters", o.initial_clusters,
+                 "components each chain starts from (k-means++ seeds); 1 = all points in one (default)")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--min-weight", o.min_weight, "drop components lighter than this")->check(CLI::Range(0.0, 0.999));
   app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; n <= 4000) or final (best chain's last state)")
       ->check(CLI::IsMember({"final", "binder"}));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <set>
 #include <vector>
 
 #include "garrt/density/density_json.hpp"
@@ -161,6 +162,64 @@ TEST(GibbsSweep, KeepsTheSufficientStatisticsExact) {
   }
   EXPECT_EQ(total, 200);
   EXPECT_TRUE(std::isfinite(s.log_posterior()));
+}
+
+TEST(GibbsInit, OverSegmentedStartIsAValidStateAndSplitsTightGroups) {
+  // Four tight groups, 40 points each: two share a position and differ by a 90° turn, two more
+  // positions 4 units away along x and y.
+  std::vector<garrt::geometry::Pose> poses;
+  garrt::stats::Engine noise(3);
+  for (int i = 0; i < 160; ++i) {
+    const int grp = i % 4;
+    Eigen::Vector3d jitter;
+    garrt::stats::standard_normals(noise, jitter, 3);
+    const Eigen::Vector3d centre = grp == 2 ? Eigen::Vector3d(4, 0, 0) : grp == 3 ? Eigen::Vector3d(0, 4, 0)
+                                                                              : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d p = centre + 0.2 * jitter;
+    const double a = (grp % 2 ? 0.7853981633974483 : 0.0) + 0.01 * garrt::stats::standard_normal(noise);
+    poses.push_back({p, Eigen::Vector4d(std::cos(a), 0, 0, std::sin(a))});
+  }
+  FitOptions opt;
+  const auto data = garrt::dpmm::make_fit_data(poses, opt.orientation_model);
+  KappaPrior prior{1.0, 0.99};
+  GibbsSampler s(data, opt, prior);
+  garrt::stats::Engine g(9);
+  s.initialize(g, 12);
+  const auto& st = s.state();
+  EXPECT_GE(st.k(), 4);
+  EXPECT_LE(st.k(), 12);
+  int total = 0;
+  for (auto slot : st.active) {
+    ClusterStats recomputed;
+    for (std::size_t i = 0; i < data.size(); ++i)
+      if (st.assign[i] == slot) recomputed.add(data.y[i], st.sign[i] * data.q[i]);
+    EXPECT_EQ(st.cluster(slot).stats.n, recomputed.n);
+    EXPECT_LT((st.cluster(slot).stats.sum_q - recomputed.sum_q).norm(), 1e-12);
+    total += recomputed.n;
+  }
+  EXPECT_EQ(total, 160);
+  // k-means++ puts a seed in every group, so no initial component mixes two groups.
+  for (auto slot : st.active) {
+    std::set<int> groups;
+    for (std::size_t i = 0; i < data.size(); ++i)
+      if (st.assign[i] == slot) groups.insert(static_cast<int>(i % 4));
+    EXPECT_EQ(groups.size(), 1u);
+  }
+  // After some iterations the surplus components have merged into exactly the four groups.
+  for (int it = 0; it < 300; ++it) s.iterate(g);
+  EXPECT_EQ(s.k_above(0.1), 4);
+  for (auto slot : st.active) {
+    if (st.cluster(slot).stats.n < 16) continue;
+    std::set<int> groups;
+    for (std::size_t i = 0; i < data.size(); ++i)
+      if (st.assign[i] == slot) groups.insert(static_cast<int>(i % 4));
+    EXPECT_EQ(groups.size(), 1u);
+  }
+  // clusters <= 1 is the one-component start and draws nothing.
+  garrt::stats::Engine a(4), b(4);
+  s.initialize(a, 1);
+  EXPECT_EQ(s.state().k(), 1);
+  EXPECT_EQ(a(), b());
 }
 
 TEST(GibbsPrior, AuxiliaryMeansFollowTheirPrior) {

@@ -106,7 +106,7 @@ inline FitResult fit(const std::vector<geometry::Pose>& poses, const FitOptions&
   runs.reserve(opt.chains);
   for (int c = 0; c < opt.chains; ++c) {
     runs.push_back({GibbsSampler(data, opt, kprior), stats::make_engine(opt.seed, static_cast<std::uint64_t>(c)), {}, {}, {}, 1, {}, 0.0});
-    runs.back().sampler.initialize();
+    runs.back().sampler.initialize(runs.back().rng, opt.initial_clusters);
   }
   const int cap = opt.iterations ? *opt.iterations : opt.max_iterations;
   const int block = opt.iterations ? std::min(*opt.iterations, 50) : opt.check_every;
@@ -263,6 +263,7 @@ inline FitResult fit(const std::vector<geometry::Pose>& poses, const FitOptions&
                    {"burn_in", opt.burn_in ? nlohmann::json(*opt.burn_in) : nlohmann::json("half")},
                    {"chains", opt.chains},
                    {"auxiliary", opt.auxiliary},
+                   {"initial_clusters", opt.initial_clusters},
                    {"kappa_prior", {opt.kappa_prior_a, opt.kappa_prior_b}},
                    {"min_weight", opt.min_weight},
                    {"summary", std::string(to_string(opt.summary))}};

@@ -79,6 +79,94 @@ class GibbsSampler {
     state_.hyper.alpha = 1.0;
   }
 
+  /// Starts from `clusters` components instead of one (FitOptions::initial_clusters): seeds chosen by
+  /// k-means++ (Arthur & Vassilvitskii 2007) with the chain's engine on the distance
+  /// 3 |y_i − y_s|² / tr Σ_y + 100 (1 − |q_i·q_s|), every point joining its nearest seed.
+  /// Single-site Gibbs moves merge surplus components far more easily than they split a component
+  /// that holds two tight groups (a new component must be born from one point with parameters
+  /// drawn from the prior), so starting over-segmented finds tight, separate groups — a
+  /// graspability map's grasp families — that the one-component start can miss for thousands of
+  /// iterations. clusters ≤ 1 is initialize() and draws nothing from g.
+  template <class URBG>
+  void initialize(URBG& g, int clusters) {
+    initialize();
+    const FitData& d = *data_;
+    const std::size_t n = d.size();
+    if (clusters <= 1 || n < 2) return;
+    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(clusters), n);
+    // Positions in units of the data's mean variance per axis (not whitened: a map's positions
+    // can be nearly degenerate along some axis, and whitening would blow its jitter up).
+    const double inv_var = 3.0 / std::max(d.cov.trace(), 1e-300);
+    auto distance = [&](std::size_t i, std::size_t j) {
+      const double dq = std::fabs(d.q[i].dot(d.q[j]));
+      return (d.y[i] - d.y[j]).squaredNorm() * inv_var + 100.0 * std::max(0.0, 1.0 - dq);
+    };
+    std::vector<std::size_t> seeds{static_cast<std::size_t>(stats::uniform_index(g, n))};
+    std::vector<double> best(n);
+    for (std::size_t i = 0; i < n; ++i) best[i] = distance(i, seeds[0]);
+    while (seeds.size() < k) {
+      double total = 0.0;
+      for (double b : best) total += b * b;
+      if (!(total > 0.0)) break;  // every point coincides with a seed
+      double u = stats::uniform01(g) * total;
+      std::size_t pick = n - 1;
+      for (std::size_t i = 0; i < n; ++i) {
+        u -= best[i] * best[i];
+        if (u < 0.0) {
+          pick = i;
+          break;
+        }
+      }
+      seeds.push_back(pick);
+      for (std::size_t i = 0; i < n; ++i) best[i] = std::min(best[i], distance(i, pick));
+    }
+    std::vector<std::size_t> nearest(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      double b = distance(i, seeds[0]);
+      for (std::size_t c = 1; c < seeds.size(); ++c) {
+        const double dc = distance(i, seeds[c]);
+        if (dc < b) {
+          b = dc;
+          nearest[i] = c;
+        }
+      }
+    }
+    state_ = ChainState{};
+    state_.assign.assign(n, 0);
+    state_.sign.assign(n, 1);
+    for (std::size_t c = 0; c < seeds.size(); ++c) {
+      ClusterParams p;
+      p.mu.setZero();
+      std::size_t members = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (nearest[i] == c) {
+          p.mu += d.y[i];
+          ++members;
+        }
+      }
+      if (members == 0) continue;
+      p.mu /= static_cast<double>(members);
+      p.precision = d.cov_inv;
+      p.m = d.q[seeds[c]];
+      p.kappa = std::max(d.t, 1e-3);
+      p.refresh();
+      const std::int32_t slot = state_.open(p);
+      Cluster& cl = state_.cluster(slot);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (nearest[i] != c) continue;
+        state_.assign[i] = slot;
+        if (antipodal_ && p.m.dot(d.q[i]) < 0.0) state_.sign[i] = -1;
+        cl.stats.add(d.y[i], signed_q(i));
+      }
+    }
+    state_.hyper = Hyper{};
+    state_.hyper.lambda.setZero();
+    state_.hyper.r = d.cov_inv;
+    state_.hyper.w = d.cov;
+    state_.hyper.beta = kD;
+    state_.hyper.alpha = 1.0;
+  }
+
   /// One full iteration.
   template <class URBG>
   void iterate(URBG& g) {

@@ -86,6 +86,9 @@ struct FitOptions {
   double kappa_prior_a = 1.0;   ///< κ prior ∝ C₄(κ)^a e^{bκ}, a > b > 0
   double kappa_prior_b = 0.99;
   int auxiliary = 3;            ///< m of Neal's algorithm 8
+  /// Components each chain starts from (k-means++ seeds, GibbsSampler::initialize(g, k)); 1 = all
+  /// points in one component (Rasmussen 2000).
+  int initial_clusters = 1;
   double min_weight = 0.05;     ///< summary: components lighter than this are dropped
   /// Binder by default: its components are refitted by maximum likelihood to the consensus
   /// partition, so they carry no single-draw noise (docs/validation.md). Above max_binder_points
@@ -108,6 +111,7 @@ struct FitOptions {
     check_arg(kappa_prior_a > kappa_prior_b && kappa_prior_b > 0.0, w,
               "kappa prior needs a > b > 0 (it is improper otherwise), got a = ", kappa_prior_a, ", b = ", kappa_prior_b);
     check_arg(auxiliary >= 1 && auxiliary <= 50, w, "auxiliary components must be in [1, 50]");
+    check_arg(initial_clusters >= 1, w, "initial clusters must be >= 1");
     check_arg(min_weight >= 0.0 && min_weight < 1.0, w, "min-weight must be in [0, 1)");
     check_arg(max_stored_partitions >= 1, w, "max_stored_partitions must be >= 1");
   }
