@@ -71,6 +71,8 @@ set(GARRT_CORE_HEADERS
   include/garrt/density/mixture.hpp
   include/garrt/density/density_json.hpp
   include/garrt/density/sampling.hpp
+  include/garrt/density/gaussian_mixture_em.hpp
+  include/garrt/grasp/gr_rrt_goal_model.hpp
   include/garrt/io.hpp
   include/garrt/io/atomic_file.hpp
   include/garrt/io/csv.hpp

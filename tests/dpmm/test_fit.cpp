@@ -4,6 +4,7 @@
 
 #include "garrt/density/density_json.hpp"
 #include "garrt/density/sampling.hpp"
+#include "garrt/io/pose_csv.hpp"
 
 namespace {
 
@@ -137,6 +138,36 @@ TEST(Fit, DegenerateInputGivesAWellDefinedFit) {
     for (const auto& row : r.trace) EXPECT_TRUE(std::isfinite(row.log_posterior));
   }
   EXPECT_THROW(garrt::dpmm::fit({}, o), garrt::InvalidArgument);
+}
+
+TEST(Fit, ComponentsOnLinesAndPlanesStayWellDefined) {
+  // The mug's graspability map places its grasps on a few lines and planes (the body axis, the
+  // handle's plane): components whose points are collinear drove S_j and W to singular matrices
+  // and the fit failed ("a scale matrix is not positive definite") within 200 iterations.
+  const auto table = garrt::io::read_pose_csv(std::string(GARRT_DATA_DIR) + "/objects/mug/graspmap.csv");
+  std::vector<garrt::geometry::Pose> good;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (table.quality[i] >= 0.7) good.push_back(table.poses[i]);
+  }
+  ASSERT_GT(good.size(), 500u);
+  FitOptions o = quick();
+  o.iterations = 200;
+  o.threads = 2;
+  const auto r = garrt::dpmm::fit(good, o);
+  ASSERT_GE(r.summary.mixture.size(), 2u);
+  for (const auto& c : r.summary.mixture.components()) {
+    EXPECT_TRUE(c.position().covariance().allFinite());
+    EXPECT_GT(c.position().covariance().determinant(), 0.0);
+  }
+  for (const auto& row : r.trace) EXPECT_TRUE(std::isfinite(row.log_posterior));
+  // A collinear cluster on its own, with spread orientations.
+  std::vector<garrt::geometry::Pose> line;
+  for (int i = 0; i < 60; ++i) {
+    const double a = 0.05 * i;
+    line.push_back({Eigen::Vector3d(0, 0, 1.0 + (i % 3)), Eigen::Vector4d(std::cos(a), 0, 0, std::sin(a))});
+  }
+  const auto l = garrt::dpmm::fit(line, o);
+  for (const auto& c : l.summary.mixture.components()) EXPECT_TRUE(c.position().covariance().allFinite());
 }
 
 TEST(Fit, BinderFallsBackToFinalForLargeN) {

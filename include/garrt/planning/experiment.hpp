@@ -1,0 +1,158 @@
+#pragma once
+/// @file
+/// The planning experiment of the thesis (ch. 4, Table 10) as a library call: N runs of one or more
+/// planners on a scene, with metrics, grades and the results JSON of DESIGN.md
+/// ("garrt-plan-results", version 1). garrt-plan is a thin front end over run_experiment().
+///
+/// Planners (all in the same joint space, validity checker and motion resolution):
+/// - "ga-rrt": GaRrt with the density's goal (DensityGoalRegion), P_sample per iteration;
+/// - "rrtconnect-best": OMPL's RRTConnect to the single best-graded reachable grasp of the
+///   graspability map (its collision-free IK solutions as goal states);
+/// - "gr-rrt": GaRrt with GR-RRT-style goals (Reshef et al. 2014): a 6-D Gaussian mixture over
+///   position + Z-Y'-X'' Euler angles of the map's successful grasps (grade ≥ success_grade),
+///   fitted by EM with BIC, sampled with 3σ rejection — the same planner, another goal model;
+/// - "rrtconnect-density": OMPL's RRTConnect with the DensityGoalRegion.
+///
+/// Seeds: run r has the seed s_r = first output of stats::make_engine(seed, r); every planner's run r
+/// uses s_r (common random numbers): the planner is seeded with stream 1 (GA-RRT draws its goals
+/// with it too), the goal region with stream 2 (what OMPL's RRTConnect samples goals with), the
+/// smoothing with stream 3 of make_engine(s_r, ·). OMPL planners get their own seeded RNGs (RNG::setLocalSeed), so
+/// a run repeats bit for bit whatever ran before it and whatever the thread count.
+///
+/// Per run: planning time (solve() only), iterations, collision checks (planning), goal draws,
+/// the smoothed path (vertex removal) and its ND_e, ND_cb (metrics.hpp), the fine re-check of that
+/// path (default 0.1° steps), the final TCP pose in the object frame, its grade by projection onto
+/// the map (GradeLookup: nearest entry under |Δp| + w·angle; the pose and its 180° roll, the larger
+/// grade) and by the quality measure (GraspQuality), and grasp success = grade ≥ success_grade (by the
+/// map when there is one, else by the measure; settings.grasp_success_by says which).
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "garrt/density/density_json.hpp"
+#include "garrt/io/pose_csv.hpp"
+#include "garrt/planning/ga_rrt.hpp"
+#include "garrt/planning/metrics.hpp"
+#include "garrt/robot/ik_solutions.hpp"
+#include "garrt/scene/scene.hpp"
+
+namespace garrt::planning {
+
+/// The planners of an experiment.
+enum class PlannerKind { kGaRrt, kRrtConnectBest, kGrRrt, kRrtConnectDensity };
+/// "ga-rrt", "rrtconnect-best", "gr-rrt", "rrtconnect-density".
+std::string_view to_string(PlannerKind kind);
+/// @throws InvalidArgument naming the accepted names.
+PlannerKind planner_kind_from_string(std::string_view text);
+
+/// Settings of run_experiment().
+struct ExperimentOptions {
+  std::vector<PlannerKind> planners{PlannerKind::kGaRrt};
+  int runs = 20;
+  std::uint64_t seed = 1;
+  std::size_t max_iterations = 20000;  ///< per run (thesis: 20,000)
+  double time_limit_s = 10.0;          ///< per run
+  double p_sample = 0.15;              ///< GA-RRT / GR-RRT goal probability (thesis: 0.15)
+  double range = 0.0;                  ///< extension step, rad; ≤ 0: 0.2 × maximum extent
+  double padding_m = 0.0;              ///< planning safety margin (PlanningContext), not in the re-check
+  double motion_step_m = 0.01;         ///< > 0: workspace-bounded motion check (m); ≤ 0: joint step
+  double resolution_deg = 1.0;         ///< motion check: joint-space step (deg)
+  double recheck_resolution_deg = 0.1; ///< fine re-check of the returned path
+  bool shortcut = false;               ///< shortcutting besides vertex removal
+  bool try_roll_180 = true;            ///< both jaw orders of every grasp pose
+  int threads = 1;                     ///< worker threads; results do not depend on it (times aside)
+  double success_grade = 0.7;          ///< grasp success threshold (thesis §4.3.3)
+  /// Density draws tried before declaring the object unreachable (none with an IK solution).
+  std::size_t reachability_draws = 2000;
+  int gr_rrt_max_components = 10;      ///< GR-RRT: K_max of the BIC selection
+  double truncation_sigma = 3.0;       ///< density draws: position region (σ), thesis §4.2
+  double orientation_mass = 0.997;     ///< density draws: orientation mass kept
+  /// > 0: density draws (ga-rrt, rrtconnect-density) whose grade by map projection is below this
+  /// are redrawn (at most 1000 times) before IK — a variant that consults the map while planning;
+  /// 0 (default, the thesis's method): off.
+  double goal_min_map_grade = 0.0;
+};
+
+/// The inputs besides the scene.
+struct ExperimentInputs {
+  std::optional<density::DensityDocument> density;  ///< needed by ga-rrt and rrtconnect-density
+  std::string density_source;                        ///< its file, for messages and the results
+  std::optional<io::PoseTable> map;                  ///< graspability map (needs a quality column)
+  std::string map_source;
+  double map_metres_per_unit = 0.01;                 ///< the maps are in cm
+  bool grade_with_measure = true;                    ///< grade final poses with grasp::GraspQuality
+};
+
+/// One run of one planner.
+struct RunResult {
+  int run = 0;
+  std::uint64_t seed = 0;
+  PlanStatus status = PlanStatus::kNoGoal;
+  double time_s = 0.0;            ///< solve() wall time
+  double smoothing_time_s = 0.0;
+  std::size_t iterations = 0;
+  std::size_t collision_checks = 0;  ///< during planning
+  GoalDrawCounts goal_draws;
+  std::size_t raw_vertices = 0;
+  double raw_length_rad = 0.0;       ///< the planner's path before smoothing (Euclidean, rad)
+  std::vector<robot::Joints6> path;  ///< smoothed, radians
+  PathMetrics metrics;
+  bool path_valid_fine = false;
+  std::optional<Eigen::Isometry3d> object_T_tcp;  ///< final TCP pose, object frame, metres
+  std::optional<double> grade_map, grade_measure;
+  std::string grasp_type;  ///< the measure's type of the final grasp ("" without the measure)
+  bool grasp_success = false;
+  bool success() const { return status == PlanStatus::kExactSolution; }
+};
+
+/// The runs of one planner.
+struct PlannerResults {
+  PlannerKind planner = PlannerKind::kGaRrt;
+  std::vector<RunResult> runs;
+  nlohmann::json goal_model;  ///< e.g. the best grasp, the GR-RRT mixture
+};
+
+/// Everything an experiment produced.
+struct ExperimentResult {
+  std::string scene_name;
+  std::string scene_source;
+  ExperimentOptions options;
+  std::string density_source, map_source;
+  std::string grasp_success_by;  ///< "map", "measure" or "none"
+  std::vector<PlannerResults> planners;
+  double total_seconds = 0.0;
+};
+
+/// Checks that a density fits the scene: frame "object", a known length unit, and (when its fit
+/// record names one in fit.object) the scene's object name.
+/// @throws ParseError "<source>: <field>: ..." otherwise.
+void check_density_for_scene(const density::DensityDocument& density, const scene::Scene& scene,
+                             const std::string& source);
+
+/// Called after each finished run (from worker threads, serialised): runs done, runs in total.
+using ExperimentProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+/// Runs the experiment.
+/// @throws InvalidArgument for bad options, a planner whose inputs are missing (no density, no
+///         map), a scene without object or gripper; ParseError for a density that does not fit the
+///         scene; InvalidArgument "…: object unreachable: …" when none of the reachability draws (or
+///         map grasps) has an inverse-kinematics solution.
+ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInputs& inputs,
+                                const ExperimentOptions& options, const ExperimentProgress& progress = {});
+
+/// The results JSON (DESIGN.md "garrt-plan-results" v1): scene, planner (the first), settings,
+/// runs and summary of the first planner, and "baselines": [{planner, runs, summary, goal_model}]
+/// for the others. Paths in degrees, final poses in metres and [w, x, y, z].
+nlohmann::json results_to_json(const ExperimentResult& result);
+/// The summary block of one planner's runs: counts, rates, and median/min/max/mean of each metric.
+nlohmann::json summarise_runs(const std::vector<RunResult>& runs);
+/// Writes results_to_json() atomically, 2-space indented. @throws IoError.
+void write_results(const std::filesystem::path& path, const ExperimentResult& result);
+
+}  // namespace garrt::planning

@@ -1,0 +1,88 @@
+#include "garrt/planning/goal_sampler.hpp"
+
+#include <utility>
+
+#include "garrt/error.hpp"
+
+namespace garrt::planning {
+
+double metres_per_unit(std::string_view unit) {
+  if (unit == "m") return 1.0;
+  if (unit == "cm") return 0.01;
+  if (unit == "mm") return 0.001;
+  throw InvalidArgument("unknown length unit '" + std::string(unit) + "' (expected m, cm or mm)");
+}
+
+Eigen::Isometry3d to_metres(const geometry::Pose& pose, double scale) {
+  Eigen::Isometry3d t = pose.to_isometry();
+  t.translation() *= scale;
+  return t;
+}
+
+geometry::Pose from_metres(const Eigen::Isometry3d& pose, double scale) {
+  geometry::Pose p = geometry::Pose::from_isometry(pose);
+  p.position /= scale;
+  return p;
+}
+
+Eigen::Isometry3d rolled_180(const Eigen::Isometry3d& object_T_tcp) {
+  Eigen::Isometry3d roll = Eigen::Isometry3d::Identity();
+  roll.linear() = Eigen::Vector3d(-1.0, -1.0, 1.0).asDiagonal();
+  return object_T_tcp * roll;
+}
+
+PoseSource density_pose_source(const density::Mixture& mixture, double sigma, double orientation_mass) {
+  check_arg(mixture.frame() == "object", "garrt::planning::density_pose_source",
+            "the density's frame must be \"object\" (TCP poses in the object frame), got \"", mixture.frame(), "\"");
+  const double scale = metres_per_unit(mixture.units());
+  struct Model {
+    density::Mixture mixture;
+    density::TruncatedSampler sampler;
+    Model(const density::Mixture& m, double s, double mass) : mixture(m), sampler(mixture, s, mass) {}
+  };
+  auto model = std::make_shared<const Model>(mixture, sigma, orientation_mass);
+  return [model, scale](stats::Engine& g) { return to_metres(model->sampler.sample(g).pose, scale); };
+}
+
+PoseSource fixed_pose_source(const Eigen::Isometry3d& object_T_tcp) {
+  return [object_T_tcp](stats::Engine&) { return object_T_tcp; };
+}
+
+GoalSampler::GoalSampler(PlanningContext& context, PoseSource source, const GoalSamplerOptions& options)
+    : context_(&context), source_(std::move(source)), options_(options) {
+  check_arg(static_cast<bool>(source_), "garrt::planning::GoalSampler", "the pose source is empty");
+}
+
+std::size_t GoalSampler::configurations_of(const Eigen::Isometry3d& object_T_tcp, std::vector<robot::Joints6>& out,
+                                           bool* had_ik) {
+  std::size_t added = 0;
+  bool any_ik = false;
+  const int variants = options_.try_roll_180 ? 2 : 1;
+  for (int v = 0; v < variants; ++v) {
+    const Eigen::Isometry3d pose = v == 0 ? object_T_tcp : rolled_180(object_T_tcp);
+    if (context_->solve_ik(pose, ik_) == 0) continue;
+    any_ik = true;
+    for (const auto& q : ik_) {
+      if (context_->is_valid(q)) {
+        out.push_back(q);
+        ++added;
+      }
+    }
+  }
+  if (had_ik) *had_ik = any_ik;
+  return added;
+}
+
+std::size_t GoalSampler::draw(stats::Engine& g, std::vector<robot::Joints6>& out, Eigen::Isometry3d* object_T_tcp) {
+  const Eigen::Isometry3d pose = source_(g);
+  if (object_T_tcp) *object_T_tcp = pose;
+  ++counts_.drawn;
+  bool had_ik = false;
+  const std::size_t added = configurations_of(pose, out, &had_ik);
+  counts_.ik_solved += had_ik ? 1 : 0;
+  counts_.valid += added > 0 ? 1 : 0;
+  counts_.configurations += added;
+  return added;
+}
+
+}  // namespace garrt::planning

@@ -1,0 +1,221 @@
+#include "garrt/planning/planning_context.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ompl/base/DiscreteMotionValidator.h>
+
+#include "garrt/error.hpp"
+#include "garrt/stats/random.hpp"
+
+namespace garrt::planning {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+robot::OpwKinematics make_kinematics(const scene::Scene& scene) {
+  check_arg(scene.robot.dof() == 6, "garrt::planning::PlanningContext", "the robot must have 6 joints, it has ",
+            scene.robot.dof());
+  auto opw = robot::OpwKinematics::from_model(scene.robot);
+  if (!opw) {
+    throw InvalidArgument("garrt::planning::PlanningContext: " + scene.source.string() +
+                          ": the robot has no analytic (OPW) inverse kinematics: " +
+                          robot::OpwKinematics::why_not_opw(scene.robot));
+  }
+  return *opw;
+}
+
+// Validity = within the bounds and not in collision, through the context (which counts the checks).
+class ContextValidityChecker : public ompl::base::StateValidityChecker {
+ public:
+  ContextValidityChecker(const ompl::base::SpaceInformationPtr& si, PlanningContext* context)
+      : ompl::base::StateValidityChecker(si), context_(context) {}
+  bool isValid(const ompl::base::State* state) const override {
+    return context_->is_valid(PlanningContext::from_state(state));
+  }
+
+ private:
+  PlanningContext* context_;
+};
+
+// Lever arm of each active joint: the largest distance from its axis to any collision shape moved
+// by it (shape centre distance + bounding radius), over spread configurations, plus 5 %.
+std::array<double, 6> compute_lever_arms(const robot::RobotModel& model, const robot::Joints6& lo,
+                                         const robot::Joints6& hi) {
+  std::array<double, 6> arms{};
+  stats::Engine g = stats::make_engine(0x1e7e7a53ULL, 0);
+  std::vector<Eigen::Isometry3d> base_T_link, base_T_joint;
+  std::vector<Eigen::Vector3d> axes;
+  const auto& links = model.links();
+  for (int sample = 0; sample < 256; ++sample) {
+    robot::Joints6 q;
+    for (int i = 0; i < 6; ++i) q[i] = sample == 0 ? 0.0 : stats::uniform(g, lo[i], hi[i]);
+    model.forward_kinematics(q, base_T_link);
+    model.joint_frames(q, base_T_joint, axes);
+    for (std::size_t i = 0; i < 6; ++i) {
+      const Eigen::Vector3d p0 = base_T_joint[i].translation();
+      const Eigen::Vector3d a = axes[i].normalized();
+      const int child = model.active_joint(i).child_link;
+      for (std::size_t j = 0; j < links.size(); ++j) {
+        const int lj = static_cast<int>(j);
+        if (lj != child && !model.is_ancestor(child, lj)) continue;
+        for (const auto& shape : links[j].collision) {
+          const Eigen::Vector3d c = base_T_link[j] * shape.pose.translation() - p0;
+          const double d = (c - a * a.dot(c)).norm() + scene::bounding_radius(shape.geometry);
+          arms[i] = std::max(arms[i], d);
+        }
+      }
+    }
+  }
+  for (double& r : arms) r *= 1.05;
+  return arms;
+}
+
+// Checks a motion at states no more than `step` metres of robot displacement apart (file comment
+// of planning_context.hpp); the end state first, like OMPL's DiscreteMotionValidator.
+class WorkspaceMotionValidator : public ompl::base::MotionValidator {
+ public:
+  WorkspaceMotionValidator(const ompl::base::SpaceInformationPtr& si, const PlanningContext* context)
+      : ompl::base::MotionValidator(si), context_(context), scratch_(si->allocState()) {}
+  ~WorkspaceMotionValidator() override { si_->freeState(scratch_); }
+  WorkspaceMotionValidator(const WorkspaceMotionValidator&) = delete;
+  WorkspaceMotionValidator& operator=(const WorkspaceMotionValidator&) = delete;
+
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override {
+    if (!si_->isValid(s2)) {
+      ++invalid_;
+      return false;
+    }
+    const robot::Joints6 a = PlanningContext::from_state(s1), b = PlanningContext::from_state(s2);
+    const std::size_t n = context_->motion_segments(a, b);
+    for (std::size_t k = 1; k < n; ++k) {
+      PlanningContext::to_state(a + (b - a) * (static_cast<double>(k) / static_cast<double>(n)), scratch_);
+      if (!si_->isValid(scratch_)) {
+        ++invalid_;
+        return false;
+      }
+    }
+    ++valid_;
+    return true;
+  }
+
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& last_valid) const override {
+    const robot::Joints6 a = PlanningContext::from_state(s1), b = PlanningContext::from_state(s2);
+    const std::size_t n = context_->motion_segments(a, b);
+    for (std::size_t k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / static_cast<double>(n);
+      PlanningContext::to_state(a + (b - a) * t, scratch_);
+      if (!si_->isValid(scratch_)) {
+        const double t_ok = static_cast<double>(k - 1) / static_cast<double>(n);
+        if (last_valid.first != nullptr) PlanningContext::to_state(a + (b - a) * t_ok, last_valid.first);
+        last_valid.second = t_ok;
+        ++invalid_;
+        return false;
+      }
+    }
+    ++valid_;
+    return true;
+  }
+
+ private:
+  const PlanningContext* context_;
+  ompl::base::State* scratch_;
+};
+
+}  // namespace
+
+std::size_t PlanningContext::motion_segments(const robot::Joints6& a, const robot::Joints6& b) const {
+  double d = 0.0;
+  for (int i = 0; i < 6; ++i) d += lever_arms_[static_cast<std::size_t>(i)] * std::fabs(b[i] - a[i]);
+  if (!(options_.motion_step > 0.0)) return 1;
+  const double n = std::ceil(d / options_.motion_step);
+  return n >= 1.0 ? static_cast<std::size_t>(n) : 1;
+}
+
+PlanningContext::PlanningContext(const scene::Scene& scene, const ContextOptions& options)
+    : scene_(&scene), options_(options), kinematics_(make_kinematics(scene)) {
+  check_arg(scene.object.has_value(), "garrt::planning::PlanningContext", scene.source.string(),
+            ": the scene has no object to grasp");
+  check_arg(std::isfinite(options.motion_step), "garrt::planning::PlanningContext", "motion_step must be finite");
+  check_arg(std::isfinite(options.resolution_deg) && options.resolution_deg > 0.0,
+            "garrt::planning::PlanningContext", "resolution_deg must be > 0, got ", options.resolution_deg);
+  check_arg(std::isfinite(options.padding) && options.padding >= 0.0, "garrt::planning::PlanningContext",
+            "padding must be >= 0, got ", options.padding);
+  exact_world_ = std::make_unique<scene::CollisionWorld>(scene);
+  if (options.padding > 0.0) {
+    scene::Scene padded = scene;
+    padded.collision.padding += options.padding;
+    world_ = std::make_unique<scene::CollisionWorld>(padded);
+  } else {
+    world_ = std::make_unique<scene::CollisionWorld>(scene);
+  }
+  base_T_object_ = scene.world_T_base.inverse() * scene.object->world_T_object;
+  object_T_base_ = base_T_object_.inverse();
+  const Eigen::VectorXd lo = scene.robot.lower_limits(), hi = scene.robot.upper_limits();
+  lower_ = lo;
+  upper_ = hi;
+
+  auto space = std::make_shared<ompl::base::RealVectorStateSpace>(6);
+  ompl::base::RealVectorBounds bounds(6);
+  for (int i = 0; i < 6; ++i) {
+    bounds.setLow(static_cast<unsigned>(i), lower_[i]);
+    bounds.setHigh(static_cast<unsigned>(i), upper_[i]);
+  }
+  space->setBounds(bounds);
+  si_ = std::make_shared<ompl::base::SpaceInformation>(space);
+  si_->setStateValidityChecker(std::make_shared<ContextValidityChecker>(si_, this));
+  lever_arms_ = compute_lever_arms(scene.robot, lower_, upper_);
+  if (options.motion_step > 0.0) {
+    si_->setMotionValidator(std::make_shared<WorkspaceMotionValidator>(si_, this));
+  } else {
+    si_->setMotionValidator(std::make_shared<ompl::base::DiscreteMotionValidator>(si_));
+  }
+  si_->setStateValidityCheckingResolution(options.resolution_deg * kPi / 180.0 / space->getMaximumExtent());
+  si_->setup();
+}
+
+PlanningContext::~PlanningContext() = default;
+
+bool PlanningContext::is_valid(const robot::Joints6& q) {
+  for (int i = 0; i < 6; ++i) {
+    if (!(q[i] >= lower_[i] && q[i] <= upper_[i])) return false;
+  }
+  return !world_->in_collision(q);
+}
+
+bool PlanningContext::is_valid_exact(const robot::Joints6& q) {
+  for (int i = 0; i < 6; ++i) {
+    if (!(q[i] >= lower_[i] && q[i] <= upper_[i])) return false;
+  }
+  return !exact_world_->in_collision(q);
+}
+
+std::size_t PlanningContext::solve_ik(const Eigen::Isometry3d& object_T_tcp, robot::IkSolutions& out) const {
+  robot::IkSolutions raw;
+  kinematics_.solve(base_T_object_ * object_T_tcp, raw);
+  out.clear();
+  for (const auto& q : raw) {
+    // OPW accepts solutions 1e-12 rad outside the limits; OMPL's bounds are exact.
+    out.push_back(q.cwiseMax(lower_).cwiseMin(upper_));
+  }
+  return out.size();
+}
+
+Eigen::Isometry3d PlanningContext::object_T_tcp(const robot::Joints6& q) const {
+  return object_T_base_ * kinematics_.forward(q);
+}
+
+void PlanningContext::to_state(const robot::Joints6& q, ompl::base::State* state) {
+  auto* s = state->as<ompl::base::RealVectorStateSpace::StateType>();
+  for (int i = 0; i < 6; ++i) s->values[i] = q[i];
+}
+
+robot::Joints6 PlanningContext::from_state(const ompl::base::State* state) {
+  const auto* s = state->as<ompl::base::RealVectorStateSpace::StateType>();
+  robot::Joints6 q;
+  for (int i = 0; i < 6; ++i) q[i] = s->values[i];
+  return q;
+}
+
+}  // namespace garrt::planning

@@ -1,0 +1,128 @@
+// garrt-graspmap as a user runs it: a small map, its header and columns, determinism across
+// thread counts, grading a user's poses, and exit status 2 on bad input.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "garrt/io/pose_csv.hpp"
+#include "tool_test_util.hpp"
+
+namespace garrt::grasp {
+namespace {
+
+class GarrtGraspmap : public garrt::testing::ToolTest {
+ protected:
+  std::string exe() const { return GARRT_GRASPMAP_EXE; }
+  static std::string gripper() { return std::string(" --gripper ") + GARRT_DATA_DIR "/robots/up6/gripper.yaml"; }
+  static std::string inputs() { return std::string("--object ") + GARRT_DATA_DIR "/objects/mug/mug.yaml" + gripper(); }
+  static std::string small() { return " --approaches 60 --rolls 3 --standoffs 0 --targets 1,1,1 --seed 5"; }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+};
+
+TEST_F(GarrtGraspmap, WritesAGradedMapWithHeaderAndSummary) {
+  const auto r = run_tool(exe(), inputs() + small() + " --threads 1 -o " + path("map.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("quality>=0.7"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("handle"), std::string::npos);
+  const std::string text = slurp(dir_ / "map.csv");
+  EXPECT_EQ(text.rfind("# Graspability map", 0), 0u);
+  EXPECT_NE(text.find("# units: cm"), std::string::npos);
+  EXPECT_NE(text.find("made by: garrt-graspmap"), std::string::npos);
+  EXPECT_NE(text.find("\nx,y,z,qw,qx,qy,qz,quality,type\n"), std::string::npos);
+  const io::PoseTable table = io::read_pose_csv(dir_ / "map.csv");
+  ASSERT_GT(table.size(), 10u);
+  ASSERT_TRUE(table.has_quality());
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const std::string& type = table.extra_values[i][0];
+    EXPECT_EQ(table.quality[i] == 0.0, type == "none") << i;
+    // Positions in cm: every TCP is within 30 cm of the mug.
+    EXPECT_LT(table.poses[i].position.norm(), 30.0);
+  }
+}
+
+TEST_F(GarrtGraspmap, OutputDoesNotDependOnThreads) {
+  ASSERT_EQ(run_tool(exe(), inputs() + small() + " --threads 1 -q -o " + path("a.csv")).code, 0);
+  ASSERT_EQ(run_tool(exe(), inputs() + small() + " --threads 3 -q -o " + path("b.csv")).code, 0);
+  const std::string a = slurp(dir_ / "a.csv"), b = slurp(dir_ / "b.csv");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "the files differ";
+}
+
+TEST_F(GarrtGraspmap, GradesGivenPosesAndReplacesTheirGrades) {
+  // The handle grasp and a pose 30 cm away, in cm, with a stale quality and a label column.
+  const std::string poses = write("poses.csv",
+                                  "x,y,z,qw,qx,qy,qz,quality,label\n"
+                                  "6.9,0,5,0.70710678118654752,0,-0.70710678118654752,0,0.1,handle\n"
+                                  "-30,0,5,0.70710678118654752,0,-0.70710678118654752,0,0.9,far\n");
+  const auto r = run_tool(exe(), inputs() + " --grade " + poses + " -o " + path("graded.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::PoseTable t = io::read_pose_csv(dir_ / "graded.csv");
+  ASSERT_EQ(t.size(), 2u);
+  ASSERT_EQ(t.extra_names, (std::vector<std::string>{"label", "type"}));
+  EXPECT_EQ(t.extra_values[0][0], "handle");
+  EXPECT_EQ(t.extra_values[1][1], "none");
+  EXPECT_EQ(t.quality[1], 0.0);
+  EXPECT_EQ(t.extra_values[0][1], "handle");
+  EXPECT_GE(t.quality[0], 0.7);
+}
+
+TEST_F(GarrtGraspmap, DemonstrationsAroundCanonicalGraspsCarryTheirNames) {
+  const std::string canonical = write("canonical.csv",
+                                      "# two canonical grasps\nname,x,y,z,qw,qx,qy,qz\n"
+                                      "handle,6.9,0,5,0.70710678118654752,0,-0.70710678118654752,0\n"
+                                      "far,-30,0,5,1,0,0,0\n");
+  const auto r = run_tool(exe(), inputs() + " --around " + canonical + " --per-pose 20 --jitter 0.3,3 --seed 4 -o " +
+                                     path("demo.csv") + " --threads 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::PoseTable t = io::read_pose_csv(dir_ / "demo.csv");
+  ASSERT_EQ(t.size(), 40u);
+  ASSERT_EQ(t.extra_names, (std::vector<std::string>{"name", "type"}));
+  std::size_t good_handle = 0;
+  for (std::size_t i = 0; i < 40; ++i) {
+    EXPECT_EQ(t.extra_values[i][0], i < 20 ? "handle" : "far");
+    if (i < 20) {
+      good_handle += t.quality[i] >= 0.7;
+      EXPECT_LT((t.poses[i].position - Eigen::Vector3d(6.9, 0, 5)).norm(), 0.3 * 6.0);
+    } else {
+      EXPECT_EQ(t.quality[i], 0.0);
+    }
+  }
+  EXPECT_GE(good_handle, 10u);
+  EXPECT_EQ(slurp(dir_ / "demo.csv").find("--threads"), std::string::npos);
+  // The same with 3 threads, byte for byte; --around and --grade exclude each other; a bad --jitter.
+  ASSERT_EQ(run_tool(exe(), inputs() + " --around " + canonical + " --per-pose 20 --jitter 0.3,3 --seed 4 -q -o " +
+                                path("demo3.csv") + " --threads 3").code, 0);
+  EXPECT_TRUE(slurp(dir_ / "demo.csv") == slurp(dir_ / "demo3.csv"));
+  EXPECT_EQ(run_tool(exe(), inputs() + " --around " + canonical + " --grade " + canonical + " -o " + path("x.csv")).code, 2);
+  const auto bad = run_tool(exe(), inputs() + " --around " + canonical + " --jitter -1,3 -o " + path("x.csv"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--jitter"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "x.csv"));
+}
+
+TEST_F(GarrtGraspmap, BadInputExitsTwoAndNamesTheProblem) {
+  auto r = run_tool(exe(), gripper() + " --object " + path("missing.yaml") + " -o " + path("m.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing.yaml"), std::string::npos) << r.err;
+  r = run_tool(exe(), inputs() + " --elevation 60,10 -o " + path("m.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("elevation"), std::string::npos) << r.err;
+  r = run_tool(exe(), inputs() + " --rolls 0 -o " + path("m.csv"));
+  EXPECT_EQ(r.code, 2);
+  r = run_tool(exe(), inputs() + " --targets 1,2 -o " + path("m.csv"));
+  EXPECT_EQ(r.code, 2);
+  const std::string bad = write("bad.csv", "x,y,z,qw,qx,qy,qz\n1,2,3,abc,0,0,0\n");
+  r = run_tool(exe(), inputs() + " --grade " + bad + " -o " + path("g.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.csv:2"), std::string::npos) << r.err;
+  r = run_tool(exe(), inputs());  // no -o
+  EXPECT_EQ(r.code, 2);
+  // No output file was left behind by any failed run.
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "m.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "g.csv"));
+}
+
+}  // namespace
+}  // namespace garrt::grasp

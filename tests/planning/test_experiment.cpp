@@ -1,0 +1,269 @@
+#include "garrt/planning/experiment.hpp"
+
+#include <gtest/gtest.h>
+#include <ompl/util/Console.h>
+
+#include <filesystem>
+
+#include "garrt/error.hpp"
+#include "garrt/io/atomic_file.hpp"
+#include "planning_test_util.hpp"
+
+namespace garrt::planning {
+namespace {
+
+ExperimentInputs handle_inputs() {
+  ExperimentInputs in;
+  in.density = density::DensityDocument{testing::handle_density(), {{"object", "mug"}}};
+  in.density_source = "handle.json";
+  in.map = testing::test_map();
+  in.map_source = "test_map.csv";
+  return in;
+}
+
+ExperimentOptions small_options(int threads) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ExperimentOptions o;
+  o.planners = {PlannerKind::kGaRrt, PlannerKind::kRrtConnectDensity, PlannerKind::kRrtConnectBest};
+  o.runs = 4;
+  o.seed = 5;
+  o.threads = threads;
+  return o;
+}
+
+TEST(PlannerKind, NamesRoundTrip) {
+  for (PlannerKind k : {PlannerKind::kGaRrt, PlannerKind::kRrtConnectBest, PlannerKind::kGrRrt,
+                        PlannerKind::kRrtConnectDensity}) {
+    EXPECT_EQ(planner_kind_from_string(to_string(k)), k);
+  }
+  EXPECT_THROW(planner_kind_from_string("rrt*"), InvalidArgument);
+}
+
+TEST(Experiment, OpenSceneAllPlannersSucceedAndGradesComeFromTheMap) {
+  const auto scene = testing::load_test_scene("env1");
+  const auto r = run_experiment(scene, handle_inputs(), small_options(1));
+  ASSERT_EQ(r.planners.size(), 3u);
+  EXPECT_EQ(r.grasp_success_by, "map");
+  for (const auto& pr : r.planners) {
+    ASSERT_EQ(pr.runs.size(), 4u);
+    for (const auto& run : pr.runs) {
+      SCOPED_TRACE(std::string(to_string(pr.planner)) + " run " + std::to_string(run.run));
+      ASSERT_TRUE(run.success());
+      EXPECT_TRUE(run.path_valid_fine);
+      EXPECT_EQ(run.path.front(), scene.start);
+      ASSERT_TRUE(run.grade_map.has_value());
+      EXPECT_EQ(*run.grade_map, 0.9);  // the nearest map entry is a handle grasp
+      EXPECT_TRUE(run.grasp_success);
+      ASSERT_TRUE(run.grade_measure.has_value());
+      EXPECT_GE(*run.grade_measure, 0.0);
+      EXPECT_LE(*run.grade_measure, 1.0);
+      EXPECT_GT(run.collision_checks, 0u);
+      EXPECT_GE(run.iterations, pr.planner == PlannerKind::kRrtConnectBest ? 0u : 1u);
+      EXPECT_NEAR(run.metrics.nd_e, path_metrics(run.path).nd_e, 0.0);
+      EXPECT_GE(run.raw_vertices, run.path.size());
+    }
+  }
+  // The single best grasp: every run ends at the first 0.9 row of the map (or its roll).
+  const auto& best = r.planners[2];
+  const Eigen::Isometry3d row0 = to_metres(testing::test_map().poses[0], 0.01);
+  for (const auto& run : best.runs) {
+    const Eigen::Isometry3d& t = *run.object_T_tcp;
+    const double e = std::min((t.matrix() - row0.matrix()).norm(), (t.matrix() - rolled_180(row0).matrix()).norm());
+    EXPECT_LT(e, 1e-9);
+  }
+  EXPECT_EQ(best.goal_model["best_grasp"]["map_row"].get<int>(), 0);
+}
+
+TEST(Experiment, GrRrtGoalsComeFromTheMapsSuccessfulGrasps) {
+  const auto scene = testing::load_test_scene("env1");
+  ExperimentOptions o = small_options(1);
+  o.planners = {PlannerKind::kGrRrt};
+  o.gr_rrt_max_components = 2;
+  const auto r = run_experiment(scene, handle_inputs(), o);
+  ASSERT_EQ(r.planners.size(), 1u);
+  EXPECT_EQ(r.planners[0].goal_model["fitted_rows"].get<int>(), 9);  // the 0.9 rows of the test map
+  for (const auto& run : r.planners[0].runs) {
+    ASSERT_TRUE(run.success());
+    EXPECT_EQ(*run.grade_map, 0.9);
+    EXPECT_TRUE(run.path_valid_fine);
+  }
+}
+
+TEST(Experiment, GoalFilterByMapGradeRedrawsBadGoals) {
+  // Half the density's mass is on a pose the map grades 0 (the top of the mug, approached from
+  // above); with the filter every run ends at a handle grasp.
+  const auto scene = testing::load_test_scene("env1");
+  ExperimentInputs in = handle_inputs();
+  const geometry::Quaternion down(0.0, 1.0, 0.0, 0.0);  // approach −z
+  in.density->mixture = density::Mixture(
+      {testing::handle_density().component(0),
+       density::Component(1.0, Eigen::Vector3d(0.0, 0.0, 20.0), Eigen::Matrix3d::Identity() * 0.04, down, 200.0)});
+  ExperimentOptions o = small_options(1);
+  o.planners = {PlannerKind::kGaRrt};
+  o.runs = 6;
+  const auto plain = run_experiment(scene, in, o);
+  o.goal_min_map_grade = 0.7;
+  const auto filtered = run_experiment(scene, in, o);
+  std::size_t plain_good = 0;
+  for (const auto& run : plain.planners[0].runs) plain_good += run.grasp_success ? 1 : 0;
+  EXPECT_LT(plain_good, 6u);  // without the filter some runs end above the mug (P = 1 − 2^−6 per seed set)
+  for (const auto& run : filtered.planners[0].runs) {
+    ASSERT_TRUE(run.success());
+    EXPECT_TRUE(run.grasp_success);
+  }
+  ExperimentInputs no_map = in;
+  no_map.map.reset();
+  EXPECT_THROW(run_experiment(scene, no_map, o), InvalidArgument);
+}
+
+TEST(Experiment, ResultsDoNotDependOnTheThreadCount) {
+  const auto scene = testing::load_test_scene("env4");
+  const auto a = run_experiment(scene, handle_inputs(), small_options(1));
+  const auto b = run_experiment(scene, handle_inputs(), small_options(2));
+  ASSERT_EQ(a.planners.size(), b.planners.size());
+  for (std::size_t p = 0; p < a.planners.size(); ++p) {
+    for (std::size_t r = 0; r < a.planners[p].runs.size(); ++r) {
+      const auto& x = a.planners[p].runs[r];
+      const auto& y = b.planners[p].runs[r];
+      EXPECT_EQ(x.seed, y.seed);
+      EXPECT_EQ(x.status, y.status);
+      EXPECT_EQ(x.iterations, y.iterations);
+      EXPECT_EQ(x.collision_checks, y.collision_checks);
+      ASSERT_EQ(x.path.size(), y.path.size());
+      for (std::size_t i = 0; i < x.path.size(); ++i) EXPECT_EQ(x.path[i], y.path[i]);
+    }
+  }
+  // Runs use distinct seeds.
+  EXPECT_NE(a.planners[0].runs[0].seed, a.planners[0].runs[1].seed);
+}
+
+TEST(Experiment, EnclosedObjectGivesNoGoalRuns) {
+  const auto scene = testing::load_test_scene("env1", testing::kCage);
+  ExperimentOptions o = small_options(1);
+  o.planners = {PlannerKind::kGaRrt, PlannerKind::kRrtConnectBest};
+  o.runs = 2;
+  o.max_iterations = 200;
+  const auto r = run_experiment(scene, handle_inputs(), o);
+  for (const auto& pr : r.planners) {
+    for (const auto& run : pr.runs) {
+      EXPECT_EQ(run.status, PlanStatus::kNoGoal);
+      EXPECT_FALSE(run.grasp_success);
+      EXPECT_TRUE(run.path.empty());
+    }
+  }
+  EXPECT_EQ(r.planners[0].runs[0].iterations, 200u);
+  const auto s = summarise_runs(r.planners[0].runs);
+  EXPECT_EQ(s["success_rate"].get<double>(), 0.0);
+  EXPECT_EQ(s["status"]["no_goal"].get<int>(), 2);
+  EXPECT_TRUE(s["nd_e"].is_null());
+}
+
+TEST(Experiment, UnreachableObjectIsBadInput) {
+  std::string text = testing::scene_text("env1");
+  const std::string from = "xyz: [0.85, 0.0, 0.40], rpy: [0, 0, 90]";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "xyz: [3.0, 0.0, 0.40], rpy: [0, 0, 90]");
+  const auto scene = scene::parse_scene(text, std::string(GARRT_DATA_DIR) + "/scenes/far.yaml");
+  ExperimentOptions o = small_options(1);
+  o.reachability_draws = 50;
+  try {
+    run_experiment(scene, handle_inputs(), o);
+    FAIL() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("object unreachable"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Experiment, MissingInputsAndBadOptions) {
+  const auto scene = testing::load_test_scene("env1");
+  ExperimentInputs none;
+  EXPECT_THROW(run_experiment(scene, none, small_options(1)), InvalidArgument);
+  ExperimentOptions o = small_options(1);
+  o.runs = 0;
+  EXPECT_THROW(run_experiment(scene, handle_inputs(), o), InvalidArgument);
+  o = small_options(1);
+  o.p_sample = -0.1;
+  EXPECT_THROW(run_experiment(scene, handle_inputs(), o), InvalidArgument);
+}
+
+TEST(Experiment, DensityMustFitTheScene) {
+  const auto scene = testing::load_test_scene("env1");
+  const density::Component c(1.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), testing::handle_quaternion(), 5.0);
+  const density::DensityDocument world{density::Mixture({c}, density::OrientationModel::kAntipodalVmf, "cm", "world")};
+  EXPECT_THROW(check_density_for_scene(world, scene, "d.json"), ParseError);
+  const density::DensityDocument feet{density::Mixture({c}, density::OrientationModel::kAntipodalVmf, "ft", "object")};
+  EXPECT_THROW(check_density_for_scene(feet, scene, "d.json"), ParseError);
+  const density::DensityDocument cup{density::Mixture({c}), {{"object", "cup"}}};
+  try {
+    check_density_for_scene(cup, scene, "d.json");
+    FAIL();
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("'cup'"), std::string::npos);
+  }
+  EXPECT_NO_THROW(check_density_for_scene(density::DensityDocument{density::Mixture({c}), {{"object", "mug"}}}, scene, "d.json"));
+  EXPECT_NO_THROW(check_density_for_scene(density::DensityDocument{density::Mixture({c})}, scene, "d.json"));
+}
+
+TEST(Experiment, ResultsJsonFollowsTheFormat) {
+  const auto scene = testing::load_test_scene("env1");
+  ExperimentOptions o = small_options(1);
+  o.runs = 2;
+  const auto r = run_experiment(scene, handle_inputs(), o);
+  const auto j = results_to_json(r);
+  EXPECT_EQ(j["format"], "garrt-plan-results");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["planner"], "ga-rrt");
+  EXPECT_EQ(j["settings"]["p_sample"].get<double>(), 0.15);
+  EXPECT_EQ(j["settings"]["max_iterations"].get<int>(), 20000);
+  ASSERT_EQ(j["runs"].size(), 2u);
+  for (const char* key : {"seed", "status", "success", "time_s", "iterations", "collision_checks", "goal_draws", "path",
+                          "length_deg", "nd_e", "nd_cb", "line_of_sight", "final_pose", "grade_map", "grade_measure",
+                          "grasp_success"}) {
+    EXPECT_TRUE(j["runs"][0].contains(key)) << key;
+  }
+  const auto& run = j["runs"][0];
+  EXPECT_EQ(run["status"], "exact_solution");
+  for (const char* key : {"drawn", "ik_solved", "valid"}) EXPECT_TRUE(run["goal_draws"].contains(key)) << key;
+  // Paths in degrees: the start is [0, 0, 0, 0, -90, 0].
+  EXPECT_NEAR(run["path"][0][4].get<double>(), -90.0, 1e-9);
+  EXPECT_EQ(run["final_pose"]["orientation"].size(), 4u);
+  EXPECT_GE(run["final_pose"]["orientation"][0].get<double>(), 0.0);  // w ≥ 0
+  EXPECT_EQ(j["summary"]["success_rate"].get<double>(), 1.0);
+  EXPECT_EQ(j["summary"]["grasp_success_rate"].get<double>(), 1.0);
+  EXPECT_TRUE(j["summary"]["time_s"].contains("median"));
+  ASSERT_EQ(j["baselines"].size(), 2u);
+  EXPECT_EQ(j["baselines"][0]["planner"], "rrtconnect-density");
+  EXPECT_EQ(j["baselines"][1]["planner"], "rrtconnect-best");
+  EXPECT_EQ(j["baselines"][1]["runs"].size(), 2u);
+
+  const auto path = std::filesystem::temp_directory_path() / "garrt_test_results.json";
+  write_results(path, r);
+  EXPECT_EQ(nlohmann::json::parse(io::read_text_file(path))["runs"].size(), 2u);
+  std::filesystem::remove(path);
+}
+
+TEST(Summary, MediansAndRates) {
+  std::vector<RunResult> runs(3);
+  runs[0].status = PlanStatus::kExactSolution;
+  runs[0].time_s = 1.0;
+  runs[0].grasp_success = true;
+  runs[0].metrics.line_of_sight = true;
+  runs[1].status = PlanStatus::kExactSolution;
+  runs[1].time_s = 3.0;
+  runs[1].metrics.nd_e = 0.5;
+  runs[2].status = PlanStatus::kTimeout;
+  runs[2].time_s = 10.0;
+  const auto s = summarise_runs(runs);
+  EXPECT_EQ(s["solved"].get<int>(), 2);
+  EXPECT_NEAR(s["success_rate"].get<double>(), 2.0 / 3.0, 1e-15);
+  EXPECT_NEAR(s["grasp_success_rate"].get<double>(), 1.0 / 3.0, 1e-15);
+  EXPECT_NEAR(s["line_of_sight_rate"].get<double>(), 0.5, 1e-15);
+  EXPECT_EQ(s["time_s"]["median"].get<double>(), 3.0);
+  EXPECT_EQ(s["time_s"]["max"].get<double>(), 10.0);
+  EXPECT_EQ(s["nd_e"]["median"].get<double>(), 0.25);  // over solved runs: 0 and 0.5
+  EXPECT_EQ(s["nd_e_not_line_of_sight"]["n"].get<int>(), 1);
+  EXPECT_EQ(s["status"]["timeout"].get<int>(), 1);
+}
+
+}  // namespace
+}  // namespace garrt::planning

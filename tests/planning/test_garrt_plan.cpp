@@ -1,0 +1,117 @@
+// garrt-plan as a user runs it: exit codes, messages, outputs, reproducibility across processes.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "garrt/density/density_json.hpp"
+#include "planning_test_util.hpp"
+#include "tool_test_util.hpp"
+
+namespace garrt::planning {
+namespace {
+
+class GarrtPlan : public garrt::testing::ToolTest {
+ protected:
+  std::string density(const std::string& name, const density::Mixture& m, const nlohmann::json& fit = {{"object", "mug"}}) {
+    return write(name, density::to_json(m, fit).dump());
+  }
+  std::string scene(const std::string& name, const std::string& text) {
+    // Paths in the shipped scenes are relative to data/scenes.
+    std::string t = text;
+    for (std::size_t p = 0; (p = t.find("../", p)) != std::string::npos;) {
+      t.replace(p, 3, std::string(GARRT_DATA_DIR) + "/");
+    }
+    return write(name, t);
+  }
+  std::string env1() { return std::string(GARRT_DATA_DIR) + "/scenes/env1.yaml"; }
+  nlohmann::json json(const std::string& file) { return nlohmann::json::parse(slurp(dir_ / file)); }
+};
+
+TEST_F(GarrtPlan, PlansAndWritesResultsAndBenchmarkLog) {
+  const std::string d = density("d.json", planning::testing::handle_density());
+  const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --density " + d + " --runs 3 --seed 4 -o " + (dir_ / "r.json").string() +
+                                              " --benchmark-log " + (dir_ / "r.log").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json("r.json");
+  EXPECT_EQ(j["format"], "garrt-plan-results");
+  EXPECT_EQ(j["runs"].size(), 3u);
+  EXPECT_EQ(j["settings"]["seed"].get<int>(), 4);
+  EXPECT_EQ(j["summary"]["success_rate"].get<double>(), 1.0);
+  EXPECT_TRUE(j["runs"][0]["line_of_sight"].get<bool>());
+  EXPECT_EQ(slurp(dir_ / "r.log").rfind("OMPL version", 0), 0u);
+  EXPECT_NE(r.err.find("ga-rrt"), std::string::npos);
+}
+
+TEST_F(GarrtPlan, SameSeedSameResultAcrossProcesses) {
+  const std::string d = density("d.json", planning::testing::handle_density());
+  const std::string s4 = std::string(GARRT_DATA_DIR) + "/scenes/env4.yaml";
+  for (const char* out : {"a.json", "b.json"}) {
+    const auto r = run_tool(GARRT_PLAN_EXE, s4 + " --density " + d + " --runs 2 --seed 9 -q -o " + (dir_ / out).string());
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const auto a = json("a.json"), b = json("b.json");
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a["runs"][i]["path"], b["runs"][i]["path"]);  // the same doubles, printed the same
+    EXPECT_EQ(a["runs"][i]["iterations"], b["runs"][i]["iterations"]);
+    EXPECT_EQ(a["runs"][i]["final_pose"], b["runs"][i]["final_pose"]);
+  }
+}
+
+TEST_F(GarrtPlan, MissingDensityIsBadInput) {
+  const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --density " + (dir_ / "nope.json").string() + " -o " +
+                                              (dir_ / "r.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("nope.json"), std::string::npos) << r.err;
+  EXPECT_EQ(files_in_dir(), 0u);  // no results file
+}
+
+TEST_F(GarrtPlan, DensityInAnotherFrameOrUnitOrObjectIsBadInput) {
+  const auto m = planning::testing::handle_density();
+  const density::Mixture world(m.components(), m.orientation_model(), "cm", "world");
+  const density::Mixture feet(m.components(), m.orientation_model(), "ft", "object");
+  const struct {
+    std::string file, expect;
+  } cases[] = {{density("world.json", world), "frame"},
+               {density("feet.json", feet), "units"},
+               {density("cup.json", m, {{"object", "cup"}}), "'cup'"}};
+  for (const auto& c : cases) {
+    const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --density " + c.file + " -o " + (dir_ / "r.json").string());
+    EXPECT_EQ(r.code, 2) << c.file;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  }
+}
+
+TEST_F(GarrtPlan, UnreachableObjectIsBadInput) {
+  std::string text = planning::testing::scene_text("env1");
+  const std::string from = "xyz: [0.85, 0.0, 0.40]";
+  text.replace(text.find(from), from.size(), "xyz: [3.0, 0.0, 0.40]");
+  const std::string s = scene("far.yaml", text);
+  const std::string d = density("d.json", planning::testing::handle_density());
+  const auto r = run_tool(GARRT_PLAN_EXE, s + " --density " + d + " -o " + (dir_ / "r.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("object unreachable"), std::string::npos) << r.err;
+}
+
+TEST_F(GarrtPlan, EnclosedObjectFailsWithNoGoal) {
+  const std::string s = scene("caged.yaml", planning::testing::scene_text("env1", planning::testing::kCage));
+  const std::string d = density("d.json", planning::testing::handle_density());
+  const auto r = run_tool(GARRT_PLAN_EXE, s + " --density " + d + " --runs 2 --max-iterations 300 -o " +
+                                              (dir_ / "r.json").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto j = json("r.json");
+  EXPECT_EQ(j["runs"][0]["status"], "no_goal");
+  EXPECT_EQ(j["runs"][1]["iterations"].get<int>(), 300);
+  EXPECT_NE(r.err.find("no_goal"), std::string::npos);
+}
+
+TEST_F(GarrtPlan, BadUsage) {
+  EXPECT_EQ(run_tool(GARRT_PLAN_EXE, env1()).code, 2);  // no -o
+  EXPECT_EQ(run_tool(GARRT_PLAN_EXE, env1() + " --planner rrt-star -o x.json").code, 2);
+  EXPECT_EQ(run_tool(GARRT_PLAN_EXE, env1() + " --p-sample 2 -o x.json").code, 2);
+  EXPECT_EQ(run_tool(GARRT_PLAN_EXE, "--help").code, 0);
+}
+
+}  // namespace
+}  // namespace garrt::planning

@@ -1,0 +1,176 @@
+// garrt-graspmap — generate a graded graspability map for the mug and the gripper, or grade
+// given poses (docs/graspmap.md).
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "garrt/error.hpp"
+#include "garrt/grasp/graspmap.hpp"
+#include "garrt/io/atomic_file.hpp"
+#include "garrt/io/pose_csv.hpp"
+#include "tool_common.hpp"
+
+namespace {
+
+struct Options {
+  std::string object = "data/objects/mug/mug.yaml";
+  std::string gripper = "data/robots/up6/gripper.yaml";
+  std::string output;
+  std::string grade;
+  std::string around;
+  std::vector<double> jitter = {0.3, 3.0};
+  garrt::grasp::JitterOptions demo;
+  std::vector<double> elevation = {-45.0, 45.0};
+  std::vector<int> targets = {3, 6, 12};
+  garrt::grasp::GraspMapOptions map;
+  double friction = 0.5;
+  bool quiet = false;
+};
+
+void print_summary(std::ostream& os, const std::vector<garrt::grasp::GraspGrade>& grades) {
+  const auto summary = garrt::grasp::summarise_graspmap(grades, 0.7);
+  os << "garrt-graspmap: " << grades.size() << " grasps graded\n  type     count  quality>=0.7  mean quality\n";
+  for (const auto& s : summary) {
+    os << "  " << std::left << std::setw(7) << garrt::grasp::to_string(s.type) << std::right << std::setw(7) << s.count
+       << std::setw(14) << s.good << std::setw(14) << std::fixed << std::setprecision(3) << s.mean_quality << '\n';
+  }
+}
+
+// The command line without the output file, --threads and --quiet, so that the file is the same
+// byte for byte whatever the thread count and wherever it is written.
+std::string command_line(int argc, char** argv) {
+  std::string out = "garrt-graspmap";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-o" || a == "--output" || a == "--threads") {
+      ++i;
+      continue;
+    }
+    if (a.rfind("--output=", 0) == 0 || a.rfind("--threads=", 0) == 0 || a == "-q" || a == "--quiet") continue;
+    out += " " + a;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  CLI::App app{"Generate a graded graspability map (TCP poses in the object frame, cm) or grade given poses.",
+               "garrt-graspmap"};
+  app.add_option("--object", opt.object, "object model YAML (a garrt-object mug)")->capture_default_str();
+  app.add_option("--gripper", opt.gripper, "gripper YAML (garrt-gripper)")->capture_default_str();
+  app.add_option("-o,--output", opt.output, "output pose CSV with quality and type columns")->required();
+  auto* grade = app.add_option("--grade", opt.grade, "grade the poses of this pose CSV (cm, object frame) instead of generating");
+  app.add_option("--around", opt.around,
+                 "demonstrations: jittered copies of the canonical grasps in this pose CSV (cm, object frame; "
+                 "its other columns, e.g. name, are carried to every copy)")
+      ->excludes(grade);
+  app.add_option("--per-pose", opt.demo.per_pose, "with --around: candidates per canonical grasp (itself first)")
+      ->check(CLI::Range(1, 10000000))
+      ->capture_default_str();
+  app.add_option("--jitter", opt.jitter, "with --around: POS_CM,ANGLE_DEG standard deviations per axis")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
+  app.add_option("--approaches", opt.map.approaches, "body: Fibonacci directions over the whole sphere, before the elevation band")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--handle-approaches", opt.map.handle_approaches, "directions in the handle's cone")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--rim-approaches", opt.map.rim_approaches, "directions in the rim's cone")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--elevation", opt.elevation, "MIN,MAX elevation (deg) of the gripper's side, body and handle; 90 = from above")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
+  app.add_option("--rolls", opt.map.rolls, "rolls about the approach axis (see --roll-span)")
+      ->check(CLI::Range(1, 3600))
+      ->capture_default_str();
+  app.add_option("--roll-span", opt.map.roll_span_deg, "deg: 180 = rolls over [0, 180); less = evenly over [-span/2, span/2]")
+      ->check(CLI::Range(1e-9, 180.0))
+      ->capture_default_str();
+  app.add_option("--standoffs", opt.map.standoffs, "TCP back-offs along the approach axis, m (comma separated)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--targets", opt.targets, "BODY,HANDLE,RIM: targets on the body axis, handle, rim")
+      ->delimiter(',')
+      ->expected(3)
+      ->capture_default_str();
+  app.add_option("--handle-cone", opt.map.handle_cone_deg, "handle approaches within this angle (deg) of the arc normal")
+      ->capture_default_str();
+  app.add_option("--rim-cone", opt.map.rim_cone_deg, "rim approaches within this angle (deg) of straight down")
+      ->capture_default_str();
+  app.add_option("--friction", opt.friction, "friction coefficient at the pads")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--seed", opt.map.seed, "random seed (lattice rotation and roll offset per target)")->capture_default_str();
+  app.add_option("--threads", opt.map.threads, "grading threads (the output does not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  app.add_flag("-q,--quiet", opt.quiet, "print nothing but errors");
+  app.footer(
+      "Examples:\n"
+      "  garrt-graspmap -o graspmap.csv --seed 1\n"
+      "  garrt-graspmap --elevation -45,90 --approaches 120 --rolls 13 --roll-span 90 -o rich.csv\n"
+      "  garrt-graspmap --around data/objects/mug/canonical_grasps.csv --per-pose 300 --jitter 0.3,3 -o map.csv\n"
+      "  garrt-graspmap --grade poses.csv -o graded.csv\n"
+      "Prints the count, the count with quality >= 0.7 and the mean quality per grasp type.\n"
+      "Exit status: 0 success, 2 bad usage or bad input, 1 failure (e.g. the output cannot be written).");
+  opt.map.threads = garrt::tools::default_threads();
+  if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
+
+  return garrt::tools::run("garrt-graspmap", [&] {
+    const auto mug = garrt::tools::read_input([&] { return garrt::grasp::read_mug(opt.object); });
+    const auto gripper = garrt::tools::read_input([&] { return garrt::grasp::read_gripper(opt.gripper); });
+    garrt::grasp::QualityOptions qo;
+    qo.friction = opt.friction;
+    const garrt::grasp::GraspQuality quality(mug, gripper, qo);
+
+    garrt::io::PoseTable table;
+    std::vector<garrt::grasp::GraspGrade> grades;
+    std::ostringstream header;
+    header << "# " << (opt.grade.empty() ? "Graspability map" : "Graded poses") << ": TCP poses of the " << gripper.name()
+           << " gripper on the " << mug.name() << ", graded by garrt's analytic grasp-quality measure (docs/graspmap.md).\n"
+           << "# units: cm; frame: the TCP pose in the mug's object frame (x,y,z; quaternion qw,qx,qy,qz); "
+              "quality in [0, 1]; type none|handle|body|rim (none for quality 0).\n"
+           << "# friction " << opt.friction << "; made by: " << command_line(argc, argv) << " (output file and threads omitted)\n";
+    if (!opt.around.empty() && (opt.jitter[0] < 0.0 || opt.jitter[1] < 0.0 || !std::isfinite(opt.jitter[0]) ||
+                                !std::isfinite(opt.jitter[1]))) {
+      throw garrt::InvalidArgument("--jitter: standard deviations must be finite and >= 0");
+    }
+    if (opt.grade.empty() && opt.around.empty()) {
+      opt.map.elevation_min_deg = opt.elevation[0];
+      opt.map.elevation_max_deg = opt.elevation[1];
+      opt.map.body_heights = opt.targets[0];
+      opt.map.handle_points = opt.targets[1];
+      opt.map.rim_points = opt.targets[2];
+      const auto entries = garrt::grasp::generate_graspmap(quality, opt.map);
+      table = garrt::grasp::to_pose_table(entries);
+      for (const auto& e : entries) grades.push_back(e.grade);
+    } else {
+      if (!opt.around.empty()) {
+        const auto canonical = garrt::tools::read_input([&] { return garrt::io::read_pose_csv(opt.around); });
+        if (canonical.size() == 0) throw garrt::ParseError(opt.around + ": no canonical grasps");
+        opt.demo.position_sigma = opt.jitter[0];
+        opt.demo.angle_sigma_deg = opt.jitter[1];
+        opt.demo.seed = opt.map.seed;
+        table = garrt::grasp::jittered_table(canonical, opt.demo);
+      } else {
+        table = garrt::tools::read_input([&] { return garrt::io::read_pose_csv(opt.grade); });
+      }
+      grades = garrt::grasp::grade_poses_cm(quality, table.poses, opt.map.threads);
+      garrt::grasp::set_grades(table, grades);
+      table.lines.clear();
+    }
+    garrt::io::AtomicFile out(opt.output);
+    out.stream() << header.str();
+    garrt::io::write_pose_csv(out.stream(), table);
+    out.commit();
+    if (!opt.quiet) print_summary(std::cerr, grades);
+    return garrt::tools::kExitOk;
+  });
+}

@@ -1,0 +1,149 @@
+// garrt-plan — GA-RRT reach-to-grasp planning runs and baselines on a scene (thesis ch. 4).
+
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "garrt/density/density_json.hpp"
+#include "garrt/io/pose_csv.hpp"
+#include "garrt/planning/benchmark_log.hpp"
+#include "garrt/planning/experiment.hpp"
+#include "garrt/scene/scene.hpp"
+#include "tool_common.hpp"
+
+namespace {
+
+std::vector<garrt::planning::PlannerKind> parse_planners(const std::vector<std::string>& items) {
+  using garrt::planning::PlannerKind;
+  std::vector<PlannerKind> out;
+  for (const auto& item : items) {
+    std::stringstream ss(item);
+    std::string name;
+    while (std::getline(ss, name, ',')) {
+      if (name == "all") {
+        out.insert(out.end(), {PlannerKind::kGaRrt, PlannerKind::kRrtConnectBest, PlannerKind::kGrRrt,
+                               PlannerKind::kRrtConnectDensity});
+      } else if (!name.empty()) {
+        out.push_back(garrt::planning::planner_kind_from_string(name));
+      }
+    }
+  }
+  if (out.empty()) out.push_back(PlannerKind::kGaRrt);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  garrt::planning::ExperimentOptions o;
+  std::string scene_path, density_path, map_path, output, log_path;
+  std::vector<std::string> planners;
+  bool no_roll = false, no_measure = false, quiet = false, verbose = false;
+  o.threads = 1;
+  CLI::App app{"Plan reach-to-grasp motions with GA-RRT (and baselines) on a scene; write per-run results.",
+               "garrt-plan"};
+  app.add_option("scene", scene_path, "scene YAML (docs/scenes.md)")->required();
+  app.add_option("--density", density_path, "grasp density JSON (default: the scene's object.density)");
+  app.add_option("--graspmap", map_path, "graspability map CSV, cm (default: the scene's object.graspmap)");
+  app.add_option("--planner", planners,
+                 "ga-rrt, rrtconnect-best, gr-rrt, rrtconnect-density, or all; repeat or comma-separate")
+      ->default_str("ga-rrt");
+  app.add_option("--runs", o.runs, "runs per planner")->check(CLI::Range(1, 100000))->default_val(20);
+  app.add_option("--seed", o.seed, "seed of every random stream (run r uses a seed derived from it)")->default_val(1);
+  app.add_option("--max-iterations", o.max_iterations, "iteration cap per run")->check(CLI::PositiveNumber)->default_val(20000);
+  app.add_option("--time-limit", o.time_limit_s, "time limit per run, s")->check(CLI::PositiveNumber)->default_val(10.0);
+  app.add_option("--p-sample", o.p_sample, "probability of adding goal configurations per iteration")
+      ->check(CLI::Range(0.0, 1.0))->default_val(0.15);
+  app.add_option("--range", o.range, "extension step, rad (default 0.2 x the joint space's maximum extent)");
+  app.add_option("--motion-step", o.motion_step_m,
+                 "motion check: largest displacement of any robot point between checked states, m; 0: a uniform "
+                 "joint step of --resolution")
+      ->check(CLI::Range(0.0, 1.0))->default_val(0.01);
+  app.add_option("--padding", o.padding_m, "safety margin of the planner's collision checks, m (not in the re-check)")
+      ->check(CLI::Range(0.0, 0.1))->default_val(0.0);
+  app.add_option("--resolution", o.resolution_deg, "joint step of the motion check with --motion-step 0, degrees")
+      ->check(CLI::PositiveNumber)->default_val(1.0);
+  app.add_option("--truncation", o.truncation_sigma, "density draws: position region in sigma")
+      ->check(CLI::PositiveNumber)->default_val(3.0);
+  app.add_option("--orientation-mass", o.orientation_mass, "density draws: orientation mass kept")
+      ->check(CLI::Range(0.01, 0.9999))->default_val(0.997);
+  app.add_option("--goal-min-grade", o.goal_min_map_grade,
+                 "redraw density goals graded below this by map projection (0: off, the thesis's method)")
+      ->check(CLI::Range(0.0, 1.0))->default_val(0.0);
+  app.add_flag("--shortcut", o.shortcut, "shortcut the path besides removing vertices");
+  app.add_flag("--no-roll", no_roll, "do not also try each grasp rolled 180 deg about the approach axis");
+  app.add_flag("--no-measure", no_measure, "do not grade final grasps with the grasp-quality measure");
+  app.add_option("--threads", o.threads, "worker threads (results do not depend on it)")->check(CLI::Range(1, 256))->default_val(1);
+  app.add_option("-o,--output", output, "results JSON (garrt-plan-results v1)")->required();
+  app.add_option("--benchmark-log", log_path, "also write the runs as an OMPL benchmark log (Planner Arena)");
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.add_flag("-v,--verbose", verbose, "show OMPL's messages");
+  app.footer(
+      "Examples:\n"
+      "  garrt-plan data/scenes/env1.yaml -o env1.json\n"
+      "  garrt-plan data/scenes/env4.yaml --planner all --runs 20 --seed 7 -o env4.json --benchmark-log env4.log\n"
+      "Exit status: 0 when at least one run found a path, 1 when none did (the results are still written),\n"
+      "2 bad usage or bad input (a missing density or map, a density whose frame, units or object do not\n"
+      "fit the scene, an object out of the robot's reach).");
+  if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
+
+  return garrt::tools::run("garrt-plan", [&] {
+    ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>((o.seed ^ (o.seed >> 32)) & 0xffffffffULL) | 1U);
+    o.planners = parse_planners(planners);
+    o.try_roll_180 = !no_roll;
+    const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(scene_path); });
+    if (!scene.object) throw garrt::ParseError(scene_path + ": the scene has no object to grasp");
+    bool want_density = false, want_map = false;
+    for (auto k : o.planners) {
+      want_density |= k == garrt::planning::PlannerKind::kGaRrt || k == garrt::planning::PlannerKind::kRrtConnectDensity;
+      want_map |= k == garrt::planning::PlannerKind::kRrtConnectBest || k == garrt::planning::PlannerKind::kGrRrt;
+    }
+    garrt::planning::ExperimentInputs in;
+    in.grade_with_measure = !no_measure;
+    if (density_path.empty()) density_path = scene.object->density_path.string();
+    if (want_density) {
+      if (density_path.empty()) throw garrt::ParseError(scene_path + ": object.density: no density given (use --density)");
+      in.density = garrt::tools::read_input([&] { return garrt::density::read_density(density_path); });
+      in.density_source = density_path;
+    }
+    const bool map_explicit = !map_path.empty();
+    if (map_path.empty()) map_path = scene.object->graspmap_path.string();
+    if (want_map || map_explicit || (!map_path.empty() && std::filesystem::exists(map_path))) {
+      if (map_path.empty()) throw garrt::ParseError(scene_path + ": object.graspmap: no graspability map given (use --graspmap)");
+      in.map = garrt::tools::read_input([&] { return garrt::io::read_pose_csv(map_path); });
+      in.map_source = map_path;
+    } else if (!quiet && !map_path.empty()) {
+      std::cerr << "garrt-plan: warning: " << map_path << " not found: no grade by map projection\n";
+    }
+    const bool tty = !quiet && ::isatty(STDERR_FILENO);
+    const auto result = garrt::planning::run_experiment(scene, in, o, [&](std::size_t done, std::size_t total) {
+      if (tty) std::fprintf(stderr, "\rgarrt-plan: run %zu/%zu ", done, total);
+    });
+    if (tty) std::fprintf(stderr, "\n");
+    garrt::planning::write_results(output, result);
+    if (!log_path.empty()) garrt::planning::write_benchmark_log(log_path, result);
+    bool any = false;
+    for (const auto& pr : result.planners) {
+      const auto s = garrt::planning::summarise_runs(pr.runs);
+      std::size_t solved = s["solved"].get<std::size_t>();
+      any = any || solved > 0;
+      if (quiet) continue;
+      std::fprintf(stderr, "garrt-plan: %s %-18s solved %zu/%d  grasp success %.0f %%  median time %.4f s  ",
+                   scene.name.c_str(), std::string(garrt::planning::to_string(pr.planner)).c_str(), solved, o.runs,
+                   100.0 * s["grasp_success_rate"].get<double>(), s["time_s"]["median"].get<double>());
+      std::ostringstream st;
+      for (const auto& [k, v] : s["status"].items()) st << k << ' ' << v.get<int>() << ' ';
+      std::fprintf(stderr, "(%s)\n", st.str().c_str());
+    }
+    if (!quiet) std::cerr << "garrt-plan: results -> " << output << '\n';
+    return any ? garrt::tools::kExitOk : garrt::tools::kExitFailure;
+  });
+}
