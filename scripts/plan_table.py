@@ -22,9 +22,14 @@ def rows_of(path):
     """One row per planner of a results file: the main planner, then its baselines."""
     with open(path) as f:
         doc = json.load(f)
-    out = [row(doc, doc["planner"], doc["runs"])]
+    screen = doc.get("settings", {}).get("goal_min_measure_grade", 0) or 0
+
+    def label(name):
+        return f"{name} (goals screened: measure ≥ {screen:g})" if screen > 0 and name in ("ga-rrt", "rrtconnect-density") else name
+
+    out = [row(doc, label(doc["planner"]), doc["runs"])]
     for b in doc.get("baselines", []):
-        out.append(row(doc, b["planner"], b["runs"]))
+        out.append(row(doc, label(b["planner"]), b["runs"]))
     return out
 
 
@@ -39,7 +44,7 @@ def row(doc, planner, runs):
         statuses[r["status"]] = statuses.get(r["status"], 0) + 1
     density = doc.get("density") or doc.get("settings", {}).get("density", "") or ""
     return {
-        "scene": doc.get("scene", "?"),
+        "scene": str(doc.get("scene", "?")).rsplit("/", 1)[-1].replace(".yaml", ""),
         "planner": planner,
         "density": str(density).rsplit("/", 1)[-1],
         "runs": len(runs),
@@ -53,6 +58,7 @@ def row(doc, planner, runs):
         "t_max": max(times) if times else None,
         "g_map": statistics.mean(grade_map) if grade_map else None,
         "g_measure": statistics.mean(grade_measure) if grade_measure else None,
+        "fine": sum(1 for r in ok if r.get("path_valid_fine")),
         "status": ", ".join(f"{k} {v}" for k, v in sorted(statuses.items())),
     }
 
@@ -64,7 +70,7 @@ def main(argv):
         return 2
     rows = [r for p in files for r in rows_of(p)]
     head = ["scene", "planner", "density", "solved", "grasp success", "line of sight", "ND_e", "ND_cb",
-            "time ms median [min, max]", "grade map", "grade measure", "status"]
+            "time ms median [min, max]", "grade map", "grade measure", "paths valid at 0.1°", "status"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for r in rows:
@@ -72,7 +78,7 @@ def main(argv):
         cells = [r["scene"], r["planner"], r["density"], f"{r['solved']}/{r['runs']}", pct("grasp"),
                  f"{r['los']}/{r['solved']}", fmt(r["nd_e"], ".3f"), fmt(r["nd_cb"], ".3f"),
                  f"{fmt(r['t_med'], '.1f')} [{fmt(r['t_min'], '.1f')}, {fmt(r['t_max'], '.1f')}]",
-                 fmt(r["g_map"], ".3f"), fmt(r["g_measure"], ".3f"), r["status"]]
+                 fmt(r["g_map"], ".3f"), fmt(r["g_measure"], ".3f"), f"{r['fine']}/{r['solved']}", r["status"]]
         print("| " + " | ".join(cells) + " |")
     return 0
 

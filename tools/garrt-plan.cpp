@@ -74,6 +74,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)->default_val(3.0);
   app.add_option("--orientation-mass", o.orientation_mass, "density draws: orientation mass kept")
       ->check(CLI::Range(0.01, 0.9999))->default_val(0.997);
+  app.add_option("--goal-min-measure", o.goal_min_measure_grade,
+                 "redraw density goals the grasp-quality measure grades below this (0: off, the thesis's method)")
+      ->check(CLI::Range(0.0, 1.0))->default_val(0.0);
   app.add_option("--goal-min-grade", o.goal_min_map_grade,
                  "redraw density goals graded below this by map projection (0: off, the thesis's method)")
       ->check(CLI::Range(0.0, 1.0))->default_val(0.0);

@@ -135,6 +135,20 @@ struct Worker {
           return pose;
         };
       }
+      if (o.goal_min_measure_grade > 0.0 && p.quality) {
+        // Screening by the grasp-quality measure: a density draw whose grasp the measure grades below
+        // the threshold (for both jaw orders) is drawn again, at most 1000 times.
+        const grasp::GraspQuality* quality = &*p.quality;
+        const double min_grade = o.goal_min_measure_grade;
+        source = [source, quality, min_grade](stats::Engine& g) {
+          Eigen::Isometry3d pose = source(g);
+          for (int k = 0; k < 1000; ++k) {
+            if (quality->quality(pose) >= min_grade || quality->quality(rolled_180(pose)) >= min_grade) break;
+            pose = source(g);
+          }
+          return pose;
+        };
+      }
       density_goal = std::make_shared<DensityGoalRegion>(context, source, density_pose_test(*p.mixture, sigma, mass),
                                                          p.sampler_options);
     }
@@ -270,13 +284,27 @@ RunResult run_one(Worker& w, const Prepared& p, PlannerKind kind, int r, const s
   const auto ts = std::chrono::steady_clock::now();
   SmoothingOptions so;
   so.shortcut = o.shortcut;
+  const std::vector<robot::Joints6> unsmoothed = raw;
   smooth_path(si, raw, so, smoothing_seed);
   res.smoothing_time_s = seconds_since(ts);
   res.path = std::move(raw);
-  res.metrics = path_metrics(res.path);
   res.path_valid_fine = path_valid_at_resolution(w.context, res.path, o.recheck_resolution_deg);
+  if (!res.path_valid_fine) {
+    // The motion check bounds the robot's displacement between checked states, so a long smoothed
+    // segment can graze a corner between them. Fall back to the planner's own path if that passes;
+    // a path that fails the fine re-check is never reported as a solution.
+    res.path_valid_fine = path_valid_at_resolution(w.context, unsmoothed, o.recheck_resolution_deg);
+    if (res.path_valid_fine) {
+      res.path = unsmoothed;
+      res.smoothing_reverted = true;
+    } else {
+      res.status = PlanStatus::kInvalidPath;
+    }
+  }
+  res.metrics = path_metrics(res.path);
   res.object_T_tcp = w.context.object_T_tcp(res.path.back());
   grade_run(res, p, map_scale, o.success_grade);
+  if (!res.success()) res.grasp_success = false;  // an invalid path grasps nothing
   return res;
 }
 
@@ -350,6 +378,8 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
   check_arg(!want_map || inputs.map.has_value(), kWhere, "planner needs a graspability map, none given");
   check_arg(!(options.goal_min_map_grade > 0.0) || inputs.map.has_value(), kWhere,
             "goal_min_map_grade needs a graspability map, none given");
+  check_arg(!(options.goal_min_measure_grade > 0.0) || (inputs.grade_with_measure && scene.gripper), kWhere,
+            "goal_min_measure_grade needs the grasp-quality measure (a scene with a gripper, measure on)");
   if (inputs.map) {
     check_arg(inputs.map->has_quality(), kWhere, inputs.map_source, ": the graspability map has no quality column");
   }
@@ -531,6 +561,7 @@ nlohmann::json run_to_json(const RunResult& r) {
           {"nd_cb", ok ? nlohmann::json(r.metrics.nd_cb) : nlohmann::json(nullptr)},
           {"line_of_sight", ok && r.metrics.line_of_sight},
           {"path_valid_fine", ok ? nlohmann::json(r.path_valid_fine) : nlohmann::json(nullptr)},
+          {"smoothing_reverted", r.smoothing_reverted},
           {"final_pose", final_pose},
           {"grade_map", optional_number(r.grade_map)},
           {"grade_measure", optional_number(r.grade_measure)},
@@ -610,6 +641,7 @@ nlohmann::json results_to_json(const ExperimentResult& result) {
       {"try_roll_180", o.try_roll_180},
       {"truncation", {{"sigma", o.truncation_sigma}, {"orientation_mass", o.orientation_mass}}},
       {"goal_min_map_grade", o.goal_min_map_grade},
+      {"goal_min_measure_grade", o.goal_min_measure_grade},
       {"threads", o.threads},
       {"success_grade", o.success_grade},
       {"grasp_success_by", result.grasp_success_by},

@@ -19,6 +19,7 @@ std::string_view to_string(PlanStatus status) {
     case PlanStatus::kIterationLimit: return "iteration_limit";
     case PlanStatus::kTimeout: return "timeout";
     case PlanStatus::kInvalidStart: return "invalid_start";
+    case PlanStatus::kInvalidPath: return "invalid_path";
   }
   return "unknown";
 }
@@ -31,6 +32,7 @@ ompl::base::PlannerStatus to_ompl_status(PlanStatus status) {
     case PlanStatus::kIterationLimit: return S::TIMEOUT;
     case PlanStatus::kTimeout: return S::TIMEOUT;
     case PlanStatus::kInvalidStart: return S::INVALID_START;
+    case PlanStatus::kInvalidPath: return S::APPROXIMATE_SOLUTION;
   }
   return S::UNKNOWN;
 }

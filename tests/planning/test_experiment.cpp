@@ -116,6 +116,34 @@ TEST(Experiment, GoalFilterByMapGradeRedrawsBadGoals) {
   EXPECT_THROW(run_experiment(scene, no_map, o), InvalidArgument);
 }
 
+TEST(Experiment, GoalScreeningByTheMeasureRedrawsBadGoals) {
+  // As above, with the grasp-quality measure as the judge of the drawn goals: the pose 20 cm above
+  // the mug grades 0 (both jaws miss), the handle poses high.
+  const auto scene = testing::load_test_scene("env1");
+  ExperimentInputs in = handle_inputs();
+  const geometry::Quaternion down(0.0, 1.0, 0.0, 0.0);
+  in.density->mixture = density::Mixture(
+      {testing::handle_density().component(0),
+       density::Component(1.0, Eigen::Vector3d(0.0, 0.0, 20.0), Eigen::Matrix3d::Identity() * 0.04, down, 200.0)});
+  ExperimentOptions o = small_options(1);
+  o.planners = {PlannerKind::kGaRrt};
+  o.runs = 6;
+  const auto plain = run_experiment(scene, in, o);
+  o.goal_min_measure_grade = 0.7;
+  const auto screened = run_experiment(scene, in, o);
+  std::size_t plain_low = 0;
+  for (const auto& run : plain.planners[0].runs) plain_low += run.success() && *run.grade_measure < 0.7 ? 1 : 0;
+  EXPECT_GT(plain_low, 0u);  // P(no run above the mug) = 2^-6 for a fixed seed set: checked once, it holds
+  for (const auto& run : screened.planners[0].runs) {
+    ASSERT_TRUE(run.success());
+    ASSERT_TRUE(run.grade_measure.has_value());
+    EXPECT_GE(*run.grade_measure, 0.7);
+  }
+  EXPECT_EQ(results_to_json(screened)["settings"]["goal_min_measure_grade"], 0.7);
+  in.grade_with_measure = false;
+  EXPECT_THROW(run_experiment(scene, in, o), InvalidArgument);
+}
+
 TEST(Experiment, ResultsDoNotDependOnTheThreadCount) {
   const auto scene = testing::load_test_scene("env4");
   const auto a = run_experiment(scene, handle_inputs(), small_options(1));

@@ -77,6 +77,10 @@ struct ExperimentOptions {
   /// are redrawn (at most 1000 times) before IK — a variant that consults the map while planning;
   /// 0 (default, the thesis's method): off.
   double goal_min_map_grade = 0.0;
+  /// > 0: density draws of ga-rrt and rrtconnect-density whose grasp the quality measure
+  /// (grasp::GraspQuality, both jaw orders) grades below this are drawn again (at most 1000 times);
+  /// 0: the thesis's method, every truncated draw is a goal.
+  double goal_min_measure_grade = 0.0;
 };
 
 /// The inputs besides the scene.
@@ -104,6 +108,7 @@ struct RunResult {
   std::vector<robot::Joints6> path;  ///< smoothed, radians
   PathMetrics metrics;
   bool path_valid_fine = false;
+  bool smoothing_reverted = false;  ///< the smoothed path failed the fine re-check; the planner's path is kept
   std::optional<Eigen::Isometry3d> object_T_tcp;  ///< final TCP pose, object frame, metres
   std::optional<double> grade_map, grade_measure;
   std::string grasp_type;  ///< the measure's type of the final grasp ("" without the measure)

@@ -45,9 +45,10 @@ enum class PlanStatus {
   kIterationLimit,  ///< the iteration cap was reached with goals but no connection
   kTimeout,         ///< the time limit (termination condition) was reached first
   kInvalidStart,    ///< the start configuration is invalid (in collision, outside the limits)
+  kInvalidPath,     ///< a path was found but failed the experiment's fine collision re-check
 };
 
-/// "exact_solution", "no_goal", "iteration_limit", "timeout", "invalid_start".
+/// "exact_solution", "no_goal", "iteration_limit", "timeout", "invalid_start", "invalid_path".
 std::string_view to_string(PlanStatus status);
 /// The OMPL status of a PlanStatus (no_goal → INVALID_GOAL, both limits → TIMEOUT).
 ompl::base::PlannerStatus to_ompl_status(PlanStatus status);
