@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", o.time_limit_s, "time limit per run, s")->check(CLI::PositiveNumber)->default_val(10.0);
   app.add_option("--p-sample", o.p_sample, "probability of adding goal configurations per iteration")
       ->check(CLI::Range(0.0, 1.0))->default_val(0.15);
-  app.add_option("--range", o.range, "extension step, rad (default 0.2 x the joint space's maximum extent)");
+  app.add_option("--range", o.range, "extension step, rad; 0: 0.2 x the joint space's maximum extent (OMPL's default)")
+      ->default_val(0.3);
   app.add_option("--motion-step", o.motion_step_m,
                  "motion check: largest displacement of any robot point between checked states, m; 0: a uniform "
                  "joint step of --resolution")

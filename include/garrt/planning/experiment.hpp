@@ -59,7 +59,11 @@ struct ExperimentOptions {
   std::size_t max_iterations = 20000;  ///< per run (thesis: 20,000)
   double time_limit_s = 10.0;          ///< per run
   double p_sample = 0.15;              ///< GA-RRT / GR-RRT goal probability (thesis: 0.15)
-  double range = 0.0;                  ///< extension step, rad; ≤ 0: 0.2 × maximum extent
+  /// Extension step (rad, Euclidean over the joints); ≤ 0: OMPL's default, 0.2 × the joint space's
+  /// maximum extent (≈ 3 rad for the UP6, whose long failed extensions cost most of the collision
+  /// checks). 0.3 rad (≈ 17°) cut the median planning time 4–6× in the cluttered scenes
+  /// (docs/planning.md, "Extension step").
+  double range = 0.3;
   double padding_m = 0.0;              ///< planning safety margin (PlanningContext), not in the re-check
   double motion_step_m = 0.01;         ///< > 0: workspace-bounded motion check (m); ≤ 0: joint step
   double resolution_deg = 1.0;         ///< motion check: joint-space step (deg)

@@ -60,8 +60,9 @@ struct GaRrtOptions {
   /// Iteration cap (thesis: 20,000).
   std::size_t max_iterations = 20000;
   /// Largest EXTEND step (radians, Euclidean joint distance); ≤ 0: 0.2 × the space's maximum extent
-  /// (OMPL's RRTConnect default).
-  double range = 0.0;
+  /// (OMPL's RRTConnect default, ≈ 3 rad for the UP6 — far too long in clutter: most of its
+  /// collision checks then go into extensions that fail).
+  double range = 0.3;
   /// CONNECT the start tree to every new goal root.
   bool connect_new_goals = true;
 };
