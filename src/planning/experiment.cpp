@@ -115,6 +115,19 @@ struct Prepared {
   double map_scale = 0.01;
 };
 
+// Goal screening: a draw that `grade` scores below min_grade for both jaw orders is drawn again, at
+// most 1000 times (then the last draw is kept).
+PoseSource screened(PoseSource source, double min_grade, std::function<double(const Eigen::Isometry3d&)> grade) {
+  return [source = std::move(source), min_grade, grade = std::move(grade)](stats::Engine& g) {
+    Eigen::Isometry3d pose = source(g);
+    for (int k = 0; k < 1000; ++k) {
+      if (grade(pose) >= min_grade || grade(rolled_180(pose)) >= min_grade) break;
+      pose = source(g);
+    }
+    return pose;
+  };
+}
+
 // One thread's planning state.
 struct Worker {
   Worker(const scene::Scene& scene, const Prepared& p, const ExperimentOptions& o)
@@ -124,30 +137,15 @@ struct Worker {
       PoseSource source = density_pose_source(*p.mixture, sigma, mass);
       if (o.goal_min_map_grade > 0.0 && p.lookup) {
         const grasp::GradeLookup* lookup = &*p.lookup;
-        const double min_grade = o.goal_min_map_grade, scale = p.map_scale;
-        source = [source, lookup, min_grade, scale](stats::Engine& g) {
-          Eigen::Isometry3d pose = source(g);
-          for (int k = 0; k < 1000; ++k) {
-            const double a = lookup->nearest(from_metres(pose, scale)).quality;
-            if (a >= min_grade || lookup->nearest(from_metres(rolled_180(pose), scale)).quality >= min_grade) break;
-            pose = source(g);
-          }
-          return pose;
-        };
+        const double scale = p.map_scale;
+        source = screened(std::move(source), o.goal_min_map_grade, [lookup, scale](const Eigen::Isometry3d& pose) {
+          return lookup->nearest(from_metres(pose, scale)).quality;
+        });
       }
       if (o.goal_min_measure_grade > 0.0 && p.quality) {
-        // Screening by the grasp-quality measure: a density draw whose grasp the measure grades below
-        // the threshold (for both jaw orders) is drawn again, at most 1000 times.
         const grasp::GraspQuality* quality = &*p.quality;
-        const double min_grade = o.goal_min_measure_grade;
-        source = [source, quality, min_grade](stats::Engine& g) {
-          Eigen::Isometry3d pose = source(g);
-          for (int k = 0; k < 1000; ++k) {
-            if (quality->quality(pose) >= min_grade || quality->quality(rolled_180(pose)) >= min_grade) break;
-            pose = source(g);
-          }
-          return pose;
-        };
+        source = screened(std::move(source), o.goal_min_measure_grade,
+                          [quality](const Eigen::Isometry3d& pose) { return quality->quality(pose); });
       }
       density_goal = std::make_shared<DensityGoalRegion>(context, source, density_pose_test(*p.mixture, sigma, mass),
                                                          p.sampler_options);

@@ -21,6 +21,17 @@ ExperimentInputs handle_inputs() {
   return in;
 }
 
+// The handle density plus an equal component 20 cm above the mug, approached from above (−z): its
+// draws miss the mug (map grade and measure 0).
+ExperimentInputs handle_and_above_inputs() {
+  ExperimentInputs in = handle_inputs();
+  const geometry::Quaternion down(0.0, 1.0, 0.0, 0.0);
+  in.density->mixture = density::Mixture(
+      {testing::handle_density().component(0),
+       density::Component(1.0, Eigen::Vector3d(0.0, 0.0, 20.0), Eigen::Matrix3d::Identity() * 0.04, down, 200.0)});
+  return in;
+}
+
 ExperimentOptions small_options(int threads) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ExperimentOptions o;
@@ -93,11 +104,7 @@ TEST(Experiment, GoalFilterByMapGradeRedrawsBadGoals) {
   // Half the density's mass is on a pose the map grades 0 (the top of the mug, approached from
   // above); with the filter every run ends at a handle grasp.
   const auto scene = testing::load_test_scene("env1");
-  ExperimentInputs in = handle_inputs();
-  const geometry::Quaternion down(0.0, 1.0, 0.0, 0.0);  // approach −z
-  in.density->mixture = density::Mixture(
-      {testing::handle_density().component(0),
-       density::Component(1.0, Eigen::Vector3d(0.0, 0.0, 20.0), Eigen::Matrix3d::Identity() * 0.04, down, 200.0)});
+  ExperimentInputs in = handle_and_above_inputs();
   ExperimentOptions o = small_options(1);
   o.planners = {PlannerKind::kGaRrt};
   o.runs = 6;
@@ -120,11 +127,7 @@ TEST(Experiment, GoalScreeningByTheMeasureRedrawsBadGoals) {
   // As above, with the grasp-quality measure as the judge of the drawn goals: the pose 20 cm above
   // the mug grades 0 (both jaws miss), the handle poses high.
   const auto scene = testing::load_test_scene("env1");
-  ExperimentInputs in = handle_inputs();
-  const geometry::Quaternion down(0.0, 1.0, 0.0, 0.0);
-  in.density->mixture = density::Mixture(
-      {testing::handle_density().component(0),
-       density::Component(1.0, Eigen::Vector3d(0.0, 0.0, 20.0), Eigen::Matrix3d::Identity() * 0.04, down, 200.0)});
+  ExperimentInputs in = handle_and_above_inputs();
   ExperimentOptions o = small_options(1);
   o.planners = {PlannerKind::kGaRrt};
   o.runs = 6;
