@@ -1,12 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# garrt_add_test(<module> <sources...>): one GoogleTest executable per module, every TEST listed
-# in ctest as "<module>.<Suite>.<Name>" and labelled "unit".
+# garrt_add_test(<module> <sources...>): one GoogleTest executable per module, linked to
+# garrt::<module> (tests/<module>/ mirrors src/<module>/), every TEST listed in ctest as
+# "<module>.<Suite>.<Name>" and labelled "unit".
 function(garrt_add_test module)
   set(target test_${module})
   add_executable(${target} ${ARGN})
-  target_link_libraries(${target} PRIVATE garrt::core GTest::gtest GTest::gmock GTest::gtest_main garrt_build_flags)
+  if(TARGET garrt::${module})
+    target_link_libraries(${target} PRIVATE garrt::${module})
+  endif()
+  target_link_libraries(${target} PRIVATE GTest::gtest GTest::gmock GTest::gtest_main garrt_build_flags)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${target} PRIVATE
     GARRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -22,10 +26,13 @@ add_subdirectory(density)
 add_subdirectory(io)
 add_subdirectory(dpmm)
 add_subdirectory(motion)
-if(GARRT_BUILD_PLANNING)
+if(GARRT_BUILD_ROBOT)
+  add_subdirectory(shape)
   add_subdirectory(robot)
-  add_subdirectory(scene)
   add_subdirectory(grasp)
+  add_subdirectory(scene)
+endif()
+if(GARRT_BUILD_PLANNING)
   add_subdirectory(planning)
 endif()
 if(GARRT_BUILD_TOOLS)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
 #include "garrt/robot/robot_model.hpp"
@@ -97,7 +98,7 @@ std::vector<Eigen::Vector3d> tip_trace(const garrt::scene::Scene& scene, const s
   std::vector<Eigen::Vector3d> out;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const double span = (path[i + 1] - path[i]).cwiseAbs().maxCoeff();
-    const int steps = std::max(1, static_cast<int>(std::ceil(span * 180.0 / 3.141592653589793)));
+    const int steps = std::max(1, static_cast<int>(std::ceil(span * 180.0 / garrt::kPi)));
     for (int k = 0; k < steps; ++k) {
       const Eigen::VectorXd q = path[i] + (path[i + 1] - path[i]) * (static_cast<double>(k) / steps);
       out.push_back(scene.world_T_base * scene.robot.tip_pose(q).translation());

@@ -3,4 +3,4 @@
 #include "garrt/scene/collision_world.hpp"
 #include "garrt/scene/render.hpp"
 #include "garrt/scene/scene.hpp"
-#include "garrt/scene/shape.hpp"
+#include "garrt/shape.hpp"

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 
 namespace garrt::grasp {
@@ -85,7 +86,7 @@ GraspQuality::GraspQuality(Mug mug, Gripper gripper, QualityOptions options)
   const auto shapes = gripper_.shapes(opening_);
   for (std::size_t i = 0; i < 3; ++i) {
     boxes_[i].centre = shapes[i].pose.translation();
-    boxes_[i].half = 0.5 * std::get<scene::Box>(shapes[i].geometry).size;
+    boxes_[i].half = 0.5 * std::get<shape::Box>(shapes[i].geometry).size;
   }
   // A grid through the TCP's line (u = 0, v = 0) with spacing ray_spacing, plus the inset edges:
   // symmetric under u -> -u, and centred grasps are sampled exactly at their centre.
@@ -267,7 +268,7 @@ GraspGrade GraspQuality::grade(const Eigen::Isometry3d& object_T_tcp) const {
   // Per contact, the share of the available friction that holding a force along the closing line
   // leaves unused, 1 − tan α / μ (0 at the cone's edge); their geometric mean.
   auto margin = [&](double alpha) {
-    return alpha >= 0.5 * 3.14159265358979323846 ? 0.0 : std::max(0.0, 1.0 - std::tan(alpha) / options_.friction);
+    return alpha >= 0.5 * kPi ? 0.0 : std::max(0.0, 1.0 - std::tan(alpha) / options_.friction);
   };
   const double a_left = angle_between(left.normal, closing), a_right = angle_between(right.normal, -closing);
   g.antipodal = std::sqrt(margin(a_left) * margin(a_right));

@@ -7,6 +7,7 @@
 #include <exception>
 #include <thread>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/geometry/quaternion.hpp"
 #include "garrt/stats/random.hpp"
@@ -15,7 +16,6 @@ namespace garrt::grasp {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 struct Target {

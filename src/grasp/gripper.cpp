@@ -7,7 +7,7 @@
 #include <sstream>
 #include <variant>
 
-#include "../scene/yaml_reader.hpp"
+#include "yaml/yaml_reader.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
 #include "garrt/robot/robot_model.hpp"
@@ -35,17 +35,17 @@ void Gripper::check_opening(double opening, const char* where) const {
             " m is outside [0, ", stroke_, "]");
 }
 
-std::vector<scene::Shape> Gripper::shapes(double opening, bool in_mount_frame) const {
+std::vector<shape::Shape> Gripper::shapes(double opening, bool in_mount_frame) const {
   check_opening(opening, "garrt::grasp::Gripper::shapes");
   const double shift = in_mount_frame ? 0.0 : -tcp_;
-  std::vector<scene::Shape> out(3);
-  out[0].geometry = scene::Box{palm_};
+  std::vector<shape::Shape> out(3);
+  out[0].geometry = shape::Box{palm_};
   out[0].pose.translation() = Eigen::Vector3d(0.0, 0.0, 0.5 * palm_.z() + shift);
   const double y = 0.5 * opening + 0.5 * finger_.y();
   const double z = palm_.z() + 0.5 * finger_.z() + shift;
-  out[1].geometry = scene::Box{finger_};
+  out[1].geometry = shape::Box{finger_};
   out[1].pose.translation() = Eigen::Vector3d(0.0, y, z);
-  out[2].geometry = scene::Box{finger_};
+  out[2].geometry = shape::Box{finger_};
   out[2].pose.translation() = Eigen::Vector3d(0.0, -y, z);
   return out;
 }
@@ -72,7 +72,7 @@ void Gripper::apply_opening(robot::RobotModel& model, double opening) const {
 }
 
 Gripper read_gripper(const std::filesystem::path& path) {
-  const scene::detail::YamlReader r(path.string());
+  const garrt::detail::YamlReader r(path.string());
   const YAML::Node root = r.load(io::read_text_file(path));
   r.check_keys(root, "", {"format", "version", "name", "units", "palm", "finger", "stroke", "tcp", "urdf"});
   r.check_format(root, "garrt-gripper");
@@ -110,9 +110,9 @@ std::string compare_with_model(const Gripper& g, const robot::RobotModel& model)
   const Eigen::Isometry3d mount_pose = model.link_pose(zero, mount);
   const Eigen::Isometry3d mount_T_tcp = mount_pose.inverse() * model.link_pose(zero, tcp);
   if (!mount_T_tcp.isApprox(g.mount_T_tcp(), 1e-9)) return "the tcp link is not at the gripper's tcp offset from the mount link";
-  auto box_of = [&](int link) -> std::optional<scene::Shape> {
+  auto box_of = [&](int link) -> std::optional<shape::Shape> {
     const auto& c = model.links()[static_cast<std::size_t>(link)].collision;
-    if (c.size() != 1 || !std::holds_alternative<scene::Box>(c[0].geometry)) return std::nullopt;
+    if (c.size() != 1 || !std::holds_alternative<shape::Box>(c[0].geometry)) return std::nullopt;
     return c[0];
   };
   // Compare the boxes in the mount frame at the model's current finger opening.
@@ -121,7 +121,7 @@ std::string compare_with_model(const Gripper& g, const robot::RobotModel& model)
   if (!palm_box) return "palm link '" + b.palm_link + "' must have exactly one box collision";
   const Eigen::Isometry3d mount_T_palm = mount_pose.inverse() * model.link_pose(zero, palm) * palm_box->pose;
   const auto exp0 = expected(0.0);
-  if (!std::get<scene::Box>(palm_box->geometry).size.isApprox(g.palm_size(), 1e-9) ||
+  if (!std::get<shape::Box>(palm_box->geometry).size.isApprox(g.palm_size(), 1e-9) ||
       !mount_T_palm.isApprox(exp0[0].pose, 1e-9)) {
     return "palm box differs from the gripper's palm";
   }
@@ -136,7 +136,7 @@ std::string compare_with_model(const Gripper& g, const robot::RobotModel& model)
     }
     const auto finger_box = box_of(j.child_link);
     if (!finger_box) return "finger link of '" + jn + "' must have exactly one box collision";
-    if (!std::get<scene::Box>(finger_box->geometry).size.isApprox(g.finger_size(), 1e-9)) {
+    if (!std::get<shape::Box>(finger_box->geometry).size.isApprox(g.finger_size(), 1e-9)) {
       return "finger box of '" + jn + "' differs from the gripper's finger";
     }
     const auto exp = expected(2.0 * model.passive_position(jn));

@@ -4,7 +4,8 @@
 
 #include <cmath>
 
-#include "../scene/yaml_reader.hpp"
+#include "yaml/yaml_reader.hpp"
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
 
@@ -12,9 +13,8 @@ namespace garrt::grasp {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
-std::uint32_t add(scene::TriangleMesh& m, const Eigen::Vector3d& v) {
+std::uint32_t add(shape::TriangleMesh& m, const Eigen::Vector3d& v) {
   m.vertices.push_back(v);
   return static_cast<std::uint32_t>(m.vertices.size() - 1);
 }
@@ -71,8 +71,8 @@ bool Mug::contains(const Eigen::Vector3d& p) const {
   return std::hypot(std::hypot(dx, dz) - d_.handle_major_radius, p.y()) <= d_.handle_tube_radius;
 }
 
-scene::TriangleMesh Mug::body_mesh() const {
-  scene::TriangleMesh m;
+shape::TriangleMesh Mug::body_mesh() const {
+  shape::TriangleMesh m;
   const int n = d_.body_segments;
   const double ro = d_.outer_radius, ri = inner_radius(), h = d_.height, b = d_.bottom;
   const std::uint32_t centre_bottom = add(m, Eigen::Vector3d(0, 0, 0));
@@ -100,8 +100,8 @@ scene::TriangleMesh Mug::body_mesh() const {
   return m;
 }
 
-scene::TriangleMesh Mug::handle_mesh() const {
-  scene::TriangleMesh m;
+shape::TriangleMesh Mug::handle_mesh() const {
+  shape::TriangleMesh m;
   const int na = d_.handle_segments, nt = d_.tube_segments;
   const double r = d_.handle_tube_radius;
   // Rings along the arc; ring frame (N, B, T): N radial in the x–z plane, B = +y, T the tangent.
@@ -130,8 +130,8 @@ scene::TriangleMesh Mug::handle_mesh() const {
   return m;
 }
 
-std::vector<scene::Shape> Mug::collision_shapes() const {
-  return {scene::Shape{body_mesh(), Eigen::Isometry3d::Identity()}, scene::Shape{handle_mesh(), Eigen::Isometry3d::Identity()}};
+std::vector<shape::Shape> Mug::collision_shapes() const {
+  return {shape::Shape{body_mesh(), Eigen::Isometry3d::Identity()}, shape::Shape{handle_mesh(), Eigen::Isometry3d::Identity()}};
 }
 
 double Mug::body_volume() const {
@@ -152,7 +152,7 @@ Eigen::AlignedBox3d Mug::bounds() const {
 }
 
 Mug read_mug(const std::filesystem::path& path) {
-  const scene::detail::YamlReader r(path.string());
+  const garrt::detail::YamlReader r(path.string());
   const YAML::Node root = r.load(io::read_text_file(path));
   r.check_keys(root, "", {"format", "version", "type", "name", "units", "body", "handle", "mesh"});
   r.check_format(root, "garrt-object");

@@ -18,6 +18,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <thread>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/grasp/grade_lookup.hpp"
 #include "garrt/grasp/grasp_quality.hpp"
@@ -54,7 +55,6 @@ PlannerKind planner_kind_from_string(std::string_view text) {
 
 namespace {
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 std::uint64_t run_seed(std::uint64_t seed, int run) {
   auto e = stats::make_engine(seed, static_cast<std::uint64_t>(run));
@@ -527,7 +527,7 @@ nlohmann::json run_to_json(const RunResult& r) {
   nlohmann::json path = nlohmann::json::array();
   for (const auto& q : r.path) {
     nlohmann::json row = nlohmann::json::array();
-    for (int i = 0; i < 6; ++i) row.push_back(q[i] * kDeg);
+    for (int i = 0; i < 6; ++i) row.push_back(q[i] * kDegPerRad);
     path.push_back(row);
   }
   nlohmann::json final_pose = nullptr;
@@ -552,7 +552,7 @@ nlohmann::json run_to_json(const RunResult& r) {
             {"valid", r.goal_draws.valid},
             {"configurations", r.goal_draws.configurations}}},
           {"raw_vertices", r.raw_vertices},
-          {"raw_length_deg", ok ? nlohmann::json(r.raw_length_rad * kDeg) : nlohmann::json(nullptr)},
+          {"raw_length_deg", ok ? nlohmann::json(r.raw_length_rad * kDegPerRad) : nlohmann::json(nullptr)},
           {"path", path},
           {"length_deg", ok ? nlohmann::json(r.metrics.length_deg) : nlohmann::json(nullptr)},
           {"nd_e", ok ? nlohmann::json(r.metrics.nd_e) : nlohmann::json(nullptr)},

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <ompl/base/DiscreteMotionValidator.h>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/stats/random.hpp"
 
@@ -11,7 +12,6 @@ namespace garrt::planning {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 robot::OpwKinematics make_kinematics(const scene::Scene& scene) {
   check_arg(scene.robot.dof() == 6, "garrt::planning::PlanningContext", "the robot must have 6 joints, it has ",
@@ -61,7 +61,7 @@ std::array<double, 6> compute_lever_arms(const robot::RobotModel& model, const r
         if (lj != child && !model.is_ancestor(child, lj)) continue;
         for (const auto& shape : links[j].collision) {
           const Eigen::Vector3d c = base_T_link[j] * shape.pose.translation() - p0;
-          const double d = (c - a * a.dot(c)).norm() + scene::bounding_radius(shape.geometry);
+          const double d = (c - a * a.dot(c)).norm() + shape::bounding_radius(shape.geometry);
           arms[i] = std::max(arms[i], d);
         }
       }

@@ -4,13 +4,13 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 
 namespace garrt::planning {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // A PathSimplifier whose RNG is seeded by the caller instead of OMPL's process-wide seed sequence.
 class SeededPathSimplifier : public ompl::geometric::PathSimplifier {

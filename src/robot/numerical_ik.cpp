@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/robot/inverse_kinematics.hpp"
 
@@ -13,7 +14,6 @@ namespace garrt::robot {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& target, const Eigen::Isometry3d& current) {
   Eigen::Matrix<double, 6, 1> e;

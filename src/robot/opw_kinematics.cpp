@@ -7,14 +7,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 
 namespace garrt::robot {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kLimitTolerance = 1e-12;
 constexpr int kMaxAlternatives = 8;
 

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
 
@@ -20,7 +21,6 @@ namespace garrt::robot {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// Collects urdfdom's console_bridge messages while a parse runs, instead of printing them.
 class CapturingHandler : public console_bridge::OutputHandler {
@@ -183,22 +183,22 @@ RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& sourc
       ++k;
       if (!c || !c->geometry) fail_at(row, "link '" + name + "': collision: missing <geometry>");
       if (!finite(c->origin)) fail_at(row, "link '" + name + "': collision: origin: not finite");
-      scene::Shape shape;
+      shape::Shape shape;
       shape.pose = to_isometry(c->origin);
       switch (c->geometry->type) {
         case urdf::Geometry::BOX: {
           const auto& b = static_cast<const urdf::Box&>(*c->geometry);
-          shape.geometry = scene::Box{Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z)};
+          shape.geometry = shape::Box{Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z)};
           break;
         }
         case urdf::Geometry::CYLINDER: {
           const auto& cy = static_cast<const urdf::Cylinder&>(*c->geometry);
-          shape.geometry = scene::Cylinder{cy.radius, cy.length};
+          shape.geometry = shape::Cylinder{cy.radius, cy.length};
           break;
         }
         case urdf::Geometry::SPHERE: {
           const auto& s = static_cast<const urdf::Sphere&>(*c->geometry);
-          shape.geometry = scene::Sphere{s.radius};
+          shape.geometry = shape::Sphere{s.radius};
           break;
         }
         default:
@@ -206,7 +206,7 @@ RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& sourc
                            "': collision: geometry: only box, cylinder and sphere are supported (mesh collision "
                            "geometry is not; approximate it with primitives)");
       }
-      const std::string why = scene::validate(shape.geometry);
+      const std::string why = shape::validate(shape.geometry);
       if (!why.empty()) fail_at(row, "link '" + name + "': collision: geometry: " + why);
       l.collision.push_back(std::move(shape));
     }

@@ -34,19 +34,19 @@ struct Overloaded : Ts... {
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
-std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const Geometry& g, double padding) {
+std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const shape::Geometry& g, double padding) {
   return std::visit(
-      Overloaded{[&](const Box& b) -> std::shared_ptr<fcl::CollisionGeometryd> {
+      Overloaded{[&](const shape::Box& b) -> std::shared_ptr<fcl::CollisionGeometryd> {
                    const Eigen::Vector3d s = b.size.array() + 2.0 * padding;
                    return std::make_shared<fcl::Boxd>(s.x(), s.y(), s.z());
                  },
-                 [&](const Cylinder& c) -> std::shared_ptr<fcl::CollisionGeometryd> {
+                 [&](const shape::Cylinder& c) -> std::shared_ptr<fcl::CollisionGeometryd> {
                    return std::make_shared<fcl::Cylinderd>(c.radius + padding, c.length + 2.0 * padding);
                  },
-                 [&](const Sphere& s) -> std::shared_ptr<fcl::CollisionGeometryd> {
+                 [&](const shape::Sphere& s) -> std::shared_ptr<fcl::CollisionGeometryd> {
                    return std::make_shared<fcl::Sphered>(s.radius + padding);
                  },
-                 [&](const TriangleMesh& m) -> std::shared_ptr<fcl::CollisionGeometryd> {
+                 [&](const shape::TriangleMesh& m) -> std::shared_ptr<fcl::CollisionGeometryd> {
                    // Meshes are not grown: padding applies to robot primitives only.
                    auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
                    std::vector<fcl::Triangle> tris;
@@ -86,7 +86,7 @@ struct CollisionWorld::Impl {
   Eigen::Isometry3d world_T_base;
   CollisionOptions options;
   std::vector<std::string> env_names;
-  std::vector<std::vector<Shape>> env_shapes;
+  std::vector<std::vector<shape::Shape>> env_shapes;
   std::vector<AllowCall> allow_calls;
 
   std::vector<RobotGeometry> robot;
@@ -306,12 +306,12 @@ struct CollisionWorld::Impl {
     return env_names[static_cast<std::size_t>(-1 - body)];
   }
 
-  void add_environment(const std::string& name, const std::vector<Shape>& shapes) {
+  void add_environment(const std::string& name, const std::vector<shape::Shape>& shapes) {
     check_arg(!name.empty(), "garrt::scene::CollisionWorld::add_environment", "empty name");
     check_arg(model.find_link(name) < 0 && std::find(env_names.begin(), env_names.end(), name) == env_names.end(),
               "garrt::scene::CollisionWorld::add_environment", "name '", name, "' is already used");
     for (const auto& s : shapes) {
-      const std::string why = validate(s.geometry);
+      const std::string why = shape::validate(s.geometry);
       check_arg(why.empty(), "garrt::scene::CollisionWorld::add_environment", "'", name, "': ", why);
       check_arg(s.pose.matrix().allFinite(), "garrt::scene::CollisionWorld::add_environment", "'", name,
                 "': pose not finite");
@@ -380,7 +380,7 @@ CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
   return *this;
 }
 
-void CollisionWorld::add_environment(const std::string& name, const std::vector<Shape>& world_shapes) {
+void CollisionWorld::add_environment(const std::string& name, const std::vector<shape::Shape>& world_shapes) {
   impl_->add_environment(name, world_shapes);
 }
 

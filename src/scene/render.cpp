@@ -98,7 +98,7 @@ struct Face {
 
 /// Faces of a mesh: each triangle, or two consecutive coplanar triangles sharing an edge merged
 /// into a quad (box faces, cylinder sides), which avoids antialiasing seams along the diagonals.
-std::vector<std::vector<std::uint32_t>> mesh_faces(const TriangleMesh& m) {
+std::vector<std::vector<std::uint32_t>> mesh_faces(const shape::TriangleMesh& m) {
   std::vector<std::vector<std::uint32_t>> out;
   auto normal = [&](const std::array<std::uint32_t, 3>& f) {
     const Eigen::Vector3d n = (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]);
@@ -352,7 +352,7 @@ std::vector<RenderItem> render_items(const Scene& scene, const Eigen::Ref<const 
     it.part = (mount >= 0 && model.is_ancestor(mount, static_cast<int>(l))) ? RenderPart::kGripper : RenderPart::kRobot;
     if (static_cast<int>(l) == model.root_link()) it.colour = "#8a8f96";
     const Eigen::Isometry3d world_T_link = scene.world_T_base * poses[l];
-    for (const auto& s : link.collision) it.mesh.append(tessellate(s.geometry, segments), world_T_link * s.pose);
+    for (const auto& s : link.collision) it.mesh.append(shape::tessellate(s.geometry, segments), world_T_link * s.pose);
     it.highlight = marked(link.name);
     items.push_back(std::move(it));
   }
@@ -361,7 +361,7 @@ std::vector<RenderItem> render_items(const Scene& scene, const Eigen::Ref<const 
     it.name = o.name;
     it.part = RenderPart::kObstacle;
     it.colour = o.colour;
-    it.mesh.append(tessellate(o.shape.geometry, segments), o.shape.pose);
+    it.mesh.append(shape::tessellate(o.shape.geometry, segments), o.shape.pose);
     it.highlight = marked(o.name);
     items.push_back(std::move(it));
   }
@@ -375,7 +375,7 @@ std::vector<RenderItem> render_items(const Scene& scene, const Eigen::Ref<const 
     d.handle_segments = std::min(d.handle_segments, std::max(segments / 2, 6));
     d.tube_segments = std::min(d.tube_segments, std::max(segments / 3, 6));
     const grasp::Mug coarse(d, scene.object->model.name());
-    for (const auto& s : coarse.collision_shapes()) it.mesh.append(tessellate(s.geometry, segments), scene.object->world_T_object * s.pose);
+    for (const auto& s : coarse.collision_shapes()) it.mesh.append(shape::tessellate(s.geometry, segments), scene.object->world_T_object * s.pose);
     it.highlight = marked(scene.object->name);
     items.push_back(std::move(it));
   }

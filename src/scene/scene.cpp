@@ -6,15 +6,15 @@
 #include <set>
 #include <sstream>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
-#include "yaml_reader.hpp"
+#include "yaml/yaml_reader.hpp"
 
 namespace garrt::scene {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// "<file>: <message>" with the file of the referenced document, under the scene's field.
 [[noreturn]] void fail_referenced(const detail::YamlReader& r, const YAML::Node& at, const std::string& field,
@@ -50,25 +50,25 @@ std::string limit_text(const robot::Joint& j) {
   return "[" + joint_value_text(j, j.lower) + ", " + joint_value_text(j, j.upper) + "]";
 }
 
-Shape read_obstacle_shape(const detail::YamlReader& r, const YAML::Node& o, const std::string& field) {
+shape::Shape read_obstacle_shape(const detail::YamlReader& r, const YAML::Node& o, const std::string& field) {
   int kinds = 0;
-  Shape s;
+  shape::Shape s;
   if (r.has(o, "box")) {
     ++kinds;
-    s.geometry = Box{r.positive3(o["box"], field + ".box")};
+    s.geometry = shape::Box{r.positive3(o["box"], field + ".box")};
   }
   if (r.has(o, "cylinder")) {
     ++kinds;
     const YAML::Node c = o["cylinder"];
     r.check_keys(c, field + ".cylinder", {"radius", "length"});
-    s.geometry = Cylinder{r.positive(r.require(c, field + ".cylinder", "radius"), field + ".cylinder.radius"),
+    s.geometry = shape::Cylinder{r.positive(r.require(c, field + ".cylinder", "radius"), field + ".cylinder.radius"),
                           r.positive(r.require(c, field + ".cylinder", "length"), field + ".cylinder.length")};
   }
   if (r.has(o, "sphere")) {
     ++kinds;
     const YAML::Node c = o["sphere"];
     r.check_keys(c, field + ".sphere", {"radius"});
-    s.geometry = Sphere{r.positive(r.require(c, field + ".sphere", "radius"), field + ".sphere.radius")};
+    s.geometry = shape::Sphere{r.positive(r.require(c, field + ".sphere", "radius"), field + ".sphere.radius")};
   }
   if (kinds != 1) r.fail(o, field, "needs exactly one of box, cylinder, sphere");
   s.pose = r.has(o, "pose") ? r.pose(o["pose"], field + ".pose") : Eigen::Isometry3d::Identity();
@@ -86,8 +86,8 @@ std::string pair_list(const std::vector<Contact>& contacts) {
 
 }  // namespace
 
-std::vector<Shape> Scene::object_world_shapes() const {
-  std::vector<Shape> out;
+std::vector<shape::Shape> Scene::object_world_shapes() const {
+  std::vector<shape::Shape> out;
   if (!object) return out;
   for (auto s : object->model.collision_shapes()) {
     s.pose = object->world_T_object * s.pose;

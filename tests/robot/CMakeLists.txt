@@ -4,4 +4,3 @@ garrt_add_test(robot
   test_opw_kinematics.cpp
   test_numerical_ik.cpp
   test_inverse_kinematics.cpp)
-target_link_libraries(test_robot PRIVATE garrt::planning)

@@ -53,7 +53,7 @@ TEST_F(Up6, LoadsTheChainJointsAndLimits) {
   // Collision primitives came through.
   const auto& palm = m().links()[static_cast<std::size_t>(m().link_index("gripper_palm"))];
   ASSERT_EQ(palm.collision.size(), 1u);
-  EXPECT_TRUE(std::get<scene::Box>(palm.collision[0].geometry).size.isApprox(Eigen::Vector3d(0.046, 0.15, 0.07)));
+  EXPECT_TRUE(std::get<shape::Box>(palm.collision[0].geometry).size.isApprox(Eigen::Vector3d(0.046, 0.15, 0.07)));
   EXPECT_EQ(m().links()[static_cast<std::size_t>(m().link_index("link_s"))].collision.size(), 2u);
 }
 

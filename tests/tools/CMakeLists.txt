@@ -1,5 +1,18 @@
-garrt_add_test(tools test_garrt_sample.cpp test_garrt_fit.cpp test_garrt_stroke.cpp)
-target_compile_definitions(test_tools PRIVATE GARRT_SAMPLE_EXE="$<TARGET_FILE:garrt-sample>"
-                                              GARRT_FIT_EXE="$<TARGET_FILE:garrt-fit>"
-                                              GARRT_STROKE_EXE="$<TARGET_FILE:garrt-stroke>")
-add_dependencies(test_tools garrt-sample garrt-fit garrt-stroke)
+# The command-line tools, run as a user runs them (tool_test_util.hpp): one executable, every tool.
+set(GARRT_TOOL_TESTS test_garrt_sample.cpp test_garrt_fit.cpp test_garrt_stroke.cpp)
+set(GARRT_TOOLS garrt-sample garrt-fit garrt-stroke garrt-cohort)
+if(GARRT_BUILD_PLANNING)
+  list(APPEND GARRT_TOOL_TESTS test_garrt_scene.cpp test_garrt_graspmap.cpp test_garrt_plan.cpp)
+  list(APPEND GARRT_TOOLS garrt-scene garrt-graspmap garrt-plan)
+endif()
+garrt_add_test(tools ${GARRT_TOOL_TESTS})
+target_link_libraries(test_tools PRIVATE garrt::core)
+if(GARRT_BUILD_PLANNING)
+  target_link_libraries(test_tools PRIVATE garrt::planning)
+endif()
+foreach(tool IN LISTS GARRT_TOOLS)
+  string(TOUPPER "${tool}" macro)
+  string(REPLACE "-" "_" macro "${macro}")
+  target_compile_definitions(test_tools PRIVATE ${macro}_EXE="$<TARGET_FILE:${tool}>")
+endforeach()
+add_dependencies(test_tools ${GARRT_TOOLS})

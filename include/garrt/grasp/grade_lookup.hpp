@@ -33,6 +33,7 @@
 #include <memory>
 #include <vector>
 
+#include "garrt/constants.hpp"
 #include "garrt/geometry/pose.hpp"
 #include "garrt/io/pose_csv.hpp"
 
@@ -50,7 +51,7 @@ class GradeLookup {
   /// (4.1 cm), by about r·θ with r ≈ 5.7 cm; with this weight the two terms of d measure comparable
   /// displacements of the contacts. The map's grid (cm steps, ~10° roll steps) has the same ratio.
   /// Valid for maps in centimetres (the thesis's unit); scale it for other units.
-  static constexpr double kDefaultRotationWeight = 18.0 / 3.14159265358979323846;
+  static constexpr double kDefaultRotationWeight = 18.0 / kPi;
 
   /// A nearest entry.
   struct Match {

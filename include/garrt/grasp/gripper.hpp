@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "garrt/scene/shape.hpp"
+#include "garrt/shape/shape.hpp"
 
 namespace garrt::robot {
 class RobotModel;
@@ -64,7 +64,7 @@ class Gripper {
   Eigen::Isometry3d mount_T_tcp() const;
   /// Palm, left and right finger boxes at `opening`, in the TCP frame (or the mount frame).
   /// @throws InvalidArgument if opening is outside [0, stroke()].
-  std::vector<scene::Shape> shapes(double opening, bool in_mount_frame = false) const;
+  std::vector<shape::Shape> shapes(double opening, bool in_mount_frame = false) const;
   /// A finger's inner face at `opening` (TCP frame). @throws InvalidArgument as shapes().
   FingerPad pad(FingerSide side, double opening) const;
   /// Fingertip distance from the TCP along +z (palm.z + finger.z − tcp).

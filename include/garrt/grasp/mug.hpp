@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "garrt/scene/shape.hpp"
+#include "garrt/shape/shape.hpp"
 
 namespace garrt::grasp {
 
@@ -68,11 +68,11 @@ class Mug {
   bool in_cavity(const Eigen::Vector3d& p_object) const;
 
   /// Closed, outward-oriented mesh of the body (object frame).
-  scene::TriangleMesh body_mesh() const;
+  shape::TriangleMesh body_mesh() const;
   /// Closed, outward-oriented mesh of the handle tube with flat end caps (object frame).
-  scene::TriangleMesh handle_mesh() const;
+  shape::TriangleMesh handle_mesh() const;
   /// Body and handle as separate meshes (object frame): what the collision world registers.
-  std::vector<scene::Shape> collision_shapes() const;
+  std::vector<shape::Shape> collision_shapes() const;
 
   /// Volume of the material of the parametric body, π R² H − π (R − wall)² (H − bottom).
   double body_volume() const;

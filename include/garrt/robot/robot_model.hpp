@@ -24,7 +24,7 @@
 #include <string_view>
 #include <vector>
 
-#include "garrt/scene/shape.hpp"
+#include "garrt/shape/shape.hpp"
 
 namespace garrt::robot {
 
@@ -60,7 +60,7 @@ struct Joint {
 struct Link {
   std::string name;
   int parent_joint = -1;                 ///< the joint whose child this link is; −1 for the root
-  std::vector<scene::Shape> collision;   ///< link_T_shape poses
+  std::vector<shape::Shape> collision;   ///< link_T_shape poses
   int line = 0;                          ///< line of the `<link>` element (1-based; 0 if unknown)
 };
 

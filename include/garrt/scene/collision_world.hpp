@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "garrt/robot/robot_model.hpp"
-#include "garrt/scene/shape.hpp"
+#include "garrt/shape/shape.hpp"
 
 namespace garrt::scene {
 
@@ -74,7 +74,7 @@ class CollisionWorld {
 
   /// Adds a static environment object made of shapes placed in the world frame.
   /// @throws InvalidArgument for an empty or duplicate name (links included) or an invalid shape.
-  void add_environment(const std::string& name, const std::vector<Shape>& world_shapes);
+  void add_environment(const std::string& name, const std::vector<shape::Shape>& world_shapes);
 
   /// Allows (or forbids again) contact between two named bodies: two links, or a link and an
   /// environment object. @throws InvalidArgument for unknown names or two environment objects.

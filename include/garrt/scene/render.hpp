@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "garrt/scene/shape.hpp"
+#include "garrt/shape/shape.hpp"
 
 namespace garrt::scene {
 
@@ -27,7 +27,7 @@ enum class RenderPart { kRobot, kGripper, kObstacle, kObject };
 struct RenderItem {
   std::string name;
   RenderPart part = RenderPart::kRobot;
-  TriangleMesh mesh;       ///< world frame
+  shape::TriangleMesh mesh;       ///< world frame
   std::string colour;      ///< "#rrggbb"; empty for the part's default
   bool highlight = false;  ///< drawn in red (e.g. in collision)
 };

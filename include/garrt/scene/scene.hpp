@@ -35,14 +35,14 @@
 #include "garrt/grasp/mug.hpp"
 #include "garrt/robot/robot_model.hpp"
 #include "garrt/scene/collision_world.hpp"
-#include "garrt/scene/shape.hpp"
+#include "garrt/shape/shape.hpp"
 
 namespace garrt::scene {
 
 /// A static obstacle; shape.pose is world_T_shape.
 struct Obstacle {
   std::string name;
-  Shape shape;
+  shape::Shape shape;
   std::string colour;  ///< "#rrggbb" for pictures, or empty (the default wood colour)
   int line = 0;        ///< line of its entry in the scene file
 };
@@ -74,7 +74,7 @@ struct Scene {
   CollisionOptions collision;
 
   /// The object's collision shapes in the world frame (empty without an object).
-  std::vector<Shape> object_world_shapes() const;
+  std::vector<shape::Shape> object_world_shapes() const;
 };
 
 /// Options of load_scene().

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <limits>
 
+#include "garrt/constants.hpp"
+
 namespace garrt::stats {
 
-inline constexpr double kPi = 3.14159265358979323846264338327950288;
+using garrt::kPi;
 inline constexpr double kLog2 = 0.693147180559945309417232121458176568;
 inline constexpr double kLog2Pi = 1.83787706640934548356065947281123527;
 inline constexpr double kLogPi = 1.14472988584940017414342735135305871;

@@ -16,7 +16,7 @@
 #include <variant>
 #include <vector>
 
-namespace garrt::scene {
+namespace garrt::shape {
 
 /// Axis-aligned box centred on its frame; `size` holds the full edge lengths along x, y, z.
 struct Box {
@@ -82,4 +82,4 @@ double volume(const Geometry& geometry);
 /// Radius of the smallest ball about the shape's frame origin that contains the geometry.
 double bounding_radius(const Geometry& geometry);
 
-}  // namespace garrt::scene
+}  // namespace garrt::shape

@@ -54,7 +54,7 @@ TEST(Mug, ContainsIsExact) {
 
 TEST(Mug, MeshesAreClosedWithTheExpectedVolumes) {
   const Mug m;
-  const scene::TriangleMesh body = m.body_mesh(), handle = m.handle_mesh();
+  const shape::TriangleMesh body = m.body_mesh(), handle = m.handle_mesh();
   EXPECT_TRUE(body.is_closed());
   EXPECT_TRUE(handle.is_closed());
   EXPECT_NEAR(body.volume(), m.body_mesh_volume_expected(), 1e-18);

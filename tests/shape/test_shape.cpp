@@ -1,6 +1,6 @@
 // Shapes: tessellation is closed and outward, volumes match closed forms, validation.
 
-#include "garrt/scene/shape.hpp"
+#include "garrt/shape/shape.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "garrt/density/density_json.hpp"
-#include "planning_test_util.hpp"
+#include "planning/planning_test_util.hpp"
 #include "tool_test_util.hpp"
 
 namespace garrt::planning {

@@ -1,15 +1,16 @@
 // Primitive shapes: description, validation, tessellation, volumes.
 
-#include "garrt/scene/shape.hpp"
+#include "garrt/shape/shape.hpp"
 
 #include <cmath>
 #include <map>
 #include <sstream>
 #include <utility>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 
-namespace garrt::scene {
+namespace garrt::shape {
 
 namespace {
 
@@ -20,7 +21,6 @@ struct Overloaded : Ts... {
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
-constexpr double kPi = 3.14159265358979323846;
 
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
@@ -168,7 +168,7 @@ std::string validate(const Geometry& geometry) {
 }
 
 TriangleMesh tessellate(const Geometry& geometry, int segments) {
-  check_arg(segments >= 3, "garrt::scene::tessellate", "segments must be >= 3, got ", segments);
+  check_arg(segments >= 3, "garrt::shape::tessellate", "segments must be >= 3, got ", segments);
   return std::visit(Overloaded{[](const Box& b) { return box_mesh(b); },
                                [&](const Cylinder& c) { return cylinder_mesh(c, segments); },
                                [&](const Sphere& s) { return sphere_mesh(s, segments); },
@@ -196,4 +196,4 @@ double bounding_radius(const Geometry& geometry) {
                     geometry);
 }
 
-}  // namespace garrt::scene
+}  // namespace garrt::shape

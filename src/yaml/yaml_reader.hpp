@@ -12,9 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 
-namespace garrt::scene::detail {
+namespace garrt::detail {
 
 class YamlReader {
  public:
@@ -131,7 +132,7 @@ class YamlReader {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     if (has(node, "xyz")) t.translation() = vector3(node["xyz"], join(field, "xyz"));
     if (has(node, "rpy")) {
-      const Eigen::Vector3d rpy = vector3(node["rpy"], join(field, "rpy")) * (3.14159265358979323846 / 180.0);
+      const Eigen::Vector3d rpy = vector3(node["rpy"], join(field, "rpy")) * (kPi / 180.0);
       t.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
                     Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
                     Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
@@ -155,4 +156,4 @@ class YamlReader {
   std::string source_;
 };
 
-}  // namespace garrt::scene::detail
+}  // namespace garrt::detail

@@ -1,0 +1,3 @@
+#pragma once
+// garrt::shape — collision primitives and triangle meshes.
+#include "garrt/shape/shape.hpp"

@@ -1,0 +1,21 @@
+# garrt::planning — GA-RRT and the baselines on OMPL, goal regions, experiments, benchmark logs.
+garrt_module(planning
+  SOURCES
+    build_info.cpp planning_context.cpp goal_sampler.cpp density_goal_region.cpp ga_rrt.cpp smoothing.cpp
+    metrics.cpp gr_rrt_goals.cpp experiment.cpp benchmark_log.cpp
+  DEPS garrt::scene garrt::grasp garrt::robot garrt::density
+  PRIVATE_DEPS ${OMPL_LIBRARIES} fcl)
+# PUBLIC: the planning headers derive from OMPL classes. The installed package adds the OMPL
+# include directories in garrtConfig.cmake (after find_dependency(ompl)).
+target_include_directories(garrt_planning SYSTEM PUBLIC $<BUILD_INTERFACE:${OMPL_INCLUDE_DIR}>)
+
+# urdfdom's CMake package has no version file: take the version from its pkg-config file.
+set(GARRT_URDFDOM_VERSION "unknown")
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(GARRT_URDFDOM_PC QUIET urdfdom)
+  if(GARRT_URDFDOM_PC_VERSION)
+    set(GARRT_URDFDOM_VERSION "${GARRT_URDFDOM_PC_VERSION}")
+  endif()
+endif()
+set_source_files_properties(build_info.cpp PROPERTIES COMPILE_DEFINITIONS GARRT_URDFDOM_VERSION="${GARRT_URDFDOM_VERSION}")

@@ -1,0 +1,5 @@
+# garrt::robot — URDF robot model, forward kinematics, OPW and numerical inverse kinematics.
+garrt_module(robot
+  SOURCES robot_model.cpp opw_kinematics.cpp numerical_ik.cpp
+  DEPS garrt::shape garrt::geometry
+  PRIVATE_DEPS garrt::io urdfdom::urdfdom_model)

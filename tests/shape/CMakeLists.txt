@@ -1,0 +1,1 @@
+garrt_add_test(shape test_shape.cpp)
