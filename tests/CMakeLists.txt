@@ -38,3 +38,10 @@ endif()
 if(GARRT_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
+
+# The module graph of docs/design.md against every #include of the modules.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME design.module_graph COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/design/test_module_graph.py)
+  set_tests_properties(design.module_graph PROPERTIES LABELS unit)
+endif()

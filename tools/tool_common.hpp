@@ -1,5 +1,5 @@
 #pragma once
-// Shared plumbing of the command-line tools: exit codes (DESIGN.md) and error reporting.
+// Shared plumbing of the command-line tools: exit codes (docs/design.md, "The command-line contract") and error reporting.
 //   0 success · 2 bad usage or bad input (the message names file, line and field) · 1 the work failed.
 
 #include <CLI/CLI.hpp>

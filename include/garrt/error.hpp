@@ -8,6 +8,7 @@
 /// reach are returned as values, never thrown.
 
 #include <cassert>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -47,6 +48,11 @@ std::string concat(Args&&... args) {
 template <class... Args>
 inline void check_arg(bool condition, const char* where, Args&&... what) {
   if (!condition) throw InvalidArgument(detail::concat(where, ": ", std::forward<Args>(what)...));
+}
+
+/// Throws InvalidArgument "<where>: <field>: must be finite and > 0, got <value>" unless it is.
+inline void check_positive(double value, const char* where, const char* field) {
+  check_arg(std::isfinite(value) && value > 0.0, where, field, ": must be finite and > 0, got ", value);
 }
 
 }  // namespace garrt

@@ -62,15 +62,12 @@ struct GraspQuality::PadHit {
 GraspQuality::GraspQuality(Mug mug, Gripper gripper, QualityOptions options)
     : mug_(std::move(mug)), gripper_(std::move(gripper)), options_(options) {
   const QualityOptions& o = options_;
-  auto positive = [](double v, const char* field) {
-    check_arg(std::isfinite(v) && v > 0.0, kWhere, field, ": must be finite and > 0, got ", v);
-  };
-  positive(o.friction, "friction");
-  positive(o.centring_width, "centring_width");
-  positive(o.centring_length, "centring_length");
-  positive(o.patch_tolerance, "patch_tolerance");
-  positive(o.collision_tolerance, "collision_tolerance");
-  positive(o.trace_tolerance, "trace_tolerance");
+  check_positive(o.friction, kWhere, "friction");
+  check_positive(o.centring_width, kWhere, "centring_width");
+  check_positive(o.centring_length, kWhere, "centring_length");
+  check_positive(o.patch_tolerance, kWhere, "patch_tolerance");
+  check_positive(o.collision_tolerance, kWhere, "collision_tolerance");
+  check_positive(o.trace_tolerance, kWhere, "trace_tolerance");
   check_arg(std::isfinite(o.ray_spacing) && o.ray_spacing >= 1e-4, kWhere, "ray_spacing: must be >= 1e-4 m, got ",
             o.ray_spacing);
   check_arg(std::isfinite(o.pre_grasp_opening), kWhere, "pre_grasp_opening: not finite");

@@ -20,7 +20,7 @@ Gripper::Gripper(std::string name, const Eigen::Vector3d& palm, const Eigen::Vec
   const char* where = "garrt::grasp::Gripper";
   check_arg(palm.allFinite() && (palm.array() > 0.0).all(), where, "palm: sizes must be finite and > 0");
   check_arg(finger.allFinite() && (finger.array() > 0.0).all(), where, "finger: sizes must be finite and > 0");
-  check_arg(std::isfinite(stroke) && stroke > 0.0, where, "stroke: must be finite and > 0, got ", stroke);
+  check_positive(stroke, where, "stroke");
   check_arg(std::isfinite(tcp), where, "tcp: not finite");
 }
 

@@ -23,15 +23,12 @@ std::uint32_t add(shape::TriangleMesh& m, const Eigen::Vector3d& v) {
 
 Mug::Mug(const MugDimensions& d, std::string name) : d_(d), name_(std::move(name)) {
   const char* where = "garrt::grasp::Mug";
-  auto positive = [&](double v, const char* field) {
-    check_arg(std::isfinite(v) && v > 0.0, where, field, ": must be finite and > 0, got ", v);
-  };
-  positive(d.outer_radius, "outer_radius");
-  positive(d.height, "height");
-  positive(d.wall, "wall");
-  positive(d.bottom, "bottom");
-  positive(d.handle_major_radius, "handle.major_radius");
-  positive(d.handle_tube_radius, "handle.tube_radius");
+  check_positive(d.outer_radius, where, "outer_radius");
+  check_positive(d.height, where, "height");
+  check_positive(d.wall, where, "wall");
+  check_positive(d.bottom, where, "bottom");
+  check_positive(d.handle_major_radius, where, "handle.major_radius");
+  check_positive(d.handle_tube_radius, where, "handle.tube_radius");
   check_arg(std::isfinite(d.handle_centre_x), where, "handle.centre_x: not finite");
   check_arg(std::isfinite(d.handle_centre_z), where, "handle.centre_z: not finite");
   check_arg(d.wall < d.outer_radius, where, "wall: must be < outer_radius");

@@ -27,16 +27,9 @@ namespace garrt::scene {
 
 namespace {
 
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
-
 std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const shape::Geometry& g, double padding) {
   return std::visit(
-      Overloaded{[&](const shape::Box& b) -> std::shared_ptr<fcl::CollisionGeometryd> {
+      shape::Overloaded{[&](const shape::Box& b) -> std::shared_ptr<fcl::CollisionGeometryd> {
                    const Eigen::Vector3d s = b.size.array() + 2.0 * padding;
                    return std::make_shared<fcl::Boxd>(s.x(), s.y(), s.z());
                  },

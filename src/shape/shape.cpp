@@ -14,14 +14,6 @@ namespace garrt::shape {
 
 namespace {
 
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
-
-
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
 std::uint32_t add_vertex(TriangleMesh& m, const Eigen::Vector3d& v) {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The scene file of DESIGN.md: a robot with its base pose and gripper, a start configuration, the
+/// The scene file (docs/scenes.md): a robot with its base pose and gripper, a start configuration, the
 /// object to grasp with its density and graspability map, and box / cylinder / sphere obstacles.
 ///
 /// Paths are relative to the scene file; lengths in metres, angles in degrees (joint values of

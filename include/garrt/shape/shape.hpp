@@ -56,6 +56,15 @@ struct TriangleMesh {
 /// One of the primitives or a mesh.
 using Geometry = std::variant<Box, Cylinder, Sphere, TriangleMesh>;
 
+/// The visitor of a Geometry from one lambda per alternative:
+/// `std::visit(Overloaded{[](const Box&) {...}, [](const Cylinder&) {...}, ...}, geometry)`.
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
+
 /// A geometry placed in a frame: `pose` is frame_T_shape (the shape's centre frame expressed in
 /// the frame that owns the shape: a link frame, the world, the object frame).
 struct Shape {

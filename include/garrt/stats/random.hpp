@@ -92,15 +92,24 @@ inline std::uint64_t uniform_index(URBG& g, std::uint64_t n) {
   return static_cast<std::uint64_t>(m >> 64);
 }
 
-/// Two independent standard normal variates (Marsaglia's polar method).
+/// A uniform point (u, v) of the open unit disc, by rejection from the square [−1, 1)²; returns
+/// s = u² + v². With `reject_centre`, s = 0 is rejected too (where log s / s must be finite).
 template <class URBG>
-inline void standard_normal_pair(URBG& g, double& z1, double& z2) {
-  double u, v, s;
+inline double uniform_in_disc(URBG& g, double& u, double& v, bool reject_centre = true) {
+  double s;
   do {
     u = 2.0 * uniform01(g) - 1.0;
     v = 2.0 * uniform01(g) - 1.0;
     s = u * u + v * v;
-  } while (s >= 1.0 || s == 0.0);
+  } while (s >= 1.0 || (reject_centre && s == 0.0));
+  return s;
+}
+
+/// Two independent standard normal variates (Marsaglia's polar method).
+template <class URBG>
+inline void standard_normal_pair(URBG& g, double& z1, double& z2) {
+  double u, v;
+  const double s = uniform_in_disc(g, u, v);
   const double f = std::sqrt(-2.0 * std::log(s) / s);
   z1 = u * f;
   z2 = v * f;

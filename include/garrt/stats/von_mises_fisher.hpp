@@ -153,22 +153,14 @@ class VonMisesFisher {
     if constexpr (P == 2) {
       x[1] = uniform01(g) < 0.5 ? -radial : radial;
     } else if constexpr (P == 3) {
-      double u, v, s;
-      do {
-        u = 2.0 * uniform01(g) - 1.0;
-        v = 2.0 * uniform01(g) - 1.0;
-        s = u * u + v * v;
-      } while (s >= 1.0 || s == 0.0);
+      double u, v;
+      const double s = uniform_in_disc(g, u, v);
       x[1] = radial * (u * u - v * v) / s;
       x[2] = radial * 2.0 * u * v / s;
     } else if constexpr (P == 4) {
       // Marsaglia (1972): a uniform point on S².
-      double u, v, s;
-      do {
-        u = 2.0 * uniform01(g) - 1.0;
-        v = 2.0 * uniform01(g) - 1.0;
-        s = u * u + v * v;
-      } while (s >= 1.0);
+      double u, v;
+      const double s = uniform_in_disc(g, u, v, /*reject_centre=*/false);
       const double r = 2.0 * std::sqrt(1.0 - s);
       x[1] = radial * u * r;
       x[2] = radial * v * r;
