@@ -32,7 +32,8 @@ inline int parse(CLI::App& app, int argc, char** argv) {
 }
 
 /// Runs the tool body, mapping exceptions to exit codes: bad input (ParseError, InvalidArgument)
-/// → 2, anything else (an output that cannot be written, a failed computation) → 1.
+/// → 2, anything else (an output that cannot be written, a failed computation) → 1. A
+/// NumericalError (the computation failed in floating point on valid input) is reported as such.
 template <class Body>
 int run(const std::string& tool, Body&& body) {
   try {
@@ -43,6 +44,10 @@ int run(const std::string& tool, Body&& body) {
   } catch (const InvalidArgument& e) {
     std::cerr << tool << ": error: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const NumericalError& e) {
+    std::cerr << tool << ": error: numerical failure (the computation failed, not the input): " << e.what()
+              << '\n';
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << tool << ": error: " << e.what() << '\n';
     return kExitFailure;

@@ -4,8 +4,10 @@
 ///
 /// Bad parameters throw garrt::InvalidArgument naming the function and the parameter; bad files
 /// throw garrt::ParseError whose message names the file, line and field, e.g.
-/// "grasps.csv:17: column qw: not a number: 'abc'". Outcomes an algorithm may legitimately fail to
-/// reach are returned as values, never thrown.
+/// "grasps.csv:17: column qw: not a number: 'abc'". A computation that fails in floating point on
+/// valid parameters (a density found not log-concave, no finite starting point, a sampler that does
+/// not terminate, a matrix that is no longer positive definite) throws garrt::NumericalError.
+/// Outcomes an algorithm may legitimately fail to reach are returned as values, never thrown.
 
 #include <cassert>
 #include <sstream>
@@ -29,6 +31,14 @@ class ParseError : public std::runtime_error {
 
 /// An input/output operation on the file system failed (cannot open, cannot rename, disk full).
 class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A numerical computation failed on valid parameters (the work itself failed, not the input):
+/// e.g. a log density found not to be log-concave, no finite starting point, a sampler whose
+/// search does not terminate. The samplers catch it to fall back to a more robust method.
+class NumericalError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <boost/math/special_functions/erf.hpp>
+#include <cmath>
 #include <set>
 #include <vector>
 
@@ -237,6 +239,83 @@ TEST(GibbsPrior, AuxiliaryMeansFollowTheirPrior) {
     k.push_back(p.kappa);
   }
   EXPECT_TRUE(garrt::testing::mean_matches(x, 2.0, 0.5));
+}
+
+}  // namespace
+
+// ---- the ARS → slice fallback of the β and α steps (ars_or_slice) ----
+
+namespace {
+
+using garrt::stats::LogDensityPoint;
+
+// Not log-concave: h(x) = x²/2 is convex, so the tangent hull lies below h away from the
+// abscissae and the first proposal in the tails fails the hull test with a NumericalError.
+struct LogConvex {
+  LogDensityPoint operator()(double x) const { return {0.5 * x * x, x}; }
+};
+
+// N(1, 0.5²) whose derivative cannot be evaluated (NaN, as when a digamma overflows): ARS cannot
+// build a hull at all, so every draw is a slice update; the chain must still have the target.
+struct NanSlope {
+  LogDensityPoint operator()(double x) const { return {-2.0 * (x - 1.0) * (x - 1.0), std::nan("")}; }
+};
+
+TEST(GibbsArsOrSlice, FallsBackToSliceWhenTheDensityIsNotLogConcave) {
+  garrt::stats::Engine g(11);
+  // Direct ARS on this conditional fails numerically ...
+  garrt::stats::AdaptiveRejectionOptions ao;
+  ao.lower = garrt::dpmm::kLogHyperLower;
+  ao.upper = garrt::dpmm::kLogHyperUpper;
+  garrt::stats::AdaptiveRejectionSampler ars(LogConvex{}, {-0.5, 0.5}, ao);
+  EXPECT_THROW(ars.sample(g), garrt::NumericalError);
+  // ... and ars_or_slice takes the slice path and returns a point of the support.
+  bool fell_back = false;
+  const double x = garrt::dpmm::ars_or_slice(LogConvex{}, 0.0, g, &fell_back);
+  EXPECT_TRUE(fell_back);
+  EXPECT_GT(x, garrt::dpmm::kLogHyperLower);
+  EXPECT_LT(x, garrt::dpmm::kLogHyperUpper);
+}
+
+TEST(GibbsArsOrSlice, DoesNotFallBackOnAWellBehavedConditional) {
+  garrt::stats::Engine g(12);
+  garrt::dpmm::AlphaConditional ac;
+  ac.k = 4;
+  ac.n = 300;
+  bool fell_back = true;
+  garrt::dpmm::ars_or_slice(ac, 0.0, g, &fell_back);
+  EXPECT_FALSE(fell_back);
+}
+
+TEST(GibbsArsOrSlice, FallbackDrawsHaveTheTarget) {
+  garrt::stats::Engine g(13);
+  std::vector<double> xs;
+  int fallbacks = 0;
+  for (int c = 0; c < 4000; ++c) {
+    double x = 5.0;
+    for (int it = 0; it < 20; ++it) {
+      bool fell_back = false;
+      x = garrt::dpmm::ars_or_slice(NanSlope{}, x, g, &fell_back);
+      fallbacks += fell_back;
+    }
+    xs.push_back(x);
+  }
+  EXPECT_EQ(fallbacks, 4000 * 20);
+  EXPECT_TRUE(garrt::testing::matches_quantiles(xs, [](double p) {
+    return 1.0 + 0.5 * std::sqrt(2.0) * boost::math::erf_inv(2.0 * p - 1.0);
+  }, 10));
+}
+
+TEST(GibbsArsOrSlice, CatchesOnlyNumericalError) {
+  garrt::stats::Engine g(14);
+  // Misuse inside the conditional is not a numerical failure: it propagates, no fallback.
+  auto misuse = [](double) -> LogDensityPoint { throw garrt::InvalidArgument("bad parameter"); };
+  bool fell_back = false;
+  EXPECT_THROW(garrt::dpmm::ars_or_slice(misuse, 0.0, g, &fell_back), garrt::InvalidArgument);
+  EXPECT_FALSE(fell_back);
+  // When the slice fallback fails too (no finite point), its NumericalError propagates.
+  auto nowhere = [](double) { return LogDensityPoint{std::nan(""), std::nan("")}; };
+  EXPECT_THROW(garrt::dpmm::ars_or_slice(nowhere, 0.0, g), garrt::NumericalError);
 }
 
 }  // namespace

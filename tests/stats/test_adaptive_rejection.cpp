@@ -4,6 +4,8 @@
 
 #include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/gamma.hpp>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "stat_test_util.hpp"
@@ -76,7 +78,7 @@ TEST(AdaptiveRejection, DetectsNonConcavity) {
       {
         for (int i = 0; i < 10000; ++i) s.sample(g);
       },
-      garrt::InvalidArgument);
+      garrt::NumericalError);
 }
 
 TEST(AdaptiveRejection, RejectsBadSetup) {
@@ -85,9 +87,23 @@ TEST(AdaptiveRejection, RejectsBadSetup) {
   AdaptiveRejectionOptions opt;
   opt.lower = 0.0;
   EXPECT_THROW(AdaptiveRejectionSampler(h, {-1.0}, opt), garrt::InvalidArgument);
-  // An improper density (h increasing forever) has no right-hand tangent with h' < 0.
+  // An improper density (h increasing forever) has no right-hand tangent with h' < 0: found
+  // numerically, so a NumericalError, not a bad parameter.
   auto up = [](double x) { return LogDensityPoint{x, 1.0}; };
-  EXPECT_THROW(AdaptiveRejectionSampler(up, {0.0}), garrt::InvalidArgument);
+  EXPECT_THROW(AdaptiveRejectionSampler(up, {0.0}), garrt::NumericalError);
+}
+
+TEST(AdaptiveRejection, NonFiniteLogDensityIsANumericalError) {
+  auto nan_slope = [](double x) { return LogDensityPoint{-0.5 * x * x, std::nan("")}; };
+  EXPECT_THROW(AdaptiveRejectionSampler(nan_slope, {-1.0, 1.0}), garrt::NumericalError);
+  // ... and a numerical failure is never reported as misuse.
+  try {
+    AdaptiveRejectionSampler s(nan_slope, {-1.0, 1.0});
+    FAIL() << "no exception";
+  } catch (const garrt::InvalidArgument&) {
+    FAIL() << "InvalidArgument for a numerical failure";
+  } catch (const garrt::NumericalError&) {
+  }
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <boost/math/distributions/gamma.hpp>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "garrt/stats/gamma.hpp"
@@ -56,7 +58,24 @@ TEST(Slice, ConvergesFromAFarStart) {
 TEST(Slice, RejectsAStartOutsideTheSupport) {
   auto log_f = [](double x) { return x > 0 ? -x : -std::numeric_limits<double>::infinity(); };
   garrt::stats::Engine g(4);
-  EXPECT_THROW(garrt::stats::slice_sample(log_f, -1.0, g), garrt::InvalidArgument);
+  EXPECT_THROW(garrt::stats::slice_sample(log_f, -1.0, g), garrt::NumericalError);
+}
+
+TEST(Slice, BadWidthIsInvalidArgument) {
+  auto log_f = [](double x) { return -0.5 * x * x; };
+  garrt::stats::Engine g(4);
+  garrt::stats::SliceOptions o;
+  o.width = 0.0;
+  EXPECT_THROW(garrt::stats::slice_sample(log_f, 0.0, g, o), garrt::InvalidArgument);
+}
+
+TEST(Slice, ShrinkageThatDoesNotTerminateIsANumericalError) {
+  // A log_f that is finite at the first call (x0) only, as a non-deterministic one can be: every
+  // later point is rejected, even x0 itself once the interval has shrunk onto it.
+  int calls = 0;
+  auto vanishing = [&calls](double) { return calls++ == 0 ? 0.0 : -std::numeric_limits<double>::infinity(); };
+  garrt::stats::Engine g(4);
+  EXPECT_THROW(garrt::stats::slice_sample(vanishing, 0.25, g), garrt::NumericalError);
 }
 
 }  // namespace

@@ -33,6 +33,33 @@
 
 namespace garrt::dpmm {
 
+/// One draw of a log-concave conditional on [kLogHyperLower, kLogHyperUpper] (the β and α steps),
+/// by adaptive rejection sampling from the current point x0 (clamped 1 inside the support, hull
+/// started at x0 ± ½). Should the ARS fail numerically — rounding makes h fail the hull test (h
+/// not numerically concave), or h or h' is not finite — it throws garrt::NumericalError, which is
+/// caught (exactly that type: a bad parameter, InvalidArgument, propagates) and replaced by one
+/// slice-sampling update of x0 instead; a NumericalError of the slice sampler propagates.
+/// @param fell_back if not null, set to whether the slice fallback was taken.
+/// @throws NumericalError when the slice fallback fails too.
+template <class Conditional, class URBG>
+double ars_or_slice(const Conditional& cond, double x0, URBG& g, bool* fell_back = nullptr) {
+  x0 = std::clamp(x0, kLogHyperLower + 1.0, kLogHyperUpper - 1.0);
+  if (fell_back) *fell_back = false;
+  try {
+    stats::AdaptiveRejectionOptions ao;
+    ao.lower = kLogHyperLower;
+    ao.upper = kLogHyperUpper;
+    stats::AdaptiveRejectionSampler ars([&](double x) { return cond(x); }, {x0 - 0.5, x0 + 0.5}, ao);
+    return ars.sample(g);
+  } catch (const NumericalError&) {
+    if (fell_back) *fell_back = true;
+    stats::SliceOptions so;
+    so.lower = kLogHyperLower;
+    so.upper = kLogHyperUpper;
+    return stats::slice_sample([&](double x) { return cond(x).value; }, x0, g, so);
+  }
+}
+
 /// The Gibbs sampler of one chain. It refers to `data` and `kappa_prior`, which must outlive it.
 class GibbsSampler {
  public:
@@ -168,6 +195,8 @@ class GibbsSampler {
   }
 
   /// One full iteration.
+  /// @throws NumericalError when a draw fails in floating point (a precision or scale matrix no
+  ///         longer positive definite, a slice update of κ, β or α that finds no finite point).
   template <class URBG>
   void iterate(URBG& g) {
     sweep_assignments(g);
@@ -238,7 +267,7 @@ class GibbsSampler {
       c.params.mu = sample_mean(c.stats, c.params.precision, g);
       c.params.m = sample_direction(c.stats, c.params.kappa, g);
       c.params.kappa = sample_kappa(c.stats, c.params.m, c.params.kappa, g);
-      if (!c.params.refresh()) throw InvalidArgument("garrt::dpmm: a sampled precision is not positive definite");
+      if (!c.params.refresh()) throw NumericalError("garrt::dpmm: a sampled precision is not positive definite");
     }
   }
 
@@ -420,7 +449,7 @@ class GibbsSampler {
       llt.compute(s + ridge * scale * Eigen::Matrix3d::Identity());
     }
     if (llt.info() != Eigen::Success || !std::isfinite(scale)) {
-      throw InvalidArgument("garrt::dpmm: a scale matrix is not positive definite");
+      throw NumericalError("garrt::dpmm: a scale matrix is not positive definite");
     }
     Eigen::Matrix3d inv = llt.solve(Eigen::Matrix3d::Identity());
     return 0.5 * (inv + inv.transpose());
@@ -431,31 +460,12 @@ class GibbsSampler {
   static Eigen::Vector3d sample_gaussian_canonical(const Eigen::Matrix3d& precision, const Eigen::Vector3d& shift,
                                                    URBG& g) {
     Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (precision + precision.transpose()));
-    if (llt.info() != Eigen::Success) throw InvalidArgument("garrt::dpmm: a posterior precision is not positive definite");
+    if (llt.info() != Eigen::Success) throw NumericalError("garrt::dpmm: a posterior precision is not positive definite");
     const Eigen::Vector3d mean = llt.solve(shift);
     Eigen::Vector3d z;
     stats::standard_normals(g, z, 3);
     // P = L Lᵀ: x = mean + L⁻ᵀ z has covariance P⁻¹.
     return mean + Eigen::Matrix3d(llt.matrixU()).triangularView<Eigen::Upper>().solve(z);
-  }
-
-  /// One draw for a log-concave conditional by ARS from the current point; should rounding make
-  /// the hull test fail (h not numerically concave), one slice-sampling update instead.
-  template <class Conditional, class URBG>
-  static double ars_or_slice(const Conditional& cond, double x0, URBG& g) {
-    x0 = std::clamp(x0, kLogHyperLower + 1.0, kLogHyperUpper - 1.0);
-    try {
-      stats::AdaptiveRejectionOptions ao;
-      ao.lower = kLogHyperLower;
-      ao.upper = kLogHyperUpper;
-      stats::AdaptiveRejectionSampler ars([&](double x) { return cond(x); }, {x0 - 0.5, x0 + 0.5}, ao);
-      return ars.sample(g);
-    } catch (const InvalidArgument&) {
-      stats::SliceOptions so;
-      so.lower = kLogHyperLower;
-      so.upper = kLogHyperUpper;
-      return stats::slice_sample([&](double x) { return cond(x).value; }, x0, g, so);
-    }
   }
 
   template <class URBG>

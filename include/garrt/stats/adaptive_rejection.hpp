@@ -24,7 +24,7 @@ struct AdaptiveRejectionOptions {
   double lower = -std::numeric_limits<double>::infinity();  ///< support (lower, upper)
   double upper = std::numeric_limits<double>::infinity();
   int max_points = 64;       ///< abscissae kept in the hull
-  int max_draws = 100000;    ///< proposals per sample before giving up (InvalidArgument)
+  int max_draws = 100000;    ///< proposals per sample before giving up (NumericalError)
 };
 
 /// Draws from f ∝ e^{h(x)} with h concave on (lower, upper), given h and h' (Gilks & Wild 1992):
@@ -37,7 +37,9 @@ class AdaptiveRejectionSampler {
   /// @param h the log density and its derivative
   /// @param initial starting abscissae inside the support (at least one); when the support is
   ///        unbounded on a side, points are added by stepping outwards until h' has the right sign
-  /// @throws InvalidArgument if no valid hull can be built (h not finite, or not log-concave).
+  /// @throws InvalidArgument for no initial point, an empty support or an initial point outside it;
+  ///         NumericalError if no valid hull can be built (h or h' not finite at a point, or no
+  ///         point with h' of the right sign on an unbounded side: the density looks improper).
   AdaptiveRejectionSampler(LogDensity h, const std::vector<double>& initial, AdaptiveRejectionOptions options = {})
       : h_(std::move(h)), opt_(options) {
     check_arg(!initial.empty(), kWhere, "at least one initial point is required");
@@ -49,7 +51,7 @@ class AdaptiveRejectionSampler {
     // An unbounded side needs a tangent that falls away from the mode.
     double step = 1.0;
     for (int i = 0; std::isinf(opt_.lower) && xs_.front().slope <= 0.0; ++i) {
-      check_arg(i < 200, kWhere, "cannot find a point with h' > 0 on the left: is the density proper?");
+      check_numeric(i < 200, "cannot find a point with h' > 0 on the left: is the density proper?");
       step = std::max(step, std::fabs(x_.front()) * 0.5 + 1.0);
       const double x = x_.front() - step;
       insert(x, eval(x));
@@ -57,7 +59,7 @@ class AdaptiveRejectionSampler {
     }
     step = 1.0;
     for (int i = 0; std::isinf(opt_.upper) && xs_.back().slope >= 0.0; ++i) {
-      check_arg(i < 200, kWhere, "cannot find a point with h' < 0 on the right: is the density proper?");
+      check_numeric(i < 200, "cannot find a point with h' < 0 on the right: is the density proper?");
       step = std::max(step, std::fabs(x_.back()) * 0.5 + 1.0);
       const double x = x_.back() + step;
       insert(x, eval(x));
@@ -67,7 +69,8 @@ class AdaptiveRejectionSampler {
   }
 
   /// One draw.
-  /// @throws InvalidArgument when h is found not to be concave or max_draws proposals fail.
+  /// @throws NumericalError when h is found not to be concave, h or h' is not finite at a
+  ///         proposal, or max_draws proposals fail.
   template <class URBG>
   double sample(URBG& g) {
     for (int attempt = 0; attempt < opt_.max_draws; ++attempt) {
@@ -76,7 +79,7 @@ class AdaptiveRejectionSampler {
       const double log_u = std::log(uniform_open01(g));
       if (log_u <= squeeze_at(x) - upper) return x;
       const LogDensityPoint p = eval(x);
-      check_arg(p.value <= upper + 1e-8 * (1.0 + std::fabs(upper)), kWhere, "log density is not concave near x = ", x);
+      check_numeric(p.value <= upper + 1e-8 * (1.0 + std::fabs(upper)), "log density is not concave near x = ", x);
       const bool accept = log_u <= p.value - upper;
       if (static_cast<int>(x_.size()) < opt_.max_points) {
         insert(x, p);
@@ -84,7 +87,7 @@ class AdaptiveRejectionSampler {
       }
       if (accept) return x;
     }
-    throw InvalidArgument("garrt::stats::AdaptiveRejectionSampler: no acceptance after max_draws proposals");
+    throw NumericalError("garrt::stats::AdaptiveRejectionSampler: no acceptance after max_draws proposals");
   }
 
   /// Number of evaluations of h so far.
@@ -93,10 +96,16 @@ class AdaptiveRejectionSampler {
  private:
   static constexpr const char* kWhere = "garrt::stats::AdaptiveRejectionSampler";
 
+  /// Throws NumericalError with "<kWhere>: <what...>" when `condition` is false.
+  template <class... Args>
+  static void check_numeric(bool condition, Args&&... what) {
+    if (!condition) throw NumericalError(garrt::detail::concat(kWhere, ": ", std::forward<Args>(what)...));
+  }
+
   LogDensityPoint eval(double x) {
     ++evaluations_;
     const LogDensityPoint p = h_(x);
-    check_arg(std::isfinite(p.value) && std::isfinite(p.slope), kWhere, "log density or slope not finite at x = ", x);
+    check_numeric(std::isfinite(p.value) && std::isfinite(p.slope), "log density or slope not finite at x = ", x);
     return p;
   }
 
