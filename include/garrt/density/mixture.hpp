@@ -34,11 +34,7 @@ inline std::string_view to_string(OrientationModel m) {
 
 /// Parses "antipodal-vmf" or "vmf".
 /// @throws InvalidArgument for anything else.
-inline OrientationModel orientation_model_from_string(std::string_view s) {
-  if (s == "antipodal-vmf") return OrientationModel::kAntipodalVmf;
-  if (s == "vmf") return OrientationModel::kVmf;
-  throw InvalidArgument(detail::concat("orientation_model must be 'antipodal-vmf' or 'vmf', got '", s, "'"));
-}
+OrientationModel orientation_model_from_string(std::string_view s);
 
 /// One mixture component: weight, N(μ, Σ) over position, vMF(m, κ) over orientation.
 class Component {
@@ -48,11 +44,7 @@ class Component {
 
   /// @param weight > 0 (renormalised by Mixture)
   /// @throws InvalidArgument for a non-positive or non-finite weight (the distributions check the rest).
-  Component(double weight, Gaussian position, Vmf orientation)
-      : weight_(weight), position_(std::move(position)), orientation_(std::move(orientation)) {
-    check_arg(std::isfinite(weight) && weight > 0.0, "garrt::density::Component", "weight must be finite and > 0, got ",
-              weight);
-  }
+  Component(double weight, Gaussian position, Vmf orientation);
   /// Convenience: from mean, covariance, quaternion mean (normalised) and κ.
   Component(double weight, const Eigen::Vector3d& mean, const Eigen::Matrix3d& covariance,
             const geometry::Quaternion& orientation_mean, double kappa)
@@ -83,24 +75,7 @@ class Mixture {
  public:
   /// @throws InvalidArgument for an empty component list.
   explicit Mixture(std::vector<Component> components, OrientationModel model = OrientationModel::kAntipodalVmf,
-                   std::string units = "cm", std::string frame = "object")
-      : components_(std::move(components)), model_(model), units_(std::move(units)), frame_(std::move(frame)) {
-    check_arg(!components_.empty(), "garrt::density::Mixture", "at least one component is required");
-    double total = 0.0;
-    for (const auto& c : components_) total += c.weight_;
-    cumulative_.reserve(components_.size());
-    double cum = 0.0;
-    for (auto& c : components_) {
-      c.weight_ /= total;
-      if (model_ == OrientationModel::kAntipodalVmf) {
-        c.orientation_ = Component::Vmf(geometry::canonical(c.orientation_.mean()), c.orientation_.kappa());
-      }
-      cum += c.weight_;
-      cumulative_.push_back(cum);
-      log_weights_.push_back(std::log(c.weight_));
-    }
-    cumulative_.back() = 1.0;
-  }
+                   std::string units = "cm", std::string frame = "object");
 
   std::size_t size() const { return components_.size(); }
   const Component& component(std::size_t j) const { return components_.at(j); }
@@ -122,19 +97,7 @@ class Mixture {
   }
 
   /// log f(p, q) = log Σ_j π_j N_j(p) f_j(q), computed in log space. q must be unit length.
-  double log_pdf(const Eigen::Vector3d& p, const geometry::Quaternion& q) const {
-    double m = -std::numeric_limits<double>::infinity();
-    thread_local std::vector<double> terms;
-    terms.resize(components_.size());
-    for (std::size_t j = 0; j < components_.size(); ++j) {
-      terms[j] = component_log_pdf(j, p, q);
-      m = std::max(m, terms[j]);
-    }
-    if (!std::isfinite(m)) return m;
-    double s = 0.0;
-    for (double t : terms) s += std::exp(t - m);
-    return m + std::log(s);
-  }
+  double log_pdf(const Eigen::Vector3d& p, const geometry::Quaternion& q) const;
 
   /// Component index with probability π_j.
   template <class URBG>
@@ -172,19 +135,7 @@ class Mixture {
 class TruncatedSampler {
  public:
   /// @throws InvalidArgument unless sigma > 0 and orientation_mass in (0, 1).
-  explicit TruncatedSampler(const Mixture& mixture, double sigma = 3.0, double orientation_mass = 0.997)
-      : mixture_(&mixture), max_mahalanobis2_(sigma * sigma) {
-    check_arg(std::isfinite(sigma) && sigma > 0.0, "garrt::density::TruncatedSampler", "sigma must be > 0");
-    check_arg(orientation_mass > 0.0 && orientation_mass < 1.0, "garrt::density::TruncatedSampler",
-              "orientation_mass must be in (0, 1)");
-    const bool folded = mixture.orientation_model() == OrientationModel::kAntipodalVmf;
-    for (const auto& c : mixture.components()) {
-      const double angle =
-          stats::detail::vmf_angle_quantile(4, c.kappa(), folded, orientation_mass);
-      max_angle_.push_back(angle);
-      min_cos_.push_back(std::cos(angle));
-    }
-  }
+  explicit TruncatedSampler(const Mixture& mixture, double sigma = 3.0, double orientation_mass = 0.997);
 
   /// The orientation threshold of component j: the 4-vector angle (radians) from its mean.
   double max_angle(std::size_t j) const { return max_angle_.at(j); }
@@ -192,13 +143,7 @@ class TruncatedSampler {
   double max_mahalanobis_squared() const { return max_mahalanobis2_; }
 
   /// Whether a pose lies in component j's truncation region.
-  bool accepts(std::size_t j, const geometry::Pose& pose) const {
-    const auto& c = mixture_->component(j);
-    if (c.position().mahalanobis_squared(pose.position) > max_mahalanobis2_) return false;
-    double t = c.orientation().mean().dot(pose.orientation);
-    if (mixture_->orientation_model() == OrientationModel::kAntipodalVmf) t = std::fabs(t);
-    return t >= min_cos_[j];
-  }
+  bool accepts(std::size_t j, const geometry::Pose& pose) const;
 
   /// One truncated draw; `draws`, if given, is increased by the number of proposals used.
   template <class URBG>
