@@ -1,2 +1,5 @@
-# garrt::dpmm — the Dirichlet-process Gaussian x vMF mixture and its Gibbs sampler.
-garrt_module(dpmm DEPS garrt::density Threads::Threads)
+# garrt::dpmm — the Dirichlet-process Gaussian x vMF mixture and its Gibbs sampler. The draws
+# (templated on the engine) are header-only; the rest is compiled here.
+garrt_module(dpmm
+  SOURCES fit.cpp
+  DEPS garrt::density Threads::Threads)
