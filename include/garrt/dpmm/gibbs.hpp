@@ -65,46 +65,11 @@ class GibbsSampler {
  public:
   static constexpr int kD = 3;
 
-  GibbsSampler(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior)
-      : data_(&data), opt_(options), kprior_(&kappa_prior),
-        antipodal_(options.orientation_model == density::OrientationModel::kAntipodalVmf) {
-    const std::size_t n = data.size();
-    log_int_.resize(n + 2);
-    log_int_[0] = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 1; i < log_int_.size(); ++i) log_int_[i] = std::log(static_cast<double>(i));
-    aux_.resize(static_cast<std::size_t>(opt_.auxiliary));
-    logw_.reserve(64);
-    lp_.reserve(64);
-    lo_.reserve(64);
-  }
+  GibbsSampler(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior);
 
   /// The start of DESIGN.md: every point in one component, parameters at their ML values
   /// (μ = μ_y, S = Σ_y⁻¹, m = m₀, κ = t), λ = μ_y, R = Σ_y⁻¹, W = Σ_y, β = D, α = 1.
-  void initialize() {
-    const FitData& d = *data_;
-    const std::size_t n = d.size();
-    state_ = ChainState{};
-    ClusterParams p;
-    p.mu = Eigen::Vector3d::Zero();
-    p.precision = d.cov_inv;
-    p.m = d.m0;
-    p.kappa = std::max(d.t, 1e-3);
-    p.refresh();
-    const std::int32_t s = state_.open(p);
-    state_.assign.assign(n, s);
-    state_.sign.assign(n, 1);
-    Cluster& c = state_.cluster(s);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (antipodal_ && d.m0.dot(d.q[i]) < 0.0) state_.sign[i] = -1;
-      c.stats.add(d.y[i], signed_q(i));
-    }
-    state_.hyper = Hyper{};
-    state_.hyper.lambda.setZero();
-    state_.hyper.r = d.cov_inv;
-    state_.hyper.w = d.cov;
-    state_.hyper.beta = kD;
-    state_.hyper.alpha = 1.0;
-  }
+  void initialize();
 
   /// Starts from `clusters` components instead of one (FitOptions::initial_clusters): seeds chosen by
   /// k-means++ (Arthur & Vassilvitskii 2007) with the chain's engine on the distance
@@ -384,15 +349,7 @@ class GibbsSampler {
 
   /// Σ_i log[N(y_i | μ_{c_i}, S⁻¹) f(q_i | m_{c_i}, κ_{c_i})] (the sign marginalised under the
   /// antipodal model), in centred coordinates (the log-likelihood is translation invariant).
-  double log_likelihood() const {
-    const FitData& d = *data_;
-    double s = 0.0;
-    for (std::size_t i = 0; i < d.size(); ++i) {
-      const ClusterParams& p = state_.cluster(state_.assign[i]).params;
-      s += p.log_lik_position(d.y[i]) + p.log_lik_orientation(d.q[i], antipodal_);
-    }
-    return s;
-  }
+  double log_likelihood() const;
 
   /// log p(data, c, θ, hyper) up to a constant that does not depend on the state: the likelihood,
   /// the component priors (normalised, so states with different K compare), the hyperpriors and the
@@ -400,35 +357,10 @@ class GibbsSampler {
   double log_posterior() const { return log_posterior(log_likelihood()); }
 
   /// log_posterior() given the value of log_likelihood() for the current state.
-  double log_posterior(double log_lik) const {
-    const FitData& d = *data_;
-    const Hyper& h = state_.hyper;
-    double lp = log_lik;
-    const stats::MultivariateNormal<3> mean_prior = stats::MultivariateNormal<3>::from_precision(h.lambda, h.r);
-    const stats::Wishart<3> prec_prior(h.beta, inverse_spd(h.beta * h.w));
-    const double log_c_t = stats::log_vmf_normalizer(4, data_->t);
-    std::vector<int> sizes;
-    for (std::int32_t s : state_.active) {
-      const Cluster& c = state_.cluster(s);
-      lp += mean_prior.log_pdf(c.params.mu) + prec_prior.log_pdf(c.params.precision) + log_c_t +
-            data_->t * data_->m0.dot(c.params.m) + kprior_->log_pdf(c.params.kappa);
-      sizes.push_back(c.stats.n);
-    }
-    lp += stats::MultivariateNormal<3>(Eigen::Vector3d::Zero(), d.cov).log_pdf(h.lambda);
-    lp += stats::Wishart<3>(kD, inverse_spd(kD * d.cov)).log_pdf(h.r);
-    lp += stats::Wishart<3>(kD, d.cov / kD).log_pdf(h.w);
-    lp += log_beta_prior(h.beta) + log_alpha_prior(h.alpha);
-    lp += log_crp(h.alpha, sizes, static_cast<int>(d.size()));
-    return lp;
-  }
+  double log_posterior(double log_lik) const;
 
   /// Number of components whose share of the points is at least `min_weight`.
-  int k_above(double min_weight) const {
-    int k = 0;
-    const double n = static_cast<double>(data_->size());
-    for (std::int32_t s : state_.active) k += state_.cluster(s).stats.n >= min_weight * n;
-    return k;
-  }
+  int k_above(double min_weight) const;
 
  private:
   Eigen::Vector4d signed_q(std::size_t i) const {
@@ -441,19 +373,7 @@ class GibbsSampler {
   /// definite in floating point. Then a ridge of 1e-12, 1e-10, ... times the mean diagonal is added:
   /// it bounds the precision at ~1e12 relative to the matrix's scale and changes nothing where the
   /// matrix is numerically SPD.
-  static Eigen::Matrix3d inverse_spd(const Eigen::Matrix3d& a) {
-    Eigen::Matrix3d s = 0.5 * (a + a.transpose());
-    Eigen::LLT<Eigen::Matrix3d> llt(s);
-    const double scale = s.diagonal().cwiseAbs().sum() / 3.0;
-    for (double ridge = 1e-12; llt.info() != Eigen::Success && ridge <= 1e-4 && scale > 0.0; ridge *= 100.0) {
-      llt.compute(s + ridge * scale * Eigen::Matrix3d::Identity());
-    }
-    if (llt.info() != Eigen::Success || !std::isfinite(scale)) {
-      throw NumericalError("garrt::dpmm: a scale matrix is not positive definite");
-    }
-    Eigen::Matrix3d inv = llt.solve(Eigen::Matrix3d::Identity());
-    return 0.5 * (inv + inv.transpose());
-  }
+  static Eigen::Matrix3d inverse_spd(const Eigen::Matrix3d& a);
 
   /// x ~ N(P⁻¹ b, P⁻¹) from the canonical form (precision P, shift b).
   template <class URBG>
@@ -467,6 +387,7 @@ class GibbsSampler {
     // P = L Lᵀ: x = mean + L⁻ᵀ z has covariance P⁻¹.
     return mean + Eigen::Matrix3d(llt.matrixU()).triangularView<Eigen::Upper>().solve(z);
   }
+
 
   template <class URBG>
   std::size_t choose_product(URBG& g, std::size_t total) {

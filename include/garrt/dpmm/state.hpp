@@ -58,16 +58,7 @@ struct ClusterParams {
   double log_det_precision = 0.0;
 
   /// Recomputes the caches after μ, S, m or κ changed. Returns false if S is not positive definite.
-  bool refresh() {
-    Eigen::LLT<Eigen::Matrix3d> llt(precision);
-    if (llt.info() != Eigen::Success) return false;
-    u = llt.matrixU();
-    log_det_precision = 2.0 * (u.diagonal().array().log().sum());
-    log_norm_pos = -1.5 * stats::kLog2Pi + 0.5 * log_det_precision;
-    kappa_m = kappa * m;
-    log_norm_ori = stats::log_vmf_normalizer(4, kappa);
-    return std::isfinite(log_norm_pos);
-  }
+  bool refresh();
 
   /// log N(y | μ, S⁻¹).
   double log_lik_position(const Eigen::Vector3d& y) const {
@@ -117,31 +108,9 @@ struct ChainState {
   const Cluster& cluster(std::int32_t slot) const { return slots[static_cast<std::size_t>(slot)]; }
 
   /// A new occupied slot holding `params` and no points.
-  std::int32_t open(const ClusterParams& params) {
-    std::int32_t s;
-    if (!free.empty()) {
-      s = free.back();
-      free.pop_back();
-    } else {
-      s = static_cast<std::int32_t>(slots.size());
-      slots.emplace_back();
-    }
-    slots[static_cast<std::size_t>(s)].stats = ClusterStats{};
-    slots[static_cast<std::size_t>(s)].params = params;
-    active.push_back(s);
-    return s;
-  }
+  std::int32_t open(const ClusterParams& params);
   /// Frees an (empty) occupied slot.
-  void close(std::int32_t s) {
-    for (std::size_t i = 0; i < active.size(); ++i) {
-      if (active[i] == s) {
-        active[i] = active.back();
-        active.pop_back();
-        break;
-      }
-    }
-    free.push_back(s);
-  }
+  void close(std::int32_t s);
 };
 
 }  // namespace garrt::dpmm

@@ -5,19 +5,14 @@
 /// clustering for expression data via a Dirichlet process mixture model") with its components
 /// refitted by maximum likelihood.
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-#include <algorithm>
+#include <cstddef>
 #include <cstdint>
-#include <map>
-#include <numeric>
+#include <string>
 #include <vector>
 
 #include "garrt/density/mixture.hpp"
 #include "garrt/dpmm/data.hpp"
 #include "garrt/dpmm/state.hpp"
-#include "garrt/geometry/quaternion.hpp"
 
 namespace garrt::dpmm {
 
@@ -29,142 +24,20 @@ struct Summarised {
   int dropped = 0;  ///< components dropped by min_weight
 };
 
-namespace detail {
-
-inline Eigen::Matrix3d ensure_spd(Eigen::Matrix3d c, const FitData& data) {
-  c = 0.5 * (c + c.transpose());
-  const double floor = 1e-9 * std::max(data.cov.trace() / 3.0, 1e-300);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c);
-  if (es.eigenvalues().minCoeff() > floor) return c;
-  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(floor);
-  return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
-}
-
-}  // namespace detail
-
 /// The density of one chain state: components with n_j ≥ min_weight · n, weight n_j (renormalised),
 /// mean μ_j + μ_y, covariance S_j⁻¹, orientation m_j (w ≥ 0 under the antipodal model), κ_j.
-inline Summarised summarise_state(const ChainState& st, const FitData& data, density::OrientationModel model,
-                                  double min_weight, const std::string& units) {
-  const double n = static_cast<double>(data.size());
-  std::vector<density::Component> comps;
-  std::map<std::int32_t, int> index;
-  int dropped = 0;
-  // Largest components first, so component 0 is the heaviest.
-  std::vector<std::int32_t> order(st.active.begin(), st.active.end());
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::int32_t a, std::int32_t b) { return st.cluster(a).stats.n > st.cluster(b).stats.n; });
-  for (std::int32_t s : order) {
-    const Cluster& c = st.cluster(s);
-    if (c.stats.n < min_weight * n || c.stats.n == 0) {
-      ++dropped;
-      continue;
-    }
-    const Eigen::Matrix3d cov = detail::ensure_spd(c.params.precision.inverse(), data);
-    Eigen::Vector4d m = c.params.m;
-    if (model == density::OrientationModel::kAntipodalVmf) m = geometry::canonical(m);
-    index[s] = static_cast<int>(comps.size());
-    comps.emplace_back(static_cast<double>(c.stats.n), c.params.mu + data.mean, cov, m, c.params.kappa);
-  }
-  if (comps.empty()) {  // every component below min_weight: keep the largest
-    const Cluster& c = st.cluster(order.front());
-    index[order.front()] = 0;
-    comps.emplace_back(1.0, c.params.mu + data.mean, detail::ensure_spd(c.params.precision.inverse(), data),
-                       model == density::OrientationModel::kAntipodalVmf ? geometry::canonical(c.params.m) : c.params.m,
-                       c.params.kappa);
-    --dropped;
-  }
-  std::vector<int> labels(data.size(), -1);
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    const auto it = index.find(st.assign[i]);
-    if (it != index.end()) labels[i] = it->second;
-  }
-  return {density::Mixture(std::move(comps), model, units, "object"), std::move(labels), dropped};
-}
+Summarised summarise_state(const ChainState& st, const FitData& data, density::OrientationModel model,
+                           double min_weight, const std::string& units);
 
 /// Maximum-likelihood components of a partition (labels 0..K−1): weight n_j/n, sample mean and
 /// covariance (floored to stay positive definite), orientation mean the principal eigenvector of
 /// Σ q qᵀ (antipodal) or the normalised resultant (vMF), κ from the mean resultant length of the
 /// sign-aligned quaternions. Clusters under min_weight are dropped.
-inline Summarised refit_partition(const std::vector<int>& labels, const FitData& data, density::OrientationModel model,
-                                  double min_weight, const std::string& units) {
-  const int k = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
-  std::vector<int> count(k, 0);
-  for (int l : labels) ++count[l];
-  std::vector<int> order(k);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return count[a] > count[b]; });
-  const double n = static_cast<double>(data.size());
-  std::vector<density::Component> comps;
-  std::vector<int> remap(k, -1);
-  int dropped = 0;
-  for (int j : order) {
-    if (count[j] == 0) continue;
-    if (count[j] < min_weight * n && j != order.front()) {  // the largest is always kept
-      ++dropped;
-      continue;
-    }
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    Eigen::Matrix4d qq = Eigen::Matrix4d::Zero();
-    Eigen::Vector4d qs = Eigen::Vector4d::Zero();
-    for (std::size_t i = 0; i < data.size(); ++i) {
-      if (labels[i] != j) continue;
-      mean += data.y[i];
-      qq += data.q[i] * data.q[i].transpose();
-      qs += data.q[i];
-    }
-    mean /= count[j];
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < data.size(); ++i)
-      if (labels[i] == j) cov += (data.y[i] - mean) * (data.y[i] - mean).transpose();
-    cov /= count[j];
-    Eigen::Vector4d m;
-    if (model == density::OrientationModel::kAntipodalVmf) {
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(qq);
-      m = geometry::canonical(Eigen::Vector4d(es.eigenvectors().col(3)));
-    } else {
-      m = qs.norm() > 0 ? Eigen::Vector4d(qs.normalized()) : Eigen::Vector4d(1, 0, 0, 0);
-    }
-    Eigen::Vector4d aligned = Eigen::Vector4d::Zero();
-    for (std::size_t i = 0; i < data.size(); ++i)
-      if (labels[i] == j) aligned += (model == density::OrientationModel::kAntipodalVmf && m.dot(data.q[i]) < 0) ? Eigen::Vector4d(-data.q[i]) : data.q[i];
-    const double kappa = ml_kappa(m.dot(aligned) / count[j]);
-    remap[j] = static_cast<int>(comps.size());
-    comps.emplace_back(static_cast<double>(count[j]), mean + data.mean, detail::ensure_spd(cov, data), m, kappa);
-  }
-  std::vector<int> out(labels.size());
-  for (std::size_t i = 0; i < labels.size(); ++i) out[i] = remap[labels[i]];
-  return {density::Mixture(std::move(comps), model, units, "object"), std::move(out), dropped};
-}
+Summarised refit_partition(const std::vector<int>& labels, const FitData& data, density::OrientationModel model,
+                           double min_weight, const std::string& units);
 
 /// Index of the partition of least Binder loss Σ_{i<j} (δ_ij − π_ij)² among `partitions`, where
 /// π is their own posterior similarity matrix (Dahl 2006). O(n²) memory (float).
-inline std::size_t least_binder_loss(const std::vector<std::vector<std::int32_t>>& partitions, std::size_t n) {
-  check_arg(!partitions.empty(), "garrt::dpmm::least_binder_loss", "no partitions");
-  std::vector<float> psm(n * (n - 1) / 2 + 1, 0.0f);
-  auto at = [n](std::size_t i, std::size_t j) { return i * (2 * n - i - 1) / 2 + (j - i - 1); };  // i < j
-  const float w = 1.0f / static_cast<float>(partitions.size());
-  for (const auto& p : partitions)
-    for (std::size_t i = 0; i + 1 < n; ++i)
-      for (std::size_t j = i + 1; j < n; ++j)
-        if (p[i] == p[j]) psm[at(i, j)] += w;
-  // loss(c) = Σ π² + Σ_{i<j, c_i = c_j} (1 − 2π_ij): only the second sum depends on c.
-  std::size_t best = 0;
-  double best_loss = std::numeric_limits<double>::infinity();
-  std::vector<std::vector<std::size_t>> members;
-  for (std::size_t k = 0; k < partitions.size(); ++k) {
-    std::map<std::int32_t, std::vector<std::size_t>> groups;
-    for (std::size_t i = 0; i < n; ++i) groups[partitions[k][i]].push_back(i);
-    double loss = 0.0;
-    for (const auto& [label, idx] : groups)
-      for (std::size_t a = 0; a + 1 < idx.size(); ++a)
-        for (std::size_t b = a + 1; b < idx.size(); ++b) loss += 1.0 - 2.0 * psm[at(idx[a], idx[b])];
-    if (loss < best_loss) {
-      best_loss = loss;
-      best = k;
-    }
-  }
-  return best;
-}
+std::size_t least_binder_loss(const std::vector<std::vector<std::int32_t>>& partitions, std::size_t n);
 
 }  // namespace garrt::dpmm

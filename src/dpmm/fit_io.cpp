@@ -1,0 +1,84 @@
+#include "garrt/dpmm/fit_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "garrt/error.hpp"
+#include "garrt/io/atomic_file.hpp"
+#include "garrt/io/csv.hpp"
+
+namespace garrt::dpmm {
+
+std::vector<std::size_t> select_rows(const io::PoseTable& table, std::optional<double> min_quality,
+                                     const std::string& source) {
+  std::vector<std::size_t> rows;
+  if (table.size() == 0) throw ParseError(source + ": no poses to fit (the file has a header and no rows)");
+  if (min_quality) {
+    if (!table.has_quality()) throw ParseError(source + ": --min-quality given but the file has no 'quality' column");
+    for (std::size_t i = 0; i < table.size(); ++i)
+      if (table.quality[i] >= *min_quality) rows.push_back(i);
+    if (rows.empty()) {
+      throw ParseError(source + ": no pose has quality >= " + io::format_double(*min_quality) + " (of " +
+                       std::to_string(table.size()) + " rows)");
+    }
+  } else {
+    for (std::size_t i = 0; i < table.size(); ++i) rows.push_back(i);
+  }
+  return rows;
+}
+
+void write_trace_csv(const std::filesystem::path& path, const std::vector<TraceRow>& trace) {
+  io::AtomicFile f(path);
+  auto& os = f.stream();
+  os << "iteration,chain,k,k_above_min_weight,alpha,log_likelihood,log_posterior,seconds\n";
+  for (const auto& r : trace) {
+    os << r.iteration << ',' << r.chain << ',' << r.k << ',' << r.k_above << ',' << io::format_double(r.alpha) << ','
+       << io::format_double(r.log_likelihood) << ',' << io::format_double(r.log_posterior) << ','
+       << io::format_double(r.seconds) << '\n';
+  }
+  f.commit();
+}
+
+std::vector<double> membership(const density::Mixture& m, const geometry::Pose& pose) {
+  std::vector<double> lp(m.size());
+  double mx = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < m.size(); ++j) {
+    lp[j] = m.component_log_pdf(j, pose.position, pose.orientation);
+    mx = std::max(mx, lp[j]);
+  }
+  double s = 0.0;
+  for (double& v : lp) s += (v = std::exp(v - mx));
+  for (double& v : lp) v /= s;
+  return lp;
+}
+
+void write_assignments_csv(const std::filesystem::path& path, const io::PoseTable& table,
+                           const std::vector<std::size_t>& rows, const density::Mixture& m) {
+  io::AtomicFile f(path);
+  auto& os = f.stream();
+  std::vector<std::string> header = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  if (table.has_quality()) header.push_back("quality");
+  header.insert(header.end(), table.extra_names.begin(), table.extra_names.end());
+  header.push_back("cluster");
+  for (std::size_t j = 0; j < m.size(); ++j) header.push_back("p" + std::to_string(j));
+  io::write_csv_row(os, header);
+  std::vector<std::string> fields;
+  for (std::size_t r : rows) {
+    const auto& p = table.poses[r];
+    fields.clear();
+    for (double v : {p.position[0], p.position[1], p.position[2], p.orientation[0], p.orientation[1], p.orientation[2],
+                     p.orientation[3]})
+      fields.push_back(io::format_double(v));
+    if (table.has_quality()) fields.push_back(io::format_double(table.quality[r]));
+    if (r < table.extra_values.size())
+      for (const auto& e : table.extra_values[r]) fields.push_back(e);
+    const auto pm = membership(m, p);
+    fields.push_back(std::to_string(std::max_element(pm.begin(), pm.end()) - pm.begin()));
+    for (double v : pm) fields.push_back(io::format_double(v));
+    io::write_csv_row(os, fields);
+  }
+  f.commit();
+}
+
+}  // namespace garrt::dpmm

@@ -1,0 +1,59 @@
+#include "garrt/dpmm/options.hpp"
+
+#include <exception>
+
+#include "garrt/error.hpp"
+
+namespace garrt::dpmm {
+
+Mode mode_from_string(std::string_view s) {
+  if (s == "joint") return Mode::kJoint;
+  if (s == "position") return Mode::kPosition;
+  if (s == "orientation") return Mode::kOrientation;
+  throw InvalidArgument(garrt::detail::concat("mode must be joint, position or orientation, got '", s, "'"));
+}
+
+Combine combine_from_string(std::string_view s) {
+  if (s == "product") return Combine::kProduct;
+  if (s == "thesis") return Combine::kThesis;
+  throw InvalidArgument(garrt::detail::concat("combine must be product or thesis, got '", s, "'"));
+}
+
+Summary summary_from_string(std::string_view s) {
+  if (s == "final") return Summary::kFinal;
+  if (s == "binder") return Summary::kBinder;
+  throw InvalidArgument(garrt::detail::concat("summary must be final or binder, got '", s, "'"));
+}
+
+std::optional<int> parse_iterations(const std::string& text, const char* option) {
+  if (text == "auto") return std::nullopt;
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  check_arg(used == text.size() && n > 0, option, "expected a positive number or auto, got '", text, "'");
+  return n;
+}
+
+void FitOptions::validate() const {
+  const char* w = "garrt::dpmm::FitOptions";
+  if (iterations) check_arg(*iterations >= 1, w, "iterations must be >= 1");
+  check_arg(min_iterations >= 1 && max_iterations >= min_iterations, w, "need 1 <= min_iterations <= max_iterations");
+  check_arg(check_every >= 1, w, "check_every must be >= 1");
+  check_arg(rhat_target > 1.0, w, "rhat_target must be > 1");
+  if (burn_in) check_arg(*burn_in >= 0, w, "burn-in must be >= 0");
+  if (burn_in && iterations) check_arg(*burn_in < *iterations, w, "burn-in must be smaller than iterations");
+  check_arg(chains >= 1 && chains <= 64, w, "chains must be in [1, 64]");
+  check_arg(threads >= 1, w, "threads must be >= 1");
+  check_arg(kappa_prior_a > kappa_prior_b && kappa_prior_b > 0.0, w,
+            "kappa prior needs a > b > 0 (it is improper otherwise), got a = ", kappa_prior_a, ", b = ", kappa_prior_b);
+  check_arg(auxiliary >= 1 && auxiliary <= 50, w, "auxiliary components must be in [1, 50]");
+  check_arg(initial_clusters >= 1, w, "initial clusters must be >= 1");
+  check_arg(min_weight >= 0.0 && min_weight < 1.0, w, "min-weight must be in [0, 1)");
+  check_arg(max_stored_partitions >= 1, w, "max_stored_partitions must be >= 1");
+}
+
+}  // namespace garrt::dpmm

@@ -1,0 +1,48 @@
+#include "garrt/dpmm/state.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "garrt/stats/bessel.hpp"
+#include "garrt/stats/special.hpp"
+
+namespace garrt::dpmm {
+
+bool ClusterParams::refresh() {
+  Eigen::LLT<Eigen::Matrix3d> llt(precision);
+  if (llt.info() != Eigen::Success) return false;
+  u = llt.matrixU();
+  log_det_precision = 2.0 * (u.diagonal().array().log().sum());
+  log_norm_pos = -1.5 * stats::kLog2Pi + 0.5 * log_det_precision;
+  kappa_m = kappa * m;
+  log_norm_ori = stats::log_vmf_normalizer(4, kappa);
+  return std::isfinite(log_norm_pos);
+}
+
+std::int32_t ChainState::open(const ClusterParams& params) {
+  std::int32_t s;
+  if (!free.empty()) {
+    s = free.back();
+    free.pop_back();
+  } else {
+    s = static_cast<std::int32_t>(slots.size());
+    slots.emplace_back();
+  }
+  slots[static_cast<std::size_t>(s)].stats = ClusterStats{};
+  slots[static_cast<std::size_t>(s)].params = params;
+  active.push_back(s);
+  return s;
+}
+
+void ChainState::close(std::int32_t s) {
+  for (std::size_t i = 0; i < active.size(); ++i) {
+    if (active[i] == s) {
+      active[i] = active.back();
+      active.pop_back();
+      break;
+    }
+  }
+  free.push_back(s);
+}
+
+}  // namespace garrt::dpmm
