@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -341,3 +342,53 @@ TEST(WriteCsvRow, WriteThenParseGivesTheFields) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string columns_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const garrt::ParseError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+}  // namespace
+
+TEST(CsvColumns, FindAndRequire) {
+  const CsvTable t = parse_csv("# c\nb, a ,c\n1,2,3\n", "t.csv");
+  const garrt::io::CsvColumns columns(t);
+  EXPECT_EQ(columns.size(), 3u);
+  EXPECT_EQ(columns.line(), 2u);
+  EXPECT_EQ(columns.source(), "t.csv");
+  EXPECT_EQ(columns.find("a"), 1u);
+  EXPECT_EQ(columns.require("c"), 2u);
+  EXPECT_EQ(columns.find("A"), garrt::io::CsvColumns::npos);  // exact, case-sensitive
+  EXPECT_EQ(columns_error([&] { columns.require("d"); }), "t.csv:2: missing required column 'd'");
+}
+
+TEST(CsvColumns, DuplicatesAreAnErrorWhenLookedUp) {
+  const std::vector<std::string_view> header = {"x", "y", "x", "", "t", "t"};
+  const garrt::io::CsvColumns columns(header, "f.csv", 4);
+  EXPECT_EQ(columns.find("y"), 1u);  // a clean column is found although others are repeated
+  EXPECT_EQ(columns_error([&] { columns.find("x"); }), "f.csv:4: duplicate column 'x' (columns 1 and 3)");
+  EXPECT_EQ(columns_error([&] { columns.require("t"); }), "f.csv:4: duplicate column 't' (columns 5 and 6)");
+}
+
+TEST(CsvColumns, CheckNamesInColumnOrder) {
+  EXPECT_EQ(columns_error([] { garrt::io::CsvColumns(Row{"a", "b", "a", ""}, "f.csv", 1).check_names(true); }),
+            "f.csv:1: duplicate column 'a' (columns 1 and 3)");
+  EXPECT_EQ(columns_error([] { garrt::io::CsvColumns(Row{"a", "", "a"}, "f.csv", 1).check_names(true); }),
+            "f.csv:1: column 2 has an empty name");
+  EXPECT_EQ(columns_error([] { garrt::io::CsvColumns(Row{"a", "a", ""}, "f.csv", 1).check_names(false); }),
+            "f.csv:1: column 3 has an empty name");
+  EXPECT_EQ(columns_error([] { garrt::io::CsvColumns(Row{"a", "b"}, "f.csv", 1).check_names(true); }), "<no error>");
+}
+
+TEST(CsvColumns, ColumnErrorNamesFileLineAndColumn) {
+  EXPECT_EQ(columns_error([] { garrt::io::throw_column_error("f.csv", 9, "frame", "not an integer: '1.5'"); }),
+            "f.csv:9: column frame: not an integer: '1.5'");
+  EXPECT_EQ(garrt::io::quote_for_message("ab"), "'ab'");
+  EXPECT_EQ(garrt::io::quote_for_message(std::string(70, 'z')), "'" + std::string(64, 'z') + "...'");
+}

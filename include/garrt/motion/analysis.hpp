@@ -346,9 +346,9 @@ inline TrialResult analyse_trial(const TrialRecording& trial, const RecordingHea
   const geometry::Pose* target_pose = targets.find(trial.subject, trial.target);
   if (target_pose == nullptr) {
     return reject(TrialStatus::unknown_target,
-                  garrt::detail::concat("target ", io::detail::quote_for_message(trial.target), " is not in ",
+                  garrt::detail::concat("target ", io::quote_for_message(trial.target), " is not in ",
                                         targets.source.empty() ? std::string("the targets") : targets.source,
-                                        " for subject ", io::detail::quote_for_message(trial.subject)));
+                                        " for subject ", io::quote_for_message(trial.subject)));
   }
   geometry::Pose world_T_target = *target_pose;
   if (targets.units) world_T_target.position *= unit_factor(*targets.units, header.units);

@@ -156,7 +156,7 @@ inline std::int64_t parse_frame(std::string_view field, const std::string& sourc
   if (field.empty()) throw ParseError(garrt::detail::concat(source, ":", line, ": column frame: empty"));
   if (r.ec != std::errc() || r.ptr != last || first == last) {
     throw ParseError(garrt::detail::concat(source, ":", line, ": column frame: not an integer: ",
-                                           io::detail::quote_for_message(field)));
+                                           io::quote_for_message(field)));
   }
   return v;
 }
@@ -171,7 +171,7 @@ inline double parse_rate(std::string_view value, const std::string& source, std:
   const double rate = io::parse_double(v, source, line, "sampling_rate_hz (header comment)");
   if (!(rate > 0.0 && rate <= 1e6)) {
     throw ParseError(garrt::detail::concat(source, ":", line, ": sampling rate must lie in (0, 1e6] Hz, got ",
-                                           io::detail::quote_for_message(value)));
+                                           io::quote_for_message(value)));
   }
   return rate;
 }
@@ -210,7 +210,7 @@ inline Recording parse_recording(std::string_view text, const std::string& sourc
       units = parse_length_unit(e.value);
       if (!units) {
         throw ParseError(garrt::detail::concat(source, ":", e.line, ": unknown units ",
-                                               io::detail::quote_for_message(e.value), " (mm, cm, m, in)"));
+                                               io::quote_for_message(e.value), " (mm, cm, m, in)"));
       }
     } else if (e.key == "angle_units" || e.key == "angles") {
       const std::string v = detail::normalise_key(e.value);
@@ -220,7 +220,7 @@ inline Recording parse_recording(std::string_view text, const std::string& sourc
         radians = true;
       } else {
         throw ParseError(garrt::detail::concat(source, ":", e.line, ": unknown angle units ",
-                                               io::detail::quote_for_message(e.value), " (deg, rad)"));
+                                               io::quote_for_message(e.value), " (deg, rad)"));
       }
     } else {
       rec.header.comments.emplace_back(e.key, e.value);
@@ -229,7 +229,7 @@ inline Recording parse_recording(std::string_view text, const std::string& sourc
   if (!rate) rate = options.sampling_rate_hz;
   if (!units) units = options.units;
 
-  io::detail::CsvScanner scanner(text, rec.source);
+  io::CsvScanner scanner(text, rec.source);
   std::vector<std::string_view> fields;
   std::size_t header_line = 0;
   if (!scanner.next(fields, header_line)) throw ParseError(garrt::detail::concat(source, ": empty file: no header row"));
@@ -251,7 +251,7 @@ inline Recording parse_recording(std::string_view text, const std::string& sourc
       if (fields[c] == name) {
         if (found != kNone) {
           throw ParseError(garrt::detail::concat(source, ":", header_line, ": duplicate column ",
-                                                 io::detail::quote_for_message(name), " (columns ", found + 1, " and ",
+                                                 io::quote_for_message(name), " (columns ", found + 1, " and ",
                                                  c + 1, ")"));
         }
         found = c;
@@ -311,7 +311,7 @@ inline Recording parse_recording(std::string_view text, const std::string& sourc
   std::size_t last_sensor = kNone;
   std::size_t line = 0;
   while (scanner.next(fields, line)) {
-    if (fields.size() != columns) io::detail::throw_field_count(source, line, columns, fields.size());
+    if (fields.size() != columns) io::throw_field_count(source, line, columns, fields.size());
     for (std::size_t k = 0; k < 6; ++k) {
       if (k != 2 && fields[label_col[k]].empty()) {
         throw ParseError(garrt::detail::concat(source, ":", line, ": column ", detail::kLabelColumns[k], ": empty"));
@@ -345,8 +345,8 @@ inline Recording parse_recording(std::string_view text, const std::string& sourc
         const std::string_view now = fields[label_col[kChecked[j]]];
         if (now != *have[j]) {
           trial.problem = garrt::detail::concat("column ", detail::kLabelColumns[kChecked[j]], " is ",
-                                                io::detail::quote_for_message(*have[j]), " on line ", trial.first_line,
-                                                " but ", io::detail::quote_for_message(now), " on line ", line);
+                                                io::quote_for_message(*have[j]), " on line ", trial.first_line,
+                                                " but ", io::quote_for_message(now), " on line ", line);
           break;
         }
       }
@@ -432,7 +432,7 @@ namespace detail {
 
 inline void append_number(std::string& out, double value, int decimals) {
   if (decimals < 0) {
-    io::detail::append_double(out, value);
+    io::append_double(out, value);
     return;
   }
   char buffer[64];
@@ -470,7 +470,7 @@ inline void write_recording(std::ostream& os, const Recording& rec, const Record
   }
   std::string out;
   out += "# sampling_rate_hz: ";
-  io::detail::append_double(out, rec.header.sampling_rate_hz);
+  io::append_double(out, rec.header.sampling_rate_hz);
   out += "\n# units: ";
   out += unit_name(rec.header.units);
   out += '\n';
@@ -504,10 +504,10 @@ inline void write_recording(std::ostream& os, const Recording& rec, const Record
       const SensorTrack& s = t.sensors[best];
       const std::size_t i = cursor[best]++;
       line.clear();
-      io::detail::append_csv_field(line, t.subject, true, false);
+      io::append_csv_field(line, t.subject, true, false);
       for (const std::string* f : {&t.group, &t.affected_side, &t.trial, &t.target, &s.name}) {
         line.push_back(',');
-        io::detail::append_csv_field(line, *f, false, false);
+        io::append_csv_field(line, *f, false, false);
       }
       line.push_back(',');
       line += std::to_string(s.frame[i]);

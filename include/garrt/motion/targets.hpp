@@ -89,7 +89,7 @@ inline TargetTable parse_targets(std::string_view text, const std::string& sourc
       table.units = parse_length_unit(e.value);
       if (!table.units) {
         throw ParseError(garrt::detail::concat(source, ":", e.line, ": unknown units ",
-                                               io::detail::quote_for_message(e.value), " (mm, cm, m, in)"));
+                                               io::quote_for_message(e.value), " (mm, cm, m, in)"));
       }
     }
   }
@@ -102,7 +102,7 @@ inline TargetTable parse_targets(std::string_view text, const std::string& sourc
       if (csv.header[c] == name) {
         if (found != kNone) {
           throw ParseError(garrt::detail::concat(source, ":", csv.header_line, ": duplicate column ",
-                                                 io::detail::quote_for_message(name), " (columns ", found + 1, " and ",
+                                                 io::quote_for_message(name), " (columns ", found + 1, " and ",
                                                  c + 1, ")"));
         }
         found = c;
@@ -171,9 +171,9 @@ inline TargetTable parse_targets(std::string_view text, const std::string& sourc
     for (const TargetEntry& other : table.entries) {
       if (other.subject == e.subject && other.target == e.target) {
         throw ParseError(garrt::detail::concat(source, ":", line, ": duplicate target ",
-                                               io::detail::quote_for_message(e.target), " for ",
+                                               io::quote_for_message(e.target), " for ",
                                                e.subject.empty() ? std::string("all subjects")
-                                                                 : "subject " + io::detail::quote_for_message(e.subject),
+                                                                 : "subject " + io::quote_for_message(e.subject),
                                                " (first on line ", other.line, ")"));
       }
     }

@@ -1,0 +1,140 @@
+#include "garrt/io/atomic_file.hpp"
+
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <random>
+#include <system_error>
+#include <utility>
+
+namespace garrt::io {
+
+namespace {
+
+/// Message text for an errno value; "unknown error" when errno was not set.
+std::string errno_message(int error) {
+  return error != 0 ? std::string(std::strerror(error)) : std::string("unknown error");
+}
+
+/// A 64-bit value that differs between calls, processes and runs, for temporary-file names.
+/// This is not a statistical random stream (nothing computed depends on it), which is why it may
+/// use std::random_device instead of a caller-supplied URBG.
+std::uint64_t unique_token() {
+  static std::atomic<std::uint64_t> counter{0};
+  std::uint64_t seed = 0;
+  try {
+    std::random_device device;
+    seed = (static_cast<std::uint64_t>(device()) << 32) ^ static_cast<std::uint64_t>(device());
+  } catch (const std::exception&) {
+    // No entropy source: the clock and the counter below still make names distinct in practice.
+  }
+  const auto now = static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  std::uint64_t z = seed ^ now ^ (counter.fetch_add(1) * 0x9E3779B97F4A7C15ULL);
+  // splitmix64 finaliser: spreads the bits so that consecutive counters give unrelated names.
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+/// "<target>.tmp-<16 hex digits>", in the directory of `target`.
+std::filesystem::path temporary_path_for(const std::filesystem::path& target) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::uint64_t token = unique_token();
+  std::array<char, 16> digits{};
+  for (char& d : digits) {
+    d = kHex[token & 0xF];
+    token >>= 4;
+  }
+  std::filesystem::path temp = target;
+  temp += ".tmp-";
+  temp += std::string(digits.data(), digits.size());
+  return temp;
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
+  check_arg(!target_.empty(), "garrt::io::AtomicFile", "empty target path");
+  // A name collision needs two identical 64-bit tokens; retry a few times anyway rather than
+  // truncate someone else's temporary.
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    temporary_ = temporary_path_for(target_);
+    std::error_code ec;
+    if (!std::filesystem::exists(temporary_, ec)) break;
+  }
+  errno = 0;
+  stream_.open(temporary_, std::ios::out | std::ios::binary | std::ios::trunc);
+  if (!stream_.is_open()) {
+    const int error = errno;
+    throw IoError(garrt::detail::concat(target_.string(), ": cannot create temporary file '", temporary_.string(),
+                                        "': ", errno_message(error)));
+  }
+}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  if (stream_.is_open()) stream_.close();
+  std::error_code ec;
+  std::filesystem::remove(temporary_, ec);
+}
+
+void AtomicFile::commit() {
+  check_arg(!committed_, "garrt::io::AtomicFile::commit", "'", target_.string(), "' was already committed");
+  errno = 0;
+  stream_.flush();
+  if (!stream_) fail("write failed", errno);
+  errno = 0;
+  stream_.close();
+  if (stream_.fail()) fail("write failed on close", errno);
+  std::error_code ec;
+  std::filesystem::rename(temporary_, target_, ec);
+  if (ec) fail(garrt::detail::concat("cannot rename '", temporary_.string(), "' onto it"), ec.value());
+  committed_ = true;
+}
+
+void AtomicFile::fail(const std::string& what, int error) {
+  if (stream_.is_open()) stream_.close();
+  std::error_code ec;
+  std::filesystem::remove(temporary_, ec);
+  throw IoError(garrt::detail::concat(target_.string(), ": ", what, ": ", errno_message(error)));
+}
+
+void write_file_atomically(const std::filesystem::path& target, std::string_view contents) {
+  AtomicFile file(target);
+  file.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  file.commit();
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  // An ifstream opens a directory without complaint on Linux and then fails to read; say why.
+  if (std::filesystem::is_directory(path, ec)) {
+    throw IoError(garrt::detail::concat(path.string(), ": cannot open: ", errno_message(EISDIR)));
+  }
+  errno = 0;
+  std::ifstream in(path, std::ios::in | std::ios::binary);
+  if (!in.is_open()) {
+    const int error = errno;
+    throw IoError(garrt::detail::concat(path.string(), ": cannot open: ", errno_message(error)));
+  }
+  std::string contents;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec) contents.reserve(static_cast<std::size_t>(size));
+  // Read in chunks rather than trusting the size: pipes and /proc files report none or a wrong one.
+  std::array<char, 1 << 16> buffer{};
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    contents.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) {
+    const int error = errno;
+    throw IoError(garrt::detail::concat(path.string(), ": read error: ", errno_message(error)));
+  }
+  return contents;
+}
+
+}  // namespace garrt::io
