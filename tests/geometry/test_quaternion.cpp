@@ -56,4 +56,18 @@ TEST(Quaternion, RollPitchYawIsZYX) {
   EXPECT_LT((garrt::geometry::to_rotation_matrix(r) - m).norm(), 1e-15);
 }
 
+TEST(Quaternion, SlerpEndsMiddleAndShorterArc) {
+  using garrt::geometry::slerp;
+  const Quaternion a = garrt::geometry::identity_quaternion();
+  const Quaternion b = garrt::geometry::from_axis_angle(Eigen::Vector3d::UnitZ(), 1.2);
+  EXPECT_LT((slerp(a, b, 0.0) - a).norm(), 1e-15);
+  EXPECT_LT((slerp(a, b, 1.0) - b).norm(), 1e-15);
+  const Quaternion half = garrt::geometry::from_axis_angle(Eigen::Vector3d::UnitZ(), 0.6);
+  EXPECT_LT((slerp(a, b, 0.5) - half).norm(), 1e-15);
+  EXPECT_LT((slerp(a, Quaternion(-b), 0.5) - half).norm(), 1e-15);  // -b is the same rotation
+  // Equal inputs (angle below 1e-9): normalised linear interpolation, still unit length.
+  EXPECT_NEAR(slerp(b, b, 0.3).norm(), 1.0, 1e-15);
+  EXPECT_LT((slerp(b, b, 0.3) - b).norm(), 1e-15);
+}
+
 }  // namespace

@@ -50,6 +50,21 @@ inline double rotation_angle(const Quaternion& q1, const Quaternion& q2) {
   return 4.0 * std::atan2((q1 - q2s).norm(), (q1 + q2s).norm());
 }
 
+/// Spherical linear interpolation from a (t = 0) to b (t = 1) along the shorter arc (b is negated
+/// when ⟨a, b⟩ < 0), for unit a and b:
+///
+///     θ = vector_angle(a, b),    slerp = normalise(sin((1 − t)θ)/sin θ · a + sin(tθ)/sin θ · b).
+///
+/// When θ < 1e-9 (sin θ is then all rounding), the normalised linear interpolation
+/// normalise((1 − t)·a + t·b) is returned instead.
+inline Quaternion slerp(const Quaternion& a, Quaternion b, double t) {
+  if (a.dot(b) < 0.0) b = -b;
+  const double angle = vector_angle(a, b);
+  if (angle < 1e-9) return ((1.0 - t) * a + t * b).normalized();
+  const double s = std::sin(angle);
+  return ((std::sin((1.0 - t) * angle) / s) * a + (std::sin(t * angle) / s) * b).normalized();
+}
+
 /// Hamilton product a ⊗ b (apply b, then a).
 inline Quaternion multiply(const Quaternion& a, const Quaternion& b) {
   return Quaternion(a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],

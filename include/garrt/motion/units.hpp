@@ -1,55 +1,16 @@
 #pragma once
 /// @file
-/// Length units of recordings and target files ("# units: cm" in a header comment).
+/// Length units of recordings and target files ("# units: cm" in a header comment): the library's
+/// one definition, garrt/geometry/units.hpp, under the names motion has always used.
 
-#include <optional>
-#include <string>
-#include <string_view>
-
-#include "garrt/error.hpp"
+#include "garrt/geometry/units.hpp"
 
 namespace garrt::motion {
 
-/// A length unit: millimetre, centimetre, metre or inch (the Polhemus default).
-enum class LengthUnit { mm, cm, m, inch };
-
-/// The unit's name as written in files: "mm", "cm", "m", "in".
-inline const char* unit_name(LengthUnit unit) {
-  switch (unit) {
-    case LengthUnit::mm: return "mm";
-    case LengthUnit::cm: return "cm";
-    case LengthUnit::m: return "m";
-    case LengthUnit::inch: return "in";
-  }
-  return "?";
-}
-
-/// Metres in one unit (1 in = 0.0254 m exactly).
-inline double metres_per_unit(LengthUnit unit) {
-  switch (unit) {
-    case LengthUnit::mm: return 1e-3;
-    case LengthUnit::cm: return 1e-2;
-    case LengthUnit::m: return 1.0;
-    case LengthUnit::inch: return 0.0254;
-  }
-  return 1.0;
-}
-
-/// Factor that converts a length in `from` to `to` (value_to = factor · value_from).
-inline double unit_factor(LengthUnit from, LengthUnit to) {
-  if (from == to) return 1.0;
-  return metres_per_unit(from) / metres_per_unit(to);
-}
-
-/// The unit named by `text`: mm, cm, m, in, inch, inches (case-insensitive), or std::nullopt.
-inline std::optional<LengthUnit> parse_length_unit(std::string_view text) {
-  std::string t;
-  for (const char c : text) t.push_back(c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c);
-  if (t == "mm" || t == "millimetre" || t == "millimeter" || t == "millimetres" || t == "millimeters") return LengthUnit::mm;
-  if (t == "cm" || t == "centimetre" || t == "centimeter" || t == "centimetres" || t == "centimeters") return LengthUnit::cm;
-  if (t == "m" || t == "metre" || t == "meter" || t == "metres" || t == "meters") return LengthUnit::m;
-  if (t == "in" || t == "inch" || t == "inches") return LengthUnit::inch;
-  return std::nullopt;
-}
+using geometry::LengthUnit;
+using geometry::metres_per_unit;
+using geometry::parse_length_unit;
+using geometry::unit_factor;
+using geometry::unit_name;
 
 }  // namespace garrt::motion
