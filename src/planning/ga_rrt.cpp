@@ -95,6 +95,11 @@ GaRrt::GaRrt(const ompl::base::SpaceInformationPtr& si, const GaRrtOptions& opti
   }
   scratch_a_ = si_->allocState();
   scratch_b_ = si_->allocState();
+  declareParam<double>("range", this, &GaRrt::setRange, &GaRrt::getRange, "0.:1.:10000.");
+  declareParam<double>("p_sample", this, &GaRrt::setPSample, &GaRrt::getPSample, "0.:.05:1.");
+  declareParam<std::size_t>("max_iterations", this, &GaRrt::setMaxIterations, &GaRrt::getMaxIterations,
+                            "1:1000:1000000");
+  declareParam<bool>("connect_new_goals", this, &GaRrt::setConnectNewGoals, &GaRrt::getConnectNewGoals, "0,1");
 }
 
 GaRrt::~GaRrt() {
@@ -108,6 +113,31 @@ void GaRrt::set_options(const GaRrtOptions& options) {
   check_arg(options.max_iterations > 0, "garrt::planning::GaRrt", "max_iterations must be > 0");
   check_arg(std::isfinite(options.range), "garrt::planning::GaRrt", "range must be finite");
   options_ = options;
+  if (setup_) range_ = options_.range > 0.0 ? options_.range : 0.2 * si_->getMaximumExtent();
+}
+
+void GaRrt::setRange(double range) {
+  GaRrtOptions o = options_;
+  o.range = range;
+  set_options(o);
+}
+
+void GaRrt::setPSample(double p_sample) {
+  GaRrtOptions o = options_;
+  o.p_sample = p_sample;
+  set_options(o);
+}
+
+void GaRrt::setMaxIterations(std::size_t max_iterations) {
+  GaRrtOptions o = options_;
+  o.max_iterations = max_iterations;
+  set_options(o);
+}
+
+void GaRrt::setConnectNewGoals(bool connect) {
+  GaRrtOptions o = options_;
+  o.connect_new_goals = connect;
+  set_options(o);
 }
 
 void GaRrt::set_seed(std::uint64_t seed) {

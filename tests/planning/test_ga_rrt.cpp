@@ -75,6 +75,82 @@ TEST(GaRrt, OpenSceneIsSolvedOnTheStraightLine) {
   EXPECT_GE(p.draws.valid, 1u);
 }
 
+// The planner's settings as OMPL parameters (what OMPL's benchmarking tools set).
+TEST(GaRrt, SettingsAreOmplParameters) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto scene = testing::load_test_scene("env1");
+  PlanningContext ctx(scene);
+  const auto& si = ctx.space_information();
+  auto solve = [&](const std::string& range, std::string* reported) {
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<> start(si->getStateSpace());
+    PlanningContext::to_state(scene.start, start.get());
+    pdef->addStartState(start);
+    pdef->setGoal(std::make_shared<DensityGoalRegion>(ctx, testing::handle_density()));
+    GaRrt planner(si, {}, 3);
+    for (const char* name : {"range", "p_sample", "max_iterations", "connect_new_goals"}) {
+      EXPECT_TRUE(planner.params().hasParam(name)) << name;
+    }
+    EXPECT_TRUE(planner.params().setParam("range", range));
+    *reported = planner.params()["range"].getValue();
+    planner.setProblemDefinition(pdef);
+    planner.setup();
+    EXPECT_EQ(planner.effective_range(), std::stod(range));
+    planner.solve(ob::timedPlannerTerminationCondition(30.0));
+    EXPECT_EQ(planner.status(), PlanStatus::kExactSolution);
+    return planner.solution();
+  };
+  std::string reported;
+  const auto coarse = solve("0.5", &reported);
+  EXPECT_EQ(std::stod(reported), 0.5);
+  const auto fine = solve("0.1", &reported);
+  EXPECT_EQ(std::stod(reported), 0.1);
+  // Every EXTEND step is at most the range: the path's segments are, and the finer range needs
+  // more of them.
+  auto longest = [](const std::vector<robot::Joints6>& path) {
+    double l = 0.0;
+    for (std::size_t i = 1; i < path.size(); ++i) l = std::max(l, (path[i] - path[i - 1]).norm());
+    return l;
+  };
+  ASSERT_GE(coarse.size(), 2u);
+  EXPECT_LE(longest(coarse), 0.5 + 1e-12);
+  EXPECT_LE(longest(fine), 0.1 + 1e-12);
+  EXPECT_GT(fine.size(), coarse.size());
+
+  // The other parameters reach the options; a bad value is refused.
+  GaRrt planner(si, {}, 3);
+  EXPECT_TRUE(planner.params().setParam("p_sample", "0.4"));
+  EXPECT_TRUE(planner.params().setParam("max_iterations", "123"));
+  EXPECT_TRUE(planner.params().setParam("connect_new_goals", "0"));
+  EXPECT_EQ(planner.options().p_sample, 0.4);
+  EXPECT_EQ(planner.options().max_iterations, 123u);
+  EXPECT_FALSE(planner.options().connect_new_goals);
+  EXPECT_EQ(planner.getPSample(), 0.4);
+  EXPECT_FALSE(planner.params().setParam("p_sample", "1.5"));  // InvalidArgument, caught by OMPL
+  EXPECT_EQ(planner.options().p_sample, 0.4);
+  EXPECT_THROW(planner.setPSample(1.5), InvalidArgument);
+}
+
+// The iteration cap set as an OMPL parameter: a caged object ends after exactly that many.
+TEST(GaRrt, MaxIterationsParameterCapsTheRun) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto scene = testing::load_test_scene("env1", testing::kCage);
+  PlanningContext ctx(scene);
+  const auto& si = ctx.space_information();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(si->getStateSpace());
+  PlanningContext::to_state(scene.start, start.get());
+  pdef->addStartState(start);
+  pdef->setGoal(std::make_shared<DensityGoalRegion>(ctx, testing::handle_density()));
+  GaRrt planner(si, {}, 3);
+  ASSERT_TRUE(planner.params().setParam("max_iterations", "7"));
+  planner.setProblemDefinition(pdef);
+  planner.setup();
+  planner.solve(ob::timedPlannerTerminationCondition(30.0));
+  EXPECT_EQ(planner.iterations(), 7u);
+  EXPECT_EQ(planner.status(), PlanStatus::kNoGoal);
+}
+
 TEST(GaRrt, EnclosedObjectEndsWithNoGoalWithinTheCap) {
   const auto scene = testing::load_test_scene("env1", testing::kCage);
   PlanningContext ctx(scene);

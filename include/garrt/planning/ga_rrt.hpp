@@ -68,6 +68,12 @@ struct GaRrtOptions {
 };
 
 /// The GA-RRT planner.
+///
+/// OMPL parameters (params(), for OMPL's benchmarking tools; the same settings as GaRrtOptions):
+/// "range" (double, rad; ≤ 0: 0.2 × the space's maximum extent), "p_sample" (double in [0, 1]),
+/// "max_iterations" (unsigned integer ≥ 1), "connect_new_goals" (bool). E.g.
+/// `planner.params().setParam("range", "0.5")`. A value out of range is refused (the setters throw
+/// InvalidArgument, which OMPL's setParam() turns into a warning and a false return).
 class GaRrt : public ompl::base::Planner {
  public:
   /// @throws InvalidArgument for p_sample outside [0, 1] or max_iterations = 0.
@@ -84,6 +90,19 @@ class GaRrt : public ompl::base::Planner {
   void set_seed(std::uint64_t seed);
   const GaRrtOptions& options() const { return options_; }
   void set_options(const GaRrtOptions& options);
+
+  /// The settings one by one (OMPL's naming, as RRTConnect's setRange()/getRange()); each also is an
+  /// OMPL parameter. @throws InvalidArgument as set_options().
+  void setRange(double range);
+  double getRange() const { return options_.range; }
+  void setPSample(double p_sample);
+  double getPSample() const { return options_.p_sample; }
+  void setMaxIterations(std::size_t max_iterations);
+  std::size_t getMaxIterations() const { return options_.max_iterations; }
+  void setConnectNewGoals(bool connect);
+  bool getConnectNewGoals() const { return options_.connect_new_goals; }
+  /// The EXTEND step in use (rad): the range, or its default when the range is ≤ 0; 0 before setup().
+  double effective_range() const { return range_; }
 
   /// Outcome of the last solve().
   PlanStatus status() const { return status_; }
