@@ -11,32 +11,37 @@
 #include <string>
 #include <vector>
 
-#include "garrt/density/density_json.hpp"
-#include "garrt/io/pose_csv.hpp"
 #include "garrt/planning/benchmark_log.hpp"
 #include "garrt/planning/experiment.hpp"
+#include "garrt/planning/planner_registry.hpp"
 #include "garrt/scene/scene.hpp"
 #include "tool_common.hpp"
 
 namespace {
 
-std::vector<garrt::planning::PlannerKind> parse_planners(const std::vector<std::string>& items) {
-  using garrt::planning::PlannerKind;
-  std::vector<PlannerKind> out;
+// Registered planner names from repeated or comma-separated --planner values; "all" = every
+// registered planner in registry order. @throws InvalidArgument for an unknown name.
+std::vector<std::string> parse_planners(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
   for (const auto& item : items) {
     std::stringstream ss(item);
     std::string name;
     while (std::getline(ss, name, ',')) {
       if (name == "all") {
-        out.insert(out.end(), {PlannerKind::kGaRrt, PlannerKind::kRrtConnectBest, PlannerKind::kGrRrt,
-                               PlannerKind::kRrtConnectDensity});
+        for (const auto& p : garrt::planning::registered_planners()) out.push_back(p.name);
       } else if (!name.empty()) {
-        out.push_back(garrt::planning::planner_kind_from_string(name));
+        out.push_back(garrt::planning::planner_info(name).name);
       }
     }
   }
-  if (out.empty()) out.push_back(PlannerKind::kGaRrt);
+  if (out.empty()) out.push_back("ga-rrt");
   return out;
+}
+
+std::string planner_help() {
+  std::string text = "planner: ";
+  for (const auto& p : garrt::planning::registered_planners()) text += p.name + ", ";
+  return text + "or all (every one, in this order); repeat or comma-separate";
 }
 
 }  // namespace
@@ -52,8 +57,7 @@ int main(int argc, char** argv) {
   app.add_option("scene", scene_path, "scene YAML (docs/scenes.md)")->required();
   app.add_option("--density", density_path, "grasp density JSON (default: the scene's object.density)");
   app.add_option("--graspmap", map_path, "graspability map CSV, cm (default: the scene's object.graspmap)");
-  app.add_option("--planner", planners,
-                 "ga-rrt, rrtconnect-best, gr-rrt, rrtconnect-density, or all; repeat or comma-separate")
+  app.add_option("--planner", planners, planner_help())
       ->default_str("ga-rrt");
   app.add_option("--runs", o.runs, "runs per planner")->check(CLI::Range(1, 100000))->default_val(20);
   app.add_option("--seed", o.seed, "seed of every random stream (run r uses a seed derived from it)")->default_val(1);
@@ -104,29 +108,10 @@ int main(int argc, char** argv) {
     o.planners = parse_planners(planners);
     o.try_roll_180 = !no_roll;
     const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(scene_path); });
-    if (!scene.object) throw garrt::ParseError(scene_path + ": the scene has no object to grasp");
-    bool want_density = false, want_map = false;
-    for (auto k : o.planners) {
-      want_density |= k == garrt::planning::PlannerKind::kGaRrt || k == garrt::planning::PlannerKind::kRrtConnectDensity;
-      want_map |= k == garrt::planning::PlannerKind::kRrtConnectBest || k == garrt::planning::PlannerKind::kGrRrt;
-    }
-    garrt::planning::ExperimentInputs in;
-    in.grade_with_measure = !no_measure;
-    if (density_path.empty()) density_path = scene.object->density_path.string();
-    if (want_density) {
-      if (density_path.empty()) throw garrt::ParseError(scene_path + ": object.density: no density given (use --density)");
-      in.density = garrt::tools::read_input([&] { return garrt::density::read_density(density_path); });
-      in.density_source = density_path;
-    }
-    const bool map_explicit = !map_path.empty();
-    if (map_path.empty()) map_path = scene.object->graspmap_path.string();
-    if (want_map || map_explicit || (!map_path.empty() && std::filesystem::exists(map_path))) {
-      if (map_path.empty()) throw garrt::ParseError(scene_path + ": object.graspmap: no graspability map given (use --graspmap)");
-      in.map = garrt::tools::read_input([&] { return garrt::io::read_pose_csv(map_path); });
-      in.map_source = map_path;
-    } else if (!quiet && !map_path.empty()) {
-      std::cerr << "garrt-plan: warning: " << map_path << " not found: no grade by map projection\n";
-    }
+    garrt::planning::InputPaths paths{density_path, map_path, !no_measure};
+    const auto in = garrt::planning::resolve_inputs(scene, paths, o.planners, [&](const std::string& message) {
+      if (!quiet) std::cerr << "garrt-plan: warning: " << message << '\n';
+    });
     const bool tty = !quiet && ::isatty(STDERR_FILENO);
     const auto result = garrt::planning::run_experiment(scene, in, o, [&](std::size_t done, std::size_t total) {
       if (tty) std::fprintf(stderr, "\rgarrt-plan: run %zu/%zu ", done, total);
@@ -137,14 +122,13 @@ int main(int argc, char** argv) {
     bool any = false;
     for (const auto& pr : result.planners) {
       const auto s = garrt::planning::summarise_runs(pr.runs);
-      std::size_t solved = s["solved"].get<std::size_t>();
-      any = any || solved > 0;
+      any = any || s.solved > 0;
       if (quiet) continue;
       std::fprintf(stderr, "garrt-plan: %s %-18s solved %zu/%d  grasp success %.0f %%  median time %.4f s  ",
-                   scene.name.c_str(), std::string(garrt::planning::to_string(pr.planner)).c_str(), solved, o.runs,
-                   100.0 * s["grasp_success_rate"].get<double>(), s["time_s"]["median"].get<double>());
+                   scene.name.c_str(), pr.planner.c_str(), s.solved, o.runs, 100.0 * s.grasp_success_rate.value_or(0.0),
+                   s.time_s ? s.time_s->median : 0.0);
       std::ostringstream st;
-      for (const auto& [k, v] : s["status"].items()) st << k << ' ' << v.get<int>() << ' ';
+      for (const auto& [k, v] : s.status) st << k << ' ' << v << ' ';
       std::fprintf(stderr, "(%s)\n", st.str().c_str());
     }
     if (!quiet) std::cerr << "garrt-plan: results -> " << output << '\n';

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// garrt::planning: GA-RRT (thesis ch. 4) and its experiment — planning context, goal sampling,
-/// the density goal region, the planner, smoothing, metrics, experiments and OMPL benchmark logs.
+/// the density goal region, the planner, the registry of planners and baselines, smoothing, metrics,
+/// experiments and OMPL benchmark logs.
 
 #include "garrt/planning/benchmark_log.hpp"
 #include "garrt/planning/build_info.hpp"
@@ -11,5 +12,6 @@
 #include "garrt/planning/goal_sampler.hpp"
 #include "garrt/planning/gr_rrt_goals.hpp"
 #include "garrt/planning/metrics.hpp"
+#include "garrt/planning/planner_registry.hpp"
 #include "garrt/planning/planning_context.hpp"
 #include "garrt/planning/smoothing.hpp"

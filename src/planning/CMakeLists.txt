@@ -1,8 +1,11 @@
 # garrt::planning — GA-RRT and the baselines on OMPL, goal regions, experiments, benchmark logs.
+# planners/: one file per registered planner (planners/registry.cpp lists them), globbed so that a
+# new planner is one new file plus its line in the registry.
+file(GLOB GARRT_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planners/*.cpp)
 garrt_module(planning
   SOURCES
     build_info.cpp planning_context.cpp goal_sampler.cpp density_goal_region.cpp ga_rrt.cpp smoothing.cpp
-    metrics.cpp gr_rrt_goals.cpp experiment.cpp benchmark_log.cpp
+    metrics.cpp gr_rrt_goals.cpp experiment.cpp benchmark_log.cpp ${GARRT_PLANNER_SOURCES}
   DEPS garrt::scene garrt::grasp garrt::robot garrt::density
   PRIVATE_DEPS ${OMPL_LIBRARIES} fcl)
 # PUBLIC: the planning headers derive from OMPL classes. The installed package adds the OMPL

@@ -11,6 +11,7 @@
 
 #include "garrt/io/atomic_file.hpp"
 #include "garrt/planning/build_info.hpp"
+#include "garrt/planning/planner_registry.hpp"
 
 namespace garrt::planning {
 
@@ -35,16 +36,6 @@ std::string number(double x) {
   std::ostringstream os;
   os << std::setprecision(17) << x;
   return os.str();
-}
-
-std::string planner_name(PlannerKind k) {
-  switch (k) {
-    case PlannerKind::kGaRrt: return "geometric_GA-RRT";
-    case PlannerKind::kRrtConnectBest: return "geometric_RRTConnect-best-grasp";
-    case PlannerKind::kGrRrt: return "geometric_GR-RRT";
-    case PlannerKind::kRrtConnectDensity: return "geometric_RRTConnect-density";
-  }
-  return "geometric_unknown";
 }
 
 double path_length_rad(const std::vector<robot::Joints6>& path) {
@@ -92,7 +83,7 @@ void write_benchmark_log(std::ostream& out, const ExperimentResult& result, cons
       "simplified solution segments INTEGER", "solution length REAL", "solved BOOLEAN",
       "status ENUM",                  "time REAL"};
   for (const auto& pr : result.planners) {
-    out << planner_name(pr.planner) << '\n';
+    out << planner_info(pr.planner).log_name << '\n';
     out << "3 common properties\n";
     out << "max_iterations = " << o.max_iterations << '\n';
     out << "p_sample = " << number(o.p_sample) << '\n';

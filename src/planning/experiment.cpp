@@ -9,13 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/ScopedState.h>
-#include <ompl/base/goals/GoalStates.h>
-#include <ompl/base/samplers/UniformValidStateSampler.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <map>
 #include <thread>
 
 #include "garrt/constants.hpp"
@@ -24,34 +18,15 @@
 #include "garrt/grasp/grasp_quality.hpp"
 #include "garrt/io/atomic_file.hpp"
 #include "garrt/planning/build_info.hpp"
-#include "garrt/planning/density_goal_region.hpp"
-#include "garrt/planning/gr_rrt_goals.hpp"
+#include "garrt/density/density_json.hpp"
+#include "garrt/io/pose_csv.hpp"
 #include "garrt/planning/smoothing.hpp"
 #include "garrt/stats/random.hpp"
+#include "planners/planner.hpp"
 
 namespace garrt::planning {
 
 namespace ob = ompl::base;
-namespace og = ompl::geometric;
-
-std::string_view to_string(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::kGaRrt: return "ga-rrt";
-    case PlannerKind::kRrtConnectBest: return "rrtconnect-best";
-    case PlannerKind::kGrRrt: return "gr-rrt";
-    case PlannerKind::kRrtConnectDensity: return "rrtconnect-density";
-  }
-  return "unknown";
-}
-
-PlannerKind planner_kind_from_string(std::string_view text) {
-  for (PlannerKind k : {PlannerKind::kGaRrt, PlannerKind::kRrtConnectBest, PlannerKind::kGrRrt,
-                        PlannerKind::kRrtConnectDensity}) {
-    if (text == to_string(k)) return k;
-  }
-  throw InvalidArgument("unknown planner '" + std::string(text) +
-                        "' (expected ga-rrt, rrtconnect-best, gr-rrt or rrtconnect-density)");
-}
 
 namespace {
 
@@ -61,114 +36,22 @@ std::uint64_t run_seed(std::uint64_t seed, int run) {
   return e();
 }
 
-std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
-  auto e = stats::make_engine(seed, stream);
-  return e();
-}
-
-std::uint_fast32_t seed32(std::uint64_t s) {
-  const auto v = static_cast<std::uint_fast32_t>((s ^ (s >> 32)) & 0xffffffffULL);
-  return v == 0 ? 1 : v;
-}
-
-// OMPL's RRTConnect with its RNG seeded by the run.
-class SeededRrtConnect : public og::RRTConnect {
- public:
-  SeededRrtConnect(const ob::SpaceInformationPtr& si, std::uint64_t seed) : og::RRTConnect(si) {
-    rng_.setLocalSeed(seed32(seed));
-  }
-};
-
-// A uniform joint-space sampler seeded by the run, counting its draws (= RRTConnect iterations).
-class CountingSampler : public ob::RealVectorStateSampler {
- public:
-  CountingSampler(const ob::StateSpace* space, std::uint64_t seed, std::size_t* count)
-      : ob::RealVectorStateSampler(space), count_(count) {
-    rng_.setLocalSeed(seed32(seed));
-  }
-  void sampleUniform(ob::State* state) override {
-    ++*count_;
-    ob::RealVectorStateSampler::sampleUniform(state);
-  }
-
- private:
-  std::size_t* count_;
-};
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-bool needs_density(PlannerKind k) { return k == PlannerKind::kGaRrt || k == PlannerKind::kRrtConnectDensity; }
-bool needs_map(PlannerKind k) { return k == PlannerKind::kRrtConnectBest || k == PlannerKind::kGrRrt; }
-
-// Read-only preparations shared by the workers.
-struct Prepared {
-  std::optional<density::Mixture> mixture;
-  std::optional<Eigen::Isometry3d> best_grasp;
-  GoalDrawCounts best_counts;
-  nlohmann::json best_json;
-  std::optional<GrRrtGoals> gr;
-  std::optional<grasp::GradeLookup> lookup;
-  std::optional<grasp::GraspQuality> quality;
-  GoalSamplerOptions sampler_options;
-  double map_scale = 0.01;
-};
-
-// Goal screening: a draw that `grade` scores below min_grade for both jaw orders is drawn again, at
-// most 1000 times (then the last draw is kept).
-PoseSource screened(PoseSource source, double min_grade, std::function<double(const Eigen::Isometry3d&)> grade) {
-  return [source = std::move(source), min_grade, grade = std::move(grade)](stats::Engine& g) {
-    Eigen::Isometry3d pose = source(g);
-    for (int k = 0; k < 1000; ++k) {
-      if (grade(pose) >= min_grade || grade(rolled_180(pose)) >= min_grade) break;
-      pose = source(g);
-    }
-    return pose;
-  };
-}
-
-// One thread's planning state.
+// One thread's planning state: its context and an instance of every planner of the experiment.
 struct Worker {
-  Worker(const scene::Scene& scene, const Prepared& p, const ExperimentOptions& o)
+  Worker(const scene::Scene& scene, const std::vector<std::shared_ptr<const planners::Prepared>>& prepared,
+         const ExperimentOptions& o)
       : context(scene, ContextOptions{o.resolution_deg, o.motion_step_m, o.padding_m}) {
-    if (p.mixture) {
-      const double sigma = o.truncation_sigma, mass = o.orientation_mass;
-      PoseSource source = density_pose_source(*p.mixture, sigma, mass);
-      if (o.goal_min_map_grade > 0.0 && p.lookup) {
-        const grasp::GradeLookup* lookup = &*p.lookup;
-        const double scale = p.map_scale;
-        source = screened(std::move(source), o.goal_min_map_grade, [lookup, scale](const Eigen::Isometry3d& pose) {
-          return lookup->nearest(from_metres(pose, scale)).quality;
-        });
-      }
-      if (o.goal_min_measure_grade > 0.0 && p.quality) {
-        const grasp::GraspQuality* quality = &*p.quality;
-        source = screened(std::move(source), o.goal_min_measure_grade,
-                          [quality](const Eigen::Isometry3d& pose) { return quality->quality(pose); });
-      }
-      density_goal = std::make_shared<DensityGoalRegion>(context, source, density_pose_test(*p.mixture, sigma, mass),
-                                                         p.sampler_options);
-    }
-    if (p.gr) {
-      gr_goal = std::make_shared<DensityGoalRegion>(
-          context, p.gr->source, [](const Eigen::Isometry3d&, double* d) {
-            if (d) *d = std::numeric_limits<double>::infinity();
-            return false;
-          },
-          p.sampler_options);
-    }
-    if (p.best_grasp) {
-      GoalSampler sampler(context, fixed_pose_source(*p.best_grasp), p.sampler_options);
-      sampler.configurations_of(*p.best_grasp, best_configs);
-    }
+    for (const auto& p : prepared) instances.push_back(p->instance(context));
   }
   PlanningContext context;
-  std::shared_ptr<DensityGoalRegion> density_goal, gr_goal;
-  std::vector<robot::Joints6> best_configs;
+  std::vector<std::unique_ptr<planners::Instance>> instances;  // by index in options.planners
 };
 
-void grade_run(RunResult& res, const Prepared& p, double map_scale, double success_grade) {
+void grade_run(RunResult& res, const planners::SharedModels& p, double map_scale, double success_grade) {
   const Eigen::Isometry3d& pose = *res.object_T_tcp;
   if (p.lookup) {
     const double a = p.lookup->nearest(from_metres(pose, map_scale)).quality;
@@ -184,96 +67,22 @@ void grade_run(RunResult& res, const Prepared& p, double map_scale, double succe
   res.grasp_success = by.has_value() && *by >= success_grade;
 }
 
-RunResult run_one(Worker& w, const Prepared& p, PlannerKind kind, int r, const scene::Scene& scene,
+RunResult run_one(Worker& w, const planners::SharedModels& p, std::size_t planner, int r, const scene::Scene& scene,
                   const ExperimentOptions& o, double map_scale) {
   RunResult res;
   res.run = r;
   res.seed = run_seed(o.seed, r);
-  const std::uint64_t planner_seed = stream_seed(res.seed, 1);
-  const std::uint64_t goal_seed = stream_seed(res.seed, 2);
-  const std::uint64_t smoothing_seed = stream_seed(res.seed, 3);
+  const std::uint64_t smoothing_seed = planners::stream_seed(res.seed, 3);
   const ob::SpaceInformationPtr& si = w.context.space_information();
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  {
-    ob::ScopedState<> start(si->getStateSpace());
-    PlanningContext::to_state(scene.start, start.get());
-    pdef->addStartState(start);
-  }
+  planners::Instance& instance = *w.instances[planner];
   const std::size_t checks0 = w.context.collision_checks();
-  std::vector<robot::Joints6> raw;
-  const auto t0 = std::chrono::steady_clock::now();
-
-  if (kind == PlannerKind::kGaRrt || kind == PlannerKind::kGrRrt) {
-    const auto& region = kind == PlannerKind::kGaRrt ? w.density_goal : w.gr_goal;
-    region->set_seed(goal_seed);
-    region->sampler().reset_counts();
-    pdef->setGoal(region);
-    GaRrtOptions go;
-    go.p_sample = o.p_sample;
-    go.max_iterations = o.max_iterations;
-    go.range = o.range;
-    GaRrt planner(si, go, planner_seed);
-    planner.setProblemDefinition(pdef);
-    planner.setup();
-    planner.solve(ob::timedPlannerTerminationCondition(o.time_limit_s));
-    res.time_s = seconds_since(t0);
-    res.status = planner.status();
-    res.iterations = planner.iterations();
-    res.goal_draws = planner.goal_draws();
-    raw = planner.solution();
-  } else {
-    std::size_t samples = 0;
-    const ob::StateSpacePtr& space = si->getStateSpace();
-    space->setStateSamplerAllocator([&samples, planner_seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
-      return std::make_shared<CountingSampler>(s, planner_seed, &samples);
-    });
-    DensityGoalRegion* region = nullptr;
-    bool any_goal = true;
-    if (kind == PlannerKind::kRrtConnectDensity) {
-      region = w.density_goal.get();
-      region->set_seed(goal_seed);
-      region->sampler().reset_counts();
-      pdef->setGoal(w.density_goal);
-    } else {
-      auto goal = std::make_shared<ob::GoalStates>(si);
-      ob::ScopedState<> g(space);
-      for (const auto& q : w.best_configs) {
-        PlanningContext::to_state(q, g.get());
-        goal->addState(g);
-      }
-      any_goal = !w.best_configs.empty();
-      pdef->setGoal(goal);
-    }
-    bool solved = false;
-    if (any_goal) {
-      SeededRrtConnect planner(si, planner_seed);
-      if (o.range > 0.0) planner.setRange(o.range);
-      planner.setProblemDefinition(pdef);
-      planner.setup();
-      const std::size_t cap = o.max_iterations;
-      const ob::PlannerTerminationCondition limit([&samples, region, cap] {
-        return samples >= cap || (region != nullptr && region->sampler().counts().drawn >= cap);
-      });
-      const ob::PlannerStatus st =
-          planner.solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(o.time_limit_s), limit));
-      solved = st == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
-    }
-    res.time_s = seconds_since(t0);
-    space->clearStateSamplerAllocator();
-    res.iterations = samples;
-    res.goal_draws = region ? region->sampler().counts() : p.best_counts;
-    if (solved) {
-      res.status = PlanStatus::kExactSolution;
-      const auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-      for (std::size_t i = 0; i < path->getStateCount(); ++i) raw.push_back(PlanningContext::from_state(path->getState(i)));
-    } else if (!any_goal || res.goal_draws.valid == 0) {
-      res.status = PlanStatus::kNoGoal;
-    } else if (samples >= o.max_iterations) {
-      res.status = PlanStatus::kIterationLimit;
-    } else {
-      res.status = PlanStatus::kTimeout;
-    }
-  }
+  planners::PlanOutcome outcome =
+      instance.plan(planners::RunRequest{scene, o, planners::stream_seed(res.seed, 1), planners::stream_seed(res.seed, 2)});
+  res.time_s = outcome.time_s;
+  res.status = outcome.status;
+  res.iterations = outcome.iterations;
+  res.goal_draws = outcome.goal_draws;
+  std::vector<robot::Joints6> raw = std::move(outcome.path);
   res.collision_checks = w.context.collision_checks() - checks0;
   if (!res.success()) return res;
 
@@ -303,6 +112,7 @@ RunResult run_one(Worker& w, const Prepared& p, PlannerKind kind, int r, const s
   res.object_T_tcp = w.context.object_T_tcp(res.path.back());
   grade_run(res, p, map_scale, o.success_grade);
   if (!res.success()) res.grasp_success = false;  // an invalid path grasps nothing
+  res.ends_in_goal = instance.is_goal(res.path.back());
   return res;
 }
 
@@ -361,6 +171,50 @@ void check_density_for_scene(const density::DensityDocument& density, const scen
   }
 }
 
+namespace {
+
+// A file read: an IoError (missing, unreadable) becomes a ParseError, bad input like a bad file.
+template <class Reader>
+auto read_input(Reader&& reader) -> decltype(reader()) {
+  try {
+    return reader();
+  } catch (const IoError& e) {
+    throw ParseError(e.what());
+  }
+}
+
+}  // namespace
+
+ExperimentInputs resolve_inputs(const scene::Scene& scene, const InputPaths& paths,
+                                const std::vector<std::string>& planners, const InputWarning& warn) {
+  const std::string scene_path = scene.source.string();
+  if (!scene.object) throw ParseError(scene_path + ": the scene has no object to grasp");
+  bool want_density = false, want_map = false;
+  for (const std::string& name : planners) {
+    const PlannerInfo& info = planner_info(name);
+    want_density = want_density || info.needs_density;
+    want_map = want_map || info.needs_map;
+  }
+  ExperimentInputs in;
+  in.grade_with_measure = paths.grade_with_measure;
+  const std::string density_path = paths.density.empty() ? scene.object->density_path.string() : paths.density;
+  if (want_density) {
+    if (density_path.empty()) throw ParseError(scene_path + ": object.density: no density given (use --density)");
+    in.density = read_input([&] { return density::read_density(density_path); });
+    in.density_source = density_path;
+  }
+  const bool map_explicit = !paths.graspmap.empty();
+  const std::string map_path = map_explicit ? paths.graspmap : scene.object->graspmap_path.string();
+  if (want_map || map_explicit || (!map_path.empty() && std::filesystem::exists(map_path))) {
+    if (map_path.empty()) throw ParseError(scene_path + ": object.graspmap: no graspability map given (use --graspmap)");
+    in.map = read_input([&] { return io::read_pose_csv(map_path); });
+    in.map_source = map_path;
+  } else if (warn && !map_path.empty()) {
+    warn(map_path + " not found: no grade by map projection");
+  }
+  return in;
+}
+
 ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInputs& inputs,
                                 const ExperimentOptions& options, const ExperimentProgress& progress) {
   constexpr const char* kWhere = "garrt::planning::run_experiment";
@@ -368,9 +222,10 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
   check_arg(scene.object.has_value(), kWhere, scene.source.string(), ": the scene has no object");
   const auto t_start = std::chrono::steady_clock::now();
   bool want_density = false, want_map = false;
-  for (PlannerKind k : options.planners) {
-    want_density = want_density || needs_density(k);
-    want_map = want_map || needs_map(k);
+  for (const std::string& name : options.planners) {
+    const PlannerInfo& info = planner_info(name);
+    want_density = want_density || info.needs_density;
+    want_map = want_map || info.needs_map;
   }
   check_arg(!want_density || inputs.density.has_value(), kWhere, "planner needs a density, none given");
   check_arg(!want_map || inputs.map.has_value(), kWhere, "planner needs a graspability map, none given");
@@ -382,7 +237,7 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
     check_arg(inputs.map->has_quality(), kWhere, inputs.map_source, ": the graspability map has no quality column");
   }
 
-  Prepared p;
+  planners::SharedModels p;
   p.sampler_options.try_roll_180 = options.try_roll_180;
   PlanningContext main_context(scene, ContextOptions{options.resolution_deg, options.motion_step_m, options.padding_m});
   const double map_scale = inputs.map_metres_per_unit;
@@ -412,50 +267,14 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
     qo.pre_grasp_opening = scene.gripper_opening > 0.0 ? scene.gripper_opening : -1.0;
     p.quality.emplace(scene.object->model, *scene.gripper, qo);
   }
-  for (PlannerKind k : options.planners) {
-    if (k == PlannerKind::kRrtConnectBest && !p.best_grasp) {
-      const auto& map = *inputs.map;
-      std::vector<std::size_t> order(map.size());
-      std::iota(order.begin(), order.end(), std::size_t{0});
-      std::stable_sort(order.begin(), order.end(),
-                       [&](std::size_t a, std::size_t b) { return map.quality[a] > map.quality[b]; });
-      GoalSampler sampler(main_context, fixed_pose_source(Eigen::Isometry3d::Identity()), p.sampler_options);
-      std::vector<robot::Joints6> configs;
-      bool any_ik = false;
-      for (std::size_t row : order) {
-        const Eigen::Isometry3d pose = to_metres(map.poses[row], map_scale);
-        bool had_ik = false;
-        configs.clear();
-        ++p.best_counts.drawn;
-        const std::size_t n = sampler.configurations_of(pose, configs, &had_ik);
-        p.best_counts.ik_solved += had_ik ? 1 : 0;
-        any_ik = any_ik || had_ik;
-        if (n > 0) {
-          p.best_counts.valid = 1;
-          p.best_counts.configurations = n;
-          p.best_grasp = pose;
-          const geometry::Pose cm = map.poses[row];
-          p.best_json = {{"map_row", row},
-                         {"line", map.lines.empty() ? 0 : map.lines[row]},
-                         {"quality", map.quality[row]},
-                         {"position", {cm.position[0], cm.position[1], cm.position[2]}},
-                         {"orientation", {cm.orientation[0], cm.orientation[1], cm.orientation[2], cm.orientation[3]}},
-                         {"units", "map units"},
-                         {"configurations", n},
-                         {"grasps_tried", p.best_counts.drawn}};
-          break;
-        }
-      }
-      if (!any_ik) {
-        throw InvalidArgument(scene.source.string() + ": object unreachable: no grasp of the map " + inputs.map_source +
-                              " has an inverse-kinematics solution");
-      }
-      if (!p.best_grasp) p.best_json = {{"grasps_tried", p.best_counts.drawn}, {"reachable", 0}};
-    }
-    if (k == PlannerKind::kGrRrt && !p.gr) {
-      p.gr = fit_gr_rrt_goals(*inputs.map, options.success_grade, map_scale, options.gr_rrt_max_components,
-                              stream_seed(options.seed, 0x6772ULL));
-    }
+  // Each planner's shared goal model, in the order of options.planners (a planner named twice is
+  // prepared once).
+  std::vector<std::shared_ptr<const planners::Prepared>> prepared;
+  std::map<std::string, std::shared_ptr<const planners::Prepared>> by_name;
+  for (const std::string& name : options.planners) {
+    auto& slot = by_name[name];
+    if (!slot) slot = planners::definition(name).prepare(planners::PrepareInputs{scene, inputs, options, p, main_context});
+    prepared.push_back(slot);
   }
 
   ExperimentResult result;
@@ -465,12 +284,11 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
   result.density_source = inputs.density_source;
   result.map_source = inputs.map_source;
   result.grasp_success_by = p.lookup ? "map" : (p.quality ? "measure" : "none");
-  for (PlannerKind k : options.planners) {
+  for (std::size_t i = 0; i < options.planners.size(); ++i) {
     PlannerResults pr;
-    pr.planner = k;
+    pr.planner = options.planners[i];
     pr.runs.resize(static_cast<std::size_t>(options.runs));
-    if (k == PlannerKind::kRrtConnectBest) pr.goal_model = {{"best_grasp", p.best_json}};
-    if (k == PlannerKind::kGrRrt) pr.goal_model = {{"fitted_rows", p.gr->fitted}, {"gmm", p.gr->model}};
+    pr.goal_model = prepared[i]->goal_model();
     result.planners.push_back(std::move(pr));
   }
 
@@ -482,10 +300,10 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
   std::exception_ptr error;
   auto work = [&] {
     try {
-      Worker w(scene, p, options);
+      Worker w(scene, prepared, options);
       for (std::size_t t = next++; t < total; t = next++) {
         const std::size_t pi = t / runs, r = t % runs;
-        RunResult res = run_one(w, p, options.planners[pi], static_cast<int>(r), scene, options, map_scale);
+        RunResult res = run_one(w, p, pi, static_cast<int>(r), scene, options, map_scale);
         std::lock_guard<std::mutex> lock(mutex);
         result.planners[pi].runs[r] = std::move(res);
         ++done;
@@ -512,13 +330,22 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
 
 namespace {
 
-nlohmann::json stats_of(std::vector<double> v) {
-  if (v.empty()) return nullptr;
+std::optional<MetricStats> stats_of(std::vector<double> v) {
+  if (v.empty()) return std::nullopt;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
-  const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(n);
-  return {{"median", median}, {"min", v.front()}, {"max", v.back()}, {"mean", mean}, {"n", n}};
+  MetricStats st;
+  st.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  st.min = v.front();
+  st.max = v.back();
+  st.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(n);
+  st.n = n;
+  return st;
+}
+
+nlohmann::json stats_json(const std::optional<MetricStats>& s) {
+  if (!s) return nullptr;
+  return {{"median", s->median}, {"min", s->min}, {"max", s->max}, {"mean", s->mean}, {"n", s->n}};
 }
 
 nlohmann::json optional_number(const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); }
@@ -569,13 +396,12 @@ nlohmann::json run_to_json(const RunResult& r) {
 
 }  // namespace
 
-nlohmann::json summarise_runs(const std::vector<RunResult>& runs) {
+RunSummary summarise_runs(const std::vector<RunResult>& runs) {
   std::vector<double> time, iterations, checks, length, nd_e, nd_cb, nd_e_nl, nd_cb_nl, gmap, gmeasure, draws;
   std::size_t solved = 0, grasped = 0, los = 0, fine = 0;
-  nlohmann::json status = nlohmann::json::object();
+  RunSummary s;
   for (const auto& r : runs) {
-    const std::string s(to_string(r.status));
-    status[s] = status.value(s, 0) + 1;
+    ++s.status[std::string(to_string(r.status))];
     time.push_back(r.time_s);
     iterations.push_back(static_cast<double>(r.iterations));
     checks.push_back(static_cast<double>(r.collision_checks));
@@ -596,34 +422,60 @@ nlohmann::json summarise_runs(const std::vector<RunResult>& runs) {
     if (r.grade_measure) gmeasure.push_back(*r.grade_measure);
   }
   const double n = static_cast<double>(runs.size());
-  auto rate = [](std::size_t k, double of) { return of > 0 ? nlohmann::json(static_cast<double>(k) / of) : nlohmann::json(nullptr); };
-  return {{"runs", runs.size()},
+  auto rate = [](std::size_t k, double of) {
+    return of > 0 ? std::optional<double>(static_cast<double>(k) / of) : std::nullopt;
+  };
+  s.runs = runs.size();
+  s.solved = solved;
+  s.success_rate = rate(solved, n);
+  s.grasp_success_rate = rate(grasped, n);
+  s.grasp_success_rate_of_solved = rate(grasped, static_cast<double>(solved));
+  s.line_of_sight_rate = rate(los, static_cast<double>(solved));
+  s.path_valid_fine_rate = rate(fine, static_cast<double>(solved));
+  s.time_s = stats_of(time);
+  s.iterations = stats_of(iterations);
+  s.collision_checks = stats_of(checks);
+  s.goal_draws = stats_of(draws);
+  s.length_deg = stats_of(length);
+  s.nd_e = stats_of(nd_e);
+  s.nd_cb = stats_of(nd_cb);
+  s.nd_e_not_line_of_sight = stats_of(nd_e_nl);
+  s.nd_cb_not_line_of_sight = stats_of(nd_cb_nl);
+  s.grade_map = stats_of(gmap);
+  s.grade_measure = stats_of(gmeasure);
+  return s;
+}
+
+nlohmann::json RunSummary::to_json() const {
+  nlohmann::json st = nlohmann::json::object();
+  for (const auto& [k, v] : status) st[k] = v;
+  return {{"runs", runs},
           {"solved", solved},
-          {"success_rate", rate(solved, n)},
-          {"grasp_success_rate", rate(grasped, n)},
-          {"grasp_success_rate_of_solved", rate(grasped, static_cast<double>(solved))},
-          {"line_of_sight_rate", rate(los, static_cast<double>(solved))},
-          {"path_valid_fine_rate", rate(fine, static_cast<double>(solved))},
-          {"status", status},
-          {"time_s", stats_of(time)},
-          {"iterations", stats_of(iterations)},
-          {"collision_checks", stats_of(checks)},
-          {"goal_draws", stats_of(draws)},
-          {"length_deg", stats_of(length)},
-          {"nd_e", stats_of(nd_e)},
-          {"nd_cb", stats_of(nd_cb)},
-          {"nd_e_not_line_of_sight", stats_of(nd_e_nl)},
-          {"nd_cb_not_line_of_sight", stats_of(nd_cb_nl)},
-          {"grade_map", stats_of(gmap)},
-          {"grade_measure", stats_of(gmeasure)}};
+          {"success_rate", optional_number(success_rate)},
+          {"grasp_success_rate", optional_number(grasp_success_rate)},
+          {"grasp_success_rate_of_solved", optional_number(grasp_success_rate_of_solved)},
+          {"line_of_sight_rate", optional_number(line_of_sight_rate)},
+          {"path_valid_fine_rate", optional_number(path_valid_fine_rate)},
+          {"status", st},
+          {"time_s", stats_json(time_s)},
+          {"iterations", stats_json(iterations)},
+          {"collision_checks", stats_json(collision_checks)},
+          {"goal_draws", stats_json(goal_draws)},
+          {"length_deg", stats_json(length_deg)},
+          {"nd_e", stats_json(nd_e)},
+          {"nd_cb", stats_json(nd_cb)},
+          {"nd_e_not_line_of_sight", stats_json(nd_e_not_line_of_sight)},
+          {"nd_cb_not_line_of_sight", stats_json(nd_cb_not_line_of_sight)},
+          {"grade_map", stats_json(grade_map)},
+          {"grade_measure", stats_json(grade_measure)}};
 }
 
 nlohmann::json results_to_json(const ExperimentResult& result) {
   const ExperimentOptions& o = result.options;
-  nlohmann::json planners = nlohmann::json::array();
-  for (const auto& pr : result.planners) planners.push_back(std::string(to_string(pr.planner)));
+  nlohmann::json planner_names = nlohmann::json::array();
+  for (const auto& pr : result.planners) planner_names.push_back(pr.planner);
   nlohmann::json settings = {
-      {"planners", planners},
+      {"planners", planner_names},
       {"runs", o.runs},
       {"seed", o.seed},
       {"max_iterations", o.max_iterations},
@@ -657,16 +509,15 @@ nlohmann::json results_to_json(const ExperimentResult& result) {
     return a;
   };
   const auto& first = result.planners.front();
-  j["planner"] = std::string(to_string(first.planner));
+  j["planner"] = first.planner;
   j["settings"] = settings;
   if (!first.goal_model.is_null()) j["goal_model"] = first.goal_model;
   j["runs"] = runs_json(first);
-  j["summary"] = summarise_runs(first.runs);
+  j["summary"] = summarise_runs(first.runs).to_json();
   nlohmann::json baselines = nlohmann::json::array();
   for (std::size_t i = 1; i < result.planners.size(); ++i) {
     const auto& pr = result.planners[i];
-    nlohmann::json b = {{"planner", std::string(to_string(pr.planner))}, {"runs", runs_json(pr)},
-                        {"summary", summarise_runs(pr.runs)}};
+    nlohmann::json b = {{"planner", pr.planner}, {"runs", runs_json(pr)}, {"summary", summarise_runs(pr.runs).to_json()}};
     if (!pr.goal_model.is_null()) b["goal_model"] = pr.goal_model;
     baselines.push_back(b);
   }

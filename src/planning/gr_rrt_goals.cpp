@@ -3,6 +3,7 @@
 #include <memory>
 #include <vector>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 
 #include "garrt/grasp/gr_rrt_goal_model.hpp"
@@ -27,6 +28,21 @@ GrRrtGoals fit_gr_rrt_goals(const io::PoseTable& map, double min_quality, double
   out.fitted = poses.size();
   out.model = model->to_json();
   out.source = [model, metres_per_unit](stats::Engine& g) { return to_metres(model->sample(g), metres_per_unit); };
+  out.contains = [model, metres_per_unit](const Eigen::Isometry3d& object_T_tcp) {
+    const Eigen::Matrix<double, 6, 1> f = grasp::gr_rrt_features(from_metres(object_T_tcp, metres_per_unit));
+    const std::size_t k = model->gmm().weights.size();
+    for (const double dyaw : {0.0, kTwoPi, -kTwoPi}) {
+      for (const double droll : {0.0, kTwoPi, -kTwoPi}) {
+        Eigen::Matrix<double, 6, 1> x = f;
+        x[3] += dyaw;
+        x[5] += droll;
+        for (std::size_t j = 0; j < k; ++j) {
+          if (model->in_box(j, x)) return true;
+        }
+      }
+    }
+    return false;
+  };
   return out;
 }
 

@@ -20,7 +20,7 @@ TEST(BenchmarkLog, HasTheLayoutOfOmplBenchmarkLogs) {
   in.density = density::DensityDocument{testing::handle_density()};
   in.map = testing::test_map();
   ExperimentOptions o;
-  o.planners = {PlannerKind::kGaRrt, PlannerKind::kRrtConnectBest};
+  o.planners = {"ga-rrt", "rrtconnect-best"};
   o.runs = 3;
   const auto result = run_experiment(scene, in, o);
   std::ostringstream os;

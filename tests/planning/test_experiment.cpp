@@ -35,19 +35,35 @@ ExperimentInputs handle_and_above_inputs() {
 ExperimentOptions small_options(int threads) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ExperimentOptions o;
-  o.planners = {PlannerKind::kGaRrt, PlannerKind::kRrtConnectDensity, PlannerKind::kRrtConnectBest};
+  o.planners = {"ga-rrt", "rrtconnect-density", "rrtconnect-best"};
   o.runs = 4;
   o.seed = 5;
   o.threads = threads;
   return o;
 }
 
-TEST(PlannerKind, NamesRoundTrip) {
-  for (PlannerKind k : {PlannerKind::kGaRrt, PlannerKind::kRrtConnectBest, PlannerKind::kGrRrt,
-                        PlannerKind::kRrtConnectDensity}) {
-    EXPECT_EQ(planner_kind_from_string(to_string(k)), k);
+TEST(PlannerRegistry, ListsThePlannersInRegistryOrder) {
+  const std::vector<std::string> first = {"ga-rrt", "rrtconnect-best", "gr-rrt", "rrtconnect-density"};
+  const auto names = registered_planner_names();
+  ASSERT_GE(names.size(), first.size());
+  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 4), first);
+  EXPECT_EQ(planner_info("ga-rrt").log_name, "geometric_GA-RRT");
+  EXPECT_TRUE(planner_info("ga-rrt").needs_density);
+  EXPECT_TRUE(planner_info("rrtconnect-best").needs_map);
+  EXPECT_EQ(registered_planner_list().rfind("ga-rrt, rrtconnect-best, gr-rrt", 0), 0u);
+  try {
+    planner_info("rrt*");
+    ADD_FAILURE() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown planner 'rrt*' (expected ga-rrt, rrtconnect-best"), std::string::npos)
+        << e.what();
   }
-  EXPECT_THROW(planner_kind_from_string("rrt*"), InvalidArgument);
+}
+
+TEST(Experiment, UnknownPlannerIsInvalidArgument) {
+  ExperimentOptions o = small_options(1);
+  o.planners = {"rrt*"};
+  EXPECT_THROW(run_experiment(testing::load_test_scene("env1"), handle_inputs(), o), InvalidArgument);
 }
 
 TEST(Experiment, OpenSceneAllPlannersSucceedAndGradesComeFromTheMap) {
@@ -58,7 +74,7 @@ TEST(Experiment, OpenSceneAllPlannersSucceedAndGradesComeFromTheMap) {
   for (const auto& pr : r.planners) {
     ASSERT_EQ(pr.runs.size(), 4u);
     for (const auto& run : pr.runs) {
-      SCOPED_TRACE(std::string(to_string(pr.planner)) + " run " + std::to_string(run.run));
+      SCOPED_TRACE(pr.planner + " run " + std::to_string(run.run));
       ASSERT_TRUE(run.success());
       EXPECT_TRUE(run.path_valid_fine);
       EXPECT_EQ(run.path.front(), scene.start);
@@ -69,7 +85,7 @@ TEST(Experiment, OpenSceneAllPlannersSucceedAndGradesComeFromTheMap) {
       EXPECT_GE(*run.grade_measure, 0.0);
       EXPECT_LE(*run.grade_measure, 1.0);
       EXPECT_GT(run.collision_checks, 0u);
-      EXPECT_GE(run.iterations, pr.planner == PlannerKind::kRrtConnectBest ? 0u : 1u);
+      EXPECT_GE(run.iterations, pr.planner == "rrtconnect-best" ? 0u : 1u);
       EXPECT_NEAR(run.metrics.nd_e, path_metrics(run.path).nd_e, 0.0);
       EXPECT_GE(run.raw_vertices, run.path.size());
     }
@@ -88,7 +104,7 @@ TEST(Experiment, OpenSceneAllPlannersSucceedAndGradesComeFromTheMap) {
 TEST(Experiment, GrRrtGoalsComeFromTheMapsSuccessfulGrasps) {
   const auto scene = testing::load_test_scene("env1");
   ExperimentOptions o = small_options(1);
-  o.planners = {PlannerKind::kGrRrt};
+  o.planners = {"gr-rrt"};
   o.gr_rrt_max_components = 2;
   const auto r = run_experiment(scene, handle_inputs(), o);
   ASSERT_EQ(r.planners.size(), 1u);
@@ -106,7 +122,7 @@ TEST(Experiment, GoalFilterByMapGradeRedrawsBadGoals) {
   const auto scene = testing::load_test_scene("env1");
   ExperimentInputs in = handle_and_above_inputs();
   ExperimentOptions o = small_options(1);
-  o.planners = {PlannerKind::kGaRrt};
+  o.planners = {"ga-rrt"};
   o.runs = 6;
   const auto plain = run_experiment(scene, in, o);
   o.goal_min_map_grade = 0.7;
@@ -129,7 +145,7 @@ TEST(Experiment, GoalScreeningByTheMeasureRedrawsBadGoals) {
   const auto scene = testing::load_test_scene("env1");
   ExperimentInputs in = handle_and_above_inputs();
   ExperimentOptions o = small_options(1);
-  o.planners = {PlannerKind::kGaRrt};
+  o.planners = {"ga-rrt"};
   o.runs = 6;
   const auto plain = run_experiment(scene, in, o);
   o.goal_min_measure_grade = 0.7;
@@ -171,7 +187,7 @@ TEST(Experiment, ResultsDoNotDependOnTheThreadCount) {
 TEST(Experiment, EnclosedObjectGivesNoGoalRuns) {
   const auto scene = testing::load_test_scene("env1", testing::kCage);
   ExperimentOptions o = small_options(1);
-  o.planners = {PlannerKind::kGaRrt, PlannerKind::kRrtConnectBest};
+  o.planners = {"ga-rrt", "rrtconnect-best"};
   o.runs = 2;
   o.max_iterations = 200;
   const auto r = run_experiment(scene, handle_inputs(), o);
@@ -183,7 +199,7 @@ TEST(Experiment, EnclosedObjectGivesNoGoalRuns) {
     }
   }
   EXPECT_EQ(r.planners[0].runs[0].iterations, 200u);
-  const auto s = summarise_runs(r.planners[0].runs);
+  const auto s = summarise_runs(r.planners[0].runs).to_json();
   EXPECT_EQ(s["success_rate"].get<double>(), 0.0);
   EXPECT_EQ(s["status"]["no_goal"].get<int>(), 2);
   EXPECT_TRUE(s["nd_e"].is_null());
@@ -284,7 +300,17 @@ TEST(Summary, MediansAndRates) {
   runs[1].metrics.nd_e = 0.5;
   runs[2].status = PlanStatus::kTimeout;
   runs[2].time_s = 10.0;
-  const auto s = summarise_runs(runs);
+  const RunSummary summary = summarise_runs(runs);
+  EXPECT_EQ(summary.runs, 3u);
+  EXPECT_EQ(summary.solved, 2u);
+  EXPECT_NEAR(summary.success_rate.value(), 2.0 / 3.0, 1e-15);
+  EXPECT_NEAR(summary.grasp_success_rate_of_solved.value(), 0.5, 1e-15);
+  EXPECT_EQ(summary.time_s.value().median, 3.0);
+  EXPECT_EQ(summary.status.at("timeout"), 1u);
+  EXPECT_EQ(summary.status.at("exact_solution"), 2u);
+  EXPECT_FALSE(summary.grade_map.has_value());
+  const auto s = summary.to_json();
+  EXPECT_TRUE(s["grade_map"].is_null());
   EXPECT_EQ(s["solved"].get<int>(), 2);
   EXPECT_NEAR(s["success_rate"].get<double>(), 2.0 / 3.0, 1e-15);
   EXPECT_NEAR(s["grasp_success_rate"].get<double>(), 1.0 / 3.0, 1e-15);

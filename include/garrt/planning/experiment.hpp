@@ -4,7 +4,9 @@
 /// planners on a scene, with metrics, grades and the results JSON of DESIGN.md
 /// ("garrt-plan-results", version 1). garrt-plan is a thin front end over run_experiment().
 ///
-/// Planners (all in the same joint space, validity checker and motion resolution):
+/// Planners (all in the same joint space, validity checker and motion resolution) are identified
+/// by name and come from the registry (planner_registry.hpp: registered_planners(), in registry
+/// order; one file each under src/planning/planners/):
 /// - "ga-rrt": GaRrt with the density's goal (DensityGoalRegion), P_sample per iteration;
 /// - "rrtconnect-best": OMPL's RRTConnect to the single best-graded reachable grasp of the
 ///   graspability map (its collision-free IK solutions as goal states);
@@ -29,6 +31,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -39,21 +42,17 @@
 #include "garrt/io/pose_csv.hpp"
 #include "garrt/planning/ga_rrt.hpp"
 #include "garrt/planning/metrics.hpp"
+#include "garrt/planning/planner_registry.hpp"
 #include "garrt/robot/ik_solutions.hpp"
 #include "garrt/scene/scene.hpp"
 
 namespace garrt::planning {
 
-/// The planners of an experiment.
-enum class PlannerKind { kGaRrt, kRrtConnectBest, kGrRrt, kRrtConnectDensity };
-/// "ga-rrt", "rrtconnect-best", "gr-rrt", "rrtconnect-density".
-std::string_view to_string(PlannerKind kind);
-/// @throws InvalidArgument naming the accepted names.
-PlannerKind planner_kind_from_string(std::string_view text);
-
 /// Settings of run_experiment().
 struct ExperimentOptions {
-  std::vector<PlannerKind> planners{PlannerKind::kGaRrt};
+  /// Names of registered planners (planner_registry.hpp), run in this order; the first is the
+  /// results' "planner", the others its "baselines".
+  std::vector<std::string> planners{"ga-rrt"};
   int runs = 20;
   std::uint64_t seed = 1;
   std::size_t max_iterations = 20000;  ///< per run (thesis: 20,000)
@@ -117,12 +116,15 @@ struct RunResult {
   std::optional<double> grade_map, grade_measure;
   std::string grasp_type;  ///< the measure's type of the final grasp ("" without the measure)
   bool grasp_success = false;
+  /// The path's last configuration satisfies the planner's goal (its goal region's test, or one of
+  /// its goal states); false without a path. Not in the results JSON.
+  bool ends_in_goal = false;
   bool success() const { return status == PlanStatus::kExactSolution; }
 };
 
 /// The runs of one planner.
 struct PlannerResults {
-  PlannerKind planner = PlannerKind::kGaRrt;
+  std::string planner;  ///< its registered name
   std::vector<RunResult> runs;
   nlohmann::json goal_model;  ///< e.g. the best grasp, the GR-RRT mixture
 };
@@ -138,6 +140,28 @@ struct ExperimentResult {
   double total_seconds = 0.0;
 };
 
+/// Where run_experiment()'s inputs come from (garrt-plan's --density, --graspmap, --no-measure).
+struct InputPaths {
+  std::string density;   ///< "": the scene's object.density
+  std::string graspmap;  ///< "": the scene's object.graspmap
+  bool grade_with_measure = true;
+};
+
+/// Receives a warning, e.g. "<map> not found: no grade by map projection".
+using InputWarning = std::function<void(const std::string& message)>;
+
+/// Resolves and reads the inputs of `planners` (registered names) on a scene: the density (the
+/// given path, else the scene's object.density) is read when a planner needs one; the map (the
+/// given path, else the scene's object.graspmap) when a planner needs one, when it was given, or
+/// when the scene's file exists (for grades by map projection) — otherwise `warn` is told that the
+/// scene's map was not found.
+/// @throws ParseError "<scene>: the scene has no object to grasp", "<scene>: object.density: no
+///         density given (use --density)", "<scene>: object.graspmap: no graspability map given
+///         (use --graspmap)", or a read error of a file (an IoError becomes a ParseError);
+///         InvalidArgument for an unknown planner.
+ExperimentInputs resolve_inputs(const scene::Scene& scene, const InputPaths& paths,
+                                const std::vector<std::string>& planners, const InputWarning& warn = {});
+
 /// Checks that a density fits the scene: frame "object", a known length unit, and (when its fit
 /// record names one in fit.object) the scene's object name.
 /// @throws ParseError "<source>: <field>: ..." otherwise.
@@ -148,7 +172,7 @@ void check_density_for_scene(const density::DensityDocument& density, const scen
 using ExperimentProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 /// Runs the experiment.
-/// @throws InvalidArgument for bad options, a planner whose inputs are missing (no density, no
+/// @throws InvalidArgument for bad options, an unknown planner, a planner whose inputs are missing (no density, no
 ///         map), a scene without object or gripper; ParseError for a density that does not fit the
 ///         scene; InvalidArgument "…: object unreachable: …" when none of the reachability draws (or
 ///         map grasps) has an inverse-kinematics solution.
@@ -159,8 +183,27 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
 /// runs and summary of the first planner, and "baselines": [{planner, runs, summary, goal_model}]
 /// for the others. Paths in degrees, final poses in metres and [w, x, y, z].
 nlohmann::json results_to_json(const ExperimentResult& result);
-/// The summary block of one planner's runs: counts, rates, and median/min/max/mean of each metric.
-nlohmann::json summarise_runs(const std::vector<RunResult>& runs);
+/// Median, min, max, mean and count of a metric over runs.
+struct MetricStats {
+  double median = 0.0, min = 0.0, max = 0.0, mean = 0.0;
+  std::size_t n = 0;
+};
+
+/// The summary of one planner's runs: counts, rates (of all runs or of the solved ones; none
+/// when there are none) and the statistics of each metric (none without values; time, iterations,
+/// collision checks and goal draws over all runs, the others over the solved runs).
+struct RunSummary {
+  std::size_t runs = 0, solved = 0;
+  std::optional<double> success_rate, grasp_success_rate;                 ///< of all runs
+  std::optional<double> grasp_success_rate_of_solved, line_of_sight_rate;  ///< of the solved runs
+  std::optional<double> path_valid_fine_rate;                              ///< of the solved runs
+  std::map<std::string, std::size_t> status;  ///< runs by PlanStatus name
+  std::optional<MetricStats> time_s, iterations, collision_checks, goal_draws, length_deg, nd_e, nd_cb;
+  std::optional<MetricStats> nd_e_not_line_of_sight, nd_cb_not_line_of_sight, grade_map, grade_measure;
+  /// The results' "summary" block (none → null).
+  nlohmann::json to_json() const;
+};
+RunSummary summarise_runs(const std::vector<RunResult>& runs);
 /// Writes results_to_json() atomically, 2-space indented. @throws IoError.
 void write_results(const std::filesystem::path& path, const ExperimentResult& result);
 

@@ -6,6 +6,7 @@
 /// rejection, turned into a PoseSource in metres.
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "garrt/io/pose_csv.hpp"
@@ -18,6 +19,10 @@ struct GrRrtGoals {
   PoseSource source;    ///< draws in metres, object frame
   nlohmann::json model; ///< the model's JSON (K, weights, means, covariances, BIC by K)
   std::size_t fitted = 0;  ///< map rows used
+  /// Whether a pose (metres, object frame) is one the source can draw: its features lie within 3σ
+  /// of some component's mean in every coordinate (the sampler's acceptance test; yaw and roll
+  /// also tried ± 2π, as draws are not wrapped).
+  std::function<bool(const Eigen::Isometry3d&)> contains;
 };
 
 /// Fits the model to the map rows with quality ≥ min_quality (map units: metres_per_unit m each).
