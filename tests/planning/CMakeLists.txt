@@ -5,4 +5,5 @@ garrt_add_test(planning
   test_density_goal_region.cpp
   test_ga_rrt.cpp
   test_experiment.cpp
-  test_benchmark_log.cpp)
+  test_benchmark_log.cpp
+  test_planner_harness.cpp)
