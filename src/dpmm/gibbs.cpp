@@ -39,6 +39,11 @@ void GibbsSampler::initialize() {
     if (antipodal_ && d.m0.dot(d.q[i]) < 0.0) state_.sign[i] = -1;
     c.stats.add(d.y[i], signed_q(i));
   }
+  start_hyperparameters();
+}
+
+void GibbsSampler::start_hyperparameters() {
+  const FitData& d = *data_;
   state_.hyper = Hyper{};
   state_.hyper.lambda.setZero();
   state_.hyper.r = d.cov_inv;

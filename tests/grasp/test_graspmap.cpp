@@ -1,6 +1,7 @@
 // grasp::generate_graspmap and friends: candidate geometry, determinism, thread independence,
 // the pose-table form, summaries, option checks, and the shipped maps.
 
+#include "garrt/constants.hpp"
 #include "garrt/grasp/graspmap.hpp"
 
 #include <gtest/gtest.h>
@@ -33,7 +34,6 @@ GraspMapOptions small_options() {
   return o;
 }
 
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(GraspMap, CandidatesAreRotationsWithinTheElevationBand) {
   GraspMapOptions o = small_options();

@@ -1,6 +1,7 @@
 // grasp::Mug (tested here with the scene module that loads it): dimensions, membership, meshes,
 // volumes, and its file.
 
+#include "garrt/constants.hpp"
 #include "garrt/grasp/mug.hpp"
 
 #include <gtest/gtest.h>
@@ -13,7 +14,6 @@
 namespace garrt::grasp {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(Mug, BundledFileHasTheStandardDimensions) {
   const Mug m = read_mug(test::mug_yaml());

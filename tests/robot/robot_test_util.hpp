@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "garrt/constants.hpp"
 #include "garrt/robot/robot_model.hpp"
 
 namespace garrt::test {
@@ -21,7 +22,6 @@ inline std::string up6_gripper() { return std::string(GARRT_DATA_DIR) + "/robots
 inline std::string mug_yaml() { return std::string(GARRT_DATA_DIR) + "/objects/mug/mug.yaml"; }
 inline std::string scene_file(int n) { return std::string(GARRT_DATA_DIR) + "/scenes/env" + std::to_string(n) + ".yaml"; }
 
-inline constexpr double kPi = 3.14159265358979323846;
 inline double deg(double d) { return d * kPi / 180.0; }
 
 /// Position distance (m) and rotation angle (rad) between two poses.

@@ -1,5 +1,6 @@
 // Shapes: tessellation is closed and outward, volumes match closed forms, validation.
 
+#include "garrt/constants.hpp"
 #include "garrt/shape/shape.hpp"
 
 #include <gtest/gtest.h>
@@ -8,10 +9,9 @@
 
 #include "garrt/error.hpp"
 
-namespace garrt::scene {
+namespace garrt::shape {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 double ngon_area_factor(int n) { return 0.5 * n * std::sin(2.0 * kPi / n); }
 
@@ -91,4 +91,4 @@ TEST(Shape, ValidationAndDescription) {
 }
 
 }  // namespace
-}  // namespace garrt::scene
+}  // namespace garrt::shape

@@ -151,12 +151,7 @@ class GibbsSampler {
         cl.stats.add(d.y[i], signed_q(i));
       }
     }
-    state_.hyper = Hyper{};
-    state_.hyper.lambda.setZero();
-    state_.hyper.r = d.cov_inv;
-    state_.hyper.w = d.cov;
-    state_.hyper.beta = kD;
-    state_.hyper.alpha = 1.0;
+    start_hyperparameters();
   }
 
   /// One full iteration.
@@ -363,6 +358,8 @@ class GibbsSampler {
   int k_above(double min_weight) const;
 
  private:
+  /// The hyperparameters' start: λ = 0, R = Σ_y⁻¹, W = Σ_y, β = D, α = 1.
+  void start_hyperparameters();
   Eigen::Vector4d signed_q(std::size_t i) const {
     return state_.sign[i] > 0 ? data_->q[i] : Eigen::Vector4d(-data_->q[i]);
   }
