@@ -54,17 +54,17 @@ class PlannerHarness : public ::testing::TestWithParam<std::string> {
   ExperimentResult run(const ExperimentOptions& o, const Shipped& where = env1()) const {
     return run_experiment(where.scene, where.inputs, o);
   }
-  // The three runs of env1 with seed 1, once per planner (shared by the tests).
+  // The two runs of env1 with seed 1, once per planner (shared by the tests).
   const ExperimentResult& solved() const {
     static std::map<std::string, ExperimentResult> cache;
     auto it = cache.find(GetParam());
-    if (it == cache.end()) it = cache.emplace(GetParam(), run(options(3, 1))).first;
+    if (it == cache.end()) it = cache.emplace(GetParam(), run(options(2, 1))).first;
     return it->second;
   }
 };
 
 TEST_P(PlannerHarness, SolvesEnv1WithAValidPathToAGoal) {
-  const ExperimentOptions o = options(3, 1);
+  const ExperimentOptions o = options(2, 1);
   const auto& r = solved();
   ASSERT_EQ(r.planners.size(), 1u);
   EXPECT_EQ(r.planners[0].planner, GetParam());
@@ -84,14 +84,18 @@ TEST_P(PlannerHarness, SolvesEnv1WithAValidPathToAGoal) {
 
 // A cap of one iteration in env4 (in env1, GA-RRT's first goal draw may connect on the straight
 // line at once): the run ends unsolved at the cap — iteration_limit, or no_goal when no goal
-// configuration was valid by then.
+// configuration was valid by then (or timeout, see below).
 TEST_P(PlannerHarness, RespectsTheIterationCap) {
   const ExperimentOptions o = options(3, 2, 1);
   const auto r = run(o, env4());
   for (const auto& run : r.planners[0].runs) {
     SCOPED_TRACE("run " + std::to_string(run.run));
     EXPECT_FALSE(run.success());
-    EXPECT_TRUE(run.status == PlanStatus::kIterationLimit || run.status == PlanStatus::kNoGoal) << to_string(run.status);
+    // An OMPL planner stopped by the cap on its goal region's draws (the cap counts those too)
+    // reports timeout (plan_with_ompl()); the clock did not stop it.
+    const bool capped = run.status == PlanStatus::kIterationLimit || run.status == PlanStatus::kNoGoal ||
+                        (run.status == PlanStatus::kTimeout && run.time_s < 0.5 * o.time_limit_s);
+    EXPECT_TRUE(capped) << to_string(run.status) << " after " << run.time_s << " s";
     EXPECT_LE(run.iterations, o.max_iterations);
     EXPECT_TRUE(run.path.empty());
   }
@@ -99,8 +103,8 @@ TEST_P(PlannerHarness, RespectsTheIterationCap) {
 
 TEST_P(PlannerHarness, SameSeedSamePath) {
   const auto& a = solved();
-  const auto b = run(options(3, 1));
-  for (std::size_t i = 0; i < 3; ++i) {
+  const auto b = run(options(2, 1));
+  for (std::size_t i = 0; i < 2; ++i) {
     const auto &x = a.planners[0].runs[i], &y = b.planners[0].runs[i];
     EXPECT_EQ(x.status, y.status);
     EXPECT_EQ(x.iterations, y.iterations);

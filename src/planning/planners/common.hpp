@@ -41,7 +41,8 @@ ompl::base::PlannerPtr make_rrtconnect(const ompl::base::SpaceInformationPtr& si
 /// are the run's goal draws). Iterations = uniform joint-space samples (a sampler seeded with
 /// run.planner_seed counts them); the run stops at options.max_iterations samples or region
 /// draws, or at the time limit. Status: exact_solution, no_goal (no valid goal drawn),
-/// iteration_limit or timeout.
+/// iteration_limit (max_iterations samples) or timeout — also when the cap on the region's draws
+/// stopped it (as before the registry; kept so that the results stay the same).
 PlanOutcome plan_with_ompl(PlanningContext& context, const RunRequest& run, const OmplPlannerFactory& make,
                            const std::shared_ptr<DensityGoalRegion>& region);
 /// The same to fixed goal states (ompl::base::GoalStates); `counts` are the run's goal draws. No
