@@ -6,6 +6,7 @@
   X(rrtconnect_best)                 \
   X(gr_rrt)                          \
   X(rrtconnect_density)              \
+  X(bitrrt_density)                  \
   // end of the list
 
 #include <string>
