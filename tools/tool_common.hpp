@@ -55,14 +55,7 @@ int run(const std::string& tool, Body&& body) {
 }
 
 /// Reads an input file with `reader`, reporting a missing or unreadable file as bad input (2).
-template <class Reader>
-auto read_input(Reader&& reader) -> decltype(reader()) {
-  try {
-    return reader();
-  } catch (const IoError& e) {
-    throw ParseError(e.what());
-  }
-}
+using garrt::read_input;
 
 inline int default_threads() {
   const unsigned n = std::thread::hardware_concurrency();

@@ -60,6 +60,17 @@ inline void check_arg(bool condition, const char* where, Args&&... what) {
   if (!condition) throw InvalidArgument(detail::concat(where, ": ", std::forward<Args>(what)...));
 }
 
+/// Runs `reader()`, which reads an input file; an IoError (missing, unreadable) becomes a ParseError
+/// with the same message: an input that cannot be read is bad input like a malformed one.
+template <class Reader>
+auto read_input(Reader&& reader) -> decltype(reader()) {
+  try {
+    return reader();
+  } catch (const IoError& e) {
+    throw ParseError(e.what());
+  }
+}
+
 /// Throws InvalidArgument "<where>: <field>: must be finite and > 0, got <value>" unless it is.
 inline void check_positive(double value, const char* where, const char* field) {
   check_arg(std::isfinite(value) && value > 0.0, where, field, ": must be finite and > 0, got ", value);

@@ -11,12 +11,7 @@ namespace garrt::planning {
 
 DensityGoalRegion::PoseTest density_pose_test(const density::Mixture& mixture, double sigma, double orientation_mass) {
   const double scale = metres_per_unit(mixture.units());
-  struct Model {
-    density::Mixture mixture;
-    density::TruncatedSampler sampler;
-    Model(const density::Mixture& m, double s, double mass) : mixture(m), sampler(mixture, s, mass) {}
-  };
-  auto model = std::make_shared<const Model>(mixture, sigma, orientation_mass);
+  auto model = std::make_shared<const TruncatedDensity>(mixture, sigma, orientation_mass);
   return [model, scale](const Eigen::Isometry3d& object_T_tcp, double* distance) {
     const geometry::Pose poses[2] = {from_metres(object_T_tcp, scale), from_metres(rolled_180(object_T_tcp), scale)};
     double best = std::numeric_limits<double>::infinity();

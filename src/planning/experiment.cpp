@@ -171,20 +171,6 @@ void check_density_for_scene(const density::DensityDocument& density, const scen
   }
 }
 
-namespace {
-
-// A file read: an IoError (missing, unreadable) becomes a ParseError, bad input like a bad file.
-template <class Reader>
-auto read_input(Reader&& reader) -> decltype(reader()) {
-  try {
-    return reader();
-  } catch (const IoError& e) {
-    throw ParseError(e.what());
-  }
-}
-
-}  // namespace
-
 ExperimentInputs resolve_inputs(const scene::Scene& scene, const InputPaths& paths,
                                 const std::vector<std::string>& planners, const InputWarning& warn) {
   const std::string scene_path = scene.source.string();

@@ -35,12 +35,7 @@ PoseSource density_pose_source(const density::Mixture& mixture, double sigma, do
   check_arg(mixture.frame() == "object", "garrt::planning::density_pose_source",
             "the density's frame must be \"object\" (TCP poses in the object frame), got \"", mixture.frame(), "\"");
   const double scale = metres_per_unit(mixture.units());
-  struct Model {
-    density::Mixture mixture;
-    density::TruncatedSampler sampler;
-    Model(const density::Mixture& m, double s, double mass) : mixture(m), sampler(mixture, s, mass) {}
-  };
-  auto model = std::make_shared<const Model>(mixture, sigma, orientation_mass);
+  auto model = std::make_shared<const TruncatedDensity>(mixture, sigma, orientation_mass);
   return [model, scale](stats::Engine& g) { return to_metres(model->sampler.sample(g).pose, scale); };
 }
 

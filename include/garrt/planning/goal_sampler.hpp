@@ -37,6 +37,15 @@ geometry::Pose from_metres(const Eigen::Isometry3d& pose, double metres_per_unit
 /// the jaws swapped.
 Eigen::Isometry3d rolled_180(const Eigen::Isometry3d& object_T_tcp);
 
+/// A density's mixture with its truncated sampler (which refers to that mixture), shared read-only by
+/// the goal sources and tests made from it.
+struct TruncatedDensity {
+  TruncatedDensity(const density::Mixture& m, double sigma, double orientation_mass)
+      : mixture(m), sampler(mixture, sigma, orientation_mass) {}
+  density::Mixture mixture;
+  density::TruncatedSampler sampler;
+};
+
 /// Truncated draws from a grasp density (density::TruncatedSampler: 3σ position region, 99.7 %
 /// orientation mass), converted from the density's units to metres.
 /// @throws InvalidArgument if the density's frame is not "object" or its unit is unknown.
