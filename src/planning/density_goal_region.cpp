@@ -10,7 +10,7 @@
 namespace garrt::planning {
 
 DensityGoalRegion::PoseTest density_pose_test(const density::Mixture& mixture, double sigma, double orientation_mass) {
-  const double scale = metres_per_unit(mixture.units());
+  const double scale = geometry::metres_per_unit(mixture.units());
   auto model = std::make_shared<const TruncatedDensity>(mixture, sigma, orientation_mass);
   return [model, scale](const Eigen::Isometry3d& object_T_tcp, double* distance) {
     const geometry::Pose poses[2] = {from_metres(object_T_tcp, scale), from_metres(rolled_180(object_T_tcp), scale)};

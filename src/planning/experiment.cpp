@@ -157,7 +157,7 @@ void check_density_for_scene(const density::DensityDocument& density, const scen
                      "\"");
   }
   try {
-    metres_per_unit(m.units());
+    geometry::metres_per_unit(m.units());
   } catch (const InvalidArgument& e) {
     throw ParseError(source + ": units: " + e.what());
   }

@@ -6,13 +6,6 @@
 
 namespace garrt::planning {
 
-double metres_per_unit(std::string_view unit) {
-  if (unit == "m") return 1.0;
-  if (unit == "cm") return 0.01;
-  if (unit == "mm") return 0.001;
-  throw InvalidArgument("unknown length unit '" + std::string(unit) + "' (expected m, cm or mm)");
-}
-
 Eigen::Isometry3d to_metres(const geometry::Pose& pose, double scale) {
   Eigen::Isometry3d t = pose.to_isometry();
   t.translation() *= scale;
@@ -34,7 +27,7 @@ Eigen::Isometry3d rolled_180(const Eigen::Isometry3d& object_T_tcp) {
 PoseSource density_pose_source(const density::Mixture& mixture, double sigma, double orientation_mass) {
   check_arg(mixture.frame() == "object", "garrt::planning::density_pose_source",
             "the density's frame must be \"object\" (TCP poses in the object frame), got \"", mixture.frame(), "\"");
-  const double scale = metres_per_unit(mixture.units());
+  const double scale = geometry::metres_per_unit(mixture.units());
   auto model = std::make_shared<const TruncatedDensity>(mixture, sigma, orientation_mass);
   return [model, scale](stats::Engine& g) { return to_metres(model->sampler.sample(g).pose, scale); };
 }

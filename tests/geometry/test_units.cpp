@@ -55,7 +55,7 @@ TEST(Units, MetresPerUnitName) {
     metres_per_unit("furlong");
     ADD_FAILURE() << "no exception";
   } catch (const garrt::InvalidArgument& e) {
-    EXPECT_STREQ(e.what(), "unknown length unit 'furlong' (expected m, cm or mm)");
+    EXPECT_STREQ(e.what(), "unknown length unit 'furlong' (expected mm, cm, m or in)");
   }
 }
 

@@ -12,11 +12,7 @@ using testing::handle_density;
 using testing::handle_grasp_m;
 using testing::load_test_scene;
 
-TEST(Units, MetresPerUnit) {
-  EXPECT_EQ(metres_per_unit("m"), 1.0);
-  EXPECT_EQ(metres_per_unit("cm"), 0.01);
-  EXPECT_EQ(metres_per_unit("mm"), 0.001);
-  EXPECT_THROW(metres_per_unit("inch"), InvalidArgument);
+TEST(Units, ToAndFromMetres) {
   geometry::Pose p{Eigen::Vector3d(6.9, 0, 5), testing::handle_quaternion()};
   const Eigen::Isometry3d m = to_metres(p, 0.01);
   EXPECT_NEAR(m.translation().x(), 0.069, 1e-15);

@@ -59,10 +59,10 @@ inline std::optional<LengthUnit> parse_length_unit(std::string_view text) {
 
 /// Metres per unit of a unit name, as parse_length_unit() reads it ("m" 1, "cm" 0.01, "mm" 0.001,
 /// "in" 0.0254, ...).
-/// @throws InvalidArgument "unknown length unit '<text>' (expected m, cm or mm)".
+/// @throws InvalidArgument "unknown length unit '<text>' (expected mm, cm, m or in)".
 inline double metres_per_unit(std::string_view unit) {
   const std::optional<LengthUnit> u = parse_length_unit(unit);
-  if (!u) throw InvalidArgument("unknown length unit '" + std::string(unit) + "' (expected m, cm or mm)");
+  if (!u) throw InvalidArgument("unknown length unit '" + std::string(unit) + "' (expected mm, cm, m or in)");
   return metres_per_unit(*u);
 }
 

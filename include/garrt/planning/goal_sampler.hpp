@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "garrt/density/mixture.hpp"
+#include "garrt/geometry/units.hpp"
 #include "garrt/planning/planning_context.hpp"
 #include "garrt/robot/ik_solutions.hpp"
 #include "garrt/stats/random.hpp"
@@ -24,10 +25,6 @@ namespace garrt::planning {
 
 /// A pose model: draws one TCP pose in the object frame, in metres. Called from one thread at a time.
 using PoseSource = std::function<Eigen::Isometry3d(stats::Engine&)>;
-
-/// Metres per unit of a length unit name: "m" 1, "cm" 0.01, "mm" 0.001.
-/// @throws InvalidArgument for any other name.
-double metres_per_unit(std::string_view unit);
 
 /// Pose (in `unit`) → isometry in metres, and back.
 Eigen::Isometry3d to_metres(const geometry::Pose& pose, double metres_per_unit);
