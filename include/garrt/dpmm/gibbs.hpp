@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One chain of the Dirichlet-process Gaussian × vMF Gibbs sampler (DESIGN.md "The model";
+/// One chain of the Dirichlet-process Gaussian × vMF Gibbs sampler (docs/design.md, "The model";
 /// thesis ch. 3; Rasmussen 2000; Bangert 2010; Neal 2000 algorithm 8 with the auxiliary components
 /// kept between point updates as in Favaro & Teh 2013, "ReUse").
 ///
@@ -67,7 +67,7 @@ class GibbsSampler {
 
   GibbsSampler(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior);
 
-  /// The start of DESIGN.md: every point in one component, parameters at their ML values
+  /// The default start (docs/fitting.md, `--initial-clusters 1`): every point in one component, parameters at their ML values
   /// (μ = μ_y, S = Σ_y⁻¹, m = m₀, κ = t), λ = μ_y, R = Σ_y⁻¹, W = Σ_y, β = D, α = 1.
   void initialize();
 

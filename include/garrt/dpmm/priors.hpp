@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The priors of DESIGN.md "The model" that are not standard distributions: the κ prior
+/// The priors of docs/design.md ("The model") that are not standard distributions: the κ prior
 /// ∝ C₄(κ)^a e^{bκ} (Bangert 2010, with C₄ for quaternions), and the log conditional densities of
 /// β and α with their derivatives, for adaptive rejection sampling.
 
@@ -52,7 +52,7 @@ class KappaPrior {
 };
 
 /// log conditional of u = log(β − D + 1) given the precisions S_1..S_k with W integrated out
-/// (a blocked update of (β, W): draw β | S, then W | β, S). With the priors of DESIGN.md —
+/// (a blocked update of (β, W): draw β | S, then W | β, S). With the priors of docs/design.md —
 /// S_j ~ W(β, (βW)⁻¹), W ~ W(D, Σ_y/D), 1/(β − D + 1) ~ Gamma(½, rate D/2) (Rasmussen's G(1, 1/D)) —
 ///   log p(S | β) = (β/2) Σ log|S_j| + (kβD/2) log β − k log Γ_D(β/2) + log Γ_D((kβ+D)/2)
 ///                  − ((kβ+D)/2) log|D Σ_y⁻¹ + β Σ S_j| + const,

@@ -83,7 +83,7 @@ struct Cluster {
   ClusterParams params;
 };
 
-/// Hyperparameters (DESIGN.md table): λ, R (precision of the means), W and β (Wishart of the
+/// Hyperparameters (docs/design.md, "The model"): λ, R (precision of the means), W and β (Wishart of the
 /// precisions), α (DP concentration).
 struct Hyper {
   Eigen::Vector3d lambda = Eigen::Vector3d::Zero();

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The planning experiment of the thesis (ch. 4, Table 10) as a library call: N runs of one or more
-/// planners on a scene, with metrics, grades and the results JSON of DESIGN.md
+/// planners on a scene, with metrics, grades and the results JSON of docs/formats.md
 /// ("garrt-plan-results", version 1). garrt-plan is a thin front end over run_experiment().
 ///
 /// Planners (all in the same joint space, validity checker and motion resolution) are identified
@@ -179,7 +179,7 @@ using ExperimentProgress = std::function<void(std::size_t done, std::size_t tota
 ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInputs& inputs,
                                 const ExperimentOptions& options, const ExperimentProgress& progress = {});
 
-/// The results JSON (DESIGN.md "garrt-plan-results" v1): scene, planner (the first), settings,
+/// The results JSON (docs/formats.md, "garrt-plan-results" v1): scene, planner (the first), settings,
 /// runs and summary of the first planner, and "baselines": [{planner, runs, summary, goal_model}]
 /// for the others. Paths in degrees, final poses in metres and [w, x, y, z].
 nlohmann::json results_to_json(const ExperimentResult& result);
