@@ -10,6 +10,8 @@ add_subdirectory(io)
 add_subdirectory(density)
 add_subdirectory(dpmm)
 add_subdirectory(motion)
+# The synthetic cohort generator of garrt-cohort: a private static library (src/cohort/).
+add_subdirectory(cohort)
 
 if(GARRT_BUILD_ROBOT)
   # Private helper of the YAML readers (scene, object, gripper); never installed.

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "garrt/motion/cohort.hpp"
+#include "cohort/cohort.hpp"
 #include "tool_common.hpp"
 
 namespace {

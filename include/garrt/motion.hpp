@@ -2,11 +2,10 @@
 /// @file
 /// Umbrella header of garrt::motion: reach-to-grasp recordings and targets, zero-phase
 /// Butterworth filtering, kinematics, segmentation, smoothness and other measures, the per-trial
-/// analysis with its trials.csv, and the synthetic cohort generator.
+/// analysis with its trials.csv, and the group analysis of the stroke report.
 
 #include "garrt/motion/analysis.hpp"
 #include "garrt/motion/butterworth.hpp"
-#include "garrt/motion/cohort.hpp"
 #include "garrt/motion/euler.hpp"
 #include "garrt/motion/group_analysis.hpp"
 #include "garrt/motion/kinematics.hpp"

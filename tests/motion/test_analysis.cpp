@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "garrt/io/atomic_file.hpp"
 #include "motion/synthetic_trial.hpp"
 
 namespace {

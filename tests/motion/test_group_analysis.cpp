@@ -12,7 +12,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "garrt/motion/cohort.hpp"
+#include "cohort/cohort.hpp"
 
 namespace {
 

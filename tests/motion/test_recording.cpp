@@ -299,7 +299,11 @@ TEST(Recording, MutatedFilesParseOrThrowParseErrorAndNeverBreakTheAnalysis) {
   rec.header = garrt::motion::testing::header();
   rec.trials.push_back(garrt::motion::testing::make_trial(spec, "S1", "1"));
   std::ostringstream os;
-  garrt::motion::write_recording(os, rec, garrt::motion::cohort_write_options());
+  garrt::motion::RecordingWriteOptions rounded;  // the cohort generator's rounding (cohort_write_options())
+  rounded.position_decimals = 2;
+  rounded.orientation_decimals = 4;
+  rounded.time_decimals = 4;
+  garrt::motion::write_recording(os, rec, rounded);
   const std::string base = os.str();
   garrt::motion::TargetTable targets;
   targets.entries.push_back({"", "NC", {}, 0});

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "garrt/motion/cohort.hpp"
+#include "cohort/cohort.hpp"
 #include "tool_test_util.hpp"
 
 namespace fs = std::filesystem;

@@ -17,10 +17,8 @@
 /// Positive angles turn counter-clockwise about the axis (right-hand rule) in whatever handedness
 /// the source frame has; the Polhemus source frame is X forward, Y right, Z down.
 
-#include <Eigen/Core>
-#include <cmath>
-
 #include "garrt/geometry/quaternion.hpp"
+#include "garrt/error.hpp"  // the exceptions documented here
 
 namespace garrt::motion {
 
@@ -32,31 +30,10 @@ struct EulerAzElRo {
 };
 
 /// Unit quaternion [w, x, y, z] of Polhemus angles (degrees): q_z(az) ⊗ q_y(el) ⊗ q_x(ro).
-inline geometry::Quaternion quaternion_from_az_el_ro(double az_deg, double el_deg, double ro_deg) {
-  constexpr double kHalfRad = 3.141592653589793 / 360.0;
-  const double ca = std::cos(az_deg * kHalfRad), sa = std::sin(az_deg * kHalfRad);
-  const double ce = std::cos(el_deg * kHalfRad), se = std::sin(el_deg * kHalfRad);
-  const double cr = std::cos(ro_deg * kHalfRad), sr = std::sin(ro_deg * kHalfRad);
-  return geometry::Quaternion(ca * ce * cr + sa * se * sr, ca * ce * sr - sa * se * cr, ca * se * cr + sa * ce * sr,
-                              sa * ce * cr - ca * se * sr);
-}
+geometry::Quaternion quaternion_from_az_el_ro(double az_deg, double el_deg, double ro_deg);
 
 /// Polhemus angles (degrees) of a unit quaternion; q and −q give the same angles. At gimbal lock
 /// (|el| = 90°) only az − ro (el = 90°) or az + ro (el = −90°) is defined: roll is set to 0.
-inline EulerAzElRo az_el_ro_from_quaternion(const geometry::Quaternion& q) {
-  constexpr double kDeg = 180.0 / 3.141592653589793;
-  const Eigen::Matrix3d r = geometry::to_rotation_matrix(q.normalized());
-  EulerAzElRo e;
-  const double horizontal = std::hypot(r(0, 0), r(1, 0));
-  e.el = std::atan2(-r(2, 0), horizontal) * kDeg;
-  if (horizontal > 1e-12) {
-    e.az = std::atan2(r(1, 0), r(0, 0)) * kDeg;
-    e.ro = std::atan2(r(2, 1), r(2, 2)) * kDeg;
-  } else {
-    e.az = std::atan2(-r(0, 1), r(1, 1)) * kDeg;
-    e.ro = 0.0;
-  }
-  return e;
-}
+EulerAzElRo az_el_ro_from_quaternion(const geometry::Quaternion& q);
 
 }  // namespace garrt::motion

@@ -18,26 +18,16 @@
 /// trial whose fitted component was dropped for weighing less than min_weight is "unassigned".
 
 #include <Eigen/Core>
-#include <algorithm>
-#include <cmath>
 #include <cstddef>
 #include <filesystem>
-#include <map>
 #include <ostream>
-#include <set>
-#include <sstream>
-#include <limits>
-#include <utility>
 #include <string>
 #include <vector>
 
 #include "garrt/dpmm/fit.hpp"
-#include "garrt/error.hpp"
 #include "garrt/geometry/quaternion.hpp"
-#include "garrt/io/atomic_file.hpp"
-#include "garrt/io/csv.hpp"
 #include "garrt/motion/analysis.hpp"
-#include "garrt/motion/trials_csv.hpp"
+#include "garrt/error.hpp"  // the exceptions documented here
 
 namespace garrt::motion {
 
@@ -105,339 +95,49 @@ struct GroupAnalysis {
   std::vector<ClusterDistance> distances;
 };
 
-namespace detail {
-
-inline const std::string& group_key(const TrialResult& t, const std::string& by) {
-  if (by == "group") return t.group;
-  if (by == "affected_side") return t.affected_side;
-  if (by == "target") return t.target;
-  return t.subject;
-}
-
-inline constexpr double kRadToDeg = 180.0 / 3.141592653589793;
-
-}  // namespace detail
-
 /// Fits one density per group and computes the report's tables.
 /// @param analysis the per-trial analysis (analyse_recording()); only accepted trials are used.
 /// @param options grouping and fit settings.
 /// @param progress called during each group's fit (may be empty).
 /// @throws InvalidArgument for an unknown group_by, invalid fit options, or no accepted trial.
-inline GroupAnalysis analyse_groups(const TrialAnalysis& analysis, const GroupAnalysisOptions& options = {},
-                                    const dpmm::ProgressCallback& progress = {}) {
-  constexpr const char* kWhere = "garrt::motion::analyse_groups";
-  const std::string& by = options.group_by;
-  check_arg(by == "group" || by == "affected_side" || by == "target" || by == "subject", kWhere,
-            "group_by must be group, affected_side, target or subject, got '", by, "'");
-  GroupAnalysis out;
-  out.group_by = by;
-  std::vector<std::string> names;
-  for (const TrialResult& t : analysis.trials) {
-    if (!t.accepted() || !t.target_T_wrist) continue;
-    const std::string& g = detail::group_key(t, by);
-    if (std::find(names.begin(), names.end(), g) == names.end()) names.push_back(g);
-  }
-  check_arg(!names.empty(), kWhere, "no accepted trial to fit (", analysis.trials.size(), " trials, all rejected)");
-  const std::string units = unit_name(analysis.units);
-
-  for (const std::string& g : names) {
-    std::vector<std::size_t> indices;
-    std::vector<geometry::Pose> poses;
-    for (std::size_t i = 0; i < analysis.trials.size(); ++i) {
-      const TrialResult& t = analysis.trials[i];
-      if (!t.accepted() || !t.target_T_wrist || detail::group_key(t, by) != g) continue;
-      indices.push_back(i);
-      poses.push_back(*t.target_T_wrist);
-    }
-    GroupFit gf{g, std::move(indices), {}, dpmm::fit(poses, options.fit, units, progress)};
-    const auto& labels = gf.fit.summary.labels;
-    for (std::size_t k = 0; k < poses.size(); ++k) gf.clusters.push_back(k < labels.size() && labels[k] >= 0 ? labels[k] + 1 : 0);
-
-    // Clusters and their spread.
-    const density::Mixture& m = gf.fit.summary.mixture;
-    const int K = static_cast<int>(m.size());
-    for (int j = 0; j < K; ++j) {
-      const auto& c = m.component(static_cast<std::size_t>(j));
-      ClusterSummary s;
-      s.group = g;
-      s.cluster = j + 1;
-      s.weight = c.weight();
-      s.mean = c.position().mean();
-      s.covariance = c.position().covariance();
-      s.kappa = c.kappa();
-      s.orientation = geometry::canonical(c.orientation().mean());
-      s.position_variance = s.covariance.trace();
-      double angle_sum = 0.0;
-      for (std::size_t k = 0; k < poses.size(); ++k) {
-        if (gf.clusters[k] != s.cluster) continue;
-        ++s.count;
-        angle_sum += geometry::rotation_angle(poses[k].orientation, s.orientation);
-      }
-      s.mean_angle_deg = s.count > 0 ? angle_sum / static_cast<double>(s.count) * detail::kRadToDeg
-                                     : std::numeric_limits<double>::quiet_NaN();
-      out.clusters.push_back(s);
-    }
-    const std::size_t first = out.clusters.size() - static_cast<std::size_t>(K);
-    for (int a = 0; a < K; ++a) {
-      for (int b = a + 1; b < K; ++b) {
-        const ClusterSummary& ca = out.clusters[first + static_cast<std::size_t>(a)];
-        const ClusterSummary& cb = out.clusters[first + static_cast<std::size_t>(b)];
-        out.distances.push_back({g, a + 1, b + 1, (ca.mean - cb.mean).norm(),
-                                 geometry::rotation_angle(ca.orientation, cb.orientation) * detail::kRadToDeg});
-      }
-    }
-
-    // Composition by target, targets in order of first appearance.
-    std::vector<std::string> targets;
-    for (std::size_t i : gf.trials) {
-      const std::string& tg = analysis.trials[i].target;
-      if (std::find(targets.begin(), targets.end(), tg) == targets.end()) targets.push_back(tg);
-    }
-    for (int j = 0; j <= K; ++j) {
-      for (const std::string& tg : targets) {
-        CompositionRow row{g, j, tg, 0};
-        for (std::size_t k = 0; k < gf.trials.size(); ++k)
-          if (gf.clusters[k] == j && analysis.trials[gf.trials[k]].target == tg) ++row.count;
-        if (j > 0 || row.count > 0) out.composition.push_back(row);  // unassigned rows only when present
-      }
-    }
-
-    // Subjects, in order of first appearance.
-    std::vector<std::string> subjects;
-    for (std::size_t i : gf.trials) {
-      const std::string& s = analysis.trials[i].subject;
-      if (std::find(subjects.begin(), subjects.end(), s) == subjects.end()) subjects.push_back(s);
-    }
-    for (const std::string& s : subjects) {
-      SubjectRow row;
-      row.subject = s;
-      row.group = g;
-      row.counts.assign(static_cast<std::size_t>(K), 0);
-      std::set<std::string> sides;
-      for (std::size_t k = 0; k < gf.trials.size(); ++k) {
-        const TrialResult& t = analysis.trials[gf.trials[k]];
-        if (t.subject != s) continue;
-        sides.insert(t.affected_side);
-        ++row.trials;
-        if (gf.clusters[k] == 0) {
-          ++row.unassigned;
-        } else {
-          ++row.counts[static_cast<std::size_t>(gf.clusters[k] - 1)];
-        }
-      }
-      for (const std::string& side : sides) row.affected_side += (row.affected_side.empty() ? "" : "/") + side;
-      std::size_t best = 0;
-      for (int j = 0; j < K; ++j) {
-        if (row.counts[static_cast<std::size_t>(j)] > best) {
-          best = row.counts[static_cast<std::size_t>(j)];
-          row.dominant = j + 1;
-        }
-      }
-      out.subjects.push_back(row);
-    }
-    out.groups.push_back(std::move(gf));
-  }
-  return out;
-}
+GroupAnalysis analyse_groups(const TrialAnalysis& analysis, const GroupAnalysisOptions& options = {},
+                             const dpmm::ProgressCallback& progress = {});
 
 /// Columns of clusters.csv.
-inline const std::vector<std::string>& clusters_csv_columns() {
-  static const std::vector<std::string> c = {"group",  "cluster", "weight", "n",      "mean_x", "mean_y", "mean_z",
-                                             "cov_xx", "cov_xy",  "cov_xz", "cov_yy", "cov_yz", "cov_zz", "kappa",
-                                             "qw",     "qx",      "qy",     "qz",     "position_variance",
-                                             "mean_angle_deg"};
-  return c;
-}
+const std::vector<std::string>& clusters_csv_columns();
 /// Columns of composition.csv.
-inline const std::vector<std::string>& composition_csv_columns() {
-  static const std::vector<std::string> c = {"group", "cluster", "target", "count"};
-  return c;
-}
+const std::vector<std::string>& composition_csv_columns();
 /// Columns of distances.csv.
-inline const std::vector<std::string>& distances_csv_columns() {
-  static const std::vector<std::string> c = {"group", "cluster_a", "cluster_b", "position_distance", "orientation_angle_deg"};
-  return c;
-}
+const std::vector<std::string>& distances_csv_columns();
 /// Columns of subjects.csv for at most `max_clusters` clusters per group: subject, group,
 /// affected_side, trials, cluster_1..cluster_K, unassigned, dominant_cluster.
-inline std::vector<std::string> subjects_csv_columns(int max_clusters) {
-  std::vector<std::string> c = {"subject", "group", "affected_side", "trials"};
-  for (int j = 1; j <= max_clusters; ++j) c.push_back("cluster_" + std::to_string(j));
-  c.emplace_back("unassigned");
-  c.emplace_back("dominant_cluster");
-  return c;
-}
+std::vector<std::string> subjects_csv_columns(int max_clusters);
 
-namespace detail {
+/// clusters.csv (columns clusters_csv_columns()), after a header comment; `units` of the positions.
+void write_clusters_csv(std::ostream& os, const GroupAnalysis& g, const std::string& units);
 
-inline int max_clusters(const GroupAnalysis& g) {
-  int k = 0;
-  for (const auto& s : g.subjects) k = std::max(k, static_cast<int>(s.counts.size()));
-  return k;
-}
+/// composition.csv (columns composition_csv_columns()), after a header comment.
+void write_composition_csv(std::ostream& os, const GroupAnalysis& g);
 
-inline std::string fmt(double v, int digits = 4) {
-  if (!std::isfinite(v)) return "–";
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
+/// subjects.csv (columns subjects_csv_columns()), after a header comment.
+void write_subjects_csv(std::ostream& os, const GroupAnalysis& g);
 
-template <class Write>
-void write_atomic(const std::filesystem::path& path, Write&& write) {
-  io::AtomicFile file(path);
-  write(file.stream());
-  file.commit();
-}
-
-}  // namespace detail
-
-inline void write_clusters_csv(std::ostream& os, const GroupAnalysis& g, const std::string& units) {
-  os << "# garrt clusters: one DP Gaussian x vMF density per " << g.group_by << " (target-centred final wrist poses)\n";
-  os << "# units: " << units << " (mean), " << units << "^2 (cov, position_variance = trace), deg (mean_angle_deg)\n";
-  io::write_csv_row(os, clusters_csv_columns());
-  for (const ClusterSummary& c : g.clusters) {
-    std::vector<std::string> f = {c.group, std::to_string(c.cluster), io::format_double(c.weight), std::to_string(c.count)};
-    for (int i = 0; i < 3; ++i) f.push_back(io::format_double(c.mean[i]));
-    for (int i = 0; i < 3; ++i)
-      for (int j = i; j < 3; ++j) f.push_back(io::format_double(c.covariance(i, j)));
-    f.push_back(io::format_double(c.kappa));
-    for (int i = 0; i < 4; ++i) f.push_back(io::format_double(c.orientation[i]));
-    f.push_back(io::format_double(c.position_variance));
-    f.push_back(motion::detail::number_or_empty(c.mean_angle_deg));
-    io::write_csv_row(os, f);
-  }
-}
-
-inline void write_composition_csv(std::ostream& os, const GroupAnalysis& g) {
-  os << "# garrt composition: accepted trials per " << g.group_by << ", cluster (0 = unassigned) and target\n";
-  io::write_csv_row(os, composition_csv_columns());
-  for (const CompositionRow& r : g.composition)
-    io::write_csv_row(os, std::vector<std::string>{r.group, std::to_string(r.cluster), r.target, std::to_string(r.count)});
-}
-
-inline void write_subjects_csv(std::ostream& os, const GroupAnalysis& g) {
-  const int K = detail::max_clusters(g);
-  os << "# garrt subjects: accepted trials per cluster of the subject's " << g.group_by
-     << " density (empty: the group has fewer clusters)\n";
-  io::write_csv_row(os, subjects_csv_columns(K));
-  for (const SubjectRow& s : g.subjects) {
-    std::vector<std::string> f = {s.subject, s.group, s.affected_side, std::to_string(s.trials)};
-    for (int j = 0; j < K; ++j)
-      f.push_back(j < static_cast<int>(s.counts.size()) ? std::to_string(s.counts[static_cast<std::size_t>(j)]) : std::string());
-    f.push_back(std::to_string(s.unassigned));
-    f.push_back(s.dominant > 0 ? std::to_string(s.dominant) : std::string());
-    io::write_csv_row(os, f);
-  }
-}
-
-inline void write_distances_csv(std::ostream& os, const GroupAnalysis& g, const std::string& units) {
-  os << "# garrt distances between cluster means within a " << g.group_by << "; position in " << units
-     << ", orientation as rotation angle in deg (q = -q)\n";
-  io::write_csv_row(os, distances_csv_columns());
-  for (const ClusterDistance& d : g.distances)
-    io::write_csv_row(os, std::vector<std::string>{d.group, std::to_string(d.a), std::to_string(d.b),
-                                                   io::format_double(d.position), io::format_double(d.orientation_deg)});
-}
+/// distances.csv (columns distances_csv_columns()), after a header comment; `units` of the positions.
+void write_distances_csv(std::ostream& os, const GroupAnalysis& g, const std::string& units);
 
 /// summary.md: trial counts, clusters, distances, composition and subjects as Markdown tables.
-inline void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnalysis& g) {
-  const std::string u = unit_name(a.units);
-  os << "# Stroke report\n\n";
-  os << "Recordings: `" << a.recordings_source << "`, targets: `" << a.targets_source << "`. " << a.trials.size()
-     << " trials, " << a.accepted_count() << " accepted (" << detail::fmt(100.0 * static_cast<double>(a.accepted_count()) /
-                                                                               static_cast<double>(std::max<std::size_t>(a.trials.size(), 1)), 1)
-     << " %). One DP Gaussian × vMF density per " << g.group_by << " of the final wrist poses (target-centred, " << u
-     << ").\n\n";
-  std::map<std::string, std::size_t> rejected;
-  for (const TrialResult& t : a.trials)
-    if (!t.accepted()) ++rejected[status_code(t.status)];
-  if (!rejected.empty()) {
-    os << "Rejected trials by reason:";
-    for (const auto& [k, v] : rejected) os << " " << k << " " << v << ";";
-    os << " details in `trials.csv`.\n\n";
-  }
-  for (const GroupFit& gf : g.groups) {
-    os << "- " << g.group_by << " **" << gf.group << "**: " << gf.trials.size() << " poses, K = "
-       << gf.fit.summary.mixture.size() << ", " << gf.fit.iterations << " iterations per chain"
-       << (gf.fit.converged ? "" : " (did **not** converge: split R̂ ≥ target)") << "\n";
-  }
-  os << "\n## Clusters\n\n| " << g.group_by << " | cluster | weight | n | mean (" << u << ") | cov diag (" << u
-     << "²) | trace | κ | mean q [w,x,y,z] | mean angle to q̄ (deg) |\n|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const ClusterSummary& c : g.clusters) {
-    os << "| " << c.group << " | " << c.cluster << " | " << detail::fmt(c.weight, 3) << " | " << c.count << " | ["
-       << detail::fmt(c.mean[0], 2) << ", " << detail::fmt(c.mean[1], 2) << ", " << detail::fmt(c.mean[2], 2) << "] | "
-       << detail::fmt(c.covariance(0, 0), 2) << ", " << detail::fmt(c.covariance(1, 1), 2) << ", "
-       << detail::fmt(c.covariance(2, 2), 2) << " | " << detail::fmt(c.position_variance, 2) << " | "
-       << detail::fmt(c.kappa, 1) << " | [" << detail::fmt(c.orientation[0], 3) << ", " << detail::fmt(c.orientation[1], 3)
-       << ", " << detail::fmt(c.orientation[2], 3) << ", " << detail::fmt(c.orientation[3], 3) << "] | "
-       << detail::fmt(c.mean_angle_deg, 1) << " |\n";
-  }
-  os << "\n## Distances between cluster means\n\n| " << g.group_by << " | clusters | position (" << u
-     << ") | orientation (deg) |\n|---|---|---|---|\n";
-  for (const ClusterDistance& d : g.distances)
-    os << "| " << d.group << " | " << d.a << "–" << d.b << " | " << detail::fmt(d.position, 2) << " | "
-       << detail::fmt(d.orientation_deg, 1) << " |\n";
-  os << "\n## Composition by target\n\n| " << g.group_by << " | cluster | target | trials |\n|---|---|---|---|\n";
-  for (const CompositionRow& r : g.composition)
-    os << "| " << r.group << " | " << (r.cluster > 0 ? std::to_string(r.cluster) : "unassigned") << " | " << r.target
-       << " | " << r.count << " |\n";
-  const int K = detail::max_clusters(g);
-  os << "\n## Subjects\n\n| subject | " << g.group_by << " | affected side | trials |";
-  for (int j = 1; j <= K; ++j) os << " cluster " << j << " |";
-  os << " unassigned | dominant |\n|---|---|---|---|";
-  for (int j = 0; j <= K + 1; ++j) os << "---|";
-  os << "\n";
-  for (const SubjectRow& s : g.subjects) {
-    os << "| " << s.subject << " | " << s.group << " | " << s.affected_side << " | " << s.trials << " |";
-    for (int j = 0; j < K; ++j)
-      os << " " << (j < static_cast<int>(s.counts.size()) ? std::to_string(s.counts[static_cast<std::size_t>(j)]) : "") << " |";
-    os << " " << s.unassigned << " | " << (s.dominant > 0 ? std::to_string(s.dominant) : "–") << " |\n";
-  }
-}
+void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnalysis& g);
 
 /// profiles.csv: filtered wrist speed and hand angular speed of the first accepted trial of each
 /// group and target (events in trials.csv, matched on subject, target and trial).
-inline void write_profiles_csv(std::ostream& os, const Recording& recording, const TargetTable& targets,
-                               const TrialAnalysis& a, const std::string& group_by) {
-  os << "# garrt profiles: one accepted trial per " << group_by << " and target; wrist_speed in "
-     << unit_name(a.units) << "/s, hand angular speed in deg/s\n";
-  io::write_csv_row(os, std::vector<std::string>{"group", "subject", "target", "trial", "time_s", "wrist_speed",
-                                                 "hand_angular_speed_deg_s"});
-  std::set<std::pair<std::string, std::string>> done;
-  for (std::size_t i = 0; i < a.trials.size() && i < recording.trials.size(); ++i) {
-    const TrialResult& t = a.trials[i];
-    const std::string& g = detail::group_key(t, group_by);
-    if (!t.accepted() || !done.insert({g, t.target}).second) continue;
-    TrialSignals s;
-    analyse_trial(recording.trials[i], recording.header, targets, a.options, &s);
-    for (std::size_t k = 0; k < s.time_s.size(); ++k)
-      io::write_csv_row(os, std::vector<std::string>{g, t.subject, t.target, t.trial, io::format_double(s.time_s[k]),
-                                                     io::format_double(s.wrist_speed[k]),
-                                                     io::format_double(s.hand_angular_speed_deg_s[k])});
-  }
-}
+void write_profiles_csv(std::ostream& os, const Recording& recording, const TargetTable& targets,
+                        const TrialAnalysis& a, const std::string& group_by);
 
 /// Writes the report directory (created if missing): trials.csv, clusters.csv, composition.csv,
 /// subjects.csv, distances.csv, summary.md, and profiles.csv when `recording` is given; each file
 /// through io::AtomicFile.
 /// @throws IoError if the directory or a file cannot be written.
-inline void write_group_report(const std::filesystem::path& dir, const TrialAnalysis& a, const GroupAnalysis& g,
-                               const Recording* recording = nullptr, const TargetTable* targets = nullptr) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw IoError(garrt::detail::concat(dir.string(), ": cannot create directory: ", ec.message()));
-  const std::string u = unit_name(a.units);
-  write_trials_csv(dir / "trials.csv", a);
-  detail::write_atomic(dir / "clusters.csv", [&](std::ostream& os) { write_clusters_csv(os, g, u); });
-  detail::write_atomic(dir / "composition.csv", [&](std::ostream& os) { write_composition_csv(os, g); });
-  detail::write_atomic(dir / "subjects.csv", [&](std::ostream& os) { write_subjects_csv(os, g); });
-  detail::write_atomic(dir / "distances.csv", [&](std::ostream& os) { write_distances_csv(os, g, u); });
-  if (recording != nullptr && targets != nullptr)
-    detail::write_atomic(dir / "profiles.csv", [&](std::ostream& os) { write_profiles_csv(os, *recording, *targets, a, g.group_by); });
-  detail::write_atomic(dir / "summary.md", [&](std::ostream& os) { write_summary_md(os, a, g); });
-}
+void write_group_report(const std::filesystem::path& dir, const TrialAnalysis& a, const GroupAnalysis& g,
+                        const Recording* recording = nullptr, const TargetTable* targets = nullptr);
 
 }  // namespace garrt::motion

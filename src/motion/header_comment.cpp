@@ -1,31 +1,16 @@
-#pragma once
-/// @file
-/// "key: value" entries of the comment lines at the top of a CSV file, before its header row:
-///   # sampling_rate_hz: 120
-///   # units: cm; source: Polhemus G4
-/// Keys are lower-cased with blanks and '-' turned into '_'; ':' or '=' separates key and value;
-/// ';' separates entries on one line. Comment lines without a separator are kept as free text.
+#include "header_comment.hpp"
 
-#include <cstddef>
-#include <string>
-#include <string_view>
-#include <vector>
+#include <utility>
 
 namespace garrt::motion::detail {
 
-struct CommentEntry {
-  std::string key;    ///< normalised key ("" for free text)
-  std::string value;  ///< value, blanks trimmed (the whole text for free text)
-  std::size_t line = 0;
-};
-
-inline std::string_view trim(std::string_view s) {
+std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
   return s;
 }
 
-inline std::string normalise_key(std::string_view key) {
+std::string normalise_key(std::string_view key) {
   std::string k;
   for (const char c : trim(key)) {
     if (c == ' ' || c == '\t' || c == '-') {
@@ -37,9 +22,7 @@ inline std::string normalise_key(std::string_view key) {
   return k;
 }
 
-/// Entries of the leading comment block of `text` (comment and blank lines before the first
-/// other line). A UTF-8 byte-order mark is skipped.
-inline std::vector<CommentEntry> leading_comments(std::string_view text) {
+std::vector<CommentEntry> leading_comments(std::string_view text) {
   std::vector<CommentEntry> out;
   std::size_t pos = 0;
   if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;
@@ -77,3 +60,4 @@ inline std::vector<CommentEntry> leading_comments(std::string_view text) {
 }
 
 }  // namespace garrt::motion::detail
+

@@ -1,4 +1,4 @@
-#include "garrt/motion/cohort.hpp"
+#include "cohort/cohort.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "garrt/io/csv.hpp"
 #include "garrt/motion/analysis.hpp"
 
 namespace {
