@@ -2,7 +2,7 @@
 /// @file
 /// Group analysis of reach-to-grasp recordings (thesis §5.2.5 and §5.3; docs/stroke.md): one
 /// Dirichlet-process Gaussian × vMF density per group of the accepted trials' final wrist poses
-/// (target-centred frame), then the tables of the stroke report (DESIGN.md "Stroke report"):
+/// (target-centred frame), then the tables of the stroke report (docs/stroke.md):
 ///  - clusters.csv    group, cluster, weight, n, mean, covariance, κ, mean orientation, and the
 ///                    within-cluster spread: trace of the covariance and the mean rotation angle of
 ///                    the cluster's trials to the cluster's mean orientation;

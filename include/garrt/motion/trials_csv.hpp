@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// trials.csv of the stroke report (DESIGN.md "Stroke report"; columns in docs/motion.md) and
+/// trials.csv of the stroke report (docs/stroke.md; columns in docs/motion.md) and
 /// the accepted final wrist poses as a pose table for garrt-fit.
 ///
 /// One row per trial, in recording order: labels, `accepted` (1/0), `reason` (status_code(),
