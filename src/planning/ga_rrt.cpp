@@ -116,29 +116,17 @@ void GaRrt::set_options(const GaRrtOptions& options) {
   if (setup_) range_ = options_.range > 0.0 ? options_.range : 0.2 * si_->getMaximumExtent();
 }
 
-void GaRrt::setRange(double range) {
+template <class T>
+void GaRrt::set_option(T GaRrtOptions::*field, T value) {
   GaRrtOptions o = options_;
-  o.range = range;
+  o.*field = value;
   set_options(o);
 }
 
-void GaRrt::setPSample(double p_sample) {
-  GaRrtOptions o = options_;
-  o.p_sample = p_sample;
-  set_options(o);
-}
-
-void GaRrt::setMaxIterations(std::size_t max_iterations) {
-  GaRrtOptions o = options_;
-  o.max_iterations = max_iterations;
-  set_options(o);
-}
-
-void GaRrt::setConnectNewGoals(bool connect) {
-  GaRrtOptions o = options_;
-  o.connect_new_goals = connect;
-  set_options(o);
-}
+void GaRrt::setRange(double range) { set_option(&GaRrtOptions::range, range); }
+void GaRrt::setPSample(double p_sample) { set_option(&GaRrtOptions::p_sample, p_sample); }
+void GaRrt::setMaxIterations(std::size_t max_iterations) { set_option(&GaRrtOptions::max_iterations, max_iterations); }
+void GaRrt::setConnectNewGoals(bool connect) { set_option(&GaRrtOptions::connect_new_goals, connect); }
 
 void GaRrt::set_seed(std::uint64_t seed) {
   seed_ = seed;

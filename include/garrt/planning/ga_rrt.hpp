@@ -116,6 +116,9 @@ class GaRrt : public ompl::base::Planner {
   const std::vector<robot::Joints6>& solution() const { return solution_; }
 
  private:
+  /// set_options() with one field changed (the OMPL parameter setters).
+  template <class T>
+  void set_option(T GaRrtOptions::*field, T value);
   struct Tree;
   enum class Grow { kTrapped, kAdvanced, kReached };
   Grow extend(Tree& tree, const robot::Joints6& target, std::size_t& added);
