@@ -1,0 +1,100 @@
+// garrt-cohort end to end: reproducible bytes, subject counts, usage errors, unwritable outputs.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include "garrt/motion/recording.hpp"
+#include "tool_test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class GarrtCohort : public garrt::testing::ToolTest {
+ protected:
+  garrt::testing::CommandResult cohort(const std::string& args) const { return run_tool(GARRT_COHORT_EXE, args); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  /// Runs a small cohort into files "<stem>-rec.csv", "<stem>-targets.csv", "<stem>-truth.csv".
+  garrt::testing::CommandResult small(const std::string& stem, const std::string& args) const {
+    return cohort("-o " + path(stem + "-rec.csv") + " --targets " + path(stem + "-targets.csv") + " --truth " +
+                  path(stem + "-truth.csv") + " --repetitions 2 -q " + args);
+  }
+  /// The distinct subjects of a recordings file, and its number of trials.
+  std::set<std::string> subjects(const std::string& file, std::size_t* trials = nullptr) const {
+    const garrt::motion::Recording rec = garrt::motion::read_recording(path(file));
+    std::set<std::string> s;
+    for (const auto& t : rec.trials) s.insert(t.subject);
+    if (trials != nullptr) *trials = rec.trials.size();
+    return s;
+  }
+};
+
+TEST_F(GarrtCohort, SameSeedSameBytesWhateverTheThreads) {
+  ASSERT_EQ(small("a", "--patients 2 --controls 2 --seed 3 --threads 1").code, 0);
+  ASSERT_EQ(small("b", "--patients 2 --controls 2 --seed 3 --threads 2").code, 0);
+  ASSERT_EQ(small("c", "--patients 2 --controls 2 --seed 4 --threads 2").code, 0);
+  for (const char* f : {"-rec.csv", "-targets.csv", "-truth.csv"}) {
+    const std::string a = slurp(dir_ / ("a" + std::string(f)));
+    EXPECT_GT(a.size(), 100u) << f;
+    EXPECT_EQ(a, slurp(dir_ / ("b" + std::string(f)))) << f << ": --threads 1 and 2 differ";
+  }
+  // Another seed gives other data (so the comparison above is not between constant files).
+  EXPECT_NE(slurp(dir_ / "a-rec.csv"), slurp(dir_ / "c-rec.csv"));
+  EXPECT_NE(slurp(dir_ / "a-truth.csv"), slurp(dir_ / "c-truth.csv"));
+}
+
+TEST_F(GarrtCohort, PatientsAndControlsSetTheSubjects) {
+  ASSERT_EQ(small("a", "--patients 2 --controls 1").code, 0);
+  ASSERT_EQ(small("b", "--patients 1 --controls 3").code, 0);
+  std::size_t trials = 0;
+  EXPECT_EQ(subjects("a-rec.csv", &trials), (std::set<std::string>{"P01", "P02", "C01"}));
+  EXPECT_EQ(trials, 3u * 4u * 2u);
+  EXPECT_EQ(subjects("b-rec.csv", &trials), (std::set<std::string>{"P01", "C01", "C02", "C03"}));
+  EXPECT_EQ(trials, 4u * 4u * 2u);
+  ASSERT_EQ(cohort("-o " + path("c-rec.csv") + " --targets " + path("c-targets.csv") +
+                   " --patients 0 --controls 1 --repetitions 1 -q")
+                .code,
+            0);
+  EXPECT_EQ(subjects("c-rec.csv", &trials), (std::set<std::string>{"C01"}));
+  EXPECT_EQ(trials, 4u);
+}
+
+TEST_F(GarrtCohort, BadOptionExitsTwoNamingIt) {
+  for (const std::string& bad : {std::string("--patients -1"), std::string("--controls many"),
+                                 std::string("--repetitions 21"), std::string("--threads 0"),
+                                 std::string("--colour blue")}) {
+    const auto r = small("x", bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    const std::string option = bad.substr(0, bad.find(' '));
+    EXPECT_NE(r.err.find(option), std::string::npos) << bad << ": " << r.err;
+  }
+  // No subject at all is refused by the generator, also with exit 2.
+  const auto r = small("x", "--patients 0 --controls 0");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("subject"), std::string::npos) << r.err;
+  EXPECT_EQ(files_in_dir(), 0u) << "a refused run writes nothing";
+}
+
+TEST_F(GarrtCohort, UnwritableOutputExitsOneWithoutPartialFiles) {
+  // The recordings cannot be written: nothing is.
+  auto r = cohort("-o " + path("missing/rec.csv") + " --targets " + path("targets.csv") + " --truth " +
+                  path("truth.csv") + " --patients 1 --controls 1 --repetitions 1 -q");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("missing/rec.csv"), std::string::npos) << r.err;
+  EXPECT_EQ(files_in_dir(), 0u);
+  // The truth cannot be written: the files before it are complete, no temporary is left behind.
+  r = cohort("-o " + path("rec.csv") + " --targets " + path("targets.csv") + " --truth " + path("missing/truth.csv") +
+             " --patients 1 --controls 1 --repetitions 1 -q");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("missing/truth.csv"), std::string::npos) << r.err;
+  EXPECT_EQ(files_in_dir(), 2u);
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+  EXPECT_EQ(subjects("rec.csv"), (std::set<std::string>{"P01", "C01"}));
+}
+
+}  // namespace
