@@ -4,7 +4,7 @@
 JSON files are compared after removing wall-clock fields (their names are in TIMING_KEYS: the only
 fields allowed to differ between two runs with the same seed); the trace CSV without its seconds
 column; the OMPL benchmark logs without their time, host and date lines; every other file byte for
-byte. Prints one line per file and exits 1 when any differs or is missing on one side.
+byte. Paths inside the output trees are compared relative to them. Prints one line per file and exits 1 when any differs or is missing on one side.
 """
 import json
 import sys
@@ -21,10 +21,13 @@ def strip_timing(x):
     return x
 
 
-def normalised(path: Path) -> bytes:
+def normalised(path: Path, root: Path) -> bytes:
     data = path.read_bytes()
     if path.suffix == ".json":
-        return json.dumps(strip_timing(json.loads(data)), sort_keys=True).encode()
+        # Inputs given as paths inside the output tree (garrt-fit's data.file) name the tree, which
+        # differs between the two runs by construction.
+        text = data.decode().replace(str(root), "<out>")
+        return json.dumps(strip_timing(json.loads(text)), sort_keys=True).encode()
     if path.name.endswith("trace.csv"):
         rows = data.decode().splitlines()
         col = rows[0].split(",").index("seconds")
@@ -52,7 +55,7 @@ def main(old: Path, new: Path) -> int:
             print(f"MISSING  {rel} ({'old' if not a.exists() else 'new'} side)")
             bad += 1
             continue
-        same = normalised(a) == normalised(b)
+        same = normalised(a, old) == normalised(b, new)
         print(f"{'same    ' if same else 'DIFFERS '} {rel}")
         bad += 0 if same else 1
     print(f"check-identical: {len(files) - bad} passed, {bad} failed")
