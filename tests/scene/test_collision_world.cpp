@@ -13,6 +13,12 @@
 namespace garrt::scene {
 namespace {
 
+using shape::Box;
+using shape::Geometry;
+using shape::Shape;
+using shape::Sphere;
+using shape::tessellate;
+
 using robot::RobotModel;
 
 Shape at(Geometry g, double x, double y = 0.0, double z = 0.0) {
