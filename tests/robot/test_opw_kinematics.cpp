@@ -110,14 +110,14 @@ TEST(OpwUp6, AtMostSixteenSolutionsAndBothTAlternatives) {
   for (const auto& x : s) {
     if ((x - j6(q)).norm() < 1e-9) plus = true;
     Joints6 shifted = j6(q);
-    shifted[5] -= 2 * test::kPi;
+    shifted[5] -= 2 * kPi;
     if ((x - shifted).norm() < 1e-9) minus = true;
   }
   EXPECT_TRUE(plus);
   EXPECT_TRUE(minus);
   // Solutions come in T pairs: every solution's T ± 2π alternative is there when in range.
   for (const auto& x : s) {
-    const double alt = x[5] > 0 ? x[5] - 2 * test::kPi : x[5] + 2 * test::kPi;
+    const double alt = x[5] > 0 ? x[5] - 2 * kPi : x[5] + 2 * kPi;
     if (std::abs(alt) > deg(350)) continue;
     const bool found = std::any_of(s.begin(), s.end(), [&](const Joints6& y) {
       return std::abs(y[5] - alt) < 1e-9 && (y.head<5>() - x.head<5>()).norm() < 1e-9;
