@@ -4,6 +4,7 @@
 #include <ompl/util/Console.h>
 
 #include <filesystem>
+#include <unistd.h>
 
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
@@ -283,7 +284,7 @@ TEST(Experiment, ResultsJsonFollowsTheFormat) {
   EXPECT_EQ(j["baselines"][1]["planner"], "rrtconnect-best");
   EXPECT_EQ(j["baselines"][1]["runs"].size(), 2u);
 
-  const auto path = std::filesystem::temp_directory_path() / "garrt_test_results.json";
+  const auto path = std::filesystem::temp_directory_path() / ("garrt_test_results_" + std::to_string(::getpid()) + ".json");
   write_results(path, r);
   EXPECT_EQ(nlohmann::json::parse(io::read_text_file(path))["runs"].size(), 2u);
   std::filesystem::remove(path);

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <random>
+#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -105,7 +106,9 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--runs") runs = std::stol(argv[i + 1]);
   }
   const std::filesystem::path data(GARRT_DATA_DIR);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "garrt_fuzz_scene";
+  // One folder per process: two runs at once (two build trees) must not remove each other's files.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("garrt_fuzz_scene_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   // Seeds: env5 with absolute paths, the UP6 URDF, the mug and the gripper files.
   std::string scene = slurp(data / "scenes" / "env5.yaml");
