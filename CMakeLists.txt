@@ -14,6 +14,7 @@ option(GARRT_BUILD_ROBOT "Build garrt::shape, robot, grasp, scene (need FCL, urd
 option(GARRT_BUILD_PLANNING "Build garrt::planning (needs OMPL besides GARRT_BUILD_ROBOT)" ON)
 option(GARRT_WERROR "Treat warnings as errors" OFF)
 option(GARRT_NATIVE "Compile with -march=native" OFF)
+option(GARRT_PYTHON "Build the Python module (import garrt) where pybind11 is found" ON)
 set(GARRT_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -78,6 +79,9 @@ target_link_libraries(garrt_core INTERFACE garrt::base garrt::stats garrt::geome
 if(GARRT_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
   add_subdirectory(tools)
+endif()
+if(GARRT_PYTHON)
+  add_subdirectory(python)  # skips itself, with a message, where it cannot be built
 endif()
 if(GARRT_BUILD_TESTS)
   enable_testing()

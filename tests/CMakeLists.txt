@@ -38,6 +38,9 @@ if(GARRT_BUILD_PLANNING)
 endif()
 if(GARRT_BUILD_TOOLS)
   add_subdirectory(tools)
+  if(GARRT_PYTHON_BUILT)
+    add_subdirectory(python)
+  endif()
 endif()
 
 # The module graph of docs/design.md against every #include of the modules.

@@ -8,6 +8,7 @@ endfunction()
 
 garrt_add_tool(garrt-sample garrt::density)
 garrt_add_tool(garrt-fit garrt::dpmm)
+garrt_add_tool(garrt-predict garrt::dpmm)
 garrt_add_tool(garrt-cohort garrt::motion garrt_cohort)
 garrt_add_tool(garrt-stroke garrt::motion)
 if(GARRT_BUILD_ROBOT)

@@ -54,7 +54,7 @@ std::vector<double> membership(const density::Mixture& m, const geometry::Pose& 
 }
 
 void write_assignments_csv(const std::filesystem::path& path, const io::PoseTable& table,
-                           const std::vector<std::size_t>& rows, const density::Mixture& m) {
+                           const std::vector<std::size_t>& rows, const density::Mixture& m, bool log_density) {
   io::AtomicFile f(path);
   auto& os = f.stream();
   std::vector<std::string> header = {"x", "y", "z", "qw", "qx", "qy", "qz"};
@@ -62,6 +62,7 @@ void write_assignments_csv(const std::filesystem::path& path, const io::PoseTabl
   header.insert(header.end(), table.extra_names.begin(), table.extra_names.end());
   header.push_back("cluster");
   for (std::size_t j = 0; j < m.size(); ++j) header.push_back("p" + std::to_string(j));
+  if (log_density) header.push_back("log_density");
   io::write_csv_row(os, header);
   std::vector<std::string> fields;
   for (std::size_t r : rows) {
@@ -76,6 +77,7 @@ void write_assignments_csv(const std::filesystem::path& path, const io::PoseTabl
     const auto pm = membership(m, p);
     fields.push_back(std::to_string(std::max_element(pm.begin(), pm.end()) - pm.begin()));
     for (double v : pm) fields.push_back(io::format_double(v));
+    if (log_density) fields.push_back(io::format_double(m.log_pdf(p.position, p.orientation)));
     io::write_csv_row(os, fields);
   }
   f.commit();

@@ -7,17 +7,22 @@
 
 namespace garrt::io {
 
+bool normalise_orientation(geometry::Quaternion& q) {
+  // Lengths closer to 1 than 1e-14 (about 45 ulp, well above the <= 4 ulp error of a quaternion
+  // divided by its length) are left alone: dividing by them would change the last bits.
+  constexpr double kRenormaliseThreshold = 1e-14;
+  const double length = q.norm();
+  if (!(std::abs(length - 1.0) <= kQuaternionLengthTolerance)) return false;
+  if (std::abs(length - 1.0) > kRenormaliseThreshold) q /= length;
+  return true;
+}
+
 namespace {
 
 /// The required columns, in output order: x, y, z, qw, qx, qy, qz.
 constexpr std::array<std::string_view, 7> kPoseColumns = {"x", "y", "z", "qw", "qx", "qy", "qz"};
 constexpr std::string_view kQualityColumn = "quality";
 constexpr std::size_t kNone = CsvColumns::npos;
-
-/// Lengths closer to 1 than this are left alone: dividing by them would change the last bits, and
-/// normalising an already normalised quaternion must not, or write∘read would not be the identity.
-/// 1e-14 is about 45 ulp, well above the ≤ 4 ulp error of a quaternion divided by its length.
-constexpr double kRenormaliseThreshold = 1e-14;
 
 /// "%g"-style text with 6 significant digits, locale independent, for messages.
 std::string format_short(double value) {
@@ -108,12 +113,10 @@ void add_row(const std::vector<std::string_view>& fields, const PoseLayout& layo
   geometry::Pose pose;
   pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
   geometry::Quaternion q(v[3], v[4], v[5], v[6]);
-  const double length = q.norm();
-  if (!(std::abs(length - 1.0) <= kQuaternionLengthTolerance)) {
+  if (!normalise_orientation(q)) {
     throw ParseError(garrt::detail::concat(source, ":", line, ": columns qw,qx,qy,qz: quaternion length ",
-                                           format_short(length), " is not within 1e-3 of 1"));
+                                           format_short(q.norm()), " is not within 1e-3 of 1"));
   }
-  if (std::abs(length - 1.0) > kRenormaliseThreshold) q /= length;
   pose.orientation = q;
   if (layout.quality != kNone) {
     const std::string_view text_q = fields[layout.quality];

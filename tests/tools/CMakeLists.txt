@@ -1,6 +1,7 @@
 # The command-line tools, run as a user runs them (tool_test_util.hpp): one executable, every tool.
-set(GARRT_TOOL_TESTS test_garrt_sample.cpp test_garrt_fit.cpp test_garrt_stroke.cpp test_garrt_cohort.cpp)
-set(GARRT_TOOLS garrt-sample garrt-fit garrt-stroke garrt-cohort)
+set(GARRT_TOOL_TESTS test_garrt_sample.cpp test_garrt_fit.cpp test_garrt_predict.cpp test_garrt_stroke.cpp
+                     test_garrt_cohort.cpp)
+set(GARRT_TOOLS garrt-sample garrt-fit garrt-predict garrt-stroke garrt-cohort)
 if(GARRT_BUILD_PLANNING)
   list(APPEND GARRT_TOOL_TESTS test_garrt_scene.cpp test_garrt_graspmap.cpp test_garrt_plan.cpp)
   list(APPEND GARRT_TOOLS garrt-scene garrt-graspmap garrt-plan)

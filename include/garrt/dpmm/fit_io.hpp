@@ -28,9 +28,12 @@ void write_trace_csv(const std::filesystem::path& path, const std::vector<TraceR
 /// p(component j | pose) under the mixture, for every component.
 std::vector<double> membership(const density::Mixture& m, const geometry::Pose& pose);
 
-/// Assignments CSV: every fitted row's input columns, then `cluster` (the index of the most probable
-/// component of the density) and `p0..p{K−1}` (membership probabilities).
+/// Assignments CSV: every listed row's input columns, then `cluster` (the index of the most probable
+/// component of the density), `p0..p{K−1}` (membership probabilities) and, when `log_density`,
+/// `log_density` (Mixture::log_pdf). garrt-fit writes it for the fitted rows, garrt-predict for
+/// any poses.
 void write_assignments_csv(const std::filesystem::path& path, const io::PoseTable& table,
-                           const std::vector<std::size_t>& rows, const density::Mixture& m);
+                           const std::vector<std::size_t>& rows, const density::Mixture& m,
+                           bool log_density = false);
 
 }  // namespace garrt::dpmm

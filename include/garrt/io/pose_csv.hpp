@@ -42,6 +42,12 @@ struct PoseTable {
 /// Quaternions whose length is within this of 1 are normalised on read; others are an error.
 inline constexpr double kQuaternionLengthTolerance = 1e-3;
 
+/// The orientation rule of the reader, for poses that come from elsewhere (arrays, other formats):
+/// false when |q| is not within kQuaternionLengthTolerance of 1 (q is left as it is); otherwise q
+/// is divided by its length unless that is within 1e-14 of 1 (normalising an already normalised
+/// quaternion must not change it, or write∘read would not be the identity), and true.
+bool normalise_orientation(geometry::Quaternion& q);
+
 /// Parses a grasp / pose CSV text.
 ///
 /// Columns are matched by name (exact, case-sensitive) in any order; x,y,z,qw,qx,qy,qz are

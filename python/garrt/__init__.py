@@ -1,0 +1,23 @@
+"""GARRT from Python: grasp-affordance densities, reach-to-grasp planning, stroke analysis.
+
+    import garrt
+    d = garrt.GraspDensity(seed=1).fit(X)          # X: (n, 7) = x, y, z, qw, qx, qy, qz
+    d.predict_proba(X_new); d.score_samples(X_new); d.sample(1000)
+    d.save("density.json")                          # the file garrt-plan reads
+    scene = garrt.Scene.load("data/scenes/env1.yaml")
+    result = scene.plan(d, runs=20, seed=1)
+
+The numbers come from the C++ library (the module garrt._garrt); errors carry its messages:
+ValueError for bad input (naming the argument, row or field), OSError for files,
+garrt.NumericalError when a computation fails in floating point.
+"""
+
+from . import _garrt
+from ._density import GraspDensity
+from ._scene import PlanResult, Robot, Run, Scene
+from . import motion
+
+NumericalError = _garrt.NumericalError
+Mixture = _garrt.Mixture
+
+__all__ = ["GraspDensity", "Scene", "Robot", "PlanResult", "Run", "Mixture", "NumericalError", "motion"]

@@ -1,0 +1,210 @@
+"""GraspDensity: the Dirichlet-process Gaussian x vMF fit in scikit-learn's vocabulary."""
+
+import inspect
+import json
+import os
+
+import numpy as np
+
+from . import _garrt
+from ._progress import end_line, fit_progress
+
+
+def _split(X, positions, quaternions, what):
+    """(n, 3) positions and (n, 4) quaternions from X (n, 7) or the two arrays given separately."""
+    if X is not None:
+        if positions is not None or quaternions is not None:
+            raise ValueError(f"{what}: give X or positions and quaternions, not both")
+        X = np.asarray(X, dtype=float)
+        if X.ndim != 2 or X.shape[1] != 7:
+            raise ValueError(f"{what}: X: expected an array of shape (n, 7) = x, y, z, qw, qx, qy, qz, "
+                             f"got shape {X.shape}")
+        return X[:, :3], X[:, 3:]
+    if positions is None or quaternions is None:
+        raise ValueError(f"{what}: give X (n, 7) or both positions (n, 3) and quaternions (n, 4)")
+    return np.asarray(positions, dtype=float), np.asarray(quaternions, dtype=float)
+
+
+class GraspDensity:
+    """A grasp-affordance density: a Dirichlet-process mixture of 3-D Gaussians (wrist position)
+    x von Mises-Fisher distributions on unit quaternions (orientation), fitted by MCMC.
+
+    Parameters are garrt-fit's options (docs/fitting.md): the defaults need no tuning, the
+    sampler stops by itself when its chains agree (``iterations="auto"``). ``threads=None`` uses
+    every core; the result does not depend on it. ``progress``: None (a line on a terminal),
+    False, True, or a callable receiving a dict (iteration, max_iteration, k, k_per_chain,
+    log_posterior, rhat, seconds). Ctrl-C stops a fit (KeyboardInterrupt).
+
+    Fitted attributes: ``weights_`` (K,), ``means_`` (K, 3), ``covariances_`` (K, 3, 3),
+    ``orientation_means_`` (K, 4) [w, x, y, z], ``kappas_`` (K,), ``n_components_``, ``labels_``
+    (the training poses' components, -1 for dropped ones), ``diagnostics_`` (rhat, ess,
+    converged, iterations, burn_in, seconds), ``record_`` (the fit record of the density file).
+    """
+
+    def __init__(self, mode="joint", combine="product", moves=None, orientation_model="antipodal-vmf",
+                 iterations="auto", max_iterations=20000, min_iterations=None, chains=4, seed=1,
+                 kappa_prior=None, min_weight=0.05, summary="binder", initial_clusters=1, units="cm",
+                 threads=None, progress=None):
+        self.mode = mode
+        self.combine = combine
+        self.moves = moves
+        self.orientation_model = orientation_model
+        self.iterations = iterations
+        self.max_iterations = max_iterations
+        self.min_iterations = min_iterations
+        self.chains = chains
+        self.seed = seed
+        self.kappa_prior = kappa_prior
+        self.min_weight = min_weight
+        self.summary = summary
+        self.initial_clusters = initial_clusters
+        self.units = units
+        self.threads = threads
+        self.progress = progress
+
+    # ---- scikit-learn's estimator protocol (without depending on scikit-learn) ----
+
+    @classmethod
+    def _get_param_names(cls):
+        sig = inspect.signature(cls.__init__)
+        return sorted(p for p in sig.parameters if p != "self")
+
+    def get_params(self, deep=True):
+        """The constructor's parameters, as scikit-learn's clone and pipelines use them."""
+        return {name: getattr(self, name) for name in self._get_param_names()}
+
+    def set_params(self, **params):
+        valid = self._get_param_names()
+        for key, value in params.items():
+            if key not in valid:
+                raise ValueError(f"GraspDensity.set_params: unknown parameter {key!r} (valid: {', '.join(valid)})")
+            setattr(self, key, value)
+        return self
+
+    def __repr__(self):
+        defaults = {k: v.default for k, v in inspect.signature(type(self).__init__).parameters.items() if k != "self"}
+        changed = [f"{k}={getattr(self, k)!r}" for k in self._get_param_names() if getattr(self, k) != defaults[k]]
+        return f"GraspDensity({', '.join(changed)})"
+
+    # ---- fitting ----
+
+    def _options(self):
+        opts = {"mode": self.mode, "combine": self.combine, "moves": self.moves,
+                "orientation_model": self.orientation_model, "iterations": self.iterations,
+                "max_iterations": self.max_iterations, "min_iterations": self.min_iterations,
+                "chains": self.chains, "seed": self.seed, "min_weight": self.min_weight,
+                "summary": self.summary, "initial_clusters": self.initial_clusters,
+                "threads": self.threads if self.threads is not None else (os.cpu_count() or 1)}
+        if self.kappa_prior is not None:
+            opts["kappa_prior"] = list(self.kappa_prior)
+        return opts
+
+    def fit(self, X=None, y=None, *, positions=None, quaternions=None):
+        """Fits the density to poses: X (n, 7) = x, y, z, qw, qx, qy, qz, or positions (n, 3) and
+        quaternions (n, 4). Quaternions within 1e-3 of unit length are normalised. ``y`` is ignored."""
+        p, q = _split(X, positions, quaternions, "GraspDensity.fit")
+        callback = fit_progress(self.progress)
+        try:
+            out = _garrt.fit(p, q, self._options(), self.units, callback)
+        finally:
+            end_line(callback, self.progress)
+        self._set_fitted(out["mixture"], json.loads(out["record"]))
+        self.labels_ = out["labels"]
+        return self
+
+    def fit_predict(self, X=None, y=None, **kwargs):
+        """Fits, then returns the training poses' components (``labels_``)."""
+        return self.fit(X, y, **kwargs).labels_
+
+    def _set_fitted(self, mixture, record):
+        self.mixture_ = mixture
+        self.record_ = record
+        self.weights_ = mixture.weights
+        self.means_ = mixture.means
+        self.covariances_ = mixture.covariances
+        self.orientation_means_ = mixture.orientation_means
+        self.kappas_ = mixture.kappas
+        self.n_components_ = mixture.size
+        self.units_ = mixture.units
+        diag = dict(record.get("diagnostics", {})) if isinstance(record, dict) else {}
+        if isinstance(record, dict):
+            diag["iterations"] = record.get("iterations_per_chain")
+            diag["burn_in"] = record.get("burn_in")
+            diag["seconds"] = record.get("wall_time_s")
+        self.diagnostics_ = diag
+
+    def _check_fitted(self, what):
+        if not hasattr(self, "mixture_"):
+            raise ValueError(f"GraspDensity.{what}: this density is not fitted yet; call fit() or load() first")
+
+    # ---- using the fitted density ----
+
+    def predict_proba(self, X=None, *, positions=None, quaternions=None):
+        """(n, K) membership probabilities p(component j | pose) of any poses under the fitted mixture."""
+        self._check_fitted("predict_proba")
+        return self.mixture_.membership(*_split(X, positions, quaternions, "GraspDensity.predict_proba"))
+
+    def predict(self, X=None, *, positions=None, quaternions=None):
+        """The most probable component of each pose (argmax of predict_proba)."""
+        return np.argmax(self.predict_proba(X, positions=positions, quaternions=quaternions), axis=1)
+
+    def score_samples(self, X=None, *, positions=None, quaternions=None):
+        """log f(pose) of each pose under the fitted mixture."""
+        self._check_fitted("score_samples")
+        return self.mixture_.log_pdf(*_split(X, positions, quaternions, "GraspDensity.score_samples"))
+
+    def score(self, X=None, y=None, *, positions=None, quaternions=None):
+        """Mean log-density of the poses."""
+        return float(np.mean(self.score_samples(X, positions=positions, quaternions=quaternions)))
+
+    def sample(self, n_samples=1, truncate=False, seed=None, sigma=3.0, orientation_mass=0.997, threads=None):
+        """Draws poses: (X (n, 7), components (n,)). ``truncate`` keeps draws inside each component's
+        ``sigma`` ellipsoid and ``orientation_mass`` cone (docs/sampling.md). The same seed gives the
+        same poses as garrt-sample, whatever ``threads``."""
+        self._check_fitted("sample")
+        seed = self.seed if seed is None else seed
+        threads = threads if threads is not None else (os.cpu_count() or 1)
+        if not isinstance(n_samples, (int, np.integer)) or n_samples < 0:
+            raise ValueError(f"GraspDensity.sample: n_samples must be a non-negative integer, got {n_samples!r}")
+        X, comp, _ = self.mixture_.sample(int(n_samples), int(seed), bool(truncate), float(sigma),
+                                          float(orientation_mass), int(threads))
+        return X, comp
+
+    # ---- files ----
+
+    def to_json(self):
+        """The density JSON text (docs/formats.md), as garrt-fit writes it."""
+        self._check_fitted("to_json")
+        return self.mixture_.to_json(json.dumps(self.record_))
+
+    def save(self, path):
+        """Writes the density JSON (atomically), readable by garrt-sample, garrt-plan and load()."""
+        self._check_fitted("save")
+        self.mixture_.write(os.fspath(path), json.dumps(self.record_))
+        return self
+
+    @classmethod
+    def load(cls, path):
+        """A fitted GraspDensity from a density JSON file (garrt-fit's or a hand-written spec)."""
+        mixture, record = _garrt.read_density(os.fspath(path))
+        return cls._from_parts(mixture, json.loads(record))
+
+    @classmethod
+    def from_json(cls, text, source="<string>"):
+        mixture, record = _garrt.parse_density(text, source)
+        return cls._from_parts(mixture, json.loads(record))
+
+    @classmethod
+    def _from_parts(cls, mixture, record):
+        settings = record.get("settings", {}) if isinstance(record, dict) else {}
+        keys = ("mode", "combine", "moves", "orientation_model", "iterations", "max_iterations", "chains",
+                "min_weight", "summary", "initial_clusters", "kappa_prior")
+        known = {k: settings[k] for k in keys if k in settings}
+        if "kappa_prior" in known:
+            known["kappa_prior"] = tuple(known["kappa_prior"])
+        if isinstance(record, dict) and isinstance(record.get("seed"), int):
+            known["seed"] = record["seed"]
+        d = cls(**known)
+        d.units = mixture.units
+        d._set_fitted(mixture, record)
+        return d

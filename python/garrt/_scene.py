@@ -1,0 +1,152 @@
+"""Scene: a planning scene, its robot's kinematics and collisions, and GA-RRT plans."""
+
+import json
+import os
+
+import numpy as np
+
+from . import _garrt
+from ._progress import end_line, plan_progress
+
+
+class Robot:
+    """The scene's arm (its URDF): ``fk(q)`` the tip link's pose in the robot base frame (4 x 4,
+    metres), ``ik(pose)`` all joint solutions (k, dof) for such a pose (4 x 4 or x, y, z, qw, qx,
+    qy, qz; analytic OPW solver where the arm fits it, else numerical)."""
+
+    def __init__(self, scene):
+        self._s = scene
+
+    dof = property(lambda self: self._s.dof)
+    joint_names = property(lambda self: self._s.joint_names)
+    lower_limits = property(lambda self: self._s.lower_limits)
+    upper_limits = property(lambda self: self._s.upper_limits)
+    tip_link = property(lambda self: self._s.tip_link)
+    analytic_ik = property(lambda self: self._s.ik_analytic())
+
+    def fk(self, q):
+        return self._s.fk(np.asarray(q, dtype=float))
+
+    def ik(self, pose):
+        return self._s.ik(np.asarray(pose, dtype=float))
+
+
+class Run:
+    """One planning run: the fields of a run in the results JSON (docs/formats.md) as attributes,
+    with ``path`` the smoothed path as an (n, 6) array in radians (empty without a path) and
+    ``path_deg`` the same in degrees, as in the file."""
+
+    def __init__(self, fields, path):
+        self.__dict__.update(fields)
+        self.path = path
+
+    @property
+    def solved(self):
+        return self.status == "exact_solution"
+
+    def __repr__(self):
+        return (f"Run({self.run}: {self.status}, {self.time_s * 1e3:.1f} ms, grade_measure={self.grade_measure}, "
+                f"grasp_success={self.grasp_success})")
+
+
+class PlanResult:
+    """The runs of a plan batch: ``runs`` (of the first planner), ``summary``, ``baselines``
+    (the other planners: name -> (runs, summary)); ``save(path)`` writes the results JSON that
+    garrt-scene --path draws."""
+
+    def __init__(self, results, paths):
+        self.results = results
+        self.planner = results["planner"]
+        self.runs = self._runs(results["runs"], paths[0])
+        self.summary = results["summary"]
+        self.baselines = {b["planner"]: (self._runs(b["runs"], p), b["summary"])
+                          for b, p in zip(results.get("baselines", []), paths[1:])}
+
+    @staticmethod
+    def _runs(items, paths):
+        out = []
+        for r, p in zip(items, paths):
+            fields = dict(r)
+            fields["path_deg"] = fields.pop("path")
+            out.append(Run(fields, np.asarray(p)))
+        return out
+
+    def save(self, path):
+        tmp = f"{os.fspath(path)}.tmp-{os.getpid()}"
+        with open(tmp, "w") as f:
+            json.dump(self.results, f, indent=2)
+        os.replace(tmp, path)
+
+    def __repr__(self):
+        s = self.summary
+        return f"PlanResult({self.planner}: {s.get('solved')}/{s.get('runs')} solved)"
+
+
+class Scene:
+    """A planning scene (docs/scenes.md): ``Scene.load("data/scenes/env4.yaml")``."""
+
+    def __init__(self, native):
+        self._s = native
+        self.robot = Robot(native)
+
+    @classmethod
+    def load(cls, path):
+        return cls(_garrt.Scene.load(os.fspath(path)))
+
+    name = property(lambda self: self._s.name)
+    source = property(lambda self: self._s.source)
+    start = property(lambda self: self._s.start)
+    world_T_base = property(lambda self: self._s.world_T_base)
+
+    def in_collision(self, q):
+        """Whether the robot at joint values q (radians) collides with itself, the obstacles or the object."""
+        return self._s.in_collision(np.asarray(q, dtype=float))
+
+    def contacts(self, q):
+        """The colliding pairs (names) at q."""
+        return self._s.contacts(np.asarray(q, dtype=float))
+
+    def grasp_ik(self, pose):
+        """All joint solutions (k, 6) that put the gripper's TCP at ``pose`` in the object frame
+        (metres; 4 x 4 or x, y, z, qw, qx, qy, qz), within the joint limits; collisions not checked."""
+        return self._s.grasp_ik(np.asarray(pose, dtype=float))
+
+    def grasp_fk(self, q):
+        """The gripper TCP's pose in the object frame (4 x 4, metres) at q."""
+        return self._s.grasp_fk(np.asarray(q, dtype=float))
+
+    def plan(self, density=None, planner="ga-rrt", runs=20, seed=1, graspmap="", grade_with_measure=True,
+             threads=None, progress=None, **options):
+        """Runs ``runs`` plans (garrt-plan's experiment) and returns a PlanResult.
+
+        ``density``: a GraspDensity, a density file, or None for the scene's own (object.density).
+        ``planner``: a registered planner name or a list of them (the first is the result's,
+        the others its baselines). Further options are garrt-plan's, with underscores
+        (time_limit, max_iterations, p_sample, range, padding, motion_step, resolution, shortcut,
+        try_roll_180, success_grade, truncation, orientation_mass, goal_min_map_grade,
+        goal_min_measure_grade). ``progress``: None (a line on a terminal), False, or a callable
+        (done, total). Ctrl-C stops the batch (KeyboardInterrupt)."""
+        mixture, record, source = None, "{}", ""
+        if density is not None:
+            if isinstance(density, (str, os.PathLike)):
+                mixture, record = _garrt.read_density(os.fspath(density))
+                source = os.fspath(density)
+            else:
+                density._check_fitted("plan")
+                mixture, record, source = density.mixture_, json.dumps(density.record_), "<GraspDensity>"
+        opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else (os.cpu_count() or 1))
+        if isinstance(planner, str):
+            opts["planner"] = planner
+        else:
+            opts["planners"] = list(planner)
+        callback = plan_progress(progress)
+        wrapped = None if callback is None else (lambda p: callback(*p)) if callable(progress) else callback
+        try:
+            text, paths = self._s._plan(mixture, record, source, os.fspath(graspmap), bool(grade_with_measure),
+                                        opts, wrapped)
+        finally:
+            end_line(callback, progress)
+        return PlanResult(json.loads(text), paths)
+
+    def __repr__(self):
+        return f"Scene({self.name!r}, {self.source!r})"

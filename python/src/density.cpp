@@ -1,0 +1,169 @@
+// garrt::density from Python: the mixture's parameters as arrays, its log-density, membership
+// probabilities, sampling, and the density JSON.
+
+#include <pybind11/stl.h>
+
+#include <sstream>
+
+#include "common.hpp"
+#include "garrt/density/density_json.hpp"
+#include "garrt/density/sampling.hpp"
+#include "garrt/dpmm/fit_io.hpp"
+
+namespace garrt::python {
+
+namespace {
+
+using density::Mixture;
+
+/// (K, ...) arrays of one per-component quantity.
+py::array_t<double> weights(const Mixture& m) {
+  py::array_t<double> out(static_cast<py::ssize_t>(m.size()));
+  for (std::size_t j = 0; j < m.size(); ++j) out.mutable_at(j) = m.component(j).weight();
+  return out;
+}
+
+py::array_t<double> means(const Mixture& m) {
+  py::array_t<double> out({static_cast<py::ssize_t>(m.size()), py::ssize_t{3}});
+  for (std::size_t j = 0; j < m.size(); ++j)
+    for (int c = 0; c < 3; ++c) out.mutable_at(j, c) = m.component(j).position().mean()[c];
+  return out;
+}
+
+py::array_t<double> covariances(const Mixture& m) {
+  py::array_t<double> out({static_cast<py::ssize_t>(m.size()), py::ssize_t{3}, py::ssize_t{3}});
+  for (std::size_t j = 0; j < m.size(); ++j)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) out.mutable_at(j, r, c) = m.component(j).position().covariance()(r, c);
+  return out;
+}
+
+py::array_t<double> orientation_means(const Mixture& m) {
+  py::array_t<double> out({static_cast<py::ssize_t>(m.size()), py::ssize_t{4}});
+  for (std::size_t j = 0; j < m.size(); ++j)
+    for (int c = 0; c < 4; ++c) out.mutable_at(j, c) = m.component(j).orientation().mean()[c];
+  return out;
+}
+
+py::array_t<double> kappas(const Mixture& m) {
+  py::array_t<double> out(static_cast<py::ssize_t>(m.size()));
+  for (std::size_t j = 0; j < m.size(); ++j) out.mutable_at(j) = m.component(j).kappa();
+  return out;
+}
+
+/// A mixture from parameter arrays (the inverse of the accessors above).
+Mixture make_mixture(const Doubles& w, const Doubles& mu, const Doubles& cov, const Doubles& qm, const Doubles& kappa,
+                     const std::string& model, const std::string& units, const std::string& frame) {
+  const py::ssize_t k = w.ndim() == 1 ? w.shape(0) : -1;
+  const bool ok = k > 0 && mu.ndim() == 2 && mu.shape(0) == k && mu.shape(1) == 3 && cov.ndim() == 3 &&
+                  cov.shape(0) == k && cov.shape(1) == 3 && cov.shape(2) == 3 && qm.ndim() == 2 &&
+                  qm.shape(0) == k && qm.shape(1) == 4 && kappa.ndim() == 1 && kappa.shape(0) == k;
+  if (!ok)
+    throw InvalidArgument(
+        "Mixture: expected weights (K,), means (K, 3), covariances (K, 3, 3), orientation_means (K, 4) and "
+        "kappas (K,) with the same K >= 1");
+  std::vector<density::Component> comps;
+  for (py::ssize_t j = 0; j < k; ++j) {
+    Eigen::Matrix3d s;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) s(r, c) = cov.at(j, r, c);
+    comps.emplace_back(w.at(j), Eigen::Vector3d(mu.at(j, 0), mu.at(j, 1), mu.at(j, 2)), s,
+                       geometry::Quaternion(qm.at(j, 0), qm.at(j, 1), qm.at(j, 2), qm.at(j, 3)), kappa.at(j));
+  }
+  return Mixture(std::move(comps), density::orientation_model_from_string(model), units, frame);
+}
+
+py::array_t<double> log_pdf(const Mixture& m, const Doubles& p, const Doubles& q) {
+  const auto poses = poses_from_arrays(p, q);
+  py::array_t<double> out(static_cast<py::ssize_t>(poses.size()));
+  auto o = out.mutable_unchecked<1>();
+  {
+    py::gil_scoped_release release;
+    for (std::size_t i = 0; i < poses.size(); ++i)
+      o(static_cast<py::ssize_t>(i)) = m.log_pdf(poses[i].position, poses[i].orientation);
+  }
+  return out;
+}
+
+py::array_t<double> membership(const Mixture& m, const Doubles& p, const Doubles& q) {
+  const auto poses = poses_from_arrays(p, q);
+  py::array_t<double> out({static_cast<py::ssize_t>(poses.size()), static_cast<py::ssize_t>(m.size())});
+  auto o = out.mutable_unchecked<2>();
+  {
+    py::gil_scoped_release release;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const auto pm = dpmm::membership(m, poses[i]);
+      for (std::size_t j = 0; j < pm.size(); ++j) o(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = pm[j];
+    }
+  }
+  return out;
+}
+
+py::tuple sample(const Mixture& m, std::size_t n, std::uint64_t seed, bool truncate, double sigma, double mass,
+                 int threads) {
+  density::SampleOptions o;
+  o.count = n;
+  o.seed = seed;
+  o.truncate = truncate;
+  o.sigma = sigma;
+  o.orientation_mass = mass;
+  o.threads = threads;
+  density::SampleResult r;
+  {
+    py::gil_scoped_release release;
+    r = density::sample_poses(m, o);
+  }
+  std::vector<geometry::Pose> poses;
+  poses.reserve(r.samples.size());
+  py::array_t<std::int64_t> comp(static_cast<py::ssize_t>(r.samples.size()));
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    poses.push_back(r.samples[i].pose);
+    comp.mutable_at(i) = static_cast<std::int64_t>(r.samples[i].component);
+  }
+  return py::make_tuple(poses_to_array(poses), comp, r.proposals);
+}
+
+py::tuple parse(const std::string& text, const std::string& source) {
+  auto doc = density::parse_density(text, source);
+  return py::make_tuple(std::move(doc.mixture), doc.fit.dump());
+}
+
+py::tuple read(const std::string& path) {
+  auto doc = density::read_density(path);
+  return py::make_tuple(std::move(doc.mixture), doc.fit.dump());
+}
+
+}  // namespace
+
+void bind_density(py::module_& m) {
+  py::class_<Mixture>(m, "Mixture", "A fitted Gaussian x vMF mixture over wrist poses (garrt::density::Mixture).")
+      .def(py::init(&make_mixture), py::arg("weights"), py::arg("means"), py::arg("covariances"),
+           py::arg("orientation_means"), py::arg("kappas"), py::arg("orientation_model") = "antipodal-vmf",
+           py::arg("units") = "cm", py::arg("frame") = "object")
+      .def_property_readonly("size", &Mixture::size)
+      .def_property_readonly("weights", &weights)
+      .def_property_readonly("means", &means)
+      .def_property_readonly("covariances", &covariances)
+      .def_property_readonly("orientation_means", &orientation_means)
+      .def_property_readonly("kappas", &kappas)
+      .def_property_readonly("orientation_model",
+                             [](const Mixture& x) { return std::string(density::to_string(x.orientation_model())); })
+      .def_property_readonly("units", &Mixture::units)
+      .def_property_readonly("frame", &Mixture::frame)
+      .def("log_pdf", &log_pdf, py::arg("positions"), py::arg("quaternions"))
+      .def("membership", &membership, py::arg("positions"), py::arg("quaternions"))
+      .def("sample", &sample, py::arg("n"), py::arg("seed"), py::arg("truncate"), py::arg("sigma"),
+           py::arg("orientation_mass"), py::arg("threads"))
+      .def(
+          "to_json", [](const Mixture& x, const std::string& fit) { return density::to_json(x, nlohmann::json::parse(fit)).dump(2); },
+          py::arg("fit") = "{}")
+      .def(
+          "write", [](const Mixture& x, const std::string& path, const std::string& fit) {
+            density::write_density(path, x, nlohmann::json::parse(fit));
+          },
+          py::arg("path"), py::arg("fit") = "{}");
+  m.def("parse_density", &parse, py::arg("text"), py::arg("source"));
+  m.def("read_density", &read, py::arg("path"));
+}
+
+}  // namespace garrt::python

@@ -1,0 +1,38 @@
+// The extension module garrt._garrt: the C++ library under the pure-Python package garrt
+// (python/garrt/), which gives it its scikit-learn-style face.
+
+#include "common.hpp"
+#include "garrt/error.hpp"
+
+namespace garrt::python {
+namespace {
+
+void translate_exceptions(py::module_& m) {
+  static py::exception<NumericalError> numerical(m, "NumericalError", PyExc_ArithmeticError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InvalidArgument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const ParseError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const IoError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const NumericalError& e) {
+      PyErr_SetString(numerical.ptr(), e.what());
+    }
+  });
+}
+
+}  // namespace
+}  // namespace garrt::python
+
+PYBIND11_MODULE(_garrt, m) {
+  using namespace garrt::python;
+  m.doc() = "GARRT's C++ library (the garrt package wraps it)";
+  translate_exceptions(m);
+  bind_density(m);
+  bind_fit(m);
+  bind_planning(m);
+  bind_motion(m);
+}

@@ -1,0 +1,66 @@
+// garrt::motion from Python: the per-trial analysis of reach-to-grasp recordings.
+
+#include <pybind11/stl.h>
+
+#include <sstream>
+
+#include "common.hpp"
+#include "garrt/motion/analysis.hpp"
+#include "garrt/motion/trials_csv.hpp"
+
+namespace garrt::python {
+
+namespace {
+
+motion::AnalysisOptions analysis_options(Options& in) {
+  motion::AnalysisOptions o;
+  in.get("wrist_sensor", o.wrist_sensor);
+  in.get("hand_sensor", o.hand_sensor);
+  in.get("trunk_sensor", o.trunk_sensor);
+  in.get("filter_order", o.filter_order);
+  in.get("cutoff_hz", o.cutoff_hz);
+  in.get("min_peak_speed", o.min_peak_speed_m_s);
+  in.get("max_gap", o.max_gap_s);
+  return o;
+}
+
+/// The trials table (trials.csv text) and the accepted final poses with their extra columns.
+py::dict analyse(const std::string& recordings, const std::string& targets, py::dict kwargs) {
+  Options in(std::move(kwargs), "garrt.motion.analyse");
+  const motion::AnalysisOptions o = analysis_options(in);
+  motion::RecordingReadOptions read;
+  std::optional<double> rate;
+  std::string units;
+  in.get("sampling_rate", rate);
+  in.get("units", units);
+  in.finish();
+  read.sampling_rate_hz = rate;
+  if (!units.empty()) {
+    read.units = motion::parse_length_unit(units);
+    if (!read.units) in.fail("units", "unknown length unit '" + units + "' (m, cm or mm)");
+  }
+  motion::TrialAnalysis a;
+  {
+    py::gil_scoped_release release;
+    a = motion::analyse_files(recordings, targets, o, read);
+  }
+  std::ostringstream csv;
+  motion::write_trials_csv(csv, a);
+  const io::PoseTable poses = motion::accepted_poses(a);
+  py::dict out;
+  out["trials_csv"] = csv.str();
+  out["poses"] = poses_to_array(poses.poses);
+  out["pose_columns"] = poses.extra_names;
+  out["pose_values"] = poses.extra_values;
+  out["units"] = std::string(motion::unit_name(a.units));
+  out["accepted"] = a.accepted_count();
+  return out;
+}
+
+}  // namespace
+
+void bind_motion(py::module_& m) {
+  m.def("analyse_motion", &analyse, py::arg("recordings"), py::arg("targets"), py::arg("options"));
+}
+
+}  // namespace garrt::python

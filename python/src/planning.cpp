@@ -1,0 +1,215 @@
+// garrt::scene, garrt::robot and garrt::planning from Python: a scene, its robot's kinematics,
+// collision queries, and the planning experiment.
+
+#include <ompl/util/Console.h>
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <mutex>
+
+#include "common.hpp"
+#include "garrt/planning/experiment.hpp"
+#include "garrt/planning/planning_context.hpp"
+#include "garrt/robot/inverse_kinematics.hpp"
+#include "garrt/scene/collision_world.hpp"
+#include "garrt/scene/scene.hpp"
+
+namespace garrt::python {
+
+namespace {
+
+/// A loaded scene with the queries' state: a collision world and a planning context (built on
+/// first use; neither is thread-safe, so queries take a lock).
+struct PyScene {
+  std::shared_ptr<const scene::Scene> scene;
+  std::unique_ptr<scene::CollisionWorld> world;
+  std::unique_ptr<planning::PlanningContext> context;
+  std::unique_ptr<robot::InverseKinematics> ik;
+  std::mutex mutex;
+
+  scene::CollisionWorld& collision_world() {
+    if (!world) world = std::make_unique<scene::CollisionWorld>(*scene);
+    return *world;
+  }
+  planning::PlanningContext& planning_context() {
+    if (!context) context = std::make_unique<planning::PlanningContext>(*scene);
+    return *context;
+  }
+  robot::InverseKinematics& kinematics() {
+    if (!ik) ik = std::make_unique<robot::InverseKinematics>(scene->robot);
+    return *ik;
+  }
+};
+
+Eigen::VectorXd joints(const PyScene& s, const Eigen::VectorXd& q) {
+  const std::size_t dof = s.scene->robot.dof();
+  if (static_cast<std::size_t>(q.size()) != dof)
+    throw InvalidArgument(detail::concat("q: expected ", dof, " joint values (radians), got ", q.size()));
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    if (!std::isfinite(q[i])) throw InvalidArgument(detail::concat("q[", i, "]: not finite: ", q[i]));
+  return q;
+}
+
+/// A 4 × 4 homogeneous matrix or a 7-vector x, y, z, qw, qx, qy, qz (metres) as an isometry.
+Eigen::Isometry3d isometry(const Doubles& a, const char* name) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  if (a.ndim() == 2 && a.shape(0) == 4 && a.shape(1) == 4) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) t.matrix()(r, c) = a.at(r, c);
+    const Eigen::Matrix3d rot = t.linear();
+    if (!t.matrix().allFinite() || (rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm() > 1e-6)
+      throw InvalidArgument(std::string(name) + ": the 3 x 3 block is not a rotation matrix");
+    return t;
+  }
+  if (a.ndim() == 1 && a.shape(0) == 7) {
+    Doubles p(std::vector<py::ssize_t>{1, 3}), q(std::vector<py::ssize_t>{1, 4});
+    for (int c = 0; c < 3; ++c) p.mutable_at(0, c) = a.at(c);
+    for (int c = 0; c < 4; ++c) q.mutable_at(0, c) = a.at(3 + c);
+    return poses_from_arrays(p, q)[0].to_isometry();
+  }
+  throw InvalidArgument(std::string(name) + ": expected a 4 x 4 matrix or a 7-vector x, y, z, qw, qx, qy, qz");
+}
+
+Eigen::MatrixXd rows(const std::vector<Eigen::VectorXd>& qs, Eigen::Index dof) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(qs.size()), dof);
+  for (std::size_t i = 0; i < qs.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = qs[i].transpose();
+  return out;
+}
+
+planning::ExperimentOptions experiment_options(py::dict kwargs) {
+  planning::ExperimentOptions o;
+  Options in(std::move(kwargs), "Scene.plan");
+  std::string planner;
+  in.get("planner", planner);
+  in.get("planners", o.planners);
+  if (!planner.empty()) o.planners = {planner};
+  in.get("runs", o.runs);
+  in.get("seed", o.seed);
+  in.get("max_iterations", o.max_iterations);
+  in.get("time_limit", o.time_limit_s);
+  in.get("p_sample", o.p_sample);
+  in.get("range", o.range);
+  in.get("padding", o.padding_m);
+  in.get("motion_step", o.motion_step_m);
+  in.get("resolution", o.resolution_deg);
+  in.get("shortcut", o.shortcut);
+  in.get("try_roll_180", o.try_roll_180);
+  in.get("threads", o.threads);
+  in.get("success_grade", o.success_grade);
+  in.get("truncation", o.truncation_sigma);
+  in.get("orientation_mass", o.orientation_mass);
+  in.get("goal_min_map_grade", o.goal_min_map_grade);
+  in.get("goal_min_measure_grade", o.goal_min_measure_grade);
+  in.finish();
+  return o;
+}
+
+/// Runs the experiment; returns the results JSON (text) and, per planner, the runs' paths (radians).
+py::tuple plan(PyScene& s, py::object mixture, const std::string& fit, const std::string& density_source,
+               const std::string& graspmap, bool grade_with_measure, py::dict kwargs, py::object progress) {
+  const planning::ExperimentOptions o = experiment_options(std::move(kwargs));
+  std::vector<std::string> needing_file;
+  for (const auto& name : o.planners)
+    if (mixture.is_none() || !planning::planner_info(name).needs_density) needing_file.push_back(name);
+  planning::InputPaths paths{"", graspmap, grade_with_measure};
+  planning::ExperimentInputs in = planning::resolve_inputs(*s.scene, paths, needing_file);
+  if (!mixture.is_none()) {
+    in.density = density::DensityDocument{mixture.cast<density::Mixture>(), nlohmann::json::parse(fit)};
+    in.density_source = density_source;
+    planning::check_density_for_scene(*in.density, *s.scene, density_source);
+  }
+  Watch watch;
+  std::optional<planning::ExperimentResult> result;
+  run_watched(watch, [&] {
+    result = planning::run_experiment(*s.scene, in, o, [&](std::size_t done, std::size_t total) {
+      watch.check();
+      if (!progress.is_none()) watch.call(progress, [&] { return py::object(py::make_tuple(done, total)); });
+    });
+  });
+  py::list paths_out;
+  for (const auto& pr : result->planners) {
+    py::list runs;
+    for (const auto& r : pr.runs) {
+      Eigen::MatrixXd path(static_cast<Eigen::Index>(r.path.size()), 6);
+      for (std::size_t i = 0; i < r.path.size(); ++i)
+        for (int c = 0; c < 6; ++c) path(static_cast<Eigen::Index>(i), c) = r.path[i][c];
+      runs.append(py::cast(path));
+    }
+    paths_out.append(runs);
+  }
+  return py::make_tuple(planning::results_to_json(*result).dump(), paths_out);
+}
+
+void bind_robot(py::class_<PyScene>& c) {
+  c.def_property_readonly("dof", [](const PyScene& s) { return s.scene->robot.dof(); })
+      .def_property_readonly("joint_names", [](const PyScene& s) { return s.scene->robot.active_joint_names(); })
+      .def_property_readonly("lower_limits", [](const PyScene& s) { return s.scene->robot.lower_limits(); })
+      .def_property_readonly("upper_limits", [](const PyScene& s) { return s.scene->robot.upper_limits(); })
+      .def_property_readonly("tip_link", [](const PyScene& s) { return s.scene->robot.tip_name(); })
+      .def("fk", [](PyScene& s, const Eigen::VectorXd& q) -> Eigen::Matrix4d {
+        return s.scene->robot.tip_pose(joints(s, q)).matrix();
+      }, py::arg("q"))
+      .def("ik", [](PyScene& s, const Doubles& pose) {
+        const Eigen::Isometry3d t = isometry(pose, "pose");
+        std::lock_guard<std::mutex> lock(s.mutex);
+        return rows(s.kinematics().solve(t), static_cast<Eigen::Index>(s.scene->robot.dof()));
+      }, py::arg("pose"))
+      .def("ik_analytic", [](PyScene& s) {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        return s.kinematics().analytic();
+      });
+}
+
+}  // namespace
+
+void bind_planning(py::module_& m) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  py::class_<PyScene> c(m, "Scene", "A scene (garrt::scene::Scene) with its robot, collision world and planner.");
+  c.def_static("load", [](const std::string& path) {
+     auto s = std::make_unique<PyScene>();
+     s->scene = std::make_shared<const scene::Scene>(scene::load_scene(path));
+     return s;
+   }, py::arg("path"))
+      .def_property_readonly("name", [](const PyScene& s) { return s.scene->name; })
+      .def_property_readonly("source", [](const PyScene& s) { return s.scene->source.string(); })
+      .def_property_readonly("start", [](const PyScene& s) { return s.scene->start; })
+      .def_property_readonly("has_object", [](const PyScene& s) { return s.scene->object.has_value(); })
+      .def_property_readonly("object_name", [](const PyScene& s) { return s.scene->object ? s.scene->object->name : ""; })
+      .def_property_readonly("density_path", [](const PyScene& s) {
+        return s.scene->object ? s.scene->object->density_path.string() : std::string();
+      })
+      .def_property_readonly("world_T_base", [](const PyScene& s) -> Eigen::Matrix4d { return s.scene->world_T_base.matrix(); })
+      .def("in_collision", [](PyScene& s, const Eigen::VectorXd& q) {
+        const Eigen::VectorXd v = joints(s, q);
+        std::lock_guard<std::mutex> lock(s.mutex);
+        return s.collision_world().in_collision(v);
+      }, py::arg("q"))
+      .def("contacts", [](PyScene& s, const Eigen::VectorXd& q) {
+        const Eigen::VectorXd v = joints(s, q);
+        std::lock_guard<std::mutex> lock(s.mutex);
+        std::vector<std::pair<std::string, std::string>> out;
+        for (const auto& ct : s.collision_world().contacts(v)) out.emplace_back(ct.first, ct.second);
+        return out;
+      }, py::arg("q"))
+      .def("grasp_ik", [](PyScene& s, const Doubles& pose) {
+        const Eigen::Isometry3d t = isometry(pose, "pose");
+        std::lock_guard<std::mutex> lock(s.mutex);
+        robot::IkSolutions sol;
+        s.planning_context().solve_ik(t, sol);
+        std::vector<Eigen::VectorXd> qs;
+        for (const auto& q : sol) qs.emplace_back(q);
+        return rows(qs, 6);
+      }, py::arg("pose"))
+      .def("grasp_fk", [](PyScene& s, const Eigen::VectorXd& q) -> Eigen::Matrix4d {
+        const Eigen::VectorXd v = joints(s, q);
+        std::lock_guard<std::mutex> lock(s.mutex);
+        const robot::Joints6 j = v.head<6>();
+        return s.planning_context().object_T_tcp(j).matrix();
+      }, py::arg("q"))
+      .def("_plan", &plan, py::arg("mixture"), py::arg("fit"), py::arg("density_source"), py::arg("graspmap"),
+           py::arg("grade_with_measure"), py::arg("options"), py::arg("progress"));
+  bind_robot(c);
+}
+
+}  // namespace garrt::python

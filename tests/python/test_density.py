@@ -1,0 +1,185 @@
+"""garrt.GraspDensity: the fit, the scikit-learn protocol, agreement with the C++ tools, bad input."""
+
+import json
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+from sklearn.base import clone
+from sklearn.metrics import adjusted_rand_score
+from sklearn.pipeline import make_pipeline
+from sklearn.preprocessing import FunctionTransformer
+
+import garrt
+from conftest import read_pose_csv
+
+
+@pytest.fixture(scope="module")
+def fitted(validation_poses):
+    _, X, _ = validation_poses
+    return garrt.GraspDensity(seed=3, progress=False).fit(X)
+
+
+def test_fit_recovers_the_validation_components(fitted, validation_poses):
+    _, _, truth = validation_poses
+    assert fitted.n_components_ == 3
+    assert adjusted_rand_score(truth, fitted.labels_) >= 0.99
+    assert fitted.diagnostics_["converged"] is True
+    assert fitted.diagnostics_["rhat"]["k"] < 1.01
+    assert fitted.weights_.shape == (3,) and abs(fitted.weights_.sum() - 1) < 1e-12
+    assert fitted.means_.shape == (3, 3) and fitted.covariances_.shape == (3, 3, 3)
+    assert fitted.orientation_means_.shape == (3, 4) and fitted.kappas_.shape == (3,)
+    assert np.allclose(np.linalg.norm(fitted.orientation_means_, axis=1), 1.0)
+
+
+def test_predict_proba_rows_sum_to_one_and_predict_is_argmax(fitted, validation_poses):
+    _, X, _ = validation_poses
+    P = fitted.predict_proba(X)
+    assert P.shape == (len(X), fitted.n_components_)
+    assert np.all(P >= 0) and np.allclose(P.sum(axis=1), 1.0, atol=1e-12)
+    assert np.array_equal(fitted.predict(X), P.argmax(axis=1))
+    # New poses, given as positions and quaternions separately, far from the training set too.
+    Y, _ = fitted.sample(50, seed=9)
+    Y[:10, :3] += 500.0
+    Q = fitted.predict_proba(positions=Y[:, :3], quaternions=Y[:, 3:])
+    assert np.allclose(Q.sum(axis=1), 1.0, atol=1e-12)
+
+
+def test_scores_and_memberships_equal_the_cpp_library(fitted, validation_poses, tmp_path, run_tool):
+    path, X, _ = validation_poses
+    density = tmp_path / "d.json"
+    fitted.save(density)
+    out = tmp_path / "scored.csv"
+    run_tool("garrt-predict", density, path, "-o", out, "-q")
+    header, table = read_pose_csv(out)
+    k = fitted.n_components_
+    cluster = header.index("cluster")
+    assert header[-1] == "log_density" and header[cluster + 1:cluster + 1 + k] == [f"p{j}" for j in range(k)]
+    assert np.array_equal(fitted.score_samples(X), table[:, -1])
+    assert np.array_equal(fitted.predict_proba(X), table[:, cluster + 1:cluster + 1 + k])
+    assert np.array_equal(fitted.predict(X), table[:, cluster].astype(int))
+
+
+def test_save_load_round_trip_gives_identical_predictions(fitted, validation_poses, tmp_path):
+    _, X, _ = validation_poses
+    fitted.save(tmp_path / "d.json")
+    back = garrt.GraspDensity.load(tmp_path / "d.json")
+    assert back.n_components_ == fitted.n_components_
+    assert np.array_equal(back.predict_proba(X), fitted.predict_proba(X))
+    assert np.array_equal(back.score_samples(X), fitted.score_samples(X))
+    assert back.get_params()["seed"] == 3
+    assert back.diagnostics_["converged"] is True
+    assert json.loads(back.to_json())["components"] == json.loads(fitted.to_json())["components"]
+
+
+def test_same_seed_gives_the_same_fit_as_garrt_fit(validation_poses, tmp_path, run_tool):
+    path, X, _ = validation_poses
+    cli = tmp_path / "cli.json"
+    run_tool("garrt-fit", path, "-o", cli, "--seed", 5, "--threads", 2, "-q")
+    py = garrt.GraspDensity(seed=5, threads=1, progress=False).fit(X)
+    py.save(tmp_path / "py.json")
+    a = json.loads(cli.read_text())
+    b = json.loads((tmp_path / "py.json").read_text())
+    assert a["components"] == b["components"]  # bit for bit: JSON numbers are shortest round-trip
+    assert a["fit"]["iterations_per_chain"] == b["fit"]["iterations_per_chain"]
+
+
+def test_sample_matches_garrt_sample(fitted, tmp_path, run_tool):
+    fitted.save(tmp_path / "d.json")
+    for truncate in (False, True):
+        X, comp = fitted.sample(2000, seed=4, truncate=truncate)
+        out = tmp_path / "s.csv"
+        run_tool("garrt-sample", tmp_path / "d.json", "-n", 2000, "--seed", 4, "-q", "-o", out,
+                 *(["--truncate"] if truncate else []))
+        _, table = read_pose_csv(out)
+        assert np.array_equal(X, table[:, :7]) and np.array_equal(comp, table[:, 7].astype(int))
+    assert np.array_equal(fitted.sample(100, seed=4, threads=1)[0], fitted.sample(100, seed=4, threads=2)[0])
+
+
+def test_sklearn_clone_and_pipeline(fitted, validation_poses):
+    unfitted = garrt.GraspDensity(seed=7, chains=2, kappa_prior=(5, 4.7))
+    c = clone(unfitted)
+    assert c is not unfitted and c.get_params() == unfitted.get_params()
+    c2 = clone(fitted)
+    assert c2.get_params() == fitted.get_params() and not hasattr(c2, "mixture_")
+    with pytest.raises(ValueError, match="not fitted"):
+        c2.predict(validation_poses[1])
+    assert c.set_params(seed=8).seed == 8
+    with pytest.raises(ValueError, match="unknown parameter 'sed'"):
+        c.set_params(sed=1)
+    _, X, truth = validation_poses
+    pipe = make_pipeline(FunctionTransformer(lambda A: A), garrt.GraspDensity(seed=3, progress=False))
+    labels = pipe.fit(X).predict(X)
+    assert adjusted_rand_score(truth, labels) >= 0.99
+
+
+@pytest.mark.parametrize("X, message", [
+    (np.zeros((5, 6)), r"shape \(n, 7\) = x, y, z, qw, qx, qy, qz, got shape \(5, 6\)"),
+    (np.array([[0, 0, 0, 1, 0, 0, 0], [0, np.nan, 0, 1, 0, 0, 0]], float), "row 1: column y: not finite"),
+    (np.array([[0, 0, 0, 1, 0, 0, 0], [1, 2, 3, 0, 0, 0, 0]], float), "row 1: columns qw,qx,qy,qz: quaternion length 0"),
+    (np.zeros((0, 7)), "no poses"),
+])
+def test_bad_input_raises_value_error(X, message):
+    with pytest.raises(ValueError, match=message):
+        garrt.GraspDensity(iterations=5, progress=False).fit(X)
+
+
+def test_bad_options_name_the_option(validation_poses):
+    _, X, _ = validation_poses
+    with pytest.raises(ValueError, match="mode"):
+        garrt.GraspDensity(mode="sideways", progress=False).fit(X)
+    with pytest.raises(ValueError, match="iterations"):
+        garrt.GraspDensity(iterations=0, progress=False).fit(X)
+    with pytest.raises(ValueError, match="kappa_prior"):
+        garrt.GraspDensity(kappa_prior=(1, 2, 3), progress=False).fit(X)
+    with pytest.raises(ValueError, match="chains"):
+        garrt.GraspDensity(chains="four", progress=False).fit(X)
+    with pytest.raises(OSError, match="missing.json"):
+        garrt.GraspDensity.load("missing.json")
+    with pytest.raises(ValueError, match="components"):
+        garrt.GraspDensity.from_json('{"format": "garrt-density", "version": 1, "components": []}')
+
+
+def test_progress_callback_and_errors_from_it(validation_poses):
+    _, X, _ = validation_poses
+    seen = []
+    garrt.GraspDensity(iterations=120, chains=2, progress=seen.append).fit(X)
+    assert [p["iteration"] for p in seen] == [50, 100, 120]
+    assert all(len(p["k_per_chain"]) == 2 for p in seen)
+
+    def stop(p):
+        raise RuntimeError("stop here")
+    with pytest.raises(RuntimeError, match="stop here"):
+        garrt.GraspDensity(iterations=500, progress=stop).fit(X)
+
+
+def test_ctrl_c_interrupts_a_fit(tmp_path):
+    script = tmp_path / "long_fit.py"
+    script.write_text(textwrap.dedent("""
+        import sys, time, numpy as np, garrt
+        d = garrt.GraspDensity.load(sys.argv[1])
+        X, _ = d.sample(20000, seed=1)
+        print("fitting", flush=True)
+        t = time.time()
+        try:
+            garrt.GraspDensity(iterations=1000000, progress=False).fit(X)
+        except KeyboardInterrupt:
+            print("interrupted after %.1f s" % (time.time() - t), flush=True)
+            sys.exit(3)
+    """))
+    import os
+    import signal
+    import time
+    from conftest import ROOT
+    p = subprocess.Popen([sys.executable, str(script), str(ROOT / "data/synthetic/validation.json")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=dict(os.environ))
+    assert p.stdout.readline().strip() == "fitting"
+    time.sleep(1.5)
+    t0 = time.time()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 3, err
+    assert "interrupted" in out
+    assert time.time() - t0 < 30  # one block of iterations at most

@@ -1,0 +1,41 @@
+"""garrt.motion.analyse: the per-trial table and the accepted final poses."""
+
+import numpy as np
+import pytest
+
+import garrt
+
+TRIALS_COLUMNS = ["subject", "group", "affected_side", "target", "trial", "accepted", "reason", "detail",
+                  "onset_s", "peak_speed_s", "offset_s", "closure_s", "closure_threshold", "movement_time_s",
+                  "peak_speed", "time_to_peak_s", "velocity_peaks", "movement_units", "sparc", "ldlj",
+                  "trunk_displacement", "path_length_ratio", "hand_peak_angular_speed_deg_s",
+                  "x", "y", "z", "qw", "qx", "qy", "qz"]
+
+
+def test_analyse_shipped_recordings(data_dir):
+    a = garrt.motion.analyse(data_dir / "recordings" / "recordings.csv", data_dir / "recordings" / "targets.csv")
+    assert a.columns == TRIALS_COLUMNS  # as trials.csv (docs/formats.md)
+    accepted = a.trials["accepted"] == 1
+    assert accepted.sum() == a.accepted == len(a.poses) > 0
+    assert len(a) > a.accepted  # the shipped file has rejected trials too, each with its reason
+    assert all(r != "" for r, ok in zip(a.trials["reason"], accepted) if not ok)
+    table_poses = np.column_stack([a.trials[c] for c in ("x", "y", "z", "qw", "qx", "qy", "qz")])[accepted]
+    assert np.allclose(a.poses, table_poses, rtol=0, atol=1e-9)  # trials.csv rounds to 1e-12
+    assert np.allclose(np.linalg.norm(a.poses[:, 3:], axis=1), 1.0)
+    assert a.units == "cm"
+    groups = sorted(set(a.pose_info["group"]))
+    assert groups == ["control", "patient"]
+    assert sum(len(a.poses_of(g)) for g in groups) == len(a.poses)
+    assert len(a.poses_of("no-such-group")) == 0
+    assert np.all(a.trials["movement_time_s"][accepted] > 0)
+
+
+def test_analyse_bad_input(tmp_path, data_dir):
+    bad = tmp_path / "rec.csv"
+    bad.write_text("not,a,recording\n1,2,3\n")
+    with pytest.raises(ValueError, match="rec.csv"):
+        garrt.motion.analyse(bad, data_dir / "recordings" / "targets.csv")
+    with pytest.raises(ValueError, match="unknown option"):
+        garrt.motion.analyse(bad, data_dir / "recordings" / "targets.csv", cutof_hz=3)
+    with pytest.raises(OSError):
+        garrt.motion.analyse(tmp_path / "missing.csv", data_dir / "recordings" / "targets.csv")

@@ -1,0 +1,87 @@
+"""garrt.Scene: kinematics and collisions of the scene's robot, and plans with a density fitted in Python."""
+
+import json
+
+import numpy as np
+import pytest
+
+import garrt
+
+
+@pytest.fixture(scope="module")
+def env1(data_dir):
+    return garrt.Scene.load(data_dir / "scenes" / "env1.yaml")
+
+
+@pytest.fixture(scope="module")
+def mug_density(data_dir):
+    """A density fitted in Python to 600 draws of the mug's shipped density."""
+    shipped = garrt.GraspDensity.load(data_dir / "objects" / "mug" / "density.json")
+    X, _ = shipped.sample(600, seed=2)
+    return garrt.GraspDensity(seed=1, progress=False).fit(X)
+
+
+def test_fk_and_ik_agree(env1):
+    rng = np.random.default_rng(4)
+    lo, hi = env1.robot.lower_limits, env1.robot.upper_limits
+    assert env1.robot.dof == 6 and len(env1.robot.joint_names) == 6 and env1.robot.analytic_ik
+    for _ in range(20):
+        q = lo + (hi - lo) * rng.uniform(0.1, 0.9, size=6)
+        T = env1.robot.fk(q)
+        sols = env1.robot.ik(T)
+        assert sols.shape[1] == 6 and len(sols) >= 1
+        assert min(np.abs(s - q).max() for s in sols) < 1e-6  # q itself is among the solutions
+        for s in sols:
+            assert np.allclose(env1.robot.fk(s), T, atol=1e-9)
+        G = env1.grasp_fk(q)
+        assert any(np.abs(s - q).max() < 1e-6 for s in env1.grasp_ik(G))
+
+
+def test_collision_queries(env1):
+    assert not env1.in_collision(env1.start)
+    assert env1.contacts(env1.start) == []
+    # Folding the elbow fully back drives the arm into itself or the table somewhere in its range.
+    lo, hi = env1.robot.lower_limits, env1.robot.upper_limits
+    hits = [env1.in_collision(np.r_[env1.start[:2], u, env1.start[3:]]) for u in np.linspace(lo[2], hi[2], 41)]
+    assert any(hits) and not all(hits)
+    with pytest.raises(ValueError, match="expected 6 joint values"):
+        env1.in_collision([0, 0, 0])
+    with pytest.raises(ValueError, match="not finite"):
+        env1.in_collision([0, 0, np.nan, 0, 0, 0])
+    with pytest.raises(ValueError, match="7-vector"):
+        env1.robot.ik(np.zeros(5))
+
+
+def test_plan_with_a_python_density_in_python_and_in_garrt_plan(env1, mug_density, tmp_path, run_tool, data_dir):
+    result = env1.plan(mug_density, runs=4, seed=1, progress=False)
+    assert result.planner == "ga-rrt" and len(result.runs) == 4
+    solved = [r for r in result.runs if r.solved]
+    assert solved, [r.status for r in result.runs]
+    for r in solved:
+        assert r.path.ndim == 2 and r.path.shape[1] == 6 and len(r.path) >= 2
+        assert np.allclose(r.path[0], env1.start)
+        assert np.allclose(np.degrees(r.path), np.asarray(r.path_deg))
+        assert not any(env1.in_collision(q) for q in r.path)
+        assert r.final_pose is not None and r.grade_measure is not None
+    # The same density through the file and the CLI: the same runs (same seeds, same planner).
+    mug_density.save(tmp_path / "py_density.json")
+    run_tool("garrt-plan", data_dir / "scenes" / "env1.yaml", "--density", tmp_path / "py_density.json",
+             "--runs", 4, "--seed", 1, "-q", "-o", tmp_path / "r.json")
+    cli = json.loads((tmp_path / "r.json").read_text())
+    assert [r["status"] for r in cli["runs"]] == [r.status for r in result.runs]
+    assert [r["path"] for r in cli["runs"]] == [r.path_deg for r in result.runs]
+    result.save(tmp_path / "py_results.json")
+    assert json.loads((tmp_path / "py_results.json").read_text())["runs"][0]["status"] == result.runs[0].status
+
+
+def test_plan_bad_input(env1, mug_density, data_dir):
+    with pytest.raises(ValueError, match="unknown option"):
+        env1.plan(mug_density, runs=1, time_limt=1)
+    with pytest.raises(ValueError):
+        env1.plan(mug_density, planner="no-such-planner", runs=1)
+    with pytest.raises(OSError):
+        garrt.Scene.load("no/such/scene.yaml")
+    doc = json.loads(mug_density.to_json())
+    doc["frame"] = "world"
+    with pytest.raises(ValueError, match="frame"):
+        env1.plan(garrt.GraspDensity.from_json(json.dumps(doc)), runs=1)

@@ -1,0 +1,76 @@
+// garrt-predict end to end: membership probabilities, the most probable component and the
+// log-density of poses the density was not fitted to; bad input.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "garrt/density/density_json.hpp"
+#include "garrt/io/pose_csv.hpp"
+#include "tool_test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class GarrtPredict : public garrt::testing::ToolTest {
+ protected:
+  garrt::testing::CommandResult predict(const std::string& args) const {
+    return run_tool(GARRT_PREDICT_EXE, args);
+  }
+  const std::string density_ = std::string(GARRT_DATA_DIR) + "/synthetic/validation.json";
+};
+
+TEST_F(GarrtPredict, ScoresEveryRowLikeTheLibrary) {
+  const fs::path poses = dir_ / "poses.csv", out = dir_ / "scored.csv";
+  const std::string cmd = std::string(GARRT_SAMPLE_EXE) + " " + density_ + " -n 200 --seed 7 -q -o " + poses.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto r = predict(density_ + " " + poses.string() + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+
+  const auto doc = garrt::density::read_density(density_);
+  const auto in = garrt::io::read_pose_csv(poses);
+  const auto scored = garrt::io::read_pose_csv(out);
+  ASSERT_EQ(scored.size(), in.size());
+  const std::size_t k = doc.mixture.size();
+  // Extras: the sampler's `component`, then cluster, p0..p{K-1}, log_density.
+  ASSERT_EQ(scored.extra_names.size(), 1 + 1 + k + 1);
+  EXPECT_EQ(scored.extra_names[1], "cluster");
+  EXPECT_EQ(scored.extra_names.back(), "log_density");
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < scored.size(); ++i) {
+    const auto& e = scored.extra_values[i];
+    std::vector<double> p(k);
+    for (std::size_t j = 0; j < k; ++j) p[j] = std::stod(e[2 + j]);
+    double sum = 0.0;
+    for (double v : p) sum += v;
+    EXPECT_NEAR(sum, 1.0, 1e-12) << "row " << i;
+    EXPECT_EQ(std::stoul(e[1]), static_cast<std::size_t>(std::max_element(p.begin(), p.end()) - p.begin()));
+    const auto& pose = in.poses[i];
+    EXPECT_EQ(std::stod(e.back()), doc.mixture.log_pdf(pose.position, pose.orientation)) << "row " << i;
+    agree += e[0] == e[1];  // the component that drew the pose is (nearly always) the most probable one
+  }
+  EXPECT_GT(agree, scored.size() * 9 / 10);
+}
+
+TEST_F(GarrtPredict, BadInputExitsTwoNamingTheFile) {
+  const fs::path out = dir_ / "scored.csv";
+  const std::string bad = write("zeroq.csv", "x,y,z,qw,qx,qy,qz\n1,2,3,0,0,0,0\n");
+  auto r = predict(density_ + " " + bad + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("zeroq.csv:2: columns qw,qx,qy,qz: quaternion length 0"), std::string::npos) << r.err;
+  const std::string good = write("ok.csv", "x,y,z,qw,qx,qy,qz\n1,2,3,1,0,0,0\n");
+  r = predict((dir_ / "missing.json").string() + " " + good + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+  const std::string notdensity = write("d.json", "{\"format\": \"something\"}");
+  r = predict(notdensity + " " + good + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("d.json"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
