@@ -28,6 +28,12 @@ int main(int argc, char** argv) {
   return garrt::tools::run("garrt-predict", [&] {
     const auto doc = garrt::tools::read_input([&] { return garrt::density::read_density(density); });
     const auto table = garrt::tools::read_input([&] { return garrt::io::read_pose_csv(poses); });
+    for (const std::string& name : table.extra_names) {
+      const bool p_digits = name.size() > 1 && name[0] == 'p' &&
+                            name.find_first_not_of("0123456789", 1) == std::string::npos;
+      if (name == "cluster" || name == "log_density" || p_digits)
+        throw garrt::ParseError(poses + ": column '" + name + "': the output adds a column of this name; rename it");
+    }
     std::vector<std::size_t> rows(table.size());
     std::iota(rows.begin(), rows.end(), std::size_t{0});
     garrt::dpmm::write_assignments_csv(output, table, rows, doc.mixture, true);

@@ -13,11 +13,11 @@ garrt.NumericalError when a computation fails in floating point.
 """
 
 from . import _garrt
-from ._density import GraspDensity
+from ._density import ConvergenceWarning, GraspDensity
 from ._scene import PlanResult, Robot, Run, Scene
 from . import motion
 
 NumericalError = _garrt.NumericalError
 Mixture = _garrt.Mixture
 
-__all__ = ["GraspDensity", "Scene", "Robot", "PlanResult", "Run", "Mixture", "NumericalError", "motion"]
+__all__ = ["GraspDensity", "ConvergenceWarning", "Scene", "Robot", "PlanResult", "Run", "Mixture", "NumericalError", "motion"]

@@ -3,6 +3,7 @@
 import inspect
 import json
 import os
+import warnings
 
 import numpy as np
 
@@ -19,10 +20,15 @@ def _split(X, positions, quaternions, what):
         if X.ndim != 2 or X.shape[1] != 7:
             raise ValueError(f"{what}: X: expected an array of shape (n, 7) = x, y, z, qw, qx, qy, qz, "
                              f"got shape {X.shape}")
-        return X[:, :3], X[:, 3:]
+        return X, None  # read in place when C-contiguous
     if positions is None or quaternions is None:
         raise ValueError(f"{what}: give X (n, 7) or both positions (n, 3) and quaternions (n, 4)")
     return np.asarray(positions, dtype=float), np.asarray(quaternions, dtype=float)
+
+
+class ConvergenceWarning(UserWarning):
+    """A fit stopped at max_iterations (or ran a fixed count) with its chains still disagreeing:
+    diagnostics_["converged"] is False (garrt-fit exits 1 in this case under iterations="auto")."""
 
 
 class GraspDensity:
@@ -110,6 +116,11 @@ class GraspDensity:
             end_line(callback, self.progress)
         self._set_fitted(out["mixture"], json.loads(out["record"]))
         self.labels_ = out["labels"]
+        if not out["converged"]:
+            rhat = self.diagnostics_.get("rhat", {})
+            warnings.warn(f"GraspDensity.fit: not converged after {out['iterations']} iterations per chain "
+                          f"(split R-hat: {', '.join(f'{k} {v:.3f}' for k, v in rhat.items())}); raise "
+                          f"max_iterations or check diagnostics_", ConvergenceWarning, stacklevel=2)
         return self
 
     def fit_predict(self, X=None, y=None, **kwargs):

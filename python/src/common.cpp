@@ -27,25 +27,47 @@ py::ssize_t rows_of(const Doubles& a, py::ssize_t cols, const char* name) {
 
 }  // namespace
 
-std::vector<geometry::Pose> poses_from_arrays(const Doubles& positions, const Doubles& quaternions) {
-  const py::ssize_t n = rows_of(positions, 3, "positions");
-  if (rows_of(quaternions, 4, "quaternions") != n)
-    throw InvalidArgument(detail::concat("positions and quaternions: ", n, " and ", quaternions.shape(0),
-                                         " rows; they must have as many"));
+namespace {
+
+/// One pose from its 7 numbers; `i` names the row in messages.
+geometry::Pose make_pose(const double (&v)[7], py::ssize_t i) {
   static const char* const kColumns[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  for (int c = 0; c < 7; ++c)
+    if (!std::isfinite(v[c])) throw InvalidArgument(detail::concat("row ", i, ": column ", kColumns[c], ": not finite: ", v[c]));
+  geometry::Pose pose;
+  pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
+  pose.orientation = geometry::Quaternion(v[3], v[4], v[5], v[6]);
+  if (!io::normalise_orientation(pose.orientation))
+    throw InvalidArgument(detail::concat("row ", i, ": columns qw,qx,qy,qz: quaternion length ",
+                                         pose.orientation.norm(), " is not within 1e-3 of 1"));
+  return pose;
+}
+
+}  // namespace
+
+std::vector<geometry::Pose> poses_from_arrays(const Doubles& positions, const py::object& quaternions) {
+  std::vector<geometry::Pose> poses;
+  if (quaternions.is_none()) {
+    const py::ssize_t n = rows_of(positions, 7, "X");
+    auto x = positions.unchecked<2>();
+    poses.reserve(static_cast<std::size_t>(n));
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const double v[7] = {x(i, 0), x(i, 1), x(i, 2), x(i, 3), x(i, 4), x(i, 5), x(i, 6)};
+      poses.push_back(make_pose(v, i));
+    }
+    return poses;
+  }
+  const Doubles qa = quaternions.cast<Doubles>();
+  const py::ssize_t n = rows_of(positions, 3, "positions");
+  if (rows_of(qa, 4, "quaternions") != n)
+    throw InvalidArgument(detail::concat("positions and quaternions: ", n, " and ", qa.shape(0),
+                                         " rows; they must have as many"));
   auto p = positions.unchecked<2>();
-  auto q = quaternions.unchecked<2>();
-  std::vector<geometry::Pose> poses(static_cast<std::size_t>(n));
+  auto q = qa.unchecked<2>();
+  poses.reserve(static_cast<std::size_t>(n));
   for (py::ssize_t i = 0; i < n; ++i) {
     const double v[7] = {p(i, 0), p(i, 1), p(i, 2), q(i, 0), q(i, 1), q(i, 2), q(i, 3)};
-    for (int c = 0; c < 7; ++c)
-      if (!std::isfinite(v[c])) throw InvalidArgument(detail::concat("row ", i, ": column ", kColumns[c], ": not finite: ", v[c]));
-    auto& pose = poses[static_cast<std::size_t>(i)];
-    pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
-    pose.orientation = geometry::Quaternion(v[3], v[4], v[5], v[6]);
-    if (!io::normalise_orientation(pose.orientation))
-      throw InvalidArgument(detail::concat("row ", i, ": columns qw,qx,qy,qz: quaternion length ",
-                                           pose.orientation.norm(), " is not within 1e-3 of 1"));
+    poses.push_back(make_pose(v, i));
   }
   return poses;
 }

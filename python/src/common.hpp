@@ -19,10 +19,11 @@ namespace py = pybind11;
 /// A read-only C-contiguous float64 view (a copy only when the caller's array is not already one).
 using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-/// Poses from an (n, 3) position and an (n, 4) quaternion array [w, x, y, z]: every number finite,
-/// every quaternion within 1e-3 of unit length and normalised like the pose CSV reader.
+/// Poses from an (n, 7) array x, y, z, qw, qx, qy, qz (`quaternions` None), or from an (n, 3)
+/// position and an (n, 4) quaternion array [w, x, y, z]: every number finite, every quaternion
+/// within 1e-3 of unit length and normalised like the pose CSV reader.
 /// @throws InvalidArgument naming the argument, the row and the column.
-std::vector<geometry::Pose> poses_from_arrays(const Doubles& positions, const Doubles& quaternions);
+std::vector<geometry::Pose> poses_from_arrays(const Doubles& positions, const py::object& quaternions);
 
 /// An (n, 7) array x, y, z, qw, qx, qy, qz of poses.
 py::array_t<double> poses_to_array(const std::vector<geometry::Pose>& poses);

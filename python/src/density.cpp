@@ -73,7 +73,7 @@ Mixture make_mixture(const Doubles& w, const Doubles& mu, const Doubles& cov, co
   return Mixture(std::move(comps), density::orientation_model_from_string(model), units, frame);
 }
 
-py::array_t<double> log_pdf(const Mixture& m, const Doubles& p, const Doubles& q) {
+py::array_t<double> log_pdf(const Mixture& m, const Doubles& p, const py::object& q) {
   const auto poses = poses_from_arrays(p, q);
   py::array_t<double> out(static_cast<py::ssize_t>(poses.size()));
   auto o = out.mutable_unchecked<1>();
@@ -85,7 +85,7 @@ py::array_t<double> log_pdf(const Mixture& m, const Doubles& p, const Doubles& q
   return out;
 }
 
-py::array_t<double> membership(const Mixture& m, const Doubles& p, const Doubles& q) {
+py::array_t<double> membership(const Mixture& m, const Doubles& p, const py::object& q) {
   const auto poses = poses_from_arrays(p, q);
   py::array_t<double> out({static_cast<py::ssize_t>(poses.size()), static_cast<py::ssize_t>(m.size())});
   auto o = out.mutable_unchecked<2>();
@@ -150,8 +150,8 @@ void bind_density(py::module_& m) {
                              [](const Mixture& x) { return std::string(density::to_string(x.orientation_model())); })
       .def_property_readonly("units", &Mixture::units)
       .def_property_readonly("frame", &Mixture::frame)
-      .def("log_pdf", &log_pdf, py::arg("positions"), py::arg("quaternions"))
-      .def("membership", &membership, py::arg("positions"), py::arg("quaternions"))
+      .def("log_pdf", &log_pdf, py::arg("positions"), py::arg("quaternions") = py::none())
+      .def("membership", &membership, py::arg("positions"), py::arg("quaternions") = py::none())
       .def("sample", &sample, py::arg("n"), py::arg("seed"), py::arg("truncate"), py::arg("sigma"),
            py::arg("orientation_mass"), py::arg("threads"))
       .def(

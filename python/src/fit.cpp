@@ -71,7 +71,7 @@ py::dict progress_dict(const dpmm::Progress& p) {
   return d;
 }
 
-py::dict fit(const Doubles& positions, const Doubles& quaternions, py::dict kwargs, const std::string& units,
+py::dict fit(const Doubles& positions, const py::object& quaternions, py::dict kwargs, const std::string& units,
              py::object progress) {
   const auto poses = poses_from_arrays(positions, quaternions);
   const dpmm::FitOptions o = fit_options(std::move(kwargs));

@@ -63,10 +63,9 @@ Eigen::Isometry3d isometry(const Doubles& a, const char* name) {
     return t;
   }
   if (a.ndim() == 1 && a.shape(0) == 7) {
-    Doubles p(std::vector<py::ssize_t>{1, 3}), q(std::vector<py::ssize_t>{1, 4});
-    for (int c = 0; c < 3; ++c) p.mutable_at(0, c) = a.at(c);
-    for (int c = 0; c < 4; ++c) q.mutable_at(0, c) = a.at(3 + c);
-    return poses_from_arrays(p, q)[0].to_isometry();
+    Doubles x(std::vector<py::ssize_t>{1, 7});
+    for (int c = 0; c < 7; ++c) x.mutable_at(0, c) = a.at(c);
+    return poses_from_arrays(x, py::none())[0].to_isometry();
   }
   throw InvalidArgument(std::string(name) + ": expected a 4 x 4 matrix or a 7-vector x, y, z, qw, qx, qy, qz");
 }

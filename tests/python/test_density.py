@@ -183,3 +183,10 @@ def test_ctrl_c_interrupts_a_fit(tmp_path):
     assert p.returncode == 3, err
     assert "interrupted" in out
     assert time.time() - t0 < 30  # one block of iterations at most
+
+
+def test_a_fit_that_does_not_converge_warns(validation_poses):
+    _, X, _ = validation_poses
+    with pytest.warns(garrt.ConvergenceWarning, match="not converged after 8 iterations"):
+        d = garrt.GraspDensity(iterations=8, initial_clusters=40, progress=False).fit(X)
+    assert d.diagnostics_["converged"] is False

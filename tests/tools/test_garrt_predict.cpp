@@ -70,6 +70,10 @@ TEST_F(GarrtPredict, BadInputExitsTwoNamingTheFile) {
   r = predict(notdensity + " " + good + " -o " + out.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("d.json"), std::string::npos) << r.err;
+  const std::string scored = write("scored_before.csv", "x,y,z,qw,qx,qy,qz,p1\n1,2,3,1,0,0,0,0.5\n");
+  r = predict(density_ + " " + scored + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("scored_before.csv: column 'p1'"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
 
