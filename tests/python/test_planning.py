@@ -85,3 +85,39 @@ def test_plan_bad_input(env1, mug_density, data_dir):
     doc["frame"] = "world"
     with pytest.raises(ValueError, match="frame"):
         env1.plan(garrt.GraspDensity.from_json(json.dumps(doc)), runs=1)
+
+
+def test_ctrl_c_interrupts_a_plan_batch(tmp_path, data_dir):
+    import signal
+    import subprocess
+    import sys
+    import textwrap
+    import time
+    script = tmp_path / "long_plan.py"
+    script.write_text(textwrap.dedent("""
+        import sys, time, garrt
+        scene = garrt.Scene.load(sys.argv[1])
+        print("planning", flush=True)
+        t = time.time()
+        try:
+            scene.plan(runs=100000, threads=1, progress=False)
+        except KeyboardInterrupt:
+            print("interrupted after %.1f s" % (time.time() - t), flush=True)
+            sys.exit(3)
+    """))
+    p = subprocess.Popen([sys.executable, str(script), str(data_dir / "scenes" / "env4.yaml")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "planning"
+    time.sleep(1.5)
+    t0 = time.time()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 3, err
+    assert "interrupted" in out
+    assert time.time() - t0 < 20  # the runs in progress finish (each is bounded by time_limit, 10 s)
+
+
+def test_progress_of_a_plan_batch(env1):
+    seen = []
+    env1.plan(runs=3, threads=1, progress=lambda done, total: seen.append((done, total)))
+    assert seen == [(1, 3), (2, 3), (3, 3)]
