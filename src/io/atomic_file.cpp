@@ -1,5 +1,8 @@
 #include "garrt/io/atomic_file.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -7,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <mutex>
 #include <random>
 #include <system_error>
 #include <utility>
@@ -55,31 +59,130 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& target) {
   return temp;
 }
 
+// ---- the temporaries the signal handlers remove ----
+// A fixed table (no allocation, no locks: the handler may interrupt any code). A slot's state is
+// 0 free, 1 being filled, 2 holding the path of a live temporary.
+
+constexpr int kSignalSlots = 256;
+constexpr std::size_t kSlotPathSize = 4096;
+
+struct SignalSlot {
+  std::atomic<int> state{0};
+  char path[kSlotPathSize];
+};
+SignalSlot g_slots[kSignalSlots];
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
+
+extern "C" void remove_temporaries_and_reraise(int sig) {
+  for (auto& slot : g_slots)
+    if (slot.state.load() == 2) ::unlink(slot.path);  // async-signal-safe
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);  // delivered with the default action when the handler returns
+}
+
+/// Installs the handler for SIGINT, SIGTERM and SIGHUP where their disposition is the default.
+void install_signal_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction old {};
+      if (::sigaction(sig, nullptr, &old) != 0 || (old.sa_flags & SA_SIGINFO) || old.sa_handler != SIG_DFL) continue;
+      struct sigaction sa {};
+      sa.sa_handler = remove_temporaries_and_reraise;
+      sigemptyset(&sa.sa_mask);
+      ::sigaction(sig, &sa, nullptr);
+    }
+  });
+}
+
+/// Lists a temporary for the signal handlers; returns its slot, or −1 when none is free (the
+/// temporary is then removed only by the destructor).
+int register_temporary(const std::filesystem::path& path) {
+  install_signal_handlers();
+  const std::string& text = path.native();
+  if (text.size() >= kSlotPathSize) return -1;
+  for (int i = 0; i < kSignalSlots; ++i) {
+    int expected = 0;
+    if (g_slots[i].state.compare_exchange_strong(expected, 1)) {
+      std::memcpy(g_slots[i].path, text.c_str(), text.size() + 1);
+      g_slots[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void unregister_temporary(int& slot) {
+  if (slot >= 0) g_slots[slot].state.store(0);
+  slot = -1;
+}
+
+/// The file a path names once its symbolic links are followed (a dangling link gives the path it
+/// points to, which commit() then creates).
+std::filesystem::path follow_links(const std::filesystem::path& target) {
+  std::filesystem::path p = target;
+  for (int depth = 0; depth < 40; ++depth) {
+    std::error_code ec;
+    if (!std::filesystem::is_symlink(std::filesystem::symlink_status(p, ec))) return p;
+    const std::filesystem::path next = std::filesystem::read_symlink(p, ec);
+    if (ec) return p;
+    p = next.is_absolute() ? next : p.parent_path() / next;
+  }
+  throw IoError(garrt::detail::concat(target.string(), ": cannot write: ", errno_message(ELOOP)));
+}
+
 }  // namespace
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   check_arg(!target_.empty(), "garrt::io::AtomicFile", "empty target path");
+  file_ = follow_links(target_);
+  std::error_code ec;
+  const auto st = std::filesystem::status(file_, ec);
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) &&
+      !std::filesystem::is_directory(st)) {
+    open_direct();
+  } else {
+    open_temporary(file_);
+  }
+}
+
+void AtomicFile::open_temporary(const std::filesystem::path& file) {
   // A name collision needs two identical 64-bit tokens; retry a few times anyway rather than
   // truncate someone else's temporary.
   for (int attempt = 0; attempt < 8; ++attempt) {
-    temporary_ = temporary_path_for(target_);
+    temporary_ = temporary_path_for(file);
     std::error_code ec;
     if (!std::filesystem::exists(temporary_, ec)) break;
   }
+  signal_slot_ = register_temporary(temporary_);
   errno = 0;
   stream_.open(temporary_, std::ios::out | std::ios::binary | std::ios::trunc);
   if (!stream_.is_open()) {
     const int error = errno;
+    unregister_temporary(signal_slot_);
     throw IoError(garrt::detail::concat(target_.string(), ": cannot create temporary file '", temporary_.string(),
                                         "': ", errno_message(error)));
+  }
+}
+
+void AtomicFile::open_direct() {
+  direct_ = true;
+  temporary_ = target_;
+  errno = 0;
+  stream_.open(target_, std::ios::out | std::ios::binary);
+  if (!stream_.is_open()) {
+    const int error = errno;
+    throw IoError(garrt::detail::concat(target_.string(), ": cannot open for writing: ", errno_message(error)));
   }
 }
 
 AtomicFile::~AtomicFile() {
   if (committed_) return;
   if (stream_.is_open()) stream_.close();
+  if (direct_) return;
   std::error_code ec;
   std::filesystem::remove(temporary_, ec);
+  unregister_temporary(signal_slot_);
 }
 
 void AtomicFile::commit() {
@@ -90,16 +193,22 @@ void AtomicFile::commit() {
   errno = 0;
   stream_.close();
   if (stream_.fail()) fail("write failed on close", errno);
-  std::error_code ec;
-  std::filesystem::rename(temporary_, target_, ec);
-  if (ec) fail(garrt::detail::concat("cannot rename '", temporary_.string(), "' onto it"), ec.value());
+  if (!direct_) {
+    std::error_code ec;
+    std::filesystem::rename(temporary_, file_, ec);
+    if (ec) fail(garrt::detail::concat("cannot rename '", temporary_.string(), "' onto it"), ec.value());
+    unregister_temporary(signal_slot_);  // after the rename: a signal before it still removes the temporary
+  }
   committed_ = true;
 }
 
 void AtomicFile::fail(const std::string& what, int error) {
   if (stream_.is_open()) stream_.close();
-  std::error_code ec;
-  std::filesystem::remove(temporary_, ec);
+  if (!direct_) {
+    std::error_code ec;
+    std::filesystem::remove(temporary_, ec);
+    unregister_temporary(signal_slot_);
+  }
   throw IoError(garrt::detail::concat(target_.string(), ": ", what, ": ", errno_message(error)));
 }
 

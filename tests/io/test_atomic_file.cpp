@@ -2,6 +2,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <thread>
 
 #include <cerrno>
 #include <cstring>
@@ -225,6 +231,97 @@ TEST_F(AtomicFileTest, ReadDirectoryIsAnError) {
     FAIL() << "expected IoError";
   } catch (const garrt::IoError& e) {
     EXPECT_EQ(std::string(e.what()), dir_.string() + ": cannot open: " + std::strerror(EISDIR));
+  }
+}
+
+}  // namespace
+
+// ---- symbolic links, non-regular files, signals (issue 15) ----
+
+namespace {
+
+TEST_F(AtomicFileTest, SymlinkIsFollowedAndStaysALink) {
+  const fs::path real = dir_ / "real.txt", link = dir_ / "link.txt";
+  put(real, "old");
+  fs::create_symlink("real.txt", link);  // relative, as `ln -s` makes them
+  garrt::io::write_file_atomically(link, "new");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_EQ(slurp(real), "new");
+  // A link to a link into another directory, and a dangling one: the file they name is written.
+  fs::create_directory(dir_ / "sub");
+  fs::create_symlink(dir_ / "sub" / "made.txt", dir_ / "dangling");
+  fs::create_symlink("dangling", dir_ / "chain");
+  garrt::io::write_file_atomically(dir_ / "chain", "made");
+  EXPECT_EQ(slurp(dir_ / "sub" / "made.txt"), "made");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "chain")));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "dangling")));
+}
+
+TEST_F(AtomicFileTest, SymlinkLoopIsAnError) {
+  fs::create_symlink("b", dir_ / "a");
+  fs::create_symlink("a", dir_ / "b");
+  try {
+    garrt::io::write_file_atomically(dir_ / "a", "x");
+    FAIL() << "expected IoError";
+  } catch (const garrt::IoError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("symbolic links"));
+  }
+}
+
+TEST_F(AtomicFileTest, FifoIsWrittenThroughNotReplaced) {
+  const fs::path fifo = dir_ / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  std::string received;
+  std::thread reader([&] { received = slurp(fifo); });
+  {
+    AtomicFile file(fifo);  // opening blocks until the reader has opened its end
+    EXPECT_TRUE(file.direct());
+    file.stream() << "through the pipe";
+    file.commit();
+  }
+  reader.join();
+  EXPECT_EQ(received, "through the pipe");
+  EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
+  EXPECT_EQ(entries(), std::vector<std::string>{"pipe"});
+}
+
+TEST_F(AtomicFileTest, NullDeviceStaysADevice) {
+  const fs::path null_device = "/dev/null";
+  ASSERT_EQ(fs::status(null_device).type(), fs::file_type::character);
+  {
+    AtomicFile file(null_device);
+    EXPECT_TRUE(file.direct());
+    file.stream() << "discarded";
+    file.commit();
+  }
+  garrt::io::write_file_atomically(null_device, "again");
+  EXPECT_EQ(fs::status(null_device).type(), fs::file_type::character);
+  EXPECT_FALSE(fs::exists("/dev/null.tmp-0000000000000000"));
+}
+
+/// Forks a child that opens an AtomicFile in `dir`, writes, and receives `sig` before committing;
+/// returns the child's wait status.
+int child_killed_while_writing(const fs::path& dir, int sig) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    AtomicFile file(dir / "out.csv");
+    file.stream() << std::string(1 << 20, 'x');
+    file.stream().flush();
+    ::raise(sig);
+    ::_exit(0);  // not reached: the default action ends the process
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+TEST_F(AtomicFileTest, SignalsRemoveTemporariesAndStillEndTheProcess) {
+  for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
+    put(dir_ / "out.csv", "old");
+    const int status = child_killed_while_writing(dir_, sig);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "signal " << sig << ", status " << status;
+    EXPECT_EQ(entries(), std::vector<std::string>{"out.csv"}) << "signal " << sig;
+    EXPECT_EQ(slurp(dir_ / "out.csv"), "old");
   }
 }
 

@@ -1,6 +1,13 @@
 // garrt-sample end to end: the binary is run as a user would run it.
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
 
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +27,7 @@ namespace {
 
 class GarrtSample : public garrt::testing::ToolTest {
  protected:
+  void put_old(const fs::path& p) const { std::ofstream(p, std::ios::binary) << "OLD\n"; }
   garrt::testing::CommandResult run(const std::string& args) const { return run_tool(GARRT_SAMPLE_EXE, args); }
   static std::string spec(const std::string& name) { return std::string(GARRT_DATA_DIR) + "/synthetic/" + name + ".json"; }
 
@@ -140,3 +148,46 @@ TEST_F(GarrtSample, ReproducesEverySyntheticSpec) {
 }
 
 }  // namespace
+
+namespace {
+
+/// Starts garrt-sample writing `n` poses to `out`; kills it with `sig` after `delay`; returns the wait status.
+int sample_and_kill(const std::string& spec, const fs::path& out, long n, int sig, std::chrono::milliseconds delay) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string count = std::to_string(n);
+    ::execl(GARRT_SAMPLE_EXE, GARRT_SAMPLE_EXE, spec.c_str(), "-n", count.c_str(), "-q", "-o", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  ::kill(pid, sig);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+}  // namespace
+
+TEST_F(GarrtSample, KilledWhileWritingLeavesTheOldFileOrTheNewOneAndNoTemporaryAfterSigterm) {
+  const fs::path out = dir_ / "out.csv";
+  const long n = 1000000;
+  int interrupted = 0;
+  for (int k = 0; k < 8; ++k) {
+    put_old(out);
+    const int sig = k % 2 == 0 ? SIGTERM : SIGKILL;
+    const int status = sample_and_kill(spec("validation"), out, n, sig, std::chrono::milliseconds(40 + 110 * k));
+    const std::string text = slurp(out);
+    const bool old = text == "OLD\n";
+    const bool complete = !old && std::count(text.begin(), text.end(), '\n') == n + 1 && text.back() == '\n';
+    EXPECT_TRUE(old || complete) << "kill " << k << ": neither the old file nor a complete new one";
+    interrupted += WIFSIGNALED(status);
+    if (sig == SIGTERM) {
+      for (const auto& e : fs::directory_iterator(dir_))
+        EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left after SIGTERM: " << e.path();
+    }
+    for (const auto& e : fs::directory_iterator(dir_))  // SIGKILL cannot be caught: clear its temporary
+      if (e.path().filename().string().find(".tmp-") != std::string::npos) fs::remove(e.path());
+  }
+  EXPECT_GT(interrupted, 0) << "every run finished before its signal: the test proved nothing";
+}

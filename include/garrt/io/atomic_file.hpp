@@ -7,6 +7,16 @@
 /// interrupted run leaves either the old file or the complete new one, never a half-written file.
 /// The rename is atomic on POSIX file systems. Durability against power loss (fsync) is not
 /// attempted.
+///
+/// - A symbolic link is followed: the file it names is replaced (the temporary goes beside that
+///   file), and the link stays a link.
+/// - A target that exists and is not a regular file or a directory — a character device such as
+///   the null device or a terminal, a FIFO, a socket — is written straight through: it has no
+///   previous contents to keep, and replacing it would destroy it.
+/// - SIGINT, SIGTERM and SIGHUP remove every temporary file still open in the process, then end it
+///   as the signal would have (the handlers are installed by the first AtomicFile, for the signals
+///   whose disposition is still the default: a program's own handler, Python's for SIGINT say, is
+///   left alone, and its exception unwinding removes the temporaries instead).
 
 #include <filesystem>
 #include <fstream>
@@ -20,10 +30,11 @@ namespace garrt::io {
 
 /// Output file that appears under its name only when complete.
 ///
-/// Writes go to "<target>.tmp-<random>" in the target's directory; commit() flushes, checks the
-/// stream, closes it and renames the temporary onto the target (replacing an existing file).
-/// If commit() is not called (an exception, an early return) the destructor removes the temporary
-/// and an existing target is left untouched.
+/// Writes go to "<file>.tmp-<random>" in the directory of the file the target names (the target, or
+/// what its symbolic links lead to); commit() flushes, checks the stream, closes it and renames the
+/// temporary onto that file (replacing an existing one). If commit() is not called (an exception,
+/// an early return) the destructor removes the temporary and an existing file is left untouched.
+/// A target that is not a regular file (see the file comment) is opened and written directly.
 class AtomicFile {
  public:
   /// Creates the temporary file beside `target`.
@@ -51,16 +62,25 @@ class AtomicFile {
   /// The file that commit() creates or replaces.
   const std::filesystem::path& target() const { return target_; }
 
-  /// The temporary file currently being written ("<target>.tmp-<random>").
+  /// The temporary file currently being written ("<file>.tmp-<random>"); the target itself when
+  /// it is written straight through.
   const std::filesystem::path& temporary() const { return temporary_; }
+
+  /// True when the target is not a regular file and is written directly (no temporary, no rename).
+  bool direct() const { return direct_; }
 
  private:
   [[noreturn]] void fail(const std::string& what, int error);
+  void open_temporary(const std::filesystem::path& file);
+  void open_direct();
 
   std::filesystem::path target_;
+  std::filesystem::path file_;       ///< the regular file that commit() replaces (target_, links followed)
   std::filesystem::path temporary_;
   std::ofstream stream_;
   bool committed_ = false;
+  bool direct_ = false;
+  int signal_slot_ = -1;  ///< the temporary's entry in the signal handlers' list, or −1
 };
 
 /// Writes `contents` (bytes, unchanged) to `target` through an AtomicFile.
