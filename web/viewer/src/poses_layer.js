@@ -1,0 +1,25 @@
+// Poses from a CSV (e.g. stroke final wrist poses) coloured by a chosen column: one colour per
+// category, or the ramp over the column's range for numbers.
+import { categoryColour, cssOf, rampColour, rampCss } from './colours.js';
+import { glyphLines } from './glyphs.js';
+
+export function posesLayer(poses) {
+  const order = poses.values.map((_, i) => i);
+  let colours;
+  let legend;
+  if (poses.kind === 'category') {
+    colours = poses.values.map((v) => categoryColour(v));
+    legend = poses.labels.map((l, i) => ({ colour: cssOf(categoryColour(i)), text: `${poses.column} ${l}` }));
+  } else {
+    const lo = Math.min(...poses.values);
+    const hi = Math.max(...poses.values);
+    colours = poses.values.map((v) => rampColour(hi > lo ? (v - lo) / (hi - lo) : 1));
+    legend = [{ ramp: rampCss(), text: `${poses.column} ${lo.toPrecision(3)} … ${hi.toPrecision(3)}` }];
+  }
+  return {
+    name: 'poses',
+    label: `poses (${order.length}) by ${poses.column}`,
+    object: glyphLines(poses, order, colours, 1.2),
+    legend,
+  };
+}
