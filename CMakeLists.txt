@@ -12,6 +12,14 @@ option(GARRT_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${GA
 option(GARRT_BUILD_TOOLS "Build the command-line tools" ON)
 option(GARRT_BUILD_ROBOT "Build garrt::shape, robot, grasp, scene (need FCL, urdfdom, yaml-cpp, nanoflann)" ON)
 option(GARRT_BUILD_PLANNING "Build garrt::planning (needs OMPL besides GARRT_BUILD_ROBOT)" ON)
+# The 3-D HTML viewer (garrt-view, garrt-scene --html) bundles its JavaScript with node and npm.
+find_program(GARRT_NODE node)
+find_program(GARRT_NPM npm)
+set(GARRT_VIEW_DEFAULT OFF)
+if(GARRT_NODE AND GARRT_NPM)
+  set(GARRT_VIEW_DEFAULT ON)
+endif()
+option(GARRT_BUILD_VIEW "Build garrt-view and garrt-scene --html (need node and npm; with GARRT_BUILD_ROBOT)" ${GARRT_VIEW_DEFAULT})
 option(GARRT_WERROR "Treat warnings as errors" OFF)
 option(GARRT_NATIVE "Compile with -march=native" OFF)
 set(GARRT_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
@@ -65,6 +73,15 @@ if(GARRT_BUILD_PLANNING)
   find_package(ompl REQUIRED)   # lowercase; gives OMPL_INCLUDE_DIRS / OMPL_LIBRARIES only
 endif()
 add_subdirectory(src)
+if(GARRT_BUILD_VIEW AND NOT (GARRT_NODE AND GARRT_NPM AND GARRT_BUILD_ROBOT))
+  message(STATUS "garrt-view: node, npm or GARRT_BUILD_ROBOT missing: the 3-D viewer (garrt-view, garrt-scene --html) and its browser tests are not built")
+  set(GARRT_BUILD_VIEW OFF)
+elseif(NOT GARRT_BUILD_VIEW)
+  message(STATUS "garrt-view: GARRT_BUILD_VIEW is off (node and npm not found?): the 3-D viewer and its browser tests are not built")
+endif()
+if(GARRT_BUILD_VIEW AND GARRT_BUILD_TOOLS)
+  add_subdirectory(web/viewer ${CMAKE_BINARY_DIR}/web/viewer)
+endif()
 
 # garrt::core — the umbrella of the modules that need no compiled third-party library:
 # stats, geometry, io, density, dpmm, motion (Eigen, Boost headers, nlohmann-json only).

@@ -18,6 +18,10 @@
 #include "garrt/scene/render.hpp"
 #include "garrt/scene/scene.hpp"
 #include "tool_common.hpp"
+#ifdef GARRT_HAVE_VIEW
+#include "garrt/view/view_data.hpp"
+#include "view_page.hpp"
+#endif
 
 namespace {
 
@@ -27,6 +31,7 @@ struct Options {
   std::string svg;
   std::string obj;
   std::string results;
+  std::string html;
   int run = -1;
   double scale = 260.0;
   bool allow_collision = false;
@@ -108,6 +113,26 @@ std::vector<Eigen::Vector3d> tip_trace(const garrt::scene::Scene& scene, const s
   return out;
 }
 
+/// The 3-D page (garrt-view's viewer): the scene at q and, with --path, every run of the results file.
+void write_html_page(const Options& opt, const garrt::scene::Scene& scene, const Eigen::VectorXd& q,
+                     const std::vector<std::string>& highlight) {
+#ifdef GARRT_HAVE_VIEW
+  nlohmann::json data = {{"format", "garrt-view"}, {"version", 1}, {"units", "m"}, {"frame", "world"},
+                         {"title", scene.name + " (" + scene.source.filename().string() + ")"},
+                         {"subtitle", "joints (deg) " + degrees_text(scene.robot, q) +
+                                          (highlight.empty() ? std::string() : "  -  IN COLLISION")}};
+  data["scene"] = garrt::view::scene_json(scene, q, highlight);
+  if (!opt.results.empty()) {
+    const auto results = garrt::tools::read_input([&] { return garrt::view::read_json(opt.results); });
+    data["runs"] = garrt::view::runs_json(results, opt.results, scene);
+  }
+  garrt::tools::write_view_page(opt.html, data);
+#else
+  (void)opt, (void)scene, (void)q, (void)highlight;
+  throw garrt::InvalidArgument("--html: this garrt-scene was built without the 3-D viewer (GARRT_BUILD_VIEW off: node/npm missing)");
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -119,6 +144,7 @@ int main(int argc, char** argv) {
                  "scene's start");
   app.add_option("-o,--output", opt.svg, "SVG file to write");
   app.add_option("--obj", opt.obj, "OBJ file to write (world frame, metres)");
+  app.add_option("--html", opt.html, "3-D HTML page to write (docs/viewer.md; with --path: every run, animated)");
   app.add_option("--path", opt.results,
                  "garrt-plan results JSON: draw the robot at the end of a run's path and the TCP's trace along it");
   app.add_option("--run", opt.run, "which run of --path to draw (0-based; default: the first successful one)")
@@ -132,6 +158,7 @@ int main(int argc, char** argv) {
       "  garrt-scene data/scenes/env3.yaml -o env3.svg\n"
       "  garrt-scene data/scenes/env1.yaml --joints 0,30,10,0,-60,0 -o pose.svg --obj pose.obj\n"
       "  garrt-scene data/scenes/env4.yaml --path results.json --run 3 -o plan.svg\n"
+      "  garrt-scene data/scenes/env4.yaml --path results.json --html plan.html\n"
       "Prints the configuration's collision status and clearance. Exit status: 0 success, 2 bad usage or\n"
       "bad input (an invalid scene, a start in collision, joint values outside the limits), 1 failure\n"
       "(e.g. the output cannot be written).");
@@ -170,6 +197,7 @@ int main(int argc, char** argv) {
       garrt::scene::write_svg(out.stream(), items, so);
       out.commit();
     }
+    if (!opt.html.empty()) write_html_page(opt, scene, q, highlight);
     if (!opt.obj.empty()) {
       garrt::io::AtomicFile out(opt.obj);
       garrt::scene::write_obj(out.stream(), items);

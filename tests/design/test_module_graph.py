@@ -24,6 +24,7 @@ MAY_USE = {
     "grasp": {"base", "stats", "geometry", "io", "density", "shape", "robot"},
     "scene": {"base", "stats", "geometry", "io", "density", "shape", "robot", "grasp"},
     "planning": {"base", "stats", "geometry", "io", "density", "shape", "robot", "grasp", "scene"},
+    "view": {"base", "stats", "geometry", "io", "density", "shape", "robot", "grasp", "scene"},
 }
 BASE_HEADERS = {"error.hpp", "constants.hpp"}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"garrt/([^"]+)"')

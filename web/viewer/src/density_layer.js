@@ -31,8 +31,8 @@ export function densityLayers(density) {
   const glyphs = glyphLines(samples, order, samples.component.map((j) => categoryColour(j)));
   const ellipsoids = new Group();
   comps.forEach((c, j) => {
-    ellipsoids.add(ellipsoid(c, 2, categoryColour(j), 0.12));
-    ellipsoids.add(ellipsoid(c, 1, categoryColour(j), 0.3));
+    ellipsoids.add(ellipsoid(c, 2, categoryColour(j), 0.2));
+    ellipsoids.add(ellipsoid(c, 1, categoryColour(j), 0.45));
   });
   const means = frameLines(comps.map((c) => matrixOf7([...c.position, ...c.orientation])), 0.04);
   const legend = comps.map((c, j) => ({

@@ -10,6 +10,8 @@ import { addLayerToggles, addLegend, addRunControls, addThreshold, buildPanel, s
 import { Viewer } from './viewer.js';
 
 const PLAY_SECONDS = 4;
+// The layers around the object, which "Zoom to object" frames.
+const OBJECT_LAYERS = ['samples', 'ellipsoids', 'graspmap', 'poses'];
 
 function readData() {
   const node = document.getElementById('garrt-data');
@@ -80,7 +82,7 @@ function start() {
   const container = document.createElement('div');
   container.id = 'garrt-view';
   document.body.appendChild(container);
-  const { panel, reset } = buildPanel(data);
+  const { panel, reset, focus } = buildPanel(data);
   const updateScale = scaleBar();
   const api = { ready: false, firstFrameMs: null, layers: [] };
   window.garrtView = api;
@@ -97,6 +99,9 @@ function start() {
   if (state.graspmap) addThreshold(panel, (t) => { const n = state.graspmap.setThreshold(t); viewer.requestRender(); return `grade ≥ ${t.toFixed(2)}: ${n} grasps`; });
   addLegend(panel, layers.flatMap((l) => l.legend || []));
   reset.addEventListener('click', () => viewer.resetView());
+  const near = layers.filter((l) => OBJECT_LAYERS.includes(l.name)).map((l) => l.object);
+  if (state.scene && state.scene.object) near.push(state.scene.object);
+  focus.addEventListener('click', () => viewer.focus(near.length ? near : layers.map((l) => l.object)));
   viewer.resize();
   viewer.fit(layers.map((l) => l.object));
 }

@@ -1,6 +1,8 @@
 // Planned runs: the robot animated along the selected run (link poses exported at every couple of
 // degrees of joint motion, interpolated between), its TCP trace and its goal grasp.
-import { BufferAttribute, BufferGeometry, Color, Group, Line, LineBasicMaterial, Quaternion } from 'three';
+import {
+  Color, CurvePath, Group, LineCurve3, Mesh, MeshLambertMaterial, Quaternion, SphereGeometry, TubeGeometry, Vector3,
+} from 'three';
 import { glyphLines } from './glyphs.js';
 
 const TRACE = new Color('#d95f02');
@@ -31,15 +33,32 @@ export function posesAt(run, t) {
   return out;
 }
 
-function traceLine(run) {
-  const g = new BufferGeometry();
-  g.setAttribute('position', new BufferAttribute(new Float32Array(run.tcp), 3));
-  return new Line(g, new LineBasicMaterial({ color: TRACE }));
+const TRACE_RADIUS = 0.003;  // m
+
+// The TCP trace as a thin tube along the exported TCP positions.
+function traceTube(run) {
+  const path = new CurvePath();
+  const p = run.tcp;
+  for (let i = 3; i + 2 < p.length; i += 3) {
+    const a = new Vector3(p[i - 3], p[i - 2], p[i - 1]);
+    const b = new Vector3(p[i], p[i + 1], p[i + 2]);
+    if (a.distanceTo(b) > 1e-6) path.add(new LineCurve3(a, b));
+  }
+  if (!path.curves.length) return new Group();
+  const g = new TubeGeometry(path, Math.max(8, 2 * path.curves.length), TRACE_RADIUS, 6, false);
+  return new Mesh(g, new MeshLambertMaterial({ color: TRACE }));
 }
 
 function goalGlyph(run) {
   const set = { positions: run.goal.slice(0, 3), orientations: run.goal.slice(3, 7) };
   return glyphLines(set, [0], [GOAL], 2.0);
+}
+
+// A sphere at the goal TCP position, visible while the gripper is elsewhere.
+function goalMarker(run) {
+  const m = new Mesh(new SphereGeometry(0.008, 16, 12), new MeshLambertMaterial({ color: GOAL }));
+  m.position.set(run.goal[0], run.goal[1], run.goal[2]);
+  return m;
 }
 
 export function runDescription(run) {
@@ -62,8 +81,8 @@ export class RunsLayer {
     this.trace.clear();
     this.goal.clear();
     const run = this.runs[i];
-    if (run.tcp.length >= 6) this.trace.add(traceLine(run));
-    if (run.goal) this.goal.add(goalGlyph(run));
+    if (run.tcp.length >= 6) this.trace.add(traceTube(run));
+    if (run.goal) this.goal.add(goalGlyph(run), goalMarker(run));
   }
 
   current() {

@@ -30,6 +30,7 @@ export class SceneLayer {
         this.robot.add(mesh);
       } else {
         this.world.add(mesh);
+        if (body.part === 'object') this.object = mesh;
       }
     }
     this.setRobotPose(scene.robot_pose);

@@ -11,7 +11,7 @@ html, body { margin: 0; height: 100%; font: 13px/1.35 system-ui, sans-serif; col
 #garrt-panel input[type=range], #garrt-panel select { width: 100%; }
 .swatch { display: inline-block; width: 11px; height: 11px; margin-right: 5px; vertical-align: -1px; border: 1px solid #0003; }
 .ramp { display: inline-block; width: 60px; height: 11px; margin-right: 5px; vertical-align: -1px; }
-#scale-bar { position: fixed; left: 12px; bottom: 12px; background: rgba(255,255,255,0.85); padding: 3px 6px; border-radius: 4px; }
+#scale-bar { position: fixed; right: 12px; bottom: 12px; background: rgba(255,255,255,0.85); padding: 3px 6px; border-radius: 4px; }
 #scale-bar .bar { height: 6px; border: 2px solid #222; border-top: none; margin-bottom: 2px; }
 `;
 

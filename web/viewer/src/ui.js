@@ -21,9 +21,10 @@ export function buildPanel(data) {
   panel.appendChild(el('h1', {}, data.title));
   if (data.subtitle) panel.appendChild(el('div', { class: 'sub' }, data.subtitle));
   const reset = el('button', { id: 'reset-view' }, 'Reset view');
-  panel.appendChild(reset);
+  const focus = el('button', { id: 'focus-object' }, 'Zoom to object');
+  panel.append(reset, ' ', focus);
   document.body.appendChild(panel);
-  return { panel, reset };
+  return { panel, reset, focus };
 }
 
 export function addLayerToggles(panel, layers, onToggle) {

@@ -40,27 +40,41 @@ export class Viewer {
     this.scene.add(object);
   }
 
-  // Looks at the bounding box of `objects` from the front right, above.
-  fit(objects) {
+  // The view of the bounding box of `objects` from the front right, above.
+  static framing(objects, fov) {
     const box = new Box3();
     for (const o of objects) box.expandByObject(o);
     if (box.isEmpty()) box.set(new Vector3(-0.5, -0.5, 0), new Vector3(0.5, 0.5, 1));
     const centre = box.getCenter(new Vector3());
     const radius = Math.max(0.05, box.getSize(new Vector3()).length() / 2);
-    const distance = radius / Math.sin((this.camera.fov * Math.PI) / 360);
+    const distance = radius / Math.sin((fov * Math.PI) / 360);
     const dir = new Vector3(1.0, -1.3, 0.8).normalize();
-    this.home = { target: centre.clone(), position: centre.clone().addScaledVector(dir, distance) };
-    this.camera.near = distance / 100;
-    this.camera.far = distance * 10;
-    this.resetView();
+    return { target: centre.clone(), position: centre.clone().addScaledVector(dir, distance), distance };
   }
 
-  resetView() {
-    this.controls.target.copy(this.home.target);
-    this.camera.position.copy(this.home.position);
+  // Makes the view of `objects` the home view (Reset view) and shows it.
+  fit(objects) {
+    this.home = Viewer.framing(objects, this.camera.fov);
+    this.show(this.home);
+  }
+
+  // Shows `objects` without changing the home view.
+  focus(objects) {
+    this.show(Viewer.framing(objects, this.camera.fov));
+  }
+
+  show(view) {
+    this.controls.target.copy(view.target);
+    this.camera.position.copy(view.position);
+    this.camera.near = view.distance / 100;
+    this.camera.far = view.distance * 20;
     this.camera.updateProjectionMatrix();
     this.controls.update();
     this.requestRender();
+  }
+
+  resetView() {
+    this.show(this.home);
   }
 
   resize() {

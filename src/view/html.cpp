@@ -1,0 +1,57 @@
+// garrt::view: the self-contained HTML page.
+
+#include "garrt/view/html.hpp"
+
+#include "garrt/error.hpp"
+
+namespace garrt::view {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+  return s;
+}
+
+/// HTML text: &, <, > and " escaped.
+std::string escaped(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+/// The JSON text with every "</" written "<\/" (the same string to a JSON parser).
+std::string embeddable(const nlohmann::json& data) {
+  const std::string text = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    out += text[i];
+    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += '\\';
+  }
+  return out;
+}
+
+}  // namespace
+
+void write_html(std::ostream& out, const nlohmann::json& data, const std::string& script) {
+  check_arg(data.is_object() && data.value("format", "") == "garrt-view", "garrt::view::write_html",
+            "data is not a garrt-view document");
+  check_arg(lower(script).find("</script") == std::string::npos, "garrt::view::write_html",
+            "the script contains \"</script\"");
+  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      << "<title>" << escaped(data.value("title", std::string("garrt-view"))) << "</title>\n</head>\n<body>\n"
+      << "<script type=\"application/json\" id=\"garrt-data\">" << embeddable(data) << "</script>\n"
+      << "<script>" << script << "</script>\n</body>\n</html>\n";
+}
+
+}  // namespace garrt::view

@@ -1,0 +1,132 @@
+// garrt::view: the runs of a garrt-plan results file as link poses along each path.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "garrt/constants.hpp"
+#include "garrt/error.hpp"
+#include "garrt/view/view_data.hpp"
+#include "json_util.hpp"
+
+namespace garrt::view {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// True when the results' `scene` names the same file as `scene.source`.
+bool same_scene(const std::string& planned, const scene::Scene& scene) {
+  std::error_code ec;
+  if (fs::exists(planned, ec) && fs::exists(scene.source, ec)) return fs::equivalent(planned, scene.source, ec);
+  return fs::path(planned).filename() == scene.source.filename();
+}
+
+void check_results(const nlohmann::json& doc, const std::string& source, const scene::Scene& scene) {
+  if (!doc.is_object() || doc.value("format", "") != "garrt-plan-results") {
+    throw ParseError(source + ": format: not a garrt-plan results file");
+  }
+  if (!doc.contains("runs") || !doc["runs"].is_array()) throw ParseError(source + ": runs: missing or not an array");
+  if (!doc.contains("scene") || !doc["scene"].is_string()) throw ParseError(source + ": scene: missing or not a string");
+  const std::string planned = doc["scene"].get<std::string>();
+  if (!same_scene(planned, scene)) {
+    throw ParseError(source + ": scene: the runs were planned in " + planned + ", not in " + scene.source.string());
+  }
+}
+
+/// The run's waypoints in radians (metres for prismatic joints).
+std::vector<Eigen::VectorXd> waypoints(const nlohmann::json& path, const std::string& where, const robot::RobotModel& model) {
+  if (!path.is_array()) throw ParseError(where + ": not an array");
+  std::vector<Eigen::VectorXd> out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    if (!path[i].is_array() || path[i].size() != model.dof()) {
+      throw ParseError(at + ": expected " + std::to_string(model.dof()) + " joint values (a path for another robot?)");
+    }
+    Eigen::VectorXd v(static_cast<Eigen::Index>(model.dof()));
+    for (std::size_t j = 0; j < model.dof(); ++j) {
+      if (!path[i][j].is_number()) throw ParseError(at + ": not a number");
+      v[static_cast<Eigen::Index>(j)] = path[i][j].get<double>();
+    }
+    out.push_back(robot::from_file_units(model, v));
+  }
+  return out;
+}
+
+/// Configurations every `step` radians of the largest joint motion, with their joint-space
+/// distance from the start.
+void sample_path(const std::vector<Eigen::VectorXd>& path, double step, std::vector<Eigen::VectorXd>& qs,
+                 std::vector<double>& dist) {
+  double total = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::VectorXd d = path[i + 1] - path[i];
+    const double span = d.cwiseAbs().maxCoeff();
+    const int steps = std::max(1, static_cast<int>(std::ceil(span / step)));
+    for (int k = 0; k < steps; ++k) {
+      qs.push_back(path[i] + d * (static_cast<double>(k) / steps));
+      dist.push_back(total + span * k / steps);
+    }
+    total += span;
+  }
+  qs.push_back(path.back());
+  dist.push_back(total);
+}
+
+nlohmann::json frames_json(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& path, double step) {
+  std::vector<Eigen::VectorXd> qs;
+  std::vector<double> dist;
+  sample_path(path, step, qs, dist);
+  nlohmann::json poses = nlohmann::json::array();
+  std::vector<double> t, tcp;
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    poses.push_back(link_poses(scene, qs[i]));
+    t.push_back(dist.back() > 0 ? detail::rounded(dist[i] / dist.back(), 1e-6) : 0.0);
+    const Eigen::Vector3d p = scene.world_T_base * scene.robot.tip_pose(qs[i]).translation();
+    for (int k = 0; k < 3; ++k) tcp.push_back(detail::rounded(p[k], detail::kLengthStep));
+  }
+  std::vector<double> goal;
+  detail::append_pose7(goal, scene.world_T_base * scene.robot.tip_pose(path.back()));
+  return {{"t", t}, {"poses", poses}, {"tcp", tcp}, {"goal", goal}};
+}
+
+nlohmann::json run_json(const nlohmann::json& run, std::size_t index, const std::string& source,
+                        const scene::Scene& scene, double step) {
+  const std::string where = source + ": runs[" + std::to_string(index) + "]";
+  if (!run.is_object()) throw ParseError(where + ": not an object");
+  nlohmann::json j = {{"run", run.value("run", static_cast<int>(index))},
+                      {"status", run.value("status", std::string("unknown"))},
+                      {"success", run.value("success", false)}};
+  for (const char* key : {"time_s", "grade_map", "grade_measure", "grasp_type"}) j[key] = run.value(key, nlohmann::json());
+  const auto path = waypoints(run.value("path", nlohmann::json::array()), where + ".path", scene.robot);
+  if (path.empty()) {
+    j.update({{"t", nlohmann::json::array()}, {"poses", nlohmann::json::array()}, {"tcp", nlohmann::json::array()},
+              {"goal", nullptr}});
+  } else {
+    j.update(frames_json(scene, path, step));
+  }
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot be read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw ParseError(path + ": not JSON: " + e.what());
+  }
+}
+
+nlohmann::json runs_json(const nlohmann::json& results, const std::string& source, const scene::Scene& scene,
+                         double step_deg) {
+  check_arg(std::isfinite(step_deg) && step_deg > 0.0, "garrt::view::runs_json", "step_deg must be > 0");
+  check_results(results, source, scene);
+  nlohmann::json items = nlohmann::json::array();
+  const auto& runs = results["runs"];
+  for (std::size_t i = 0; i < runs.size(); ++i) items.push_back(run_json(runs[i], i, source, scene, step_deg * kPi / 180.0));
+  return {{"source", source}, {"planner", results.value("planner", std::string())}, {"items", items}};
+}
+
+}  // namespace garrt::view
