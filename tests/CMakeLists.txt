@@ -39,6 +39,9 @@ endif()
 if(GARRT_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
+if(GARRT_BUILD_VIEW AND GARRT_BUILD_TOOLS)
+  add_subdirectory(view)
+endif()
 
 # The module graph of docs/design.md against every #include of the modules.
 find_package(Python3 COMPONENTS Interpreter)

@@ -61,7 +61,7 @@ void sample_path(const std::vector<Eigen::VectorXd>& path, double step, std::vec
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const Eigen::VectorXd d = path[i + 1] - path[i];
     const double span = d.cwiseAbs().maxCoeff();
-    const int steps = std::max(1, static_cast<int>(std::ceil(span / step)));
+    const int steps = std::max(1, static_cast<int>(std::ceil(span / step - 1e-9)));  // 30 deg / 2 deg: 15
     for (int k = 0; k < steps; ++k) {
       qs.push_back(path[i] + d * (static_cast<double>(k) / steps));
       dist.push_back(total + span * k / steps);

@@ -1,0 +1,88 @@
+// garrt-view and garrt-scene --html run as a user runs them: one page written atomically, bad
+// input exit 2 naming the file and field.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "tool_test_util.hpp"
+
+namespace {
+
+using garrt::testing::ToolTest;
+
+const std::string kData = GARRT_DATA_DIR;
+const std::string kView = GARRT_VIEW_EXE;
+const std::string kMugDensity = kData + "/objects/mug/density.json";
+
+class GarrtView : public ToolTest {
+ protected:
+  std::string results(const std::string& scene) const {
+    return write("r.json", "{\"format\": \"garrt-plan-results\", \"version\": 1, \"scene\": \"" + scene +
+                               "\", \"runs\": [{\"run\": 0, \"status\": \"exact_solution\", \"success\": true, "
+                               "\"path\": [[0, 0, 0, 0, -90, 0], [10, 0, 0, 0, -80, 0]]}]}");
+  }
+  std::string out() const { return (dir_ / "page.html").string(); }
+};
+
+TEST_F(GarrtView, WritesOnePageWithTheDataAndTheViewer) {
+  const auto r = run_tool(kView, kData + "/scenes/env1.yaml --density " + kMugDensity + " -n 50 --graspmap " + kData +
+                                     "/objects/mug/graspmap.csv --path " + results(kData + "/scenes/env1.yaml") +
+                                     " -q -o " + out());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = slurp(out());
+  EXPECT_NE(html.find("id=\"garrt-data\">{"), std::string::npos);
+  for (const char* key : {"\"scene\":", "\"density\":", "\"graspmap\":", "\"runs\":"}) {
+    EXPECT_NE(html.find(key), std::string::npos) << key;
+  }
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_GT(html.size(), 300000u);  // three.js is inside
+  EXPECT_EQ(files_in_dir(), 2u);    // r.json and the page: no temporary left
+}
+
+TEST_F(GarrtView, ADensityOfAnotherObjectIsBadInput) {
+  const auto r = run_tool(kView, kData + "/scenes/env1.yaml --density " + kData + "/synthetic/validation.json -o " + out());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("validation.json: components[0].position.mean:"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out()));
+}
+
+TEST_F(GarrtView, AResultsFileOfAnotherSceneIsBadInput) {
+  const std::string file = results(kData + "/scenes/env4.yaml");
+  const auto r = run_tool(kView, kData + "/scenes/env1.yaml --path " + file + " -o " + out());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(file + ": scene: the runs were planned in"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out()));
+}
+
+TEST_F(GarrtView, MissingFilesColumnsAndNothingToShowAreBadInput) {
+  EXPECT_EQ(run_tool(kView, "--density " + (dir_ / "none.json").string() + " -o " + out()).code, 2);
+  const std::string poses = write("p.csv", "x,y,z,qw,qx,qy,qz,group\n0,0,0,1,0,0,0,a\n");
+  const auto r = run_tool(kView, "--poses " + poses + " --colour-by cluster -o " + out());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("p.csv: column cluster: not in the file (columns: group)"), std::string::npos) << r.err;
+  EXPECT_EQ(run_tool(kView, "-o " + out()).code, 2);
+  EXPECT_EQ(run_tool(kView, "--poses " + poses + " -o " + out()).code, 0);
+}
+
+TEST_F(GarrtView, AnUnwritableOutputIsAFailure) {
+  const auto r = run_tool(kView, "--density " + kMugDensity + " -o " + (dir_ / "no" / "dir" / "p.html").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+}
+
+TEST_F(GarrtView, GarrtSceneWritesTheThreeDPictureBesideTheSvg) {
+  const std::string svg = (dir_ / "s.svg").string();
+  const auto r = run_tool(GARRT_SCENE_EXE, kData + "/scenes/env4.yaml --path " + results(kData + "/scenes/env4.yaml") +
+                                               " -q -o " + svg + " --html " + out());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(svg).find("<svg"), std::string::npos);
+  const std::string html = slurp(out());
+  EXPECT_NE(html.find("\"runs\":"), std::string::npos);
+  EXPECT_NE(html.find("\"name\":\"env4\""), std::string::npos);
+  const auto bad = run_tool(GARRT_SCENE_EXE, kData + "/scenes/env1.yaml --path " + results(kData + "/scenes/env4.yaml") +
+                                                 " --html " + (dir_ / "x.html").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find(": scene: the runs were planned in"), std::string::npos) << bad.err;
+}
+
+}  // namespace
