@@ -57,7 +57,7 @@ void add_options(CLI::App& app, Options& o) {
 }
 
 std::string default_title(const Options& o, const garrt::scene::Scene* scene) {
-  std::string t = scene ? scene->name : std::string("garrt-view");
+  std::string t = scene ? scene->name : !o.object.empty() ? std::filesystem::path(o.object).stem().string() : "garrt-view";
   for (const std::string* f : {&o.density, &o.graspmap, &o.results, &o.poses}) {
     if (!f->empty()) t += " · " + std::filesystem::path(*f).filename().string();
   }
@@ -129,7 +129,7 @@ nlohmann::json page_data(const Options& o) {
   }
   nlohmann::json data = {{"format", "garrt-view"}, {"version", 1}, {"units", "m"},
                          {"frame", s ? "world" : "object"}, {"title", o.title.empty() ? default_title(o, s) : o.title}};
-  std::string subtitle = s ? "" : "object frame, metres";
+  std::string subtitle = s ? "" : "no scene: the files' own frame, metres";
   if (s) add_scene(data, o, *s, subtitle);
   if (!o.object.empty()) {
     data["scene"] = garrt::view::object_json(garrt::tools::read_input([&] { return garrt::grasp::read_mug(o.object); }), o.object);

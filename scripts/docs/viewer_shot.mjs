@@ -1,8 +1,8 @@
 // Screenshots and timing of garrt-view pages in headless Chromium (puppeteer-core, SwiftShader).
 //   node scripts/docs/viewer_shot.mjs --node-modules DIR PAGE.html [--png OUT.png] [--time T]
-//        [--hide LAYER,...] [--zoom] [--repeat N] [--chromium PATH] [--size 1200x800]
+//        [--hide LAYER,...] [--zoom] [--orbit DEG] [--repeat N] [--chromium PATH] [--size 1200x800]
 // --time scrubs the run timeline to T in [0, 1] before the shot; --hide unticks layers; --zoom
-// presses "Zoom to object";
+// presses "Zoom to object"; --orbit DEG turns the camera about the vertical;
 // --repeat opens the page N times and prints each time to first frame and their median.
 import { createRequire } from 'node:module';
 import { resolve } from 'node:path';
@@ -19,6 +19,7 @@ const chromium = option('--chromium', '/usr/bin/chromium');
 const png = option('--png', '');
 const time = option('--time', '');
 const hide = option('--hide', '');
+const orbit = Number(option('--orbit', '0'));
 const zoom = args.includes('--zoom') ? (args.splice(args.indexOf('--zoom'), 1), true) : false;
 const repeat = Number(option('--repeat', '0'));
 const [width, height] = option('--size', '1200x800').split('x').map(Number);
@@ -47,6 +48,7 @@ async function screenshot(browser) {
   const page = await open(browser);
   for (const name of hide.split(',').filter(Boolean)) await page.click(`#layer-${name}`);
   if (zoom) await page.click('#focus-object');
+  if (orbit) await page.evaluate((d) => window.garrtView.orbit(d), orbit);
   if (time !== '') {
     await page.$eval('#timeline', (el, v) => { el.value = String(Math.round(v * 1000)); el.dispatchEvent(new Event('input')); }, Number(time));
   }

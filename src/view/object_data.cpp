@@ -2,8 +2,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "garrt/error.hpp"
@@ -72,6 +74,31 @@ std::string column_list(const io::PoseTable& t) {
   return s.empty() ? "none besides x..qz" : s;
 }
 
+/// Integer columns with at most this many values (cluster, component) are categories.
+constexpr std::size_t kMaxIntegerCategories = 10;
+
+bool few_integers(const std::vector<double>& v) {
+  std::set<double> seen;
+  for (const double x : v) {
+    if (x != std::round(x) || std::abs(x) > 1e9) return false;
+    seen.insert(x);
+  }
+  return seen.size() <= kMaxIntegerCategories;
+}
+
+/// Categories labelled by the integers in ascending order; values index the labels.
+void integer_categories(nlohmann::json& j, const std::vector<double>& numbers) {
+  const std::set<double> seen(numbers.begin(), numbers.end());
+  const std::vector<double> sorted(seen.begin(), seen.end());
+  std::vector<std::string> labels;
+  for (const double x : sorted) labels.push_back(std::to_string(static_cast<long long>(x)));
+  std::vector<std::size_t> values;
+  for (const double x : numbers) values.push_back(static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), x) - sorted.begin()));
+  j["kind"] = "category";
+  j["labels"] = labels;
+  j["values"] = values;
+}
+
 void put_values(nlohmann::json& j, const std::vector<std::string>& texts) {
   std::vector<double> numbers;
   for (const auto& s : texts) {
@@ -80,8 +107,12 @@ void put_values(nlohmann::json& j, const std::vector<std::string>& texts) {
     numbers.push_back(v);
   }
   if (numbers.size() == texts.size() && !texts.empty()) {
-    j["kind"] = "number";
-    j["values"] = numbers;
+    if (!few_integers(numbers)) {
+      j["kind"] = "number";
+      j["values"] = numbers;
+      return;
+    }
+    integer_categories(j, numbers);
     return;
   }
   std::vector<std::string> labels;

@@ -133,6 +133,11 @@ TEST(PosesJson, CategoriesNumbersAndMissingColumns) {
   EXPECT_EQ(s["kind"], "number");
   EXPECT_EQ(s["values"], nlohmann::json({1.5, 2.0, 3.0}));
   expect_parse_error([&] { gv::poses_json(t, "t.csv", "cluster", place); }, "t.csv: column cluster: not in the file");
+  const auto k = gv::poses_json(table("x,y,z,qw,qx,qy,qz,cluster\n0,0,0,1,0,0,0,3\n1,0,0,1,0,0,0,1\n2,0,0,1,0,0,0,3\n"),
+                                "k.csv", "cluster", place);
+  EXPECT_EQ(k["kind"], "category");
+  EXPECT_EQ(k["labels"], nlohmann::json({"1", "3"}));
+  EXPECT_EQ(k["values"], nlohmann::json({1, 0, 1}));
 }
 
 TEST(GraspmapJson, GradesPerGraspAndAMapWithoutGrades) {

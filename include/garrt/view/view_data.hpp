@@ -64,9 +64,10 @@ nlohmann::json density_json(const density::DensityDocument& density, const std::
 /// @throws ParseError "<source>: column quality: missing" for a map without grades.
 nlohmann::json graspmap_json(const io::PoseTable& map, const std::string& source, const Placement& placement);
 
-/// Poses coloured by `column`: a numeric column gives `kind` "number" and its `values`; any other
-/// gives "category", `labels` (distinct texts, first-seen order) and `values` (label indices).
-/// `quality` counts as a column.
+/// Poses coloured by `column`: a numeric column gives `kind` "number" and its `values`, except an
+/// integer column with at most 10 distinct values (cluster, component), which gives "category" with
+/// the integers ascending as `labels`; any other column gives "category", `labels` (distinct texts,
+/// first-seen order) and `values` (label indices). `quality` counts as a column.
 /// @throws ParseError "<source>: column <name>: not in the file (columns: ...)".
 nlohmann::json poses_json(const io::PoseTable& poses, const std::string& source, const std::string& column,
                           const Placement& placement);

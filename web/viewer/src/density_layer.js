@@ -39,9 +39,10 @@ export function densityLayers(density) {
     colour: cssOf(categoryColour(j)),
     text: `component ${j}: weight ${c.weight.toFixed(3)}, κ ${c.kappa.toPrecision(3)}`,
   }));
-  return [
-    { name: 'samples', label: `density samples (${order.length})`, object: glyphs, legend },
-    { name: 'ellipsoids', label: 'component 1σ / 2σ ellipsoids', object: ellipsoids },
+  const layers = [
+    { name: 'ellipsoids', label: 'component 1σ / 2σ ellipsoids', object: ellipsoids, legend },
     { name: 'means', label: 'component mean frames', object: means },
   ];
+  if (order.length) layers.unshift({ name: 'samples', label: `density samples (${order.length})`, object: glyphs });
+  return layers;
 }

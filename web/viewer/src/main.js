@@ -97,7 +97,8 @@ function start() {
   addLayerToggles(panel, layers, (layer, on) => { layer.object.visible = on; viewer.requestRender(); });
   if (state.runs) wireRuns(panel, state, viewer);
   if (state.graspmap) addThreshold(panel, (t) => { const n = state.graspmap.setThreshold(t); viewer.requestRender(); return `grade ≥ ${t.toFixed(2)}: ${n} grasps`; });
-  addLegend(panel, layers.flatMap((l) => l.legend || []));
+  addLegend(panel, [...layers.flatMap((l) => l.legend || []), { colour: '#d0d4d9', text: 'floor grid (z = 0): 10 cm squares' }]);
+  api.orbit = (degrees) => viewer.orbit(degrees);
   reset.addEventListener('click', () => viewer.resetView());
   const near = layers.filter((l) => OBJECT_LAYERS.includes(l.name)).map((l) => l.object);
   if (state.scene && state.scene.object) near.push(state.scene.object);

@@ -8,8 +8,10 @@ export function posesLayer(poses) {
   let colours;
   let legend;
   if (poses.kind === 'category') {
-    colours = poses.values.map((v) => categoryColour(v));
-    legend = poses.labels.map((l, i) => ({ colour: cssOf(categoryColour(i)), text: `${poses.column} ${l}` }));
+    // Integer labels (cluster, component) keep their own colour, the one the density's components use.
+    const key = (i) => (/^-?\d+$/.test(poses.labels[i]) ? Number(poses.labels[i]) : i);
+    colours = poses.values.map((v) => categoryColour(key(v)));
+    legend = poses.labels.map((l, i) => ({ colour: cssOf(categoryColour(key(i))), text: `${poses.column} ${l}` }));
   } else {
     const lo = Math.min(...poses.values);
     const hi = Math.max(...poses.values);

@@ -60,7 +60,10 @@ export class Viewer {
 
   // Shows `objects` without changing the home view.
   focus(objects) {
-    this.show(Viewer.framing(objects, this.camera.fov));
+    const view = Viewer.framing(objects, this.camera.fov);
+    view.position.sub(view.target).multiplyScalar(1.4).add(view.target);
+    view.distance *= 1.4;
+    this.show(view);
   }
 
   show(view) {
@@ -69,6 +72,16 @@ export class Viewer {
     this.camera.near = view.distance / 100;
     this.camera.far = view.distance * 20;
     this.camera.updateProjectionMatrix();
+    this.controls.update();
+    this.requestRender();
+  }
+
+  // Turns the camera by `degrees` about the vertical through the orbit target.
+  orbit(degrees) {
+    const a = (degrees * Math.PI) / 180;
+    const offset = this.camera.position.clone().sub(this.controls.target);
+    offset.applyAxisAngle(new Vector3(0, 0, 1), a);
+    this.camera.position.copy(this.controls.target).add(offset);
     this.controls.update();
     this.requestRender();
   }
