@@ -13,8 +13,8 @@ export function posesLayer(poses) {
     colours = poses.values.map((v) => categoryColour(key(v)));
     legend = poses.labels.map((l, i) => ({ colour: cssOf(categoryColour(key(i))), text: `${poses.column} ${l}` }));
   } else {
-    const lo = Math.min(...poses.values);
-    const hi = Math.max(...poses.values);
+    const lo = poses.values.reduce((a, v) => Math.min(a, v), Infinity);
+    const hi = poses.values.reduce((a, v) => Math.max(a, v), -Infinity);
     colours = poses.values.map((v) => rampColour(hi > lo ? (v - lo) / (hi - lo) : 1));
     legend = [{ ramp: rampCss(), text: `${poses.column} ${lo.toPrecision(3)} … ${hi.toPrecision(3)}` }];
   }
