@@ -4,11 +4,16 @@
 
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <filesystem>
+#include <initializer_list>
+#include <utility>
+#include <vector>
 #include <iostream>
 #include <string>
 #include <thread>
 
 #include "garrt/error.hpp"
+#include "garrt/io/atomic_file.hpp"
 
 namespace garrt::tools {
 
@@ -34,10 +39,17 @@ inline int parse(CLI::App& app, int argc, char** argv) {
 /// Runs the tool body, mapping exceptions to exit codes: bad input (ParseError, InvalidArgument)
 /// → 2, anything else (an output that cannot be written, a failed computation) → 1. A
 /// NumericalError (the computation failed in floating point on valid input) is reported as such.
+///
+/// The body runs inside an io::OutputTransaction: every file it writes through io::AtomicFile is put
+/// in place when the body returns (whatever exit code it returns), all together; when it throws,
+/// none is, and every previous file is left as it was.
 template <class Body>
 int run(const std::string& tool, Body&& body) {
   try {
-    return body();
+    io::OutputTransaction outputs;
+    const int code = body();
+    outputs.commit();
+    return code;
   } catch (const ParseError& e) {
     std::cerr << tool << ": error: " << e.what() << '\n';
     return kExitBadInput;
@@ -51,6 +63,24 @@ int run(const std::string& tool, Body&& body) {
   } catch (const std::exception& e) {
     std::cerr << tool << ": error: " << e.what() << '\n';
     return kExitFailure;
+  }
+}
+
+/// Refuses two output options naming one file (one output would silently replace the other):
+/// InvalidArgument "<opt1> and <opt2> name the same file '<path>'". Empty paths (an option not
+/// given) are skipped. Run before the work, so that nothing is computed for nothing; the tool's
+/// OutputTransaction refuses such a pair in any case.
+inline void check_distinct_outputs(std::initializer_list<std::pair<const char*, std::string>> outputs) {
+  std::vector<std::pair<const char*, std::filesystem::path>> seen;
+  for (const auto& [option, path] : outputs) {
+    if (path.empty()) continue;
+    std::error_code ec;
+    std::filesystem::path key = std::filesystem::weakly_canonical(path, ec);
+    if (ec) key = std::filesystem::absolute(path).lexically_normal();
+    for (const auto& [other, other_key] : seen)
+      if (other_key == key)
+        throw InvalidArgument(std::string(other) + " and " + option + " name the same file '" + path + "'");
+    seen.emplace_back(option, key);
   }
 }
 

@@ -131,6 +131,9 @@ std::filesystem::path follow_links(const std::filesystem::path& target) {
   throw IoError(garrt::detail::concat(target.string(), ": cannot write: ", errno_message(ELOOP)));
 }
 
+/// The innermost open OutputTransaction of this thread.
+thread_local OutputTransaction* g_transaction = nullptr;
+
 }  // namespace
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
@@ -193,6 +196,15 @@ void AtomicFile::commit() {
   errno = 0;
   stream_.close();
   if (stream_.fail()) fail("write failed on close", errno);
+  if (!direct_ && g_transaction != nullptr) {
+    std::error_code ec;
+    std::filesystem::path key = std::filesystem::weakly_canonical(file_, ec);
+    if (ec) key = std::filesystem::absolute(file_).lexically_normal();
+    g_transaction->stage({target_, key, temporary_, {}, signal_slot_, false});
+    signal_slot_ = -1;  // the transaction owns the temporary now
+    committed_ = true;
+    return;
+  }
   if (!direct_) {
     std::error_code ec;
     std::filesystem::rename(temporary_, file_, ec);
@@ -210,6 +222,95 @@ void AtomicFile::fail(const std::string& what, int error) {
     unregister_temporary(signal_slot_);
   }
   throw IoError(garrt::detail::concat(target_.string(), ": ", what, ": ", errno_message(error)));
+}
+
+// ---- OutputTransaction ----
+
+OutputTransaction::OutputTransaction() : outer_(g_transaction) { g_transaction = this; }
+
+OutputTransaction::~OutputTransaction() {
+  g_transaction = outer_;
+  if (committed_) return;
+  for (auto& s : staged_) {
+    std::error_code ec;
+    std::filesystem::remove(s.temporary, ec);
+    unregister_temporary(s.signal_slot);
+  }
+}
+
+void OutputTransaction::stage(Staged s) {
+  for (const auto& other : staged_) {
+    if (other.file == s.file) {
+      std::error_code ec;
+      std::filesystem::remove(s.temporary, ec);
+      unregister_temporary(s.signal_slot);
+      throw InvalidArgument(garrt::detail::concat(s.target.string(), ": two outputs of this run name the same file",
+                                                  other.target != s.target ? " ('" + other.target.string() + "')" : std::string(),
+                                                  "; give each output its own file"));
+    }
+  }
+  staged_.push_back(std::move(s));
+}
+
+/// Keeps the previous contents of s.file under s.backup: a hard link (the file stays in place) or,
+/// where links are not possible, the file itself moved aside.
+void OutputTransaction::keep_previous(Staged& s) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(s.file, ec)) return;
+  s.backup = temporary_path_for(s.file);
+  s.backup += ".old";
+  if (::link(s.file.c_str(), s.backup.c_str()) == 0) return;
+  std::filesystem::rename(s.file, s.backup, ec);
+  if (ec) {
+    s.backup.clear();
+    throw IoError(garrt::detail::concat(s.target.string(), ": cannot keep the previous file: ", ec.message()));
+  }
+  s.moved_aside = true;
+}
+
+/// Undoes the first `done` renames and puts every moved-aside previous file back.
+void OutputTransaction::roll_back(std::size_t done) {
+  for (std::size_t i = 0; i < staged_.size(); ++i) {
+    Staged& s = staged_[i];
+    std::error_code ec;
+    if (i < done || s.moved_aside) {
+      if (!s.backup.empty()) {
+        std::filesystem::rename(s.backup, s.file, ec);
+      } else if (i < done) {
+        std::filesystem::remove(s.file, ec);
+      }
+    }
+    if (i >= done) {
+      std::filesystem::remove(s.temporary, ec);
+      if (!s.moved_aside && !s.backup.empty()) std::filesystem::remove(s.backup, ec);  // an unused link
+    }
+  }
+}
+
+void OutputTransaction::commit() {
+  check_arg(!committed_, "garrt::io::OutputTransaction::commit", "already committed");
+  std::size_t done = 0;
+  try {
+    for (auto& s : staged_) keep_previous(s);
+    for (; done < staged_.size(); ++done) {
+      std::error_code ec;
+      std::filesystem::rename(staged_[done].temporary, staged_[done].file, ec);
+      if (ec)
+        throw IoError(garrt::detail::concat(staged_[done].target.string(), ": cannot rename '",
+                                            staged_[done].temporary.string(), "' onto it: ", ec.message()));
+    }
+  } catch (...) {
+    roll_back(done);
+    for (auto& s : staged_) unregister_temporary(s.signal_slot);
+    committed_ = true;  // nothing left to remove
+    throw;
+  }
+  for (auto& s : staged_) {
+    std::error_code ec;
+    if (!s.backup.empty()) std::filesystem::remove(s.backup, ec);
+    unregister_temporary(s.signal_slot);
+  }
+  committed_ = true;
 }
 
 void write_file_atomically(const std::filesystem::path& target, std::string_view contents) {

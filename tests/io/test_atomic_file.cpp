@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <thread>
 
@@ -323,6 +324,78 @@ TEST_F(AtomicFileTest, SignalsRemoveTemporariesAndStillEndTheProcess) {
     EXPECT_EQ(entries(), std::vector<std::string>{"out.csv"}) << "signal " << sig;
     EXPECT_EQ(slurp(dir_ / "out.csv"), "old");
   }
+}
+
+}  // namespace
+
+// ---- OutputTransaction: all the outputs of a run, or none ----
+
+namespace {
+
+using garrt::io::OutputTransaction;
+
+TEST_F(AtomicFileTest, TransactionPutsEveryFileInPlaceOnlyAtCommit) {
+  put(dir_ / "a.txt", "old a");
+  OutputTransaction tx;
+  garrt::io::write_file_atomically(dir_ / "a.txt", "new a");
+  garrt::io::write_file_atomically(dir_ / "b.txt", "new b");
+  EXPECT_EQ(tx.size(), 2u);
+  EXPECT_EQ(slurp(dir_ / "a.txt"), "old a");
+  EXPECT_FALSE(fs::exists(dir_ / "b.txt"));
+  tx.commit();
+  EXPECT_EQ(slurp(dir_ / "a.txt"), "new a");
+  EXPECT_EQ(slurp(dir_ / "b.txt"), "new b");
+  std::vector<std::string> names = entries();
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"a.txt", "b.txt"}));
+}
+
+TEST_F(AtomicFileTest, TransactionAbandonedLeavesEveryFileAsItWas) {
+  put(dir_ / "a.txt", "old a");
+  {
+    OutputTransaction tx;
+    garrt::io::write_file_atomically(dir_ / "a.txt", "new a");
+    garrt::io::write_file_atomically(dir_ / "b.txt", "new b");
+  }
+  EXPECT_EQ(slurp(dir_ / "a.txt"), "old a");
+  EXPECT_EQ(entries(), std::vector<std::string>{"a.txt"});
+  garrt::io::write_file_atomically(dir_ / "c.txt", "c");  // no transaction open any more: direct
+  EXPECT_EQ(slurp(dir_ / "c.txt"), "c");
+}
+
+TEST_F(AtomicFileTest, TransactionRollsBackWhenOneFileCannotBePutInPlace) {
+  put(dir_ / "a.txt", "old a");
+  const fs::path blocked = dir_ / "blocked";  // a non-empty directory: rename(2) cannot replace it
+  fs::create_directory(blocked);
+  put(blocked / "inside", "x");
+  OutputTransaction tx;
+  garrt::io::write_file_atomically(dir_ / "a.txt", "new a");
+  garrt::io::write_file_atomically(dir_ / "new.txt", "new");
+  garrt::io::write_file_atomically(blocked, "cannot go there");
+  try {
+    tx.commit();
+    FAIL() << "expected IoError";
+  } catch (const garrt::IoError& e) {
+    EXPECT_THAT(e.what(), StartsWith(blocked.string() + ": cannot rename"));
+  }
+  EXPECT_EQ(slurp(dir_ / "a.txt"), "old a");  // replaced, then given its old contents back
+  std::vector<std::string> names = entries();
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"a.txt", "blocked"}));  // no new file, temporary or backup
+}
+
+TEST_F(AtomicFileTest, TransactionRefusesTwoOutputsOfOneFile) {
+  put(dir_ / "x.csv", "old");
+  OutputTransaction tx;
+  garrt::io::write_file_atomically(dir_ / "x.csv", "first");
+  try {
+    garrt::io::write_file_atomically(dir_ / "." / "x.csv", "second");
+    FAIL() << "expected InvalidArgument";
+  } catch (const garrt::InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("two outputs of this run name the same file"));
+  }
+  EXPECT_EQ(slurp(dir_ / "x.csv"), "old");
+  EXPECT_EQ(tx.size(), 1u);
 }
 
 }  // namespace

@@ -85,16 +85,23 @@ TEST_F(GarrtCohort, UnwritableOutputExitsOneWithoutPartialFiles) {
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("missing/rec.csv"), std::string::npos) << r.err;
   EXPECT_EQ(files_in_dir(), 0u);
-  // The truth cannot be written: the files before it are complete, no temporary is left behind.
+  // The truth, the last output, cannot be written: none of the three is (one transaction), the
+  // previous files stay as they were and no temporary is left behind.
+  std::ofstream(path("rec.csv")) << "OLD\n";
   r = cohort("-o " + path("rec.csv") + " --targets " + path("targets.csv") + " --truth " + path("missing/truth.csv") +
              " --patients 1 --controls 1 --repetitions 1 -q");
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("missing/truth.csv"), std::string::npos) << r.err;
-  EXPECT_EQ(files_in_dir(), 2u);
+  EXPECT_EQ(files_in_dir(), 1u);
   for (const auto& e : fs::directory_iterator(dir_)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
   }
-  EXPECT_EQ(subjects("rec.csv"), (std::set<std::string>{"P01", "C01"}));
+  EXPECT_EQ(slurp(path("rec.csv")), "OLD\n");
+  // Two outputs on one file: refused (exit 2) before anything is generated.
+  r = cohort("-o " + path("rec.csv") + " --targets " + path("rec.csv") + " --patients 1 --controls 1 --repetitions 1 -q");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o and --targets name the same file"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(path("rec.csv")), "OLD\n");
 }
 
 }  // namespace

@@ -105,3 +105,28 @@ TEST_F(GarrtFit, SameComponentsWhateverTheThreadsAndAllFilesWritten) {
 }
 
 }  // namespace
+
+namespace {
+
+class GarrtFitOutputs : public garrt::testing::ToolTest {};
+
+TEST_F(GarrtFitOutputs, ASecondOutputThatFailsLeavesTheFirstAsItWas) {
+  const std::string poses = (dir_ / "p.csv").string();
+  const std::string cmd = std::string(GARRT_SAMPLE_EXE) + " " + GARRT_DATA_DIR + "/synthetic/validation.json -n 60 -q -o " + poses;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string density = write("d.json", "OLD\n");
+  auto r = run_tool(GARRT_FIT_EXE, poses + " -o " + density + " --iterations 20 --trace " + (dir_ / "nodir" / "t.csv").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("nodir"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(density), "OLD\n");
+  // Two outputs on one file: refused before anything is fitted or written.
+  const std::string same = write("same.csv", "OLD\n");
+  r = run_tool(GARRT_FIT_EXE, poses + " -o " + same + " --iterations 20 --assignments " + same);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o and --assignments name the same file"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(same), "OLD\n");
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+}  // namespace

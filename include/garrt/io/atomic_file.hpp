@@ -23,6 +23,7 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "garrt/error.hpp"  // IoError, InvalidArgument thrown here
 
@@ -53,7 +54,8 @@ class AtomicFile {
   /// The stream writing the temporary file (binary mode: "\n" is written as is).
   std::ostream& stream() { return stream_; }
 
-  /// Flushes, checks for write errors, closes and renames the temporary onto the target.
+  /// Flushes, checks for write errors, closes and renames the temporary onto the target — or, inside
+  /// an OutputTransaction, hands the finished temporary to it for its commit().
   /// On failure the temporary is removed and the target is left as it was.
   /// @throws InvalidArgument if called a second time.
   /// @throws IoError "<target>: ..." naming the reason (write failed, cannot rename).
@@ -81,6 +83,49 @@ class AtomicFile {
   bool committed_ = false;
   bool direct_ = false;
   int signal_slot_ = -1;  ///< the temporary's entry in the signal handlers' list, or −1
+};
+
+/// All the outputs of a run, put in place together: nothing is replaced unless everything is.
+///
+/// While an OutputTransaction is open on a thread, AtomicFile::commit() on that thread only finishes
+/// its temporary (flushed, checked, closed) and hands it to the transaction; commit() below then
+/// renames every temporary onto its file. When one rename fails, the files already replaced get
+/// their previous contents back (kept as hard links, or moved aside where links are not possible)
+/// and IoError is thrown. Destroyed without commit() — the run failed — it removes the temporaries
+/// and every target stays as it was. Two outputs naming the same file are refused when the second
+/// is handed over. Targets written straight through (devices, FIFOs) are not part of it.
+/// garrt::tools::run() opens one around every tool's work, so every tool commits all its outputs
+/// or none. Transactions nest: the innermost open one on the thread receives the files.
+class OutputTransaction {
+ public:
+  OutputTransaction();
+  OutputTransaction(const OutputTransaction&) = delete;
+  OutputTransaction& operator=(const OutputTransaction&) = delete;
+  /// Removes the temporaries unless commit() succeeded. Never throws.
+  ~OutputTransaction();
+
+  /// Puts every staged file in place, or none (see the class comment).
+  /// @throws IoError naming the file that could not be put in place; InvalidArgument if called twice.
+  void commit();
+
+  /// Files handed over so far.
+  std::size_t size() const { return staged_.size(); }
+
+ private:
+  friend class AtomicFile;
+  struct Staged {
+    std::filesystem::path target, file, temporary, backup;
+    int signal_slot = -1;
+    bool moved_aside = false;  ///< the previous file was renamed to `backup` (no hard link possible)
+  };
+  /// Takes over a finished temporary. @throws InvalidArgument when `file` is staged already.
+  void stage(Staged s);
+  void keep_previous(Staged& s);
+  void roll_back(std::size_t done);
+
+  std::vector<Staged> staged_;
+  OutputTransaction* outer_;
+  bool committed_ = false;
 };
 
 /// Writes `contents` (bytes, unchanged) to `target` through an AtomicFile.
