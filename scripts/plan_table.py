@@ -6,7 +6,8 @@ Usage: scripts/plan_table.py RESULTS.json... [--markdown]
 One row per results file (scene × planner × density): runs, solved, grasp success (grade by map
 projection >= 0.7, over all runs: a run without a plan is not a successful grasp), line-of-sight
 share, ND_e and ND_cb (thesis eqs. 26-27, mean over the runs that are not line of sight, as in
-Table 10), planning time (median, min, max over all runs) and the mean grades of the final grasps.
+Table 10), planning time (median, min, max over all runs), the median number of states checked for
+collision per run (and of those decided by FCL) and the mean grades of the final grasps.
 Standard library only.
 """
 import json
@@ -22,10 +23,21 @@ def rows_of(path):
     """One row per planner of a results file: the main planner, then its baselines."""
     with open(path) as f:
         doc = json.load(f)
-    screen = doc.get("settings", {}).get("goal_min_measure_grade", 0) or 0
+    settings = doc.get("settings", {})
+    screen = settings.get("goal_min_measure_grade", 0) or 0
+    screen_map = settings.get("goal_min_map_grade", 0) or 0
+    fcl_only = settings.get("collision_check") == "fcl"
 
     def label(name):
-        return f"{name} (goals screened: measure ≥ {screen:g})" if screen > 0 and name in ("ga-rrt", "rrtconnect-density") else name
+        notes = []
+        if name in ("ga-rrt", "rrtconnect-density"):
+            if screen_map > 0:
+                notes.append(f"goals: map grade ≥ {screen_map:g}")
+            if screen > 0:
+                notes.append(f"goals: measure ≥ {screen:g}")
+        if fcl_only:
+            notes.append("FCL only")
+        return f"{name} ({', '.join(notes)})" if notes else name
 
     out = [row(doc, label(doc["planner"]), doc["runs"])]
     for b in doc.get("baselines", []):
@@ -56,6 +68,8 @@ def row(doc, planner, runs):
         "t_med": statistics.median(times) if times else None,
         "t_min": min(times) if times else None,
         "t_max": max(times) if times else None,
+        "checks": statistics.median(r["collision_checks"] for r in runs) if runs else None,
+        "fcl": statistics.median(r.get("fcl_checks", r["collision_checks"]) for r in runs) if runs else None,
         "g_map": statistics.mean(grade_map) if grade_map else None,
         "g_measure": statistics.mean(grade_measure) if grade_measure else None,
         "fine": sum(1 for r in ok if r.get("path_valid_fine")),
@@ -70,7 +84,7 @@ def main(argv):
         return 2
     rows = [r for p in files for r in rows_of(p)]
     head = ["scene", "planner", "density", "solved", "grasp success", "line of sight", "ND_e", "ND_cb",
-            "time ms median [min, max]", "grade map", "grade measure", "paths valid at 0.1°", "status"]
+            "time ms median [min, max]", "checks (FCL) median", "grade map", "grade measure", "paths valid at 0.1°", "status"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
     for r in rows:
@@ -78,6 +92,7 @@ def main(argv):
         cells = [r["scene"], r["planner"], r["density"], f"{r['solved']}/{r['runs']}", pct("grasp"),
                  f"{r['los']}/{r['solved']}", fmt(r["nd_e"], ".3f"), fmt(r["nd_cb"], ".3f"),
                  f"{fmt(r['t_med'], '.1f')} [{fmt(r['t_min'], '.1f')}, {fmt(r['t_max'], '.1f')}]",
+                 f"{fmt(r['checks'], '.0f')} ({fmt(r['fcl'], '.0f')})",
                  fmt(r["g_map"], ".3f"), fmt(r["g_measure"], ".3f"), f"{r['fine']}/{r['solved']}", r["status"]]
         print("| " + " | ".join(cells) + " |")
     return 0

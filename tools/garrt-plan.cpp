@@ -83,8 +83,12 @@ int main(int argc, char** argv) {
                  "redraw density goals the grasp-quality measure grades below this (0: off, the thesis's method)")
       ->check(CLI::Range(0.0, 1.0))->default_val(0.0);
   app.add_option("--goal-min-grade", o.goal_min_map_grade,
-                 "redraw density goals graded below this by map projection (0: off, the thesis's method)")
-      ->check(CLI::Range(0.0, 1.0))->default_val(0.0);
+                 "redraw density goals graded below this by map projection (default 0.7 when there is a map;\n"
+                 "0: off, the thesis's method)")
+      ->check(CLI::Range(0.0, 1.0))->default_val(0.7);
+  bool exact_check = false;
+  app.add_flag("--exact-check", exact_check,
+               "check every state with FCL while planning (no sphere broad phase; the same answers, slower)");
   app.add_flag("--shortcut", o.shortcut, "shortcut the path besides removing vertices");
   app.add_flag("--no-roll", no_roll, "do not also try each grasp rolled 180 deg about the approach axis");
   app.add_flag("--no-measure", no_measure, "do not grade final grasps with the grasp-quality measure");
@@ -112,6 +116,8 @@ int main(int argc, char** argv) {
     const auto in = garrt::planning::resolve_inputs(scene, paths, o.planners, [&](const std::string& message) {
       if (!quiet) std::cerr << "garrt-plan: warning: " << message << '\n';
     });
+    o.broad_phase = !exact_check;
+    if (!in.map && app.count("--goal-min-grade") == 0) o.goal_min_map_grade = 0.0;  // the default needs a map
     const bool tty = !quiet && ::isatty(STDERR_FILENO);
     const auto result = garrt::planning::run_experiment(scene, in, o, [&](std::size_t done, std::size_t total) {
       if (tty) std::fprintf(stderr, "\rgarrt-plan: run %zu/%zu ", done, total);

@@ -17,6 +17,7 @@
 #include "garrt/robot/opw_kinematics.hpp"
 #include "garrt/robot/robot_model.hpp"
 #include "garrt/scene/collision_world.hpp"
+#include "garrt/scene/sphere_checker.hpp"
 #include "garrt/scene/scene.hpp"
 
 namespace {
@@ -136,6 +137,69 @@ void BM_CollisionCheck(benchmark::State& state) {
   state.SetLabel(std::to_string(qs.size()) + " states");
 }
 BENCHMARK(BM_CollisionCheck)->ArgNames({"env", "free_only"})->Args({1, 0})->Args({1, 1})->Args({3, 0})->Args({3, 1})->Args({5, 0})->Args({5, 1});
+
+garrt::scene::Scene bench_scene(std::int64_t env) {
+  return garrt::scene::load_scene(std::string(GARRT_DATA_DIR) + "/scenes/env" + std::to_string(env) + ".yaml");
+}
+
+/// The states of short motions (8 states 1 cm of robot motion apart, as the planner checks them) from
+/// random configurations, as columns of 6 × 8 blocks.
+std::vector<Eigen::MatrixXd> motion_batches(std::uint64_t seed) {
+  std::vector<Eigen::MatrixXd> out;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> dir(0.0, 1.0);
+  for (const auto& q : random_configurations(seed)) {
+    Eigen::VectorXd d(6);
+    for (Eigen::Index k = 0; k < 6; ++k) d[k] = dir(rng);
+    d *= 0.01 / d.norm();  // ~0.6 deg per step
+    Eigen::MatrixXd b(6, garrt::scene::SphereChecker::kBatch);
+    for (Eigen::Index k = 0; k < b.cols(); ++k) b.col(k) = q + static_cast<double>(k) * d;
+    out.push_back(b);
+  }
+  return out;
+}
+
+/// The sphere broad phase alone, one state per call (its verdict, no FCL).
+void BM_BroadPhaseState(benchmark::State& state) {
+  const auto scene = bench_scene(state.range(0));
+  garrt::scene::CollisionWorld world(scene);
+  garrt::scene::SphereChecker checker(world);
+  const auto qs = random_configurations(5);
+  std::size_t i = 0, undecided = 0;
+  for (auto _ : state) undecided += checker.classify(qs[i++ % qs.size()]) == garrt::scene::BroadVerdict::kUnknown;
+  state.counters["to_fcl"] = benchmark::Counter(static_cast<double>(undecided), benchmark::Counter::kAvgIterations);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_BroadPhaseState)->ArgName("env")->Arg(1)->Arg(4)->Arg(5);
+
+/// A batch of 8 states of a motion per call: range(1) = 0 the broad phase alone, 1 broad phase and FCL
+/// for the undecided states (the planner's answer), 2 FCL for every state. Items = states.
+void BM_MotionBatch(benchmark::State& state) {
+  const auto scene = bench_scene(state.range(0));
+  garrt::scene::CollisionWorld world(scene);
+  garrt::scene::SphereChecker checker(world);
+  const auto batches = motion_batches(7);
+  std::array<garrt::scene::BroadVerdict, garrt::scene::SphereChecker::kBatch> v{};
+  std::size_t i = 0, hits = 0, fcl = 0;
+  for (auto _ : state) {
+    const Eigen::MatrixXd& b = batches[i++ % batches.size()];
+    if (state.range(1) == 2) {
+      for (Eigen::Index k = 0; k < b.cols(); ++k) hits += world.in_collision(b.col(k));
+      continue;
+    }
+    checker.classify(b, v.data());
+    for (Eigen::Index k = 0; k < b.cols() && state.range(1) == 1; ++k) {
+      const auto vk = v[static_cast<std::size_t>(k)];
+      fcl += vk == garrt::scene::BroadVerdict::kUnknown;
+      hits += vk == garrt::scene::BroadVerdict::kCollision || (vk == garrt::scene::BroadVerdict::kUnknown && world.in_collision(b.col(k)));
+    }
+  }
+  const double states = static_cast<double>(state.iterations()) * garrt::scene::SphereChecker::kBatch;
+  state.counters["in_collision"] = benchmark::Counter(static_cast<double>(hits) / states);
+  state.counters["to_fcl"] = benchmark::Counter(static_cast<double>(fcl) / states);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(garrt::scene::SphereChecker::kBatch));
+}
+BENCHMARK(BM_MotionBatch)->ArgNames({"env", "mode"})->ArgsProduct({{1, 4, 5}, {0, 1, 2}});
 
 void BM_Clearance(benchmark::State& state) {
   const auto scene = garrt::scene::load_scene(std::string(GARRT_DATA_DIR) + "/scenes/env" + std::to_string(state.range(0)) + ".yaml");

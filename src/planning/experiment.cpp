@@ -44,7 +44,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 struct Worker {
   Worker(const scene::Scene& scene, const std::vector<std::shared_ptr<const planners::Prepared>>& prepared,
          const ExperimentOptions& o)
-      : context(scene, ContextOptions{o.resolution_deg, o.motion_step_m, o.padding_m}) {
+      : context(scene, ContextOptions{o.resolution_deg, o.motion_step_m, o.padding_m, o.broad_phase}) {
     for (const auto& p : prepared) instances.push_back(p->instance(context));
   }
   PlanningContext context;
@@ -75,7 +75,7 @@ RunResult run_one(Worker& w, const planners::SharedModels& p, std::size_t planne
   const std::uint64_t smoothing_seed = planners::stream_seed(res.seed, 3);
   const ob::SpaceInformationPtr& si = w.context.space_information();
   planners::Instance& instance = *w.instances[planner];
-  const std::size_t checks0 = w.context.collision_checks();
+  const std::size_t checks0 = w.context.collision_checks(), fcl0 = w.context.fcl_checks();
   planners::PlanOutcome outcome =
       instance.plan(planners::RunRequest{scene, o, planners::stream_seed(res.seed, 1), planners::stream_seed(res.seed, 2)});
   res.time_s = outcome.time_s;
@@ -84,6 +84,7 @@ RunResult run_one(Worker& w, const planners::SharedModels& p, std::size_t planne
   res.goal_draws = outcome.goal_draws;
   std::vector<robot::Joints6> raw = std::move(outcome.path);
   res.collision_checks = w.context.collision_checks() - checks0;
+  res.fcl_checks = w.context.fcl_checks() - fcl0;
   if (!res.success()) return res;
 
   res.raw_vertices = raw.size();
@@ -225,7 +226,7 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
 
   planners::SharedModels p;
   p.sampler_options.try_roll_180 = options.try_roll_180;
-  PlanningContext main_context(scene, ContextOptions{options.resolution_deg, options.motion_step_m, options.padding_m});
+  PlanningContext main_context(scene, ContextOptions{options.resolution_deg, options.motion_step_m, options.padding_m, options.broad_phase});
   const double map_scale = inputs.map_metres_per_unit;
   p.map_scale = map_scale;
 
@@ -359,6 +360,7 @@ nlohmann::json run_to_json(const RunResult& r) {
           {"smoothing_time_s", r.smoothing_time_s},
           {"iterations", r.iterations},
           {"collision_checks", r.collision_checks},
+          {"fcl_checks", r.fcl_checks},
           {"goal_draws",
            {{"drawn", r.goal_draws.drawn},
             {"ik_solved", r.goal_draws.ik_solved},
@@ -383,6 +385,7 @@ nlohmann::json run_to_json(const RunResult& r) {
 }  // namespace
 
 RunSummary summarise_runs(const std::vector<RunResult>& runs) {
+  std::vector<double> fcl;
   std::vector<double> time, iterations, checks, length, nd_e, nd_cb, nd_e_nl, nd_cb_nl, gmap, gmeasure, draws;
   std::size_t solved = 0, grasped = 0, los = 0, fine = 0;
   RunSummary s;
@@ -391,6 +394,7 @@ RunSummary summarise_runs(const std::vector<RunResult>& runs) {
     time.push_back(r.time_s);
     iterations.push_back(static_cast<double>(r.iterations));
     checks.push_back(static_cast<double>(r.collision_checks));
+    fcl.push_back(static_cast<double>(r.fcl_checks));
     draws.push_back(static_cast<double>(r.goal_draws.drawn));
     grasped += r.grasp_success ? 1 : 0;
     if (!r.success()) continue;
@@ -421,6 +425,7 @@ RunSummary summarise_runs(const std::vector<RunResult>& runs) {
   s.time_s = stats_of(time);
   s.iterations = stats_of(iterations);
   s.collision_checks = stats_of(checks);
+  s.fcl_checks = stats_of(fcl);
   s.goal_draws = stats_of(draws);
   s.length_deg = stats_of(length);
   s.nd_e = stats_of(nd_e);
@@ -446,6 +451,7 @@ nlohmann::json RunSummary::to_json() const {
           {"time_s", stats_json(time_s)},
           {"iterations", stats_json(iterations)},
           {"collision_checks", stats_json(collision_checks)},
+          {"fcl_checks", stats_json(fcl_checks)},
           {"goal_draws", stats_json(goal_draws)},
           {"length_deg", stats_json(length_deg)},
           {"nd_e", stats_json(nd_e)},
@@ -472,6 +478,7 @@ nlohmann::json results_to_json(const ExperimentResult& result) {
                            ? nlohmann::json{{"max_robot_displacement_m", o.motion_step_m}}
                            : nlohmann::json{{"joint_step_deg", o.resolution_deg}}},
       {"planning_padding_m", o.padding_m},
+      {"collision_check", o.broad_phase ? "spheres+fcl" : "fcl"},
       {"recheck_resolution_deg", o.recheck_resolution_deg},
       {"smoothing", o.shortcut ? "reduce_vertices+shortcut" : "reduce_vertices"},
       {"try_roll_180", o.try_roll_180},

@@ -6,6 +6,7 @@
 
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
+#include "garrt/scene/sphere_checker.hpp"
 #include "garrt/stats/random.hpp"
 
 namespace garrt::planning {
@@ -72,56 +73,58 @@ std::array<double, 6> compute_lever_arms(const robot::RobotModel& model, const r
 }
 
 // Checks a motion at states no more than `step` metres of robot displacement apart (file comment
-// of planning_context.hpp); the end state first, like OMPL's DiscreteMotionValidator.
+// of planning_context.hpp), through PlanningContext::motion_valid() and motion_valid_prefix().
 class WorkspaceMotionValidator : public ompl::base::MotionValidator {
  public:
-  WorkspaceMotionValidator(const ompl::base::SpaceInformationPtr& si, const PlanningContext* context)
-      : ompl::base::MotionValidator(si), context_(context), scratch_(si->allocState()) {}
-  ~WorkspaceMotionValidator() override { si_->freeState(scratch_); }
-  WorkspaceMotionValidator(const WorkspaceMotionValidator&) = delete;
-  WorkspaceMotionValidator& operator=(const WorkspaceMotionValidator&) = delete;
+  WorkspaceMotionValidator(const ompl::base::SpaceInformationPtr& si, PlanningContext* context)
+      : ompl::base::MotionValidator(si), context_(context) {}
 
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override {
-    if (!si_->isValid(s2)) {
-      ++invalid_;
-      return false;
-    }
-    const robot::Joints6 a = PlanningContext::from_state(s1), b = PlanningContext::from_state(s2);
-    const std::size_t n = context_->motion_segments(a, b);
-    for (std::size_t k = 1; k < n; ++k) {
-      PlanningContext::to_state(a + (b - a) * (static_cast<double>(k) / static_cast<double>(n)), scratch_);
-      if (!si_->isValid(scratch_)) {
-        ++invalid_;
-        return false;
-      }
-    }
-    ++valid_;
-    return true;
+    const bool ok = context_->motion_valid(PlanningContext::from_state(s1), PlanningContext::from_state(s2));
+    ++(ok ? valid_ : invalid_);
+    return ok;
   }
 
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
                    std::pair<ompl::base::State*, double>& last_valid) const override {
     const robot::Joints6 a = PlanningContext::from_state(s1), b = PlanningContext::from_state(s2);
     const std::size_t n = context_->motion_segments(a, b);
-    for (std::size_t k = 1; k <= n; ++k) {
-      const double t = static_cast<double>(k) / static_cast<double>(n);
-      PlanningContext::to_state(a + (b - a) * t, scratch_);
-      if (!si_->isValid(scratch_)) {
-        const double t_ok = static_cast<double>(k - 1) / static_cast<double>(n);
-        if (last_valid.first != nullptr) PlanningContext::to_state(a + (b - a) * t_ok, last_valid.first);
-        last_valid.second = t_ok;
-        ++invalid_;
-        return false;
-      }
+    const std::size_t k = context_->motion_valid_prefix(a, b);
+    if (k == n) {
+      ++valid_;
+      return true;
     }
-    ++valid_;
-    return true;
+    const double t_ok = static_cast<double>(k) / static_cast<double>(n);
+    if (last_valid.first != nullptr) PlanningContext::to_state(a + (b - a) * t_ok, last_valid.first);
+    last_valid.second = t_ok;
+    ++invalid_;
+    return false;
   }
 
  private:
-  const PlanningContext* context_;
-  ompl::base::State* scratch_;
+  PlanningContext* context_;
 };
+
+// The interior steps 1..n−1 of a motion of n segments, midpoints first (breadth-first halving).
+void bisection_order(std::size_t n, std::vector<std::size_t>& out) {
+  out.clear();
+  std::vector<std::pair<std::size_t, std::size_t>> spans{{0, n}};
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    const auto [lo, hi] = spans[i];
+    if (hi - lo < 2) continue;
+    const std::size_t mid = lo + (hi - lo) / 2;
+    out.push_back(mid);
+    spans.emplace_back(lo, mid);
+    spans.emplace_back(mid, hi);
+  }
+}
+
+bool within(const robot::Joints6& q, const robot::Joints6& lo, const robot::Joints6& hi) {
+  for (int i = 0; i < 6; ++i) {
+    if (!(q[i] >= lo[i] && q[i] <= hi[i])) return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -150,6 +153,7 @@ PlanningContext::PlanningContext(const scene::Scene& scene, const ContextOptions
   } else {
     world_ = std::make_unique<scene::CollisionWorld>(scene);
   }
+  if (options.broad_phase) broad_ = std::make_unique<scene::SphereChecker>(*world_);
   base_T_object_ = scene.world_T_base.inverse() * scene.object->world_T_object;
   object_T_base_ = base_T_object_.inverse();
   const Eigen::VectorXd lo = scene.robot.lower_limits(), hi = scene.robot.upper_limits();
@@ -178,16 +182,71 @@ PlanningContext::PlanningContext(const scene::Scene& scene, const ContextOptions
 PlanningContext::~PlanningContext() = default;
 
 bool PlanningContext::is_valid(const robot::Joints6& q) {
-  for (int i = 0; i < 6; ++i) {
-    if (!(q[i] >= lower_[i] && q[i] <= upper_[i])) return false;
+  if (!within(q, lower_, upper_)) return false;
+  ++states_checked_;
+  return broad_ ? !scene::in_collision_broad_first(*broad_, *world_, q) : !world_->in_collision(q);
+}
+
+std::size_t PlanningContext::first_invalid(const Eigen::Ref<const Eigen::MatrixXd>& batch, bool in_order) {
+  const std::size_t m = static_cast<std::size_t>(batch.cols());
+  std::array<scene::BroadVerdict, scene::SphereChecker::kBatch> verdict{};
+  states_checked_ += m;
+  broad_->classify(batch, verdict.data());
+  for (std::size_t j = 0; j < m && !in_order; ++j) {
+    if (verdict[j] == scene::BroadVerdict::kCollision) return j;
   }
-  return !world_->in_collision(q);
+  for (std::size_t j = 0; j < m; ++j) {
+    const auto q = batch.col(static_cast<Eigen::Index>(j));
+    if (verdict[j] == scene::BroadVerdict::kCollision || !within(q, lower_, upper_)) return j;
+    if (verdict[j] == scene::BroadVerdict::kUnknown && world_->in_collision(q)) return j;
+  }
+  return m;
+}
+
+bool PlanningContext::motion_valid(const robot::Joints6& a, const robot::Joints6& b) {
+  const std::size_t n = motion_segments(a, b);
+  if (!broad_) {
+    for (std::size_t k = 0; k < n; ++k) {  // the end first, then in order from a
+      if (!is_valid(k == 0 ? b : robot::Joints6(a + (b - a) * (static_cast<double>(k) / static_cast<double>(n))))) return false;
+    }
+    return true;
+  }
+  if (!within(b, lower_, upper_)) return false;
+  bisection_order(n, order_);
+  order_.insert(order_.begin(), n);  // the end state in the first batch
+  constexpr std::size_t kB = scene::SphereChecker::kBatch;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> batch(6, static_cast<Eigen::Index>(kB));
+  for (std::size_t first = 0; first < order_.size(); first += kB) {
+    const std::size_t m = std::min(kB, order_.size() - first);
+    for (std::size_t j = 0; j < m; ++j) {
+      batch.col(static_cast<Eigen::Index>(j)) = a + (b - a) * (static_cast<double>(order_[first + j]) / static_cast<double>(n));
+    }
+    if (first_invalid(batch.leftCols(static_cast<Eigen::Index>(m)), false) < m) return false;
+  }
+  return true;
+}
+
+std::size_t PlanningContext::motion_valid_prefix(const robot::Joints6& a, const robot::Joints6& b) {
+  const std::size_t n = motion_segments(a, b);
+  for (std::size_t k = 1; k <= n && !broad_; ++k) {
+    if (!is_valid(a + (b - a) * (static_cast<double>(k) / static_cast<double>(n)))) return k - 1;
+  }
+  if (!broad_) return n;
+  constexpr std::size_t kB = scene::SphereChecker::kBatch;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> batch(6, static_cast<Eigen::Index>(kB));
+  for (std::size_t first = 1; first <= n; first += kB) {
+    const std::size_t m = std::min(kB, n + 1 - first);
+    for (std::size_t j = 0; j < m; ++j) {
+      batch.col(static_cast<Eigen::Index>(j)) = a + (b - a) * (static_cast<double>(first + j) / static_cast<double>(n));
+    }
+    const std::size_t bad = first_invalid(batch.leftCols(static_cast<Eigen::Index>(m)), true);
+    if (bad < m) return first + bad - 1;
+  }
+  return n;
 }
 
 bool PlanningContext::is_valid_exact(const robot::Joints6& q) {
-  for (int i = 0; i < 6; ++i) {
-    if (!(q[i] >= lower_[i] && q[i] <= upper_[i])) return false;
-  }
+  if (!within(q, lower_, upper_)) return false;
   return !exact_world_->in_collision(q);
 }
 

@@ -408,6 +408,13 @@ const robot::RobotModel& CollisionWorld::model() const { return impl_->model; }
 const Eigen::Isometry3d& CollisionWorld::world_T_base() const { return impl_->world_T_base; }
 std::vector<std::string> CollisionWorld::environment_names() const { return impl_->env_names; }
 std::size_t CollisionWorld::collision_checks() const { return impl_->checks; }
+const CollisionOptions& CollisionWorld::options() const { return impl_->options; }
+
+const std::vector<shape::Shape>& CollisionWorld::environment_shapes(std::size_t e) const {
+  check_arg(e < impl_->env_shapes.size(), "garrt::scene::CollisionWorld::environment_shapes", "index ", e,
+            " out of range (", impl_->env_shapes.size(), " objects)");
+  return impl_->env_shapes[e];
+}
 
 bool CollisionWorld::in_collision(const Eigen::Ref<const Eigen::VectorXd>& q) {
   check_arg(static_cast<std::size_t>(q.size()) == impl_->model.dof(), "garrt::scene::CollisionWorld::in_collision",

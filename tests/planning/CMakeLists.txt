@@ -6,4 +6,5 @@ garrt_add_test(planning
   test_ga_rrt.cpp
   test_experiment.cpp
   test_benchmark_log.cpp
-  test_planner_harness.cpp)
+  test_planner_harness.cpp
+  test_broad_phase.cpp)

@@ -84,6 +84,10 @@ struct ExperimentOptions {
   /// (grasp::GraspQuality, both jaw orders) grades below this are drawn again (at most 1000 times);
   /// 0: the thesis's method, every truncated draw is a goal.
   double goal_min_measure_grade = 0.0;
+  /// Collision checking while planning: the sphere broad phase first, FCL when it cannot decide
+  /// (ContextOptions::broad_phase; the same answers as FCL alone, so the same plans); false: FCL
+  /// for every state. The fine re-check of the returned path is FCL either way.
+  bool broad_phase = true;
 };
 
 /// The inputs besides the scene.
@@ -104,7 +108,8 @@ struct RunResult {
   double time_s = 0.0;            ///< solve() wall time
   double smoothing_time_s = 0.0;
   std::size_t iterations = 0;
-  std::size_t collision_checks = 0;  ///< during planning
+  std::size_t collision_checks = 0;  ///< states checked during planning
+  std::size_t fcl_checks = 0;        ///< of those, the ones FCL decided (all without the broad phase)
   GoalDrawCounts goal_draws;
   std::size_t raw_vertices = 0;
   double raw_length_rad = 0.0;       ///< the planner's path before smoothing (Euclidean, rad)
@@ -199,6 +204,7 @@ struct RunSummary {
   std::optional<double> path_valid_fine_rate;                              ///< of the solved runs
   std::map<std::string, std::size_t> status;  ///< runs by PlanStatus name
   std::optional<MetricStats> time_s, iterations, collision_checks, goal_draws, length_deg, nd_e, nd_cb;
+  std::optional<MetricStats> fcl_checks;  ///< over all runs
   std::optional<MetricStats> nd_e_not_line_of_sight, nd_cb_not_line_of_sight, grade_map, grade_measure;
   /// The results' "summary" block (none → null).
   nlohmann::json to_json() const;

@@ -18,6 +18,12 @@
 /// lever arm, from the model's geometry over 256 spread configurations, plus 5 %): no robot point
 /// moves more than motion_step between two checks. It is slower for the same re-check success.
 ///
+/// Broad phase (ContextOptions::broad_phase, default on): states are first classified by a
+/// scene::SphereChecker of the planning world (free / in collision / undecided), and only the
+/// undecided ones go to FCL, so every answer is FCL's; the workspace-bounded motion check then
+/// classifies a motion's states in batches, the end state and the midpoints first (bisection
+/// order), and stops at the first collision found. is_valid_exact() always uses FCL.
+///
 /// A context owns one CollisionWorld, which is not thread-safe: use one context per thread (they are
 /// cheap to build from the same Scene; the scene itself is only read).
 
@@ -26,6 +32,7 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <vector>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
@@ -33,6 +40,10 @@
 #include "garrt/robot/opw_kinematics.hpp"
 #include "garrt/scene/collision_world.hpp"
 #include "garrt/scene/scene.hpp"
+
+namespace garrt::scene {
+class SphereChecker;
+}  // namespace garrt::scene
 
 namespace garrt::planning {
 
@@ -49,6 +60,12 @@ struct ContextOptions {
   /// grown by it (scene::CollisionOptions::padding), so a contact between two checked states of a
   /// motion shallower than the margin is never a real one. is_valid_exact() checks without it.
   double padding = 0.0;
+  /// Check states with the conservative sphere broad phase first (scene::SphereChecker) and with
+  /// FCL only when it cannot decide; the answers are FCL's (see sphere_checker.hpp). Also makes
+  /// the workspace-bounded motion check (motion_step > 0) test the states of a motion in batches,
+  /// the end state first and the others in bisection order. false: FCL for every state, in order.
+  /// is_valid_exact() is FCL either way.
+  bool broad_phase = true;
 };
 
 /// One scene's planning problem for one thread.
@@ -77,8 +94,19 @@ class PlanningContext {
   bool is_valid(const robot::Joints6& q);
   /// Validity without the planning margin (the scene's own padding only): for re-checking paths.
   bool is_valid_exact(const robot::Joints6& q);
-  /// Number of collision queries made through this context's world so far.
-  std::size_t collision_checks() const { return world_->collision_checks(); }
+  /// Number of states checked for collision through is_valid() and motion_valid() so far (by the
+  /// broad phase or FCL).
+  std::size_t collision_checks() const { return states_checked_; }
+  /// How many of those went to FCL (all of them without the broad phase).
+  std::size_t fcl_checks() const { return world_->collision_checks(); }
+
+  /// The workspace-bounded motion check of the planner's motion validator (motion_step > 0): every
+  /// state a + (b − a)·k/n, k = 1..n, n = motion_segments(a, b), valid (the start a is not checked).
+  /// With broad_phase: the end first, then the others in bisection order, in batches.
+  bool motion_valid(const robot::Joints6& a, const robot::Joints6& b);
+  /// As motion_valid(), in order from a: the largest k such that the states 1..k are valid
+  /// (n when the motion is valid).
+  std::size_t motion_valid_prefix(const robot::Joints6& a, const robot::Joints6& b);
 
   /// Every inverse-kinematics solution (within the limits, clamped onto them) for the TCP pose
   /// object_T_tcp (metres, object frame); `out` is cleared first. Collision is not checked.
@@ -97,9 +125,16 @@ class PlanningContext {
   static robot::Joints6 from_state(const ompl::base::State* state);
 
  private:
+  /// Index of the first invalid column of `batch` (≤ SphereChecker::kBatch states; its size when all
+  /// are valid) by the broad phase and FCL; !in_order: a certain collision anywhere is returned first.
+  std::size_t first_invalid(const Eigen::Ref<const Eigen::MatrixXd>& batch, bool in_order);
+
   const scene::Scene* scene_;
   ContextOptions options_;
   std::unique_ptr<scene::CollisionWorld> world_, exact_world_;
+  std::unique_ptr<scene::SphereChecker> broad_;  // of world_, when options_.broad_phase
+  std::size_t states_checked_ = 0;
+  std::vector<std::size_t> order_;  // scratch of motion_valid()
   robot::OpwKinematics kinematics_;
   Eigen::Isometry3d base_T_object_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d object_T_base_ = Eigen::Isometry3d::Identity();

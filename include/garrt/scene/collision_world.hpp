@@ -88,6 +88,11 @@ class CollisionWorld {
   const Eigen::Isometry3d& world_T_base() const;
   /// Names of the environment objects, in the order added.
   std::vector<std::string> environment_names() const;
+  /// The world-frame shapes of environment object e (index in environment_names()).
+  /// @throws InvalidArgument for an index out of range.
+  const std::vector<shape::Shape>& environment_shapes(std::size_t e) const;
+  /// The settings the world was built with (its padding).
+  const CollisionOptions& options() const;
 
   /// True when the robot at q touches the environment or itself (allowed pairs excepted).
   /// @throws InvalidArgument if q.size() != model().dof().

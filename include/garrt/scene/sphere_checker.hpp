@@ -1,0 +1,103 @@
+#pragma once
+/// @file
+/// A conservative broad-phase collision test of a CollisionWorld: every robot collision shape is
+/// covered by balls whose union contains it, and the balls are tested against the environment's
+/// primitives (boxes, cylinders, spheres; a mesh by the boxes of its triangle clusters) and against
+/// the balls of the other links, several states at a time (structure-of-arrays loops over the
+/// states of a batch).
+///
+/// The verdict of a state is
+/// - kFree: no ball of a non-allowed pair overlaps (a tolerance of 1e-6 m added to every ball):
+///   then no robot shape touches the environment or another link, so FCL reports no collision;
+/// - kCollision: the centre of a ball, which lies inside its robot primitive (box, cylinder,
+///   sphere; not a mesh, whose FCL model is its surface), lies deeper than 1e-6 m inside an
+///   environment primitive of a non-allowed pair: the two solids overlap, so FCL reports one;
+/// - kUnknown: anything else; ask FCL (CollisionWorld::in_collision()).
+/// So whatever FCL says of a state, the verdict never is kFree when FCL says "in collision"
+/// (tests/scene/test_sphere_checker.cpp checks it on random configurations of every scene).
+///
+/// Covering (covering_balls()): a box is split into a grid of cells, each inside the ball through
+/// its corners, refining the longest cell edge until ball radius − smallest cell half-edge ≤
+/// max_excess or the ball cap is reached; a cylinder longer than its radius by a chain of balls
+/// along its axis (each slice inside the ball through its rims, radial excess ≤ max_excess), a
+/// wider one by the cells of its bounding prism's grid that meet it; a sphere by itself; a mesh by
+/// the grid of its vertices' bounding box. Robot shapes are first grown by the world's padding
+/// exactly as CollisionWorld grows them.
+///
+/// Test order, coarse to fine, each level skipped when the level above clears every state of the
+/// batch: axis-aligned bounds of a shape's bounding ball over the batch against the part's bounds;
+/// the shape's bounding ball; clusters of up to 8 consecutive balls (bounds, then bounding ball);
+/// the balls. Every kernel runs all kBatch lanes (a smaller batch repeats its last state), so its
+/// loops have a fixed trip count; a batch stops early when every state is already undecided or
+/// in collision.
+/// Not thread-safe (scratch buffers); one checker per thread, like CollisionWorld.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "garrt/scene/collision_world.hpp"
+#include "garrt/shape/shape.hpp"
+
+namespace garrt::scene {
+
+/// A ball: centre (in some frame) and radius (m); `centre_inside`: the centre lies in the solid it
+/// covers (false for some cells of a wide cylinder and for every ball of a mesh).
+struct Ball {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  bool centre_inside = true;
+};
+
+/// Balls whose union contains `geometry` (in its own frame), as described in the file comment.
+/// @throws InvalidArgument for an invalid geometry, max_excess ≤ 0 or max_balls < 1.
+std::vector<Ball> covering_balls(const shape::Geometry& geometry, double max_excess, int max_balls);
+
+/// Outcome of the broad test of one state.
+enum class BroadVerdict : std::uint8_t { kFree, kCollision, kUnknown };
+
+/// Settings of a SphereChecker.
+struct SphereCheckerOptions {
+  double max_excess = 0.01;      ///< m, see covering_balls()
+  int max_balls_per_shape = 48;  ///< cap of covering_balls() per robot shape
+  int mesh_leaf_triangles = 16;  ///< triangles per box of an environment mesh
+};
+
+/// The broad test of one CollisionWorld (its robot, padding, environment and allowed pairs as they
+/// are when the checker is built; later add_environment()/allow() calls are not seen).
+class SphereChecker {
+ public:
+  /// Largest number of states classified together.
+  static constexpr std::size_t kBatch = 8;
+
+  explicit SphereChecker(const CollisionWorld& world, const SphereCheckerOptions& options = {});
+  ~SphereChecker();
+  SphereChecker(const SphereChecker&) = delete;
+  SphereChecker& operator=(const SphereChecker&) = delete;
+  SphereChecker(SphereChecker&&) noexcept;
+  SphereChecker& operator=(SphereChecker&&) noexcept;
+
+  /// Verdict of one state. @throws InvalidArgument if q.size() != dof.
+  BroadVerdict classify(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// Verdicts of the columns of `states` (dof × n, n ≤ kBatch) into out[0..n).
+  /// @throws InvalidArgument for a wrong row count or n > kBatch.
+  void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, BroadVerdict* out);
+
+  /// Number of robot balls (all shapes).
+  std::size_t ball_count() const;
+  /// The robot's balls at q in the world frame, with the index of their link.
+  void world_balls(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Ball>& balls, std::vector<int>& links) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A state checked by a SphereChecker first and by the CollisionWorld's FCL only when the broad
+/// test cannot decide: the same answer as world.in_collision(q). Counts the FCL fallbacks.
+bool in_collision_broad_first(SphereChecker& checker, CollisionWorld& world, const Eigen::Ref<const Eigen::VectorXd>& q,
+                              std::size_t* fcl_calls = nullptr);
+
+}  // namespace garrt::scene

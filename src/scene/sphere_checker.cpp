@@ -1,0 +1,590 @@
+// The conservative broad phase: robot shapes covered by balls, tested against environment parts and
+// against each other, a batch of states at a time (include/garrt/scene/sphere_checker.hpp).
+
+#include "garrt/scene/sphere_checker.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <variant>
+
+#include "garrt/error.hpp"
+
+namespace garrt::scene {
+
+namespace {
+
+constexpr double kTolerance = 1e-6;  // m: added to every ball; the depth a kCollision centre needs
+constexpr std::size_t kB = SphereChecker::kBatch;
+
+std::vector<Ball> box_balls(const Eigen::Vector3d& half, double excess, int cap) {
+  std::array<int, 3> n{1, 1, 1};
+  auto cell = [&](int i) { return half[i] / n[static_cast<std::size_t>(i)]; };
+  auto radius = [&] { return std::sqrt(cell(0) * cell(0) + cell(1) * cell(1) + cell(2) * cell(2)); };
+  for (;;) {
+    if (radius() - std::min({cell(0), cell(1), cell(2)}) <= excess) break;
+    int i = 0;
+    for (int j = 1; j < 3; ++j) i = cell(j) > cell(i) ? j : i;
+    const int count = n[0] * n[1] * n[2];
+    if (count / n[static_cast<std::size_t>(i)] * (n[static_cast<std::size_t>(i)] + 1) > cap) break;
+    ++n[static_cast<std::size_t>(i)];
+  }
+  std::vector<Ball> out;
+  const double r = radius();
+  for (int a = 0; a < n[0]; ++a) {
+    for (int b = 0; b < n[1]; ++b) {
+      for (int c = 0; c < n[2]; ++c) {
+        const Eigen::Vector3d idx(a, b, c);
+        Ball ball;
+        for (int i = 0; i < 3; ++i) ball.centre[i] = -half[i] + (2.0 * idx[i] + 1.0) * cell(i);
+        ball.radius = r;
+        out.push_back(ball);
+      }
+    }
+  }
+  return out;
+}
+
+// A chain of balls along z when the cylinder is longer than its radius, else the cells of its
+// bounding prism's grid that meet the cylinder.
+std::vector<Ball> cylinder_balls(double radius, double length, double excess, int cap) {
+  const double half = 0.5 * length;
+  if (radius <= length) {
+    const double s_max = std::sqrt((radius + excess) * (radius + excess) - radius * radius);
+    const int n = std::clamp(static_cast<int>(std::ceil(half / s_max)), 1, cap);
+    const double s = half / n;
+    std::vector<Ball> out;
+    for (int k = 0; k < n; ++k) {
+      out.push_back({Eigen::Vector3d(0.0, 0.0, -half + (2.0 * k + 1.0) * s), std::sqrt(radius * radius + s * s), true});
+    }
+    return out;
+  }
+  std::vector<Ball> grid = box_balls(Eigen::Vector3d(radius, radius, half), excess, cap), out;
+  const double cell_x = grid.empty() ? 0.0 : radius - std::fabs(grid.front().centre.x());  // half-edge in x
+  const double cell_y = grid.empty() ? 0.0 : radius - std::fabs(grid.front().centre.y());
+  for (const Ball& b : grid) {
+    // Nearest point of the cell to the axis, in the x-y plane.
+    const double dx = std::max(0.0, std::fabs(b.centre.x()) - cell_x);
+    const double dy = std::max(0.0, std::fabs(b.centre.y()) - cell_y);
+    if (dx * dx + dy * dy > radius * radius) continue;
+    out.push_back(b);
+    out.back().centre_inside = b.centre.head<2>().norm() <= radius;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Ball> covering_balls(const shape::Geometry& geometry, double max_excess, int max_balls) {
+  constexpr const char* kWhere = "garrt::scene::covering_balls";
+  const std::string why = shape::validate(geometry);
+  check_arg(why.empty(), kWhere, why);
+  check_arg(std::isfinite(max_excess) && max_excess > 0.0, kWhere, "max_excess must be > 0");
+  check_arg(max_balls >= 1, kWhere, "max_balls must be >= 1");
+  return std::visit(
+      shape::Overloaded{
+          [&](const shape::Box& b) { return box_balls(0.5 * b.size, max_excess, max_balls); },
+          [&](const shape::Cylinder& c) { return cylinder_balls(c.radius, c.length, max_excess, max_balls); },
+          [&](const shape::Sphere& s) { return std::vector<Ball>{{Eigen::Vector3d::Zero(), s.radius, true}}; },
+          [&](const shape::TriangleMesh& m) {
+            const Eigen::AlignedBox3d box = m.bounds();
+            // Half-edges of at least 1e-9 m so that a flat mesh still gets balls.
+            std::vector<Ball> out = box_balls((0.5 * box.sizes()).cwiseMax(1e-9), max_excess, max_balls);
+            for (Ball& ball : out) {
+              ball.centre += box.center();
+              ball.centre_inside = false;  // FCL sees the mesh's surface only
+            }
+            return out;
+          }},
+      geometry);
+}
+
+namespace {
+
+// The robot geometry grown by the padding, as CollisionWorld grows it (meshes are not grown).
+shape::Geometry padded(const shape::Geometry& g, double p) {
+  return std::visit(shape::Overloaded{[&](const shape::Box& b) -> shape::Geometry {
+                                        return shape::Box{(b.size.array() + 2.0 * p).matrix()};
+                                      },
+                                      [&](const shape::Cylinder& c) -> shape::Geometry {
+                                        return shape::Cylinder{c.radius + p, c.length + 2.0 * p};
+                                      },
+                                      [&](const shape::Sphere& s) -> shape::Geometry { return shape::Sphere{s.radius + p}; },
+                                      [&](const shape::TriangleMesh& m) -> shape::Geometry { return m; }},
+                    g);
+}
+
+// An environment part: a box, ball or cylinder in its own frame (local = rot · (p − origin)).
+struct Part {
+  enum Kind { kBox, kBall, kCylinder } kind = kBox;
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box half-edges; cylinder: (radius, −, half length)
+  double radius = 0.0;                             // ball radius
+  bool solid = true;                               // false: a box around mesh triangles
+  Eigen::AlignedBox3d box;                         // world-frame bounds
+};
+
+// World bounds of a part (a cylinder by its bounding prism).
+Eigen::AlignedBox3d part_box(const Part& p) {
+  Eigen::Vector3d h = p.half;
+  if (p.kind == Part::kBall) h = Eigen::Vector3d::Constant(p.radius);
+  if (p.kind == Part::kCylinder) h = Eigen::Vector3d(p.half.x(), p.half.x(), p.half.z());
+  const Eigen::Vector3d e = p.rot.transpose().cwiseAbs() * h;
+  return Eigen::AlignedBox3d(p.origin - e, p.origin + e);
+}
+
+// The parts of one environment shape: a primitive is one solid part; a mesh is the world-aligned
+// boxes of clusters of its triangles, inside the box of all of them (`bound`).
+struct Group {
+  int env = -1;
+  bool has_bound = false;
+  Part bound;
+  std::vector<Part> parts;
+};
+
+Part aabb_part(const Eigen::AlignedBox3d& box) {
+  Part p;
+  p.origin = box.center();
+  p.half = (0.5 * box.sizes()).cwiseMax(0.0);
+  p.solid = false;
+  p.box = box;
+  return p;
+}
+
+Part primitive_part(const shape::Shape& s) {
+  Part p;
+  p.rot = s.pose.linear().transpose();
+  p.origin = s.pose.translation();
+  std::visit(shape::Overloaded{[&](const shape::Box& b) { p.half = 0.5 * b.size; },
+                               [&](const shape::Cylinder& c) {
+                                 p.kind = Part::kCylinder;
+                                 p.half = Eigen::Vector3d(c.radius, 0.0, 0.5 * c.length);
+                               },
+                               [&](const shape::Sphere& b) {
+                                 p.kind = Part::kBall;
+                                 p.radius = b.radius;
+                               },
+                               [&](const shape::TriangleMesh&) {}},
+             s.geometry);
+  p.box = part_box(p);
+  return p;
+}
+
+// Clusters of at most `leaf` triangles by recursive median splits along the longest axis.
+void mesh_leaves(const std::vector<Eigen::AlignedBox3d>& tri_boxes, std::vector<int> ids, int leaf,
+                 std::vector<Part>& out) {
+  Eigen::AlignedBox3d all;
+  for (int i : ids) all.extend(tri_boxes[static_cast<std::size_t>(i)]);
+  if (static_cast<int>(ids.size()) <= leaf) {
+    out.push_back(aabb_part(all));
+    return;
+  }
+  int axis = 0;
+  all.sizes().maxCoeff(&axis);
+  const auto mid = ids.begin() + static_cast<std::ptrdiff_t>(ids.size() / 2);
+  std::nth_element(ids.begin(), mid, ids.end(), [&](int a, int b) {
+    return tri_boxes[static_cast<std::size_t>(a)].center()[axis] < tri_boxes[static_cast<std::size_t>(b)].center()[axis];
+  });
+  mesh_leaves(tri_boxes, std::vector<int>(ids.begin(), mid), leaf, out);
+  mesh_leaves(tri_boxes, std::vector<int>(mid, ids.end()), leaf, out);
+}
+
+Group mesh_group(const shape::TriangleMesh& m, const Eigen::Isometry3d& pose, int leaf) {
+  std::vector<Eigen::AlignedBox3d> tri_boxes;
+  Eigen::AlignedBox3d all;
+  for (const auto& t : m.triangles) {
+    Eigen::AlignedBox3d b;
+    for (const auto v : t) b.extend(pose * m.vertices[v]);
+    tri_boxes.push_back(b);
+    all.extend(b);
+  }
+  std::vector<int> ids(tri_boxes.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<int>(i);
+  Group g;
+  g.has_bound = true;
+  g.bound = aabb_part(all);
+  mesh_leaves(tri_boxes, ids, std::max(1, leaf), g.parts);
+  return g;
+}
+
+// Lanes of ball centres against a part: `near` |= the ball (radius r) reaches it, `inside` |= the
+// centre lies deeper than kTolerance inside it. Plain loops over the lanes (vectorisable).
+void test_part(const Part& p, const double* x, const double* y, const double* z, double r,
+               std::uint8_t* near, std::uint8_t* inside, bool centre_inside) {
+  const bool solid = p.solid && centre_inside;
+  const double reach2 = (r + kTolerance) * (r + kTolerance);
+  const Eigen::Matrix3d& m = p.rot;
+  std::array<std::uint8_t, kB> hit{}, deep{};  // local, so that the loop does not alias the outputs
+  for (std::size_t k = 0; k < kB; ++k) {
+    const double dx = x[k] - p.origin.x(), dy = y[k] - p.origin.y(), dz = z[k] - p.origin.z();
+    const double lx = m(0, 0) * dx + m(0, 1) * dy + m(0, 2) * dz;
+    const double ly = m(1, 0) * dx + m(1, 1) * dy + m(1, 2) * dz;
+    const double lz = m(2, 0) * dx + m(2, 1) * dy + m(2, 2) * dz;
+    double d2 = 0.0, depth = 0.0;
+    if (p.kind == Part::kBox) {
+      const double qx = std::fabs(lx) - p.half.x(), qy = std::fabs(ly) - p.half.y(), qz = std::fabs(lz) - p.half.z();
+      const double ox = std::max(qx, 0.0), oy = std::max(qy, 0.0), oz = std::max(qz, 0.0);
+      d2 = ox * ox + oy * oy + oz * oz;
+      depth = std::max(qx, std::max(qy, qz));
+    } else if (p.kind == Part::kBall) {
+      const double c = std::sqrt(lx * lx + ly * ly + lz * lz) - p.radius;
+      d2 = c > 0.0 ? c * c : 0.0;
+      depth = c;
+    } else {
+      const double qr = std::sqrt(lx * lx + ly * ly) - p.half.x(), qz = std::fabs(lz) - p.half.z();
+      const double orr = std::max(qr, 0.0), oz = std::max(qz, 0.0);
+      d2 = orr * orr + oz * oz;
+      depth = std::max(qr, qz);
+    }
+    hit[k] = static_cast<std::uint8_t>(d2 <= reach2);
+    deep[k] = static_cast<std::uint8_t>(solid && depth < -kTolerance);
+  }
+  for (std::size_t k = 0; k < kB; ++k) near[k] |= hit[k], inside[k] |= deep[k];
+}
+
+// Lanes of two ball centres: `near` |= the balls (radii sum r) overlap.
+void test_balls(const double* ax, const double* ay, const double* az, const double* bx, const double* by,
+                const double* bz, double r, std::uint8_t* near) {
+  const double reach2 = (r + kTolerance) * (r + kTolerance);
+  std::array<std::uint8_t, kB> hit{};
+  for (std::size_t k = 0; k < kB; ++k) {
+    const double dx = ax[k] - bx[k], dy = ay[k] - by[k], dz = az[k] - bz[k];
+    hit[k] = static_cast<std::uint8_t>(dx * dx + dy * dy + dz * dz <= reach2);
+  }
+  for (std::size_t k = 0; k < kB; ++k) near[k] |= hit[k];
+}
+
+// Lanes still to decide: not yet in `a` nor in `b`, among `near`.
+bool pending(std::uint8_t* near, const std::uint8_t* a, const std::uint8_t* b) {
+  std::uint8_t left = 0;
+  for (std::size_t k = 0; k < kB; ++k) {
+    near[k] = static_cast<std::uint8_t>(near[k] & ~(a[k] | b[k]) & 1);
+    left |= near[k];
+  }
+  return left != 0;
+}
+
+bool any(const std::uint8_t* v) {
+  std::uint8_t a = 0;
+  for (std::size_t k = 0; k < kB; ++k) a |= v[k];
+  return a != 0;
+}
+
+}  // namespace
+
+// Centres of many balls over the lanes of a batch: x[i · kB + lane].
+struct Lanes {
+  std::vector<double> x, y, z;
+  void resize(std::size_t balls) { x.assign(balls * kB, 0.0), y = x, z = x; }
+  void set(std::size_t i, std::size_t k, const Eigen::Vector3d& c) {
+    x[i * kB + k] = c.x(), y[i * kB + k] = c.y(), z[i * kB + k] = c.z();
+  }
+  const double* px(std::size_t i) const { return &x[i * kB]; }
+  const double* py(std::size_t i) const { return &y[i * kB]; }
+  const double* pz(std::size_t i) const { return &z[i * kB]; }
+};
+
+struct SphereChecker::Impl {
+  struct Cluster {
+    Ball bound;  // link frame, contains balls[first, first + count)
+    std::size_t first = 0, count = 0;
+  };
+  struct RobotShape {
+    int link = -1;
+    Ball bound;  // link frame, contains every ball of the shape
+    std::size_t first = 0, count = 0;  // its clusters
+  };
+  robot::RobotModel model;
+  Eigen::Isometry3d world_T_base;
+  std::vector<Ball> balls;  // link frame
+  std::vector<Cluster> clusters;
+  std::vector<RobotShape> shapes;
+  std::vector<Group> groups;
+  std::vector<std::vector<char>> env_allowed;    // [shape][group]
+  std::vector<std::pair<int, int>> self_pairs;  // shape pairs of non-allowed link pairs
+  // Scratch: link poses per lane, world centres of the shape bounds, clusters and balls.
+  std::array<std::vector<Eigen::Isometry3d>, kB> poses;
+  Lanes shape_c, cluster_c, ball_c;
+  std::vector<char> fine_ready, cluster_ready;
+  std::vector<Eigen::AlignedBox3d> shape_box;  // per shape: bounds of its bound ball over the lanes
+  std::vector<Eigen::AlignedBox3d> cluster_box;  // per cluster, the same (set by ensure_fine())
+
+  Impl(const CollisionWorld& world, const SphereCheckerOptions& o) : model(world.model()), world_T_base(world.world_T_base()) {
+    constexpr const char* kWhere = "garrt::scene::SphereChecker";
+    check_arg(std::isfinite(o.max_excess) && o.max_excess > 0.0, kWhere, "max_excess must be > 0");
+    check_arg(o.max_balls_per_shape >= 1 && o.mesh_leaf_triangles >= 1, kWhere, "counts must be >= 1");
+    add_robot(world, o);
+    add_environment(world, o);
+    shape_c.resize(shapes.size());
+    cluster_c.resize(clusters.size());
+    ball_c.resize(balls.size());
+    fine_ready.assign(shapes.size(), 0);
+    cluster_ready.assign(clusters.size(), 0);
+    cluster_box.resize(clusters.size());
+  }
+
+  Ball bounding_ball(std::size_t first, std::size_t count, const Eigen::Vector3d& centre) const {
+    Ball bound{centre, 0.0, false};
+    for (std::size_t i = first; i < first + count; ++i) {
+      bound.radius = std::max(bound.radius, (balls[i].centre - centre).norm() + balls[i].radius);
+    }
+    return bound;
+  }
+
+  void add_shape(int link, const shape::Shape& s, double padding, const SphereCheckerOptions& o) {
+    RobotShape rs;
+    rs.link = link;
+    rs.first = clusters.size();
+    const std::size_t first_ball = balls.size();
+    for (Ball b : covering_balls(padded(s.geometry, padding), o.max_excess, o.max_balls_per_shape)) {
+      b.centre = s.pose * b.centre;
+      balls.push_back(b);
+    }
+    for (std::size_t i = first_ball; i < balls.size(); i += 8) {
+      Cluster c;
+      c.first = i;
+      c.count = std::min<std::size_t>(8, balls.size() - i);
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (std::size_t j = i; j < i + c.count; ++j) mean += balls[j].centre / static_cast<double>(c.count);
+      c.bound = bounding_ball(c.first, c.count, mean);
+      clusters.push_back(c);
+    }
+    rs.count = clusters.size() - rs.first;
+    rs.bound = bounding_ball(first_ball, balls.size() - first_ball, s.pose.translation());
+    shapes.push_back(rs);
+  }
+
+  void add_robot(const CollisionWorld& world, const SphereCheckerOptions& o) {
+    const auto& links = model.links();
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      for (const auto& s : links[l].collision) add_shape(static_cast<int>(l), s, world.options().padding, o);
+    }
+    for (std::size_t a = 0; a < shapes.size(); ++a) {
+      for (std::size_t b = a + 1; b < shapes.size(); ++b) {
+        const auto& na = links[static_cast<std::size_t>(shapes[a].link)].name;
+        const auto& nb = links[static_cast<std::size_t>(shapes[b].link)].name;
+        if (shapes[a].link != shapes[b].link && !world.is_allowed(na, nb)) self_pairs.emplace_back(a, b);
+      }
+    }
+  }
+
+  void add_environment(const CollisionWorld& world, const SphereCheckerOptions& o) {
+    const auto names = world.environment_names();
+    for (std::size_t e = 0; e < names.size(); ++e) {
+      for (const auto& s : world.environment_shapes(e)) {
+        Group g;
+        if (const auto* m = std::get_if<shape::TriangleMesh>(&s.geometry)) {
+          g = mesh_group(*m, s.pose, o.mesh_leaf_triangles);
+        } else {
+          g.parts.push_back(primitive_part(s));
+        }
+        g.env = static_cast<int>(e);
+        groups.push_back(std::move(g));
+      }
+    }
+    const auto& links = model.links();
+    for (const auto& rs : shapes) {
+      std::vector<char> row;
+      for (const auto& g : groups) {
+        row.push_back(world.is_allowed(links[static_cast<std::size_t>(rs.link)].name, names[static_cast<std::size_t>(g.env)]) ? 1 : 0);
+      }
+      env_allowed.push_back(std::move(row));
+    }
+  }
+
+  // Link poses of the n states; the lanes beyond n repeat the last state (every kernel runs kB lanes).
+  void place(const Eigen::Ref<const Eigen::MatrixXd>& states, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) {
+      model.forward_kinematics(states.col(static_cast<Eigen::Index>(k)), poses[k]);
+      for (auto& t : poses[k]) t = world_T_base * t;
+    }
+    for (std::size_t k = n; k < kB; ++k) poses[k] = poses[n - 1];
+    shape_box.resize(shapes.size());
+    for (std::size_t s = 0; s < shapes.size(); ++s) {
+      shape_box[s].setEmpty();
+      for (std::size_t k = 0; k < kB; ++k) {
+        const Eigen::Vector3d c = poses[k][static_cast<std::size_t>(shapes[s].link)] * shapes[s].bound.centre;
+        shape_c.set(s, k, c);
+        shape_box[s].extend(c);
+      }
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(shapes[s].bound.radius + kTolerance);
+      shape_box[s] = Eigen::AlignedBox3d(shape_box[s].min() - r, shape_box[s].max() + r);
+    }
+    std::fill(fine_ready.begin(), fine_ready.end(), 0);
+  }
+
+  void ensure_fine(std::size_t s) {
+    if (fine_ready[s]) return;
+    fine_ready[s] = 1;
+    const RobotShape& rs = shapes[s];
+    for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) {
+      cluster_ready[c] = 0;
+      cluster_box[c].setEmpty();
+      for (std::size_t k = 0; k < kB; ++k) {
+        const Eigen::Vector3d x = poses[k][static_cast<std::size_t>(rs.link)] * clusters[c].bound.centre;
+        cluster_c.set(c, k, x);
+        cluster_box[c].extend(x);
+      }
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(clusters[c].bound.radius + kTolerance);
+      cluster_box[c] = Eigen::AlignedBox3d(cluster_box[c].min() - r, cluster_box[c].max() + r);
+    }
+  }
+
+  // World centres of the balls of cluster c (of a shape that ensure_fine() placed).
+  void ensure_balls(std::size_t c, int link) {
+    if (cluster_ready[c]) return;
+    cluster_ready[c] = 1;
+    for (std::size_t k = 0; k < kB; ++k) {
+      const Eigen::Isometry3d& t = poses[k][static_cast<std::size_t>(link)];
+      for (std::size_t i = clusters[c].first; i < clusters[c].first + clusters[c].count; ++i) ball_c.set(i, k, t * balls[i].centre);
+    }
+  }
+
+  // The balls of cluster c against part p.
+  void cluster_vs_part(std::size_t c, int link, const Part& p, std::uint8_t* unknown, std::uint8_t* certain) {
+    if (!cluster_box[c].intersects(p.box)) return;
+    std::array<std::uint8_t, kB> near{}, ignored{};
+    test_part(p, cluster_c.px(c), cluster_c.py(c), cluster_c.pz(c), clusters[c].bound.radius, near.data(), ignored.data(), false);
+    if (!any(near.data())) return;
+    ensure_balls(c, link);
+    for (std::size_t i = clusters[c].first; i < clusters[c].first + clusters[c].count; ++i) {
+      test_part(p, ball_c.px(i), ball_c.py(i), ball_c.pz(i), balls[i].radius, unknown, certain, balls[i].centre_inside);
+    }
+  }
+
+  // The shape's balls against one group's parts.
+  void shape_vs_group(std::size_t s, const Group& g, std::uint8_t* unknown, std::uint8_t* certain) {
+    const RobotShape& rs = shapes[s];
+    const double *x = shape_c.px(s), *y = shape_c.py(s), *z = shape_c.pz(s);
+    const Part& first = g.has_bound ? g.bound : g.parts.front();
+    if (!shape_box[s].intersects(first.box)) return;  // the lanes' bounds miss the part's
+    std::array<std::uint8_t, kB> near{}, ignored{};
+    test_part(first, x, y, z, rs.bound.radius, near.data(), ignored.data(), false);
+    if (!pending(near.data(), certain, certain)) return;
+    ensure_fine(s);
+    for (const Part& p : g.parts) {
+      if (g.has_bound) {
+        if (!shape_box[s].intersects(p.box)) continue;
+        std::array<std::uint8_t, kB> part_near{};
+        test_part(p, x, y, z, rs.bound.radius, part_near.data(), ignored.data(), false);
+        if (!any(part_near.data())) continue;
+      }
+      for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) cluster_vs_part(c, rs.link, p, unknown, certain);
+    }
+  }
+
+  // Two shapes' balls: `unknown` |= some pair overlaps.
+  void shape_vs_shape(std::size_t a, std::size_t b, std::uint8_t* unknown, const std::uint8_t* certain) {
+    if (!shape_box[a].intersects(shape_box[b])) return;
+    std::array<std::uint8_t, kB> near{};
+    test_balls(shape_c.px(a), shape_c.py(a), shape_c.pz(a), shape_c.px(b), shape_c.py(b), shape_c.pz(b),
+               shapes[a].bound.radius + shapes[b].bound.radius, near.data());
+    if (!pending(near.data(), unknown, certain)) return;
+    ensure_fine(a);
+    ensure_fine(b);
+    for (std::size_t ca = shapes[a].first; ca < shapes[a].first + shapes[a].count; ++ca) {
+      for (std::size_t cb = shapes[b].first; cb < shapes[b].first + shapes[b].count; ++cb) {
+        if (!cluster_box[ca].intersects(cluster_box[cb])) continue;
+        std::array<std::uint8_t, kB> cn{};
+        test_balls(cluster_c.px(ca), cluster_c.py(ca), cluster_c.pz(ca), cluster_c.px(cb), cluster_c.py(cb),
+                   cluster_c.pz(cb), clusters[ca].bound.radius + clusters[cb].bound.radius, cn.data());
+        if (!pending(cn.data(), unknown, certain)) continue;
+        ensure_balls(ca, shapes[a].link);
+        ensure_balls(cb, shapes[b].link);
+        balls_vs_balls(ca, cb, unknown);
+      }
+    }
+  }
+
+  void balls_vs_balls(std::size_t ca, std::size_t cb, std::uint8_t* unknown) const {
+    for (std::size_t i = clusters[ca].first; i < clusters[ca].first + clusters[ca].count; ++i) {
+      std::array<std::uint8_t, kB> near{};
+      test_balls(ball_c.px(i), ball_c.py(i), ball_c.pz(i), cluster_c.px(cb), cluster_c.py(cb), cluster_c.pz(cb),
+                 balls[i].radius + clusters[cb].bound.radius, near.data());
+      if (!any(near.data())) continue;
+      for (std::size_t j = clusters[cb].first; j < clusters[cb].first + clusters[cb].count; ++j) {
+        test_balls(ball_c.px(i), ball_c.py(i), ball_c.pz(i), ball_c.px(j), ball_c.py(j), ball_c.pz(j),
+                   balls[i].radius + balls[j].radius, unknown);
+      }
+    }
+  }
+
+  static bool all_decided(const std::uint8_t* unknown, const std::uint8_t* certain) {
+    std::uint8_t all = 1;
+    for (std::size_t k = 0; k < kB; ++k) all &= static_cast<std::uint8_t>(unknown[k] | certain[k]);
+    return all != 0;
+  }
+
+  void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, BroadVerdict* out) {
+    const std::size_t n = static_cast<std::size_t>(states.cols());
+    place(states, n);
+    std::array<std::uint8_t, kB> unknown{}, certain{};
+    bool done = false;
+    for (std::size_t s = 0; s < shapes.size() && !done; ++s) {
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        if (!env_allowed[s][g]) shape_vs_group(s, groups[g], unknown.data(), certain.data());
+      }
+      done = all_decided(unknown.data(), certain.data());
+    }
+    for (std::size_t p = 0; p < self_pairs.size() && !done; ++p) {
+      shape_vs_shape(static_cast<std::size_t>(self_pairs[p].first), static_cast<std::size_t>(self_pairs[p].second),
+                     unknown.data(), certain.data());
+      done = all_decided(unknown.data(), certain.data());
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      out[k] = certain[k] ? BroadVerdict::kCollision : unknown[k] ? BroadVerdict::kUnknown : BroadVerdict::kFree;
+    }
+  }
+};
+
+SphereChecker::SphereChecker(const CollisionWorld& world, const SphereCheckerOptions& options)
+    : impl_(std::make_unique<Impl>(world, options)) {}
+SphereChecker::~SphereChecker() = default;
+SphereChecker::SphereChecker(SphereChecker&&) noexcept = default;
+SphereChecker& SphereChecker::operator=(SphereChecker&&) noexcept = default;
+
+BroadVerdict SphereChecker::classify(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  BroadVerdict v = BroadVerdict::kUnknown;
+  classify(Eigen::Ref<const Eigen::MatrixXd>(q), &v);
+  return v;
+}
+
+void SphereChecker::classify(const Eigen::Ref<const Eigen::MatrixXd>& states, BroadVerdict* out) {
+  check_arg(static_cast<std::size_t>(states.rows()) == impl_->model.dof(), "garrt::scene::SphereChecker::classify",
+            "states have ", states.rows(), " rows, the model has ", impl_->model.dof(), " active joints");
+  check_arg(static_cast<std::size_t>(states.cols()) <= kBatch, "garrt::scene::SphereChecker::classify", "at most ",
+            kBatch, " states at once, got ", states.cols());
+  if (states.cols() > 0) impl_->classify(states, out);
+}
+
+std::size_t SphereChecker::ball_count() const { return impl_->balls.size(); }
+
+void SphereChecker::world_balls(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Ball>& balls,
+                                std::vector<int>& links) const {
+  std::vector<Eigen::Isometry3d> poses;
+  impl_->model.forward_kinematics(q, poses);
+  balls.clear();
+  links.clear();
+  for (const auto& rs : impl_->shapes) {
+    for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) {
+      const auto& cl = impl_->clusters[c];
+      for (std::size_t i = cl.first; i < cl.first + cl.count; ++i) {
+        const Ball& b = impl_->balls[i];
+        balls.push_back({impl_->world_T_base * (poses[static_cast<std::size_t>(rs.link)] * b.centre), b.radius, b.centre_inside});
+        links.push_back(rs.link);
+      }
+    }
+  }
+}
+
+bool in_collision_broad_first(SphereChecker& checker, CollisionWorld& world, const Eigen::Ref<const Eigen::VectorXd>& q,
+                              std::size_t* fcl_calls) {
+  const BroadVerdict v = checker.classify(q);
+  if (v != BroadVerdict::kUnknown) return v == BroadVerdict::kCollision;
+  if (fcl_calls) ++*fcl_calls;
+  return world.in_collision(q);
+}
+
+}  // namespace garrt::scene
