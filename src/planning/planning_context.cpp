@@ -184,7 +184,9 @@ PlanningContext::~PlanningContext() = default;
 bool PlanningContext::is_valid(const robot::Joints6& q) {
   if (!within(q, lower_, upper_)) return false;
   ++states_checked_;
-  return broad_ ? !scene::in_collision_broad_first(*broad_, *world_, q) : !world_->in_collision(q);
+  // One state: FCL directly. The broad phase runs its kernels over a whole batch of lanes, so alone
+  // it costs more than FCL (docs/benchmarks.md); it pays in motion_valid()'s batches.
+  return !world_->in_collision(q);
 }
 
 std::size_t PlanningContext::first_invalid(const Eigen::Ref<const Eigen::MatrixXd>& batch, bool in_order) {

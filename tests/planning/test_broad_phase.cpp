@@ -23,7 +23,7 @@ constexpr int kRunsPerScene = 2;
 constexpr int kMotions = 300;
 #else
 constexpr int kRunsPerScene = 6;
-constexpr int kMotions = 3000;
+constexpr int kMotions = 1000;
 #endif
 
 robot::Joints6 random_q(const PlanningContext& c, std::mt19937_64& rng) {

@@ -165,21 +165,29 @@ TEST(SphereChecker, ConstructedCases) {
   }
 }
 
-TEST(SphereChecker, BatchEqualsOneByOne) {
+TEST(SphereChecker, BatchAgreesWithOneByOne) {
   const Scene scene = load_scene(std::string(GARRT_DATA_DIR) + "/scenes/env5.yaml");
   CollisionWorld w(scene);
   SphereChecker c(w);
   std::mt19937_64 rng(3);
   const Eigen::VectorXd lo = scene.robot.lower_limits(), hi = scene.robot.upper_limits();
   Eigen::MatrixXd states(6, SphereChecker::kBatch);
+  int differ = 0;
   for (int rep = 0; rep < 200; ++rep) {
     for (Eigen::Index k = 0; k < states.cols(); ++k) {
       for (int i = 0; i < 6; ++i) states(i, k) = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
     }
     std::array<BroadVerdict, SphereChecker::kBatch> batch{};
     c.classify(states, batch.data());
-    for (Eigen::Index k = 0; k < states.cols(); ++k) ASSERT_EQ(batch[static_cast<std::size_t>(k)], c.classify(states.col(k)));
+    for (Eigen::Index k = 0; k < states.cols(); ++k) {
+      // "Free" does not depend on the other states of the batch; a batch stops early only once every
+      // state is undecided or in collision, so one of them may prove a collision the other left to FCL.
+      const BroadVerdict one = c.classify(states.col(k)), in_batch = batch[static_cast<std::size_t>(k)];
+      ASSERT_EQ(one == BroadVerdict::kFree, in_batch == BroadVerdict::kFree) << "state " << k;
+      if (one != in_batch) ++differ;
+    }
   }
+  EXPECT_LT(differ, 200 * 8 / 10);
   EXPECT_THROW(c.classify(Eigen::MatrixXd::Zero(6, 9), nullptr), InvalidArgument);
   EXPECT_THROW(c.classify(Eigen::VectorXd::Zero(5)), InvalidArgument);
 }

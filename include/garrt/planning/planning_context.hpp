@@ -18,11 +18,11 @@
 /// lever arm, from the model's geometry over 256 spread configurations, plus 5 %): no robot point
 /// moves more than motion_step between two checks. It is slower for the same re-check success.
 ///
-/// Broad phase (ContextOptions::broad_phase, default on): states are first classified by a
-/// scene::SphereChecker of the planning world (free / in collision / undecided), and only the
-/// undecided ones go to FCL, so every answer is FCL's; the workspace-bounded motion check then
-/// classifies a motion's states in batches, the end state and the midpoints first (bisection
-/// order), and stops at the first collision found. is_valid_exact() always uses FCL.
+/// Broad phase (ContextOptions::broad_phase, default on): the workspace-bounded motion check
+/// classifies a motion's states in batches by a scene::SphereChecker of the planning world (free /
+/// in collision / undecided), the end state and the midpoints first (bisection order), sends only
+/// the undecided ones to FCL, so every answer is FCL's, and stops at the first collision found.
+/// Single states (is_valid(), goal configurations) and is_valid_exact() always use FCL.
 ///
 /// A context owns one CollisionWorld, which is not thread-safe: use one context per thread (they are
 /// cheap to build from the same Scene; the scene itself is only read).
@@ -60,11 +60,11 @@ struct ContextOptions {
   /// grown by it (scene::CollisionOptions::padding), so a contact between two checked states of a
   /// motion shallower than the margin is never a real one. is_valid_exact() checks without it.
   double padding = 0.0;
-  /// Check states with the conservative sphere broad phase first (scene::SphereChecker) and with
-  /// FCL only when it cannot decide; the answers are FCL's (see sphere_checker.hpp). Also makes
-  /// the workspace-bounded motion check (motion_step > 0) test the states of a motion in batches,
-  /// the end state first and the others in bisection order. false: FCL for every state, in order.
-  /// is_valid_exact() is FCL either way.
+  /// The workspace-bounded motion check (motion_step > 0) classifies a motion's states with the
+  /// conservative sphere broad phase (scene::SphereChecker) in batches, the end state first and
+  /// the others in bisection order, and asks FCL only for the states it cannot decide; the answers
+  /// are FCL's (see sphere_checker.hpp). false: FCL for every state, in order. Single states
+  /// (is_valid()) and is_valid_exact() are checked by FCL either way.
   bool broad_phase = true;
 };
 
