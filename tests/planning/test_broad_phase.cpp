@@ -58,6 +58,7 @@ TEST(BroadPhase, MotionChecksAnswerAsFcl) {
 }
 
 TEST(BroadPhase, TheExperimentPlansTheSamePaths) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   const auto scene = testing::load_test_scene("env4");
   ExperimentInputs in;
   in.density = density::DensityDocument{testing::handle_density(), {{"object", "mug"}}};
