@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   app.add_option("--goal-min-grade", o.goal_min_map_grade,
                  "redraw density goals graded below this by map projection (default 0.7 when there is a map;\n"
                  "0: off, the thesis's method)")
-      ->check(CLI::Range(0.0, 1.0))->default_val(0.7);
+      ->check(CLI::Range(0.0, 1.0))->default_val(garrt::planning::kDefaultGoalMinMapGrade);
   bool exact_check = false;
   app.add_flag("--exact-check", exact_check,
                "check every state with FCL while planning (no sphere broad phase; the same answers, slower)");

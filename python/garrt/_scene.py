@@ -123,8 +123,10 @@ class Scene:
         ``planner``: a registered planner name or a list of them (the first is the result's,
         the others its baselines). Further options are garrt-plan's, with underscores
         (time_limit, max_iterations, p_sample, range, padding, motion_step, resolution, shortcut,
-        try_roll_180, success_grade, truncation, orientation_mass, goal_min_map_grade,
-        goal_min_measure_grade). ``progress``: None (a line on a terminal), False, or a callable
+        try_roll_180, success_grade, truncation, orientation_mass, goal_min_map_grade — default, as
+        in garrt-plan, 0.7 when the scene has a graspability map, 0 for the thesis's unscreened
+        goals —, goal_min_measure_grade, broad_phase — False: FCL for every state, garrt-plan's
+        --exact-check). ``progress``: None (a line on a terminal), False, or a callable
         (done, total). Ctrl-C stops the batch (KeyboardInterrupt)."""
         mixture, record, source = None, "{}", ""
         if density is not None:

@@ -48,6 +48,10 @@
 
 namespace garrt::planning {
 
+/// The map grade below which garrt-plan (and the Python Scene.plan) redraw density goals by
+/// default when there is a graspability map (ExperimentOptions::goal_min_map_grade; docs/planning.md).
+inline constexpr double kDefaultGoalMinMapGrade = 0.7;
+
 /// Settings of run_experiment().
 struct ExperimentOptions {
   /// Names of registered planners (planner_registry.hpp), run in this order; the first is the
