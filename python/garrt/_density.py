@@ -117,10 +117,14 @@ class GraspDensity:
         self._set_fitted(out["mixture"], json.loads(out["record"]))
         self.labels_ = out["labels"]
         if not out["converged"]:
-            rhat = self.diagnostics_.get("rhat", {})
+            rhat, ess = self.diagnostics_.get("rhat", {}), self.diagnostics_.get("ess", {})
+            settings = self.record_.get("settings", {})
             warnings.warn(f"GraspDensity.fit: not converged after {out['iterations']} iterations per chain "
-                          f"(split R-hat: {', '.join(f'{k} {v:.3f}' for k, v in rhat.items())}); raise "
-                          f"max_iterations or check diagnostics_", ConvergenceWarning, stacklevel=2)
+                          f"(needs split R-hat < {settings.get('rhat_target')} and bulk ESS >= "
+                          f"{settings.get('min_ess')} of each; R-hat: "
+                          f"{', '.join(f'{k} {v:.3f}' for k, v in rhat.items())}; ESS: "
+                          f"{', '.join(f'{k} {v:.0f}' for k, v in ess.items())}); raise max_iterations "
+                          f"or check diagnostics_", ConvergenceWarning, stacklevel=2)
         return self
 
     def fit_predict(self, X=None, y=None, **kwargs):

@@ -6,7 +6,11 @@ Run by ctest (tests/python/CMakeLists.txt sets GARRT_BIN_DIR and PYTHONPATH), or
 
 import os
 import pathlib
+import signal
 import subprocess
+import sys
+import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -50,3 +54,19 @@ def validation_poses(tmp_path_factory, data_dir, run_tool):
     header, table = read_pose_csv(path)
     assert header[:8] == ["x", "y", "z", "qw", "qx", "qy", "qz", "component"]
     return path, table[:, :7], table[:, 7].astype(int)
+
+
+def interrupt_script(tmp_path, body, argument, ready):
+    """Runs a Python script (``body``, which prints ``ready`` when its long call starts and exits 3 on
+    KeyboardInterrupt), sends it SIGINT 1.5 s later; returns (exit code, stdout, stderr, seconds from
+    the signal to the exit)."""
+    script = tmp_path / "interrupted.py"
+    script.write_text(textwrap.dedent(body))
+    p = subprocess.Popen([sys.executable, str(script), str(argument)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == ready
+    time.sleep(1.5)
+    t0 = time.time()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    return p.returncode, out, err, time.time() - t0

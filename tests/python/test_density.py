@@ -1,9 +1,7 @@
 """garrt.GraspDensity: the fit, the scikit-learn protocol, agreement with the C++ tools, bad input."""
 
 import json
-import subprocess
-import sys
-import textwrap
+import warnings
 
 import numpy as np
 import pytest
@@ -13,7 +11,7 @@ from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import FunctionTransformer
 
 import garrt
-from conftest import read_pose_csv
+from conftest import interrupt_script, read_pose_csv
 
 
 @pytest.fixture(scope="module")
@@ -145,7 +143,9 @@ def test_bad_options_name_the_option(validation_poses):
 def test_progress_callback_and_errors_from_it(validation_poses):
     _, X, _ = validation_poses
     seen = []
-    garrt.GraspDensity(iterations=120, chains=2, progress=seen.append).fit(X)
+    with warnings.catch_warnings():  # 120 fixed iterations need not converge; not what this test is about
+        warnings.simplefilter("ignore", garrt.ConvergenceWarning)
+        garrt.GraspDensity(iterations=120, chains=2, progress=seen.append).fit(X)
     assert [p["iteration"] for p in seen] == [50, 100, 120]
     assert all(len(p["k_per_chain"]) == 2 for p in seen)
 
@@ -155,9 +155,8 @@ def test_progress_callback_and_errors_from_it(validation_poses):
         garrt.GraspDensity(iterations=500, progress=stop).fit(X)
 
 
-def test_ctrl_c_interrupts_a_fit(tmp_path):
-    script = tmp_path / "long_fit.py"
-    script.write_text(textwrap.dedent("""
+def test_ctrl_c_interrupts_a_fit(tmp_path, data_dir):
+    code, out, err, seconds = interrupt_script(tmp_path, """
         import sys, time, numpy as np, garrt
         d = garrt.GraspDensity.load(sys.argv[1])
         X, _ = d.sample(20000, seed=1)
@@ -168,21 +167,10 @@ def test_ctrl_c_interrupts_a_fit(tmp_path):
         except KeyboardInterrupt:
             print("interrupted after %.1f s" % (time.time() - t), flush=True)
             sys.exit(3)
-    """))
-    import os
-    import signal
-    import time
-    from conftest import ROOT
-    p = subprocess.Popen([sys.executable, str(script), str(ROOT / "data/synthetic/validation.json")],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=dict(os.environ))
-    assert p.stdout.readline().strip() == "fitting"
-    time.sleep(1.5)
-    t0 = time.time()
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
-    assert p.returncode == 3, err
+    """, data_dir / "synthetic" / "validation.json", "fitting")
+    assert code == 3, err
     assert "interrupted" in out
-    assert time.time() - t0 < 30  # one block of iterations at most
+    assert seconds < 30  # one block of iterations at most
 
 
 def test_a_fit_that_does_not_converge_warns(validation_poses):

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import garrt
+from conftest import interrupt_script
 
 
 @pytest.fixture(scope="module")
@@ -88,13 +89,7 @@ def test_plan_bad_input(env1, mug_density, data_dir):
 
 
 def test_ctrl_c_interrupts_a_plan_batch(tmp_path, data_dir):
-    import signal
-    import subprocess
-    import sys
-    import textwrap
-    import time
-    script = tmp_path / "long_plan.py"
-    script.write_text(textwrap.dedent("""
+    code, out, err, seconds = interrupt_script(tmp_path, """
         import sys, time, garrt
         scene = garrt.Scene.load(sys.argv[1])
         print("planning", flush=True)
@@ -104,17 +99,10 @@ def test_ctrl_c_interrupts_a_plan_batch(tmp_path, data_dir):
         except KeyboardInterrupt:
             print("interrupted after %.1f s" % (time.time() - t), flush=True)
             sys.exit(3)
-    """))
-    p = subprocess.Popen([sys.executable, str(script), str(data_dir / "scenes" / "env4.yaml")],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == "planning"
-    time.sleep(1.5)
-    t0 = time.time()
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
-    assert p.returncode == 3, err
+    """, data_dir / "scenes" / "env4.yaml", "planning")
+    assert code == 3, err
     assert "interrupted" in out
-    assert time.time() - t0 < 20  # the runs in progress finish (each is bounded by time_limit, 10 s)
+    assert seconds < 20  # the runs in progress finish (each is bounded by time_limit, 10 s)
 
 
 def test_progress_of_a_plan_batch(env1):
