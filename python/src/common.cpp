@@ -46,27 +46,19 @@ geometry::Pose make_pose(const double (&v)[7], py::ssize_t i) {
 }  // namespace
 
 std::vector<geometry::Pose> poses_from_arrays(const Doubles& positions, const py::object& quaternions) {
-  std::vector<geometry::Pose> poses;
-  if (quaternions.is_none()) {
-    const py::ssize_t n = rows_of(positions, 7, "X");
-    auto x = positions.unchecked<2>();
-    poses.reserve(static_cast<std::size_t>(n));
-    for (py::ssize_t i = 0; i < n; ++i) {
-      const double v[7] = {x(i, 0), x(i, 1), x(i, 2), x(i, 3), x(i, 4), x(i, 5), x(i, 6)};
-      poses.push_back(make_pose(v, i));
-    }
-    return poses;
-  }
-  const Doubles qa = quaternions.cast<Doubles>();
-  const py::ssize_t n = rows_of(positions, 3, "positions");
-  if (rows_of(qa, 4, "quaternions") != n)
+  const bool one_array = quaternions.is_none();
+  const Doubles qa = one_array ? positions : quaternions.cast<Doubles>();
+  const py::ssize_t n = rows_of(positions, one_array ? 7 : 3, one_array ? "X" : "positions");
+  if (!one_array && rows_of(qa, 4, "quaternions") != n)
     throw InvalidArgument(detail::concat("positions and quaternions: ", n, " and ", qa.shape(0),
                                          " rows; they must have as many"));
   auto p = positions.unchecked<2>();
   auto q = qa.unchecked<2>();
+  const py::ssize_t q0 = one_array ? 3 : 0;  // first quaternion column
+  std::vector<geometry::Pose> poses;
   poses.reserve(static_cast<std::size_t>(n));
   for (py::ssize_t i = 0; i < n; ++i) {
-    const double v[7] = {p(i, 0), p(i, 1), p(i, 2), q(i, 0), q(i, 1), q(i, 2), q(i, 3)};
+    const double v[7] = {p(i, 0), p(i, 1), p(i, 2), q(i, q0), q(i, q0 + 1), q(i, q0 + 2), q(i, q0 + 3)};
     poses.push_back(make_pose(v, i));
   }
   return poses;

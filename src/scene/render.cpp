@@ -160,19 +160,6 @@ std::string fmt(double v) {
   return buf;
 }
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>& items, double ppm, bool labels,
                 const std::vector<SvgPolyline>& polylines) {
@@ -322,16 +309,30 @@ void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>&
         box.translate(Eigen::Vector2d(0.0, 10.0));
       }
       placed.push_back(box);
-      os << "<text x=\"" << fmt(box.center().x()) << "\" y=\"" << fmt(box.center().y() + 3) << "\">" << escape(item.name)
+      os << "<text x=\"" << fmt(box.center().x()) << "\" y=\"" << fmt(box.center().y() + 3) << "\">" << markup_escaped(item.name)
          << "</text>\n";
     }
     os << "</g>\n";
   }
   os << "<text x=\"" << fmt(p.x0 + 4) << "\" y=\"" << fmt(p.y0 + 13) << "\" font-family=\"sans-serif\" font-size=\"11\" "
-     << "fill=\"#333\">" << escape(v.title) << "</text>\n</g>\n";
+     << "fill=\"#333\">" << markup_escaped(v.title) << "</text>\n</g>\n";
 }
 
 }  // namespace
+
+std::string markup_escaped(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
 
 std::vector<RenderItem> render_items(const Scene& scene, const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const std::vector<std::string>& highlight, int segments) {
@@ -424,11 +425,11 @@ void write_svg(std::ostream& os, const std::vector<RenderItem>& items, const Svg
      << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
   if (!options.title.empty()) {
     os << "<text x=\"" << fmt(margin) << "\" y=\"20\" font-family=\"sans-serif\" font-size=\"14\" font-weight=\"bold\">"
-       << escape(options.title) << "</text>\n";
+       << markup_escaped(options.title) << "</text>\n";
   }
   if (!options.subtitle.empty()) {
     os << "<text x=\"" << fmt(margin) << "\" y=\"37\" font-family=\"sans-serif\" font-size=\"11\" fill=\"#444\">"
-       << escape(options.subtitle) << "</text>\n";
+       << markup_escaped(options.subtitle) << "</text>\n";
   }
   for (const Panel* p : {&side, &front, &top, &oblique}) {
     draw_panel(os, *p, items, ppm, options.labels && p == &top, options.polylines);
@@ -457,7 +458,7 @@ void write_svg(std::ostream& os, const std::vector<RenderItem>& items, const Svg
     if (line.label.empty()) continue;
     os << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(y - 4) << "\" x2=\"" << fmt(x + 14) << "\" y2=\"" << fmt(y - 4)
        << "\" stroke=\"" << line.colour << "\" stroke-width=\"1.6\"/>\n<text x=\"" << fmt(x + 18) << "\" y=\"" << fmt(y)
-       << "\">" << escape(line.label) << "</text>\n";
+       << "\">" << markup_escaped(line.label) << "</text>\n";
     x += 30 + 6.0 * static_cast<double>(line.label.size());
   }
   os << "</g>\n</svg>\n";

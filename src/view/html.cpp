@@ -3,6 +3,7 @@
 #include "garrt/view/html.hpp"
 
 #include "garrt/error.hpp"
+#include "garrt/scene/render.hpp"
 
 namespace garrt::view {
 
@@ -13,20 +14,6 @@ std::string lower(std::string s) {
   return s;
 }
 
-/// HTML text: &, <, > and " escaped.
-std::string escaped(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 /// The JSON text with every "</" written "<\/" (the same string to a JSON parser).
 std::string embeddable(const nlohmann::json& data) {
@@ -49,7 +36,7 @@ void write_html(std::ostream& out, const nlohmann::json& data, const std::string
             "the script contains \"</script\"");
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-      << "<title>" << escaped(data.value("title", std::string("garrt-view"))) << "</title>\n</head>\n<body>\n"
+      << "<title>" << scene::markup_escaped(data.value("title", std::string("garrt-view"))) << "</title>\n</head>\n<body>\n"
       << "<script type=\"application/json\" id=\"garrt-data\">" << embeddable(data) << "</script>\n"
       << "<script>" << script << "</script>\n</body>\n</html>\n";
 }

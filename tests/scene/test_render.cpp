@@ -21,6 +21,11 @@ std::size_t count(const std::string& text, const std::string& what) {
   return n;
 }
 
+TEST(Render, MarkupEscapedReplacesTheFourSpecialCharacters) {
+  EXPECT_EQ(markup_escaped("a<b> & \"c\" 'd'"), "a&lt;b&gt; &amp; &quot;c&quot; 'd'");
+  EXPECT_EQ(markup_escaped(""), "");
+}
+
 TEST(Render, ItemsCoverLinksObstaclesAndObject) {
   const Scene s = load_scene(test::scene_file(3));
   const auto items = render_items(s, s.start, {"block1"});

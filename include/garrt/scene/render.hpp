@@ -62,4 +62,8 @@ void write_svg(std::ostream& out, const std::vector<RenderItem>& items, const Sv
 /// Writes the items as one OBJ file, a group ("g name") per item. Vertices in metres, world frame.
 void write_obj(std::ostream& out, const std::vector<RenderItem>& items);
 
+/// Text for SVG or HTML: &, <, > and " replaced by their entities (the pictures' labels, the
+/// viewer page's title).
+std::string markup_escaped(const std::string& s);
+
 }  // namespace garrt::scene
