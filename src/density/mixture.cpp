@@ -1,5 +1,6 @@
 #include "garrt/density/mixture.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -27,6 +28,14 @@ Mixture::Mixture(std::vector<Component> components, OrientationModel model, std:
   check_arg(!components_.empty(), "garrt::density::Mixture", "at least one component is required");
   double total = 0.0;
   for (const auto& c : components_) total += c.weight_;
+  if (!std::isfinite(total)) {
+    // Weights near the largest double (1e308 each) overflow the sum, which would make every
+    // weight 0: divide them by the largest first.
+    double largest = 0.0;
+    for (const auto& c : components_) largest = std::max(largest, c.weight_);
+    total = 0.0;
+    for (auto& c : components_) total += (c.weight_ /= largest);
+  }
   cumulative_.reserve(components_.size());
   double cum = 0.0;
   for (auto& c : components_) {
@@ -56,14 +65,17 @@ double Mixture::log_pdf(const Eigen::Vector3d& p, const geometry::Quaternion& q)
 }
 
 TruncatedSampler::TruncatedSampler(const Mixture& mixture, double sigma, double orientation_mass)
-    : mixture_(&mixture), max_mahalanobis2_(sigma * sigma) {
+    : mixture_(&mixture),
+      sigma_(sigma),
+      max_mahalanobis2_(sigma * sigma),
+      folded_(mixture.orientation_model() == OrientationModel::kAntipodalVmf),
+      direct_position_(sigma < 1.5),
+      direct_orientation_(orientation_mass < 0.25) {
   check_arg(std::isfinite(sigma) && sigma > 0.0, "garrt::density::TruncatedSampler", "sigma must be > 0");
   check_arg(orientation_mass > 0.0 && orientation_mass < 1.0, "garrt::density::TruncatedSampler",
             "orientation_mass must be in (0, 1)");
-  const bool folded = mixture.orientation_model() == OrientationModel::kAntipodalVmf;
   for (const auto& c : mixture.components()) {
-    const double angle =
-        stats::detail::vmf_angle_quantile(4, c.kappa(), folded, orientation_mass);
+    const double angle = stats::detail::vmf_angle_quantile(4, c.kappa(), folded_, orientation_mass);
     max_angle_.push_back(angle);
     min_cos_.push_back(std::cos(angle));
   }
@@ -72,9 +84,16 @@ TruncatedSampler::TruncatedSampler(const Mixture& mixture, double sigma, double 
 bool TruncatedSampler::accepts(std::size_t j, const geometry::Pose& pose) const {
   const auto& c = mixture_->component(j);
   if (c.position().mahalanobis_squared(pose.position) > max_mahalanobis2_) return false;
-  double t = c.orientation().mean().dot(pose.orientation);
-  if (mixture_->orientation_model() == OrientationModel::kAntipodalVmf) t = std::fabs(t);
-  return t >= min_cos_[j];
+  return orientation_inside(j, pose.orientation);
+}
+
+bool TruncatedSampler::orientation_inside(std::size_t j, const geometry::Quaternion& q) const {
+  const Eigen::Vector4d& mu = mixture_->component(j).orientation().mean();
+  double t = mu.dot(q);
+  if (folded_) t = std::fabs(t);
+  if (t >= min_cos_[j]) return true;
+  constexpr double kUnresolved = 1e-15;
+  return (q - mu).norm() <= kUnresolved || (folded_ && (q + mu).norm() <= kUnresolved);
 }
 
 }  // namespace garrt::density

@@ -1,1 +1,1 @@
-garrt_add_test(density test_mixture.cpp test_density_json.cpp test_sampling.cpp test_gaussian_mixture_em.cpp)
+garrt_add_test(density test_mixture.cpp test_density_json.cpp test_sampling.cpp test_truncated_sampling.cpp test_gaussian_mixture_em.cpp)

@@ -130,6 +130,14 @@ class Mixture {
 /// (4-vector angle acos(mᵀq); acos|mᵀq| under the antipodal model). Redrawing within the chosen
 /// component keeps the component weights exact.
 ///
+/// Plain redrawing needs 1/(P(χ²₃ ≤ σ²) · mass) proposals per pose: millions for σ = 0.01, never
+/// ending for σ = 1e-300. So for σ < 1.5 the position is drawn from the truncated Gaussian directly
+/// (a uniform point of the σ-ball accepted with probability e^{−r²/2}, at least 32 %), and for
+/// mass < 0.25 the orientation's angle from the mean is drawn on [0, θmax] from a θ² envelope of its
+/// density (acceptance ≥ ~50 % there); both are exact, and the expected work per pose is bounded for
+/// any σ > 0 and mass in (0, 1). With σ ≥ 1.5 and mass ≥ 0.25 (the defaults) the joint redraw is kept,
+/// so those draws are the same numbers as before.
+///
 /// The thesis's own orientation test, |θ| and |q0| below 1/(3κ), rejects nearly every sample once
 /// κ ≥ 50, so it is not used; docs/sampling.md gives the numbers.
 class TruncatedSampler {
@@ -144,22 +152,94 @@ class TruncatedSampler {
 
   /// Whether a pose lies in component j's truncation region.
   bool accepts(std::size_t j, const geometry::Pose& pose) const;
+  /// Whether q lies within component j's orientation angle. Angles below ~1e-15 rad are not
+  /// resolved by a unit quaternion's doubles (κ ≥ ~1e31 concentrates the mass there), so a q within
+  /// rounding of the mean (‖q ∓ μ‖ ≤ 1e-15) always counts as inside.
+  bool orientation_inside(std::size_t j, const geometry::Quaternion& q) const;
 
-  /// One truncated draw; `draws`, if given, is increased by the number of proposals used.
+  /// One truncated draw; `draws`, if given, is increased by the number of proposals used (with the
+  /// direct draws: the larger of the position's and the orientation's proposal counts).
   template <class URBG>
   MixtureSample sample(URBG& g, std::size_t* draws = nullptr) const {
     const std::size_t j = mixture_->sample_component(g);
     const auto& c = mixture_->component(j);
-    for (;;) {
-      MixtureSample s{{c.position().sample(g), c.orientation().sample(g)}, j};
-      if (draws) ++*draws;
-      if (accepts(j, s.pose)) return s;
+    if (!direct_position_ && !direct_orientation_) {
+      for (;;) {
+        MixtureSample s{{c.position().sample(g), c.orientation().sample(g)}, j};
+        if (draws) ++*draws;
+        if (accepts(j, s.pose)) return s;
+      }
     }
+    std::size_t np = 0, nq = 0;
+    MixtureSample s{{sample_position(g, c, np), sample_orientation(g, j, nq)}, j};
+    if (draws) *draws += std::max(np, nq);
+    return s;
   }
 
  private:
+  template <class URBG>
+  Eigen::Vector3d sample_position(URBG& g, const Component& c, std::size_t& n) const {
+    for (;;) {
+      ++n;
+      if (!direct_position_) {
+        const Eigen::Vector3d x = c.position().sample(g);
+        if (c.position().mahalanobis_squared(x) <= max_mahalanobis2_) return x;
+        continue;
+      }
+      Eigen::Vector3d z;
+      double n2;
+      do {
+        stats::standard_normals(g, z, 3);
+        n2 = z.squaredNorm();
+      } while (n2 == 0.0);
+      const double r = sigma_ * std::cbrt(stats::uniform_open01(g));
+      if (std::log(stats::uniform_open01(g)) <= -0.5 * r * r) {
+        return c.position().mean() + c.position().cholesky().triangularView<Eigen::Lower>() * ((r / std::sqrt(n2)) * z);
+      }
+    }
+  }
+
+  template <class URBG>
+  geometry::Quaternion sample_orientation(URBG& g, std::size_t j, std::size_t& n) const {
+    const auto& vmf = mixture_->component(j).orientation();
+    for (;;) {
+      ++n;
+      if (!direct_orientation_) {
+        const geometry::Quaternion q = vmf.sample(g);
+        if (orientation_inside(j, q)) return q;
+        continue;
+      }
+      double one_minus_w;
+      if (direct_angle_accepts(g, j, one_minus_w)) return vmf.point_at(g, one_minus_w);
+    }
+  }
+
+  /// One proposal of the angle θ ∈ [0, θmax] from the mean, θ = θmax u^{1/3} (density ∝ θ²),
+  /// accepted with probability f(θ)/(M θ²) where f is the angle's density, [e^{−κ(1−cos θ)} (+
+  /// e^{−κ(1+cos θ)} folded)] sin²θ, and M = 1 (+ e^{−2κ}) its bound. On acceptance, 1 − μᵀq: under
+  /// the antipodal model the cap near −μ is taken with its share e^{−2κ cos θ}/(1 + e^{−2κ cos θ}).
+  template <class URBG>
+  bool direct_angle_accepts(URBG& g, std::size_t j, double& one_minus_w) const {
+    const double kappa = mixture_->component(j).kappa();
+    const double t = max_angle_[j] * std::cbrt(stats::uniform_open01(g));
+    const double h = std::sin(0.5 * t);
+    const double s2 = 2.0 * h * h;  // 1 − cos θ, without cancellation
+    double log_f = -kappa * s2;
+    double log_m = 0.0;
+    if (folded_) {
+      log_f = stats::log_add_exp(log_f, -kappa * (2.0 - s2));
+      log_m = std::log1p(std::exp(-2.0 * kappa));
+    }
+    const double ratio = t > 0.0 ? std::sin(t) / t : 1.0;
+    if (std::log(stats::uniform_open01(g)) > log_f - log_m + 2.0 * std::log(ratio)) return false;
+    one_minus_w = s2;
+    if (folded_ && stats::uniform01(g) * (1.0 + std::exp(-2.0 * kappa * (1.0 - s2))) >= 1.0) one_minus_w = 2.0 - s2;
+    return true;
+  }
+
   const Mixture* mixture_;
-  double max_mahalanobis2_;
+  double sigma_, max_mahalanobis2_;
+  bool folded_, direct_position_, direct_orientation_;
   std::vector<double> max_angle_, min_cos_;
 };
 

@@ -31,9 +31,11 @@ inline double vmf_angle_quantile(int p, double kappa, bool folded, double prob) 
   const double hi = kappa > 0.0 ? std::min(range, 14.0 / std::sqrt(kappa)) : range;
   auto density = [=](double t) {
     const double s = std::sin(0.5 * t), c = std::cos(0.5 * t);
-    double d = std::exp(-2.0 * kappa * s * s);
-    if (folded) d += std::exp(-2.0 * kappa * c * c);
-    return d * std::pow(std::sin(t), p - 2);
+    // κ · (2 s²), not 2κ · s²: 2κ overflows at the largest double.
+    double d = std::exp(-kappa * (2.0 * s * s));
+    if (folded) d += std::exp(-kappa * (2.0 * c * c));
+    // sin θ / hi rather than sin θ: for κ ≥ 1e200 the unscaled integrand underflows to 0.
+    return d * std::pow(std::sin(t) / hi, p - 2);
   };
   constexpr int kPanels = 64;
   std::array<double, kPanels + 1> cum{};
@@ -64,15 +66,29 @@ class VonMisesFisher {
   /// @param kappa concentration, finite and ≥ 0 (κ = 0 is the uniform distribution)
   /// @throws InvalidArgument otherwise.
   VonMisesFisher(const Vector& mean, double kappa) : kappa_(kappa) {
-    const double n = mean.norm();
-    check_arg(mean.allFinite() && n > 0.0, "garrt::stats::VonMisesFisher", "mean must be a finite non-zero vector");
+    check_arg(mean.allFinite() && !mean.isZero(0.0), "garrt::stats::VonMisesFisher", "mean must be a finite non-zero vector");
     check_arg(std::isfinite(kappa) && kappa >= 0.0, "garrt::stats::VonMisesFisher",
               "kappa must be finite and >= 0, got ", kappa);
-    mean_ = mean / n;
+    const double n = mean.norm();
+    if (std::isfinite(n) && n >= 1e-150) {
+      mean_ = mean / n;
+    } else {
+      // Entries near the largest double overflow the norm (near the smallest it underflows):
+      // scale by the largest entry first.
+      const Vector scaled = mean / mean.cwiseAbs().maxCoeff();
+      mean_ = scaled / scaled.norm();
+    }
     log_c_ = log_vmf_normalizer(P, kappa_);
-    // Wood (1994) constants, b in the cancellation-free form (P−1)/(2κ + √(4κ² + (P−1)²)).
+    // Wood (1994) constants, b in the cancellation-free form (P−1)/(2κ + √(4κ² + (P−1)²)); above
+    // κ = 1e150, where 4κ² would overflow and make b = 0 (a rejection loop that never accepts), as
+    // r/(1 + √(1 + r²)) with r = (P−1)/(2κ), which keeps b > 0 up to the largest double.
     const double pm1 = P - 1.0;
-    b_ = pm1 / (2.0 * kappa_ + std::sqrt(4.0 * kappa_ * kappa_ + pm1 * pm1));
+    if (kappa_ < 1e150) {
+      b_ = pm1 / (2.0 * kappa_ + std::sqrt(4.0 * kappa_ * kappa_ + pm1 * pm1));
+    } else {
+      const double r = 0.5 * pm1 / kappa_;  // not pm1 / (2κ): 2κ overflows at the largest double
+      b_ = r / (1.0 + std::sqrt(1.0 + r * r));
+    }
     one_minus_x0_ = 2.0 * b_ / (1.0 + b_);
     x0_ = (1.0 - b_) / (1.0 + b_);
     log_1mx0sq_ = std::log(4.0 * b_) - 2.0 * std::log1p(b_);
@@ -118,6 +134,13 @@ class VonMisesFisher {
         if (t >= std::log(uniform_open01(g))) break;
       }
     }
+    return point_at(g, one_minus_w);
+  }
+
+  /// A uniformly random point x with 1 − μᵀx = `one_minus_w` (in [0, 2]): the last step of
+  /// sample(), for samplers that draw the angle from the mean themselves (truncated draws).
+  template <class URBG>
+  Vector point_at(URBG& g, double one_minus_w) const {
     const double w = 1.0 - one_minus_w;
     const double radial = std::sqrt(std::max(0.0, one_minus_w * (2.0 - one_minus_w)));
     Vector x;
