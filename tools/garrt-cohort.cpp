@@ -36,18 +36,18 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", opt.output, "recordings CSV to write");
   app.add_option("--targets", opt.targets, "targets CSV to write (shared and per-subject target poses)");
   app.add_option("--truth", opt.truth, "truth CSV to write (cluster, defect, events, generated final pose per trial)");
-  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same files, byte for byte");
-  app.add_option("--patients", opt.patients, "number of patients")->check(CLI::Range(0, 1000));
-  app.add_option("--controls", opt.controls, "number of controls")->check(CLI::Range(0, 1000));
+  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same files, byte for byte")->check(garrt::tools::kSeed);
+  app.add_option("--patients", opt.patients, "number of patients")->check(garrt::tools::range(0, 1000));
+  app.add_option("--controls", opt.controls, "number of controls")->check(garrt::tools::range(0, 1000));
   app.add_option("--repetitions", opt.repetitions,
                  "repetitions per target and subject (1..20); fewer give an exact subset of the full cohort")
-      ->check(CLI::Range(1, 20));
+      ->check(garrt::tools::range(1, 20));
   app.add_option("--sensors", opt.sensors, "sensors to write, from M1..M5 (the analysis needs M1, M2, M5)")
       ->delimiter(',');
   app.add_flag("--no-defects", opt.no_defects, "no defective trials (drop-outs, no wait, no movement, time glitch)");
   app.add_flag("--exact", opt.exact, "shortest exact numbers instead of 0.01 cm / 1e-4 / 0.1 ms (files twice as large)");
   app.add_option("--threads", opt.threads, "worker threads (the output does not depend on it)")
-      ->check(CLI::Range(1, 1024));
+      ->check(garrt::tools::range(1, 1024));
   app.add_flag("-q,--quiet", opt.quiet, "print nothing but errors");
   app.footer(
       "Examples:\n"

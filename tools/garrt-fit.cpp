@@ -39,19 +39,19 @@ int main(int argc, char** argv) {
                  "split-merge (default for --mode joint --combine product) or gibbs (single-site, the thesis's "
                  "variants' default)");
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
-  app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(CLI::PositiveNumber);
-  app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs)")->check(CLI::PositiveNumber);
-  app.add_option("--burn-in", burn_in, "iterations discarded per chain (default: half)")->check(CLI::NonNegativeNumber);
-  app.add_option("--chains", o.chains, "independent chains")->check(CLI::Range(1, 64));
-  app.add_option("--threads", o.threads, "threads (the result does not depend on it)")->check(CLI::Range(1, 1024));
-  app.add_option("--seed", o.seed, "seed of every random stream");
+  app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(garrt::tools::kPositive);
+  app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs)")->check(garrt::tools::kPositive);
+  app.add_option("--burn-in", burn_in, "iterations discarded per chain (default: half)")->check(garrt::tools::kNonNegative);
+  app.add_option("--chains", o.chains, "independent chains")->check(garrt::tools::range(1, 64));
+  app.add_option("--threads", o.threads, "threads (the result does not depend on it)")->check(garrt::tools::range(1, 1024));
+  app.add_option("--seed", o.seed, "seed of every random stream")->check(garrt::tools::kSeed);
   app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
       ->delimiter(',')->expected(2);
-  app.add_option("--auxiliary", o.auxiliary, "auxiliary components m (Neal's algorithm 8)")->check(CLI::Range(1, 50));
+  app.add_option("--auxiliary", o.auxiliary, "auxiliary components m (Neal's algorithm 8)")->check(garrt::tools::range(1, 50));
   app.add_option("--initial-clusters", o.initial_clusters,
                  "components each chain starts from (k-means++ seeds); 1 = all points in one (default)")
-      ->check(CLI::Range(1, 100000));
-  app.add_option("--min-weight", o.min_weight, "drop components lighter than this")->check(CLI::Range(0.0, 0.999));
+      ->check(garrt::tools::range(1, 100000));
+  app.add_option("--min-weight", o.min_weight, "drop components lighter than this")->check(garrt::tools::range(0.0, 0.999));
   app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; n <= 4000) or final (best chain's last state)")
       ->check(CLI::IsMember({"final", "binder"}));
   app.add_option("--units", units, "length unit recorded in the density");

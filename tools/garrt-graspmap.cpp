@@ -71,30 +71,30 @@ int main(int argc, char** argv) {
                  "its other columns, e.g. name, are carried to every copy)")
       ->excludes(grade);
   app.add_option("--per-pose", opt.demo.per_pose, "with --around: candidates per canonical grasp (itself first)")
-      ->check(CLI::Range(1, 10000000))
+      ->check(garrt::tools::range(1, 10000000))
       ->capture_default_str();
   app.add_option("--jitter", opt.jitter, "with --around: POS_CM,ANGLE_DEG standard deviations per axis")
       ->delimiter(',')
       ->expected(2)
       ->capture_default_str();
   app.add_option("--approaches", opt.map.approaches, "body: Fibonacci directions over the whole sphere, before the elevation band")
-      ->check(CLI::Range(1, 1000000))
+      ->check(garrt::tools::range(1, 1000000))
       ->capture_default_str();
   app.add_option("--handle-approaches", opt.map.handle_approaches, "directions in the handle's cone")
-      ->check(CLI::Range(1, 1000000))
+      ->check(garrt::tools::range(1, 1000000))
       ->capture_default_str();
   app.add_option("--rim-approaches", opt.map.rim_approaches, "directions in the rim's cone")
-      ->check(CLI::Range(1, 1000000))
+      ->check(garrt::tools::range(1, 1000000))
       ->capture_default_str();
   app.add_option("--elevation", opt.elevation, "MIN,MAX elevation (deg) of the gripper's side, body and handle; 90 = from above")
       ->delimiter(',')
       ->expected(2)
       ->capture_default_str();
   app.add_option("--rolls", opt.map.rolls, "rolls about the approach axis (see --roll-span)")
-      ->check(CLI::Range(1, 3600))
+      ->check(garrt::tools::range(1, 3600))
       ->capture_default_str();
   app.add_option("--roll-span", opt.map.roll_span_deg, "deg: 180 = rolls over [0, 180); less = evenly over [-span/2, span/2]")
-      ->check(CLI::Range(1e-9, 180.0))
+      ->check(garrt::tools::range(1e-9, 180.0))
       ->capture_default_str();
   app.add_option("--standoffs", opt.map.standoffs, "TCP back-offs along the approach axis, m (comma separated)")
       ->delimiter(',')
@@ -107,10 +107,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--rim-cone", opt.map.rim_cone_deg, "rim approaches within this angle (deg) of straight down")
       ->capture_default_str();
-  app.add_option("--friction", opt.friction, "friction coefficient at the pads")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--seed", opt.map.seed, "random seed (lattice rotation and roll offset per target)")->capture_default_str();
+  app.add_option("--friction", opt.friction, "friction coefficient at the pads")->check(garrt::tools::kPositive)->capture_default_str();
+  app.add_option("--seed", opt.map.seed, "random seed (lattice rotation and roll offset per target)")->check(garrt::tools::kSeed)->capture_default_str();
   app.add_option("--threads", opt.map.threads, "grading threads (the output does not depend on it)")
-      ->check(CLI::Range(1, 1024));
+      ->check(garrt::tools::range(1, 1024));
   app.add_flag("-q,--quiet", opt.quiet, "print nothing but errors");
   app.footer(
       "Examples:\n"

@@ -59,40 +59,41 @@ int main(int argc, char** argv) {
   app.add_option("--graspmap", map_path, "graspability map CSV, cm (default: the scene's object.graspmap)");
   app.add_option("--planner", planners, planner_help())
       ->default_str("ga-rrt");
-  app.add_option("--runs", o.runs, "runs per planner")->check(CLI::Range(1, 100000))->default_val(20);
-  app.add_option("--seed", o.seed, "seed of every random stream (run r uses a seed derived from it)")->default_val(1);
-  app.add_option("--max-iterations", o.max_iterations, "iteration cap per run")->check(CLI::PositiveNumber)->default_val(20000);
-  app.add_option("--time-limit", o.time_limit_s, "time limit per run, s")->check(CLI::PositiveNumber)->default_val(10.0);
+  app.add_option("--runs", o.runs, "runs per planner")->check(garrt::tools::range(1, 100000))->default_val(20);
+  app.add_option("--seed", o.seed, "seed of every random stream (run r uses a seed derived from it)")->check(garrt::tools::kSeed)->default_val(1);
+  app.add_option("--max-iterations", o.max_iterations, "iteration cap per run")->check(garrt::tools::kPositive)->default_val(20000);
+  app.add_option("--time-limit", o.time_limit_s, "time limit per run, s")->check(garrt::tools::kPositive)->default_val(10.0);
   app.add_option("--p-sample", o.p_sample, "probability of adding goal configurations per iteration")
-      ->check(CLI::Range(0.0, 1.0))->default_val(0.15);
+      ->check(garrt::tools::range(0.0, 1.0))->default_val(0.15);
   app.add_option("--range", o.range, "extension step, rad; 0: 0.2 x the joint space's maximum extent (OMPL's default)")
+      ->check(garrt::tools::kNonNegative)
       ->default_val(0.3);
   app.add_option("--motion-step", o.motion_step_m,
                  "motion check: largest displacement of any robot point between checked states, m; 0: a uniform "
                  "joint step of --resolution")
-      ->check(CLI::Range(0.0, 1.0))->default_val(0.01);
+      ->check(garrt::tools::range(0.0, 1.0))->default_val(0.01);
   app.add_option("--padding", o.padding_m, "safety margin of the planner's collision checks, m (not in the re-check)")
-      ->check(CLI::Range(0.0, 0.1))->default_val(0.0);
+      ->check(garrt::tools::range(0.0, 0.1))->default_val(0.0);
   app.add_option("--resolution", o.resolution_deg, "joint step of the motion check with --motion-step 0, degrees")
-      ->check(CLI::PositiveNumber)->default_val(1.0);
+      ->check(garrt::tools::kPositive)->default_val(1.0);
   app.add_option("--truncation", o.truncation_sigma, "density draws: position region in sigma")
-      ->check(CLI::PositiveNumber)->default_val(3.0);
+      ->check(garrt::tools::kPositive)->default_val(3.0);
   app.add_option("--orientation-mass", o.orientation_mass, "density draws: orientation mass kept")
-      ->check(CLI::Range(0.01, 0.9999))->default_val(0.997);
+      ->check(garrt::tools::range(0.01, 0.9999))->default_val(0.997);
   app.add_option("--goal-min-measure", o.goal_min_measure_grade,
                  "redraw density goals the grasp-quality measure grades below this (0: off, the thesis's method)")
-      ->check(CLI::Range(0.0, 1.0))->default_val(0.0);
+      ->check(garrt::tools::range(0.0, 1.0))->default_val(0.0);
   app.add_option("--goal-min-grade", o.goal_min_map_grade,
                  "redraw density goals graded below this by map projection (default 0.7 when there is a map;\n"
                  "0: off, the thesis's method)")
-      ->check(CLI::Range(0.0, 1.0))->default_val(garrt::planning::kDefaultGoalMinMapGrade);
+      ->check(garrt::tools::range(0.0, 1.0))->default_val(garrt::planning::kDefaultGoalMinMapGrade);
   bool exact_check = false;
   app.add_flag("--exact-check", exact_check,
                "check every state with FCL while planning (no sphere broad phase; the same answers, slower)");
   app.add_flag("--shortcut", o.shortcut, "shortcut the path besides removing vertices");
   app.add_flag("--no-roll", no_roll, "do not also try each grasp rolled 180 deg about the approach axis");
   app.add_flag("--no-measure", no_measure, "do not grade final grasps with the grasp-quality measure");
-  app.add_option("--threads", o.threads, "worker threads (results do not depend on it)")->check(CLI::Range(1, 256))->default_val(1);
+  app.add_option("--threads", o.threads, "worker threads (results do not depend on it)")->check(garrt::tools::range(1, 256))->default_val(1);
   app.add_option("-o,--output", output, "results JSON (garrt-plan-results v1)")->required();
   app.add_option("--benchmark-log", log_path, "also write the runs as an OMPL benchmark log (Planner Arena)");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");

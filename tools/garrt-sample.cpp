@@ -1,6 +1,7 @@
 // garrt-sample — draw wrist poses from a grasp-affordance density (thesis §4.2).
 
 #include <cstdint>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <string>
@@ -8,6 +9,7 @@
 
 #include "garrt/density/density_json.hpp"
 #include "garrt/density/sampling.hpp"
+#include "garrt/io/atomic_file.hpp"
 #include "tool_common.hpp"
 
 namespace {
@@ -24,26 +26,45 @@ struct Options {
   bool quiet = false;
 };
 
-void print_summary(std::ostream& os, const Options& opt, const garrt::density::Mixture& m,
-                   const garrt::density::SampleResult& r) {
-  std::vector<std::size_t> counts(m.size(), 0);
-  for (const auto& s : r.samples) ++counts[s.component];
-  os << "garrt-sample: " << r.samples.size() << " poses from " << m.size() << " components of " << opt.density
-     << " (seed " << opt.seed << (opt.truncate ? ", truncated" : "") << ")\n";
-  if (opt.truncate && r.proposals > 0) {
+/// What the summary needs of a streamed draw: poses per component and proposals.
+struct Tally {
+  std::vector<std::size_t> counts;
+  std::size_t total = 0, proposals = 0;
+};
+
+void print_summary(std::ostream& os, const Options& opt, const garrt::density::Mixture& m, const Tally& t) {
+  os << "garrt-sample: " << t.total << " poses from " << m.size() << " components of " << opt.density << " (seed "
+     << opt.seed << (opt.truncate ? ", truncated" : "") << ")\n";
+  if (opt.truncate && t.proposals > 0) {
     os << "  truncation kept " << std::fixed << std::setprecision(2)
-       << 100.0 * static_cast<double>(r.samples.size()) / static_cast<double>(r.proposals) << " % of "
-       << r.proposals << " proposals\n";
+       << 100.0 * static_cast<double>(t.total) / static_cast<double>(t.proposals) << " % of " << t.proposals
+       << " proposals\n";
   }
   os << "  component  weight  drawn   position mean (" << m.units() << ")             kappa\n";
   for (std::size_t j = 0; j < m.size(); ++j) {
     const auto& c = m.component(j);
     const auto& mu = c.position().mean();
     os << "  " << std::setw(9) << j << "  " << std::fixed << std::setprecision(3) << c.weight() << "   "
-       << (r.samples.empty() ? 0.0 : static_cast<double>(counts[j]) / static_cast<double>(r.samples.size())) << "   ("
+       << (t.total == 0 ? 0.0 : static_cast<double>(t.counts[j]) / static_cast<double>(t.total)) << "   ("
        << std::setprecision(2) << std::setw(8) << mu[0] << ", " << std::setw(8) << mu[1] << ", " << std::setw(8)
        << mu[2] << ")  " << std::setprecision(1) << c.kappa() << '\n';
   }
+}
+
+/// Draws the poses chunk by chunk into `os` (memory stays bounded for any count); `on_error` is
+/// called when the stream has failed (a full disk), and must throw.
+Tally draw_into(std::ostream& os, const garrt::density::Mixture& m, const garrt::density::SampleOptions& so,
+                const std::function<void()>& on_error) {
+  Tally t;
+  t.counts.assign(m.size(), 0);
+  garrt::density::write_samples_csv_header(os);
+  t.proposals = garrt::density::sample_poses_chunked(m, so, [&](const std::vector<garrt::density::MixtureSample>& chunk) {
+    garrt::density::write_samples_csv_rows(os, chunk);
+    if (!os) on_error();
+    for (const auto& s : chunk) ++t.counts[s.component];
+    t.total += chunk.size();
+  });
+  return t;
 }
 
 }  // namespace
@@ -52,17 +73,17 @@ int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"Draw wrist poses from a grasp-affordance density (garrt-density JSON).", "garrt-sample"};
   app.add_option("density", opt.density, "density JSON file (garrt-fit output or a spec)")->required();
-  app.add_option("-n,--count", opt.count, "number of poses")->check(CLI::Range(std::size_t{0}, std::size_t{1} << 40));
-  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same file, byte for byte");
+  app.add_option("-n,--count", opt.count, "number of poses")->check(garrt::tools::range(std::size_t{0}, std::size_t{1} << 40));
+  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same file, byte for byte")->check(garrt::tools::kSeed);
   app.add_flag("--truncate", opt.truncate,
                "keep only poses inside each component's 3-sigma position ellipsoid and 99.7 % orientation cone");
   app.add_option("--sigma", opt.sigma, "truncation: position region radius in standard deviations")
-      ->check(CLI::PositiveNumber);
+      ->check(garrt::tools::kPositive);
   app.add_option("--orientation-mass", opt.orientation_mass, "truncation: orientation mass kept")
-      ->check(CLI::Range(1e-9, 1.0 - 1e-9));
+      ->check(garrt::tools::range(1e-9, 1.0 - 1e-9));
   app.add_option("-o,--output", opt.output, "output CSV (x,y,z,qw,qx,qy,qz,component); standard output if omitted");
   app.add_option("--threads", opt.threads, "worker threads (the output does not depend on it)")
-      ->check(CLI::Range(1, 1024));
+      ->check(garrt::tools::range(1, 1024));
   app.add_flag("-q,--quiet", opt.quiet, "print nothing but errors");
   app.footer(
       "Examples:\n"
@@ -80,15 +101,18 @@ int main(int argc, char** argv) {
     so.sigma = opt.sigma;
     so.orientation_mass = opt.orientation_mass;
     so.threads = opt.threads;
-    const auto result = garrt::density::sample_poses(doc.mixture, so);
+    Tally tally;
     if (opt.output.empty()) {
-      garrt::density::write_samples_csv(std::cout, result.samples);
+      tally = draw_into(std::cout, doc.mixture, so, [] { throw garrt::IoError("standard output: write failed"); });
       std::cout.flush();
       if (!std::cout) throw garrt::IoError("standard output: write failed");
     } else {
-      garrt::density::write_samples_csv(opt.output, result.samples);
+      garrt::io::AtomicFile file(opt.output);
+      // On a failed write commit() reports the file and the system's reason (and throws).
+      tally = draw_into(file.stream(), doc.mixture, so, [&file] { file.commit(); });
+      file.commit();
     }
-    if (!opt.quiet) print_summary(std::cerr, opt, doc.mixture, result);
+    if (!opt.quiet) print_summary(std::cerr, opt, doc.mixture, tally);
     return garrt::tools::kExitOk;
   });
 }

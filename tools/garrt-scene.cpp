@@ -17,6 +17,7 @@
 #include "garrt/scene/collision_world.hpp"
 #include "garrt/scene/render.hpp"
 #include "garrt/scene/scene.hpp"
+#include "garrt/scene/scene_file.hpp"
 #include "tool_common.hpp"
 #ifdef GARRT_HAVE_VIEW
 #include "garrt/view/view_data.hpp"
@@ -47,58 +48,6 @@ std::string degrees_text(const garrt::robot::RobotModel& model, const Eigen::Vec
   return os.str();
 }
 
-/// Joint waypoints (file units: degrees) of one run of a garrt-plan results file; run < 0 takes the
-/// first successful run.
-std::vector<Eigen::VectorXd> read_plan_path(const std::string& file, int run, const garrt::robot::RobotModel& model,
-                                            int& chosen) {
-  std::ifstream in(file);
-  if (!in) throw garrt::IoError(file + ": cannot be read");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw garrt::ParseError(file + ": not JSON: " + e.what());
-  }
-  if (!doc.is_object() || doc.value("format", "") != "garrt-plan-results" || !doc.contains("runs") ||
-      !doc["runs"].is_array()) {
-    throw garrt::ParseError(file + ": format: not a garrt-plan results file");
-  }
-  const auto& runs = doc["runs"];
-  chosen = run;
-  if (run < 0) {
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (runs[i].value("success", false)) {
-        chosen = static_cast<int>(i);
-        break;
-      }
-    }
-    if (chosen < 0) throw garrt::ParseError(file + ": runs: no successful run to draw");
-  }
-  if (static_cast<std::size_t>(chosen) >= runs.size()) {
-    throw garrt::ParseError(file + ": --run " + std::to_string(chosen) + ": the file has " +
-                            std::to_string(runs.size()) + " runs");
-  }
-  const auto& path = runs[static_cast<std::size_t>(chosen)].value("path", nlohmann::json::array());
-  if (!path.is_array() || path.empty()) {
-    throw garrt::ParseError(file + ": runs[" + std::to_string(chosen) + "].path: empty (the run found no path)");
-  }
-  std::vector<Eigen::VectorXd> out;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const std::string where = file + ": runs[" + std::to_string(chosen) + "].path[" + std::to_string(i) + "]";
-    if (!path[i].is_array() || path[i].size() != model.dof()) {
-      throw garrt::ParseError(where + ": expected " + std::to_string(model.dof()) + " joint values");
-    }
-    Eigen::VectorXd v(static_cast<Eigen::Index>(model.dof()));
-    for (std::size_t j = 0; j < model.dof(); ++j) {
-      if (!path[i][j].is_number()) throw garrt::ParseError(where + ": not a number");
-      v[static_cast<Eigen::Index>(j)] = path[i][j].get<double>();
-    }
-    out.push_back(garrt::robot::from_file_units(model, v));
-  }
-  return out;
-}
-
-/// TCP positions (world frame) along a joint-space polyline, every ~1 degree of joint motion.
 std::vector<Eigen::Vector3d> tip_trace(const garrt::scene::Scene& scene, const std::vector<Eigen::VectorXd>& path) {
   std::vector<Eigen::Vector3d> out;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
@@ -148,8 +97,8 @@ int main(int argc, char** argv) {
   app.add_option("--path", opt.results,
                  "garrt-plan results JSON: draw the robot at the end of a run's path and the TCP's trace along it");
   app.add_option("--run", opt.run, "which run of --path to draw (0-based; default: the first successful one)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--scale", opt.scale, "SVG pixels per metre")->check(CLI::Range(10.0, 5000.0));
+      ->check(garrt::tools::kNonNegative);
+  app.add_option("--scale", opt.scale, "SVG pixels per metre")->check(garrt::tools::range(10.0, 5000.0));
   app.add_flag("--allow-collision", opt.allow_collision,
                "accept a start configuration in collision (colliding bodies are drawn red)");
   app.add_flag("-q,--quiet", opt.quiet, "print nothing but errors");
@@ -172,7 +121,7 @@ int main(int argc, char** argv) {
     std::vector<Eigen::VectorXd> path;
     int run = -1;
     if (!opt.results.empty()) {
-      path = garrt::tools::read_input([&] { return read_plan_path(opt.results, opt.run, scene.robot, run); });
+      path = garrt::tools::read_input([&] { return garrt::scene::parse_plan_path(garrt::io::read_text_file(opt.results), opt.results, opt.run, scene, run); });
     }
     const Eigen::VectorXd q = !path.empty() ? path.back()
                               : opt.joints.empty() ? scene.start

@@ -3,12 +3,39 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "garrt/motion/analysis.hpp"
 #include "garrt/motion/group_analysis.hpp"
+#include "garrt/motion/trials_csv.hpp"
 #include "tool_common.hpp"
+
+namespace {
+
+/// Every trial rejected: nothing to fit, but trials.csv (one row per trial, with its reason) is
+/// written so that the user sees why; the reasons are counted on stderr. Exit 1.
+int report_all_rejected(const garrt::motion::TrialAnalysis& trials, const std::string& output) {
+  std::error_code ec;
+  std::filesystem::create_directories(output, ec);
+  if (ec) throw garrt::IoError(output + ": cannot create directory: " + ec.message());
+  garrt::motion::write_trials_csv(std::filesystem::path(output) / "trials.csv", trials);
+  std::map<std::string, std::size_t> reasons;
+  for (const auto& t : trials.trials) ++reasons[garrt::motion::status_code(t.status)];
+  std::cerr << "garrt-stroke: error: all " << trials.trials.size() << " trials were rejected, nothing to fit (";
+  const char* sep = "";
+  for (const auto& [reason, n] : reasons) {
+    std::cerr << sep << reason << ' ' << n;
+    sep = ", ";
+  }
+  std::cerr << "); the reason of each is in " << (std::filesystem::path(output) / "trials.csv").string() << '\n';
+  return garrt::tools::kExitFailure;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   garrt::motion::GroupAnalysisOptions o;
@@ -25,11 +52,11 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "report directory (created if missing)")->required();
   app.add_option("--group-by", o.group_by, "trial label forming the groups")
       ->check(CLI::IsMember({"group", "affected_side", "target", "subject"}));
-  app.add_option("--seed", o.fit.seed, "seed of every random stream");
+  app.add_option("--seed", o.fit.seed, "seed of every random stream")->check(garrt::tools::kSeed);
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
   app.add_option("--moves", moves, "sampler: split-merge (default) or gibbs (single-site, as before 2026-12-17)");
-  app.add_option("--chains", o.fit.chains, "independent chains")->check(CLI::Range(1, 64));
-  app.add_option("--threads", o.fit.threads, "threads (the result does not depend on it)")->check(CLI::Range(1, 1024));
+  app.add_option("--chains", o.fit.chains, "independent chains")->check(garrt::tools::range(1, 64));
+  app.add_option("--threads", o.fit.threads, "threads (the result does not depend on it)")->check(garrt::tools::range(1, 1024));
   app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
       ->delimiter(',')->expected(2);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
@@ -50,6 +77,7 @@ int main(int argc, char** argv) {
     const auto table = garrt::tools::read_input([&] { return garrt::motion::read_targets(targets); });
     const auto rec = garrt::tools::read_input([&] { return garrt::motion::read_recording(recordings); });
     const garrt::motion::TrialAnalysis trials = garrt::motion::analyse_recording(rec, table);
+    if (trials.accepted_count() == 0) return report_all_rejected(trials, output);
     const bool tty = !quiet && ::isatty(STDERR_FILENO);
     const auto groups = garrt::motion::analyse_groups(trials, o, [&](const garrt::dpmm::Progress& p) {
       if (tty) std::fprintf(stderr, "\rgarrt-stroke: iteration %d/%d  K=%d  %.0fs ", p.iteration, p.max_iteration, p.k, p.seconds);

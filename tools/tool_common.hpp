@@ -3,12 +3,18 @@
 //   0 success · 2 bad usage or bad input (the message names file, line and field) · 1 the work failed.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <initializer_list>
 #include <utility>
 #include <vector>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -20,6 +26,62 @@ namespace garrt::tools {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
+
+namespace detail {
+/// The whole of `text` as a finite double ("nan", "inf", "1e999", "1e-999", "3x" are not).
+inline bool finite_number(const std::string& text, double& value) {
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return false;
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(text.c_str(), &end);
+  return *end == '\0' && errno != ERANGE && std::isfinite(value);
+}
+
+inline CLI::Validator number_check(const char* description, bool (*accept)(double)) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        if (finite_number(text, v) && accept(v)) return {};
+        return std::string("must be ") + description + ", got '" + text + "'";
+      },
+      "", description);
+}
+}  // namespace detail
+
+/// Option checks that name the option and show the value as given (CLI::PositiveNumber prints its
+/// bound, the largest double, as a 309-digit number and lets "inf" through).
+inline const CLI::Validator kPositive = detail::number_check("a finite number > 0", [](double v) { return v > 0.0; });
+inline const CLI::Validator kNonNegative =
+    detail::number_check("a finite number >= 0", [](double v) { return v >= 0.0; });
+inline const CLI::Validator kFinite = detail::number_check("a finite number", [](double) { return true; });
+
+/// A value in [lo, hi] (NaN and infinities are not; CLI::Range lets NaN through).
+template <class T>
+CLI::Validator range(T lo, T hi) {
+  std::ostringstream desc;
+  desc << "in [" << lo << " - " << hi << "]";
+  const std::string d = desc.str();
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        if (detail::finite_number(text, v) && v >= static_cast<double>(lo) && v <= static_cast<double>(hi)) return {};
+        return "must be a number " + d + ", got '" + text + "'";
+      },
+      d, "range");
+}
+
+/// A seed: decimal digits only, at most 18446744073709551615 (2^64 − 1). CLI11 alone reads "-1" as
+/// 2^64 − 1 and saturates larger values there, so that different seeds would give one stream.
+inline const CLI::Validator kSeed = CLI::Validator(
+    [](std::string& text) -> std::string {
+      const bool digits = !text.empty() && text.size() <= 20 &&
+                          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+      errno = 0;
+      if (digits) std::strtoull(text.c_str(), nullptr, 10);
+      if (digits && errno != ERANGE) return {};
+      return "must be a whole number from 0 to 18446744073709551615, got '" + text + "'";
+    },
+    "", "seed");
 
 /// Parses the command line; returns an exit code to stop with, or -1 to go on.
 inline int parse(CLI::App& app, int argc, char** argv) {
