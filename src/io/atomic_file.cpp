@@ -1,6 +1,8 @@
 #include "garrt/io/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -19,9 +21,25 @@ namespace garrt::io {
 
 namespace {
 
-/// Message text for an errno value; "unknown error" when errno was not set.
+/// Message text for an errno value (errno 0: no reason known).
 std::string errno_message(int error) {
-  return error != 0 ? std::string(std::strerror(error)) : std::string("unknown error");
+  return error != 0 ? std::string(std::strerror(error)) : std::string("the system gave no reason");
+}
+
+/// The error a buffered stream lost: std::ofstream sets its failbit when a buffered write fails
+/// (ENOSPC on a full disk) and errno is gone by the time the stream is flushed. One byte written to
+/// the file again gives the reason. Only temporaries and character devices are probed (a FIFO's
+/// reader must not see a stray byte).
+int probe_write_error(const std::filesystem::path& path, bool temporary) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return errno;
+  if (!temporary && !S_ISCHR(st.st_mode)) return 0;
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) return errno;
+  const char byte = 0;
+  const int error = ::write(fd, &byte, 1) == 1 ? 0 : errno;
+  ::close(fd);
+  return error;
 }
 
 /// A 64-bit value that differs between calls, processes and runs, for temporary-file names.
@@ -192,10 +210,10 @@ void AtomicFile::commit() {
   check_arg(!committed_, "garrt::io::AtomicFile::commit", "'", target_.string(), "' was already committed");
   errno = 0;
   stream_.flush();
-  if (!stream_) fail("write failed", errno);
+  if (!stream_) fail("write failed", errno != 0 ? errno : probe_write_error(temporary_, !direct_));
   errno = 0;
   stream_.close();
-  if (stream_.fail()) fail("write failed on close", errno);
+  if (stream_.fail()) fail("write failed on close", errno != 0 ? errno : probe_write_error(temporary_, !direct_));
   if (!direct_ && g_transaction != nullptr) {
     std::error_code ec;
     std::filesystem::path key = std::filesystem::weakly_canonical(file_, ec);

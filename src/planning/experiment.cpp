@@ -93,7 +93,12 @@ RunResult run_one(Worker& w, const planners::SharedModels& p, std::size_t planne
   SmoothingOptions so;
   so.shortcut = o.shortcut;
   const std::vector<robot::Joints6> unsmoothed = raw;
+  // Smoothing gets the run's time limit again: motion checks past it answer "blocked", so a
+  // shortcut not checked in time is not taken and the path stays valid.
+  w.context.set_deadline(ts + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(std::min(o.time_limit_s, 1e9))));
   smooth_path(si, raw, so, smoothing_seed);
+  w.context.clear_deadline();
   res.smoothing_time_s = seconds_since(ts);
   res.path = std::move(raw);
   res.path_valid_fine = path_valid_at_resolution(w.context, res.path, o.recheck_resolution_deg);
@@ -220,8 +225,11 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
             "goal_min_map_grade needs a graspability map, none given");
   check_arg(!(options.goal_min_measure_grade > 0.0) || (inputs.grade_with_measure && scene.gripper), kWhere,
             "goal_min_measure_grade needs the grasp-quality measure (a scene with a gripper, measure on)");
-  if (inputs.map) {
-    check_arg(inputs.map->has_quality(), kWhere, inputs.map_source, ": the graspability map has no quality column");
+  if (inputs.map && inputs.map->size() == 0) {
+    throw InvalidArgument(inputs.map_source + ": the graspability map has no rows (only a header)");
+  }
+  if (inputs.map && !inputs.map->has_quality()) {
+    throw InvalidArgument(inputs.map_source + ": the graspability map has no quality column");
   }
 
   planners::SharedModels p;

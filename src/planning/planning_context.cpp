@@ -181,8 +181,16 @@ PlanningContext::PlanningContext(const scene::Scene& scene, const ContextOptions
 
 PlanningContext::~PlanningContext() = default;
 
+bool PlanningContext::past_deadline() {
+  if (!has_deadline_) return false;
+  if (deadline_hit_) return true;
+  if ((deadline_tick_++ & 15u) != 0) return false;
+  deadline_hit_ = std::chrono::steady_clock::now() >= deadline_;
+  return deadline_hit_;
+}
+
 bool PlanningContext::is_valid(const robot::Joints6& q) {
-  if (!within(q, lower_, upper_)) return false;
+  if (!within(q, lower_, upper_) || past_deadline()) return false;
   ++states_checked_;
   // One state: FCL directly. The broad phase runs its kernels over a whole batch of lanes, so alone
   // it costs more than FCL (docs/benchmarks.md); it pays in motion_valid()'s batches.
@@ -214,14 +222,23 @@ bool PlanningContext::motion_valid(const robot::Joints6& a, const robot::Joints6
     return true;
   }
   if (!within(b, lower_, upper_)) return false;
-  bisection_order(n, order_);
-  order_.insert(order_.begin(), n);  // the end state in the first batch
+  // Bisection order up to 2^14 segments; beyond (a motion step far below the robot's size), the
+  // states in order after the end one, so that the order's scratch stays small.
+  constexpr std::size_t kMaxOrdered = std::size_t{1} << 14;
+  const bool ordered = n <= kMaxOrdered;
+  if (ordered) {
+    bisection_order(n, order_);
+    order_.insert(order_.begin(), n);  // the end state in the first batch
+  }
+  const std::size_t total = ordered ? order_.size() : n;
+  auto step = [&](std::size_t i) { return ordered ? order_[i] : (i == 0 ? n : i); };
   constexpr std::size_t kB = scene::SphereChecker::kBatch;
   Eigen::Matrix<double, 6, Eigen::Dynamic> batch(6, static_cast<Eigen::Index>(kB));
-  for (std::size_t first = 0; first < order_.size(); first += kB) {
-    const std::size_t m = std::min(kB, order_.size() - first);
+  for (std::size_t first = 0; first < total; first += kB) {
+    if (past_deadline()) return false;
+    const std::size_t m = std::min(kB, total - first);
     for (std::size_t j = 0; j < m; ++j) {
-      batch.col(static_cast<Eigen::Index>(j)) = a + (b - a) * (static_cast<double>(order_[first + j]) / static_cast<double>(n));
+      batch.col(static_cast<Eigen::Index>(j)) = a + (b - a) * (static_cast<double>(step(first + j)) / static_cast<double>(n));
     }
     if (first_invalid(batch.leftCols(static_cast<Eigen::Index>(m)), false) < m) return false;
   }
@@ -237,6 +254,7 @@ std::size_t PlanningContext::motion_valid_prefix(const robot::Joints6& a, const 
   constexpr std::size_t kB = scene::SphereChecker::kBatch;
   Eigen::Matrix<double, 6, Eigen::Dynamic> batch(6, static_cast<Eigen::Index>(kB));
   for (std::size_t first = 1; first <= n; first += kB) {
+    if (past_deadline()) return first - 1;
     const std::size_t m = std::min(kB, n + 1 - first);
     for (std::size_t j = 0; j < m; ++j) {
       batch.col(static_cast<Eigen::Index>(j)) = a + (b - a) * (static_cast<double>(first + j) / static_cast<double>(n));

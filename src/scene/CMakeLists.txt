@@ -1,5 +1,5 @@
 # garrt::scene — scene files, FCL collision checking, SVG pictures. No OMPL.
 garrt_module(scene
-  SOURCES scene.cpp collision_world.cpp sphere_checker.cpp render.cpp
+  SOURCES scene.cpp scene_file.cpp collision_world.cpp sphere_checker.cpp render.cpp
   DEPS garrt::robot garrt::grasp garrt::shape
-  PRIVATE_DEPS $<BUILD_INTERFACE:garrt_yaml> yaml-cpp fcl)
+  PRIVATE_DEPS $<BUILD_INTERFACE:garrt_yaml> yaml-cpp fcl nlohmann_json::nlohmann_json)

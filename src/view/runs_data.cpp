@@ -6,6 +6,7 @@
 
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
+#include "garrt/scene/scene_file.hpp"
 #include "garrt/view/view_data.hpp"
 #include "json_util.hpp"
 
@@ -13,14 +14,6 @@ namespace garrt::view {
 
 namespace {
 
-namespace fs = std::filesystem;
-
-/// True when the results' `scene` names the same file as `scene.source`.
-bool same_scene(const std::string& planned, const scene::Scene& scene) {
-  std::error_code ec;
-  if (fs::exists(planned, ec) && fs::exists(scene.source, ec)) return fs::equivalent(planned, scene.source, ec);
-  return fs::path(planned).filename() == scene.source.filename();
-}
 
 void check_results(const nlohmann::json& doc, const std::string& source, const scene::Scene& scene) {
   if (!doc.is_object() || doc.value("format", "") != "garrt-plan-results") {
@@ -28,10 +21,7 @@ void check_results(const nlohmann::json& doc, const std::string& source, const s
   }
   if (!doc.contains("runs") || !doc["runs"].is_array()) throw ParseError(source + ": runs: missing or not an array");
   if (!doc.contains("scene") || !doc["scene"].is_string()) throw ParseError(source + ": scene: missing or not a string");
-  const std::string planned = doc["scene"].get<std::string>();
-  if (!same_scene(planned, scene)) {
-    throw ParseError(source + ": scene: the runs were planned in " + planned + ", not in " + scene.source.string());
-  }
+  scene::check_planned_in(doc["scene"].get<std::string>(), scene, source);
 }
 
 /// The run's waypoints in radians (metres for prismatic joints).

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <string>
@@ -29,9 +30,28 @@ class YamlReader {
       YAML::Node root = YAML::Load(text);
       if (!root.IsDefined() || root.IsNull()) throw ParseError(source_ + ":1: document: empty file");
       if (!root.IsMap()) fail(root, "document", "expected a mapping of fields");
+      check_no_duplicate_keys(root, "");
       return root;
     } catch (const YAML::ParserException& e) {
       throw ParseError(garrt::detail::concat(source_, ":", e.mark.line + 1, ": YAML: ", e.msg));
+    }
+  }
+
+  /// Fails on a key given twice in one mapping (yaml-cpp keeps both and a lookup sees one of them,
+  /// so the other value would be dropped without a word), at the second one's line.
+  void check_no_duplicate_keys(const YAML::Node& node, const std::string& field) const {
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) check_no_duplicate_keys(node[i], field + "[" + std::to_string(i) + "]");
+    }
+    if (!node.IsMap()) return;
+    std::vector<std::string> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      if (it->first.IsScalar() && std::find(seen.begin(), seen.end(), key) != seen.end()) {
+        fail(it->first, join(field, key), "given twice in one mapping");
+      }
+      seen.push_back(key);
+      check_no_duplicate_keys(it->second, join(field, key));
     }
   }
 

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <ostream>
 #include <vector>
 
@@ -36,6 +37,16 @@ struct SampleResult {
 /// make_engine(seed, b), so the output is the same, bit for bit, whatever the thread count.
 /// @throws InvalidArgument for threads < 1 or bad truncation settings.
 SampleResult sample_poses(const Mixture& mixture, const SampleOptions& opt);
+
+/// Draws the same poses as sample_poses(), handing them to `sink` in order in chunks of at most
+/// 2^18 poses, so that memory stays bounded for any count (10¹² poses stream to a file). Returns
+/// the number of proposals. An exception from `sink` stops the drawing and propagates.
+std::size_t sample_poses_chunked(const Mixture& mixture, const SampleOptions& opt,
+                                 const std::function<void(const std::vector<MixtureSample>&)>& sink);
+
+/// The CSV of write_samples_csv() in two parts: the header line, and rows.
+void write_samples_csv_header(std::ostream& os);
+void write_samples_csv_rows(std::ostream& os, const std::vector<MixtureSample>& samples);
 
 /// Writes samples as CSV with header x,y,z,qw,qx,qy,qz,component (component = 0-based index in
 /// the density's "components" array); numbers in shortest round-trip form.

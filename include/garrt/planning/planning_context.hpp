@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -108,6 +109,19 @@ class PlanningContext {
   /// (n when the motion is valid).
   std::size_t motion_valid_prefix(const robot::Joints6& a, const robot::Joints6& b);
 
+  /// While a deadline is set, validity and motion checks made after it answer "invalid" at once, so
+  /// that a planner whose termination condition is checked between iterations stops at the time
+  /// limit even when one motion check alone would take longer (a joint step of 1e-6°). The final
+  /// re-check (is_valid_exact) never looks at it. clear_deadline() ends it.
+  void set_deadline(std::chrono::steady_clock::time_point deadline) {
+    deadline_ = deadline;
+    has_deadline_ = true;
+    deadline_hit_ = false;
+  }
+  void clear_deadline() { has_deadline_ = false; }
+  /// Whether a check was cut short by the deadline since it was set.
+  bool deadline_hit() const { return has_deadline_ && deadline_hit_; }
+
   /// Every inverse-kinematics solution (within the limits, clamped onto them) for the TCP pose
   /// object_T_tcp (metres, object frame); `out` is cleared first. Collision is not checked.
   std::size_t solve_ik(const Eigen::Isometry3d& object_T_tcp, robot::IkSolutions& out) const;
@@ -128,6 +142,8 @@ class PlanningContext {
   /// Index of the first invalid column of `batch` (≤ SphereChecker::kBatch states; its size when all
   /// are valid) by the broad phase and FCL; !in_order: a certain collision anywhere is returned first.
   std::size_t first_invalid(const Eigen::Ref<const Eigen::MatrixXd>& batch, bool in_order);
+  /// True when the deadline is set and has passed (the clock is read every 16th call).
+  bool past_deadline();
 
   const scene::Scene* scene_;
   ContextOptions options_;
@@ -135,6 +151,9 @@ class PlanningContext {
   std::unique_ptr<scene::SphereChecker> broad_;  // of world_, when options_.broad_phase
   std::size_t states_checked_ = 0;
   std::vector<std::size_t> order_;  // scratch of motion_valid()
+  std::chrono::steady_clock::time_point deadline_{};
+  bool has_deadline_ = false, deadline_hit_ = false;
+  unsigned deadline_tick_ = 0;
   robot::OpwKinematics kinematics_;
   Eigen::Isometry3d base_T_object_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d object_T_base_ = Eigen::Isometry3d::Identity();

@@ -67,6 +67,12 @@ std::shared_ptr<ob::ProblemDefinition> problem(PlanningContext& context, const s
   return pdef;
 }
 
+// The time limit as a clock duration (saturated: a limit of 1e300 s is "no limit" in practice).
+std::chrono::steady_clock::duration limit_duration(double seconds) {
+  const double cap = 1e9;  // ~30 years
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(std::min(seconds, cap)));
+}
+
 // The common part of plan_with_ompl(): `goal` set on the problem, `region` (or null) counted.
 PlanOutcome plan_ompl(PlanningContext& context, const RunRequest& run, const OmplPlannerFactory& make,
                       const std::shared_ptr<ob::ProblemDefinition>& pdef, DensityGoalRegion* region, bool any_goal,
@@ -83,8 +89,10 @@ PlanOutcome plan_ompl(PlanningContext& context, const RunRequest& run, const Omp
     const ob::PlannerTerminationCondition limit([&samples, region, cap] {
       return samples >= cap || (region != nullptr && region->sampler().counts().drawn >= cap);
     });
+    context.set_deadline(t0 + limit_duration(o.time_limit_s));
     const ob::PlannerStatus st =
         planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(o.time_limit_s), limit));
+    context.clear_deadline();
     solved = st == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   }
   PlanOutcome out;
@@ -166,7 +174,9 @@ PlanOutcome plan_with_ga_rrt(PlanningContext& context, const RunRequest& run,
   GaRrt planner(context.space_information(), go, run.planner_seed);
   planner.setProblemDefinition(pdef);
   planner.setup();
+  context.set_deadline(t0 + limit_duration(o.time_limit_s));
   planner.solve(ob::timedPlannerTerminationCondition(o.time_limit_s));
+  context.clear_deadline();
   PlanOutcome out;
   out.time_s = seconds_since(t0);
   out.status = planner.status();

@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// Whether a file named in another document (a garrt-plan results file's `scene`) is this scene's
+/// file, so that paths planned in one scene are not drawn on another without a word.
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "garrt/scene/scene.hpp"
+
+namespace garrt::scene {
+
+/// True when `named` is the file `scene` was loaded from: the same file on disk when both exist,
+/// otherwise the same file name.
+bool is_scene_file(const std::string& named, const Scene& scene);
+
+/// Throws ParseError "<source>: scene: the runs were planned in <named>, not in <scene file>"
+/// unless is_scene_file(named, scene).
+void check_planned_in(const std::string& named, const Scene& scene, const std::string& source);
+
+/// The joint waypoints (radians; metres for prismatic joints) of one run of a garrt-plan results
+/// file (docs/formats.md), given its text; run < 0 takes the first successful run, whose index is
+/// returned in `chosen`. The file must have been planned in `scene` (check_planned_in).
+/// @throws ParseError "<source>: <field>: <what>" for anything else: not JSON, another format, no
+/// such run, a run without a path, waypoints of another robot, non-numbers.
+std::vector<Eigen::VectorXd> parse_plan_path(std::string_view text, const std::string& source, int run,
+                                             const Scene& scene, int& chosen);
+
+}  // namespace garrt::scene

@@ -1,0 +1,84 @@
+#include "garrt/scene/scene_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "garrt/error.hpp"
+#include "garrt/robot/robot_model.hpp"
+
+namespace garrt::scene {
+
+bool is_scene_file(const std::string& named, const Scene& scene) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(named, ec) && fs::exists(scene.source, ec)) return fs::equivalent(named, scene.source, ec);
+  return fs::path(named).filename() == scene.source.filename();
+}
+
+void check_planned_in(const std::string& named, const Scene& scene, const std::string& source) {
+  if (!is_scene_file(named, scene)) {
+    throw ParseError(source + ": scene: the runs were planned in " + named + ", not in " + scene.source.string());
+  }
+}
+
+namespace {
+
+/// Index of the run to draw: `run`, or the first successful one when run < 0.
+std::size_t pick_run(const nlohmann::json& runs, const std::string& source, int run) {
+  if (run < 0) {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const auto& r = runs[i];
+      if (r.is_object() && r.contains("success") && r["success"].is_boolean() && r["success"].get<bool>()) return i;
+    }
+    throw ParseError(source + ": runs: no successful run to draw");
+  }
+  if (static_cast<std::size_t>(run) >= runs.size()) {
+    throw ParseError(source + ": --run " + std::to_string(run) + ": the file has " + std::to_string(runs.size()) + " runs");
+  }
+  return static_cast<std::size_t>(run);
+}
+
+std::vector<Eigen::VectorXd> waypoints(const nlohmann::json& run, const std::string& where, const robot::RobotModel& model) {
+  const nlohmann::json empty = nlohmann::json::array();
+  const auto& path = run.is_object() && run.contains("path") ? run["path"] : empty;
+  if (!path.is_array() || path.empty()) throw ParseError(where + ".path: empty (the run found no path)");
+  std::vector<Eigen::VectorXd> out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const std::string at = where + ".path[" + std::to_string(i) + "]";
+    if (!path[i].is_array() || path[i].size() != model.dof()) {
+      throw ParseError(at + ": expected " + std::to_string(model.dof()) + " joint values");
+    }
+    Eigen::VectorXd v(static_cast<Eigen::Index>(model.dof()));
+    for (std::size_t j = 0; j < model.dof(); ++j) {
+      if (!path[i][j].is_number()) throw ParseError(at + ": not a number");
+      v[static_cast<Eigen::Index>(j)] = path[i][j].get<double>();
+      if (!std::isfinite(v[static_cast<Eigen::Index>(j)])) throw ParseError(at + ": not a finite number");
+    }
+    out.push_back(robot::from_file_units(model, v));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXd> parse_plan_path(std::string_view text, const std::string& source, int run,
+                                             const Scene& scene, int& chosen) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::exception& e) {
+    throw ParseError(source + ": not JSON: " + e.what());
+  }
+  const bool ok = doc.is_object() && doc.contains("format") && doc["format"] == "garrt-plan-results";
+  if (!ok || !doc.contains("runs") || !doc["runs"].is_array()) {
+    throw ParseError(source + ": format: not a garrt-plan results file");
+  }
+  if (!doc.contains("scene") || !doc["scene"].is_string()) throw ParseError(source + ": scene: missing or not a string");
+  check_planned_in(doc["scene"].get<std::string>(), scene, source);
+  const std::size_t i = pick_run(doc["runs"], source, run);
+  chosen = static_cast<int>(i);
+  return waypoints(doc["runs"][i], source + ": runs[" + std::to_string(i) + "]", scene.robot);
+}
+
+}  // namespace garrt::scene
