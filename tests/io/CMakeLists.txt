@@ -3,7 +3,6 @@ garrt_add_test(io test_atomic_file.cpp test_csv.cpp test_pose_csv.cpp)
 # Fuzz target for the pose CSV parser. By default (any compiler) it is a plain executable whose
 # main() runs a fixed-seed mutation loop over the seed corpus; with GARRT_LIBFUZZER=ON (clang only)
 # it is a libFuzzer target instead, and the ctest entry runs a bounded libFuzzer session.
-option(GARRT_LIBFUZZER "Build fuzz_pose_csv as a libFuzzer target (clang -fsanitize=fuzzer)" OFF)
 
 set(GARRT_IO_FUZZ_SEEDS
   ${CMAKE_CURRENT_SOURCE_DIR}/corpus/basic.csv
@@ -17,9 +16,6 @@ add_executable(fuzz_pose_csv fuzz_pose_csv.cpp)
 target_link_libraries(fuzz_pose_csv PRIVATE garrt::core garrt_build_flags)
 
 if(GARRT_LIBFUZZER)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "GARRT_LIBFUZZER needs clang (-fsanitize=fuzzer); the compiler is ${CMAKE_CXX_COMPILER_ID}")
-  endif()
   target_compile_definitions(fuzz_pose_csv PRIVATE GARRT_LIBFUZZER)
   target_compile_options(fuzz_pose_csv PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_pose_csv PRIVATE -fsanitize=fuzzer)

@@ -1,5 +1,5 @@
 # The command-line tools, run as a user runs them (tool_test_util.hpp): one executable, every tool.
-set(GARRT_TOOL_TESTS test_garrt_sample.cpp test_garrt_fit.cpp test_garrt_predict.cpp test_garrt_stroke.cpp
+set(GARRT_TOOL_TESTS test_garrt_sample.cpp test_garrt_fit.cpp test_garrt_predict.cpp test_garrt_stroke.cpp test_hostile_input.cpp test_kill.cpp
                      test_garrt_cohort.cpp)
 set(GARRT_TOOLS garrt-sample garrt-fit garrt-predict garrt-stroke garrt-cohort)
 if(GARRT_BUILD_PLANNING)

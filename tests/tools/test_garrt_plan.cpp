@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -111,6 +113,50 @@ TEST_F(GarrtPlan, BadUsage) {
   EXPECT_EQ(run_tool(GARRT_PLAN_EXE, env1() + " --planner rrt-star -o x.json").code, 2);
   EXPECT_EQ(run_tool(GARRT_PLAN_EXE, env1() + " --p-sample 2 -o x.json").code, 2);
   EXPECT_EQ(run_tool(GARRT_PLAN_EXE, "--help").code, 0);
+  // Values the planner cannot use are refused naming the option (--range -1 used to act as 0,
+  // --range nan to name a C++ function).
+  for (const char* bad : {"--range -1", "--range nan", "--time-limit inf", "--seed -1", "--p-sample nan"}) {
+    const auto r = run_tool(GARRT_PLAN_EXE, env1() + " " + bad + " -o " + (dir_ / "x.json").string());
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos) << bad << ": " << r.err;
+    EXPECT_EQ(r.err.find("garrt::"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "x.json"));
+}
+
+// Every loop of a run honours --time-limit: draws from a tightly truncated density, motion checks
+// of a million states each, and a fine motion-check resolution.
+TEST_F(GarrtPlan, TimeLimitHoldsInGoalSamplingAndMotionChecks) {
+  for (const char* opt : {"--truncation 0.001", "--motion-step 0 --resolution 1e-6", "--motion-step 1e-9",
+                          "--motion-step 0 --resolution 0.001"}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = run_tool("timeout -s KILL 120 " + std::string(GARRT_PLAN_EXE),
+                            env1() + " --runs 1 --time-limit 1 -q -o " + (dir_ / "t.json").string() + " " + opt);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_TRUE(r.code == 0 || r.code == 1) << opt << ": " << r.code << " " << r.err;
+    // 1 s of planning plus loading, the measure and the re-check (slower under the sanitizers).
+    EXPECT_LT(s, 30.0) << opt;
+    const auto runs = json("t.json")["runs"];
+    ASSERT_EQ(runs.size(), 1u) << opt;
+    EXPECT_LT(runs[0]["time_s"].get<double>(), 1.5) << opt;
+  }
+}
+
+TEST_F(GarrtPlan, HeaderOnlyMapAndDuplicateKeysAreNamed) {
+  const std::string map = write("empty.csv", "x,y,z,qw,qx,qy,qz,quality,type\n");
+  const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --graspmap " + map + " -o " + (dir_ / "x.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("empty.csv: the graspability map has no rows"), std::string::npos) << r.err;
+  std::string text = slurp(env1());
+  const std::size_t at = text.find("\nobject:");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 1, "name: twice\n");
+  text.insert(at + 1, "name: once\n");
+  const std::string twice = scene("twice.yaml", text);
+  const auto d = run_tool(GARRT_PLAN_EXE, twice + " -o " + (dir_ / "x.json").string());
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.err.find("twice.yaml:"), std::string::npos) << d.err;
+  EXPECT_NE(d.err.find("given twice"), std::string::npos) << d.err;
 }
 
 }  // namespace

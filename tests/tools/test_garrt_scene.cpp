@@ -65,7 +65,8 @@ TEST_F(GarrtScene, DrawsAPlannedPathFromAResultsFile) {
   // A results file in the garrt-plan format with a failed run and a three-waypoint run.
   const std::string results = dir_.write(
       "results.json",
-      R"({"format": "garrt-plan-results", "version": 1, "runs": [{"success": false, "path": []},
+      R"({"format": "garrt-plan-results", "version": 1, "scene": ")" + garrt::test::scene_file(1) + R"(",
+          "runs": [{"success": false, "path": []},
           {"success": true, "path": [[0, 0, 0, 0, -90, 0], [10, 20, 0, 0, -80, 0], [20, 25, 0, 0, -70, 0]]}]})");
   const auto svg = dir_.path() / "plan.svg";
   const RunResult r = run(garrt::test::scene_file(1) + " --path " + results + " -o " + svg.string());
@@ -89,6 +90,10 @@ TEST_F(GarrtScene, DrawsAPlannedPathFromAResultsFile) {
   const RunResult wrong = run(garrt::test::scene_file(1) + " --path " + other + " -o " + svg.string());
   EXPECT_EQ(wrong.code, 2);
   EXPECT_NE(wrong.err.find("not a garrt-plan results file"), std::string::npos) << wrong.err;
+  // The runs of env1 are not drawn on env4 without a word.
+  const RunResult elsewhere = run(garrt::test::scene_file(4) + " --path " + results + " -o " + svg.string());
+  EXPECT_EQ(elsewhere.code, 2);
+  EXPECT_NE(elsewhere.err.find("the runs were planned in"), std::string::npos) << elsewhere.err;
   EXPECT_FALSE(std::filesystem::exists(svg));
 }
 

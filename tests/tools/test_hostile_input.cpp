@@ -1,0 +1,149 @@
+// Regression tests of the hostile-input campaign (docs/reliability.md): each command that hung,
+// gave a wrong answer with exit 0, lost a file or gave a message naming no option or file.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cohort/cohort.hpp"
+#include "tool_test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string spec(const std::string& name) { return std::string(GARRT_DATA_DIR) + "/synthetic/" + name + ".json"; }
+
+class HostileInput : public garrt::testing::ToolTest {
+ protected:
+  /// Runs a tool under a 60 s guard (`timeout` ends a hang with 124); returns the result and
+  /// its wall time.
+  garrt::testing::CommandResult timed(const char* exe, const std::string& args, double& seconds) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto r = run_tool(std::string("timeout -s KILL 60 ") + exe, args);
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  }
+  /// validation.json with `edit` applied, written to the scratch directory.
+  std::string edited_spec(const std::string& name, void (*edit)(nlohmann::json&)) const {
+    nlohmann::json d = nlohmann::json::parse(slurp(spec("validation")));
+    edit(d);
+    return write(name, d.dump());
+  }
+  /// Counts of the component column of a garrt-sample CSV.
+  static std::vector<int> component_counts(const std::string& csv, int k) {
+    std::vector<int> counts(static_cast<std::size_t>(k), 0);
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) ++counts.at(static_cast<std::size_t>(std::stoi(line.substr(line.rfind(',') + 1))));
+    return counts;
+  }
+};
+
+TEST_F(HostileInput, SampleWithKappaUpToTheLargestDoubleEnds) {
+  for (const char* kappa : {"1e200", "1e300", "1.7976931348623157e308"}) {
+    const std::string d = write("k.json", [&] {
+      nlohmann::json j = nlohmann::json::parse(slurp(spec("validation")));
+      j["components"][2]["orientation"]["kappa"] = std::stod(kappa);
+      return j.dump();
+    }());
+    for (const char* extra : {"", " --truncate", " --truncate --orientation-mass 1e-9"}) {
+      double s = 0.0;
+      const auto r = timed(GARRT_SAMPLE_EXE, d + " -n 2000 -q -o " + (dir_ / "k.csv").string() + extra, s);
+      EXPECT_EQ(r.code, 0) << "kappa " << kappa << extra << ": " << r.err;
+      EXPECT_LT(s, 20.0) << "kappa " << kappa << extra;
+    }
+  }
+}
+
+TEST_F(HostileInput, TruncationAtTheEdgesOfItsRangeEnds) {
+  for (const char* opt : {"--orientation-mass 1e-9", "--sigma 0.01", "--sigma 1e-300", "--sigma 1e-300 --orientation-mass 1e-9"}) {
+    double s = 0.0;
+    const auto r = timed(GARRT_SAMPLE_EXE, spec("validation") + " -n 1000 --truncate -q -o " + (dir_ / "t.csv").string() + " " + opt, s);
+    EXPECT_EQ(r.code, 0) << opt << ": " << r.err;
+    EXPECT_LT(s, 20.0) << opt;
+    const std::string csv = slurp(dir_ / "t.csv");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1001) << opt;
+  }
+}
+
+TEST_F(HostileInput, WeightsNearTheLargestDoubleAreStillEqual) {
+  const std::string d = edited_spec("w.json", [](nlohmann::json& j) {
+    for (auto& c : j["components"]) c["weight"] = 1e308;
+  });
+  const auto r = run_tool(GARRT_SAMPLE_EXE, d + " -n 3000 -q -o " + (dir_ / "w.csv").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Each of the three components has probability 1/3: 1000 ± 26 draws; 800 is 7.7 sd away.
+  for (int c : component_counts(slurp(dir_ / "w.csv"), 3)) EXPECT_GT(c, 800);
+}
+
+TEST_F(HostileInput, SeedsThatCannotBeRepresentedAreRefused) {
+  const std::string out = " -n 5 -q -o " + (dir_ / "s.csv").string();
+  for (const char* seed : {"-1", "18446744073709551616", "1e23", "1.5", "0x10", "", "99999999999999999999999"}) {
+    const auto r = run_tool(GARRT_SAMPLE_EXE, spec("validation") + out + " --seed '" + seed + "'");
+    EXPECT_EQ(r.code, 2) << "seed '" << seed << "'";
+    EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "s.csv"));
+  EXPECT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + out + " --seed 18446744073709551615").code, 0);
+  EXPECT_EQ(run_tool(GARRT_FIT_EXE, "x.csv -o d.json --seed -1").code, 2);
+}
+
+TEST_F(HostileInput, HugeNumbersInMessagesStayShort) {
+  const auto r = run_tool(GARRT_SAMPLE_EXE, spec("validation") + " --truncate --sigma 1.8e308 -o x.csv");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--sigma"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'1.8e308'"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 200u) << r.err;
+  for (const char* v : {"nan", "inf", "-inf", "1e999"}) {
+    const auto bad = run_tool(GARRT_SAMPLE_EXE, spec("validation") + " --truncate --sigma " + v + " -o x.csv");
+    EXPECT_EQ(bad.code, 2) << v;
+    EXPECT_NE(bad.err.find("--sigma: must be a finite number > 0"), std::string::npos) << bad.err;
+  }
+  const auto nan_mass = run_tool(GARRT_SAMPLE_EXE, spec("validation") + " --truncate --orientation-mass nan -o x.csv");
+  EXPECT_EQ(nan_mass.code, 2) << "CLI::Range alone lets NaN through";
+}
+
+TEST_F(HostileInput, AFullDiskNamesTheReasonAndTheHelpsLargestCountStreams) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const auto small = run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 100000 -q -o /dev/full");
+  EXPECT_EQ(small.code, 1);
+  EXPECT_NE(small.err.find("/dev/full"), std::string::npos) << small.err;
+  EXPECT_NE(small.err.find("No space left on device"), std::string::npos) << small.err;
+  // 2^40 poses: streamed in chunks, so the first failed chunk ends the run (no std::bad_alloc).
+  double s = 0.0;
+  const auto huge = timed(GARRT_SAMPLE_EXE, spec("validation") + " -n 1099511627776 -q -o /dev/full", s);
+  EXPECT_EQ(huge.code, 1) << huge.err;
+  EXPECT_NE(huge.err.find("No space left on device"), std::string::npos) << huge.err;
+  EXPECT_EQ(huge.err.find("bad_alloc"), std::string::npos) << huge.err;
+  EXPECT_LT(s, 20.0);
+}
+
+TEST_F(HostileInput, StrokeWithEveryTrialRejectedWritesTheTrialsAndExitsOne) {
+  garrt::motion::CohortSpec cs;
+  cs.patients = 1;
+  cs.controls = 1;
+  cs.repetitions_per_target = 1;
+  cs.defects = false;
+  const auto c = garrt::motion::generate_cohort(cs);
+  garrt::motion::write_recording(dir_ / "rec.csv", c.recording, garrt::motion::cohort_write_options());
+  const std::string targets = write("targets.csv", "# units: cm\nsubject,target,x,y,z,qw,qx,qy,qz\n,ZZ,0,22,0,1,0,0,0\n");
+  const auto r = run_tool(GARRT_STROKE_EXE, (dir_ / "rec.csv").string() + " --targets " + targets + " -o " +
+                                                (dir_ / "report").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("rejected"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown_target"), std::string::npos) << r.err;
+  const std::string trials = slurp(dir_ / "report" / "trials.csv");
+  EXPECT_NE(trials.find("unknown_target"), std::string::npos) << trials.substr(0, 500);
+  EXPECT_FALSE(fs::exists(dir_ / "report" / "clusters.csv"));
+}
+
+}  // namespace
