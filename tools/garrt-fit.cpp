@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
                  "components each chain starts from (k-means++ seeds); 1 = all points in one (default)")
       ->check(CLI::Range(1, 100000));
   app.add_option("--min-weight", o.min_weight, "drop components lighter than this")->check(CLI::Range(0.0, 0.999));
-  app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; n <= 4000) or final (best chain's last state)")
+  app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; up to 4000 poses, final above, with a warning when asked for) or final (best chain's last state)")
       ->check(CLI::IsMember({"final", "binder"}));
   app.add_option("--units", units, "length unit recorded in the density");
   app.add_option("--assignments", assignments, "CSV: input columns + cluster + membership probabilities");
@@ -83,6 +83,13 @@ int main(int argc, char** argv) {
     const auto rows = garrt::dpmm::select_rows(table, min_quality, input);
     std::vector<garrt::geometry::Pose> poses;
     for (std::size_t r : rows) poses.push_back(table.poses[r]);
+    if (!quiet && app.count("--summary") > 0 && o.summary == garrt::dpmm::Summary::kBinder &&
+        static_cast<int>(rows.size()) > o.max_binder_points) {
+      // The default summary falls back quietly (the record says so); an explicit request is told.
+      std::cerr << "garrt-fit: warning: --summary binder needs an n x n similarity matrix and is used up to "
+                << o.max_binder_points << " poses; " << rows.size()
+                << " are fitted, so the summary is 'final' (fit.summary.note says so)\n";
+    }
     const bool tty = !quiet && ::isatty(STDERR_FILENO);
     const auto result = garrt::dpmm::fit(poses, o, units, [&](const garrt::dpmm::Progress& p) {
       if (!tty) return;

@@ -23,6 +23,9 @@ FitData make_fit_data(const std::vector<geometry::Pose>& poses, density::Orienta
   for (const auto& p : poses) {
     check_arg(p.position.allFinite() && p.orientation.allFinite(), "garrt::dpmm::make_fit_data", "pose not finite");
     check_arg(std::fabs(p.orientation.norm() - 1.0) < 1e-6, "garrt::dpmm::make_fit_data", "quaternion not unit length");
+    check_arg(p.position.cwiseAbs().maxCoeff() <= kMaxPositionCoordinate, "garrt::dpmm::make_fit_data", "pose ",
+              &p - poses.data(), ": a position coordinate is beyond +-", kMaxPositionCoordinate,
+              " (the covariance of the positions would overflow)");
     d.mean += p.position;
   }
   d.mean /= n;

@@ -39,7 +39,8 @@ Moves FitOptions::moves_or_default() const {
 
 int FitOptions::min_iterations_or_default() const {
   if (min_iterations > 0) return min_iterations;
-  return moves_or_default() == Moves::kGibbs ? 400 : 100;
+  // The default floor never exceeds the cap the user chose (--max-iterations 50 runs at most 50).
+  return std::min(moves_or_default() == Moves::kGibbs ? 400 : 100, std::max(max_iterations, 1));
 }
 
 int FitOptions::check_every_or_default() const {
@@ -63,8 +64,13 @@ std::optional<int> parse_iterations(const std::string& text, const char* option)
 void FitOptions::validate() const {
   const char* w = "garrt::dpmm::FitOptions";
   if (iterations) check_arg(*iterations >= 1, w, "iterations must be >= 1");
-  check_arg(min_iterations >= 0 && max_iterations >= std::max(min_iterations, 1), w,
-            "need 1 <= min_iterations <= max_iterations");
+  check_arg(max_iterations >= 1, "--max-iterations", "must be >= 1, got ", max_iterations);
+  check_arg(min_iterations >= 0, "--min-iterations", "must be >= 1, got ", min_iterations);
+  check_arg(min_iterations <= max_iterations, "--min-iterations",
+            "must not exceed --max-iterations: got --min-iterations ", min_iterations, " and --max-iterations ",
+            max_iterations, " (defaults: --min-iterations ", moves_or_default() == Moves::kGibbs ? 400 : 100,
+            " under --moves ", to_string(moves_or_default()), ", lowered to --max-iterations when that is smaller; ",
+            "--max-iterations 20000)");
   check_arg(check_every >= 0, w, "check_every must be >= 1");
   check_arg(min_ess >= 0.0, w, "min_ess must be >= 0");
   if (moves == Moves::kSplitMerge) {
@@ -77,8 +83,12 @@ void FitOptions::validate() const {
   if (burn_in && iterations) check_arg(*burn_in < *iterations, w, "burn-in must be smaller than iterations");
   check_arg(chains >= 1 && chains <= 64, w, "chains must be in [1, 64]");
   check_arg(threads >= 1, w, "threads must be >= 1");
-  check_arg(kappa_prior_a > kappa_prior_b && kappa_prior_b > 0.0, w,
-            "kappa prior needs a > b > 0 (it is improper otherwise), got a = ", kappa_prior_a, ", b = ", kappa_prior_b);
+  check_arg(kappa_prior_a > kappa_prior_b && kappa_prior_b > 0.0, "--kappa-prior",
+            "needs a > b > 0 (the prior is improper otherwise), got a = ", kappa_prior_a, ", b = ", kappa_prior_b);
+  // C₄(κ)^a with a far above the data's n swamps the likelihood, and at a ~ 1e300 the κ conditional
+  // (a + n) log C₄(κ) + … loses every digit: the slice sampler's shrinkage cannot terminate.
+  check_arg(kappa_prior_a <= kMaxKappaPriorA, "--kappa-prior", "a must be at most ", kMaxKappaPriorA, " (got a = ",
+            kappa_prior_a, "); the thesis's is 5, the default 1");
   check_arg(auxiliary >= 1 && auxiliary <= 50, w, "auxiliary components must be in [1, 50]");
   check_arg(initial_clusters >= 1, w, "initial clusters must be >= 1");
   check_arg(min_weight >= 0.0 && min_weight < 1.0, w, "min-weight must be in [0, 1)");

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "garrt/density/density_json.hpp"
 #include "garrt/density/sampling.hpp"
 #include "garrt/io/pose_csv.hpp"
@@ -204,6 +207,91 @@ TEST(Fit, RejectsBadOptions) {
   o = quick();
   o.chains = 0;
   EXPECT_THROW(garrt::dpmm::fit(poses, o), garrt::InvalidArgument);
+}
+
+TEST(FitOptions, TheDefaultMinimumFollowsTheMaximum) {
+  // Issue 15: --iterations auto --max-iterations 200 under gibbs (default minimum 400) was refused
+  // with "need 1 <= min_iterations <= max_iterations"; the default floor now follows the cap, and a
+  // floor the user set above the cap is refused naming both options and the defaults.
+  FitOptions o;
+  o.moves = garrt::dpmm::Moves::kGibbs;
+  o.max_iterations = 200;
+  EXPECT_NO_THROW(o.validate());
+  EXPECT_EQ(o.min_iterations_or_default(), 200);
+  o.max_iterations = 20000;
+  EXPECT_EQ(o.min_iterations_or_default(), 400);
+  o.moves = garrt::dpmm::Moves::kSplitMerge;
+  o.max_iterations = 60;
+  EXPECT_EQ(o.min_iterations_or_default(), 60);
+  o.min_iterations = 300;
+  o.max_iterations = 200;
+  try {
+    o.validate();
+    ADD_FAILURE() << "a floor above the cap was accepted";
+  } catch (const garrt::InvalidArgument& e) {
+    const std::string m = e.what();
+    for (const char* part : {"--min-iterations", "--max-iterations", "300", "200", "100"})
+      EXPECT_NE(m.find(part), std::string::npos) << part << " in: " << m;
+  }
+  // And a fit with the cap below the default floor runs to the cap.
+  const auto poses = sample("validation", 30, 4);
+  FitOptions f;
+  f.iterations = std::nullopt;
+  f.max_iterations = 20;
+  f.chains = 2;
+  f.summary = garrt::dpmm::Summary::kFinal;
+  const auto r = garrt::dpmm::fit(poses, f);
+  EXPECT_LE(r.iterations, 20);
+}
+
+TEST(FitOptions, KappaPriorBeyondItsRangeIsRefusedNamingTheOption) {
+  // Issue 15: --kappa-prior 1e300,1 ended in "slice_sample: shrinkage did not terminate".
+  FitOptions o;
+  o.kappa_prior_a = 1e300;
+  o.kappa_prior_b = 1.0;
+  try {
+    o.validate();
+    ADD_FAILURE() << "a = 1e300 was accepted";
+  } catch (const garrt::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("--kappa-prior"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most"), std::string::npos) << e.what();
+  }
+  o.kappa_prior_a = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(o.validate(), garrt::InvalidArgument);
+  // The largest a accepted fits (the prior then pulls κ towards 0, which the sampler must survive),
+  // under both samplers.
+  const auto poses = sample("validation", 40, 5);
+  for (auto moves : {garrt::dpmm::Moves::kSplitMerge, garrt::dpmm::Moves::kGibbs}) {
+    FitOptions f = quick();
+    f.iterations = 30;
+    f.moves = moves;
+    f.kappa_prior_a = FitOptions::kMaxKappaPriorA;
+    f.kappa_prior_b = 1.0;
+    const auto r = garrt::dpmm::fit(poses, f);
+    ASSERT_GE(r.summary.mixture.size(), 1u);
+    for (std::size_t j = 0; j < r.summary.mixture.size(); ++j) EXPECT_TRUE(std::isfinite(r.summary.mixture.component(j).kappa()));
+  }
+}
+
+TEST(FitData, PositionsTooLargeToFitAreRefusedNamingThePose) {
+  // Issue 15: x = 1e200 ended in "MultivariateNormal: covariance is not finite".
+  auto poses = sample("validation", 5, 6);
+  poses[3].position.x() = 1e200;
+  try {
+    garrt::dpmm::make_fit_data(poses, garrt::density::OrientationModel::kAntipodalVmf);
+    ADD_FAILURE() << "1e200 accepted";
+  } catch (const garrt::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("pose 3"), std::string::npos) << e.what();
+  }
+  // At the bound the data are still usable: a fit gives finite numbers.
+  poses[3].position.x() = garrt::dpmm::kMaxPositionCoordinate;
+  FitOptions f = quick();
+  f.iterations = 20;
+  const auto r = garrt::dpmm::fit(poses, f);
+  for (std::size_t j = 0; j < r.summary.mixture.size(); ++j) {
+    EXPECT_TRUE(r.summary.mixture.component(j).position().mean().allFinite());
+    EXPECT_TRUE(r.summary.mixture.component(j).position().covariance().allFinite());
+  }
 }
 
 }  // namespace

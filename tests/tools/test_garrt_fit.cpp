@@ -42,6 +42,8 @@ TEST_F(GarrtFit, BadInputExitsTwoNamingTheProblem) {
       {"word.csv", std::string(kHeader) + "1,2,abc,1,0,0,0\n", "", "column z: not a number: 'abc'"},
       {"noq.csv", std::string(kHeader) + "1,2,3,1,0,0,0\n", "--min-quality 0.7", "no 'quality' column"},
       {"lowq.csv", "x,y,z,qw,qx,qy,qz,quality\n1,2,3,1,0,0,0,0.2\n", "--min-quality 0.7", "no pose has quality >= 0.7"},
+      // Issue 15: was "garrt::stats::MultivariateNormal: covariance is not finite".
+      {"huge.csv", std::string(kHeader) + "1,2,3,1,0,0,0\n1e200,2,3,1,0,0,0\n", "", "line 3: column x: 1e+200 is beyond"},
   };
   for (const auto& c : cases) {
     const auto r = fit(write(c.file, c.text) + " -o " + out.string() + " --iterations 10 --chains 1 " + c.args);
@@ -54,6 +56,19 @@ TEST_F(GarrtFit, BadInputExitsTwoNamingTheProblem) {
   EXPECT_EQ(fit(sample(20, 1) + " -o " + out.string() + " --kappa-prior 1,2").code, 2);
   EXPECT_EQ(fit(sample(20, 1) + " -o " + out.string() + " --iterations many").code, 2);
   EXPECT_EQ(fit(sample(20, 1) + " -o " + out.string() + " --mode sideways").code, 2);
+  // Issue 15: --kappa-prior 1e300,1 ended in "slice_sample: shrinkage did not terminate".
+  {
+    const auto r = fit(sample(20, 1) + " -o " + out.string() + " --kappa-prior 1e300,1");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--kappa-prior"), std::string::npos) << r.err;
+  }
+  // Issue 15: a floor above the cap names both options and the default floor.
+  {
+    const auto r = fit(sample(20, 1) + " -o " + out.string() + " --min-iterations 300 --max-iterations 200");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--min-iterations"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--max-iterations"), std::string::npos) << r.err;
+  }
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -127,6 +142,35 @@ TEST_F(GarrtFitOutputs, ASecondOutputThatFailsLeavesTheFirstAsItWas) {
   EXPECT_EQ(slurp(same), "OLD\n");
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST_F(GarrtFit, CapBelowTheDefaultFloorRunsToTheCap) {
+  // Issue 15: `--iterations auto --max-iterations 200` was refused ("need 1 <= min_iterations <=
+  // max_iterations") under gibbs, whose default floor is 400: the floor now follows the cap.
+  const fs::path out = dir_ / "d.json";
+  const auto r = fit(sample(40, 2) + " -o " + out.string() + " --moves gibbs --iterations auto --max-iterations 200 --chains 2 -q");
+  EXPECT_NE(r.code, 2) << r.err;
+  ASSERT_TRUE(fs::exists(out));
+  std::ifstream f(out);
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_LE(j["fit"]["iterations_per_chain"].get<int>(), 200);
+}
+
+TEST_F(GarrtFit, AnExplicitBinderSummaryAboveItsLimitWarnsOnStderr) {
+  // Issue 15: --summary binder above 4,000 points fell back to final with only a note in the JSON.
+  const fs::path out = dir_ / "d.json";
+  const std::string data = sample(4100, 3);
+  const auto asked = fit(data + " -o " + out.string() + " --iterations 2 --chains 1 --summary binder");
+  EXPECT_EQ(asked.code, 0) << asked.err;
+  EXPECT_NE(asked.err.find("warning: --summary binder"), std::string::npos) << asked.err;
+  std::ifstream f(out);
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["fit"]["summary"]["kind"], "final");
+  EXPECT_TRUE(j["fit"]["summary"].contains("note"));
+  // The default summary (binder up to 4,000 poses, final above, as documented) stays quiet.
+  const auto by_default = fit(data + " -o " + out.string() + " --iterations 2 --chains 1");
+  EXPECT_EQ(by_default.code, 0) << by_default.err;
+  EXPECT_EQ(by_default.err.find("--summary binder"), std::string::npos) << by_default.err;
 }
 
 }  // namespace

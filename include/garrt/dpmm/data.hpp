@@ -15,6 +15,10 @@ namespace garrt::dpmm {
 /// Largest concentration used for initial or maximum-likelihood values (r̄ = 1 would give κ = ∞).
 inline constexpr double kMaxKappa = 1e6;
 
+/// Largest |coordinate| of a position the fit accepts: squares and sums of squares of up to 10⁹
+/// such positions, and the determinant of their covariance, stay far from overflow.
+inline constexpr double kMaxPositionCoordinate = 1e30;
+
 /// Maximum-likelihood κ on S³ for mean resultant length r̄, capped at kMaxKappa.
 double ml_kappa(double rbar);
 
@@ -40,7 +44,8 @@ struct FitData {
 /// extent along the missing directions. m₀ is the principal eigenvector of Σ q qᵀ under the
 /// antipodal model (so q and −q count alike) and the normalised resultant Σ q under the plain vMF;
 /// t is the ML concentration for the mean resultant length of the sign-aligned quaternions.
-/// @throws InvalidArgument for no poses or a non-unit quaternion.
+/// @throws InvalidArgument for no poses, a non-unit quaternion or a position coordinate beyond
+///         ±kMaxPositionCoordinate (naming the pose's index).
 FitData make_fit_data(const std::vector<geometry::Pose>& poses, density::OrientationModel model);
 
 }  // namespace garrt::dpmm

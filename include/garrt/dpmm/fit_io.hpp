@@ -18,7 +18,8 @@ namespace garrt::dpmm {
 
 /// The rows of `table` to fit: all, or those with quality ≥ min_quality.
 /// @throws ParseError naming `source` when min_quality is given and the file has no quality
-///         column, or when no row is left to fit.
+///         column, when no row is left to fit, or naming the line and column of a selected row
+///         with a position coordinate beyond ±kMaxPositionCoordinate (make_fit_data).
 std::vector<std::size_t> select_rows(const io::PoseTable& table, std::optional<double> min_quality,
                                      const std::string& source);
 

@@ -75,7 +75,9 @@ struct FitOptions {
   int chains = 4;
   int threads = 1;  ///< the result does not depend on it
   std::uint64_t seed = 1;
-  double kappa_prior_a = 1.0;   ///< κ prior ∝ C₄(κ)^a e^{bκ}, a > b > 0
+  /// The largest a of the κ prior validate() accepts (--kappa-prior).
+  static constexpr double kMaxKappaPriorA = 1e6;
+  double kappa_prior_a = 1.0;   ///< κ prior ∝ C₄(κ)^a e^{bκ}, a > b > 0, a <= kMaxKappaPriorA
   double kappa_prior_b = 0.99;
   int auxiliary = 3;            ///< m of Neal's algorithm 8
   /// Components each chain starts from (k-means++ seeds, GibbsSampler::initialize(g, k)); 1 = all
@@ -90,7 +92,7 @@ struct FitOptions {
   int max_stored_partitions = 400;  ///< per chain, for the Binder summary (thinned evenly)
 
   Moves moves_or_default() const;
-  /// 400 under gibbs, 100 under split–merge.
+  /// min_iterations if set, else 400 under gibbs, 100 under split–merge, at most max_iterations.
   int min_iterations_or_default() const;
   /// 100 under gibbs, 50 under split–merge.
   int check_every_or_default() const;
