@@ -43,7 +43,13 @@ void Chain::iterate(stats::Engine& g) {
   // every point of one or two components, so with few components it costs about a sweep, and once
   // they are found almost every move is rejected; on small data a posterior unsure of K needs many.
   // The count does not depend on the state.
-  const double moves = std::min(kMaxMoves, kMoveScale / std::sqrt(static_cast<double>(std::max<std::size_t>(data_->size(), 1))));
+  // Below n = kMoveWork / kMaxMoves = 400 a move is so cheap that the count grows to kMoveWork / n
+  // (at most kMaxSmallMoves): a group of ~100 poses whose posterior is unsure between two and three
+  // components switches only through rare accepted moves (~0.3 % of them: docs/benchmarks.md, the
+  // stroke control group), and a move on 100 points costs ~0.03 ms. The count still does not
+  // depend on the state.
+  const double n = static_cast<double>(std::max<std::size_t>(data_->size(), 1));
+  const double moves = std::max(std::min(kMaxMoves, kMoveScale / std::sqrt(n)), std::min(kMaxSmallMoves, kMoveWork / n));
   const int whole = static_cast<int>(moves);
   const int count = whole + (stats::uniform01(g) < moves - whole ? 1 : 0);
   for (int m = 0; m < count; ++m) split_merge(g);

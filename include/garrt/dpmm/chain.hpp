@@ -7,8 +7,8 @@
 ///  1. every component's parameters given its points (GibbsSampler::update_components), then
 ///     β with the precisions integrated out and the precisions again
 ///     (GibbsSampler::update_beta_and_precisions);
-///  2. split–merge Metropolis–Hastings moves (split_merge.cpp), min(kMaxMoves, kMoveScale / √n) of
-///     them on average;
+///  2. split–merge Metropolis–Hastings moves (split_merge.cpp), max(min(kMaxMoves, kMoveScale / √n),
+///     min(kMaxSmallMoves, kMoveWork / n)) of them on average;
 ///  3. the hyperparameters (GibbsSampler::update_hyper);
 ///  4. under the antipodal model, for every component the joint flip (m, s) → (−m, −s) of its mean
 ///     direction and its points' signs, accepted with probability min(1, e^{−2t m₀ᵀm}) (the
@@ -65,6 +65,10 @@ class Chain {
   /// 20,000, 0.2 at 10⁶.
   static constexpr double kMoveScale = 200.0;
   static constexpr double kMaxMoves = 10.0;
+  /// ... or kMoveWork / n when that is more (small data), at most kMaxSmallMoves: 50 at n = 100,
+  /// 10 at n = 400, the rule above from there on.
+  static constexpr double kMoveWork = 4000.0;
+  static constexpr double kMaxSmallMoves = 50.0;
   static constexpr std::size_t kPointUpdates = 256;  ///< single-point updates per iteration (at most n)
   static constexpr std::size_t kLaunchPoints = 300;  ///< launch subsample size at most
   /// Sets of at most this many points are allocated sequentially (Dahl 2003), larger ones by the
