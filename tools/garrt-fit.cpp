@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
                  "variants' default)");
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
   app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(CLI::PositiveNumber);
-  app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs)")->check(CLI::PositiveNumber);
+  app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs, at most --max-iterations)")->check(CLI::PositiveNumber);
   app.add_option("--burn-in", burn_in, "iterations discarded per chain (default: half)")->check(CLI::NonNegativeNumber);
   app.add_option("--chains", o.chains, "independent chains")->check(CLI::Range(1, 64));
   app.add_option("--threads", o.threads, "threads (the result does not depend on it)")->check(CLI::Range(1, 1024));
