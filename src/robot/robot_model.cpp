@@ -261,13 +261,44 @@ RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& sourc
       j.mimic_multiplier = uj->mimic->multiplier;
       j.mimic_offset = uj->mimic->offset;
     }
-    m.links_[static_cast<std::size_t>(j.child_link)].parent_joint = static_cast<int>(m.joints_.size());
+    Link& child = m.links_[static_cast<std::size_t>(j.child_link)];
+    if (child.parent_joint >= 0) {
+      fail_at(line, what + ": child: link '" + child.name + "' is already the child of joint '" +
+                        m.joints_[static_cast<std::size_t>(child.parent_joint)].name +
+                        "' (a kinematic loop or a second parent; a URDF must be a tree)");
+    }
+    child.parent_joint = static_cast<int>(m.joints_.size());
     m.joints_.push_back(std::move(j));
   }
   const auto root_it = link_index.find(parsed->getRoot()->name);
   m.root_ = root_it->second;
   m.finalize(options);
   return m;
+}
+
+void RobotModel::fail_unreachable() const {
+  // urdfdom found one root, so the links it cannot reach hang in a cycle of parent links.
+  std::vector<bool> reached(links_.size(), false);
+  for (const int l : order_) reached[static_cast<std::size_t>(l)] = true;
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (reached[i]) continue;
+    std::string cycle = links_[i].name;
+    int line = links_[i].line;
+    std::vector<bool> seen(links_.size(), false);
+    for (int l = static_cast<int>(i); l >= 0 && !seen[static_cast<std::size_t>(l)];) {
+      seen[static_cast<std::size_t>(l)] = true;
+      const int ji = links_[static_cast<std::size_t>(l)].parent_joint;
+      if (ji < 0) break;
+      const Joint& j = joints_[static_cast<std::size_t>(ji)];
+      line = j.line;
+      l = j.parent_link;
+      cycle = links_[static_cast<std::size_t>(l)].name + " -> " + cycle;
+    }
+    throw ParseError(detail::concat(source_, ":", line, ": kinematic loop: links ", cycle,
+                                    " form a cycle not connected to the root link '",
+                                    links_[static_cast<std::size_t>(root_)].name, "' (a URDF must be a tree)"));
+  }
+  throw ParseError(source_ + ": links not connected to the root link (a URDF must be a tree)");
 }
 
 void RobotModel::finalize(const RobotModelOptions& options) {
@@ -285,6 +316,7 @@ void RobotModel::finalize(const RobotModelOptions& options) {
     const auto& c = children[static_cast<std::size_t>(l)];
     for (auto it = c.rbegin(); it != c.rend(); ++it) stack.push_back(*it);
   }
+  if (order_.size() != links_.size()) fail_unreachable();
 
   // Tip.
   std::string tip = options.tip;
@@ -550,6 +582,23 @@ Eigen::VectorXd to_file_units(const RobotModel& model, const Eigen::Ref<const Ei
     if (model.active_joint(i).is_revolute()) v[static_cast<Eigen::Index>(i)] *= 180.0 / kPi;
   }
   return v;
+}
+
+std::string why_not_six_revolute(const RobotModel& model) {
+  std::string names;
+  bool all_revolute = true;
+  for (std::size_t i = 0; i < model.dof(); ++i) {
+    const Joint& j = model.active_joint(i);
+    names += (names.empty() ? "" : ", ") + j.name + (j.type == JointType::kPrismatic ? " (prismatic)" : "");
+    all_revolute = all_revolute && j.is_revolute();
+  }
+  if (model.dof() == 6 && all_revolute) return "";
+  const std::string chain = model.links()[static_cast<std::size_t>(model.root_link())].name + " -> " + model.tip_name();
+  if (model.dof() != 6) {
+    return detail::concat("the chain ", chain, " has ", model.dof(), " moving joints", names.empty() ? "" : " (",
+                          names, names.empty() ? "" : ")", "; GARRT plans for arms with 6 revolute joints in series");
+  }
+  return "the chain " + chain + " has a prismatic joint (" + names + "); GARRT plans for arms with 6 revolute joints";
 }
 
 }  // namespace garrt::robot

@@ -310,5 +310,43 @@ TEST(RobotModelLoad, MissingFileIsAnIoError) {
   EXPECT_THROW(RobotModel::load("/nonexistent/robot.urdf"), IoError);
 }
 
+// Issue 15: a kinematic loop used to grow the active-joint list until bad_alloc.
+TEST(RobotModelLoad, KinematicLoopIsRefusedNamingTheFile) {
+  // a -> b -> c -> b: link b has two parents.
+  const std::string second_parent = R"(<robot name="loop">
+  <link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="c"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+</robot>)";
+  const std::string e = parse_error(second_parent);
+  EXPECT_NE(e.find("bad.urdf:"), std::string::npos) << e;
+  EXPECT_TRUE(e.find("kinematic loop") != std::string::npos) << e;
+  // a; b -> c -> b, detached from the root a.
+  const std::string detached = R"(<robot name="loop">
+  <link name="a"/><link name="b"/><link name="c"/><link name="tcp"/>
+  <joint name="j1" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="c"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <joint name="j3" type="fixed"><parent link="c"/><child link="tcp"/></joint>
+</robot>)";
+  const std::string d = parse_error(detached);
+  EXPECT_NE(d.find("bad.urdf:"), std::string::npos) << d;
+  EXPECT_TRUE(d.find("kinematic loop") != std::string::npos || d.find("root") != std::string::npos) << d;
+}
+
+TEST(RobotModel, SixRevoluteCheckNamesTheJoints) {
+  EXPECT_EQ(why_not_six_revolute(RobotModel::load(test::up6_urdf())), "");
+  RobotModelOptions o;
+  o.tip = "link_b";
+  const std::string five = why_not_six_revolute(RobotModel::load(test::up6_urdf(), o));
+  EXPECT_NE(five.find("the chain base_link -> link_b has 5 moving joints (joint_s, joint_l, joint_u, joint_r, joint_b)"),
+            std::string::npos) << five;
+}
+
 }  // namespace
 }  // namespace garrt::robot

@@ -155,6 +155,7 @@ class RobotModel {
 
  private:
   void finalize(const RobotModelOptions& options);
+  [[noreturn]] void fail_unreachable() const;
   double joint_value(const Joint& j, const Eigen::Ref<const Eigen::VectorXd>& q) const;
   Eigen::Isometry3d joint_motion(const Joint& j, double value) const;
 
@@ -169,6 +170,10 @@ class RobotModel {
   int root_ = -1;
   int tip_ = -1;
 };
+
+/// "" when the root → tip chain has exactly six revolute (or continuous) joints, the arms the
+/// planner handles; otherwise why not ("the chain base_link -> tcp has 5 moving joints (…); …").
+std::string why_not_six_revolute(const RobotModel& model);
 
 /// Degrees to radians for revolute active joints, metres unchanged for prismatic ones: how joint
 /// values written in files ("angles in degrees") become a configuration.
