@@ -3,4 +3,5 @@ garrt_add_test(robot
   test_ik_solutions.cpp
   test_opw_kinematics.cpp
   test_numerical_ik.cpp
-  test_inverse_kinematics.cpp)
+  test_inverse_kinematics.cpp
+  test_ur5.cpp)
