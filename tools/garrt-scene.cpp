@@ -13,6 +13,7 @@
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
+#include "garrt/robot/inverse_kinematics.hpp"
 #include "garrt/robot/robot_model.hpp"
 #include "garrt/scene/collision_world.hpp"
 #include "garrt/scene/render.hpp"
@@ -37,6 +38,22 @@ struct Options {
   bool allow_collision = false;
   bool quiet = false;
 };
+
+/// Which inverse kinematics the planner uses for this arm, and for an analytic one its OPW
+/// parameters, for a numerical one why the analytic solver does not apply.
+std::string ik_text(const garrt::robot::RobotModel& model) {
+  const garrt::robot::InverseKinematics ik(model);
+  std::ostringstream os;
+  os << ik.method();
+  if (ik.analytic()) {
+    const auto& p = ik.opw()->parameters();
+    os << std::setprecision(6) << ": a1 " << p.a1 << ", a2 " << p.a2 << ", b " << p.b << ", c1 " << p.c1 << ", c2 "
+       << p.c2 << ", c3 " << p.c3 << ", c4 " << p.c4 << " m";
+  } else {
+    os << ": not OPW: " << ik.why_not_analytic();
+  }
+  return os.str();
+}
 
 std::string degrees_text(const garrt::robot::RobotModel& model, const Eigen::VectorXd& q) {
   const Eigen::VectorXd v = garrt::robot::to_file_units(model, q);
@@ -206,6 +223,7 @@ int main(int argc, char** argv) {
     if (!opt.quiet) {
       std::cerr << "garrt-scene: " << scene.name << ": " << scene.robot.name() << " (" << scene.robot.dof()
                 << " joints), " << scene.obstacles.size() << " obstacles" << (scene.object ? ", object " + scene.object->name : "")
+                << "\n  inverse kinematics: " << ik_text(scene.robot)
                 << "\n  configuration " << degrees_text(scene.robot, q) << " deg: ";
       if (contacts.empty()) {
         const auto p = world.closest(q);

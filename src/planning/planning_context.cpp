@@ -14,16 +14,12 @@ namespace garrt::planning {
 namespace {
 
 
-robot::OpwKinematics make_kinematics(const scene::Scene& scene) {
-  check_arg(scene.robot.dof() == 6, "garrt::planning::PlanningContext", "the robot must have 6 joints, it has ",
-            scene.robot.dof());
-  auto opw = robot::OpwKinematics::from_model(scene.robot);
-  if (!opw) {
-    throw InvalidArgument("garrt::planning::PlanningContext: " + scene.source.string() +
-                          ": the robot has no analytic (OPW) inverse kinematics: " +
-                          robot::OpwKinematics::why_not_opw(scene.robot));
+robot::InverseKinematics make_kinematics(const scene::Scene& scene) {
+  const std::string why = robot::why_not_six_revolute(scene.robot);
+  if (!why.empty()) {
+    throw InvalidArgument("garrt::planning::PlanningContext: " + scene.urdf_path.string() + ": " + why);
   }
-  return *opw;
+  return robot::InverseKinematics(scene.robot);
 }
 
 // Validity = within the bounds and not in collision, through the context (which counts the checks).
@@ -257,7 +253,8 @@ std::size_t PlanningContext::solve_ik(const Eigen::Isometry3d& object_T_tcp, rob
   kinematics_.solve(base_T_object_ * object_T_tcp, raw);
   out.clear();
   for (const auto& q : raw) {
-    // OPW accepts solutions 1e-12 rad outside the limits; OMPL's bounds are exact.
+    // OPW accepts solutions 1e-12 rad outside the limits; OMPL's bounds are exact. (Numerical
+    // solutions are clamped already; continuous joints report (−π, π], inside ±π.)
     out.push_back(q.cwiseMax(lower_).cwiseMin(upper_));
   }
   return out.size();

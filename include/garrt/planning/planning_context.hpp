@@ -2,8 +2,9 @@
 /// @file
 /// The joint-space planning problem of a scene, set up for OMPL: a RealVectorStateSpace with the
 /// robot's joint limits (radians), state validity by the scene's CollisionWorld, motion checking by
-/// OMPL's DiscreteMotionValidator, and the analytic (OPW) inverse kinematics that turns a grasp pose
-/// in the object frame into goal configurations.
+/// OMPL's DiscreteMotionValidator, and the inverse kinematics that turns a grasp pose in the object
+/// frame into goal configurations: analytic (OPW) when the arm's geometry fits it, multi-start
+/// damped least squares otherwise (robot::InverseKinematics decides from the URDF).
 ///
 /// Motion checking (default): OMPL's DiscreteMotionValidator checks a straight joint-space segment
 /// at states no more than ContextOptions::resolution_deg apart (Euclidean joint distance, default
@@ -37,7 +38,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include "garrt/robot/ik_solutions.hpp"
-#include "garrt/robot/opw_kinematics.hpp"
+#include "garrt/robot/inverse_kinematics.hpp"
 #include "garrt/scene/collision_world.hpp"
 #include "garrt/scene/scene.hpp"
 
@@ -71,8 +72,8 @@ struct ContextOptions {
 /// One scene's planning problem for one thread.
 class PlanningContext {
  public:
-  /// @throws InvalidArgument if the scene has no object, the robot is not a 6-joint OPW arm
-  ///         (robot::OpwKinematics::from_model fails), or resolution_deg is not > 0.
+  /// @throws InvalidArgument if the scene has no object, the robot's chain is not 6 revolute joints
+  ///         (robot::why_not_six_revolute(); the message names the URDF), or resolution_deg is not > 0.
   explicit PlanningContext(const scene::Scene& scene, const ContextOptions& options = {});
   ~PlanningContext();
   PlanningContext(const PlanningContext&) = delete;
@@ -83,7 +84,8 @@ class PlanningContext {
   /// The OMPL space information (set up), state validity = !world().in_collision(q).
   const ompl::base::SpaceInformationPtr& space_information() const { return si_; }
   scene::CollisionWorld& world() { return *world_; }
-  const robot::OpwKinematics& kinematics() const { return kinematics_; }
+  /// The inverse kinematics in use (analytic or numerical: kinematics().analytic()).
+  const robot::InverseKinematics& kinematics() const { return kinematics_; }
   /// base_T_object = world_T_base⁻¹ · world_T_object.
   const Eigen::Isometry3d& base_T_object() const { return base_T_object_; }
   /// Joint limits (radians).
@@ -108,8 +110,9 @@ class PlanningContext {
   /// (n when the motion is valid).
   std::size_t motion_valid_prefix(const robot::Joints6& a, const robot::Joints6& b);
 
-  /// Every inverse-kinematics solution (within the limits, clamped onto them) for the TCP pose
-  /// object_T_tcp (metres, object frame); `out` is cleared first. Collision is not checked.
+  /// Inverse-kinematics solutions (within the limits, clamped onto them) for the TCP pose
+  /// object_T_tcp (metres, object frame): all of them for an OPW arm, the distinct ones the
+  /// numerical solver finds otherwise; `out` is cleared first. Collision is not checked.
   std::size_t solve_ik(const Eigen::Isometry3d& object_T_tcp, robot::IkSolutions& out) const;
   /// TCP pose in the object frame at q (forward kinematics).
   Eigen::Isometry3d object_T_tcp(const robot::Joints6& q) const;
@@ -135,7 +138,7 @@ class PlanningContext {
   std::unique_ptr<scene::SphereChecker> broad_;  // of world_, when options_.broad_phase
   std::size_t states_checked_ = 0;
   std::vector<std::size_t> order_;  // scratch of motion_valid()
-  robot::OpwKinematics kinematics_;
+  robot::InverseKinematics kinematics_;
   Eigen::Isometry3d base_T_object_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d object_T_base_ = Eigen::Isometry3d::Identity();
   robot::Joints6 lower_, upper_;
