@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "garrt/robot/inverse_kinematics.hpp"
 #include "garrt/robot/numerical_ik.hpp"
 #include "garrt/robot/opw_kinematics.hpp"
 #include "garrt/robot/robot_model.hpp"
@@ -119,6 +120,34 @@ void BM_NumericalIk(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_NumericalIk);
+
+/// The UR5-like arm's IK front end (multi-start damped least squares, no OPW): all it returns for a
+/// reachable TCP pose (FK of a configuration uniform within the limits).
+void BM_Ur5MultiStartIk(benchmark::State& state) {
+  const garrt::robot::InverseKinematics ik(
+      garrt::robot::RobotModel::load(std::string(GARRT_DATA_DIR) + "/robots/ur5/ur5.urdf"));
+  std::mt19937_64 rng(6);
+  std::vector<Eigen::Isometry3d> poses;
+  for (std::size_t k = 0; k < kInputs; ++k) {
+    Eigen::VectorXd q(6);
+    for (std::size_t j = 0; j < 6; ++j) {
+      std::uniform_real_distribution<double> u(ik.model().active_joint(j).lower, ik.model().active_joint(j).upper);
+      q[static_cast<Eigen::Index>(j)] = u(rng);
+    }
+    poses.push_back(ik.model().tip_pose(q));
+  }
+  garrt::robot::IkSolutions out;
+  std::size_t i = 0, solutions = 0, solved = 0;
+  for (auto _ : state) {
+    const std::size_t n = ik.solve(poses[i++ % kInputs], out);
+    solutions += n;
+    solved += n > 0;
+  }
+  state.counters["solutions"] = benchmark::Counter(static_cast<double>(solutions), benchmark::Counter::kAvgIterations);
+  state.counters["solved"] = benchmark::Counter(static_cast<double>(solved), benchmark::Counter::kAvgIterations);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Ur5MultiStartIk);
 
 /// Collision check per state in scene envN; range(1) = 1 keeps only collision-free states.
 void BM_CollisionCheck(benchmark::State& state) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <random>
 
 #include "garrt/robot/inverse_kinematics.hpp"
@@ -83,6 +84,7 @@ TEST(Ur5, NumericalIkSolvesRandomReachablePoses) {
   int solved = 0;
   std::size_t solutions = 0, bad = 0, close_pairs = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   for (int k = 0; k < kPoses; ++k) {
     const Eigen::VectorXd q = test::random_configuration(m, rng);
     const Eigen::Isometry3d target = m.tip_pose(q);
@@ -102,8 +104,9 @@ TEST(Ur5, NumericalIkSolvesRandomReachablePoses) {
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("UR5 numerical IK: %d / %d poses solved, %.2f solutions per pose, %.3f ms per pose\n", solved, kPoses,
-              static_cast<double>(solutions) / kPoses, 1e3 * seconds / kPoses);
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  std::printf("UR5 numerical IK: %d / %d poses solved, %.2f solutions per pose, %.3f ms wall, %.3f ms CPU per pose\n",
+              solved, kPoses, static_cast<double>(solutions) / kPoses, 1e3 * seconds / kPoses, 1e3 * cpu / kPoses);
   EXPECT_GE(solved, kPoses * 99 / 100);
   EXPECT_EQ(bad, 0u);
   EXPECT_EQ(close_pairs, 0u);

@@ -106,6 +106,28 @@ TEST_F(GarrtPlan, EnclosedObjectFailsWithNoGoal) {
   EXPECT_NE(r.err.find("no_goal"), std::string::npos);
 }
 
+// Issue 15: garrt-plan on a 5-joint arm names the scene and the URDF (it said "PlanningContext: the
+// robot must have 6 joints, it has 5").
+TEST_F(GarrtPlan, FiveJointArmIsBadInputNamingTheFile) {
+  const std::string s = scene("five.yaml", "robot: { urdf: ../robots/up6/up6.urdf, tip: link_b }\n"
+                                           "start: [0, 0, 0, 0, 0]\nobject: { name: mug, model: ../objects/mug/mug.yaml,"
+                                           " pose: { xyz: [0.85, 0, 0.4] }, density: ../objects/mug/density.json }\n");
+  const auto r = run_tool(GARRT_PLAN_EXE, s + " --runs 1 -o " + (dir_ / "r.json").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("five.yaml:1: robot.urdf: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("up6.urdf: the chain base_link -> link_b has 5 moving joints"), std::string::npos) << r.err;
+}
+
+// Issue 13: an arm without an OPW geometry plans through the numerical IK, with the shipped density.
+TEST_F(GarrtPlan, Ur5ScenePlansWithNumericalIk) {
+  const std::string s = std::string(GARRT_DATA_DIR) + "/scenes/ur5_env1.yaml";
+  const auto r = run_tool(GARRT_PLAN_EXE, s + " --runs 3 --seed 1 -o " + (dir_ / "r.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json("r.json");
+  EXPECT_EQ(j["summary"]["success_rate"].get<double>(), 1.0) << j["summary"].dump();
+  EXPECT_NE(r.err.find("grasp success"), std::string::npos) << r.err;
+}
+
 TEST_F(GarrtPlan, BadUsage) {
   EXPECT_EQ(run_tool(GARRT_PLAN_EXE, env1()).code, 2);  // no -o
   EXPECT_EQ(run_tool(GARRT_PLAN_EXE, env1() + " --planner rrt-star -o x.json").code, 2);

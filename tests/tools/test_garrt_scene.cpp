@@ -124,6 +124,43 @@ TEST_F(GarrtScene, BadInputExitsTwoAndWritesNothing) {
   (void)urdf;
 }
 
+// Issue 15: a 5-joint URDF and a URDF with a kinematic loop are refused naming the scene and the URDF.
+TEST_F(GarrtScene, NonArmUrdfsExitTwoNamingTheFile) {
+  const std::string five = dir_.write("five.yaml", "robot: { urdf: " + garrt::test::up6_urdf() +
+                                                       ", tip: link_b }\nstart: [0, 0, 0, 0, 0]\n");
+  const RunResult r5 = run(five);
+  EXPECT_EQ(r5.code, 2) << r5.err;
+  EXPECT_NE(r5.err.find("five.yaml:1: robot.urdf: "), std::string::npos) << r5.err;
+  EXPECT_NE(r5.err.find("up6.urdf: the chain base_link -> link_b has 5 moving joints"), std::string::npos) << r5.err;
+  dir_.write("loop.urdf", R"(<robot name="loop">
+  <link name="a"/><link name="b"/><link name="tcp"/>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="b"/><child link="tcp"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="tcp"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+</robot>)");
+  const RunResult loop = run(dir_.write("loop.yaml", "robot: { urdf: loop.urdf }\nstart: [0, 0]\n"));
+  EXPECT_EQ(loop.code, 2) << loop.err;
+  EXPECT_NE(loop.err.find("loop.yaml:1: robot.urdf: "), std::string::npos) << loop.err;
+  EXPECT_NE(loop.err.find("loop.urdf:"), std::string::npos) << loop.err;
+  EXPECT_NE(loop.err.find("kinematic loop"), std::string::npos) << loop.err;
+}
+
+TEST_F(GarrtScene, ReportsWhichInverseKinematicsApplies) {
+  const RunResult up6 = run(garrt::test::scene_file(1));
+  EXPECT_EQ(up6.code, 0) << up6.err;
+  EXPECT_NE(up6.err.find("inverse kinematics: analytic (OPW)"), std::string::npos) << up6.err;
+  const RunResult ur5 = run(std::string(GARRT_DATA_DIR) + "/scenes/ur5_env1.yaml");
+  EXPECT_EQ(ur5.code, 0) << ur5.err;
+  EXPECT_NE(ur5.err.find("inverse kinematics: numerical (multi-start damped least squares): not OPW: axis 6 does "
+                         "not pass through the wrist centre"),
+            std::string::npos)
+      << ur5.err;
+  EXPECT_NE(ur5.err.find("collision-free"), std::string::npos) << ur5.err;
+}
+
 TEST_F(GarrtScene, UnwritableOutputExitsOneAndLeavesNoTemporary) {
   const RunResult r = run(garrt::test::scene_file(1) + " -o " + (dir_.path() / "no_dir" / "x.svg").string());
   EXPECT_EQ(r.code, 1) << r.err;
