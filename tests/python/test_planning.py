@@ -38,6 +38,25 @@ def test_fk_and_ik_agree(env1):
         assert any(np.abs(s - q).max() < 1e-6 for s in env1.grasp_ik(G))
 
 
+def test_numerical_ik_for_an_arm_without_opw(data_dir):
+    """The UR5-like arm has no spherical wrist: Scene.robot.ik and grasp_ik go numerical, untold."""
+    ur5 = garrt.Scene.load(data_dir / "scenes" / "ur5_env1.yaml")
+    assert not ur5.robot.analytic_ik
+    rng = np.random.default_rng(8)
+    lo, hi = ur5.robot.lower_limits, ur5.robot.upper_limits
+    for _ in range(10):
+        q = lo + (hi - lo) * rng.uniform(0.1, 0.9, size=6)
+        T = ur5.robot.fk(q)
+        sols = ur5.robot.ik(T)
+        assert sols.shape[1] == 6 and len(sols) >= 2  # several distinct solutions
+        for s in sols:
+            assert np.allclose(ur5.robot.fk(s), T, atol=1e-9)
+        for a in range(len(sols)):
+            for b in range(a + 1, len(sols)):
+                assert np.abs(sols[a] - sols[b]).max() > 1e-3
+        assert len(ur5.grasp_ik(ur5.grasp_fk(q))) >= 1
+
+
 def test_collision_queries(env1):
     assert not env1.in_collision(env1.start)
     assert env1.contacts(env1.start) == []
