@@ -76,8 +76,10 @@ class RobotModel {
  public:
   /// Loads a URDF file with urdfdom.
   /// @throws ParseError "<file>:<line>: <element or field>: <what>" for malformed XML, URDF errors
-  ///         reported by urdfdom, unsupported joints or geometry (meshes), invalid limits or an
-  ///         unknown tip link; IoError if the file cannot be read.
+  ///         reported by urdfdom, unsupported joints or geometry (meshes), invalid limits, an
+  ///         unknown tip link, or a URDF that is not a tree (a link that is the child of two
+  ///         joints, or a cycle of links cut off from the root: a kinematic loop); IoError if the
+  ///         file cannot be read.
   static RobotModel load(const std::filesystem::path& urdf, const RobotModelOptions& options = {});
 
   /// Parses URDF text; `source` names it in error messages and resolves nothing else.
