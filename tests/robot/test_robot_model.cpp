@@ -324,7 +324,8 @@ TEST(RobotModelLoad, KinematicLoopIsRefusedNamingTheFile) {
 </robot>)";
   const std::string e = parse_error(second_parent);
   EXPECT_NE(e.find("bad.urdf:"), std::string::npos) << e;
-  EXPECT_TRUE(e.find("kinematic loop") != std::string::npos) << e;
+  EXPECT_NE(e.find("joint 'j3': child: link 'b' is already the child of joint 'j1' (a kinematic loop"),
+            std::string::npos) << e;
   // a; b -> c -> b, detached from the root a.
   const std::string detached = R"(<robot name="loop">
   <link name="a"/><link name="b"/><link name="c"/><link name="tcp"/>
@@ -336,7 +337,8 @@ TEST(RobotModelLoad, KinematicLoopIsRefusedNamingTheFile) {
 </robot>)";
   const std::string d = parse_error(detached);
   EXPECT_NE(d.find("bad.urdf:"), std::string::npos) << d;
-  EXPECT_TRUE(d.find("kinematic loop") != std::string::npos || d.find("root") != std::string::npos) << d;
+  EXPECT_NE(d.find("kinematic loop: links b -> c -> b form a cycle not connected to the root link 'a'"),
+            std::string::npos) << d;
 }
 
 TEST(RobotModel, SixRevoluteCheckNamesTheJoints) {
