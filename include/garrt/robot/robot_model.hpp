@@ -76,8 +76,10 @@ class RobotModel {
  public:
   /// Loads a URDF file with urdfdom.
   /// @throws ParseError "<file>:<line>: <element or field>: <what>" for malformed XML, URDF errors
-  ///         reported by urdfdom, unsupported joints or geometry (meshes), invalid limits or an
-  ///         unknown tip link; IoError if the file cannot be read.
+  ///         reported by urdfdom, unsupported joints or geometry (meshes), invalid limits, an
+  ///         unknown tip link, or a URDF that is not a tree (a link that is the child of two
+  ///         joints, or a cycle of links cut off from the root: a kinematic loop); IoError if the
+  ///         file cannot be read.
   static RobotModel load(const std::filesystem::path& urdf, const RobotModelOptions& options = {});
 
   /// Parses URDF text; `source` names it in error messages and resolves nothing else.
@@ -155,6 +157,7 @@ class RobotModel {
 
  private:
   void finalize(const RobotModelOptions& options);
+  [[noreturn]] void fail_unreachable() const;
   double joint_value(const Joint& j, const Eigen::Ref<const Eigen::VectorXd>& q) const;
   Eigen::Isometry3d joint_motion(const Joint& j, double value) const;
 
@@ -169,6 +172,10 @@ class RobotModel {
   int root_ = -1;
   int tip_ = -1;
 };
+
+/// "" when the root → tip chain has exactly six revolute (or continuous) joints, the arms the
+/// planner handles; otherwise why not ("the chain base_link -> tcp has 5 moving joints (…); …").
+std::string why_not_six_revolute(const RobotModel& model);
 
 /// Degrees to radians for revolute active joints, metres unchanged for prismatic ones: how joint
 /// values written in files ("angles in degrees") become a configuration.
