@@ -1,0 +1,329 @@
+// Mesh files: reading through assimp with welding, degenerate-triangle repair, size and
+// closedness checks; writing STL (ASCII, binary), OBJ and PLY.
+
+#include "garrt/shape/mesh_file.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+#include "garrt/error.hpp"
+
+namespace garrt::shape {
+
+namespace {
+
+std::string number(double x) {
+  std::ostringstream os;
+  os.precision(3);
+  os << x;
+  return os.str();
+}
+
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
+  throw ParseError(path.string() + ": " + what);
+}
+
+Eigen::Matrix4d to_eigen(const aiMatrix4x4& m) {
+  Eigen::Matrix4d out;
+  for (unsigned r = 0; r < 4; ++r) {
+    for (unsigned c = 0; c < 4; ++c) out(r, c) = m[r][c];
+  }
+  return out;
+}
+
+struct Collector {
+  const aiScene* scene = nullptr;
+  std::string fallback_name;
+  std::vector<MeshPart> parts;
+
+  MeshPart& part(const std::string& name) {
+    for (auto& p : parts) {
+      if (p.name == name) return p;
+    }
+    parts.push_back(MeshPart{name, {}});
+    return parts.back();
+  }
+
+  void visit(const aiNode* node, const Eigen::Matrix4d& parent) {
+    const Eigen::Matrix4d t = parent * to_eigen(node->mTransformation);
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
+      std::string name = m->mName.C_Str();
+      if (name.empty()) name = node->mName.C_Str();
+      if (name.empty() || name == "<STL_BINARY>" || name == "defaultobject") name = fallback_name;
+      add(part(name).mesh, *m, t);
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c) visit(node->mChildren[c], t);
+  }
+
+  static void add(TriangleMesh& out, const aiMesh& m, const Eigen::Matrix4d& t) {
+    const auto base = static_cast<std::uint32_t>(out.vertices.size());
+    for (unsigned i = 0; i < m.mNumVertices; ++i) {
+      const aiVector3D& v = m.mVertices[i];
+      const Eigen::Vector4d p = t * Eigen::Vector4d(v.x, v.y, v.z, 1.0);
+      out.vertices.emplace_back(p.head<3>() / p.w());
+    }
+    for (unsigned f = 0; f < m.mNumFaces; ++f) {
+      const aiFace& face = m.mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      out.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+    }
+  }
+};
+
+std::vector<MeshPart> import_parts(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw IoError(path.string() + ": mesh file does not exist");
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a directory, not a mesh file");
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) fail(path, "empty file (no triangles)");
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType);
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    fail(path, std::string("not a readable mesh file (assimp: ") + importer.GetErrorString() + ")");
+  }
+  Collector c;
+  c.scene = scene;
+  c.fallback_name = path.stem().string();
+  c.visit(scene->mRootNode, Eigen::Matrix4d::Identity());
+  return std::move(c.parts);
+}
+
+Eigen::AlignedBox3d bounds_of(const std::vector<MeshPart>& parts) {
+  Eigen::AlignedBox3d b;
+  for (const auto& p : parts) b.extend(p.mesh.bounds());
+  return b;
+}
+
+void check_size(const std::filesystem::path& path, const std::vector<MeshPart>& parts, const MeshReadOptions& o) {
+  const Eigen::AlignedBox3d b = bounds_of(parts);
+  const double extent = b.sizes().maxCoeff();
+  if (extent >= o.min_extent && extent <= o.max_extent) return;
+  // Suggest the unit that brings the size nearest (on a log scale) to the middle of the range.
+  std::string hint;
+  double best = std::numeric_limits<double>::infinity();
+  const double middle = std::sqrt(o.min_extent * o.max_extent);
+  for (const char* u : {"m", "cm", "mm"}) {
+    const double e = extent / o.scale * length_unit_scale(u);
+    const double off = std::abs(std::log(e / middle));
+    if (u != o.units && e >= o.min_extent && e <= o.max_extent && off < best) {
+      best = off;
+      hint = std::string(": are its units ") + u + "? (set units: " + u + ")";
+    }
+  }
+  fail(path, "mesh is " + number(extent) + " m across in units '" + o.units + "' (allowed " + number(o.min_extent) +
+                 " to " + number(o.max_extent) + " m)" + hint);
+}
+
+void check_closed(const std::filesystem::path& path, MeshPart& part, std::vector<std::string>& repairs) {
+  const std::size_t open = open_edge_count(part.mesh);
+  if (open > 0) {
+    fail(path, "part '" + part.name + "' is not closed: " + std::to_string(open) +
+                   " edges are not shared by exactly two triangles in opposite directions (a grasp needs a closed, "
+                   "consistently oriented surface)");
+  }
+  if (part.mesh.volume() < 0.0) {
+    for (auto& t : part.mesh.triangles) std::swap(t[1], t[2]);
+    repairs.push_back("part '" + part.name + "' had inward normals: turned inside out");
+  }
+}
+
+}  // namespace
+
+TriangleMesh LoadedMesh::combined() const {
+  TriangleMesh m;
+  for (const auto& p : parts) m.append(p.mesh);
+  return m;
+}
+
+double length_unit_scale(const std::string& units) {
+  if (units == "m") return 1.0;
+  if (units == "cm") return 0.01;
+  if (units == "mm") return 0.001;
+  return 0.0;
+}
+
+std::size_t weld_and_drop_degenerate(TriangleMesh& mesh) {
+  std::map<std::array<double, 3>, std::uint32_t> index;
+  std::vector<Eigen::Vector3d> welded;
+  std::vector<std::uint32_t> remap(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    const auto [it, added] = index.emplace(std::array<double, 3>{v.x(), v.y(), v.z()}, static_cast<std::uint32_t>(welded.size()));
+    if (added) welded.push_back(v);
+    remap[i] = it->second;
+  }
+  const Eigen::AlignedBox3d b = mesh.bounds();
+  const double extent = b.isEmpty() ? 0.0 : b.sizes().maxCoeff();
+  const double min_area = 1e-12 * extent * extent;
+  std::vector<std::array<std::uint32_t, 3>> kept;
+  for (const auto& t : mesh.triangles) {
+    const std::array<std::uint32_t, 3> w{remap[t[0]], remap[t[1]], remap[t[2]]};
+    if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) continue;
+    const double area = 0.5 * (welded[w[1]] - welded[w[0]]).cross(welded[w[2]] - welded[w[0]]).norm();
+    if (!(area > min_area)) continue;
+    kept.push_back(w);
+  }
+  const std::size_t dropped = mesh.triangles.size() - kept.size();
+  // Keep only the vertices still used, in order of first use.
+  std::vector<std::int64_t> used(welded.size(), -1);
+  mesh.vertices.clear();
+  for (auto& t : kept) {
+    for (auto& i : t) {
+      if (used[i] < 0) {
+        used[i] = static_cast<std::int64_t>(mesh.vertices.size());
+        mesh.vertices.push_back(welded[i]);
+      }
+      i = static_cast<std::uint32_t>(used[i]);
+    }
+  }
+  mesh.triangles = std::move(kept);
+  return dropped;
+}
+
+std::size_t open_edge_count(const TriangleMesh& mesh) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+  for (const auto& f : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) ++directed[{f[k], f[(k + 1) % 3]}];
+  }
+  std::size_t open = 0;
+  for (const auto& [edge, count] : directed) {
+    const auto rev = directed.find({edge.second, edge.first});
+    if (count != 1 || rev == directed.end() || rev->second != 1) ++open;
+  }
+  return open;
+}
+
+LoadedMesh read_mesh_file(const std::filesystem::path& path, const MeshReadOptions& o) {
+  check_arg(std::isfinite(o.scale) && o.scale > 0.0, "garrt::shape::read_mesh_file", "scale: must be > 0");
+  LoadedMesh out;
+  std::vector<MeshPart> parts = import_parts(path);
+  std::size_t dropped = 0, total = 0;
+  for (auto& p : parts) {
+    total += p.mesh.triangles.size();
+    for (auto& v : p.mesh.vertices) v = o.frame_T_file * (o.scale * v);
+    dropped += weld_and_drop_degenerate(p.mesh);
+  }
+  if (total == 0) fail(path, "no triangles in the file");
+  parts.erase(std::remove_if(parts.begin(), parts.end(), [](const MeshPart& p) { return p.mesh.triangles.empty(); }),
+              parts.end());
+  if (parts.empty()) fail(path, "all " + std::to_string(total) + " triangles are degenerate (zero area)");
+  if (dropped > 0) out.repairs.push_back("dropped " + std::to_string(dropped) + " degenerate triangles (zero area or a repeated vertex)");
+  check_size(path, parts, o);
+  if (o.require_closed) {
+    for (auto& p : parts) check_closed(path, p, out.repairs);
+  }
+  out.parts = std::move(parts);
+  return out;
+}
+
+MeshFormat mesh_format_for(const std::filesystem::path& path, bool binary_stl) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".stl") return binary_stl ? MeshFormat::kStlBinary : MeshFormat::kStlAscii;
+  if (ext == ".obj") return MeshFormat::kObj;
+  if (ext == ".ply") return MeshFormat::kPly;
+  throw InvalidArgument(path.string() + ": unknown mesh format '" + ext + "' (expected .stl, .obj or .ply)");
+}
+
+namespace {
+
+// Coordinates as float32; magnitudes below 1e-12 (rounding noise such as cos 90°) as 0, which every
+// reader parses alike (assimp's ASCII parsers round tiny exponents differently from a binary float).
+double written(double x) { return std::abs(x) < 1e-12 ? 0.0 : static_cast<double>(static_cast<float>(x)); }
+
+std::string f32(double x) {
+  x = written(x);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(x)));
+  return buf;
+}
+
+std::string f32(const Eigen::Vector3d& v) { return f32(v.x()) + " " + f32(v.y()) + " " + f32(v.z()); }
+
+Eigen::Vector3d facet_normal(const TriangleMesh& m, const std::array<std::uint32_t, 3>& t) {
+  const Eigen::Vector3d n = (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
+  return n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
+}
+
+void put_f32(std::ostream& os, double x) {
+  const float f = static_cast<float>(written(x));
+  char b[4];
+  std::memcpy(b, &f, 4);  // little-endian hosts (x86-64, aarch64)
+  os.write(b, 4);
+}
+
+void write_stl_binary(std::ostream& os, const TriangleMesh& m) {
+  char header[80] = {};
+  std::snprintf(header, sizeof header, "garrt binary STL");
+  os.write(header, 80);
+  const auto n = static_cast<std::uint32_t>(m.triangles.size());
+  char count[4];
+  std::memcpy(count, &n, 4);
+  os.write(count, 4);
+  for (const auto& t : m.triangles) {
+    const Eigen::Vector3d nrm = facet_normal(m, t);
+    for (int k = 0; k < 3; ++k) put_f32(os, nrm[k]);
+    for (auto i : t) {
+      for (int k = 0; k < 3; ++k) put_f32(os, m.vertices[i][k]);
+    }
+    os.write("\0\0", 2);
+  }
+}
+
+}  // namespace
+
+void write_mesh(std::ostream& os, const std::vector<MeshPart>& parts, MeshFormat format) {
+  switch (format) {
+    case MeshFormat::kStlAscii:
+      for (const auto& p : parts) {
+        os << "solid " << p.name << '\n';
+        for (const auto& t : p.mesh.triangles) {
+          os << "  facet normal " << f32(facet_normal(p.mesh, t)) << "\n    outer loop\n";
+          for (auto i : t) os << "      vertex " << f32(p.mesh.vertices[i]) << '\n';
+          os << "    endloop\n  endfacet\n";
+        }
+        os << "endsolid " << p.name << '\n';
+      }
+      return;
+    case MeshFormat::kStlBinary: {
+      TriangleMesh all;
+      for (const auto& p : parts) all.append(p.mesh);
+      write_stl_binary(os, all);
+      return;
+    }
+    case MeshFormat::kObj: {
+      std::size_t base = 1;
+      for (const auto& p : parts) {
+        os << "o " << p.name << '\n';
+        for (const auto& v : p.mesh.vertices) os << "v " << f32(v) << '\n';
+        for (const auto& t : p.mesh.triangles) os << "f " << t[0] + base << ' ' << t[1] + base << ' ' << t[2] + base << '\n';
+        base += p.mesh.vertices.size();
+      }
+      return;
+    }
+    case MeshFormat::kPly: {
+      TriangleMesh all;
+      for (const auto& p : parts) all.append(p.mesh);
+      os << "ply\nformat ascii 1.0\ncomment garrt mesh\nelement vertex " << all.vertices.size()
+         << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << all.triangles.size()
+         << "\nproperty list uchar int vertex_indices\nend_header\n";
+      for (const auto& v : all.vertices) os << f32(v) << '\n';
+      for (const auto& t : all.triangles) os << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+      return;
+    }
+  }
+}
+
+}  // namespace garrt::shape

@@ -1,0 +1,148 @@
+// Mesh files: every format round-trips the same mesh through assimp, welding and repairs, units and
+// frames, and the messages for bad meshes.
+
+#include "garrt/shape/mesh_file.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "garrt/error.hpp"
+#include "shape/mesh_test_util.hpp"
+
+namespace garrt::shape {
+namespace {
+
+using ::testing::HasSubstr;
+
+const MeshFormat kFormats[] = {MeshFormat::kStlAscii, MeshFormat::kStlBinary, MeshFormat::kObj, MeshFormat::kPly};
+const char* kNames[] = {"m.stl", "mb.stl", "m.obj", "m.ply"};
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(MeshFile, EveryFormatReadsTheSameClosedMesh) {
+  test::MeshDir dir;
+  const TriangleMesh cyl = tessellate(Cylinder{0.03, 0.12}, 48);
+  MeshReadOptions o;
+  o.require_closed = true;
+  TriangleMesh first;
+  for (int f = 0; f < 4; ++f) {
+    const LoadedMesh m = read_mesh_file(dir.write(kNames[f], {{"cyl", cyl}}, kFormats[f]), o);
+    ASSERT_EQ(m.parts.size(), 1u) << kNames[f];
+    const TriangleMesh& t = m.parts[0].mesh;
+    EXPECT_EQ(t.triangles.size(), cyl.triangles.size()) << kNames[f];
+    EXPECT_EQ(t.vertices.size(), cyl.vertices.size()) << kNames[f];  // welded back to shared vertices
+    EXPECT_TRUE(t.is_closed()) << kNames[f];
+    EXPECT_NEAR(t.volume(), cyl.volume(), 1e-9) << kNames[f];
+    EXPECT_TRUE(m.repairs.empty()) << kNames[f];
+    if (f == 0) {
+      first = t;
+      continue;
+    }
+    ASSERT_EQ(t.vertices.size(), first.vertices.size());
+    for (std::size_t i = 0; i < t.vertices.size(); ++i) EXPECT_EQ(t.vertices[i], first.vertices[i]) << kNames[f] << " vertex " << i;
+    EXPECT_EQ(t.triangles, first.triangles) << kNames[f];
+  }
+}
+
+TEST(MeshFile, ObjKeepsNamedParts) {
+  test::MeshDir dir;
+  const auto path = dir.write("two.obj", {{"body", tessellate(Box{Eigen::Vector3d(0.1, 0.1, 0.1)})},
+                                          {"handle", tessellate(Sphere{0.02}, 12)}}, MeshFormat::kObj);
+  const LoadedMesh m = read_mesh_file(path);
+  ASSERT_EQ(m.parts.size(), 2u);
+  EXPECT_EQ(m.parts[0].name, "body");
+  EXPECT_EQ(m.parts[1].name, "handle");
+  EXPECT_EQ(m.combined().triangles.size(), 12u + m.parts[1].mesh.triangles.size());
+}
+
+TEST(MeshFile, UnitsAndFrameAreApplied) {
+  test::MeshDir dir;
+  TriangleMesh box = tessellate(Box{Eigen::Vector3d(50, 70, 150)});  // mm
+  const auto path = dir.write("box.stl", {{"box", box}}, MeshFormat::kStlBinary);
+  MeshReadOptions o;
+  o.scale = 0.001;
+  o.units = "mm";
+  o.frame_T_file.translation() = Eigen::Vector3d(0, 0, 0.075);  // origin at the bottom face
+  const Eigen::AlignedBox3d b = read_mesh_file(path, o).combined().bounds();
+  EXPECT_NEAR(b.min().x(), -0.025, 1e-9);
+  EXPECT_NEAR(b.max().y(), 0.035, 1e-9);
+  EXPECT_NEAR(b.min().z(), 0.0, 1e-9);
+  EXPECT_NEAR(b.max().z(), 0.15, 1e-9);
+}
+
+TEST(MeshFile, DegenerateTrianglesAreDroppedAndInsideOutIsTurned) {
+  test::MeshDir dir;
+  TriangleMesh box = tessellate(Box{Eigen::Vector3d(0.1, 0.1, 0.1)});
+  box.triangles.push_back({0, 0, 1});  // repeated vertex
+  for (auto& t : box.triangles) std::swap(t[1], t[2]);  // inward normals
+  MeshReadOptions o;
+  o.require_closed = true;
+  const LoadedMesh m = read_mesh_file(dir.write("inside_out.obj", {{"box", box}}, MeshFormat::kObj), o);
+  EXPECT_EQ(m.parts[0].mesh.triangles.size(), 12u);
+  EXPECT_GT(m.parts[0].mesh.volume(), 0.0);
+  ASSERT_EQ(m.repairs.size(), 2u);
+  EXPECT_THAT(m.repairs[0], HasSubstr("dropped 1 degenerate triangles"));
+  EXPECT_THAT(m.repairs[1], HasSubstr("inward normals: turned inside out"));
+}
+
+TEST(MeshFile, BadMeshesNameTheFileAndTheProblem) {
+  test::MeshDir dir;
+  const std::string missing = dir.path("missing.stl").string();
+  EXPECT_THROW(read_mesh_file(missing), IoError);
+  EXPECT_THAT(message_of([&] { read_mesh_file(missing); }), HasSubstr(missing + ": mesh file does not exist"));
+
+  const auto empty = dir.text("empty.stl", "");
+  EXPECT_THAT(message_of([&] { read_mesh_file(empty); }), HasSubstr(empty.string() + ": empty file"));
+
+  const auto junk = dir.text("junk.obj", "this is not\na mesh at all\n\x01\x02\x03");
+  const std::string junk_msg = message_of([&] { read_mesh_file(junk); });
+  EXPECT_THAT(junk_msg, HasSubstr(junk.string() + ":"));
+  EXPECT_THAT(junk_msg, ::testing::AnyOf(HasSubstr("not a readable mesh"), HasSubstr("no triangles")));
+
+  const auto text = dir.text("notes.stl", "hello\n");
+  EXPECT_THAT(message_of([&] { read_mesh_file(text); }), HasSubstr(text.string() + ":"));
+
+  TriangleMesh flat;
+  flat.vertices = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(2, 0, 0)};
+  flat.triangles = {{0, 1, 2}};
+  const auto degenerate = dir.write("flat.ply", {{"flat", flat}}, MeshFormat::kPly);
+  EXPECT_THAT(message_of([&] { read_mesh_file(degenerate); }), HasSubstr("all 1 triangles are degenerate"));
+
+  TriangleMesh open = tessellate(Box{Eigen::Vector3d(0.1, 0.1, 0.1)});
+  open.triangles.pop_back();
+  MeshReadOptions closed;
+  closed.require_closed = true;
+  const auto open_path = dir.write("open.stl", {{"lid", open}}, MeshFormat::kStlAscii);
+  EXPECT_THAT(message_of([&] { read_mesh_file(open_path, closed); }),
+              HasSubstr(open_path.string() + ": part 'lid' is not closed: 3 edges"));
+  EXPECT_NO_THROW(read_mesh_file(open_path));  // an obstacle need not be closed
+
+  // 150 mm written as 150 "m": absurd, and the message suggests the unit that fits.
+  const auto huge = dir.write("huge.stl", {{"box", tessellate(Box{Eigen::Vector3d(50, 70, 150)})}}, MeshFormat::kStlBinary);
+  const std::string huge_msg = message_of([&] { read_mesh_file(huge, closed); });
+  EXPECT_THAT(huge_msg, HasSubstr(huge.string() + ": mesh is 150 m across in units 'm' (allowed 0.001 to 10 m)"));
+  EXPECT_THAT(huge_msg, HasSubstr("are its units mm? (set units: mm)"));
+}
+
+TEST(MeshFile, FormatFromTheFileName) {
+  EXPECT_EQ(mesh_format_for("a.STL"), MeshFormat::kStlAscii);
+  EXPECT_EQ(mesh_format_for("a.stl", true), MeshFormat::kStlBinary);
+  EXPECT_EQ(mesh_format_for("a.obj"), MeshFormat::kObj);
+  EXPECT_EQ(mesh_format_for("a.ply"), MeshFormat::kPly);
+  EXPECT_THROW(mesh_format_for("a.dae"), InvalidArgument);
+  EXPECT_EQ(length_unit_scale("mm"), 0.001);
+  EXPECT_EQ(length_unit_scale("inch"), 0.0);
+}
+
+}  // namespace
+}  // namespace garrt::shape
