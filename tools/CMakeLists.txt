@@ -14,6 +14,7 @@ garrt_add_tool(garrt-stroke garrt::motion)
 if(GARRT_BUILD_ROBOT)
   garrt_add_tool(garrt-scene garrt::scene)
   garrt_add_tool(garrt-graspmap garrt::grasp)
+  garrt_add_tool(garrt-mesh garrt::grasp)
 endif()
 if(GARRT_BUILD_ROBOT AND GARRT_BUILD_VIEW)
   # The 3-D viewer (web/viewer/CMakeLists.txt builds garrt_view_bundle); garrt-scene gains --html.

@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <iomanip>
+#include <array>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,6 +29,7 @@ struct Options {
   std::vector<double> elevation = {-45.0, 45.0};
   std::vector<int> targets = {3, 6, 12};
   garrt::grasp::GraspMapOptions map;
+  garrt::grasp::MeshGraspMapOptions mesh;
   double friction = 0.5;
   bool quiet = false;
 };
@@ -37,6 +40,22 @@ void print_summary(std::ostream& os, const std::vector<garrt::grasp::GraspGrade>
   for (const auto& s : summary) {
     os << "  " << std::left << std::setw(7) << garrt::grasp::to_string(s.type) << std::right << std::setw(7) << s.count
        << std::setw(14) << s.good << std::setw(14) << std::fixed << std::setprecision(3) << s.mean_quality << '\n';
+  }
+}
+
+// Mesh objects: count, good count and mean quality per surface region (the type column).
+void print_region_summary(std::ostream& os, const std::vector<garrt::grasp::GraspGrade>& grades) {
+  std::map<std::string, std::array<double, 3>> by_type;
+  for (const auto& g : grades) {
+    auto& s = by_type[garrt::grasp::type_text(g)];
+    s[0] += 1.0;
+    s[1] += g.quality >= 0.7;
+    s[2] += g.quality;
+  }
+  os << "garrt-graspmap: " << grades.size() << " grasps graded\n  type (surface region)   count  quality>=0.7  mean quality\n";
+  for (const auto& [type, s] : by_type) {
+    os << "  " << std::left << std::setw(22) << type << std::right << std::setw(7) << s[0] << std::setw(14) << s[1]
+       << std::setw(14) << std::fixed << std::setprecision(3) << s[2] / s[0] << '\n';
   }
 }
 
@@ -62,7 +81,8 @@ int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"Generate a graded graspability map (TCP poses in the object frame, cm) or grade given poses.",
                "garrt-graspmap"};
-  app.add_option("--object", opt.object, "object model YAML (a garrt-object mug)")->capture_default_str();
+  app.add_option("--object", opt.object, "object model YAML (garrt-object: type mug, or type mesh with an STL/OBJ/PLY/DAE file)")
+      ->capture_default_str();
   app.add_option("--gripper", opt.gripper, "gripper YAML (garrt-gripper)")->capture_default_str();
   app.add_option("-o,--output", opt.output, "output pose CSV with quality and type columns")->required();
   auto* grade = app.add_option("--grade", opt.grade, "grade the poses of this pose CSV (cm, object frame) instead of generating");
@@ -90,7 +110,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(2)
       ->capture_default_str();
-  app.add_option("--rolls", opt.map.rolls, "rolls about the approach axis (see --roll-span)")
+  app.add_option("--rolls", opt.map.rolls, "rolls about the approach axis (see --roll-span); mesh objects: approach directions about the closing axis over 360 deg (default 12)")
       ->check(CLI::Range(1, 3600))
       ->capture_default_str();
   app.add_option("--roll-span", opt.map.roll_span_deg, "deg: 180 = rolls over [0, 180); less = evenly over [-span/2, span/2]")
@@ -107,6 +127,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--rim-cone", opt.map.rim_cone_deg, "rim approaches within this angle (deg) of straight down")
       ->capture_default_str();
+  app.add_option("--samples", opt.mesh.surface_samples, "mesh objects: surface points of the antipodal sampling")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  app.add_option("--closing-directions", opt.mesh.closing_directions,
+                 "mesh objects: closing directions per surface point (the inward normal, then within the friction cone)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--cone-fraction", opt.mesh.cone_fraction, "mesh objects: share of the friction cone the closing directions spread over")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app.add_option("--friction", opt.friction, "friction coefficient at the pads")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--seed", opt.map.seed, "random seed (lattice rotation and roll offset per target)")->capture_default_str();
   app.add_option("--threads", opt.map.threads, "grading threads (the output does not depend on it)")
@@ -118,31 +148,48 @@ int main(int argc, char** argv) {
       "  garrt-graspmap --elevation -45,90 --approaches 120 --rolls 13 --roll-span 90 -o rich.csv\n"
       "  garrt-graspmap --around data/objects/mug/canonical_grasps.csv --per-pose 300 --jitter 0.3,3 -o map.csv\n"
       "  garrt-graspmap --grade poses.csv -o graded.csv\n"
+      "  garrt-graspmap --object data/objects/box/box.yaml --samples 1500 -o box_map.csv\n"
       "Prints the count, the count with quality >= 0.7 and the mean quality per grasp type.\n"
       "Exit status: 0 success, 2 bad usage or bad input, 1 failure (e.g. the output cannot be written).");
   opt.map.threads = garrt::tools::default_threads();
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-graspmap", [&] {
-    const auto mug = garrt::tools::read_input([&] { return garrt::grasp::read_mug(opt.object); });
+    const auto object = garrt::tools::read_input([&] { return garrt::grasp::read_object(opt.object); });
     const auto gripper = garrt::tools::read_input([&] { return garrt::grasp::read_gripper(opt.gripper); });
     garrt::grasp::QualityOptions qo;
     qo.friction = opt.friction;
-    const garrt::grasp::GraspQuality quality(mug, gripper, qo);
+    const garrt::grasp::GraspQuality quality(object, gripper, qo);
+    const bool mesh = !object.is_mug();
+    if (mesh && !opt.quiet) {
+      for (const auto& r : object.mesh_object().repairs) std::cerr << "garrt-graspmap: " << opt.object << ": repaired: " << r << '\n';
+    }
 
     garrt::io::PoseTable table;
     std::vector<garrt::grasp::GraspGrade> grades;
     std::ostringstream header;
     header << "# " << (opt.grade.empty() ? "Graspability map" : "Graded poses") << ": TCP poses of the " << gripper.name()
-           << " gripper on the " << mug.name() << ", graded by garrt's analytic grasp-quality measure (docs/graspmap.md).\n"
-           << "# units: cm; frame: the TCP pose in the mug's object frame (x,y,z; quaternion qw,qx,qy,qz); "
-              "quality in [0, 1]; type none|handle|body|rim (none for quality 0).\n"
+           << " gripper on the " << object.name()
+           << (mesh ? ", graded by garrt's grasp-quality measure on the mesh (docs/graspmap.md).\n"
+                    : ", graded by garrt's analytic grasp-quality measure (docs/graspmap.md).\n")
+           << (mesh ? "# units: cm; frame: the TCP pose in the object's frame (x,y,z; quaternion qw,qx,qy,qz); quality in [0, 1]; "
+                      "type: the contacts' surface region (none for quality 0).\n"
+                    : "# units: cm; frame: the TCP pose in the mug's object frame (x,y,z; quaternion qw,qx,qy,qz); "
+                      "quality in [0, 1]; type none|handle|body|rim (none for quality 0).\n")
            << "# friction " << opt.friction << "; made by: " << command_line(argc, argv) << " (output file and threads omitted)\n";
     if (!opt.around.empty() && (opt.jitter[0] < 0.0 || opt.jitter[1] < 0.0 || !std::isfinite(opt.jitter[0]) ||
                                 !std::isfinite(opt.jitter[1]))) {
       throw garrt::InvalidArgument("--jitter: standard deviations must be finite and >= 0");
     }
-    if (opt.grade.empty() && opt.around.empty()) {
+    if (opt.grade.empty() && opt.around.empty() && mesh) {
+      opt.mesh.rolls = app.count("--rolls") > 0 ? opt.map.rolls : opt.mesh.rolls;
+      if (app.count("--standoffs") > 0) opt.mesh.standoffs = opt.map.standoffs;
+      opt.mesh.seed = opt.map.seed;
+      opt.mesh.threads = opt.map.threads;
+      const auto entries = garrt::grasp::generate_mesh_graspmap(quality, opt.mesh);
+      table = garrt::grasp::to_pose_table(entries);
+      for (const auto& e : entries) grades.push_back(e.grade);
+    } else if (opt.grade.empty() && opt.around.empty()) {
       opt.map.elevation_min_deg = opt.elevation[0];
       opt.map.elevation_max_deg = opt.elevation[1];
       opt.map.body_heights = opt.targets[0];
@@ -170,7 +217,7 @@ int main(int argc, char** argv) {
     out.stream() << header.str();
     garrt::io::write_pose_csv(out.stream(), table);
     out.commit();
-    if (!opt.quiet) print_summary(std::cerr, grades);
+    if (!opt.quiet) mesh ? print_region_summary(std::cerr, grades) : print_summary(std::cerr, grades);
     return garrt::tools::kExitOk;
   });
 }

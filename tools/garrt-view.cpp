@@ -9,7 +9,7 @@
 #include "garrt/density/density_json.hpp"
 #include "garrt/error.hpp"
 #include "garrt/geometry/units.hpp"
-#include "garrt/grasp/mug.hpp"
+#include "garrt/grasp/object.hpp"
 #include "garrt/io/pose_csv.hpp"
 #include "garrt/scene/collision_world.hpp"
 #include "garrt/scene/scene.hpp"
@@ -132,7 +132,7 @@ nlohmann::json page_data(const Options& o) {
   std::string subtitle = s ? "" : "no scene: the files' own frame, metres";
   if (s) add_scene(data, o, *s, subtitle);
   if (!o.object.empty()) {
-    data["scene"] = garrt::view::object_json(garrt::tools::read_input([&] { return garrt::grasp::read_mug(o.object); }), o.object);
+    data["scene"] = garrt::view::object_json(garrt::tools::read_input([&] { return garrt::grasp::read_object(o.object); }), o.object);
   }
   if (!o.density.empty()) add_density(data, o, s);
   add_tables(data, o, s);

@@ -10,6 +10,7 @@
 
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
+#include "mesh_solid.hpp"
 
 namespace garrt::grasp {
 
@@ -55,12 +56,38 @@ GraspType grasp_type_from_string(std::string_view text) {
 }
 
 struct GraspQuality::PadHit {
+  int region = 0;      // mesh objects: the surface region under the contact
   double depth = 0.0;  // distance travelled by the pad to its first contact
   Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
 };
 
 GraspQuality::GraspQuality(Mug mug, Gripper gripper, QualityOptions options)
     : mug_(std::move(mug)), gripper_(std::move(gripper)), options_(options) {
+  setup();
+}
+
+GraspQuality::GraspQuality(MeshObject mesh, Gripper gripper, QualityOptions options)
+    : gripper_(std::move(gripper)), options_(options) {
+  mesh_ = std::make_shared<const MeshObject>(std::move(mesh));
+  solid_ = std::make_shared<const internal::MeshSolid>(mesh_->mesh, mesh_->triangle_part);
+  setup();
+}
+
+GraspQuality::GraspQuality(const ObjectModel& object, Gripper gripper, QualityOptions options)
+    : GraspQuality(object.is_mug() ? GraspQuality(object.mug(), std::move(gripper), options)
+                                   : GraspQuality(object.mesh_object(), std::move(gripper), options)) {}
+
+const Mug& GraspQuality::mug() const {
+  check_arg(mesh_ == nullptr, "garrt::grasp::GraspQuality::mug", "the object is a mesh, not the parametric mug");
+  return mug_;
+}
+
+const MeshObject& GraspQuality::mesh_object() const {
+  check_arg(mesh_ != nullptr, "garrt::grasp::GraspQuality::mesh_object", "the object is the parametric mug");
+  return *mesh_;
+}
+
+void GraspQuality::setup() {
   const QualityOptions& o = options_;
   check_positive(o.friction, kWhere, "friction");
   check_positive(o.centring_width, kWhere, "centring_width");
@@ -230,27 +257,96 @@ bool GraspQuality::trace_pad(const Eigen::Matrix3d& r, const Eigen::Vector3d& p,
   return true;
 }
 
+bool GraspQuality::mesh_box_collides(const Eigen::Matrix3d& r, const Eigen::Vector3d& p, const BoxTcp& box) const {
+  const Eigen::Vector3d centre = p + r * box.centre;
+  const Eigen::Vector3d half = box.half + Eigen::Vector3d::Constant(options_.collision_tolerance);
+  return solid_->box_meets_surface(r, centre, half) || solid_->contains(centre);
+}
+
+bool GraspQuality::trace_pad_mesh(const Eigen::Matrix3d& r, const Eigen::Vector3d& p, double side, PadHit& hit) const {
+  const double travel = 0.5 * opening_;
+  const Eigen::Vector3d dir = -side * r.col(1);
+  const std::size_t n = ray_u_.size();
+  std::array<double, 8 * kMaxPatchRays> depth;
+  std::array<std::uint32_t, 8 * kMaxPatchRays> tri;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    depth[i] = std::numeric_limits<double>::infinity();
+    const Eigen::Vector3d origin = p + r * Eigen::Vector3d(ray_u_[i], side * travel, ray_v_[i]);
+    internal::MeshSolid::Hit h;
+    if (solid_->first_hit(origin, dir, std::min(travel, best + options_.patch_tolerance), h)) {
+      depth[i] = h.t;
+      tri[i] = h.triangle;
+      best = std::min(best, h.t);
+    }
+  }
+  if (!std::isfinite(best)) return false;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(), nsum = Eigen::Vector3d::Zero();
+  double wsum = 0.0, wmax = 0.0;
+  const double delta = options_.patch_tolerance;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(depth[i] <= best + delta)) continue;
+    const double w = (delta - (depth[i] - best)) / delta;
+    if (w <= 0.0) continue;
+    point += w * (p + r * Eigen::Vector3d(ray_u_[i], side * travel, ray_v_[i]) + depth[i] * dir);
+    nsum += w * solid_->normal(tri[i]);
+    wsum += w;
+    if (w > wmax) {  // the region under the most pressed ray (first in grid order on ties)
+      wmax = w;
+      hit.region = mesh_->triangle_region[tri[i]];
+    }
+  }
+  hit.depth = best;
+  hit.point = point / wsum;
+  const double len = nsum.norm();
+  hit.normal = len > 0.0 ? Eigen::Vector3d(nsum / len) : Eigen::Vector3d(-dir);
+  return true;
+}
+
+void GraspQuality::classify(GraspGrade& g, const PadHit& left, const PadHit& right) const {
+  if (mesh_) {
+    g.type = GraspType::kBody;
+    std::string a = mesh_->region_names[static_cast<std::size_t>(left.region)];
+    std::string b = mesh_->region_names[static_cast<std::size_t>(right.region)];
+    if (b < a) std::swap(a, b);
+    g.region = a == b ? a : a + "/" + b;
+    return;
+  }
+  const MugDimensions& d = mug_.dimensions();
+  auto cavity_side = [&](const Eigen::Vector3d& c) {
+    return std::hypot(c.x(), c.y()) < d.outer_radius - 0.5 * d.wall && c.z() > 0.5 * d.bottom;
+  };
+  // Classify by the surface points under the contacts (the patch means may lie off the surface).
+  const Eigen::Vector3d sl = left.point, sr = right.point;
+  if (on_handle(sl) && on_handle(sr)) {
+    g.type = GraspType::kHandle;
+  } else if (cavity_side(sl) || cavity_side(sr)) {
+    g.type = GraspType::kRim;
+  } else {
+    g.type = GraspType::kBody;
+  }
+}
+
 GraspGrade GraspQuality::grade(const Eigen::Isometry3d& object_T_tcp) const {
   check_arg(object_T_tcp.matrix().allFinite(), "garrt::grasp::GraspQuality::grade", "pose is not finite");
   GraspGrade g;
   const Eigen::Matrix3d r = object_T_tcp.linear();
   const Eigen::Vector3d p = object_T_tcp.translation();
+  const std::string word = object_word();
 
-  static constexpr const char* kBoxNames[3] = {"palm", "left finger", "right finger"};
   for (int i = 0; i < 3; ++i) {
-    if (box_collides(r, p, boxes_[i])) {
+    if (mesh_ ? mesh_box_collides(r, p, boxes_[i]) : box_collides(r, p, boxes_[i])) {
       // The fingers are mirror images: name the part only for the palm, so that mirrored poses agree.
-      g.reason = i == 0 ? std::string("open gripper collides with the mug (") + kBoxNames[i] + ")"
-                        : std::string("open gripper collides with the mug (finger)");
+      g.reason = "open gripper collides with the " + word + (i == 0 ? " (palm)" : " (finger)");
       return g;
     }
   }
 
   PadHit left, right;
-  const bool hit_left = trace_pad(r, p, 1.0, left);
-  const bool hit_right = trace_pad(r, p, -1.0, right);
+  const bool hit_left = mesh_ ? trace_pad_mesh(r, p, 1.0, left) : trace_pad(r, p, 1.0, left);
+  const bool hit_right = mesh_ ? trace_pad_mesh(r, p, -1.0, right) : trace_pad(r, p, -1.0, right);
   if (!hit_left || !hit_right) {
-    g.reason = hit_left || hit_right ? "a jaw misses the mug" : "both jaws miss the mug";
+    g.reason = (hit_left || hit_right ? "a jaw misses the " : "both jaws miss the ") + word;
     return g;
   }
   g.contact_left = left.point;
@@ -274,23 +370,11 @@ GraspGrade GraspQuality::grade(const Eigen::Isometry3d& object_T_tcp) const {
   const double mx = mid.x() / options_.centring_width, mz = mid.z() / options_.centring_length;
   g.centring = std::exp(-0.5 * (mx * mx + mz * mz));
   g.quality = std::clamp(g.antipodal * g.centring, 0.0, 1.0);
-
-  const MugDimensions& d = mug_.dimensions();
-  auto cavity_side = [&](const Eigen::Vector3d& c) {
-    return std::hypot(c.x(), c.y()) < d.outer_radius - 0.5 * d.wall && c.z() > 0.5 * d.bottom;
-  };
-  // Classify by the surface points under the contacts (the patch means may lie off the surface).
-  const Eigen::Vector3d sl = left.point, sr = right.point;
-  if (on_handle(sl) && on_handle(sr)) {
-    g.type = GraspType::kHandle;
-  } else if (cavity_side(sl) || cavity_side(sr)) {
-    g.type = GraspType::kRim;
-  } else {
-    g.type = GraspType::kBody;
-  }
+  classify(g, left, right);
   if (g.quality <= 0.0) {
     g.quality = 0.0;
     g.type = GraspType::kNone;
+    g.region.clear();
     g.reason = g.antipodal <= 0.0 ? "contact outside the friction cone" : "contacts far from the pad centre";
   }
   return g;

@@ -11,6 +11,7 @@
 #include "garrt/error.hpp"
 #include "garrt/geometry/quaternion.hpp"
 #include "garrt/stats/random.hpp"
+#include "mesh_solid.hpp"
 
 namespace garrt::grasp {
 
@@ -189,6 +190,111 @@ std::vector<GraspMapEntry> generate_graspmap(const GraspQuality& quality, const 
   return entries;
 }
 
+namespace {
+
+struct SurfaceSampler {
+  const shape::TriangleMesh& mesh;
+  std::vector<double> cdf;  // cumulative triangle areas
+  explicit SurfaceSampler(const shape::TriangleMesh& m) : mesh(m) {
+    double sum = 0.0;
+    for (const auto& t : m.triangles) {
+      sum += 0.5 * (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
+      cdf.push_back(sum);
+    }
+  }
+  // The point of the surface at area fraction u and barycentric draws (b1, b2); its triangle.
+  std::uint32_t triangle(double u) const {
+    const auto it = std::upper_bound(cdf.begin(), cdf.end(), u * cdf.back());
+    return static_cast<std::uint32_t>(std::min<std::size_t>(static_cast<std::size_t>(it - cdf.begin()), cdf.size() - 1));
+  }
+  Eigen::Vector3d point(std::uint32_t t, double b1, double b2) const {
+    const double s = std::sqrt(b1);
+    const auto& f = mesh.triangles[t];
+    return (1.0 - s) * mesh.vertices[f[0]] + s * (1.0 - b2) * mesh.vertices[f[1]] + s * b2 * mesh.vertices[f[2]];
+  }
+};
+
+// A unit vector within `half_angle` of `axis` (uniform on the cap) from two uniforms.
+Eigen::Vector3d in_cone(const Eigen::Vector3d& axis, double half_angle, double u1, double u2) {
+  const double z = 1.0 - u1 * (1.0 - std::cos(half_angle));
+  const double rho = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.0 * kPi * u2;
+  const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+  return (z * axis + rho * (std::cos(phi) * e1 + std::sin(phi) * e2)).normalized();
+}
+
+void check_mesh_options(const MeshGraspMapOptions& o) {
+  constexpr const char* where = "garrt::grasp::mesh_graspmap_candidates";
+  check_arg(o.surface_samples >= 1, where, "surface_samples: must be >= 1");
+  check_arg(o.closing_directions >= 1, where, "closing_directions: must be >= 1");
+  check_arg(o.rolls >= 1, where, "rolls: must be >= 1");
+  check_arg(o.cone_fraction >= 0.0 && o.cone_fraction <= 1.0, where, "cone_fraction: must be in [0, 1]");
+  check_arg(!o.standoffs.empty(), where, "standoffs: must not be empty");
+  for (double s : o.standoffs) check_arg(std::isfinite(s) && std::abs(s) <= 1.0, where, "standoffs: must be finite, |s| <= 1 m");
+  check_arg(std::isfinite(o.width_margin) && o.width_margin >= 0.0, where, "width_margin: must be >= 0");
+  check_arg(std::isfinite(o.min_width) && o.min_width >= 0.0, where, "min_width: must be >= 0");
+}
+
+}  // namespace
+
+std::vector<Eigen::Isometry3d> mesh_graspmap_candidates(const GraspQuality& quality, const MeshGraspMapOptions& o) {
+  check_mesh_options(o);
+  const MeshObject& object = quality.mesh_object();
+  const internal::MeshSolid solid(object.mesh, object.triangle_part);
+  const SurfaceSampler sampler(object.mesh);
+  const double cone = std::atan(quality.options().friction);
+  const double max_width = quality.opening() - o.width_margin;
+  std::vector<Eigen::Isometry3d> out;
+  for (int i = 0; i < o.surface_samples; ++i) {
+    auto g = stats::make_engine(o.seed, static_cast<std::uint64_t>(i));
+    const double u = stats::uniform01(g), b1 = stats::uniform01(g), b2 = stats::uniform01(g);
+    const std::uint32_t tri = sampler.triangle(u);
+    const Eigen::Vector3d p = sampler.point(tri, b1, b2), n = solid.normal(tri);
+    for (int k = 0; k < o.closing_directions; ++k) {
+      const double c1 = stats::uniform01(g), c2 = stats::uniform01(g), roll0 = stats::uniform01(g);
+      const Eigen::Vector3d d = k == 0 ? Eigen::Vector3d(-n) : in_cone(-n, o.cone_fraction * cone, c1, c2);
+      if (d.dot(-n) <= 0.0) continue;
+      internal::MeshSolid::Hit hit;
+      const double eps = 1e-7;
+      if (!solid.first_hit(p + eps * d, d, max_width, hit)) continue;
+      const double width = hit.t + eps;
+      if (width < o.min_width) continue;
+      if (std::acos(std::clamp(solid.normal(hit.triangle).dot(d), -1.0, 1.0)) > cone) continue;
+      const Eigen::Vector3d mid = p + 0.5 * width * d;
+      const Eigen::Vector3d e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+      for (int j = 0; j < o.rolls; ++j) {
+        const double theta = 2.0 * kPi * (roll0 + j) / o.rolls;
+        const Eigen::Vector3d a = std::cos(theta) * e1 + std::sin(theta) * e2;
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear().col(0) = d.cross(a);
+        pose.linear().col(1) = d;
+        pose.linear().col(2) = a;
+        for (double s : o.standoffs) {
+          pose.translation() = mid - s * a;
+          out.push_back(pose);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<GraspMapEntry> generate_mesh_graspmap(const GraspQuality& quality, const MeshGraspMapOptions& options) {
+  check_arg(options.threads >= 1, "garrt::grasp::generate_mesh_graspmap", "threads: must be >= 1, got ", options.threads);
+  const std::vector<Eigen::Isometry3d> poses = mesh_graspmap_candidates(quality, options);
+  std::vector<GraspMapEntry> entries(poses.size());
+  parallel_for(poses.size(), options.threads, [&](std::size_t i) {
+    entries[i].object_T_tcp = poses[i];
+    entries[i].grade = quality.grade(poses[i]);
+  });
+  return entries;
+}
+
+std::string type_text(const GraspGrade& grade) {
+  if (grade.quality <= 0.0) return "none";
+  if (!grade.region.empty()) return grade.region;
+  return std::string(to_string(grade.type));
+}
+
 std::vector<geometry::Pose> jittered_poses(const std::vector<geometry::Pose>& canonical, const JitterOptions& options) {
   constexpr const char* where = "garrt::grasp::jittered_poses";
   check_arg(options.per_pose >= 1, where, "per_pose: must be >= 1");
@@ -250,7 +356,7 @@ void set_grades(io::PoseTable& table, const std::vector<GraspGrade>& grades) {
     table.quality.push_back(grades[r].quality);
     auto& row = table.extra_values[r];
     row.resize(table.extra_names.size());
-    row[type_column] = std::string(to_string(grades[r].quality > 0.0 ? grades[r].type : GraspType::kNone));
+    row[type_column] = type_text(grades[r]);
   }
   table.lines.clear();
 }
@@ -278,7 +384,7 @@ io::PoseTable to_pose_table(const std::vector<GraspMapEntry>& entries) {
     p.orientation = geometry::canonical(geometry::from_rotation_matrix(e.object_T_tcp.linear()));
     table.poses.push_back(p);
     table.quality.push_back(e.grade.quality);
-    table.extra_values.push_back({std::string(to_string(e.grade.quality > 0.0 ? e.grade.type : GraspType::kNone))});
+    table.extra_values.push_back({type_text(e.grade)});
   }
   return table;
 }

@@ -370,13 +370,18 @@ std::vector<RenderItem> render_items(const Scene& scene, const Eigen::Ref<const 
     RenderItem it;
     it.name = scene.object->name;
     it.part = RenderPart::kObject;
-    // A coarser tessellation than the collision mesh keeps the pictures small.
-    grasp::MugDimensions d = scene.object->model.dimensions();
-    d.body_segments = std::min(d.body_segments, std::max(segments, 8));
-    d.handle_segments = std::min(d.handle_segments, std::max(segments / 2, 6));
-    d.tube_segments = std::min(d.tube_segments, std::max(segments / 3, 6));
-    const grasp::Mug coarse(d, scene.object->model.name());
-    for (const auto& s : coarse.collision_shapes()) it.mesh.append(shape::tessellate(s.geometry, segments), scene.object->world_T_object * s.pose);
+    const grasp::ObjectModel& model = scene.object->model;
+    if (model.is_mug()) {
+      // A coarser tessellation than the collision mesh keeps the pictures small.
+      grasp::MugDimensions d = model.mug().dimensions();
+      d.body_segments = std::min(d.body_segments, std::max(segments, 8));
+      d.handle_segments = std::min(d.handle_segments, std::max(segments / 2, 6));
+      d.tube_segments = std::min(d.tube_segments, std::max(segments / 3, 6));
+      const grasp::Mug coarse(d, model.name());
+      for (const auto& s : coarse.collision_shapes()) it.mesh.append(shape::tessellate(s.geometry, segments), scene.object->world_T_object * s.pose);
+    } else {
+      it.mesh.append(model.mesh_object().mesh, scene.object->world_T_object);
+    }
     it.highlight = marked(scene.object->name);
     items.push_back(std::move(it));
   }

@@ -9,6 +9,7 @@
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
+#include "garrt/shape/mesh_file.hpp"
 #include "yaml/yaml_reader.hpp"
 
 namespace garrt::scene {
@@ -50,6 +51,26 @@ std::string limit_text(const robot::Joint& j) {
   return "[" + joint_value_text(j, j.lower) + ", " + joint_value_text(j, j.upper) + "]";
 }
 
+// A mesh obstacle: the file's triangles (all parts) scaled by `units`, in the obstacle's frame.
+shape::TriangleMesh read_obstacle_mesh(const detail::YamlReader& r, const YAML::Node& o, const std::string& field) {
+  const YAML::Node file = o["mesh"];
+  shape::MeshReadOptions mo;
+  mo.min_extent = 0.001;
+  mo.max_extent = 50.0;
+  if (r.has(o, "units")) {
+    mo.units = r.string(o["units"], field + ".units");
+    if (shape::length_unit_scale(mo.units) <= 0.0) r.fail(o["units"], field + ".units", "must be m, cm or mm, got '" + mo.units + "'");
+  }
+  mo.scale = shape::length_unit_scale(mo.units);
+  try {
+    return shape::read_mesh_file(resolve(std::filesystem::path(r.source()), r.string(file, field + ".mesh")), mo).combined();
+  } catch (const ParseError& e) {
+    r.fail(file, field + ".mesh", e.what());
+  } catch (const IoError& e) {
+    r.fail(file, field + ".mesh", e.what());
+  }
+}
+
 shape::Shape read_obstacle_shape(const detail::YamlReader& r, const YAML::Node& o, const std::string& field) {
   int kinds = 0;
   shape::Shape s;
@@ -70,7 +91,13 @@ shape::Shape read_obstacle_shape(const detail::YamlReader& r, const YAML::Node& 
     r.check_keys(c, field + ".sphere", {"radius"});
     s.geometry = shape::Sphere{r.positive(r.require(c, field + ".sphere", "radius"), field + ".sphere.radius")};
   }
-  if (kinds != 1) r.fail(o, field, "needs exactly one of box, cylinder, sphere");
+  if (r.has(o, "mesh")) {
+    ++kinds;
+    s.geometry = read_obstacle_mesh(r, o, field);
+  } else if (r.has(o, "units")) {
+    r.fail(o["units"], field + ".units", "only a mesh obstacle has units (box, cylinder and sphere are in metres)");
+  }
+  if (kinds != 1) r.fail(o, field, "needs exactly one of box, cylinder, sphere, mesh");
   s.pose = r.has(o, "pose") ? r.pose(o["pose"], field + ".pose") : Eigen::Isometry3d::Identity();
   return s;
 }
@@ -191,7 +218,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
     const YAML::Node m = r.require(o, "object", "model");
     obj.model_path = resolve(source, r.string(m, "object.model"));
     try {
-      obj.model = grasp::read_mug(obj.model_path);
+      obj.model = grasp::read_object(obj.model_path);
     } catch (const ParseError& e) {
       fail_referenced(r, m, "object.model", e);
     } catch (const IoError& e) {
@@ -210,7 +237,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YAML::Node o = list[i];
       const std::string field = "obstacles[" + std::to_string(i) + "]";
-      r.check_keys(o, field, {"name", "box", "cylinder", "sphere", "pose", "colour"});
+      r.check_keys(o, field, {"name", "box", "cylinder", "sphere", "mesh", "units", "pose", "colour"});
       Obstacle ob;
       ob.name = r.string(r.require(o, field, "name"), field + ".name");
       if (ob.name.empty()) r.fail(o["name"], field + ".name", "must not be empty");

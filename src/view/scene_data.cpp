@@ -98,13 +98,17 @@ nlohmann::json scene_json(const scene::Scene& scene, const Eigen::Ref<const Eige
           {"robot_pose", link_poses(scene, q)}};
 }
 
-nlohmann::json object_json(const grasp::Mug& object, const std::string& source, int segments) {
-  grasp::MugDimensions d = object.dimensions();
-  d.body_segments = std::min(d.body_segments, std::max(segments, 8));
-  d.handle_segments = std::min(d.handle_segments, std::max(segments / 2, 6));
-  d.tube_segments = std::min(d.tube_segments, std::max(segments / 3, 6));
+nlohmann::json object_json(const grasp::ObjectModel& object, const std::string& source, int segments) {
   shape::TriangleMesh mesh;
-  for (const auto& s : grasp::Mug(d, object.name()).collision_shapes()) mesh.append(shape::tessellate(s.geometry, segments), s.pose);
+  if (object.is_mug()) {
+    grasp::MugDimensions d = object.mug().dimensions();
+    d.body_segments = std::min(d.body_segments, std::max(segments, 8));
+    d.handle_segments = std::min(d.handle_segments, std::max(segments / 2, 6));
+    d.tube_segments = std::min(d.tube_segments, std::max(segments / 3, 6));
+    for (const auto& s : grasp::Mug(d, object.name()).collision_shapes()) mesh.append(shape::tessellate(s.geometry, segments), s.pose);
+  } else {
+    mesh = object.mesh_object().mesh;
+  }
   nlohmann::json body = {{"name", object.name()}, {"part", "object"}, {"colour", "#4fa89f"}, {"highlight", false}};
   body.update(mesh_json(mesh, Eigen::Isometry3d::Identity()));
   return {{"name", object.name()}, {"source", source}, {"bodies", nlohmann::json::array({body})},

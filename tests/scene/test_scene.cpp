@@ -61,7 +61,7 @@ std::vector<std::string> open_grasps(const Scene& scene) {
   CollisionWorld world(scene);
   std::vector<std::string> open;
   robot::IkSolutions sols;
-  for (const auto& [name, object_T_tcp] : candidate_grasps(scene.object->model)) {
+  for (const auto& [name, object_T_tcp] : candidate_grasps(scene.object->model.mug())) {
     const Eigen::Isometry3d base_T_tcp = scene.world_T_base.inverse() * scene.object->world_T_object * object_T_tcp;
     opw->solve(base_T_tcp, sols);
     for (const auto& q : sols) {

@@ -34,20 +34,34 @@
 /// Type (from where the contacts lie): kHandle when both contacts are on the handle; kRim when one
 /// contact is on the cavity side of the wall (one jaw inside the cup); kBody otherwise.
 ///
+/// Mesh objects (MeshObject, docs/graspmap.md "Any mesh"): the same four steps against the mesh's
+/// closed surface instead of the mug's SDF — step 1 tests each box (grown by
+/// `collision_tolerance`) against the triangles (separating axes on an AABB tree) and its centre
+/// for being inside the solid; step 2 casts the same ray grid against the triangles (exact first
+/// hits; the normal of a hit is its triangle's outward normal); steps 3 and 4 are unchanged. The
+/// type is the surface region of the contacts (MeshObject::region_names): the region's name when
+/// both contacts lie in one region, else the two names sorted and joined by "/".
+///
 /// Symmetry: the mug is symmetric under y → −y and the jaws are identical, so for S = diag(1, −1, 1)
 /// the pose (S p, S R S) grades as (p, R); the computation is arranged so that this holds to
 /// rounding (the sample grids are symmetric in the TCP's y).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "garrt/grasp/gripper.hpp"
 #include "garrt/grasp/mug.hpp"
+#include "garrt/grasp/object.hpp"
 
 namespace garrt::grasp {
+
+namespace internal {
+class MeshSolid;  // src/grasp/mesh_solid.hpp
+}
 
 /// How a grasp holds the mug: by the handle; with both jaws on the outside of the body; or
 /// pinching the wall at the rim (one jaw inside the cup). kNone for a failed grasp.
@@ -79,6 +93,7 @@ struct GraspGrade {
   /// "(finger)", "a jaw misses the mug", "both jaws miss the mug", "contact outside the friction
   /// cone", "contacts far from the pad centre".
   std::string reason;
+  std::string region;  ///< mesh objects: the contacts' surface region (the map's type column); empty for the mug
   double antipodal = 0.0, centring = 0.0;  ///< the two factors (0 when not reached)
   double closed_opening = 0.0;             ///< m, pad distance at contact
   Eigen::Vector3d contact_left = Eigen::Vector3d::Zero(), contact_right = Eigen::Vector3d::Zero();  ///< object frame, m
@@ -93,6 +108,10 @@ class GraspQuality {
   ///         finite or out of range (friction ≤ 0, scales ≤ 0, an opening above the stroke, a margin
   ///         that leaves no pad, a ray spacing ≤ 0 or below 0.1 mm).
   GraspQuality(Mug mug, Gripper gripper, QualityOptions options = {});
+  /// The measure on a closed mesh object (see "Mesh objects" in the file comment).
+  GraspQuality(MeshObject mesh, Gripper gripper, QualityOptions options = {});
+  /// The mug's or the mesh's measure, as the object is.
+  GraspQuality(const ObjectModel& object, Gripper gripper, QualityOptions options = {});
 
   /// Grades the TCP pose object_T_tcp (metres, object frame; approach +z, closing ±y).
   /// @throws InvalidArgument if the pose is not finite.
@@ -105,7 +124,13 @@ class GraspQuality {
   /// Outward unit normal of the SDF at p (central differences, 1e-7 m).
   Eigen::Vector3d normal(const Eigen::Vector3d& p_object) const;
 
-  const Mug& mug() const { return mug_; }
+  /// @throws InvalidArgument for a mesh object.
+  const Mug& mug() const;
+  bool is_mesh() const { return mesh_ != nullptr; }
+  /// @throws InvalidArgument for the mug.
+  const MeshObject& mesh_object() const;
+  /// The name in messages: "mug" or "object".
+  const char* object_word() const { return mesh_ ? "object" : "mug"; }
   const Gripper& gripper() const { return gripper_; }
   const QualityOptions& options() const { return options_; }
   /// The pre-grasp opening actually used (m).
@@ -121,6 +146,10 @@ class GraspQuality {
   double handle_distance(const Eigen::Vector3d& p) const;
   double body_distance(const Eigen::Vector3d& p) const;
   bool on_handle(const Eigen::Vector3d& p) const;
+  bool mesh_box_collides(const Eigen::Matrix3d& r, const Eigen::Vector3d& p, const BoxTcp& box) const;
+  bool trace_pad_mesh(const Eigen::Matrix3d& r, const Eigen::Vector3d& p, double side, PadHit& hit) const;
+  void classify(GraspGrade& g, const PadHit& left, const PadHit& right) const;
+  void setup();
 
   Mug mug_;
   Gripper gripper_;
@@ -129,6 +158,8 @@ class GraspQuality {
   BoxTcp boxes_[3];
   std::vector<double> ray_u_, ray_v_;  // pad grid (TCP x and z)
   double cos_half_angle_ = 0.0, sin_half_angle_ = 0.0;
+  std::shared_ptr<const MeshObject> mesh_;             // set for a mesh object
+  std::shared_ptr<const internal::MeshSolid> solid_;     // its AABB tree
 };
 
 }  // namespace garrt::grasp

@@ -58,6 +58,30 @@ struct GraspMapOptions {
   int threads = 1;                   ///< grading threads (≥ 1); results do not depend on it
 };
 
+/// Candidate generation for a mesh object (docs/graspmap.md, "Any mesh"): antipodal sampling.
+///  - `surface_samples` points p uniform by area on the surface (stream stats::make_engine(seed, i)
+///    for sample i), each with its triangle's outward normal n;
+///  - per point `closing_directions` closing directions d: the first is −n, the others uniform in
+///    the cone of half-angle cone_fraction · atan μ about −n (μ the measure's friction);
+///  - the ray p + t·d meets the surface again at q (the first hit), the contact pair (p, q): kept when
+///    min_width ≤ |q − p| ≤ opening − width_margin (the pre-grasp opening of the measure) and q's
+///    outward normal lies within the friction cone about d (angle ≤ atan μ);
+///  - per pair `rolls` approach directions a ⊥ d, evenly over 360° from a random offset, with the
+///    TCP's y axis along d, z along a, and the TCP at the pair's midpoint backed off by each standoff
+///    s along −a.
+/// Listed sample by sample, then direction, roll, standoff.
+struct MeshGraspMapOptions {
+  int surface_samples = 1500;
+  int closing_directions = 2;
+  double cone_fraction = 0.5;        ///< in [0, 1]: share of the friction cone the closing directions spread over
+  int rolls = 12;
+  std::vector<double> standoffs = {0.0, 0.01};  ///< m
+  double width_margin = 0.004;       ///< m
+  double min_width = 0.002;          ///< m
+  std::uint64_t seed = 1;
+  int threads = 1;
+};
+
 /// One graded candidate.
 struct GraspMapEntry {
   Eigen::Isometry3d object_T_tcp = Eigen::Isometry3d::Identity();  ///< metres, object frame
@@ -74,6 +98,14 @@ std::vector<Eigen::Isometry3d> graspmap_candidates(const Mug& mug, const GraspMa
 /// Grades every candidate of graspmap_candidates() with `quality`; one entry per candidate, failures
 /// (quality 0) included. @throws InvalidArgument as graspmap_candidates(), or threads < 1.
 std::vector<GraspMapEntry> generate_graspmap(const GraspQuality& quality, const GraspMapOptions& options);
+
+/// The candidates of `options` for the mesh object of `quality` (metres, object frame).
+/// @throws InvalidArgument when the measure's object is the mug, for counts < 1, a cone fraction
+///         outside [0, 1], an empty standoff list, a standoff not finite or beyond 1 m, widths < 0.
+std::vector<Eigen::Isometry3d> mesh_graspmap_candidates(const GraspQuality& quality, const MeshGraspMapOptions& options);
+
+/// Grades every candidate of mesh_graspmap_candidates(); one entry per candidate, failures included.
+std::vector<GraspMapEntry> generate_mesh_graspmap(const GraspQuality& quality, const MeshGraspMapOptions& options);
 
 /// Demonstration-style candidates (docs/graspmap.md, "Demonstrations"): the way an expert's map is
 /// made — a few canonical grasps, each demonstrated many times with the small variations of a hand
@@ -106,7 +138,7 @@ std::vector<GraspGrade> grade_poses_cm(const GraspQuality& quality, const std::v
                                        int threads = 1);
 
 /// The entries as a pose table: positions in cm, orientations with w ≥ 0, a quality column and an
-/// extra column `type` ("none" for quality 0).
+/// extra column `type` ("none" for quality 0; a mesh object's grade names its surface region).
 io::PoseTable to_pose_table(const std::vector<GraspMapEntry>& entries);
 
 /// Per-type counts of a map, for summaries and docs.
@@ -117,6 +149,10 @@ struct GraspMapTypeSummary {
   double mean_quality = 0.0;      ///< over the rows of this type
   std::vector<std::size_t> histogram;  ///< counts per quality bin [k/bins, (k+1)/bins), 1.0 in the last
 };
+/// The `type` column's text of a grade: "none" for quality 0, the region for a mesh object, else
+/// to_string(type).
+std::string type_text(const GraspGrade& grade);
+
 /// Summaries for none, handle, body and rim (in that order). @throws InvalidArgument if bins < 1.
 std::vector<GraspMapTypeSummary> summarise_graspmap(const std::vector<GraspGrade>& grades, double good_threshold = 0.7,
                                                     int bins = 10);

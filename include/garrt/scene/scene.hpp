@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The scene file (docs/scenes.md): a robot with its base pose and gripper, a start configuration, the
-/// object to grasp with its density and graspability map, and box / cylinder / sphere obstacles.
+/// object to grasp with its density and graspability map, and box / cylinder / sphere / mesh obstacles.
 ///
 /// Paths are relative to the scene file; lengths in metres, angles in degrees (joint values of
 /// prismatic joints in metres). Every field is validated on read, and an error names the file, the
@@ -20,6 +20,7 @@
 ///   - { name: table, box: [0.8, 1.2, 0.04], pose: { xyz: [0.95, 0, 0.38] } }
 ///   - { name: post, cylinder: { radius: 0.03, length: 0.3 }, pose: { xyz: [0.9, 0.2, 0.55] } }
 ///   - { name: ball, sphere: { radius: 0.05 }, pose: { xyz: [0.7, -0.3, 0.45] }, colour: "#8080ff" }
+///   - { name: bracket, mesh: bracket.stl, units: mm, pose: { xyz: [0.9, -0.3, 0.42] } }
 /// collision: { padding: 0.0 }
 /// ```
 
@@ -33,6 +34,7 @@
 
 #include "garrt/grasp/gripper.hpp"
 #include "garrt/grasp/mug.hpp"
+#include "garrt/grasp/object.hpp"
 #include "garrt/robot/robot_model.hpp"
 #include "garrt/scene/collision_world.hpp"
 #include "garrt/shape/shape.hpp"
@@ -54,7 +56,7 @@ struct SceneObject {
   std::filesystem::path density_path;   ///< grasp-affordance density JSON, or empty (not checked here)
   std::filesystem::path graspmap_path;  ///< graspability map CSV, or empty (not checked here)
   Eigen::Isometry3d world_T_object = Eigen::Isometry3d::Identity();
-  grasp::Mug model;
+  grasp::ObjectModel model;  ///< the parametric mug or a mesh (grasp/object.hpp)
 };
 
 /// A loaded, validated scene.

@@ -41,7 +41,7 @@ nlohmann::json scene_json(const scene::Scene& scene, const Eigen::Ref<const Eige
 
 /// An object model alone, in its own frame (for maps and densities without a scene): a scene_json
 /// document with one body and no robot.
-nlohmann::json object_json(const grasp::Mug& object, const std::string& source, int segments = 20);
+nlohmann::json object_json(const grasp::ObjectModel& object, const std::string& source, int segments = 20);
 
 /// World poses of the scene's robot links that have geometry (the order of scene_json's `link`
 /// indices), 7 numbers each.
