@@ -1,6 +1,7 @@
 // SphereChecker: the covering balls contain every shape (and their centres lie inside it), constructed
 // contact cases, and conservativeness against FCL on random configurations of every shipped scene
-// (100,000 each in optimised builds; 2,000 under the sanitizers or without NDEBUG), with the
+// (env1–env5 and box1, whose object and post are meshes; 100,000 each in optimised builds; 2,000
+// under the sanitizers or without NDEBUG), with the
 // fraction of states left to FCL recorded.
 
 #include "garrt/scene/sphere_checker.hpp"
@@ -218,7 +219,7 @@ Tally tally_random(const Scene& scene, int n, std::uint64_t seed) {
 }
 
 TEST(SphereChecker, ConservativeOnRandomConfigurationsOfEveryScene) {
-  for (const char* name : {"env1", "env2", "env3", "env4", "env5"}) {
+  for (const char* name : {"env1", "env2", "env3", "env4", "env5", "box1"}) {
     for (double padding : {0.0, 0.01}) {
       Scene scene = load_scene(std::string(GARRT_DATA_DIR) + "/scenes/" + name + ".yaml");
       scene.collision.padding = padding;
