@@ -54,8 +54,8 @@ void print_region_summary(std::ostream& os, const std::vector<garrt::grasp::Gras
   }
   os << "garrt-graspmap: " << grades.size() << " grasps graded\n  type (surface region)   count  quality>=0.7  mean quality\n";
   for (const auto& [type, s] : by_type) {
-    os << "  " << std::left << std::setw(22) << type << std::right << std::setw(7) << s[0] << std::setw(14) << s[1]
-       << std::setw(14) << std::fixed << std::setprecision(3) << s[2] / s[0] << '\n';
+    os << "  " << std::left << std::setw(22) << type << std::right << std::setw(7) << static_cast<long>(s[0]) << std::setw(14)
+       << static_cast<long>(s[1]) << std::setw(14) << std::fixed << std::setprecision(3) << s[2] / s[0] << '\n';
   }
 }
 
@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
       "  garrt-graspmap --elevation -45,90 --approaches 120 --rolls 13 --roll-span 90 -o rich.csv\n"
       "  garrt-graspmap --around data/objects/mug/canonical_grasps.csv --per-pose 300 --jitter 0.3,3 -o map.csv\n"
       "  garrt-graspmap --grade poses.csv -o graded.csv\n"
-      "  garrt-graspmap --object data/objects/box/box.yaml --samples 1500 -o box_map.csv\n"
+      "  garrt-graspmap --object data/objects/box/box.yaml --samples 300 -o box_map.csv\n"
       "Prints the count, the count with quality >= 0.7 and the mean quality per grasp type.\n"
       "Exit status: 0 success, 2 bad usage or bad input, 1 failure (e.g. the output cannot be written).");
   opt.map.threads = garrt::tools::default_threads();

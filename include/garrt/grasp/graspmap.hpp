@@ -71,7 +71,7 @@ struct GraspMapOptions {
 ///    s along −a.
 /// Listed sample by sample, then direction, roll, standoff.
 struct MeshGraspMapOptions {
-  int surface_samples = 1500;
+  int surface_samples = 300;
   int closing_directions = 2;
   double cone_fraction = 0.5;        ///< in [0, 1]: share of the friction cone the closing directions spread over
   int rolls = 12;
