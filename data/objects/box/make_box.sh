@@ -2,12 +2,17 @@
 # Regenerates the box's mesh, graspability map and density, from the repository root:
 #   data/objects/box/make_box.sh [BUILD_DIR]   (default: build)
 # box.stl: a 50 x 70 x 150 mm box as binary STL in millimetres (garrt-mesh). graspmap.csv: antipodal
-# sampling on the mesh (garrt-graspmap defaults: 300 surface samples; seed 1; docs/graspmap.md, "Any mesh"). density.json:
+# sampling on the mesh (100 surface samples, the other garrt-graspmap defaults, seed 1; docs/graspmap.md, "Any mesh"). density.json:
 # garrt-fit on the grasps of quality >= 0.7, seed 1 (the mug's settings, make_density.sh).
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 b="${1:-build}/tools"
 "$b/garrt-mesh" --box 0.05,0.07,0.15 --units mm --binary -o data/objects/box/box.stl
-"$b/garrt-graspmap" --object data/objects/box/box.yaml --gripper data/robots/up6/gripper.yaml --samples 300 --seed 1 \
+"$b/garrt-graspmap" --object data/objects/box/box.yaml --gripper data/robots/up6/gripper.yaml --samples 100 --seed 1 \
   -o data/objects/box/graspmap.csv
-"$b/garrt-fit" data/objects/box/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 -o data/objects/box/density.json
+# The default stopping rule (--iterations auto) had not stopped after 5 minutes (over 1 min of CPU;
+# the fixed fit below takes 9 s of CPU) on this map (its
+# grasp families are continuous: anywhere along a face, every roll), so the fit runs a fixed 600
+# iterations per chain and does not converge (split-R-hat of K 4.3): docs/graspmap.md, "Any mesh".
+"$b/garrt-fit" data/objects/box/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 --iterations 600 \
+  -o data/objects/box/density.json
