@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <string>
 
 #include "garrt/error.hpp"
@@ -132,6 +134,22 @@ TEST(MeshFile, BadMeshesNameTheFileAndTheProblem) {
   const std::string huge_msg = message_of([&] { read_mesh_file(huge, closed); });
   EXPECT_THAT(huge_msg, HasSubstr(huge.string() + ": mesh is 150 m across in units 'm' (allowed 0.001 to 10 m)"));
   EXPECT_THAT(huge_msg, HasSubstr("are its units mm? (set units: mm)"));
+}
+
+// A DAE that nobody here wrote, from Debian's assimp-testmodels when it is installed (install-deps
+// does not install it, so the test skips without it).
+TEST(MeshFile, DebianColladaCubeWhenInstalled) {
+  const std::filesystem::path dae = "/usr/share/assimp/models/Collada/cube_triangulate.dae";
+  if (!std::filesystem::exists(dae)) GTEST_SKIP() << dae << " not installed (Debian package assimp-testmodels)";
+  MeshReadOptions o;
+  o.require_closed = true;
+  const LoadedMesh m = read_mesh_file(dae, o);
+  const TriangleMesh t = m.combined();
+  EXPECT_EQ(t.triangles.size(), 12u);
+  EXPECT_EQ(t.vertices.size(), 8u);
+  EXPECT_TRUE(t.is_closed());
+  EXPECT_NEAR(t.volume(), 1.0, 1e-6);
+  EXPECT_TRUE(t.bounds().sizes().isApprox(Eigen::Vector3d::Ones(), 1e-6));
 }
 
 TEST(MeshFile, FormatFromTheFileName) {

@@ -4,7 +4,7 @@ set(GARRT_TOOL_TESTS test_garrt_sample.cpp test_garrt_fit.cpp test_garrt_predict
 set(GARRT_TOOLS garrt-sample garrt-fit garrt-predict garrt-stroke garrt-cohort)
 if(GARRT_BUILD_PLANNING)
   list(APPEND GARRT_TOOL_TESTS test_garrt_scene.cpp test_garrt_graspmap.cpp test_garrt_plan.cpp)
-  list(APPEND GARRT_TOOLS garrt-scene garrt-graspmap garrt-plan)
+  list(APPEND GARRT_TOOLS garrt-scene garrt-graspmap garrt-plan garrt-mesh)
 endif()
 garrt_add_test(tools ${GARRT_TOOL_TESTS})
 target_link_libraries(test_tools PRIVATE garrt::core garrt_cohort)

@@ -124,5 +124,44 @@ TEST_F(GarrtGraspmap, BadInputExitsTwoAndNamesTheProblem) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "g.csv"));
 }
 
+TEST_F(GarrtGraspmap, AMeshObjectFromGarrtMesh) {
+  // garrt-mesh writes a 50 x 70 x 150 mm box in mm; its object file; the map names the faces.
+  const auto m = run_tool(GARRT_MESH_EXE, "--box 0.05,0.07,0.15 --units mm --binary -o " + path("box.stl"));
+  ASSERT_EQ(m.code, 0) << m.err;
+  const std::string object = write("box.yaml", "format: garrt-object\nversion: 1\ntype: mesh\nmesh: box.stl\nunits: mm\n");
+  const auto r = run_tool(exe(), "--object " + object + gripper() + " --samples 40 --rolls 4 --threads 2 -o " + path("map.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("+x/-x"), std::string::npos) << r.err;
+  const io::PoseTable table = io::read_pose_csv(dir_ / "map.csv");
+  ASSERT_GT(table.size(), 100u);
+  std::size_t faces = 0;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const std::string& type = table.extra_values[i][0];
+    EXPECT_EQ(table.quality[i] == 0.0, type == "none") << i;
+    faces += type == "+x/-x" || type == "+y/-y";
+  }
+  EXPECT_GT(faces, table.size() / 2);
+  EXPECT_NE(slurp(dir_ / "map.csv").find("type: the contacts' surface region"), std::string::npos);
+}
+
+TEST_F(GarrtGraspmap, BadMeshesExitTwoNamingTheFile) {
+  const std::string missing = write("missing.yaml", "format: garrt-object\nversion: 1\ntype: mesh\nmesh: nope.stl\n");
+  auto r = run_tool(exe(), "--object " + missing + gripper() + " -o " + path("m.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing.yaml:4: mesh: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nope.stl: mesh file does not exist"), std::string::npos) << r.err;
+  write("junk.stl", "not a mesh\n");
+  const std::string junk = write("junk.yaml", "format: garrt-object\nversion: 1\ntype: mesh\nmesh: junk.stl\n");
+  r = run_tool(exe(), "--object " + junk + gripper() + " -o " + path("m.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("junk.stl: "), std::string::npos) << r.err;
+  write("empty.obj", "");
+  const std::string empty = write("empty.yaml", "format: garrt-object\nversion: 1\ntype: mesh\nmesh: empty.obj\n");
+  r = run_tool(exe(), "--object " + empty + gripper() + " -o " + path("m.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("empty.obj: empty file"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "m.csv"));
+}
+
 }  // namespace
 }  // namespace garrt::grasp
