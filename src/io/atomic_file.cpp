@@ -308,8 +308,18 @@ void OutputTransaction::roll_back(std::size_t done) {
 void OutputTransaction::commit() {
   check_arg(!committed_, "garrt::io::OutputTransaction::commit", "already committed");
   std::size_t done = 0;
+  // Hard-link backups are registered with the signal handler like temporaries (removing one never
+  // loses data: the previous file is in place or replaced by the complete new one); a previous
+  // file moved aside is not (it is then the only copy).
+  std::vector<int> backup_slots(staged_.size(), -1);
+  auto release_backups = [&] {
+    for (int& slot : backup_slots) unregister_temporary(slot);
+  };
   try {
-    for (auto& s : staged_) keep_previous(s);
+    for (std::size_t i = 0; i < staged_.size(); ++i) {
+      keep_previous(staged_[i]);
+      if (!staged_[i].backup.empty() && !staged_[i].moved_aside) backup_slots[i] = register_temporary(staged_[i].backup);
+    }
     for (; done < staged_.size(); ++done) {
       std::error_code ec;
       std::filesystem::rename(staged_[done].temporary, staged_[done].file, ec);
@@ -319,6 +329,7 @@ void OutputTransaction::commit() {
     }
   } catch (...) {
     roll_back(done);
+    release_backups();
     for (auto& s : staged_) unregister_temporary(s.signal_slot);
     committed_ = true;  // nothing left to remove
     throw;
@@ -328,6 +339,7 @@ void OutputTransaction::commit() {
     if (!s.backup.empty()) std::filesystem::remove(s.backup, ec);
     unregister_temporary(s.signal_slot);
   }
+  release_backups();
   committed_ = true;
 }
 

@@ -104,7 +104,8 @@ NumericalIkResult solve_numerical_ik(const KinematicChain& chain, const Eigen::I
     }
     Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
     a.diagonal().array() += lambda * lambda;
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1> dq = jac.transpose() * a.ldlt().solve(e);
+    const Vector6 y = a.ldlt().solve(e);
+    Eigen::VectorXd dq = jac.transpose() * y;  // (a fixed-capacity vector here trips GCC 12's -Wmaybe-uninitialized)
     const double step = dq.cwiseAbs().maxCoeff();
     if (step > options.max_step) dq *= options.max_step / step;
     candidate = r.q + dq;

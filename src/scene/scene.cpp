@@ -156,7 +156,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
     fail_referenced(r, urdf, "robot.urdf", e);
   }
   const std::string not_an_arm = robot::why_not_six_revolute(scene.robot);
-  if (!not_an_arm.empty()) r.fail(urdf, "robot.urdf", scene.urdf_path.string() + ": " + not_an_arm);
+  if (options.require_arm && !not_an_arm.empty()) r.fail(urdf, "robot.urdf", scene.urdf_path.string() + ": " + not_an_arm);
   if (r.has(robot, "base")) scene.world_T_base = r.pose(robot["base"], "robot.base");
 
   // Gripper.

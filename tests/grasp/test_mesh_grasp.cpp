@@ -71,14 +71,7 @@ TEST(MeshObject, ReadsUnitsFrameAndRegions) {
   EXPECT_TRUE(read_object(test::mug_yaml()).is_mug());
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::message_of;
 
 TEST(MeshObject, BadObjectFilesNameFileLineAndField) {
   test::MeshDir dir;

@@ -25,7 +25,9 @@ using ::testing::HasSubstr;
 Scene slider_scene(const test::MeshDir& dir, const std::string& obstacle) {
   dir.text("slider.urdf", test::slider_urdf(R"(<sphere radius="0.05"/>)"));
   const std::string yaml = "robot: { urdf: slider.urdf, tip: body }\nstart: [0]\nobstacles:\n  - " + obstacle + "\n";
-  return load_scene(dir.text("scene.yaml", yaml));
+  SceneLoadOptions o;
+  o.require_arm = false;  // a one-joint rig
+  return load_scene(dir.text("scene.yaml", yaml), o);
 }
 
 Eigen::VectorXd x(double v) { return Eigen::VectorXd::Constant(1, v); }
@@ -81,14 +83,7 @@ TEST(MeshObstacle, SphereCheckerIsConservativeWithAMeshObstacle) {
   EXPECT_GT(free, 5000);  // and the broad phase clears most free states
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::message_of;
 
 TEST(MeshObstacle, BadEntriesNameFileLineAndField) {
   test::MeshDir dir;

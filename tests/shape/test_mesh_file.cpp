@@ -22,14 +22,7 @@ using ::testing::HasSubstr;
 const MeshFormat kFormats[] = {MeshFormat::kStlAscii, MeshFormat::kStlBinary, MeshFormat::kObj, MeshFormat::kPly};
 const char* kNames[] = {"m.stl", "mb.stl", "m.obj", "m.ply"};
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::message_of;
 
 TEST(MeshFile, EveryFormatReadsTheSameClosedMesh) {
   test::MeshDir dir;

@@ -76,4 +76,17 @@ TEST_F(GarrtStroke, SmallRunWritesTheReport) {
   EXPECT_EQ(slurp(dir_ / "again" / "clusters.csv"), slurp(dir_ / "report" / "clusters.csv"));
 }
 
+// Every trial rejected (no target matches): nothing to fit, but trials.csv shows why; exit 1.
+TEST_F(GarrtStroke, EveryTrialRejectedWritesTheTrialsAndExitsOne) {
+  write_cohort();
+  const std::string targets = write("other.csv", "# units: cm\nsubject,target,x,y,z,qw,qx,qy,qz\n,ZZ,0,22,0,1,0,0,0\n");
+  const auto r = stroke(path("rec.csv") + " --targets " + targets + " -o " + path("report"));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("all 32 trials were rejected"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown_target 32"), std::string::npos) << r.err;
+  const std::string trials = slurp(dir_ / "report" / "trials.csv");
+  EXPECT_NE(trials.find("unknown_target"), std::string::npos) << trials.substr(0, 500);
+  EXPECT_FALSE(fs::exists(dir_ / "report" / "clusters.csv"));
+}
+
 }  // namespace

@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "cohort/cohort.hpp"
 #include "tool_test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -125,25 +124,6 @@ TEST_F(HostileInput, AFullDiskNamesTheReasonAndTheHelpsLargestCountStreams) {
   EXPECT_NE(huge.err.find("No space left on device"), std::string::npos) << huge.err;
   EXPECT_EQ(huge.err.find("bad_alloc"), std::string::npos) << huge.err;
   EXPECT_LT(s, 20.0);
-}
-
-TEST_F(HostileInput, StrokeWithEveryTrialRejectedWritesTheTrialsAndExitsOne) {
-  garrt::motion::CohortSpec cs;
-  cs.patients = 1;
-  cs.controls = 1;
-  cs.repetitions_per_target = 1;
-  cs.defects = false;
-  const auto c = garrt::motion::generate_cohort(cs);
-  garrt::motion::write_recording(dir_ / "rec.csv", c.recording, garrt::motion::cohort_write_options());
-  const std::string targets = write("targets.csv", "# units: cm\nsubject,target,x,y,z,qw,qx,qy,qz\n,ZZ,0,22,0,1,0,0,0\n");
-  const auto r = run_tool(GARRT_STROKE_EXE, (dir_ / "rec.csv").string() + " --targets " + targets + " -o " +
-                                                (dir_ / "report").string());
-  EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("rejected"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("unknown_target"), std::string::npos) << r.err;
-  const std::string trials = slurp(dir_ / "report" / "trials.csv");
-  EXPECT_NE(trials.find("unknown_target"), std::string::npos) << trials.substr(0, 500);
-  EXPECT_FALSE(fs::exists(dir_ / "report" / "clusters.csv"));
 }
 
 }  // namespace

@@ -83,6 +83,9 @@ struct Scene {
 struct SceneLoadOptions {
   /// Reject a start configuration in collision (the message names the colliding pair).
   bool check_start = true;
+  /// Reject a robot that is not an arm of six revolute joints in series (what planning needs);
+  /// off for test rigs such as a one-joint slider.
+  bool require_arm = true;
 };
 
 /// Reads and validates a scene file.

@@ -29,7 +29,7 @@ class MultivariateNormal {
     const double scale = covariance.cwiseAbs().maxCoeff();
     check_arg((covariance - covariance.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale,
               "garrt::stats::MultivariateNormal", "covariance is not symmetric");
-    covariance_ = 0.5 * (covariance + covariance.transpose());
+    covariance_ = 0.5 * covariance + 0.5 * covariance.transpose();  // (a + b)/2 would overflow near 1e308
     Eigen::LLT<Matrix> llt(covariance_);
     check_arg(llt.info() == Eigen::Success && (llt.matrixL().toDenseMatrix().diagonal().array() > 0.0).all(),
               "garrt::stats::MultivariateNormal", "covariance is not positive definite");
