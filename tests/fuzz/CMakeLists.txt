@@ -15,7 +15,8 @@ function(garrt_fuzz_target name)
   else()
     add_test(NAME fuzz.${name} COMMAND fuzz_${name} --runs 3000 ${corpus})
   endif()
-  set_tests_properties(fuzz.${name} PROPERTIES LABELS "unit;fuzz" TIMEOUT 600)
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS "unit;fuzz" TIMEOUT 600
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
 endfunction()
 
 garrt_fuzz_target(density_json garrt::density)
