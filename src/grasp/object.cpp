@@ -125,7 +125,7 @@ Eigen::AlignedBox3d ObjectModel::bounds() const { return is_mug() ? mug().bounds
 namespace {
 
 MeshObject read_mesh_object(const detail::YamlReader& r, const YAML::Node& root, const std::filesystem::path& path) {
-  r.check_keys(root, "", {"format", "version", "type", "name", "units", "mesh", "frame"});
+  r.check_keys(root, "", {"format", "version", "type", "name", "units", "scale", "mesh", "frame"});
   const YAML::Node file = r.require(root, "", "mesh");
   std::filesystem::path mesh_path = r.string(file, "mesh");
   if (mesh_path.is_relative()) mesh_path = path.parent_path() / mesh_path;
@@ -133,11 +133,7 @@ MeshObject read_mesh_object(const detail::YamlReader& r, const YAML::Node& root,
   o.require_closed = true;
   o.min_extent = 0.005;
   o.max_extent = 2.0;
-  if (r.has(root, "units")) {
-    o.units = r.string(root["units"], "units");
-    if (shape::length_unit_scale(o.units) <= 0.0) r.fail(root["units"], "units", "must be m, cm or mm, got '" + o.units + "'");
-  }
-  o.scale = shape::length_unit_scale(o.units);
+  o.scale = r.mesh_scale(root, "", shape::length_unit_scale, o.units, o.factor);
   if (r.has(root, "frame")) {
     Eigen::Isometry3d file_T_object = r.pose(root["frame"], "frame");
     file_T_object.translation() *= o.scale;

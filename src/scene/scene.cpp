@@ -51,17 +51,13 @@ std::string limit_text(const robot::Joint& j) {
   return "[" + joint_value_text(j, j.lower) + ", " + joint_value_text(j, j.upper) + "]";
 }
 
-// A mesh obstacle: the file's triangles (all parts) scaled by `units`, in the obstacle's frame.
+// A mesh obstacle: the file's triangles (all parts) scaled by `units` and `scale`, in the obstacle's frame.
 shape::TriangleMesh read_obstacle_mesh(const detail::YamlReader& r, const YAML::Node& o, const std::string& field) {
   const YAML::Node file = o["mesh"];
   shape::MeshReadOptions mo;
   mo.min_extent = 0.001;
   mo.max_extent = 50.0;
-  if (r.has(o, "units")) {
-    mo.units = r.string(o["units"], field + ".units");
-    if (shape::length_unit_scale(mo.units) <= 0.0) r.fail(o["units"], field + ".units", "must be m, cm or mm, got '" + mo.units + "'");
-  }
-  mo.scale = shape::length_unit_scale(mo.units);
+  mo.scale = r.mesh_scale(o, field, shape::length_unit_scale, mo.units, mo.factor);
   try {
     return shape::read_mesh_file(resolve(std::filesystem::path(r.source()), r.string(file, field + ".mesh")), mo).combined();
   } catch (const ParseError& e) {
@@ -94,8 +90,13 @@ shape::Shape read_obstacle_shape(const detail::YamlReader& r, const YAML::Node& 
   if (r.has(o, "mesh")) {
     ++kinds;
     s.geometry = read_obstacle_mesh(r, o, field);
-  } else if (r.has(o, "units")) {
-    r.fail(o["units"], field + ".units", "only a mesh obstacle has units (box, cylinder and sphere are in metres)");
+  } else {
+    for (const char* key : {"units", "scale"}) {
+      if (r.has(o, key)) {
+        r.fail(o[key], field + "." + key, std::string("only a mesh obstacle has ") + key +
+                                              " (box, cylinder and sphere are in metres)");
+      }
+    }
   }
   if (kinds != 1) r.fail(o, field, "needs exactly one of box, cylinder, sphere, mesh");
   s.pose = r.has(o, "pose") ? r.pose(o["pose"], field + ".pose") : Eigen::Isometry3d::Identity();
@@ -239,7 +240,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YAML::Node o = list[i];
       const std::string field = "obstacles[" + std::to_string(i) + "]";
-      r.check_keys(o, field, {"name", "box", "cylinder", "sphere", "mesh", "units", "pose", "colour"});
+      r.check_keys(o, field, {"name", "box", "cylinder", "sphere", "mesh", "units", "scale", "pose", "colour"});
       Obstacle ob;
       ob.name = r.string(r.require(o, field, "name"), field + ".name");
       if (ob.name.empty()) r.fail(o["name"], field + ".name", "must not be empty");

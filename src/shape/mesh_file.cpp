@@ -115,14 +115,15 @@ void check_size(const std::filesystem::path& path, const std::vector<MeshPart>& 
   double best = std::numeric_limits<double>::infinity();
   const double middle = std::sqrt(o.min_extent * o.max_extent);
   for (const char* u : {"m", "cm", "mm"}) {
-    const double e = extent / o.scale * length_unit_scale(u);
+    const double e = extent / o.scale * length_unit_scale(u) * o.factor;
     const double off = std::abs(std::log(e / middle));
     if (u != o.units && e >= o.min_extent && e <= o.max_extent && off < best) {
       best = off;
       hint = std::string(": are its units ") + u + "? (set units: " + u + ")";
     }
   }
-  fail(path, "mesh is " + number(extent) + " m across in units '" + o.units + "' (allowed " + number(o.min_extent) +
+  const std::string factor = o.factor == 1.0 ? "" : " and scale " + number(o.factor);
+  fail(path, "mesh is " + number(extent) + " m across in units '" + o.units + "'" + factor + " (allowed " + number(o.min_extent) +
                  " to " + number(o.max_extent) + " m)" + hint);
 }
 

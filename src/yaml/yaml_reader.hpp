@@ -112,6 +112,22 @@ class YamlReader {
     return x;
   }
 
+  /// The optional `units` and `scale` keys of a mesh entry (`field` its path, "" at the top): the
+  /// unit's name (default "m"; `unit_scale` gives metres per unit, 0 for an unknown name) and the
+  /// factor (default 1, > 0). @returns metres per file coordinate, unit_scale(units) · scale.
+  template <class UnitScale>
+  double mesh_scale(const YAML::Node& map, const std::string& field, UnitScale unit_scale, std::string& units,
+                    double& factor) const {
+    units = "m";
+    factor = 1.0;
+    if (has(map, "units")) {
+      units = string(map["units"], join(field, "units"));
+      if (!(unit_scale(units) > 0.0)) fail(map["units"], join(field, "units"), "must be m, cm or mm, got '" + units + "'");
+    }
+    if (has(map, "scale")) factor = positive(map["scale"], join(field, "scale"));
+    return unit_scale(units) * factor;
+  }
+
   int integer(const YAML::Node& node, const std::string& field) const {
     if (!node.IsScalar()) fail(node, field, "expected an integer");
     long long v = 0;

@@ -71,7 +71,30 @@ TEST(MeshObject, ReadsUnitsFrameAndRegions) {
   EXPECT_TRUE(read_object(test::mug_yaml()).is_mug());
 }
 
+TEST(MeshObject, ScaleMultipliesTheUnitsAndTheFrame) {
+  test::MeshDir dir;
+  dir.write("box.obj", {{"box", shape::tessellate(shape::Box{Eigen::Vector3d(1, 1.4, 3)})}}, shape::MeshFormat::kObj);
+  // A model drawn 5 times too small in cm: 5 x 7 x 15 cm; the frame's xyz is in file coordinates.
+  const ObjectModel o = read_object(dir.text("o.yaml", object_yaml("box.obj", "units: cm\nscale: 5\nframe: { xyz: [0, 0, -1.5] }\n")));
+  const Eigen::AlignedBox3d b = o.bounds();
+  EXPECT_NEAR(b.min().z(), 0.0, 1e-9);
+  EXPECT_NEAR(b.max().z(), 0.15, 1e-9);
+  EXPECT_NEAR(b.max().x(), 0.025, 1e-9);
+  EXPECT_NEAR(b.max().y(), 0.035, 1e-9);
+}
+
 using test::message_of;
+
+TEST(MeshObject, BadScaleNamesTheFieldAndSizeMessagesNameTheScale) {
+  test::MeshDir dir;
+  dir.write("box.stl", {{"box", shape::tessellate(shape::Box{Eigen::Vector3d(50, 70, 150)})}}, shape::MeshFormat::kStlAscii);
+  for (const char* bad : {"0", "-2", ".nan", "big"}) {
+    const auto y = dir.text("scale.yaml", object_yaml("box.stl", std::string("units: mm\nscale: ") + bad + "\n"));
+    EXPECT_THAT(message_of([&] { read_object(y); }), HasSubstr(y.string() + ":7: scale: ")) << bad;
+  }
+  const auto y = dir.text("huge.yaml", object_yaml("box.stl", "units: mm\nscale: 100\n"));  // 15 m
+  EXPECT_THAT(message_of([&] { read_object(y); }), HasSubstr("mesh is 15 m across in units 'mm' and scale 100 (allowed 0.005 to 2 m)"));
+}
 
 TEST(MeshObject, BadObjectFilesNameFileLineAndField) {
   test::MeshDir dir;

@@ -44,6 +44,18 @@ TEST(MeshObstacle, BoxMeshInMillimetresAgainstAnalyticDistances) {
   EXPECT_TRUE(w.in_collision(x(1.1)));  // crossing the far face
 }
 
+TEST(MeshObstacle, ScaleMultipliesTheUnits) {
+  test::MeshDir dir;
+  dir.write("box.stl", {{"box", shape::tessellate(shape::Box{Eigen::Vector3d::Constant(20.0)})}}, shape::MeshFormat::kStlBinary);
+  Scene s = slider_scene(dir, "{ name: crate, mesh: box.stl, units: mm, scale: 10, pose: { xyz: [1, 0, 0] } }");
+  CollisionWorld w(s);
+  for (double q : {0.0, 0.5}) EXPECT_NEAR(w.clearance(x(q)), 0.85 - q, 1e-6) << q;
+  EXPECT_THAT(test::message_of([&] { slider_scene(dir, "{ name: a, mesh: box.stl, scale: -1 }"); }),
+              HasSubstr("obstacles[0].scale: must be > 0"));
+  EXPECT_THAT(test::message_of([&] { slider_scene(dir, "{ name: a, box: [1, 1, 1], scale: 2 }"); }),
+              HasSubstr("obstacles[0].scale: only a mesh obstacle has scale"));
+}
+
 TEST(MeshObstacle, TurnedBoxAndCylinderMeshes) {
   test::MeshDir dir;
   dir.write("box.obj", {{"box", shape::tessellate(shape::Box{Eigen::Vector3d::Constant(0.2)})}}, shape::MeshFormat::kObj);

@@ -10,11 +10,13 @@
 /// name: box 5 x 7 x 15 cm
 /// mesh: box.stl                 # relative to this file
 /// units: mm                     # m (default), cm or mm: the unit of the mesh file's coordinates
+/// scale: 1                      # optional factor (> 0) after the units, for a model drawn at another size
 /// frame: { xyz: [0, 0, 0], rpy: [0, 0, 0] }   # optional: the object frame in the file's coordinates
 /// ```
 ///
 /// `frame.xyz` is in the file's units, `frame.rpy` in degrees (URDF order); vertices in the object
-/// frame are object_T_file · (scale · v) with object_T_file the inverse of the frame's pose.
+/// frame are object_T_file · (s · v) with s = metres per unit × scale and object_T_file the inverse
+/// of the frame's pose (its xyz scaled by s too).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

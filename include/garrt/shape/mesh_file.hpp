@@ -40,6 +40,7 @@ struct MeshReadOptions {
   double min_extent = 1e-3;     ///< m: smallest allowed largest side of the bounding box
   double max_extent = 10.0;     ///< m: largest allowed largest side of the bounding box
   std::string units = "m";      ///< the unit's name, for messages
+  double factor = 1.0;          ///< the caller's extra scale factor (already in `scale`), for messages
 };
 
 /// A mesh read from a file: its parts and the repairs made ("dropped 3 degenerate triangles").
