@@ -26,13 +26,15 @@ def rows_of(path):
     settings = doc.get("settings", {})
     screen = settings.get("goal_min_measure_grade", 0) or 0
     screen_map = settings.get("goal_min_map_grade", 0) or 0
+    map_distance = settings.get("goal_max_map_distance")  # None: no cap (or an older file)
     fcl_only = settings.get("collision_check") == "fcl"
 
     def label(name):
         notes = []
         if name in ("ga-rrt", "rrtconnect-density"):
             if screen_map > 0:
-                notes.append(f"goals: map grade ≥ {screen_map:g}")
+                within = f" within {map_distance:g}" if map_distance is not None else ""
+                notes.append(f"goals: map grade ≥ {screen_map:g}{within}")
             if screen > 0:
                 notes.append(f"goals: measure ≥ {screen:g}")
         if fcl_only:

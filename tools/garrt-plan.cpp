@@ -87,6 +87,10 @@ int main(int argc, char** argv) {
                  "redraw density goals graded below this by map projection (default 0.7 when there is a map;\n"
                  "0: off, the thesis's method)")
       ->check(garrt::tools::range(0.0, 1.0))->default_val(garrt::planning::kDefaultGoalMinMapGrade);
+  app.add_option("--goal-max-distance", o.goal_max_map_distance,
+                 "with --goal-min-grade: the map grades only draws within this distance of an entry (cm + 5.73 cm/rad,\n"
+                 "the look-up's distance; farther draws are redrawn; a huge value: the nearest entry's grade, the thesis's)")
+      ->check(garrt::tools::kPositive)->default_val(garrt::planning::kDefaultGoalMaxMapDistance);
   bool exact_check = false;
   app.add_flag("--exact-check", exact_check,
                "check every state with FCL while planning (no sphere broad phase; the same answers, slower)");

@@ -125,7 +125,7 @@ class Scene:
         (time_limit, max_iterations, p_sample, range, padding, motion_step, resolution, shortcut,
         try_roll_180, success_grade, truncation, orientation_mass, goal_min_map_grade — default, as
         in garrt-plan, 0.7 when the scene has a graspability map, 0 for the thesis's unscreened
-        goals —, goal_min_measure_grade, broad_phase — False: FCL for every state, garrt-plan's
+        goals —, goal_max_map_distance (default 1, as in garrt-plan), goal_min_measure_grade, broad_phase — False: FCL for every state, garrt-plan's
         --exact-check). ``progress``: None (a line on a terminal), False, or a callable
         (done, total). Ctrl-C stops the batch (KeyboardInterrupt)."""
         mixture, record, source = None, "{}", ""

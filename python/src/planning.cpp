@@ -99,6 +99,7 @@ planning::ExperimentOptions experiment_options(py::dict kwargs) {
   in.get("truncation", o.truncation_sigma);
   in.get("orientation_mass", o.orientation_mass);
   in.get("goal_min_map_grade", o.goal_min_map_grade);
+  in.get("goal_max_map_distance", o.goal_max_map_distance);
   in.get("goal_min_measure_grade", o.goal_min_measure_grade);
   in.get("broad_phase", o.broad_phase);
   in.finish();
@@ -110,6 +111,7 @@ py::tuple plan(PyScene& s, py::object mixture, const std::string& fit, const std
                const std::string& graspmap, bool grade_with_measure, py::dict kwargs, py::object progress) {
   // As garrt-plan: goals screened by the map grade when there is a map, unless the caller says.
   const bool screening_given = kwargs.contains("goal_min_map_grade") && !kwargs["goal_min_map_grade"].is_none();
+  const bool distance_given = kwargs.contains("goal_max_map_distance") && !kwargs["goal_max_map_distance"].is_none();
   planning::ExperimentOptions o = experiment_options(std::move(kwargs));
   std::vector<std::string> needing_file;
   for (const auto& name : o.planners)
@@ -117,6 +119,7 @@ py::tuple plan(PyScene& s, py::object mixture, const std::string& fit, const std
   planning::InputPaths paths{"", graspmap, grade_with_measure};
   planning::ExperimentInputs in = planning::resolve_inputs(*s.scene, paths, needing_file);
   if (!screening_given) o.goal_min_map_grade = in.map ? planning::kDefaultGoalMinMapGrade : 0.0;
+  if (!distance_given) o.goal_max_map_distance = planning::kDefaultGoalMaxMapDistance;
   if (!mixture.is_none()) {
     in.density = density::DensityDocument{mixture.cast<density::Mixture>(), nlohmann::json::parse(fit)};
     in.density_source = density_source;

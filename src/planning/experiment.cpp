@@ -135,6 +135,7 @@ void check_options(const ExperimentOptions& o) {
             "recheck_resolution_deg must be > 0");
   check_arg(o.threads >= 1, kWhere, "threads must be >= 1, got ", o.threads);
   check_arg(std::isfinite(o.success_grade), kWhere, "success_grade must be finite");
+  check_arg(o.goal_max_map_distance > 0.0, kWhere, "goal_max_map_distance must be > 0, got ", o.goal_max_map_distance);
 }
 
 // Whether any pose from `draw` (n tries) has an IK solution; fills the TCP distance range seen.
@@ -492,6 +493,8 @@ nlohmann::json results_to_json(const ExperimentResult& result) {
       {"try_roll_180", o.try_roll_180},
       {"truncation", {{"sigma", o.truncation_sigma}, {"orientation_mass", o.orientation_mass}}},
       {"goal_min_map_grade", o.goal_min_map_grade},
+      {"goal_max_map_distance", std::isfinite(o.goal_max_map_distance) ? nlohmann::json(o.goal_max_map_distance)
+                                                                       : nlohmann::json(nullptr)},
       {"goal_min_measure_grade", o.goal_min_measure_grade},
       {"threads", o.threads},
       {"success_grade", o.success_grade},

@@ -7,7 +7,9 @@
 #include <unistd.h>
 
 #include "garrt/error.hpp"
+#include "garrt/grasp/grade_lookup.hpp"
 #include "garrt/io/atomic_file.hpp"
+#include "garrt/planning/goal_sampler.hpp"
 #include "planning_test_util.hpp"
 
 namespace garrt::planning {
@@ -138,6 +140,41 @@ TEST(Experiment, GoalFilterByMapGradeRedrawsBadGoals) {
   ExperimentInputs no_map = in;
   no_map.map.reset();
   EXPECT_THROW(run_experiment(scene, no_map, o), InvalidArgument);
+}
+
+TEST(Experiment, MapScreeningWithADistanceCapRedrawsGoalsFarFromTheMap) {
+  // Half the mass 3 cm outside the handle grasps, same orientation: the nearest map entries are the
+  // handle grid (grade 0.9) at d ≥ 2.5, so the map alone passes those draws; with the cap at 1 no
+  // goal lies farther than 1 from an entry.
+  const auto scene = testing::load_test_scene("env1");
+  ExperimentInputs in = handle_inputs();
+  const density::Component handle = testing::handle_density().component(0);
+  in.density->mixture = density::Mixture(
+      {handle, density::Component(1.0, Eigen::Vector3d(9.9, 0.0, 5.0), Eigen::Matrix3d::Identity() * 0.04,
+                                  testing::handle_quaternion(), 200.0)});
+  ExperimentOptions o = small_options(1);
+  o.planners = {"ga-rrt"};
+  o.runs = 8;
+  o.goal_min_map_grade = 0.7;
+  const grasp::GradeLookup lookup = grasp::GradeLookup::from_table(*in.map);
+  const auto distance = [&](const RunResult& run) {
+    const Eigen::Isometry3d p = *run.object_T_tcp;
+    return std::min(lookup.nearest(from_metres(p, 0.01)).distance, lookup.nearest(from_metres(rolled_180(p), 0.01)).distance);
+  };
+  const auto uncapped = run_experiment(scene, in, o);
+  std::size_t far = 0;
+  for (const auto& run : uncapped.planners[0].runs) far += run.success() && distance(run) > 1.0 ? 1 : 0;
+  EXPECT_GT(far, 0u);  // P(no run at the outer component) = 2^-8 for a fixed seed set: checked once, it holds
+  o.goal_max_map_distance = 1.0;
+  const auto capped = run_experiment(scene, in, o);
+  for (const auto& run : capped.planners[0].runs) {
+    ASSERT_TRUE(run.success());
+    EXPECT_LE(distance(run), 1.0);
+  }
+  EXPECT_EQ(results_to_json(capped)["settings"]["goal_max_map_distance"], 1.0);
+  EXPECT_TRUE(results_to_json(uncapped)["settings"]["goal_max_map_distance"].is_null());
+  o.goal_max_map_distance = 0.0;
+  EXPECT_THROW(run_experiment(scene, in, o), InvalidArgument);
 }
 
 TEST(Experiment, GoalScreeningByTheMeasureRedrawsBadGoals) {

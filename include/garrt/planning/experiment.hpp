@@ -32,6 +32,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -51,6 +52,10 @@ namespace garrt::planning {
 /// The map grade below which garrt-plan (and the Python Scene.plan) redraw density goals by
 /// default when there is a graspability map (ExperimentOptions::goal_min_map_grade; docs/planning.md).
 inline constexpr double kDefaultGoalMinMapGrade = 0.7;
+/// The distance from its nearest map entry beyond which garrt-plan (and Scene.plan) do not take a
+/// density draw's map grade by default (ExperimentOptions::goal_max_map_distance): 1 cm, or 10° of
+/// rotation, under the look-up's distance (docs/planning.md, "Goal screening").
+inline constexpr double kDefaultGoalMaxMapDistance = 1.0;
 
 /// Settings of run_experiment().
 struct ExperimentOptions {
@@ -84,6 +89,11 @@ struct ExperimentOptions {
   /// are redrawn (at most 1000 times) before IK — a variant that consults the map while planning;
   /// 0 (default, the thesis's method): off.
   double goal_min_map_grade = 0.0;
+  /// With goal_min_map_grade: a draw passes only when its nearest map entry (either jaw order)
+  /// also lies within this distance (grasp::GradeLookup's d, map length units: cm + 5.73 cm/rad for
+  /// the maps garrt-graspmap writes); a draw farther from every entry is drawn again. Infinity
+  /// (default): the nearest entry's grade whatever its distance, the thesis's projection.
+  double goal_max_map_distance = std::numeric_limits<double>::infinity();
   /// > 0: density draws of ga-rrt and rrtconnect-density whose grasp the quality measure
   /// (grasp::GraspQuality, both jaw orders) grades below this are drawn again (at most 1000 times);
   /// 0: the thesis's method, every truncated draw is a goal.
