@@ -60,6 +60,16 @@ if(GARRT_SANITIZE)
                                                      -fno-sanitize-recover=all)
   target_link_options(garrt_build_flags INTERFACE -fsanitize=${GARRT_SANITIZE})
 endif()
+# Fuzz targets (tests/io/fuzz_pose_csv.cpp, tests/fuzz/) as libFuzzer programs: clang only
+# (scripts/fuzz). Every library is compiled with libFuzzer's coverage instrumentation too, so that
+# the fuzzer is guided by the parsers' edges, not only by those of the small target files.
+option(GARRT_LIBFUZZER "Build the fuzz targets as libFuzzer targets (clang -fsanitize=fuzzer)" OFF)
+if(GARRT_LIBFUZZER)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GARRT_LIBFUZZER needs clang (-fsanitize=fuzzer); the compiler is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  target_compile_options(garrt_build_flags INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # The modules (src/<module>/CMakeLists.txt, one target each; docs/design.md).

@@ -20,11 +20,7 @@ function(garrt_add_test module)
   gtest_discover_tests(${target} TEST_PREFIX "${module}." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# Fuzz targets (tests/io/fuzz_pose_csv.cpp, tests/fuzz/): libFuzzer builds need clang (scripts/fuzz).
-option(GARRT_LIBFUZZER "Build the fuzz targets as libFuzzer targets (clang -fsanitize=fuzzer)" OFF)
-if(GARRT_LIBFUZZER AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  message(FATAL_ERROR "GARRT_LIBFUZZER needs clang (-fsanitize=fuzzer); the compiler is ${CMAKE_CXX_COMPILER_ID}")
-endif()
+# Fuzz targets: GARRT_LIBFUZZER (top-level CMakeLists.txt) makes them libFuzzer programs.
 
 add_subdirectory(stats)
 add_subdirectory(geometry)
