@@ -9,9 +9,29 @@
 
 namespace garrt::dpmm {
 
+// A precision drawn from a nearly singular Wishart scale (a component whose points lie on a line or
+// a plane, or repeat one position: see inverse_spd()) is SPD in exact arithmetic but may fail the
+// Cholesky factorisation in floating point. Symmetrised, with the ridge inverse_spd() uses (1e-12,
+// 1e-10, ... 1e-4 times the mean diagonal; the first that factorises is kept in `precision`), it is
+// definite again; a precision that is not finite stays refused. Draws that factorise are untouched.
+bool ClusterParams::make_definite(Eigen::LLT<Eigen::Matrix3d>& llt) {
+  const Eigen::Matrix3d s = 0.5 * (precision + precision.transpose());
+  const double scale = s.diagonal().cwiseAbs().sum() / 3.0;
+  if (!s.allFinite() || !(scale > 0.0) || !std::isfinite(scale)) return false;
+  for (double ridge = 1e-12; ridge <= 1e-4; ridge *= 100.0) {
+    const Eigen::Matrix3d p = s + ridge * scale * Eigen::Matrix3d::Identity();
+    llt.compute(p);
+    if (llt.info() == Eigen::Success) {
+      precision = p;
+      return true;
+    }
+  }
+  return false;
+}
+
 bool ClusterParams::refresh() {
   Eigen::LLT<Eigen::Matrix3d> llt(precision);
-  if (llt.info() != Eigen::Success) return false;
+  if (llt.info() != Eigen::Success && !make_definite(llt)) return false;
   u = llt.matrixU();
   log_det_precision = 2.0 * (u.diagonal().array().log().sum());
   log_norm_pos = -1.5 * stats::kLog2Pi + 0.5 * log_det_precision;

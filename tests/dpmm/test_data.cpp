@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+
+#include "garrt/dpmm/state.hpp"
+
 namespace {
 
 using garrt::density::OrientationModel;
@@ -47,3 +53,31 @@ TEST(FitData, RegularisesDegenerateGeometry) {
 }
 
 }  // namespace
+
+// A precision that is SPD in exact arithmetic but fails Cholesky in floating point (what a Wishart
+// draw from a nearly singular scale gives: the points of a component on one line) is made definite
+// by the smallest ridge; a definite one is untouched, a non-finite one refused.
+TEST(ClusterParams, RefreshMakesANumericallyIndefinitePrecisionDefinite) {
+  garrt::dpmm::ClusterParams p;
+  const Eigen::Vector3d v = Eigen::Vector3d(1.0, 2.0, -0.5).normalized();
+  Eigen::Matrix3d s = 1e12 * v * v.transpose();  // rank one: positive semi-definite
+  s(1, 1) -= 1e-3;                               // just below: not factorisable as given
+  p.precision = s;
+  ASSERT_NE(Eigen::LLT<Eigen::Matrix3d>(s).info(), Eigen::Success);
+  ASSERT_TRUE(p.refresh());
+  EXPECT_EQ(Eigen::LLT<Eigen::Matrix3d>(p.precision).info(), Eigen::Success);
+  const double ridge = (p.precision - 0.5 * (s + s.transpose()))(0, 0);
+  EXPECT_GT(ridge, 0.0);
+  EXPECT_LE(ridge, 1e-4 * s.diagonal().sum() / 3.0);
+  EXPECT_NEAR((p.precision - s).cwiseAbs().maxCoeff(), ridge, 1e-3 + 1e-9 * ridge);
+  EXPECT_TRUE(std::isfinite(p.log_norm_pos));
+
+  garrt::dpmm::ClusterParams q;
+  q.precision = Eigen::Matrix3d::Identity() * 4.0;
+  ASSERT_TRUE(q.refresh());
+  EXPECT_EQ(q.precision, Eigen::Matrix3d::Identity() * 4.0);  // definite: untouched
+  q.precision(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(q.refresh());
+  q.precision = -Eigen::Matrix3d::Identity();  // truly indefinite, not rounding: refused
+  EXPECT_FALSE(q.refresh());
+}
