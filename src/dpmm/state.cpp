@@ -29,9 +29,15 @@ bool ClusterParams::make_definite(Eigen::LLT<Eigen::Matrix3d>& llt) {
   return false;
 }
 
-bool ClusterParams::refresh() {
+bool ClusterParams::refresh_definite() {
   Eigen::LLT<Eigen::Matrix3d> llt(precision);
   if (llt.info() != Eigen::Success && !make_definite(llt)) return false;
+  return refresh();
+}
+
+bool ClusterParams::refresh() {
+  Eigen::LLT<Eigen::Matrix3d> llt(precision);
+  if (llt.info() != Eigen::Success) return false;
   u = llt.matrixU();
   log_det_precision = 2.0 * (u.diagonal().array().log().sum());
   log_norm_pos = -1.5 * stats::kLog2Pi + 0.5 * log_det_precision;

@@ -57,14 +57,15 @@ TEST(FitData, RegularisesDegenerateGeometry) {
 // A precision that is SPD in exact arithmetic but fails Cholesky in floating point (what a Wishart
 // draw from a nearly singular scale gives: the points of a component on one line) is made definite
 // by the smallest ridge; a definite one is untouched, a non-finite one refused.
-TEST(ClusterParams, RefreshMakesANumericallyIndefinitePrecisionDefinite) {
+TEST(ClusterParams, RefreshDefiniteMakesANumericallyIndefinitePrecisionDefinite) {
   garrt::dpmm::ClusterParams p;
   const Eigen::Vector3d v = Eigen::Vector3d(1.0, 2.0, -0.5).normalized();
   Eigen::Matrix3d s = 1e12 * v * v.transpose();  // rank one: positive semi-definite
   s(1, 1) -= 1e-3;                               // just below: not factorisable as given
   p.precision = s;
   ASSERT_NE(Eigen::LLT<Eigen::Matrix3d>(s).info(), Eigen::Success);
-  ASSERT_TRUE(p.refresh());
+  EXPECT_FALSE(p.refresh());  // proposals keep refusing it (their moves are rejected), as before
+  ASSERT_TRUE(p.refresh_definite());
   EXPECT_EQ(Eigen::LLT<Eigen::Matrix3d>(p.precision).info(), Eigen::Success);
   const double ridge = (p.precision - 0.5 * (s + s.transpose()))(0, 0);
   EXPECT_GT(ridge, 0.0);
@@ -74,10 +75,10 @@ TEST(ClusterParams, RefreshMakesANumericallyIndefinitePrecisionDefinite) {
 
   garrt::dpmm::ClusterParams q;
   q.precision = Eigen::Matrix3d::Identity() * 4.0;
-  ASSERT_TRUE(q.refresh());
+  ASSERT_TRUE(q.refresh_definite());
   EXPECT_EQ(q.precision, Eigen::Matrix3d::Identity() * 4.0);  // definite: untouched
   q.precision(0, 0) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(q.refresh());
+  EXPECT_FALSE(q.refresh_definite());
   q.precision = -Eigen::Matrix3d::Identity();  // truly indefinite, not rounding: refused
-  EXPECT_FALSE(q.refresh());
+  EXPECT_FALSE(q.refresh_definite());
 }

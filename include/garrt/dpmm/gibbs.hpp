@@ -240,7 +240,7 @@ class GibbsSampler {
       c.params.mu = sample_mean(c.stats, c.params.precision, g);
       c.params.m = sample_direction(c.stats, c.params.kappa, g);
       c.params.kappa = sample_kappa(c.stats, c.params.m, c.params.kappa, g);
-      if (!c.params.refresh()) throw NumericalError("garrt::dpmm: a sampled precision is not positive definite");
+      if (!c.params.refresh_definite()) throw NumericalError("garrt::dpmm: a sampled precision is not positive definite");
     }
   }
 
@@ -306,7 +306,7 @@ class GibbsSampler {
     for (std::int32_t s : state_.active) {
       Cluster& c = state_.cluster(s);
       c.params.precision = sample_precision(c.stats, c.params.mu, g);
-      if (!c.params.refresh()) throw NumericalError("garrt::dpmm: a sampled precision is not positive definite");
+      if (!c.params.refresh_definite()) throw NumericalError("garrt::dpmm: a sampled precision is not positive definite");
     }
   }
 

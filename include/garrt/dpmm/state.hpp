@@ -57,10 +57,12 @@ struct ClusterParams {
   double log_norm_ori = 0.0;
   double log_det_precision = 0.0;
 
-  /// Recomputes the caches after μ, S, m or κ changed. An S that fails its Cholesky factorisation
-  /// only through rounding (nearly singular) gets the smallest ridge of inverse_spd() that makes it
-  /// factorise (S is updated). Returns false if S is not finite or stays indefinite.
+  /// Recomputes the caches after μ, S, m or κ changed. Returns false if S is not positive definite.
   bool refresh();
+  /// refresh() for a Gibbs draw of S: an S that fails its Cholesky factorisation only through
+  /// rounding (nearly singular) first gets the smallest ridge of inverse_spd() that makes it
+  /// factorise (S is updated). Returns false if S is not finite or stays indefinite.
+  bool refresh_definite();
 
  private:
   bool make_definite(Eigen::LLT<Eigen::Matrix3d>& llt);
