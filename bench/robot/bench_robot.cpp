@@ -6,7 +6,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <variant>
 #include <cstdlib>
 #include <new>
 #include <random>
@@ -18,6 +24,8 @@
 #include "garrt/robot/opw_kinematics.hpp"
 #include "garrt/robot/robot_model.hpp"
 #include "garrt/scene/collision_world.hpp"
+#include "garrt/shape/mesh_file.hpp"
+#include "garrt/shape/shape.hpp"
 #include "garrt/scene/sphere_checker.hpp"
 #include "garrt/scene/scene.hpp"
 
@@ -166,6 +174,50 @@ void BM_CollisionCheck(benchmark::State& state) {
   state.SetLabel(std::to_string(qs.size()) + " states");
 }
 BENCHMARK(BM_CollisionCheck)->ArgNames({"env", "free_only"})->Args({1, 0})->Args({1, 1})->Args({3, 0})->Args({3, 1})->Args({5, 0})->Args({5, 1});
+
+/// env1 with a 10,000-triangle mesh obstacle (a 2500-gon prism, radius 6 cm, 50 cm tall, beside the
+/// mug, written as binary STL) — the mesh-obstacle cost the mesh issue asks for.
+garrt::scene::Scene env1_with_mesh_post() {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("garrt_bench_mesh_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const garrt::shape::TriangleMesh post = garrt::shape::tessellate(garrt::shape::Cylinder{0.06, 0.5}, 2500);
+  {
+    std::ofstream os(dir / "post.stl", std::ios::binary);
+    garrt::shape::write_mesh(os, {{"post", post}}, garrt::shape::MeshFormat::kStlBinary);
+  }
+  std::ifstream in(std::string(GARRT_DATA_DIR) + "/scenes/env1.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (std::size_t at = text.find("../"); at != std::string::npos; at = text.find("../", at)) {
+    text.replace(at, 3, std::string(GARRT_DATA_DIR) + "/");
+  }
+  text += "  - { name: post, mesh: " + (dir / "post.stl").string() + ", pose: { xyz: [0.85, 0.25, 0.65] } }\n";
+  std::ofstream(dir / "env1_post.yaml") << text;
+  auto scene = garrt::scene::load_scene(dir / "env1_post.yaml");
+  fs::remove_all(dir);
+  return scene;
+}
+
+/// Collision check per random state against env1 plus the 10,000-triangle post: range(0) = 0 FCL
+/// alone, 1 the sphere broad phase first (FCL for the undecided).
+void BM_CollisionCheckMeshObstacle(benchmark::State& state) {
+  const auto scene = env1_with_mesh_post();
+  garrt::scene::CollisionWorld world(scene);
+  garrt::scene::SphereChecker checker(world);
+  const auto qs = random_configurations(5);
+  std::size_t i = 0, hits = 0, fcl = 0;
+  for (auto _ : state) {
+    const auto& q = qs[i++ % qs.size()];
+    hits += state.range(0) == 0 ? world.in_collision(q) : garrt::scene::in_collision_broad_first(checker, world, q, &fcl);
+  }
+  state.counters["in_collision"] = benchmark::Counter(static_cast<double>(hits), benchmark::Counter::kAvgIterations);
+  state.counters["to_fcl"] = benchmark::Counter(state.range(0) == 0 ? static_cast<double>(state.iterations()) : static_cast<double>(fcl),
+                                                benchmark::Counter::kAvgIterations);
+  state.SetItemsProcessed(state.iterations());
+  const auto* mesh = std::get_if<garrt::shape::TriangleMesh>(&scene.obstacles.back().shape.geometry);
+  state.SetLabel(std::to_string(mesh != nullptr ? mesh->triangles.size() : 0) + " triangles in the post");
+}
+BENCHMARK(BM_CollisionCheckMeshObstacle)->ArgName("broad_phase")->Arg(0)->Arg(1);
 
 garrt::scene::Scene bench_scene(std::int64_t env) {
   return garrt::scene::load_scene(std::string(GARRT_DATA_DIR) + "/scenes/env" + std::to_string(env) + ".yaml");
