@@ -129,11 +129,11 @@ TEST(MeshFile, BadMeshesNameTheFileAndTheProblem) {
   EXPECT_THAT(huge_msg, HasSubstr("are its units mm? (set units: mm)"));
 }
 
-// A DAE that nobody here wrote, from Debian's assimp-testmodels when it is installed (install-deps
-// does not install it, so the test skips without it).
-TEST(MeshFile, DebianColladaCubeWhenInstalled) {
+// A DAE that nobody here wrote, from Debian's assimp-testmodels (scripts/install-deps installs it;
+// data/objects/duck needs it too, so its absence is a failure, not a skip).
+TEST(MeshFile, DebianColladaCube) {
   const std::filesystem::path dae = "/usr/share/assimp/models/Collada/cube_triangulate.dae";
-  if (!std::filesystem::exists(dae)) GTEST_SKIP() << dae << " not installed (Debian package assimp-testmodels)";
+  ASSERT_TRUE(std::filesystem::exists(dae)) << dae << " missing: install the Debian package assimp-testmodels (scripts/install-deps)";
   MeshReadOptions o;
   o.require_closed = true;
   const LoadedMesh m = read_mesh_file(dae, o);
