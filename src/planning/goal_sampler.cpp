@@ -43,21 +43,23 @@ GoalSampler::GoalSampler(PlanningContext& context, PoseSource source, const Goal
 
 std::size_t GoalSampler::configurations_of(const Eigen::Isometry3d& object_T_tcp, std::vector<robot::Joints6>& out,
                                            bool* had_ik) {
-  std::size_t added = 0;
-  bool any_ik = false;
+  // Every IK solution of the pose (and of the pose rolled 180°), then their validity in one call,
+  // so that the broad phase checks them in batches.
+  candidates_.clear();
   const int variants = options_.try_roll_180 ? 2 : 1;
   for (int v = 0; v < variants; ++v) {
     const Eigen::Isometry3d pose = v == 0 ? object_T_tcp : rolled_180(object_T_tcp);
-    if (context_->solve_ik(pose, ik_) == 0) continue;
-    any_ik = true;
-    for (const auto& q : ik_) {
-      if (context_->is_valid(q)) {
-        out.push_back(q);
-        ++added;
-      }
-    }
+    context_->solve_ik(pose, ik_);
+    candidates_.insert(candidates_.end(), ik_.begin(), ik_.end());
   }
-  if (had_ik) *had_ik = any_ik;
+  if (had_ik) *had_ik = !candidates_.empty();
+  context_->valid_states(candidates_.data(), candidates_.size(), valid_.data());
+  std::size_t added = 0;
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    if (!valid_[i]) continue;
+    out.push_back(candidates_[i]);
+    ++added;
+  }
   return added;
 }
 

@@ -193,6 +193,35 @@ bool PlanningContext::is_valid(const robot::Joints6& q) {
   return !world_->in_collision(q);
 }
 
+std::size_t PlanningContext::valid_states(const robot::Joints6* qs, std::size_t n, bool* ok) {
+  constexpr std::size_t kB = scene::SphereChecker::kBatch;
+  std::size_t valid = 0;
+  if (!broad_ || n < 2) {
+    for (std::size_t i = 0; i < n; ++i) valid += (ok[i] = is_valid(qs[i])) ? 1 : 0;
+    return valid;
+  }
+  Eigen::Matrix<double, 6, static_cast<int>(kB)> batch;
+  std::array<scene::BroadVerdict, kB> verdict{};
+  for (std::size_t first = 0; first < n; first += kB) {
+    const std::size_t m = std::min(kB, n - first);
+    if (past_deadline()) {
+      std::fill(ok + first, ok + n, false);
+      return valid;
+    }
+    for (std::size_t j = 0; j < m; ++j) batch.col(static_cast<Eigen::Index>(j)) = qs[first + j];
+    states_checked_ += m;
+    broad_->classify(batch.leftCols(static_cast<Eigen::Index>(m)), verdict.data());
+    for (std::size_t j = 0; j < m; ++j) {
+      const auto q = batch.col(static_cast<Eigen::Index>(j));
+      bool good = verdict[j] != scene::BroadVerdict::kCollision && within(qs[first + j], lower_, upper_);
+      if (good && verdict[j] == scene::BroadVerdict::kUnknown) good = !scene::fcl_undecided(*broad_, *world_, j, q);
+      ok[first + j] = good;
+      valid += good ? 1 : 0;
+    }
+  }
+  return valid;
+}
+
 std::size_t PlanningContext::first_invalid(const Eigen::Ref<const Eigen::MatrixXd>& batch, bool in_order) {
   const std::size_t m = static_cast<std::size_t>(batch.cols());
   std::array<scene::BroadVerdict, scene::SphereChecker::kBatch> verdict{};
@@ -204,7 +233,7 @@ std::size_t PlanningContext::first_invalid(const Eigen::Ref<const Eigen::MatrixX
   for (std::size_t j = 0; j < m; ++j) {
     const auto q = batch.col(static_cast<Eigen::Index>(j));
     if (verdict[j] == scene::BroadVerdict::kCollision || !within(q, lower_, upper_)) return j;
-    if (verdict[j] == scene::BroadVerdict::kUnknown && world_->in_collision(q)) return j;
+    if (verdict[j] == scene::BroadVerdict::kUnknown && scene::fcl_undecided(*broad_, *world_, j, q)) return j;
   }
   return m;
 }

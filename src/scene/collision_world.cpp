@@ -231,6 +231,12 @@ struct CollisionWorld::Impl {
       return false;  // already found through another primitive of the same links
     }
     d->result.clear();
+    // FCL's narrow phase is not symmetric at grazing contacts (GJK: a box and a cylinder 1e-9 m
+    // apart can touch in one order and not in the other), and the manager hands pairs over in the
+    // order of its tree: test every pair in one order, robot before environment, lower robot shape
+    // first, so that the answer depends on the pair only (and pairs_in_collision() agrees).
+    const std::intptr_t i1 = decode(o1), i2 = decode(o2);
+    if (i2 >= 0 && (i1 < 0 || i2 < i1)) std::swap(o1, o2);
     fcl::collide(o1, o2, d->request, d->result);
     if (!d->result.isCollision()) return false;
     d->found = true;
@@ -422,6 +428,36 @@ bool CollisionWorld::in_collision(const Eigen::Ref<const Eigen::VectorXd>& q) {
   ++impl_->checks;
   impl_->place(q);
   return impl_->any_collision();
+}
+
+bool CollisionWorld::pairs_in_collision(const Eigen::Ref<const Eigen::VectorXd>& q, const ShapePair* pairs, std::size_t n) {
+  constexpr const char* kWhere = "garrt::scene::CollisionWorld::pairs_in_collision";
+  Impl& w = *impl_;
+  check_arg(static_cast<std::size_t>(q.size()) == w.model.dof(), kWhere, "q has ", q.size(), " entries, the model has ",
+            w.model.dof(), " active joints");
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t others = pairs[i].other_is_robot ? w.robot.size() : w.env.size();
+    check_arg(pairs[i].robot < w.robot.size() && pairs[i].other < others, kWhere, "shape index out of range");
+  }
+  ++w.checks;
+  w.model.forward_kinematics(q, w.base_T_link);
+  auto placed = [&](std::uint32_t r) -> fcl::CollisionObjectd* {
+    Impl::RobotGeometry& g = w.robot[r];
+    g.object->setTransform(w.world_T_base * w.base_T_link[static_cast<std::size_t>(g.link)] * g.link_T_shape);
+    g.object->computeAABB();
+    return g.object.get();
+  };
+  fcl::CollisionRequestd request;
+  for (std::size_t i = 0; i < n; ++i) {
+    // The order of collide_callback(): robot first, the lower robot shape first.
+    const bool self = pairs[i].other_is_robot;
+    const std::uint32_t r = self ? std::min(pairs[i].robot, pairs[i].other) : pairs[i].robot;
+    fcl::CollisionObjectd* a = placed(r);
+    fcl::CollisionObjectd* b = self ? placed(std::max(pairs[i].robot, pairs[i].other)) : w.env[pairs[i].other].object.get();
+    fcl::CollisionResultd result;
+    if (fcl::collide(a, b, request, result) > 0) return true;
+  }
+  return false;
 }
 
 std::vector<Contact> CollisionWorld::contacts(const Eigen::Ref<const Eigen::VectorXd>& q) {

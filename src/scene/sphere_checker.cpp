@@ -17,6 +17,7 @@ namespace {
 
 constexpr double kTolerance = 1e-6;  // m: added to every ball; the depth a kCollision centre needs
 constexpr std::size_t kB = SphereChecker::kBatch;
+constexpr std::size_t kMaxUndecided = SphereChecker::kMaxUndecided;
 
 std::vector<Ball> box_balls(const Eigen::Vector3d& half, double excess, int cap) {
   std::array<int, 3> n{1, 1, 1};
@@ -209,51 +210,64 @@ Group mesh_group(const shape::TriangleMesh& m, const Eigen::Isometry3d& pose, in
   return g;
 }
 
-// Lanes of ball centres against a part: `near` |= the ball (radius r) reaches it, `inside` |= the
-// centre lies deeper than kTolerance inside it. Plain loops over the lanes (vectorisable).
-void test_part(const Part& p, const double* x, const double* y, const double* z, double r,
-               std::uint8_t* near, std::uint8_t* inside, bool centre_inside) {
-  const bool solid = p.solid && centre_inside;
-  const double reach2 = (r + kTolerance) * (r + kTolerance);
+// The lanes of one quantity, as an Eigen array (its operations run on SIMD packets).
+using Lane = Eigen::Array<double, static_cast<int>(kB), 1>;
+using LaneMask = Eigen::Array<bool, static_cast<int>(kB), 1>;
+using LaneMap = Eigen::Map<const Lane>;
+
+// Squared distance from lane points to a solid of kind K, and the depth (signed distance, negative
+// inside) of the points.
+template <int K>
+EIGEN_STRONG_INLINE void part_distance(const Part& p, const double* x, const double* y, const double* z, Lane& d2, Lane& depth) {
   const Eigen::Matrix3d& m = p.rot;
-  std::array<std::uint8_t, kB> hit{}, deep{};  // local, so that the loop does not alias the outputs
-  for (std::size_t k = 0; k < kB; ++k) {
-    const double dx = x[k] - p.origin.x(), dy = y[k] - p.origin.y(), dz = z[k] - p.origin.z();
-    const double lx = m(0, 0) * dx + m(0, 1) * dy + m(0, 2) * dz;
-    const double ly = m(1, 0) * dx + m(1, 1) * dy + m(1, 2) * dz;
-    const double lz = m(2, 0) * dx + m(2, 1) * dy + m(2, 2) * dz;
-    double d2 = 0.0, depth = 0.0;
-    if (p.kind == Part::kBox) {
-      const double qx = std::fabs(lx) - p.half.x(), qy = std::fabs(ly) - p.half.y(), qz = std::fabs(lz) - p.half.z();
-      const double ox = std::max(qx, 0.0), oy = std::max(qy, 0.0), oz = std::max(qz, 0.0);
-      d2 = ox * ox + oy * oy + oz * oz;
-      depth = std::max(qx, std::max(qy, qz));
-    } else if (p.kind == Part::kBall) {
-      const double c = std::sqrt(lx * lx + ly * ly + lz * lz) - p.radius;
-      d2 = c > 0.0 ? c * c : 0.0;
-      depth = c;
-    } else {
-      const double qr = std::sqrt(lx * lx + ly * ly) - p.half.x(), qz = std::fabs(lz) - p.half.z();
-      const double orr = std::max(qr, 0.0), oz = std::max(qz, 0.0);
-      d2 = orr * orr + oz * oz;
-      depth = std::max(qr, qz);
-    }
-    hit[k] = static_cast<std::uint8_t>(d2 <= reach2);
-    deep[k] = static_cast<std::uint8_t>(solid && depth < -kTolerance);
+  const Lane dx = LaneMap(x) - p.origin.x(), dy = LaneMap(y) - p.origin.y(), dz = LaneMap(z) - p.origin.z();
+  const Lane lx = m(0, 0) * dx + m(0, 1) * dy + m(0, 2) * dz;
+  const Lane ly = m(1, 0) * dx + m(1, 1) * dy + m(1, 2) * dz;
+  const Lane lz = m(2, 0) * dx + m(2, 1) * dy + m(2, 2) * dz;
+  if constexpr (K == Part::kBox) {
+    const Lane qx = lx.abs() - p.half.x(), qy = ly.abs() - p.half.y(), qz = lz.abs() - p.half.z();
+    d2 = qx.max(0.0).square() + qy.max(0.0).square() + qz.max(0.0).square();
+    depth = qx.max(qy).max(qz);
+  } else if constexpr (K == Part::kBall) {
+    const Lane c = (lx.square() + ly.square() + lz.square()).sqrt() - p.radius;
+    d2 = c.max(0.0).square();
+    depth = c;
+  } else {
+    const Lane qr = (lx.square() + ly.square()).sqrt() - p.half.x(), qz = lz.abs() - p.half.z();
+    d2 = qr.max(0.0).square() + qz.max(0.0).square();
+    depth = qr.max(qz);
   }
-  for (std::size_t k = 0; k < kB; ++k) near[k] |= hit[k], inside[k] |= deep[k];
+}
+
+// Lanes of ball centres against a part: `near` |= the ball (radius r) reaches it, `inside` |= the
+// centre lies deeper than kTolerance inside it (only when `centre_inside`). Eigen arrays over the
+// lanes, one instantiation per kind, so that the loops run on SIMD packets without branches.
+__attribute__((flatten)) void test_part(const Part& p, const double* x, const double* y, const double* z, double r,
+               std::uint8_t* near, std::uint8_t* inside, bool centre_inside) {
+  Lane d2, depth;
+  if (p.kind == Part::kBox) {
+    part_distance<Part::kBox>(p, x, y, z, d2, depth);
+  } else if (p.kind == Part::kBall) {
+    part_distance<Part::kBall>(p, x, y, z, d2, depth);
+  } else {
+    part_distance<Part::kCylinder>(p, x, y, z, d2, depth);
+  }
+  const double reach = r + kTolerance;
+  const LaneMask hit = d2 <= reach * reach;
+  for (std::size_t k = 0; k < kB; ++k) near[k] |= static_cast<std::uint8_t>(hit[static_cast<Eigen::Index>(k)]);
+  if (!(p.solid && centre_inside)) return;
+  const LaneMask deep = depth < -kTolerance;
+  for (std::size_t k = 0; k < kB; ++k) inside[k] |= static_cast<std::uint8_t>(deep[static_cast<Eigen::Index>(k)]);
 }
 
 // Lanes of two ball centres: `near` |= the balls (radii sum r) overlap.
-void test_balls(const double* ax, const double* ay, const double* az, const double* bx, const double* by,
+__attribute__((flatten)) void test_balls(const double* ax, const double* ay, const double* az, const double* bx, const double* by,
                 const double* bz, double r, std::uint8_t* near) {
-  const double reach2 = (r + kTolerance) * (r + kTolerance);
-  std::array<std::uint8_t, kB> hit{};
-  for (std::size_t k = 0; k < kB; ++k) {
-    const double dx = ax[k] - bx[k], dy = ay[k] - by[k], dz = az[k] - bz[k];
-    hit[k] = static_cast<std::uint8_t>(dx * dx + dy * dy + dz * dz <= reach2);
-  }
-  for (std::size_t k = 0; k < kB; ++k) near[k] |= hit[k];
+  const Lane d2 = (LaneMap(ax) - LaneMap(bx)).square() + (LaneMap(ay) - LaneMap(by)).square() +
+                  (LaneMap(az) - LaneMap(bz)).square();
+  const double reach = r + kTolerance;
+  const LaneMask hit = d2 <= reach * reach;
+  for (std::size_t k = 0; k < kB; ++k) near[k] |= static_cast<std::uint8_t>(hit[static_cast<Eigen::Index>(k)]);
 }
 
 // Lanes still to decide: not yet in `a` nor in `b`, among `near`.
@@ -310,6 +324,15 @@ struct SphereChecker::Impl {
   std::vector<char> fine_ready, cluster_ready;
   std::vector<Eigen::AlignedBox3d> shape_box;  // per shape: bounds of its bound ball over the lanes
   std::vector<Eigen::AlignedBox3d> cluster_box;  // per cluster, the same (set by ensure_fine())
+  // Per lane of the last classify(): the pairs left undecided, and whether the lane is settled (in
+  // collision, or more undecided pairs than noted), so that no further test can change what FCL does.
+  struct LanePairs {
+    std::size_t count = 0;
+    bool overflow = false;
+    std::array<ShapePair, kMaxUndecided> pairs{};
+  };
+  std::array<LanePairs, kB> lane_pairs{};
+  std::array<std::uint8_t, kB> settled{};
 
   Impl(const CollisionWorld& world, const SphereCheckerOptions& o) : model(world.model()), world_T_base(world.world_T_base()) {
     constexpr const char* kWhere = "garrt::scene::SphereChecker";
@@ -454,7 +477,7 @@ struct SphereChecker::Impl {
     }
   }
 
-  // The shape's balls against one group's parts.
+  // The shape's balls against one group's parts: `unknown` |= a ball reaches a part.
   void shape_vs_group(std::size_t s, const Group& g, std::uint8_t* unknown, std::uint8_t* certain) {
     const RobotShape& rs = shapes[s];
     const double *x = shape_c.px(s), *y = shape_c.py(s), *z = shape_c.pz(s);
@@ -462,7 +485,7 @@ struct SphereChecker::Impl {
     if (!shape_box[s].intersects(first.box)) return;  // the lanes' bounds miss the part's
     std::array<std::uint8_t, kB> near{}, ignored{};
     test_part(first, x, y, z, rs.bound.radius, near.data(), ignored.data(), false);
-    if (!pending(near.data(), certain, certain)) return;
+    if (!pending(near.data(), settled.data(), certain)) return;
     ensure_fine(s);
     for (const Part& p : g.parts) {
       if (g.has_bound) {
@@ -481,7 +504,7 @@ struct SphereChecker::Impl {
     std::array<std::uint8_t, kB> near{};
     test_balls(shape_c.px(a), shape_c.py(a), shape_c.pz(a), shape_c.px(b), shape_c.py(b), shape_c.pz(b),
                shapes[a].bound.radius + shapes[b].bound.radius, near.data());
-    if (!pending(near.data(), unknown, certain)) return;
+    if (!pending(near.data(), settled.data(), certain)) return;
     ensure_fine(a);
     ensure_fine(b);
     for (std::size_t ca = shapes[a].first; ca < shapes[a].first + shapes[a].count; ++ca) {
@@ -490,7 +513,7 @@ struct SphereChecker::Impl {
         std::array<std::uint8_t, kB> cn{};
         test_balls(cluster_c.px(ca), cluster_c.py(ca), cluster_c.pz(ca), cluster_c.px(cb), cluster_c.py(cb),
                    cluster_c.pz(cb), clusters[ca].bound.radius + clusters[cb].bound.radius, cn.data());
-        if (!pending(cn.data(), unknown, certain)) continue;
+        if (!pending(cn.data(), unknown, settled.data())) continue;
         ensure_balls(ca, shapes[a].link);
         ensure_balls(cb, shapes[b].link);
         balls_vs_balls(ca, cb, unknown);
@@ -511,9 +534,26 @@ struct SphereChecker::Impl {
     }
   }
 
-  static bool all_decided(const std::uint8_t* unknown, const std::uint8_t* certain) {
+  // After one pair's test (`got`: the lanes it left undecided): those lanes are undecided and the
+  // pair is noted for FCL; a lane is settled once in collision or with too many pairs to note.
+  void record(const std::uint8_t* got, ShapePair pair, std::uint8_t* unknown, const std::uint8_t* certain) {
+    for (std::size_t k = 0; k < kB; ++k) {
+      if (certain[k]) settled[k] = 1;
+      if (!got[k] || certain[k]) continue;
+      unknown[k] = 1;
+      LanePairs& l = lane_pairs[k];
+      if (l.count < kMaxUndecided) {
+        l.pairs[l.count++] = pair;
+      } else {
+        l.overflow = true;
+        settled[k] = 1;
+      }
+    }
+  }
+
+  bool all_settled() const {
     std::uint8_t all = 1;
-    for (std::size_t k = 0; k < kB; ++k) all &= static_cast<std::uint8_t>(unknown[k] | certain[k]);
+    for (std::size_t k = 0; k < kB; ++k) all &= settled[k];
     return all != 0;
   }
 
@@ -521,17 +561,27 @@ struct SphereChecker::Impl {
     const std::size_t n = static_cast<std::size_t>(states.cols());
     place(states, n);
     std::array<std::uint8_t, kB> unknown{}, certain{};
+    settled.fill(0);
+    for (LanePairs& l : lane_pairs) l = LanePairs{};
+    // Lanes beyond n repeat the last state: settled from the start, so that they never hold a
+    // batch up.
+    for (std::size_t k = n; k < kB; ++k) settled[k] = 1;
     bool done = false;
     for (std::size_t s = 0; s < shapes.size() && !done; ++s) {
-      for (std::size_t g = 0; g < groups.size(); ++g) {
-        if (!env_allowed[s][g]) shape_vs_group(s, groups[g], unknown.data(), certain.data());
+      for (std::size_t g = 0; g < groups.size() && !done; ++g) {
+        if (env_allowed[s][g]) continue;
+        std::array<std::uint8_t, kB> got{};
+        shape_vs_group(s, groups[g], got.data(), certain.data());
+        record(got.data(), {static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(g), false}, unknown.data(), certain.data());
+        done = all_settled();
       }
-      done = all_decided(unknown.data(), certain.data());
     }
     for (std::size_t p = 0; p < self_pairs.size() && !done; ++p) {
-      shape_vs_shape(static_cast<std::size_t>(self_pairs[p].first), static_cast<std::size_t>(self_pairs[p].second),
-                     unknown.data(), certain.data());
-      done = all_decided(unknown.data(), certain.data());
+      std::array<std::uint8_t, kB> got{};
+      const auto a = static_cast<std::size_t>(self_pairs[p].first), b = static_cast<std::size_t>(self_pairs[p].second);
+      shape_vs_shape(a, b, got.data(), certain.data());
+      record(got.data(), {static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), true}, unknown.data(), certain.data());
+      done = all_settled();
     }
     for (std::size_t k = 0; k < n; ++k) {
       out[k] = certain[k] ? BroadVerdict::kCollision : unknown[k] ? BroadVerdict::kUnknown : BroadVerdict::kFree;
@@ -561,6 +611,13 @@ void SphereChecker::classify(const Eigen::Ref<const Eigen::MatrixXd>& states, Br
 
 std::size_t SphereChecker::ball_count() const { return impl_->balls.size(); }
 
+const ShapePair* SphereChecker::undecided_pairs(std::size_t lane, std::size_t& n) const {
+  check_arg(lane < kBatch, "garrt::scene::SphereChecker::undecided_pairs", "lane ", lane, " out of range");
+  const auto& l = impl_->lane_pairs[lane];
+  n = l.overflow ? 0 : l.count;
+  return l.overflow ? nullptr : l.pairs.data();
+}
+
 void SphereChecker::world_balls(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Ball>& balls,
                                 std::vector<int>& links) const {
   std::vector<Eigen::Isometry3d> poses;
@@ -584,7 +641,14 @@ bool in_collision_broad_first(SphereChecker& checker, CollisionWorld& world, con
   const BroadVerdict v = checker.classify(q);
   if (v != BroadVerdict::kUnknown) return v == BroadVerdict::kCollision;
   if (fcl_calls) ++*fcl_calls;
-  return world.in_collision(q);
+  return fcl_undecided(checker, world, 0, q);
+}
+
+bool fcl_undecided(const SphereChecker& checker, CollisionWorld& world, std::size_t lane,
+                   const Eigen::Ref<const Eigen::VectorXd>& q) {
+  std::size_t n = 0;
+  const ShapePair* pairs = checker.undecided_pairs(lane, n);
+  return pairs ? world.pairs_in_collision(q, pairs, n) : world.in_collision(q);
 }
 
 }  // namespace garrt::scene

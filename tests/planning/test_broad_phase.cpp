@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "garrt/constants.hpp"
 #include "garrt/planning/experiment.hpp"
@@ -54,6 +56,39 @@ TEST(BroadPhase, MotionChecksAnswerAsFcl) {
     EXPECT_LT(fast.fcl_checks(), fast.collision_checks() / 2) << name;
     std::printf("%s: %d motions (%d valid); states checked %zu broad-first (%zu by FCL), %zu FCL only\n", name, kMotions,
                 valid, fast.collision_checks(), fast.fcl_checks(), exact.collision_checks());
+  }
+}
+
+TEST(BroadPhase, ValidStatesAnswersAsIsValid) {
+  for (const char* name : {"env2", "env5"}) {
+    const auto scene = testing::load_test_scene(name);
+    PlanningContext fast(scene), exact(scene, ContextOptions{1.0, 0.01, 0.0, false});
+    std::mt19937_64 rng(23);
+    std::vector<robot::Joints6> qs;
+    std::array<bool, 20> ok{};
+    long valid = 0, total = 0;
+    for (int rep = 0; rep < kMotions / 4; ++rep) {
+      const std::size_t n = 1 + static_cast<std::size_t>(rep % 20);
+      qs.clear();
+      for (std::size_t i = 0; i < n; ++i) {
+        robot::Joints6 q = random_q(fast, rng);
+        if (i == 3) q[1] = fast.upper()[1] + 0.01;  // outside the limits
+        qs.push_back(q);
+      }
+      const std::size_t got = fast.valid_states(qs.data(), n, ok.data());
+      std::size_t expect = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const bool v = exact.is_valid(qs[i]);
+        ASSERT_EQ(ok[i], v) << name << " batch " << rep << " state " << i;
+        expect += v ? 1 : 0;
+      }
+      EXPECT_EQ(got, expect);
+      valid += static_cast<long>(expect);
+      total += static_cast<long>(n);
+    }
+    EXPECT_GT(valid, total / 20) << name;
+    EXPECT_LT(valid, total - total / 20) << name;
+    EXPECT_LT(fast.fcl_checks(), exact.fcl_checks() / 2) << name;
   }
 }
 

@@ -182,7 +182,8 @@ TEST(SphereChecker, BatchAgreesWithOneByOne) {
     c.classify(states, batch.data());
     for (Eigen::Index k = 0; k < states.cols(); ++k) {
       // "Free" does not depend on the other states of the batch; a batch stops early only once every
-      // state is undecided or in collision, so one of them may prove a collision the other left to FCL.
+      // state is in collision or has more undecided pairs than noted, so one of them may prove a
+      // collision the other left to FCL.
       const BroadVerdict one = c.classify(states.col(k)), in_batch = batch[static_cast<std::size_t>(k)];
       ASSERT_EQ(one == BroadVerdict::kFree, in_batch == BroadVerdict::kFree) << "state " << k;
       if (one != in_batch) ++differ;
@@ -195,6 +196,7 @@ TEST(SphereChecker, BatchAgreesWithOneByOne) {
 
 struct Tally {
   long free = 0, collision = 0, unknown = 0, fcl_collisions = 0, wrong_free = 0, wrong_collision = 0;
+  long with_pairs = 0, wrong_pairs = 0;  // undecided states with noted pairs; FCL on them disagrees
 };
 
 Tally tally_random(const Scene& scene, int n, std::uint64_t seed) {
@@ -214,6 +216,12 @@ Tally tally_random(const Scene& scene, int n, std::uint64_t seed) {
     t.unknown += v == BroadVerdict::kUnknown;
     t.wrong_free += fcl && v == BroadVerdict::kFree;
     t.wrong_collision += !fcl && v == BroadVerdict::kCollision;
+    std::size_t np = 0;
+    const ShapePair* pairs = c.undecided_pairs(0, np);
+    if (v == BroadVerdict::kUnknown && pairs != nullptr) {
+      ++t.with_pairs;
+      t.wrong_pairs += w.pairs_in_collision(q, pairs, np) != fcl;
+    }
   }
   return t;
 }
@@ -228,17 +236,20 @@ TEST(SphereChecker, ConservativeOnRandomConfigurationsOfEveryScene) {
       const double fallback = static_cast<double>(t.unknown) / n;
       const double cleared = static_cast<double>(t.free) / static_cast<double>(n - t.fcl_collisions);
       std::printf("%s padding %.2f: %d configurations, FCL in collision %ld; broad free %ld (%.1f %% of the free), "
-                  "collision %ld, to FCL %ld (%.2f %%); free where FCL collides %ld, collision where FCL is free %ld\n",
+                  "collision %ld, to FCL %ld (%.2f %%, %ld of them on noted pairs); free where FCL collides %ld, "
+                  "collision where FCL is free %ld, FCL on the noted pairs wrong %ld\n",
                   name, padding, n, t.fcl_collisions, t.free, 100.0 * cleared, t.collision, t.unknown, 100.0 * fallback,
-                  t.wrong_free, t.wrong_collision);
+                  t.with_pairs, t.wrong_free, t.wrong_collision, t.wrong_pairs);
       ::testing::Test::RecordProperty(std::string(name) + "_padding_" + std::to_string(padding) + "_fcl_fraction",
                                       std::to_string(fallback));
       EXPECT_EQ(t.wrong_free, 0) << name;
       EXPECT_EQ(t.wrong_collision, 0) << name;
+      EXPECT_EQ(t.wrong_pairs, 0) << name;
       // Not hollow: the broad test clears most collision-free states and proves some collisions
       // (random states collide mostly with the robot itself, which it never proves).
       EXPECT_GT(cleared, padding > 0.0 ? 0.3 : 0.75) << name;
       EXPECT_GT(t.collision, t.fcl_collisions / 20) << name;
+      EXPECT_GT(t.with_pairs, t.unknown / 4) << name;  // most undecided states go to FCL by their pairs
     }
   }
 }

@@ -9,6 +9,7 @@
 /// both are solved, and their IK solutions are different configurations.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -92,6 +93,8 @@ class GoalSampler {
   GoalSamplerOptions options_;
   GoalDrawCounts counts_;
   robot::IkSolutions ik_;
+  std::vector<robot::Joints6> candidates_;  // scratch of configurations_of()
+  std::array<bool, 2 * robot::IkSolutions::kCapacity> valid_{};
 };
 
 }  // namespace garrt::planning

@@ -22,8 +22,10 @@
 /// Broad phase (ContextOptions::broad_phase, default on): the workspace-bounded motion check
 /// classifies a motion's states in batches by a scene::SphereChecker of the planning world (free /
 /// in collision / undecided), the end state and the midpoints first (bisection order), sends only
-/// the undecided ones to FCL, so every answer is FCL's, and stops at the first collision found.
-/// Single states (is_valid(), goal configurations) and is_valid_exact() always use FCL.
+/// the undecided ones to FCL — and of those only the shape pairs the broad test could not clear —
+/// so every answer is FCL's, and stops at the first collision found. The IK solutions of a goal
+/// draw are checked together the same way (valid_states()). Single states (is_valid()) and
+/// is_valid_exact() always use FCL on the whole robot.
 ///
 /// A context owns one CollisionWorld, which is not thread-safe: use one context per thread (they are
 /// cheap to build from the same Scene; the scene itself is only read).
@@ -64,9 +66,10 @@ struct ContextOptions {
   double padding = 0.0;
   /// The workspace-bounded motion check (motion_step > 0) classifies a motion's states with the
   /// conservative sphere broad phase (scene::SphereChecker) in batches, the end state first and
-  /// the others in bisection order, and asks FCL only for the states it cannot decide; the answers
-  /// are FCL's (see sphere_checker.hpp). false: FCL for every state, in order. Single states
-  /// (is_valid()) and is_valid_exact() are checked by FCL either way.
+  /// the others in bisection order, and asks FCL only for the states it cannot decide (only on the
+  /// shape pairs it left undecided); the answers are FCL's (see sphere_checker.hpp); valid_states()
+  /// likewise. false: FCL for every state, in order. Single states (is_valid()) and
+  /// is_valid_exact() are checked by FCL either way.
   bool broad_phase = true;
 };
 
@@ -95,6 +98,10 @@ class PlanningContext {
 
   /// Validity of q: within the limits and free of collision (counts as one collision check).
   bool is_valid(const robot::Joints6& q);
+  /// Validity of n states (is_valid() of each, into ok[0..n)), several at once: with the broad
+  /// phase, batches of up to SphereChecker::kBatch states, FCL only on the pairs it leaves
+  /// undecided; a single state, or without the broad phase, by is_valid(). Returns the number valid.
+  std::size_t valid_states(const robot::Joints6* qs, std::size_t n, bool* ok);
   /// Validity without the planning margin (the scene's own padding only): for re-checking paths.
   bool is_valid_exact(const robot::Joints6& q);
   /// Number of states checked for collision through is_valid() and motion_valid() so far (by the

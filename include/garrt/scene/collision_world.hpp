@@ -19,6 +19,7 @@
 /// touching pair within ~1e-9 m either way. Use CollisionOptions::padding for a safety margin.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <memory>
@@ -46,6 +47,16 @@ struct CollisionOptions {
 struct Contact {
   std::string first;
   std::string second;
+};
+
+/// Two collision shapes: robot shape `robot` (the links' collision shapes numbered in link order,
+/// then in their order within the link) against environment shape `other` (environment_shapes()
+/// numbered in object order, then within the object), or against robot shape `other` when
+/// `other_is_robot`.
+struct ShapePair {
+  std::uint32_t robot = 0;
+  std::uint32_t other = 0;
+  bool other_is_robot = false;
 };
 
 /// The closest pair of a clearance query.
@@ -94,9 +105,18 @@ class CollisionWorld {
   /// The settings the world was built with (its padding).
   const CollisionOptions& options() const;
 
-  /// True when the robot at q touches the environment or itself (allowed pairs excepted).
+  /// True when the robot at q touches the environment or itself (allowed pairs excepted). Each pair
+  /// goes to FCL's narrow phase in one order, the robot shape first and the lower robot shape first
+  /// (FCL's GJK can answer differently in the two orders at a grazing contact), so the answer
+  /// depends on q only, not on the broadphase's traversal.
   /// @throws InvalidArgument if q.size() != model().dof().
   bool in_collision(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// FCL on the given shape pairs only: true when one of them touches at q. Allowed pairs are not
+  /// looked up (pass pairs that matter); the same answer as in_collision() when every other
+  /// non-allowed pair is known to be apart (a broad phase's undecided pairs, SphereChecker).
+  /// Counts as one query of collision_checks(). @throws InvalidArgument for a wrong q size or a
+  /// shape index out of range.
+  bool pairs_in_collision(const Eigen::Ref<const Eigen::VectorXd>& q, const ShapePair* pairs, std::size_t n);
   /// Every colliding pair at q (first the robot–environment pairs, then self-collisions).
   std::vector<Contact> contacts(const Eigen::Ref<const Eigen::VectorXd>& q);
   /// Smallest distance (m) between non-allowed pairs at q; 0 when in collision, +∞ when there is
@@ -105,7 +125,7 @@ class CollisionWorld {
   /// The closest non-allowed pair at q, with its witness points.
   Proximity closest(const Eigen::Ref<const Eigen::VectorXd>& q);
 
-  /// Number of in_collision() queries so far.
+  /// Number of in_collision() and pairs_in_collision() queries so far.
   std::size_t collision_checks() const;
 
   /// World poses of every link at q (forward kinematics composed with world_T_base).

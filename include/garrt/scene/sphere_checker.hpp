@@ -27,9 +27,11 @@
 /// Test order, coarse to fine, each level skipped when the level above clears every state of the
 /// batch: axis-aligned bounds of a shape's bounding ball over the batch against the part's bounds;
 /// the shape's bounding ball; clusters of up to 8 consecutive balls (bounds, then bounding ball);
-/// the balls. Every kernel runs all kBatch lanes (a smaller batch repeats its last state), so its
-/// loops have a fixed trip count; a batch stops early when every state is already undecided or
-/// in collision.
+/// the balls. Every kernel runs all kBatch lanes (a smaller batch repeats its last state) as Eigen
+/// arrays, so its loops have a fixed trip count and run on SIMD packets. For each state the test
+/// notes the shape pairs it could not clear (undecided_pairs(), at most kMaxUndecided), so that FCL
+/// needs to look at those pairs only (CollisionWorld::pairs_in_collision()); a batch stops early
+/// when every state is in collision or has more undecided pairs than that.
 /// Not thread-safe (scratch buffers); one checker per thread, like CollisionWorld.
 
 #include <Eigen/Core>
@@ -71,6 +73,8 @@ class SphereChecker {
  public:
   /// Largest number of states classified together.
   static constexpr std::size_t kBatch = 8;
+  /// Most undecided shape pairs noted per state (undecided_pairs()).
+  static constexpr std::size_t kMaxUndecided = 4;
 
   explicit SphereChecker(const CollisionWorld& world, const SphereCheckerOptions& options = {});
   ~SphereChecker();
@@ -85,6 +89,14 @@ class SphereChecker {
   /// @throws InvalidArgument for a wrong row count or n > kBatch.
   void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, BroadVerdict* out);
 
+  /// After classify(): the shape pairs (numbered as in ShapePair) that the broad test could not
+  /// clear in batch lane `lane`, a state whose verdict was kUnknown; n = their number. Every other
+  /// non-allowed pair is apart at that state, so CollisionWorld::pairs_in_collision() on these
+  /// gives in_collision(). nullptr (n = 0) when there were more than kMaxUndecided: ask
+  /// in_collision(). Meaningless for lanes whose verdict was not kUnknown.
+  /// @throws InvalidArgument for lane ≥ kBatch.
+  const ShapePair* undecided_pairs(std::size_t lane, std::size_t& n) const;
+
   /// Number of robot balls (all shapes).
   std::size_t ball_count() const;
   /// The robot's balls at q in the world frame, with the index of their link.
@@ -96,8 +108,15 @@ class SphereChecker {
 };
 
 /// A state checked by a SphereChecker first and by the CollisionWorld's FCL only when the broad
-/// test cannot decide: the same answer as world.in_collision(q). Counts the FCL fallbacks.
+/// test cannot decide (only on the pairs it left undecided): the same answer as
+/// world.in_collision(q). Counts the FCL fallbacks.
 bool in_collision_broad_first(SphereChecker& checker, CollisionWorld& world, const Eigen::Ref<const Eigen::VectorXd>& q,
                               std::size_t* fcl_calls = nullptr);
+
+/// FCL's answer for lane `lane` of the checker's last classify(), whose verdict was kUnknown, at its
+/// state q: pairs_in_collision() on the lane's undecided pairs, or in_collision() when there were
+/// too many. The world must be the one the checker was built from.
+bool fcl_undecided(const SphereChecker& checker, CollisionWorld& world, std::size_t lane,
+                   const Eigen::Ref<const Eigen::VectorXd>& q);
 
 }  // namespace garrt::scene
