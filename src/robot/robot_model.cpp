@@ -494,6 +494,42 @@ Eigen::Isometry3d RobotModel::joint_motion(const Joint& j, double value) const {
   return m;
 }
 
+namespace {
+
+// m ← m · R(angle about `axis`) when the axis is ±x, ±y or ±z (the usual URDF axes), with the
+// entries of R as Eigen::AngleAxis::toRotationMatrix() computes them, but skipping the products
+// with its zero entries; false (m unchanged) for any other axis.
+bool rotate_about_unit_axis(const Eigen::Vector3d& axis, double angle, Eigen::Ref<Eigen::Matrix3d> m) {
+  int k = -1;
+  for (int i = 0; i < 3; ++i) {
+    if (axis[i] == 1.0 || axis[i] == -1.0) {
+      if (k >= 0) return false;
+      k = i;
+    } else if (axis[i] != 0.0) {
+      return false;
+    }
+  }
+  if (k < 0) return false;
+  const double s = std::sin(angle) * axis[k], c = std::cos(angle);
+  const double d = (1.0 - c) * axis[k] * axis[k] + c;  // the diagonal entry on the axis
+  const int a = (k + 1) % 3, b = (k + 2) % 3;          // R(a,a) = R(b,b) = c, R(b,a) = s, R(a,b) = −s
+  const Eigen::Vector3d ca = m.col(a), cb = m.col(b);
+  m.col(a) = ca * c + cb * s;
+  m.col(b) = cb * c - ca * s;
+  m.col(k) *= d;
+  return true;
+}
+
+}  // namespace
+
+void apply_joint_motion(const Joint& j, double value, Eigen::Isometry3d& t) {
+  if (j.is_revolute()) {
+    if (!rotate_about_unit_axis(j.axis, value, t.linear())) t.linear() = t.linear() * Eigen::AngleAxisd(value, j.axis).toRotationMatrix();
+  } else if (j.type == JointType::kPrismatic) {
+    t.translation() += t.linear() * (value * j.axis);
+  }
+}
+
 void RobotModel::forward_kinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
                                     std::vector<Eigen::Isometry3d>& base_T_link) const {
   GARRT_ASSERT(static_cast<std::size_t>(q.size()) == dof());
@@ -507,7 +543,9 @@ void RobotModel::forward_kinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
     const Joint& j = joints_[static_cast<std::size_t>(ji)];
     const Eigen::Isometry3d& parent = base_T_link[static_cast<std::size_t>(j.parent_link)];
     if (j.is_moving()) {
-      base_T_link[static_cast<std::size_t>(l)] = parent * j.origin * joint_motion(j, joint_value(j, q));
+      Eigen::Isometry3d& t = base_T_link[static_cast<std::size_t>(l)];
+      t = parent * j.origin;
+      apply_joint_motion(j, joint_value(j, q), t);
     } else {
       base_T_link[static_cast<std::size_t>(l)] = parent * j.origin;
     }

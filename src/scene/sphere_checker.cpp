@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <variant>
 
@@ -307,11 +308,21 @@ struct SphereChecker::Impl {
   };
   struct RobotShape {
     int link = -1;
+    int frame = -1;  // the link whose pose places the balls (below): `link` or a rigid ancestor
     Ball bound;  // link frame, contains every ball of the shape
     std::size_t first = 0, count = 0;  // its clusters
   };
+  // The poses the balls need: a frame per link that an active joint moves (and the root), each the
+  // pose of its parent frame times a rigid offset times the joint's motion; a link without an
+  // active joint above it within its frame rides on that frame (its balls are stored in it).
+  struct FrameStep {
+    int frame = -1, parent = -1;  // link indices; parent −1: the root (pose world_T_base)
+    Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
+    int joint = -1;  // the active joint above `frame`
+  };
   robot::RobotModel model;
   Eigen::Isometry3d world_T_base;
+  std::vector<FrameStep> steps;  // parents first
   std::vector<Ball> balls;  // link frame
   std::vector<Cluster> clusters;
   std::vector<RobotShape> shapes;
@@ -384,12 +395,79 @@ struct SphereChecker::Impl {
     for (std::size_t l = 0; l < links.size(); ++l) {
       for (const auto& s : links[l].collision) add_shape(static_cast<int>(l), s, world.options().padding, o);
     }
+    set_frames();
     for (std::size_t a = 0; a < shapes.size(); ++a) {
       for (std::size_t b = a + 1; b < shapes.size(); ++b) {
         const auto& na = links[static_cast<std::size_t>(shapes[a].link)].name;
         const auto& nb = links[static_cast<std::size_t>(shapes[b].link)].name;
         if (shapes[a].link != shapes[b].link && !world.is_allowed(na, nb)) self_pairs.emplace_back(a, b);
       }
+    }
+  }
+
+  // The frames (FrameStep), and every centre moved from its link's frame into its frame.
+  void set_frames() {
+    const auto& links = model.links();
+    const auto& joints = model.joints();
+    std::vector<Eigen::Isometry3d> t0;
+    model.forward_kinematics(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.dof())), t0);
+    std::vector<int> frame_of(links.size(), -1), depth(links.size(), 0);
+    std::function<int(int)> frame = [&](int l) -> int {
+      auto& f = frame_of[static_cast<std::size_t>(l)];
+      if (f >= 0) return f;
+      const int pj = links[static_cast<std::size_t>(l)].parent_joint;
+      if (pj < 0) return f = l;
+      const robot::Joint& j = joints[static_cast<std::size_t>(pj)];
+      if (j.active_index >= 0) return f = l;
+      return f = frame(j.parent_link);
+    };
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      frame(static_cast<int>(l));
+      for (int a = static_cast<int>(l); links[static_cast<std::size_t>(a)].parent_joint >= 0;
+           a = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(a)].parent_joint)].parent_link) {
+        ++depth[l];
+      }
+    }
+    steps.clear();
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      if (frame_of[l] != static_cast<int>(l)) continue;
+      FrameStep st;
+      st.frame = static_cast<int>(l);
+      const int pj = links[l].parent_joint;
+      if (pj >= 0) {
+        const robot::Joint& j = joints[static_cast<std::size_t>(pj)];
+        st.parent = frame_of[static_cast<std::size_t>(j.parent_link)];
+        st.offset = t0[static_cast<std::size_t>(st.parent)].inverse() * t0[static_cast<std::size_t>(j.parent_link)] * j.origin;
+        st.joint = pj;
+      }
+      steps.push_back(st);
+    }
+    std::stable_sort(steps.begin(), steps.end(), [&](const FrameStep& a, const FrameStep& b) {
+      return depth[static_cast<std::size_t>(a.frame)] < depth[static_cast<std::size_t>(b.frame)];
+    });
+    for (RobotShape& rs : shapes) {
+      rs.frame = frame_of[static_cast<std::size_t>(rs.link)];
+      const Eigen::Isometry3d f_T_l = t0[static_cast<std::size_t>(rs.frame)].inverse() * t0[static_cast<std::size_t>(rs.link)];
+      rs.bound.centre = f_T_l * rs.bound.centre;
+      for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) {
+        clusters[c].bound.centre = f_T_l * clusters[c].bound.centre;
+        for (std::size_t i = clusters[c].first; i < clusters[c].first + clusters[c].count; ++i) balls[i].centre = f_T_l * balls[i].centre;
+      }
+    }
+  }
+
+  // World poses of the frames at q (entries of other links are left as they were).
+  void frame_poses(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Eigen::Isometry3d>& out) const {
+    out.resize(model.links().size());
+    for (const FrameStep& st : steps) {
+      const auto f = static_cast<std::size_t>(st.frame);
+      if (st.parent < 0) {
+        out[f] = world_T_base;
+        continue;
+      }
+      const robot::Joint& j = model.joints()[static_cast<std::size_t>(st.joint)];
+      out[f] = out[static_cast<std::size_t>(st.parent)] * st.offset;
+      robot::apply_joint_motion(j, q[j.active_index], out[f]);
     }
   }
 
@@ -419,16 +497,13 @@ struct SphereChecker::Impl {
 
   // Link poses of the n states; the lanes beyond n repeat the last state (every kernel runs kB lanes).
   void place(const Eigen::Ref<const Eigen::MatrixXd>& states, std::size_t n) {
-    for (std::size_t k = 0; k < n; ++k) {
-      model.forward_kinematics(states.col(static_cast<Eigen::Index>(k)), poses[k]);
-      for (auto& t : poses[k]) t = world_T_base * t;
-    }
+    for (std::size_t k = 0; k < n; ++k) frame_poses(states.col(static_cast<Eigen::Index>(k)), poses[k]);
     for (std::size_t k = n; k < kB; ++k) poses[k] = poses[n - 1];
     shape_box.resize(shapes.size());
     for (std::size_t s = 0; s < shapes.size(); ++s) {
       shape_box[s].setEmpty();
       for (std::size_t k = 0; k < kB; ++k) {
-        const Eigen::Vector3d c = poses[k][static_cast<std::size_t>(shapes[s].link)] * shapes[s].bound.centre;
+        const Eigen::Vector3d c = poses[k][static_cast<std::size_t>(shapes[s].frame)] * shapes[s].bound.centre;
         shape_c.set(s, k, c);
         shape_box[s].extend(c);
       }
@@ -446,7 +521,7 @@ struct SphereChecker::Impl {
       cluster_ready[c] = 0;
       cluster_box[c].setEmpty();
       for (std::size_t k = 0; k < kB; ++k) {
-        const Eigen::Vector3d x = poses[k][static_cast<std::size_t>(rs.link)] * clusters[c].bound.centre;
+        const Eigen::Vector3d x = poses[k][static_cast<std::size_t>(rs.frame)] * clusters[c].bound.centre;
         cluster_c.set(c, k, x);
         cluster_box[c].extend(x);
       }
@@ -455,25 +530,28 @@ struct SphereChecker::Impl {
     }
   }
 
-  // World centres of the balls of cluster c (of a shape that ensure_fine() placed).
-  void ensure_balls(std::size_t c, int link) {
+  // World centres of the balls of cluster c (of a shape that ensure_fine() placed; `frame`: its frame).
+  void ensure_balls(std::size_t c, int frame) {
     if (cluster_ready[c]) return;
     cluster_ready[c] = 1;
     for (std::size_t k = 0; k < kB; ++k) {
-      const Eigen::Isometry3d& t = poses[k][static_cast<std::size_t>(link)];
+      const Eigen::Isometry3d& t = poses[k][static_cast<std::size_t>(frame)];
       for (std::size_t i = clusters[c].first; i < clusters[c].first + clusters[c].count; ++i) ball_c.set(i, k, t * balls[i].centre);
     }
   }
 
-  // The balls of cluster c against part p.
-  void cluster_vs_part(std::size_t c, int link, const Part& p, std::uint8_t* unknown, std::uint8_t* certain) {
+  // The balls of cluster c against part p. A part around mesh triangles (not solid) can only make
+  // a state undecided, so lanes already undecided are not tested again, and the balls stop once
+  // every lane near the cluster is undecided: the same `unknown`, fewer tests.
+  void cluster_vs_part(std::size_t c, int frame, const Part& p, std::uint8_t* unknown, std::uint8_t* certain) {
     if (!cluster_box[c].intersects(p.box)) return;
     std::array<std::uint8_t, kB> near{}, ignored{};
     test_part(p, cluster_c.px(c), cluster_c.py(c), cluster_c.pz(c), clusters[c].bound.radius, near.data(), ignored.data(), false);
-    if (!any(near.data())) return;
-    ensure_balls(c, link);
+    if (p.solid ? !any(near.data()) : !pending(near.data(), unknown, settled.data())) return;
+    ensure_balls(c, frame);
     for (std::size_t i = clusters[c].first; i < clusters[c].first + clusters[c].count; ++i) {
       test_part(p, ball_c.px(i), ball_c.py(i), ball_c.pz(i), balls[i].radius, unknown, certain, balls[i].centre_inside);
+      if (!p.solid && !pending(near.data(), unknown, settled.data())) return;
     }
   }
 
@@ -492,9 +570,9 @@ struct SphereChecker::Impl {
         if (!shape_box[s].intersects(p.box)) continue;
         std::array<std::uint8_t, kB> part_near{};
         test_part(p, x, y, z, rs.bound.radius, part_near.data(), ignored.data(), false);
-        if (!any(part_near.data())) continue;
+        if (!pending(part_near.data(), unknown, settled.data())) continue;  // mesh boxes: see cluster_vs_part()
       }
-      for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) cluster_vs_part(c, rs.link, p, unknown, certain);
+      for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) cluster_vs_part(c, rs.frame, p, unknown, certain);
     }
   }
 
@@ -514,8 +592,8 @@ struct SphereChecker::Impl {
         test_balls(cluster_c.px(ca), cluster_c.py(ca), cluster_c.pz(ca), cluster_c.px(cb), cluster_c.py(cb),
                    cluster_c.pz(cb), clusters[ca].bound.radius + clusters[cb].bound.radius, cn.data());
         if (!pending(cn.data(), unknown, settled.data())) continue;
-        ensure_balls(ca, shapes[a].link);
-        ensure_balls(cb, shapes[b].link);
+        ensure_balls(ca, shapes[a].frame);
+        ensure_balls(cb, shapes[b].frame);
         balls_vs_balls(ca, cb, unknown);
       }
     }
@@ -620,8 +698,10 @@ const ShapePair* SphereChecker::undecided_pairs(std::size_t lane, std::size_t& n
 
 void SphereChecker::world_balls(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Ball>& balls,
                                 std::vector<int>& links) const {
+  check_arg(static_cast<std::size_t>(q.size()) == impl_->model.dof(), "garrt::scene::SphereChecker::world_balls", "q has ",
+            q.size(), " entries, the model has ", impl_->model.dof(), " active joints");
   std::vector<Eigen::Isometry3d> poses;
-  impl_->model.forward_kinematics(q, poses);
+  impl_->frame_poses(q, poses);
   balls.clear();
   links.clear();
   for (const auto& rs : impl_->shapes) {
@@ -629,7 +709,7 @@ void SphereChecker::world_balls(const Eigen::Ref<const Eigen::VectorXd>& q, std:
       const auto& cl = impl_->clusters[c];
       for (std::size_t i = cl.first; i < cl.first + cl.count; ++i) {
         const Ball& b = impl_->balls[i];
-        balls.push_back({impl_->world_T_base * (poses[static_cast<std::size_t>(rs.link)] * b.centre), b.radius, b.centre_inside});
+        balls.push_back({poses[static_cast<std::size_t>(rs.frame)] * b.centre, b.radius, b.centre_inside});
         links.push_back(rs.link);
       }
     }

@@ -173,6 +173,11 @@ class RobotModel {
   int tip_ = -1;
 };
 
+/// t ← t · (the motion of joint j at `value`): a rotation about its axis (revolute, continuous), a
+/// translation along it (prismatic), nothing (fixed). Rotations about ±x, ±y, ±z (the usual URDF
+/// axes) skip the products with zero entries of the rotation matrix.
+void apply_joint_motion(const Joint& j, double value, Eigen::Isometry3d& t);
+
 /// "" when the root → tip chain has exactly six revolute (or continuous) joints, the arms the
 /// planner handles; otherwise why not ("the chain base_link -> tcp has 5 moving joints (…); …").
 std::string why_not_six_revolute(const RobotModel& model);
