@@ -540,22 +540,21 @@ struct SphereChecker::Impl {
     }
   }
 
-  // The balls of cluster c against part p. A part around mesh triangles (not solid) can only make
-  // a state undecided, so lanes already undecided are not tested again, and the balls stop once
-  // every lane near the cluster is undecided: the same `unknown`, fewer tests.
+  // The balls of cluster c against part p.
   void cluster_vs_part(std::size_t c, int frame, const Part& p, std::uint8_t* unknown, std::uint8_t* certain) {
     if (!cluster_box[c].intersects(p.box)) return;
     std::array<std::uint8_t, kB> near{}, ignored{};
     test_part(p, cluster_c.px(c), cluster_c.py(c), cluster_c.pz(c), clusters[c].bound.radius, near.data(), ignored.data(), false);
-    if (p.solid ? !any(near.data()) : !pending(near.data(), unknown, settled.data())) return;
+    if (!any(near.data())) return;
     ensure_balls(c, frame);
     for (std::size_t i = clusters[c].first; i < clusters[c].first + clusters[c].count; ++i) {
       test_part(p, ball_c.px(i), ball_c.py(i), ball_c.pz(i), balls[i].radius, unknown, certain, balls[i].centre_inside);
-      if (!p.solid && !pending(near.data(), unknown, settled.data())) return;
     }
   }
 
-  // The shape's balls against one group's parts: `unknown` |= a ball reaches a part.
+  // The shape against one group: `unknown` |= a ball reaches a part (a primitive), or the shape's
+  // bounding ball reaches a box of the mesh's triangles (a mesh: FCL's own hierarchy decides such a
+  // pair faster than the balls do, measured on the mug; the boxes keep far shapes away from FCL).
   void shape_vs_group(std::size_t s, const Group& g, std::uint8_t* unknown, std::uint8_t* certain) {
     const RobotShape& rs = shapes[s];
     const double *x = shape_c.px(s), *y = shape_c.py(s), *z = shape_c.pz(s);
@@ -564,16 +563,18 @@ struct SphereChecker::Impl {
     std::array<std::uint8_t, kB> near{}, ignored{};
     test_part(first, x, y, z, rs.bound.radius, near.data(), ignored.data(), false);
     if (!pending(near.data(), settled.data(), certain)) return;
-    ensure_fine(s);
-    for (const Part& p : g.parts) {
-      if (g.has_bound) {
+    if (g.has_bound) {
+      for (const Part& p : g.parts) {
         if (!shape_box[s].intersects(p.box)) continue;
         std::array<std::uint8_t, kB> part_near{};
         test_part(p, x, y, z, rs.bound.radius, part_near.data(), ignored.data(), false);
-        if (!pending(part_near.data(), unknown, settled.data())) continue;  // mesh boxes: see cluster_vs_part()
+        for (std::size_t k = 0; k < kB; ++k) unknown[k] |= near[k] & part_near[k];
+        if (!pending(near.data(), unknown, settled.data())) return;  // every lane near is undecided
       }
-      for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) cluster_vs_part(c, rs.frame, p, unknown, certain);
+      return;
     }
+    ensure_fine(s);
+    for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) cluster_vs_part(c, rs.frame, first, unknown, certain);
   }
 
   // Two shapes' balls: `unknown` |= some pair overlaps.
