@@ -101,6 +101,11 @@ class WorkspaceMotionValidator : public ompl::base::MotionValidator {
   PlanningContext* context_;
 };
 
+// States per span of motion_valid_spans(): the joint box of a span of 8 states (± 4 steps) is
+// cleared in 74–80 % of the planner's spans in env1, env4 and env5; spans of 5–12 states plan those
+// scenes about equally fast, spans of 3 5–15 % slower (docs/benchmarks.md).
+constexpr std::size_t kSpan = 8;
+
 // The interior steps 1..n−1 of a motion of n segments, midpoints first (breadth-first halving).
 void bisection_order(std::size_t n, std::vector<std::size_t>& out) {
   out.clear();
@@ -247,9 +252,10 @@ bool PlanningContext::motion_valid(const robot::Joints6& a, const robot::Joints6
     return true;
   }
   if (!within(b, lower_, upper_)) return false;
-  // Bisection order up to 2^14 segments; beyond (a motion step far below the robot's size), the
-  // states in order after the end one, so that the order's scratch stays small.
+  // Spans or bisection order up to 2^14 of them; beyond (a motion step far below the robot's size),
+  // the states in order after the end one, so that the scratch stays small.
   constexpr std::size_t kMaxOrdered = std::size_t{1} << 14;
+  if (n <= kMaxOrdered * kSpan && within(a, lower_, upper_)) return motion_valid_spans(a, b, n);
   const bool ordered = n <= kMaxOrdered;
   if (ordered) {
     bisection_order(n, order_);
@@ -266,6 +272,53 @@ bool PlanningContext::motion_valid(const robot::Joints6& a, const robot::Joints6
       batch.col(static_cast<Eigen::Index>(j)) = a + (b - a) * (static_cast<double>(step(first + j)) / static_cast<double>(n));
     }
     if (first_invalid(batch.leftCols(static_cast<Eigen::Index>(m)), false) < m) return false;
+  }
+  return true;
+}
+
+// The states 1..n of a motion (state k at a + (b − a)·k/n), the end state first, then the others in
+// spans of up to kSpan consecutive states in bisection order: one broad test of the joint box
+// around a span's middle state that holds the whole span, and only where that box is not cleared
+// the span's states one by one (FCL on their undecided pairs). A free box holds only free states,
+// so the answer is that of checking every state.
+bool PlanningContext::motion_valid_spans(const robot::Joints6& a, const robot::Joints6& b, std::size_t n) {
+  constexpr std::size_t kB = scene::SphereChecker::kBatch;
+  const robot::Joints6 d = b - a, step = d.cwiseAbs() / static_cast<double>(n);
+  spans_.clear();
+  spans_.push_back({n, n});
+  const std::size_t count = (n - 1 + kSpan - 1) / kSpan;  // spans over the states 1..n−1
+  bisection_order(count + 1, order_);
+  for (const std::size_t i : order_) {
+    const std::size_t lo = 1 + (i - 1) * kSpan;
+    spans_.push_back({lo, std::min(lo + kSpan - 1, n - 1)});
+  }
+  Eigen::Matrix<double, 6, static_cast<int>(kB)> batch, half;
+  std::array<scene::BroadVerdict, kB> verdict{};
+  for (std::size_t head = 0; head < spans_.size();) {
+    if (past_deadline()) return false;
+    const std::size_t m = std::min(kB, spans_.size() - head);
+    for (std::size_t j = 0; j < m; ++j) {
+      const auto [lo, hi] = spans_[head + j];
+      const std::size_t mid = lo + (hi - lo) / 2;
+      batch.col(static_cast<Eigen::Index>(j)) = a + d * (static_cast<double>(mid) / static_cast<double>(n));
+      half.col(static_cast<Eigen::Index>(j)) = step * static_cast<double>(std::max(mid - lo, hi - mid));
+    }
+    const auto cols = static_cast<Eigen::Index>(m);
+    states_checked_ += m;
+    broad_->classify(batch.leftCols(cols), half.leftCols(cols), verdict.data());
+    for (std::size_t j = 0; j < m; ++j) {
+      if (verdict[j] == scene::BroadVerdict::kCollision) return false;  // the middle state collides
+    }
+    for (std::size_t j = 0; j < m; ++j) {
+      const auto [lo, hi] = spans_[head + j];
+      if (verdict[j] == scene::BroadVerdict::kFree) continue;
+      if (lo == hi) {
+        if (scene::fcl_undecided(*broad_, *world_, j, batch.col(static_cast<Eigen::Index>(j)))) return false;
+        continue;
+      }
+      for (std::size_t k = lo; k <= hi; ++k) spans_.push_back({k, k});
+    }
+    head += m;
   }
   return true;
 }

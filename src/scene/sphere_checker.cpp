@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <variant>
@@ -244,7 +245,7 @@ EIGEN_STRONG_INLINE void part_distance(const Part& p, const double* x, const dou
 // centre lies deeper than kTolerance inside it (only when `centre_inside`). Eigen arrays over the
 // lanes, one instantiation per kind, so that the loops run on SIMD packets without branches.
 __attribute__((flatten)) void test_part(const Part& p, const double* x, const double* y, const double* z, double r,
-               std::uint8_t* near, std::uint8_t* inside, bool centre_inside) {
+                                        const double* grow, std::uint8_t* near, std::uint8_t* inside, bool centre_inside) {
   Lane d2, depth;
   if (p.kind == Part::kBox) {
     part_distance<Part::kBox>(p, x, y, z, d2, depth);
@@ -253,8 +254,8 @@ __attribute__((flatten)) void test_part(const Part& p, const double* x, const do
   } else {
     part_distance<Part::kCylinder>(p, x, y, z, d2, depth);
   }
-  const double reach = r + kTolerance;
-  const LaneMask hit = d2 <= reach * reach;
+  const LaneMask hit = grow ? LaneMask(d2 <= (LaneMap(grow) + (r + kTolerance)).square())
+                            : LaneMask(d2 <= (r + kTolerance) * (r + kTolerance));
   for (std::size_t k = 0; k < kB; ++k) near[k] |= static_cast<std::uint8_t>(hit[static_cast<Eigen::Index>(k)]);
   if (!(p.solid && centre_inside)) return;
   const LaneMask deep = depth < -kTolerance;
@@ -263,11 +264,11 @@ __attribute__((flatten)) void test_part(const Part& p, const double* x, const do
 
 // Lanes of two ball centres: `near` |= the balls (radii sum r) overlap.
 __attribute__((flatten)) void test_balls(const double* ax, const double* ay, const double* az, const double* bx, const double* by,
-                const double* bz, double r, std::uint8_t* near) {
+                                         const double* bz, double r, const double* grow, std::uint8_t* near) {
   const Lane d2 = (LaneMap(ax) - LaneMap(bx)).square() + (LaneMap(ay) - LaneMap(by)).square() +
                   (LaneMap(az) - LaneMap(bz)).square();
-  const double reach = r + kTolerance;
-  const LaneMask hit = d2 <= reach * reach;
+  const LaneMask hit = grow ? LaneMask(d2 <= (LaneMap(grow) + (r + kTolerance)).square())
+                            : LaneMask(d2 <= (r + kTolerance) * (r + kTolerance));
   for (std::size_t k = 0; k < kB; ++k) near[k] |= static_cast<std::uint8_t>(hit[static_cast<Eigen::Index>(k)]);
 }
 
@@ -281,11 +282,14 @@ bool pending(std::uint8_t* near, const std::uint8_t* a, const std::uint8_t* b) {
   return left != 0;
 }
 
-bool any(const std::uint8_t* v) {
-  std::uint8_t a = 0;
-  for (std::size_t k = 0; k < kB; ++k) a |= v[k];
-  return a != 0;
+// The kB lane flags (0 or 1 each) as one word.
+std::uint64_t lanes_word(const std::uint8_t* v) {
+  std::uint64_t w = 0;
+  std::memcpy(&w, v, sizeof w);
+  return w;
 }
+
+bool any(const std::uint8_t* v) { return lanes_word(v) != 0; }
 
 }  // namespace
 
@@ -343,6 +347,12 @@ struct SphereChecker::Impl {
     std::array<ShapePair, kMaxUndecided> pairs{};
   };
   std::array<LanePairs, kB> lane_pairs{};
+  // Joint boxes (classify() with half-widths): per shape and joint a bound (m/rad) on how far its
+  // ball centres move; per self pair, the same for the joints that move one shape against the
+  // other; the growth of the balls per shape (or pair) and lane of the current batch.
+  std::vector<std::vector<double>> arms, pair_arms;
+  std::vector<double> grow, pair_grow, max_grow;
+  bool growing = false;
   std::array<std::uint8_t, kB> settled{};
 
   Impl(const CollisionWorld& world, const SphereCheckerOptions& o) : model(world.model()), world_T_base(world.world_T_base()) {
@@ -357,6 +367,7 @@ struct SphereChecker::Impl {
     fine_ready.assign(shapes.size(), 0);
     cluster_ready.assign(clusters.size(), 0);
     cluster_box.resize(clusters.size());
+    compute_arms();
   }
 
   Ball bounding_ball(std::size_t first, std::size_t count, const Eigen::Vector3d& centre) const {
@@ -507,7 +518,7 @@ struct SphereChecker::Impl {
         shape_c.set(s, k, c);
         shape_box[s].extend(c);
       }
-      const Eigen::Vector3d r = Eigen::Vector3d::Constant(shapes[s].bound.radius + kTolerance);
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(shapes[s].bound.radius + max_grow[s] + kTolerance);
       shape_box[s] = Eigen::AlignedBox3d(shape_box[s].min() - r, shape_box[s].max() + r);
     }
     std::fill(fine_ready.begin(), fine_ready.end(), 0);
@@ -525,7 +536,7 @@ struct SphereChecker::Impl {
         cluster_c.set(c, k, x);
         cluster_box[c].extend(x);
       }
-      const Eigen::Vector3d r = Eigen::Vector3d::Constant(clusters[c].bound.radius + kTolerance);
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(clusters[c].bound.radius + max_grow[s] + kTolerance);
       cluster_box[c] = Eigen::AlignedBox3d(cluster_box[c].min() - r, cluster_box[c].max() + r);
     }
   }
@@ -541,14 +552,15 @@ struct SphereChecker::Impl {
   }
 
   // The balls of cluster c against part p.
-  void cluster_vs_part(std::size_t c, int frame, const Part& p, std::uint8_t* unknown, std::uint8_t* certain) {
+  void cluster_vs_part(std::size_t c, std::size_t s, const Part& p, std::uint8_t* unknown, std::uint8_t* certain) {
     if (!cluster_box[c].intersects(p.box)) return;
     std::array<std::uint8_t, kB> near{}, ignored{};
-    test_part(p, cluster_c.px(c), cluster_c.py(c), cluster_c.pz(c), clusters[c].bound.radius, near.data(), ignored.data(), false);
+    const double* g = shape_growth(s);
+    test_part(p, cluster_c.px(c), cluster_c.py(c), cluster_c.pz(c), clusters[c].bound.radius, g, near.data(), ignored.data(), false);
     if (!any(near.data())) return;
-    ensure_balls(c, frame);
+    ensure_balls(c, shapes[s].frame);
     for (std::size_t i = clusters[c].first; i < clusters[c].first + clusters[c].count; ++i) {
-      test_part(p, ball_c.px(i), ball_c.py(i), ball_c.pz(i), balls[i].radius, unknown, certain, balls[i].centre_inside);
+      test_part(p, ball_c.px(i), ball_c.py(i), ball_c.pz(i), balls[i].radius, g, unknown, certain, balls[i].centre_inside);
     }
   }
 
@@ -561,28 +573,31 @@ struct SphereChecker::Impl {
     const Part& first = g.has_bound ? g.bound : g.parts.front();
     if (!shape_box[s].intersects(first.box)) return;  // the lanes' bounds miss the part's
     std::array<std::uint8_t, kB> near{}, ignored{};
-    test_part(first, x, y, z, rs.bound.radius, near.data(), ignored.data(), false);
+    const double* grown = shape_growth(s);
+    test_part(first, x, y, z, rs.bound.radius, grown, near.data(), ignored.data(), false);
     if (!pending(near.data(), settled.data(), certain)) return;
     if (g.has_bound) {
       for (const Part& p : g.parts) {
         if (!shape_box[s].intersects(p.box)) continue;
         std::array<std::uint8_t, kB> part_near{};
-        test_part(p, x, y, z, rs.bound.radius, part_near.data(), ignored.data(), false);
+        test_part(p, x, y, z, rs.bound.radius, grown, part_near.data(), ignored.data(), false);
         for (std::size_t k = 0; k < kB; ++k) unknown[k] |= near[k] & part_near[k];
         if (!pending(near.data(), unknown, settled.data())) return;  // every lane near is undecided
       }
       return;
     }
     ensure_fine(s);
-    for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) cluster_vs_part(c, rs.frame, first, unknown, certain);
+    for (std::size_t c = rs.first; c < rs.first + rs.count; ++c) cluster_vs_part(c, s, first, unknown, certain);
   }
 
   // Two shapes' balls: `unknown` |= some pair overlaps.
-  void shape_vs_shape(std::size_t a, std::size_t b, std::uint8_t* unknown, const std::uint8_t* certain) {
+  void shape_vs_shape(std::size_t pair, std::uint8_t* unknown, const std::uint8_t* certain) {
+    const auto a = static_cast<std::size_t>(self_pairs[pair].first), b = static_cast<std::size_t>(self_pairs[pair].second);
+    const double* g = pair_growth(pair);
     if (!shape_box[a].intersects(shape_box[b])) return;
     std::array<std::uint8_t, kB> near{};
     test_balls(shape_c.px(a), shape_c.py(a), shape_c.pz(a), shape_c.px(b), shape_c.py(b), shape_c.pz(b),
-               shapes[a].bound.radius + shapes[b].bound.radius, near.data());
+               shapes[a].bound.radius + shapes[b].bound.radius, g, near.data());
     if (!pending(near.data(), settled.data(), certain)) return;
     ensure_fine(a);
     ensure_fine(b);
@@ -591,24 +606,24 @@ struct SphereChecker::Impl {
         if (!cluster_box[ca].intersects(cluster_box[cb])) continue;
         std::array<std::uint8_t, kB> cn{};
         test_balls(cluster_c.px(ca), cluster_c.py(ca), cluster_c.pz(ca), cluster_c.px(cb), cluster_c.py(cb),
-                   cluster_c.pz(cb), clusters[ca].bound.radius + clusters[cb].bound.radius, cn.data());
+                   cluster_c.pz(cb), clusters[ca].bound.radius + clusters[cb].bound.radius, g, cn.data());
         if (!pending(cn.data(), unknown, settled.data())) continue;
         ensure_balls(ca, shapes[a].frame);
         ensure_balls(cb, shapes[b].frame);
-        balls_vs_balls(ca, cb, unknown);
+        balls_vs_balls(ca, cb, g, unknown);
       }
     }
   }
 
-  void balls_vs_balls(std::size_t ca, std::size_t cb, std::uint8_t* unknown) const {
+  void balls_vs_balls(std::size_t ca, std::size_t cb, const double* g, std::uint8_t* unknown) const {
     for (std::size_t i = clusters[ca].first; i < clusters[ca].first + clusters[ca].count; ++i) {
       std::array<std::uint8_t, kB> near{};
       test_balls(ball_c.px(i), ball_c.py(i), ball_c.pz(i), cluster_c.px(cb), cluster_c.py(cb), cluster_c.pz(cb),
-                 balls[i].radius + clusters[cb].bound.radius, near.data());
+                 balls[i].radius + clusters[cb].bound.radius, g, near.data());
       if (!any(near.data())) continue;
       for (std::size_t j = clusters[cb].first; j < clusters[cb].first + clusters[cb].count; ++j) {
         test_balls(ball_c.px(i), ball_c.py(i), ball_c.pz(i), ball_c.px(j), ball_c.py(j), ball_c.pz(j),
-                   balls[i].radius + balls[j].radius, unknown);
+                   balls[i].radius + balls[j].radius, g, unknown);
       }
     }
   }
@@ -616,8 +631,8 @@ struct SphereChecker::Impl {
   // After one pair's test (`got`: the lanes it left undecided): those lanes are undecided and the
   // pair is noted for FCL; a lane is settled once in collision or with too many pairs to note.
   void record(const std::uint8_t* got, ShapePair pair, std::uint8_t* unknown, const std::uint8_t* certain) {
+    if (lanes_word(got) == 0) return;
     for (std::size_t k = 0; k < kB; ++k) {
-      if (certain[k]) settled[k] = 1;
       if (!got[k] || certain[k]) continue;
       unknown[k] = 1;
       LanePairs& l = lane_pairs[k];
@@ -630,14 +645,105 @@ struct SphereChecker::Impl {
     }
   }
 
-  bool all_settled() const {
-    std::uint8_t all = 1;
-    for (std::size_t k = 0; k < kB; ++k) all &= settled[k];
-    return all != 0;
+  // Every lane in collision or settled.
+  bool all_settled(const std::uint8_t* certain) const {
+    static_assert(kB == 8, "the lanes' flags are read as one 64-bit word");
+    return (lanes_word(settled.data()) | lanes_word(certain)) == 0x0101010101010101ULL;
   }
 
-  void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, BroadVerdict* out) {
+  const double* shape_growth(std::size_t s) const { return growing ? &grow[s * kB] : nullptr; }
+  const double* pair_growth(std::size_t p) const { return growing ? &pair_grow[p * kB] : nullptr; }
+
+  // A bound (m/rad) on how far the point c of frame link `link` moves per unit of active joint i,
+  // whatever the other joints: its distance to the axis, bounded through the chain of joint
+  // origins after i (each link-to-link offset is rigid; the distance to an axis is 1-Lipschitz).
+  double centre_arm(std::size_t i, int link, const Eigen::Vector3d& c, const std::vector<Eigen::Isometry3d>& t) const {
+    const robot::Joint& ji = model.active_joint(i);
+    const int from = ji.child_link;
+    if (link != from && !model.is_ancestor(from, link)) return 0.0;
+    if (ji.type == robot::JointType::kPrismatic) return ji.axis.norm();
+    const auto& links = model.links();
+    const auto& joints = model.joints();
+    auto parent_of = [&](int l) { return joints[static_cast<std::size_t>(links[static_cast<std::size_t>(l)].parent_joint)]; };
+    std::vector<int> path;  // links after `from`, down to `link`
+    for (int l = link; l != from; l = parent_of(l).parent_link) path.push_back(l);
+    std::reverse(path.begin(), path.end());
+    const Eigen::Vector3d a = ji.axis.normalized();
+    auto perp = [&](const Eigen::Vector3d& v) { return (v - a * a.dot(v)).norm(); };
+    int anchor = from;  // the child link of the last active joint passed
+    bool first = true;
+    double arm = 0.0;
+    for (const int l : path) {
+      const robot::Joint& j = parent_of(l);
+      if (j.active_index < 0) continue;  // fixed, or passive: rigid while the checker lives
+      const auto u = static_cast<std::size_t>(anchor), pl = static_cast<std::size_t>(j.parent_link);
+      const Eigen::Vector3d o = (t[u].inverse() * t[pl] * j.origin).translation();  // joint j's origin
+      arm += first ? perp(o) : o.norm();
+      first = false;
+      if (j.type == robot::JointType::kPrismatic) arm += std::max(std::fabs(j.lower), std::fabs(j.upper)) * j.axis.norm();
+      anchor = l;
+    }
+    const Eigen::Vector3d p = t[static_cast<std::size_t>(anchor)].inverse() * (t[static_cast<std::size_t>(link)] * c);
+    return arm + (first ? perp(p) : p.norm());
+  }
+
+  void compute_arms() {
+    std::vector<Eigen::Isometry3d> t;
+    model.forward_kinematics(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.dof())), t);
+    arms.assign(shapes.size(), std::vector<double>(model.dof(), 0.0));
+    for (std::size_t s = 0; s < shapes.size(); ++s) {
+      for (std::size_t c = shapes[s].first; c < shapes[s].first + shapes[s].count; ++c) {
+        for (std::size_t b = clusters[c].first; b < clusters[c].first + clusters[c].count; ++b) {
+          for (std::size_t i = 0; i < model.dof(); ++i) {
+            arms[s][i] = std::max(arms[s][i], centre_arm(i, shapes[s].frame, balls[b].centre, t));
+          }
+        }
+      }
+      for (double& x : arms[s]) x *= 1.0 + 1e-9;  // the rounding of the transforms above
+    }
+    // A joint that moves both shapes of a pair moves them rigidly together.
+    auto moves = [&](std::size_t i, int link) {
+      const int c = model.active_joint(i).child_link;
+      return link == c || model.is_ancestor(c, link);
+    };
+    pair_arms.assign(self_pairs.size(), std::vector<double>(model.dof(), 0.0));
+    for (std::size_t p = 0; p < self_pairs.size(); ++p) {
+      const auto a = static_cast<std::size_t>(self_pairs[p].first), b = static_cast<std::size_t>(self_pairs[p].second);
+      for (std::size_t i = 0; i < model.dof(); ++i) {
+        if (!(moves(i, shapes[a].link) && moves(i, shapes[b].link))) pair_arms[p][i] = arms[a][i] + arms[b][i];
+      }
+    }
+    grow.assign(shapes.size() * kB, 0.0);
+    pair_grow.assign(self_pairs.size() * kB, 0.0);
+    max_grow.assign(shapes.size(), 0.0);
+  }
+
+  // Growth of the balls in each lane for the joint boxes `half` (half-widths, rad; lanes beyond n
+  // repeat the last one); none without boxes.
+  void set_growth(const Eigen::Ref<const Eigen::MatrixXd>* half, std::size_t n) {
+    growing = half != nullptr && (half->array() > 0.0).any();
+    std::fill(max_grow.begin(), max_grow.end(), 0.0);
+    if (!growing) return;
+    auto growth = [&](const std::vector<double>& w, std::size_t k) {
+      double g = 0.0;
+      const auto col = static_cast<Eigen::Index>(std::min(k, n - 1));
+      for (std::size_t i = 0; i < w.size(); ++i) g += w[i] * (*half)(static_cast<Eigen::Index>(i), col);
+      return g;
+    };
+    for (std::size_t s = 0; s < shapes.size(); ++s) {
+      for (std::size_t k = 0; k < kB; ++k) {
+        grow[s * kB + k] = growth(arms[s], k);
+        max_grow[s] = std::max(max_grow[s], grow[s * kB + k]);
+      }
+    }
+    for (std::size_t p = 0; p < self_pairs.size(); ++p) {
+      for (std::size_t k = 0; k < kB; ++k) pair_grow[p * kB + k] = growth(pair_arms[p], k);
+    }
+  }
+
+  void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, const Eigen::Ref<const Eigen::MatrixXd>* half, BroadVerdict* out) {
     const std::size_t n = static_cast<std::size_t>(states.cols());
+    set_growth(half, n);
     place(states, n);
     std::array<std::uint8_t, kB> unknown{}, certain{};
     settled.fill(0);
@@ -652,15 +758,15 @@ struct SphereChecker::Impl {
         std::array<std::uint8_t, kB> got{};
         shape_vs_group(s, groups[g], got.data(), certain.data());
         record(got.data(), {static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(g), false}, unknown.data(), certain.data());
-        done = all_settled();
+        done = all_settled(certain.data());
       }
     }
     for (std::size_t p = 0; p < self_pairs.size() && !done; ++p) {
       std::array<std::uint8_t, kB> got{};
       const auto a = static_cast<std::size_t>(self_pairs[p].first), b = static_cast<std::size_t>(self_pairs[p].second);
-      shape_vs_shape(a, b, got.data(), certain.data());
+      shape_vs_shape(p, got.data(), certain.data());
       record(got.data(), {static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), true}, unknown.data(), certain.data());
-      done = all_settled();
+      done = all_settled(certain.data());
     }
     for (std::size_t k = 0; k < n; ++k) {
       out[k] = certain[k] ? BroadVerdict::kCollision : unknown[k] ? BroadVerdict::kUnknown : BroadVerdict::kFree;
@@ -685,7 +791,31 @@ void SphereChecker::classify(const Eigen::Ref<const Eigen::MatrixXd>& states, Br
             "states have ", states.rows(), " rows, the model has ", impl_->model.dof(), " active joints");
   check_arg(static_cast<std::size_t>(states.cols()) <= kBatch, "garrt::scene::SphereChecker::classify", "at most ",
             kBatch, " states at once, got ", states.cols());
-  if (states.cols() > 0) impl_->classify(states, out);
+  if (states.cols() > 0) impl_->classify(states, nullptr, out);
+}
+
+void SphereChecker::classify(const Eigen::Ref<const Eigen::MatrixXd>& states, const Eigen::Ref<const Eigen::MatrixXd>& half_widths,
+                             BroadVerdict* out) {
+  constexpr const char* kWhere = "garrt::scene::SphereChecker::classify";
+  check_arg(static_cast<std::size_t>(states.rows()) == impl_->model.dof(), kWhere, "states have ", states.rows(),
+            " rows, the model has ", impl_->model.dof(), " active joints");
+  check_arg(static_cast<std::size_t>(states.cols()) <= kBatch, kWhere, "at most ", kBatch, " states at once, got ", states.cols());
+  check_arg(half_widths.rows() == states.rows() && half_widths.cols() == states.cols(), kWhere,
+            "half_widths must have the shape of states");
+  check_arg((half_widths.array() >= 0.0).all(), kWhere, "half_widths must be >= 0");
+  if (states.cols() > 0) impl_->classify(states, &half_widths, out);
+}
+
+double SphereChecker::travel(const Eigen::Ref<const Eigen::VectorXd>& dq) const {
+  check_arg(static_cast<std::size_t>(dq.size()) == impl_->model.dof(), "garrt::scene::SphereChecker::travel", "dq has ",
+            dq.size(), " entries, the model has ", impl_->model.dof(), " active joints");
+  double most = 0.0;
+  for (const auto& a : impl_->arms) {
+    double g = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) g += a[i] * std::fabs(dq[static_cast<Eigen::Index>(i)]);
+    most = std::max(most, g);
+  }
+  return most;
 }
 
 std::size_t SphereChecker::ball_count() const { return impl_->balls.size(); }

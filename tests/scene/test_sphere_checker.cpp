@@ -294,5 +294,88 @@ TEST(SphereChecker, WorldBallsContainTheLinkShapes) {
   }
 }
 
+// travel(h) bounds how far every ball centre moves between q and q + d, |d_i| ≤ h_i, for the UP6
+// (env1) and the UR5-like arm, whose chains differ; and it is not slack by orders of magnitude.
+TEST(SphereChecker, TravelBoundsEveryBallCentre) {
+  for (const char* name : {"env1", "ur5_env1"}) {
+    const Scene scene = load_scene(std::string(GARRT_DATA_DIR) + "/scenes/" + name + ".yaml");
+    CollisionWorld w(scene);
+    SphereChecker c(w);
+    std::mt19937_64 rng(17);
+    const Eigen::VectorXd lo = scene.robot.lower_limits(), hi = scene.robot.upper_limits();
+    std::vector<Ball> at_q, at_d;
+    std::vector<int> links;
+    double worst_ratio = 0.0;
+    for (int rep = 0; rep < kConfigurations / 100; ++rep) {
+      Eigen::VectorXd q(6), h(6), d(6);
+      for (int i = 0; i < 6; ++i) {
+        q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+        h[i] = std::uniform_real_distribution<double>(0.0, rep % 2 ? 0.02 : 0.3)(rng);
+        d[i] = std::uniform_real_distribution<double>(-h[i], h[i])(rng);
+      }
+      c.world_balls(q, at_q, links);
+      c.world_balls(q + d, at_d, links);
+      double moved = 0.0;
+      for (std::size_t i = 0; i < at_q.size(); ++i) moved = std::max(moved, (at_d[i].centre - at_q[i].centre).norm());
+      const double bound = c.travel(h);
+      ASSERT_LE(moved, bound) << name << " rep " << rep;
+      worst_ratio = std::max(worst_ratio, moved / bound);
+    }
+    std::printf("%s: largest ball-centre motion / travel() bound %.3f\n", name, worst_ratio);
+    EXPECT_GT(worst_ratio, 0.2) << name;  // a bound, not a wild over-estimate
+    EXPECT_THROW(c.travel(Eigen::VectorXd::Zero(5)), InvalidArgument);
+  }
+}
+
+// A joint box reported free holds no colliding configuration (its corners, its centre and random
+// points inside, checked by FCL); a box reported in collision has a colliding centre; every scene,
+// the robot's own collisions included.
+TEST(SphereChecker, FreeJointBoxesHoldOnlyFreeConfigurations) {
+  for (const char* name : {"env1", "env4", "env5", "box1"}) {
+    const Scene scene = load_scene(std::string(GARRT_DATA_DIR) + "/scenes/" + name + ".yaml");
+    CollisionWorld w(scene);
+    SphereChecker c(w);
+    std::mt19937_64 rng(19);
+    const Eigen::VectorXd lo = scene.robot.lower_limits(), hi = scene.robot.upper_limits();
+    Eigen::MatrixXd states(6, SphereChecker::kBatch), half(6, SphereChecker::kBatch);
+    std::array<BroadVerdict, SphereChecker::kBatch> v{};
+    long free = 0, collision = 0, boxes = 0, points = 0;
+    for (int rep = 0; rep < kConfigurations / 200; ++rep) {
+      for (Eigen::Index k = 0; k < states.cols(); ++k) {
+        for (int i = 0; i < 6; ++i) {
+          states(i, k) = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+          half(i, k) = std::uniform_real_distribution<double>(0.0, k % 2 ? 0.01 : 0.05)(rng);
+        }
+      }
+      c.classify(states, half, v.data());
+      for (Eigen::Index k = 0; k < states.cols(); ++k) {
+        ++boxes;
+        const BroadVerdict vk = v[static_cast<std::size_t>(k)];
+        if (vk == BroadVerdict::kCollision) {
+          ++collision;
+          ASSERT_TRUE(w.in_collision(states.col(k))) << name;
+        }
+        if (vk != BroadVerdict::kFree) continue;
+        ++free;
+        for (int t = 0; t < 64 + 20; ++t) {
+          Eigen::VectorXd q = states.col(k);
+          for (int i = 0; i < 6; ++i) {
+            const double u = t < 64 ? ((t >> i) & 1 ? 1.0 : -1.0) : std::uniform_real_distribution<double>(-1.0, 1.0)(rng);
+            q[i] += u * half(i, k);
+          }
+          ++points;
+          ASSERT_FALSE(w.in_collision(q)) << name << " box " << boxes << " point " << t;
+        }
+      }
+    }
+    std::printf("%s: %ld joint boxes, %ld free (%ld configurations in them checked by FCL), %ld in collision\n", name, boxes,
+                free, points, collision);
+    EXPECT_GT(free, boxes / 10) << name;
+    EXPECT_GT(collision, boxes / 50) << name;
+    EXPECT_THROW(c.classify(states, -half, v.data()), InvalidArgument);
+    EXPECT_THROW(c.classify(states, half.leftCols(2), v.data()), InvalidArgument);
+  }
+}
+
 }  // namespace
 }  // namespace garrt::scene

@@ -20,10 +20,14 @@
 /// moves more than motion_step between two checks. It is slower for the same re-check success.
 ///
 /// Broad phase (ContextOptions::broad_phase, default on): the workspace-bounded motion check
-/// classifies a motion's states in batches by a scene::SphereChecker of the planning world (free /
-/// in collision / undecided), the end state and the midpoints first (bisection order), sends only
-/// the undecided ones to FCL — and of those only the shape pairs the broad test could not clear —
-/// so every answer is FCL's, and stops at the first collision found. The IK solutions of a goal
+/// classifies a motion by a scene::SphereChecker of the planning world (free / in collision /
+/// undecided), 8 tests at a time: the end state first, then the other states in spans of 8
+/// consecutive states in bisection order, each span by one test of the joint box around its middle
+/// state that holds the whole span (every ball grown by how far it can move in the box); only a
+/// span whose box is not cleared has its states tested one by one, and only an undecided state
+/// goes to FCL — on the shape pairs the broad test could not clear. A cleared box holds only free
+/// states, so every answer is that of checking each state with FCL; the check stops at the first
+/// collision found. The IK solutions of a goal
 /// draw are checked together the same way (valid_states()). Single states (is_valid()) and
 /// is_valid_exact() always use FCL on the whole robot.
 ///
@@ -36,6 +40,7 @@
 #include <chrono>
 #include <cstddef>
 #include <memory>
+#include <utility>
 #include <vector>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -66,9 +71,9 @@ struct ContextOptions {
   double padding = 0.0;
   /// The workspace-bounded motion check (motion_step > 0) classifies a motion's states with the
   /// conservative sphere broad phase (scene::SphereChecker) in batches, the end state first and
-  /// the others in bisection order, and asks FCL only for the states it cannot decide (only on the
-  /// shape pairs it left undecided); the answers are FCL's (see sphere_checker.hpp); valid_states()
-  /// likewise. false: FCL for every state, in order. Single states (is_valid()) and
+  /// the others in spans of 8 cleared by one joint-box test each (file comment), and asks FCL only
+  /// for the states it cannot decide (only on the shape pairs it left undecided); the answers are
+  /// FCL's (see sphere_checker.hpp); valid_states() likewise. false: FCL for every state, in order. Single states (is_valid()) and
   /// is_valid_exact() are checked by FCL either way.
   bool broad_phase = true;
 };
@@ -152,6 +157,9 @@ class PlanningContext {
   /// Index of the first invalid column of `batch` (≤ SphereChecker::kBatch states; its size when all
   /// are valid) by the broad phase and FCL; !in_order: a certain collision anywhere is returned first.
   std::size_t first_invalid(const Eigen::Ref<const Eigen::MatrixXd>& batch, bool in_order);
+  /// motion_valid() by spans of states cleared by one joint box each (a and b within the limits,
+  /// n = motion_segments(a, b)).
+  bool motion_valid_spans(const robot::Joints6& a, const robot::Joints6& b, std::size_t n);
   /// True when the deadline is set and has passed (the clock is read every 16th call).
   bool past_deadline();
 
@@ -161,6 +169,7 @@ class PlanningContext {
   std::unique_ptr<scene::SphereChecker> broad_;  // of world_, when options_.broad_phase
   std::size_t states_checked_ = 0;
   std::vector<std::size_t> order_;  // scratch of motion_valid()
+  std::vector<std::pair<std::size_t, std::size_t>> spans_;  // scratch of motion_valid_spans()
   std::chrono::steady_clock::time_point deadline_{};
   bool has_deadline_ = false, deadline_hit_ = false;
   unsigned deadline_tick_ = 0;

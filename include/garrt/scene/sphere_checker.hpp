@@ -88,6 +88,20 @@ class SphereChecker {
   /// Verdicts of the columns of `states` (dof × n, n ≤ kBatch) into out[0..n).
   /// @throws InvalidArgument for a wrong row count or n > kBatch.
   void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, BroadVerdict* out);
+  /// Verdicts of joint-space boxes: lane k is the box states.col(k) ± half_widths.col(k) (rad,
+  /// every entry ≥ 0). Each ball is grown by how far its centre can move within the box (travel();
+  /// for a pair of robot shapes, by the joints that move one against the other only). kFree: every
+  /// configuration of the box is free (FCL reports no collision anywhere in it); kCollision: the
+  /// centre configuration states.col(k) collides; kUnknown otherwise (undecided_pairs() as for a
+  /// state: FCL on them gives the centre configuration's answer). Zero widths: classify(states, out).
+  /// @throws InvalidArgument as classify(), or for half-widths of another shape or below 0.
+  void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, const Eigen::Ref<const Eigen::MatrixXd>& half_widths,
+                BroadVerdict* out);
+  /// A bound (m) on how far any ball centre moves between q and q + d for every d with
+  /// |d_i| ≤ |dq_i|, whatever q: Σ_i arm_i · |dq_i|, arm_i bounding a centre's distance to joint i's
+  /// axis through the chain of joint origins (each link-to-link offset rigid; no sampling).
+  /// @throws InvalidArgument if dq.size() != dof.
+  double travel(const Eigen::Ref<const Eigen::VectorXd>& dq) const;
 
   /// After classify(): the shape pairs (numbered as in ShapePair) that the broad test could not
   /// clear in batch lane `lane`, a state whose verdict was kUnknown; n = their number. Every other
