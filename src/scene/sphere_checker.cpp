@@ -350,8 +350,12 @@ struct SphereChecker::Impl {
   // Joint boxes (classify() with half-widths): per shape and joint a bound (m/rad) on how far its
   // ball centres move; per self pair, the same for the joints that move one shape against the
   // other; the growth of the balls per shape (or pair) and lane of the current batch.
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   std::vector<std::vector<double>> arms, pair_arms;
-  std::vector<double> grow, pair_grow, max_grow;
+  RowMatrix arm_rows, pair_arm_rows;   // the same as matrices (shapes or pairs × joints)
+  RowMatrix grow_rows, pair_grow_rows;  // (shapes or pairs) × kB
+  Eigen::Matrix<double, Eigen::Dynamic, static_cast<int>(kB)> half_lanes;  // joints × kB
+  std::vector<double> max_grow;
   bool growing = false;
   std::array<std::uint8_t, kB> settled{};
 
@@ -651,8 +655,8 @@ struct SphereChecker::Impl {
     return (lanes_word(settled.data()) | lanes_word(certain)) == 0x0101010101010101ULL;
   }
 
-  const double* shape_growth(std::size_t s) const { return growing ? &grow[s * kB] : nullptr; }
-  const double* pair_growth(std::size_t p) const { return growing ? &pair_grow[p * kB] : nullptr; }
+  const double* shape_growth(std::size_t s) const { return growing ? grow_rows.data() + s * kB : nullptr; }
+  const double* pair_growth(std::size_t p) const { return growing ? pair_grow_rows.data() + p * kB : nullptr; }
 
   // A bound (m/rad) on how far the point c of frame link `link` moves per unit of active joint i,
   // whatever the other joints: its distance to the axis, bounded through the chain of joint
@@ -713,8 +717,17 @@ struct SphereChecker::Impl {
         if (!(moves(i, shapes[a].link) && moves(i, shapes[b].link))) pair_arms[p][i] = arms[a][i] + arms[b][i];
       }
     }
-    grow.assign(shapes.size() * kB, 0.0);
-    pair_grow.assign(self_pairs.size() * kB, 0.0);
+    arm_rows.resize(static_cast<Eigen::Index>(shapes.size()), static_cast<Eigen::Index>(model.dof()));
+    pair_arm_rows.resize(static_cast<Eigen::Index>(self_pairs.size()), static_cast<Eigen::Index>(model.dof()));
+    for (std::size_t i = 0; i < model.dof(); ++i) {
+      for (std::size_t s = 0; s < shapes.size(); ++s) arm_rows(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(i)) = arms[s][i];
+      for (std::size_t p = 0; p < self_pairs.size(); ++p) {
+        pair_arm_rows(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(i)) = pair_arms[p][i];
+      }
+    }
+    grow_rows.setZero(static_cast<Eigen::Index>(shapes.size()), static_cast<Eigen::Index>(kB));
+    pair_grow_rows.setZero(static_cast<Eigen::Index>(self_pairs.size()), static_cast<Eigen::Index>(kB));
+    half_lanes.setZero(static_cast<Eigen::Index>(model.dof()), static_cast<Eigen::Index>(kB));
     max_grow.assign(shapes.size(), 0.0);
   }
 
@@ -724,21 +737,12 @@ struct SphereChecker::Impl {
     growing = half != nullptr && (half->array() > 0.0).any();
     std::fill(max_grow.begin(), max_grow.end(), 0.0);
     if (!growing) return;
-    auto growth = [&](const std::vector<double>& w, std::size_t k) {
-      double g = 0.0;
-      const auto col = static_cast<Eigen::Index>(std::min(k, n - 1));
-      for (std::size_t i = 0; i < w.size(); ++i) g += w[i] * (*half)(static_cast<Eigen::Index>(i), col);
-      return g;
-    };
-    for (std::size_t s = 0; s < shapes.size(); ++s) {
-      for (std::size_t k = 0; k < kB; ++k) {
-        grow[s * kB + k] = growth(arms[s], k);
-        max_grow[s] = std::max(max_grow[s], grow[s * kB + k]);
-      }
-    }
-    for (std::size_t p = 0; p < self_pairs.size(); ++p) {
-      for (std::size_t k = 0; k < kB; ++k) pair_grow[p * kB + k] = growth(pair_arms[p], k);
-    }
+    const auto m = static_cast<Eigen::Index>(n);
+    half_lanes.leftCols(m) = *half;
+    for (Eigen::Index k = m; k < static_cast<Eigen::Index>(kB); ++k) half_lanes.col(k) = half_lanes.col(m - 1);
+    grow_rows.noalias() = arm_rows * half_lanes;
+    pair_grow_rows.noalias() = pair_arm_rows * half_lanes;
+    for (std::size_t s = 0; s < shapes.size(); ++s) max_grow[s] = grow_rows.row(static_cast<Eigen::Index>(s)).maxCoeff();
   }
 
   void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, const Eigen::Ref<const Eigen::MatrixXd>* half, BroadVerdict* out) {
