@@ -92,7 +92,8 @@ class ExactSearch {
   using Node = typename Impl::Node;
 
  public:
-  ExactSearch(const Impl& impl, const geometry::Pose& query) : impl_(impl), query_(query) {}
+  // `limit`: only entries closer than it are looked for (+∞: all).
+  ExactSearch(const Impl& impl, const geometry::Pose& query, double limit) : impl_(impl), query_(query), limit_(limit) {}
 
   void run(const double* embedded) {
     embedded_ = embedded;
@@ -227,20 +228,41 @@ GradeLookup::GradeLookup(GradeLookup&& other) noexcept = default;
 GradeLookup& GradeLookup::operator=(GradeLookup&& other) noexcept = default;
 GradeLookup::~GradeLookup() = default;
 
-GradeLookup::Match GradeLookup::nearest(const geometry::Pose& object_T_tcp) const {
-  const geometry::Pose query = checked_query(object_T_tcp, "garrt::grasp::GradeLookup::nearest");
+namespace {
+
+// The nearest entry closer than `limit` (index = size_t max when there is none): both sign passes.
+template <class Impl>
+GradeLookup::Match search_below(const Impl& impl, const geometry::Pose& query, double limit) {
   const geometry::Quaternion q = geometry::canonical(query.orientation);
-  const double scale = 2.0 * impl_->weight;
+  const double scale = 2.0 * impl.weight;
   double embedded[kDim] = {query.position[0], query.position[1], query.position[2],
                            scale * q[0],      scale * q[1],      scale * q[2],      scale * q[3]};
-  ExactSearch<Impl> search(*impl_, query);
+  ExactSearch<Impl> search(impl, query, limit);
   search.run(embedded);
   if (scale * q[0] < search.limit()) {
     for (int k = 3; k < kDim; ++k) embedded[k] = -embedded[k];
     search.run(embedded);
   }
-  GARRT_ASSERT(search.index() < impl_->poses.size());
-  return {search.index(), search.distance(), impl_->quality[search.index()]};
+  const bool found = search.index() < impl.poses.size();
+  return {search.index(), search.distance(), found ? impl.quality[search.index()] : 0.0};
+}
+
+}  // namespace
+
+GradeLookup::Match GradeLookup::nearest(const geometry::Pose& object_T_tcp) const {
+  const geometry::Pose query = checked_query(object_T_tcp, "garrt::grasp::GradeLookup::nearest");
+  const Match m = search_below(*impl_, query, std::numeric_limits<double>::infinity());
+  GARRT_ASSERT(m.index < impl_->poses.size());
+  return m;
+}
+
+std::optional<GradeLookup::Match> GradeLookup::nearest_within(const geometry::Pose& object_T_tcp, double radius) const {
+  const geometry::Pose query = checked_query(object_T_tcp, "garrt::grasp::GradeLookup::nearest_within");
+  check_arg(radius >= 0.0, "garrt::grasp::GradeLookup::nearest_within", "radius must be >= 0, got ", radius);
+  // Entries just beyond the radius may be found (the slack); they are not within it.
+  const Match m = search_below(*impl_, query, radius * (1.0 + kRadiusSlack) + std::numeric_limits<double>::min());
+  if (m.index >= impl_->poses.size() || !(m.distance <= radius)) return std::nullopt;
+  return m;
 }
 
 GradeLookup::Match GradeLookup::nearest_linear(const geometry::Pose& object_T_tcp) const {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -97,6 +99,37 @@ TEST(GradeLookup, MatchesTheLinearScanOnRandomQueries) {
     ASSERT_TRUE(same_answer(lookup, perturbed(g, base, 3.0, 1.0))) << "query " << i;
     ASSERT_TRUE(same_answer(lookup, random_pose(g, 15.0))) << "query " << i;
   }
+}
+
+// nearest_within(r) is nearest() when that lies within r, else nothing: radii around the typical
+// nearest distances, queries near entries and far from them; an entry exactly at the radius counts.
+TEST(GradeLookup, NearestWithinIsNearestUpToTheRadius) {
+  const Map m = random_map(3000, 13);
+  const GradeLookup lookup(m.poses, m.quality);
+  auto g = garrt::stats::make_engine(98);
+  int within = 0, beyond = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Pose& base = m.poses[garrt::stats::uniform_index(g, m.poses.size())];
+    const Pose query = i % 2 ? perturbed(g, base, 1.0, 0.2) : random_pose(g, 15.0);
+    const double radius = garrt::stats::uniform(g, 0.0, 4.0);
+    const auto all = lookup.nearest(query);
+    const auto near = lookup.nearest_within(query, radius);
+    ASSERT_EQ(near.has_value(), all.distance <= radius) << "query " << i;
+    if (near) {
+      ASSERT_EQ(near->index, all.index);
+      ASSERT_EQ(near->distance, all.distance);
+      ASSERT_EQ(near->quality, all.quality);
+    }
+    ++(near ? within : beyond);
+    const auto at = lookup.nearest_within(query, all.distance);
+    ASSERT_TRUE(at.has_value());
+    ASSERT_EQ(at->index, all.index);
+  }
+  EXPECT_GT(within, 300);
+  EXPECT_GT(beyond, 300);
+  EXPECT_FALSE(lookup.nearest_within(m.poses[0], std::numeric_limits<double>::infinity()) == std::nullopt);
+  EXPECT_THROW(lookup.nearest_within(m.poses[0], -1.0), garrt::InvalidArgument);
+  EXPECT_THROW(lookup.nearest_within(m.poses[0], std::nan("")), garrt::InvalidArgument);
 }
 
 TEST(GradeLookup, ExactForEveryRotationWeight) {

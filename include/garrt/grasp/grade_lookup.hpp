@@ -31,6 +31,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "garrt/constants.hpp"
@@ -86,6 +87,11 @@ class GradeLookup {
   /// Ties go to the lowest index. Allocation-free; O(log n) typical.
   /// @throws InvalidArgument if the query is not finite or its quaternion is zero.
   Match nearest(const geometry::Pose& object_T_tcp) const;
+
+  /// nearest() when the nearest entry lies within `radius` (d ≤ radius), else nothing; faster
+  /// than nearest() for queries far from the map (the search prunes at the radius from the start).
+  /// @throws InvalidArgument as nearest(), or for a radius below 0 or NaN.
+  std::optional<Match> nearest_within(const geometry::Pose& object_T_tcp, double radius) const;
 
   /// The same answer by a linear scan over all entries (reference for tests and checks), O(n).
   Match nearest_linear(const geometry::Pose& object_T_tcp) const;

@@ -148,8 +148,8 @@ std::shared_ptr<DensityGoalRegion> make_density_goal(PlanningContext& context, c
     const double scale = models.map_scale, max_distance = o.goal_max_map_distance;
     // A draw farther than max_distance from its nearest entry has no grade the map vouches for.
     source = screened(std::move(source), o.goal_min_map_grade, [lookup, scale, max_distance](const Eigen::Isometry3d& pose) {
-      const grasp::GradeLookup::Match m = lookup->nearest(from_metres(pose, scale));
-      return m.distance <= max_distance ? m.quality : 0.0;
+      const auto m = lookup->nearest_within(from_metres(pose, scale), max_distance);
+      return m ? m->quality : 0.0;
     });
   }
   if (o.goal_min_measure_grade > 0.0 && models.quality) {
