@@ -824,11 +824,12 @@ double SphereChecker::travel(const Eigen::Ref<const Eigen::VectorXd>& dq) const 
 
 std::size_t SphereChecker::ball_count() const { return impl_->balls.size(); }
 
-const ShapePair* SphereChecker::undecided_pairs(std::size_t lane, std::size_t& n) const {
+const ShapePair* SphereChecker::undecided_pairs(std::size_t lane, std::size_t& n, bool* complete) const {
   check_arg(lane < kBatch, "garrt::scene::SphereChecker::undecided_pairs", "lane ", lane, " out of range");
   const auto& l = impl_->lane_pairs[lane];
-  n = l.overflow ? 0 : l.count;
-  return l.overflow ? nullptr : l.pairs.data();
+  n = l.count;
+  if (complete) *complete = !l.overflow;
+  return l.pairs.data();
 }
 
 void SphereChecker::world_balls(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Ball>& balls,
@@ -862,8 +863,10 @@ bool in_collision_broad_first(SphereChecker& checker, CollisionWorld& world, con
 bool fcl_undecided(const SphereChecker& checker, CollisionWorld& world, std::size_t lane,
                    const Eigen::Ref<const Eigen::VectorXd>& q) {
   std::size_t n = 0;
-  const ShapePair* pairs = checker.undecided_pairs(lane, n);
-  return pairs ? world.pairs_in_collision(q, pairs, n) : world.in_collision(q);
+  bool complete = false;
+  const ShapePair* pairs = checker.undecided_pairs(lane, n, &complete);
+  if (world.pairs_in_collision(q, pairs, n)) return true;
+  return !complete && world.in_collision(q);
 }
 
 }  // namespace garrt::scene

@@ -217,10 +217,16 @@ Tally tally_random(const Scene& scene, int n, std::uint64_t seed) {
     t.wrong_free += fcl && v == BroadVerdict::kFree;
     t.wrong_collision += !fcl && v == BroadVerdict::kCollision;
     std::size_t np = 0;
-    const ShapePair* pairs = c.undecided_pairs(0, np);
-    if (v == BroadVerdict::kUnknown && pairs != nullptr) {
-      ++t.with_pairs;
-      t.wrong_pairs += w.pairs_in_collision(q, pairs, np) != fcl;
+    bool complete = false;
+    const ShapePair* pairs = c.undecided_pairs(0, np, &complete);
+    if (v == BroadVerdict::kUnknown) {
+      const bool noted = w.pairs_in_collision(q, pairs, np);
+      t.wrong_pairs += noted && !fcl;  // a collision among the noted pairs is one
+      if (complete) {
+        ++t.with_pairs;
+        t.wrong_pairs += noted != fcl;
+      }
+      t.wrong_pairs += fcl_undecided(c, w, 0, q) != fcl;
     }
   }
   return t;

@@ -104,12 +104,13 @@ class SphereChecker {
   double travel(const Eigen::Ref<const Eigen::VectorXd>& dq) const;
 
   /// After classify(): the shape pairs (numbered as in ShapePair) that the broad test could not
-  /// clear in batch lane `lane`, a state whose verdict was kUnknown; n = their number. Every other
-  /// non-allowed pair is apart at that state, so CollisionWorld::pairs_in_collision() on these
-  /// gives in_collision(). nullptr (n = 0) when there were more than kMaxUndecided: ask
-  /// in_collision(). Meaningless for lanes whose verdict was not kUnknown.
+  /// clear in batch lane `lane`, a state whose verdict was kUnknown; n = their number, at most
+  /// kMaxUndecided. `complete` (if given) tells whether these are all of them: then every other
+  /// non-allowed pair is apart at that state, and CollisionWorld::pairs_in_collision() on these
+  /// gives in_collision(); otherwise a collision among them is one, and their absence decides
+  /// nothing. Meaningless for lanes whose verdict was not kUnknown.
   /// @throws InvalidArgument for lane ≥ kBatch.
-  const ShapePair* undecided_pairs(std::size_t lane, std::size_t& n) const;
+  const ShapePair* undecided_pairs(std::size_t lane, std::size_t& n, bool* complete = nullptr) const;
 
   /// Number of robot balls (all shapes).
   std::size_t ball_count() const;
@@ -128,8 +129,9 @@ bool in_collision_broad_first(SphereChecker& checker, CollisionWorld& world, con
                               std::size_t* fcl_calls = nullptr);
 
 /// FCL's answer for lane `lane` of the checker's last classify(), whose verdict was kUnknown, at its
-/// state q: pairs_in_collision() on the lane's undecided pairs, or in_collision() when there were
-/// too many. The world must be the one the checker was built from.
+/// state q: pairs_in_collision() on the lane's noted undecided pairs, then, when those are free but
+/// were not all (more than kMaxUndecided), in_collision(). The world must be the one the checker
+/// was built from.
 bool fcl_undecided(const SphereChecker& checker, CollisionWorld& world, std::size_t lane,
                    const Eigen::Ref<const Eigen::VectorXd>& q);
 
