@@ -272,7 +272,9 @@ TEST(SphereChecker, BroadFirstAnswersAsFcl) {
     for (int i = 0; i < 6; ++i) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
     ASSERT_EQ(in_collision_broad_first(c, w, q, &calls), fcl.in_collision(q));
   }
-  EXPECT_EQ(calls, w.collision_checks());
+  // One FCL query per undecided state, two when its noted pairs were not all and are free.
+  EXPECT_LE(calls, w.collision_checks());
+  EXPECT_LE(w.collision_checks(), 2 * calls);
   EXPECT_LT(calls, 2000u);
 }
 
