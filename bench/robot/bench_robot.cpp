@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include <new>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "garrt/robot/inverse_kinematics.hpp"
@@ -254,7 +256,8 @@ void BM_BroadPhaseState(benchmark::State& state) {
 BENCHMARK(BM_BroadPhaseState)->ArgName("env")->Arg(1)->Arg(4)->Arg(5);
 
 /// A batch of 8 states of a motion per call: range(1) = 0 the broad phase alone, 1 broad phase and FCL
-/// for the undecided states (the planner's answer), 2 FCL for every state. Items = states.
+/// for the undecided states on their undecided pairs (the planner's answer), 2 FCL for every state.
+/// Items = states.
 void BM_MotionBatch(benchmark::State& state) {
   const auto scene = bench_scene(state.range(0));
   garrt::scene::CollisionWorld world(scene);
@@ -272,7 +275,8 @@ void BM_MotionBatch(benchmark::State& state) {
     for (Eigen::Index k = 0; k < b.cols() && state.range(1) == 1; ++k) {
       const auto vk = v[static_cast<std::size_t>(k)];
       fcl += vk == garrt::scene::BroadVerdict::kUnknown;
-      hits += vk == garrt::scene::BroadVerdict::kCollision || (vk == garrt::scene::BroadVerdict::kUnknown && world.in_collision(b.col(k)));
+      hits += vk == garrt::scene::BroadVerdict::kCollision ||
+              (vk == garrt::scene::BroadVerdict::kUnknown && garrt::scene::fcl_undecided(checker, world, static_cast<std::size_t>(k), b.col(k)));
     }
   }
   const double states = static_cast<double>(state.iterations()) * garrt::scene::SphereChecker::kBatch;
@@ -281,6 +285,36 @@ void BM_MotionBatch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(garrt::scene::SphereChecker::kBatch));
 }
 BENCHMARK(BM_MotionBatch)->ArgNames({"env", "mode"})->ArgsProduct({{1, 4, 5}, {0, 1, 2}});
+
+/// Joint boxes, as motion checks use them: per call 8 spans of 8 states 1 cm of joint motion apart
+/// (the motion_batches() directions), each lane the box around a span's middle state that holds
+/// the span. Items = the 64 states the boxes cover; `free` = the share of boxes cleared whole.
+void BM_MotionSpans(benchmark::State& state) {
+  const auto scene = bench_scene(state.range(0));
+  garrt::scene::CollisionWorld world(scene);
+  garrt::scene::SphereChecker checker(world);
+  constexpr Eigen::Index kB = garrt::scene::SphereChecker::kBatch;
+  std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> spans;
+  for (const Eigen::MatrixXd& b : motion_batches(7)) {
+    const Eigen::VectorXd step = b.col(1) - b.col(0);
+    Eigen::MatrixXd centres(6, kB), half(6, kB);
+    for (Eigen::Index k = 0; k < kB; ++k) {
+      centres.col(k) = b.col(0) + static_cast<double>(8 * k + 4) * step;  // states 8k … 8k + 7
+      half.col(k) = 4.0 * step.cwiseAbs();
+    }
+    spans.emplace_back(centres, half);
+  }
+  std::array<garrt::scene::BroadVerdict, garrt::scene::SphereChecker::kBatch> v{};
+  std::size_t i = 0, free = 0;
+  for (auto _ : state) {
+    const auto& [centres, half] = spans[i++ % spans.size()];
+    checker.classify(centres, half, v.data());
+    for (const auto vk : v) free += vk == garrt::scene::BroadVerdict::kFree;
+  }
+  state.counters["free"] = benchmark::Counter(static_cast<double>(free) / (static_cast<double>(state.iterations()) * kB));
+  state.SetItemsProcessed(state.iterations() * kB * 8);
+}
+BENCHMARK(BM_MotionSpans)->ArgName("env")->Arg(1)->Arg(4)->Arg(5);
 
 void BM_Clearance(benchmark::State& state) {
   const auto scene = garrt::scene::load_scene(std::string(GARRT_DATA_DIR) + "/scenes/env" + std::to_string(state.range(0)) + ".yaml");
