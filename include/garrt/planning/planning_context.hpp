@@ -73,8 +73,8 @@ struct ContextOptions {
   /// conservative sphere broad phase (scene::SphereChecker) in batches, the end state first and
   /// the others in spans of 8 cleared by one joint-box test each (file comment), and asks FCL only
   /// for the states it cannot decide (only on the shape pairs it left undecided); the answers are
-  /// FCL's (see sphere_checker.hpp); valid_states() likewise. false: FCL for every state, in order. Single states (is_valid()) and
-  /// is_valid_exact() are checked by FCL either way.
+  /// FCL's (see sphere_checker.hpp); valid_states() likewise. false: FCL for every state, in
+  /// order. Single states (is_valid()) and is_valid_exact() are checked by FCL either way.
   bool broad_phase = true;
 };
 
