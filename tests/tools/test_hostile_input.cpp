@@ -112,7 +112,8 @@ TEST_F(HostileInput, HugeNumbersInMessagesStayShort) {
 }
 
 TEST_F(HostileInput, AFullDiskNamesTheReasonAndTheHelpsLargestCountStreams) {
-  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  // Linux's always-full device stands in for a full disk (Debian has it; so does CI's machine).
+  ASSERT_TRUE(fs::exists("/dev/full")) << "this test needs /dev/full";
   const auto small = run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 100000 -q -o /dev/full");
   EXPECT_EQ(small.code, 1);
   EXPECT_NE(small.err.find("/dev/full"), std::string::npos) << small.err;
