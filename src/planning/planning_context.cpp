@@ -198,6 +198,11 @@ bool PlanningContext::is_valid(const robot::Joints6& q) {
   return !world_->in_collision(q);
 }
 
+bool PlanningContext::lane_valid(scene::BroadVerdict v, std::size_t lane, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (v == scene::BroadVerdict::kCollision || !within(q, lower_, upper_)) return false;
+  return v == scene::BroadVerdict::kFree || !scene::fcl_undecided(*broad_, *world_, lane, q);
+}
+
 std::size_t PlanningContext::valid_states(const robot::Joints6* qs, std::size_t n, bool* ok) {
   constexpr std::size_t kB = scene::SphereChecker::kBatch;
   std::size_t valid = 0;
@@ -217,11 +222,8 @@ std::size_t PlanningContext::valid_states(const robot::Joints6* qs, std::size_t 
     states_checked_ += m;
     broad_->classify(batch.leftCols(static_cast<Eigen::Index>(m)), verdict.data());
     for (std::size_t j = 0; j < m; ++j) {
-      const auto q = batch.col(static_cast<Eigen::Index>(j));
-      bool good = verdict[j] != scene::BroadVerdict::kCollision && within(qs[first + j], lower_, upper_);
-      if (good && verdict[j] == scene::BroadVerdict::kUnknown) good = !scene::fcl_undecided(*broad_, *world_, j, q);
-      ok[first + j] = good;
-      valid += good ? 1 : 0;
+      ok[first + j] = lane_valid(verdict[j], j, qs[first + j]);
+      valid += ok[first + j] ? 1 : 0;
     }
   }
   return valid;
@@ -236,9 +238,7 @@ std::size_t PlanningContext::first_invalid(const Eigen::Ref<const Eigen::MatrixX
     if (verdict[j] == scene::BroadVerdict::kCollision) return j;
   }
   for (std::size_t j = 0; j < m; ++j) {
-    const auto q = batch.col(static_cast<Eigen::Index>(j));
-    if (verdict[j] == scene::BroadVerdict::kCollision || !within(q, lower_, upper_)) return j;
-    if (verdict[j] == scene::BroadVerdict::kUnknown && scene::fcl_undecided(*broad_, *world_, j, q)) return j;
+    if (!lane_valid(verdict[j], j, batch.col(static_cast<Eigen::Index>(j)))) return j;
   }
   return m;
 }

@@ -351,8 +351,7 @@ struct SphereChecker::Impl {
   // ball centres move; per self pair, the same for the joints that move one shape against the
   // other; the growth of the balls per shape (or pair) and lane of the current batch.
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  std::vector<std::vector<double>> arms, pair_arms;
-  RowMatrix arm_rows, pair_arm_rows;   // the same as matrices (shapes or pairs × joints)
+  RowMatrix arm_rows, pair_arm_rows;   // (shapes or pairs) × joints, m/rad
   RowMatrix grow_rows, pair_grow_rows;  // (shapes or pairs) × kB
   Eigen::Matrix<double, Eigen::Dynamic, static_cast<int>(kB)> half_lanes;  // joints × kB
   std::vector<double> max_grow;
@@ -694,35 +693,32 @@ struct SphereChecker::Impl {
   void compute_arms() {
     std::vector<Eigen::Isometry3d> t;
     model.forward_kinematics(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.dof())), t);
-    arms.assign(shapes.size(), std::vector<double>(model.dof(), 0.0));
+    const auto joints = static_cast<Eigen::Index>(model.dof());
+    arm_rows.setZero(static_cast<Eigen::Index>(shapes.size()), joints);
     for (std::size_t s = 0; s < shapes.size(); ++s) {
+      const auto row = static_cast<Eigen::Index>(s);
       for (std::size_t c = shapes[s].first; c < shapes[s].first + shapes[s].count; ++c) {
         for (std::size_t b = clusters[c].first; b < clusters[c].first + clusters[c].count; ++b) {
-          for (std::size_t i = 0; i < model.dof(); ++i) {
-            arms[s][i] = std::max(arms[s][i], centre_arm(i, shapes[s].frame, balls[b].centre, t));
+          for (Eigen::Index i = 0; i < joints; ++i) {
+            const double arm = centre_arm(static_cast<std::size_t>(i), shapes[s].frame, balls[b].centre, t);
+            arm_rows(row, i) = std::max(arm_rows(row, i), arm);
           }
         }
       }
-      for (double& x : arms[s]) x *= 1.0 + 1e-9;  // the rounding of the transforms above
     }
+    arm_rows *= 1.0 + 1e-9;  // the rounding of the transforms above
     // A joint that moves both shapes of a pair moves them rigidly together.
-    auto moves = [&](std::size_t i, int link) {
-      const int c = model.active_joint(i).child_link;
+    auto moves = [&](Eigen::Index i, int link) {
+      const int c = model.active_joint(static_cast<std::size_t>(i)).child_link;
       return link == c || model.is_ancestor(c, link);
     };
-    pair_arms.assign(self_pairs.size(), std::vector<double>(model.dof(), 0.0));
+    pair_arm_rows.setZero(static_cast<Eigen::Index>(self_pairs.size()), joints);
     for (std::size_t p = 0; p < self_pairs.size(); ++p) {
       const auto a = static_cast<std::size_t>(self_pairs[p].first), b = static_cast<std::size_t>(self_pairs[p].second);
-      for (std::size_t i = 0; i < model.dof(); ++i) {
-        if (!(moves(i, shapes[a].link) && moves(i, shapes[b].link))) pair_arms[p][i] = arms[a][i] + arms[b][i];
-      }
-    }
-    arm_rows.resize(static_cast<Eigen::Index>(shapes.size()), static_cast<Eigen::Index>(model.dof()));
-    pair_arm_rows.resize(static_cast<Eigen::Index>(self_pairs.size()), static_cast<Eigen::Index>(model.dof()));
-    for (std::size_t i = 0; i < model.dof(); ++i) {
-      for (std::size_t s = 0; s < shapes.size(); ++s) arm_rows(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(i)) = arms[s][i];
-      for (std::size_t p = 0; p < self_pairs.size(); ++p) {
-        pair_arm_rows(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(i)) = pair_arms[p][i];
+      for (Eigen::Index i = 0; i < joints; ++i) {
+        if (moves(i, shapes[a].link) && moves(i, shapes[b].link)) continue;
+        pair_arm_rows(static_cast<Eigen::Index>(p), i) =
+            arm_rows(static_cast<Eigen::Index>(a), i) + arm_rows(static_cast<Eigen::Index>(b), i);
       }
     }
     grow_rows.setZero(static_cast<Eigen::Index>(shapes.size()), static_cast<Eigen::Index>(kB));
@@ -813,13 +809,7 @@ void SphereChecker::classify(const Eigen::Ref<const Eigen::MatrixXd>& states, co
 double SphereChecker::travel(const Eigen::Ref<const Eigen::VectorXd>& dq) const {
   check_arg(static_cast<std::size_t>(dq.size()) == impl_->model.dof(), "garrt::scene::SphereChecker::travel", "dq has ",
             dq.size(), " entries, the model has ", impl_->model.dof(), " active joints");
-  double most = 0.0;
-  for (const auto& a : impl_->arms) {
-    double g = 0.0;
-    for (std::size_t i = 0; i < a.size(); ++i) g += a[i] * std::fabs(dq[static_cast<Eigen::Index>(i)]);
-    most = std::max(most, g);
-  }
-  return most;
+  return impl_->shapes.empty() ? 0.0 : (impl_->arm_rows * dq.cwiseAbs()).maxCoeff();
 }
 
 std::size_t SphereChecker::ball_count() const { return impl_->balls.size(); }

@@ -39,6 +39,7 @@
 #include <array>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -52,6 +53,7 @@
 
 namespace garrt::scene {
 class SphereChecker;
+enum class BroadVerdict : std::uint8_t;
 }  // namespace garrt::scene
 
 namespace garrt::planning {
@@ -157,6 +159,9 @@ class PlanningContext {
   /// Index of the first invalid column of `batch` (≤ SphereChecker::kBatch states; its size when all
   /// are valid) by the broad phase and FCL; !in_order: a certain collision anywhere is returned first.
   std::size_t first_invalid(const Eigen::Ref<const Eigen::MatrixXd>& batch, bool in_order);
+  /// Validity of lane `lane` of the broad phase's last batch, state q, whose verdict was v: within
+  /// the limits and not in collision (FCL on the lane's undecided pairs when v is kUnknown).
+  bool lane_valid(scene::BroadVerdict v, std::size_t lane, const Eigen::Ref<const Eigen::VectorXd>& q);
   /// motion_valid() by spans of states cleared by one joint box each (a and b within the limits,
   /// n = motion_segments(a, b)).
   bool motion_valid_spans(const robot::Joints6& a, const robot::Joints6& b, std::size_t n);
