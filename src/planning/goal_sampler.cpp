@@ -44,15 +44,21 @@ GoalSampler::GoalSampler(PlanningContext& context, PoseSource source, const Goal
 std::size_t GoalSampler::configurations_of(const Eigen::Isometry3d& object_T_tcp, std::vector<robot::Joints6>& out,
                                            bool* had_ik) {
   // Every IK solution of the pose (and of the pose rolled 180°), then their validity in one call,
-  // so that the broad phase checks them in batches.
+  // so that the broad phase checks them in batches. The tool (every shape rigid with the tip) sits
+  // at the same place in all solutions of a pose: checked once, on the first, and when it touches
+  // the environment none of them is kept.
   candidates_.clear();
+  bool any_ik = false;
   const int variants = options_.try_roll_180 ? 2 : 1;
   for (int v = 0; v < variants; ++v) {
     const Eigen::Isometry3d pose = v == 0 ? object_T_tcp : rolled_180(object_T_tcp);
     context_->solve_ik(pose, ik_);
+    if (ik_.empty()) continue;
+    any_ik = true;
+    if (ik_.size() > 1 && context_->tool_in_collision(ik_[0])) continue;
     candidates_.insert(candidates_.end(), ik_.begin(), ik_.end());
   }
-  if (had_ik) *had_ik = !candidates_.empty();
+  if (had_ik) *had_ik = any_ik;
   context_->valid_states(candidates_.data(), candidates_.size(), valid_.data());
   std::size_t added = 0;
   for (std::size_t i = 0; i < candidates_.size(); ++i) {

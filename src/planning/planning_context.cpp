@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 #include <ompl/base/DiscreteMotionValidator.h>
 
 #include "garrt/constants.hpp"
@@ -155,6 +156,9 @@ PlanningContext::PlanningContext(const scene::Scene& scene, const ContextOptions
     world_ = std::make_unique<scene::CollisionWorld>(scene);
   }
   if (options.broad_phase) broad_ = std::make_unique<scene::SphereChecker>(*world_);
+  for (std::size_t e = 0; e < world_->environment_names().size(); ++e) {
+    for (const auto& s : world_->environment_shapes(e)) env_mesh_.push_back(std::holds_alternative<shape::TriangleMesh>(s.geometry));
+  }
   base_T_object_ = scene.world_T_base.inverse() * scene.object->world_T_object;
   object_T_base_ = base_T_object_.inverse();
   const Eigen::VectorXd lo = scene.robot.lower_limits(), hi = scene.robot.upper_limits();
@@ -201,6 +205,23 @@ bool PlanningContext::is_valid(const robot::Joints6& q) {
 bool PlanningContext::lane_valid(scene::BroadVerdict v, std::size_t lane, const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (v == scene::BroadVerdict::kCollision || !within(q, lower_, upper_)) return false;
   return v == scene::BroadVerdict::kFree || !scene::fcl_undecided(*broad_, *world_, lane, q);
+}
+
+bool PlanningContext::tool_in_collision(const robot::Joints6& q) {
+  if (!broad_) return false;
+  ++states_checked_;
+  const scene::BroadVerdict v = broad_->classify_rigid_with(q, scene_->robot.tip_link());
+  if (v != scene::BroadVerdict::kUnknown) return v == scene::BroadVerdict::kCollision;
+  // FCL on the undecided pairs with primitives only: a tool near the object's mesh is usually
+  // free of it, and FCL on a mesh costs more than checking the solutions in a batch does.
+  std::size_t n = 0;
+  const scene::ShapePair* pairs = broad_->undecided_pairs(0, n);
+  std::array<scene::ShapePair, scene::SphereChecker::kMaxUndecided> cheap{};
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!env_mesh_[pairs[i].other]) cheap[m++] = pairs[i];
+  }
+  return m > 0 && world_->pairs_in_collision(q, cheap.data(), m);
 }
 
 std::size_t PlanningContext::valid_states(const robot::Joints6* qs, std::size_t n, bool* ok) {

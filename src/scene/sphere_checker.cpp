@@ -327,6 +327,7 @@ struct SphereChecker::Impl {
   robot::RobotModel model;
   Eigen::Isometry3d world_T_base;
   std::vector<FrameStep> steps;  // parents first
+  std::vector<int> link_frame;   // per link: the frame that places it
   std::vector<Ball> balls;  // link frame
   std::vector<Cluster> clusters;
   std::vector<RobotShape> shapes;
@@ -357,6 +358,7 @@ struct SphereChecker::Impl {
   std::vector<double> max_grow;
   bool growing = false;
   std::array<std::uint8_t, kB> settled{};
+  int only_frame = -1;  // ≥ 0: classify() tests the shapes on this frame against the environment only
 
   Impl(const CollisionWorld& world, const SphereCheckerOptions& o) : model(world.model()), world_T_base(world.world_T_base()) {
     constexpr const char* kWhere = "garrt::scene::SphereChecker";
@@ -459,6 +461,7 @@ struct SphereChecker::Impl {
     std::stable_sort(steps.begin(), steps.end(), [&](const FrameStep& a, const FrameStep& b) {
       return depth[static_cast<std::size_t>(a.frame)] < depth[static_cast<std::size_t>(b.frame)];
     });
+    link_frame = frame_of;
     for (RobotShape& rs : shapes) {
       rs.frame = frame_of[static_cast<std::size_t>(rs.link)];
       const Eigen::Isometry3d f_T_l = t0[static_cast<std::size_t>(rs.frame)].inverse() * t0[static_cast<std::size_t>(rs.link)];
@@ -753,6 +756,7 @@ struct SphereChecker::Impl {
     for (std::size_t k = n; k < kB; ++k) settled[k] = 1;
     bool done = false;
     for (std::size_t s = 0; s < shapes.size() && !done; ++s) {
+      if (only_frame >= 0 && shapes[s].frame != only_frame) continue;
       for (std::size_t g = 0; g < groups.size() && !done; ++g) {
         if (env_allowed[s][g]) continue;
         std::array<std::uint8_t, kB> got{};
@@ -761,7 +765,7 @@ struct SphereChecker::Impl {
         done = all_settled(certain.data());
       }
     }
-    for (std::size_t p = 0; p < self_pairs.size() && !done; ++p) {
+    for (std::size_t p = 0; p < self_pairs.size() && !done && only_frame < 0; ++p) {
       std::array<std::uint8_t, kB> got{};
       const auto a = static_cast<std::size_t>(self_pairs[p].first), b = static_cast<std::size_t>(self_pairs[p].second);
       shape_vs_shape(p, got.data(), certain.data());
@@ -804,6 +808,18 @@ void SphereChecker::classify(const Eigen::Ref<const Eigen::MatrixXd>& states, co
             "half_widths must have the shape of states");
   check_arg((half_widths.array() >= 0.0).all(), kWhere, "half_widths must be >= 0");
   if (states.cols() > 0) impl_->classify(states, &half_widths, out);
+}
+
+BroadVerdict SphereChecker::classify_rigid_with(const Eigen::Ref<const Eigen::VectorXd>& q, int link) {
+  constexpr const char* kWhere = "garrt::scene::SphereChecker::classify_rigid_with";
+  check_arg(static_cast<std::size_t>(q.size()) == impl_->model.dof(), kWhere, "q has ", q.size(),
+            " entries, the model has ", impl_->model.dof(), " active joints");
+  check_arg(link >= 0 && static_cast<std::size_t>(link) < impl_->link_frame.size(), kWhere, "link ", link, " out of range");
+  BroadVerdict v = BroadVerdict::kUnknown;
+  impl_->only_frame = impl_->link_frame[static_cast<std::size_t>(link)];
+  impl_->classify(Eigen::Ref<const Eigen::MatrixXd>(q), nullptr, &v);
+  impl_->only_frame = -1;
+  return v;
 }
 
 double SphereChecker::travel(const Eigen::Ref<const Eigen::VectorXd>& dq) const {

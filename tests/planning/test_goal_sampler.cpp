@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
+#include "garrt/density/density_json.hpp"
 #include "garrt/error.hpp"
 #include "planning_test_util.hpp"
 
@@ -131,6 +135,43 @@ TEST(GoalSampler, CagedObjectHasIkButNoValidConfiguration) {
   EXPECT_EQ(sampler.counts().drawn, 20u);
   EXPECT_GT(sampler.counts().ik_solved, 0u);
   EXPECT_EQ(sampler.counts().valid, 0u);
+}
+
+// The tool check (once per pose, on its first IK solution) rejects a pose only when every one of
+// its solutions collides: the sampler keeps exactly the configurations that checking each solution
+// by FCL keeps, in the mug's cluttered scenes, on draws from the shipped density.
+TEST(GoalSampler, ToolCheckKeepsEveryValidConfiguration) {
+  const auto doc = density::read_density(std::string(GARRT_DATA_DIR) + "/objects/mug/density.json");
+  for (const char* name : {"env1", "env4", "env5"}) {
+    const auto scene = load_test_scene(name);
+    PlanningContext fast(scene), exact(scene, ContextOptions{1.0, 0.01, 0.0, false});
+    GoalSampler a(fast, density_pose_source(doc.mixture)), b(exact, density_pose_source(doc.mixture));
+    stats::Engine ga = stats::make_engine(17), gb = stats::make_engine(17), gp = stats::make_engine(18);
+    const PoseSource poses = density_pose_source(doc.mixture);
+    std::vector<robot::Joints6> qa, qb;
+    robot::IkSolutions ik;
+    int tool_hits = 0, kept = 0;
+    constexpr int kDraws = 200;
+    for (int i = 0; i < kDraws; ++i) {
+      qa.clear();
+      qb.clear();
+      a.draw(ga, qa);
+      b.draw(gb, qb);
+      ASSERT_EQ(qa, qb) << name << " draw " << i;
+      kept += qa.empty() ? 0 : 1;
+      // Directly: a pose whose tool collides has no valid solution.
+      fast.solve_ik(poses(gp), ik);
+      if (ik.empty() || !fast.tool_in_collision(ik[0])) continue;
+      ++tool_hits;
+      for (const auto& q : ik) ASSERT_FALSE(exact.is_valid(q)) << name << " draw " << i;
+    }
+    EXPECT_EQ(a.counts().configurations, b.counts().configurations);
+    EXPECT_GT(kept, 0) << name;
+    std::printf("%s: %d of %d draws kept, %d poses with the tool in collision\n", name, kept, kDraws, tool_hits);
+    if (std::string(name) == "env5") {
+      EXPECT_GT(tool_hits, kDraws / 4);  // env5's blocks stop most approaches
+    }
+  }
 }
 
 TEST(DensityPoseSource, ConvertsUnitsAndChecksTheFrame) {

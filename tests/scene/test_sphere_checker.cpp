@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <random>
+#include <set>
 #include <string>
 
 #include "garrt/constants.hpp"
@@ -276,6 +277,62 @@ TEST(SphereChecker, BroadFirstAnswersAsFcl) {
   EXPECT_LE(calls, w.collision_checks());
   EXPECT_LE(w.collision_checks(), 2 * calls);
   EXPECT_LT(calls, 2000u);
+}
+
+TEST(SphereChecker, RigidWithTipJudgesTheToolAlone) {
+  const Scene scene = load_scene(std::string(GARRT_DATA_DIR) + "/scenes/env5.yaml");
+  CollisionWorld w(scene), fcl(scene);
+  SphereChecker c(w);
+  const robot::RobotModel& model = scene.robot;
+  const int tip = model.tip_link();
+  EXPECT_THROW(c.classify_rigid_with(Eigen::VectorXd::Zero(6), -1), InvalidArgument);
+  EXPECT_THROW(c.classify_rigid_with(Eigen::VectorXd::Zero(6), static_cast<int>(model.links().size())), InvalidArgument);
+  EXPECT_THROW(c.classify_rigid_with(Eigen::VectorXd::Zero(5), tip), InvalidArgument);
+  std::mt19937_64 rng(9);
+  const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
+  auto random_q = [&] {
+    Eigen::VectorXd q(6);
+    for (int i = 0; i < 6; ++i) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    return q;
+  };
+  // The links rigid with the tip: their pose relative to it is the same at two configurations.
+  std::vector<Eigen::Isometry3d> t1, t2;
+  model.forward_kinematics(random_q(), t1);
+  model.forward_kinematics(random_q(), t2);
+  std::set<std::string> tool;
+  for (std::size_t l = 0; l < t1.size(); ++l) {
+    const Eigen::Isometry3d a = t1[static_cast<std::size_t>(tip)].inverse() * t1[l], b = t2[static_cast<std::size_t>(tip)].inverse() * t2[l];
+    if ((a.matrix() - b.matrix()).norm() < 1e-9) tool.insert(model.links()[l].name);
+  }
+  ASSERT_GE(tool.size(), 2u);  // the last link and the gripper's
+  int counts[3] = {0, 0, 0};
+  for (int s = 0; s < 4000; ++s) {
+    const Eigen::VectorXd q = random_q();
+    const BroadVerdict v = c.classify_rigid_with(q, tip);
+    ++counts[static_cast<int>(v)];
+    bool tool_contact = false;
+    for (const Contact& k : fcl.contacts(q)) {
+      const bool env_pair = model.find_link(k.second) < 0;
+      tool_contact = tool_contact || (env_pair && tool.count(k.first) > 0);
+    }
+    if (v == BroadVerdict::kCollision) {
+      ASSERT_TRUE(tool_contact) << "state " << s;
+    } else if (v == BroadVerdict::kFree) {
+      ASSERT_FALSE(tool_contact) << "state " << s;
+    } else {
+      std::size_t n = 0;
+      const ShapePair* pairs = c.undecided_pairs(0, n);
+      ASSERT_GT(n, 0u);
+      for (std::size_t i = 0; i < n; ++i) ASSERT_FALSE(pairs[i].other_is_robot);
+      if (!tool_contact) {
+        EXPECT_FALSE(fcl.pairs_in_collision(q, pairs, n)) << "state " << s;
+      }
+    }
+  }
+  std::printf("env5 tool alone, 4000 states: %d free, %d in collision, %d undecided\n", counts[0], counts[1], counts[2]);
+  EXPECT_GT(counts[0], 0);
+  EXPECT_GT(counts[1], 0);
+  EXPECT_GT(counts[2], 0);
 }
 
 TEST(SphereChecker, WorldBallsContainTheLinkShapes) {

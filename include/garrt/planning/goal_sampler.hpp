@@ -74,7 +74,9 @@ class GoalSampler {
   GoalSampler(PlanningContext& context, PoseSource source, const GoalSamplerOptions& options = {});
 
   /// One draw: a pose from the source, its IK solutions (and those of its 180° roll), each checked
-  /// for collision; the valid ones are appended to `out`. @returns how many were appended.
+  /// for collision — first the tool once per pose (PlanningContext::tool_in_collision() on the
+  /// first solution: when it touches the environment, no solution of that pose is kept), then
+  /// every solution; the valid ones are appended to `out`. @returns how many were appended.
   /// `object_T_tcp`, if given, receives the pose drawn.
   std::size_t draw(stats::Engine& g, std::vector<robot::Joints6>& out, Eigen::Isometry3d* object_T_tcp = nullptr);
 

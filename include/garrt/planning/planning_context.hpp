@@ -109,6 +109,13 @@ class PlanningContext {
   /// phase, batches of up to SphereChecker::kBatch states, FCL only on the pairs it leaves
   /// undecided; a single state, or without the broad phase, by is_valid(). Returns the number valid.
   std::size_t valid_states(const robot::Joints6* qs, std::size_t n, bool* ok);
+  /// Whether the shapes that ride rigidly with the tip link (the last link, the gripper and its
+  /// jaws) touch the environment at q: the broad phase on those shapes only, FCL on the noted pairs
+  /// it leaves undecided with primitives (not meshes: those are left to the full check). True
+  /// means q collides, and so, up to rounding, does every q that puts the tip at the same pose:
+  /// GoalSampler rejects all IK solutions of a pose at once by it. Without the broad phase: false.
+  /// Counts as one collision check.
+  bool tool_in_collision(const robot::Joints6& q);
   /// Validity without the planning margin (the scene's own padding only): for re-checking paths.
   bool is_valid_exact(const robot::Joints6& q);
   /// Number of states checked for collision through is_valid() and motion_valid() so far (by the
@@ -172,6 +179,7 @@ class PlanningContext {
   ContextOptions options_;
   std::unique_ptr<scene::CollisionWorld> world_, exact_world_;
   std::unique_ptr<scene::SphereChecker> broad_;  // of world_, when options_.broad_phase
+  std::vector<bool> env_mesh_;  // per environment shape (ShapePair numbering): a mesh
   std::size_t states_checked_ = 0;
   std::vector<std::size_t> order_;  // scratch of motion_valid()
   std::vector<std::pair<std::size_t, std::size_t>> spans_;  // scratch of motion_valid_spans()

@@ -97,6 +97,14 @@ class SphereChecker {
   /// @throws InvalidArgument as classify(), or for half-widths of another shape or below 0.
   void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, const Eigen::Ref<const Eigen::MatrixXd>& half_widths,
                 BroadVerdict* out);
+  /// The verdict of the robot shapes that ride rigidly with link `link` (those placed by the same
+  /// active joint: below the last joint, the tool and its gripper) against the environment at q;
+  /// self pairs are not looked at. kCollision: one of them certainly touches the environment, so q
+  /// collides; kFree: none of them does; kUnknown: undecided_pairs(0, …) names the pairs for FCL. These
+  /// shapes sit at the same world poses at every q that puts `link` at one pose (every IK solution
+  /// of a tip pose), so one answer serves all of them (PlanningContext::tool_in_collision()).
+  /// @throws InvalidArgument if q.size() != dof or for a link index out of range.
+  BroadVerdict classify_rigid_with(const Eigen::Ref<const Eigen::VectorXd>& q, int link);
   /// A bound (m) on how far any ball centre moves between q and q + d for every d with
   /// |d_i| ≤ |dq_i|, whatever q: Σ_i arm_i · |dq_i|, arm_i bounding a centre's distance to joint i's
   /// axis through the chain of joint origins (each link-to-link offset rigid; no sampling).
