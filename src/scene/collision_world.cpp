@@ -7,6 +7,7 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBB.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
@@ -54,6 +55,26 @@ std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const shape::Geometry& g,
       g);
 }
 
+// A static mesh for collision queries against robot primitives, as a tree of oriented boxes (OBB).
+// With the OBBRSS tree, FCL fits an oriented box around the primitive at every query (an
+// eigen-decomposition of its bounding vertices, a tenth of env4's plan time); for an OBB tree it
+// has the primitive's box in closed form. The same leaves are tested either way (the boxes only
+// prune), so the answers are the same. Mesh–mesh pairs and distances keep the OBBRSS model (FCL
+// pairs trees of one box type only and measures distance with RSS-type trees).
+std::unique_ptr<fcl::CollisionObjectd> obb_mesh(const shape::TriangleMesh& m, const Eigen::Isometry3d& pose) {
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBd>>();
+  std::vector<fcl::Triangle> tris;
+  tris.reserve(m.triangles.size());
+  for (const auto& t : m.triangles) tris.emplace_back(t[0], t[1], t[2]);
+  bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(m.vertices.size()));
+  bvh->addSubModel(m.vertices, tris);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  auto object = std::make_unique<fcl::CollisionObjectd>(bvh, pose);
+  object->computeAABB();
+  return object;
+}
+
 // Object ids stored in FCL's user-data pointer: robot geometry k → k, environment object e → −1 − e.
 void* encode(std::intptr_t id) { return reinterpret_cast<void*>(id); }
 std::intptr_t decode(const fcl::CollisionObjectd* o) { return reinterpret_cast<std::intptr_t>(o->getUserData()); }
@@ -69,6 +90,7 @@ struct CollisionWorld::Impl {
   struct EnvGeometry {
     int env = -1;
     std::unique_ptr<fcl::CollisionObjectd> object;
+    std::unique_ptr<fcl::CollisionObjectd> obb;  // a mesh: obb_mesh(), else null
   };
   struct AllowCall {
     std::string a, b;
@@ -90,6 +112,17 @@ struct CollisionWorld::Impl {
   std::vector<char> allowed_env;   // links × environment objects (grown as objects are added)
   std::vector<Eigen::Isometry3d> base_T_link;
   std::size_t checks = 0;
+  std::vector<std::pair<const fcl::CollisionObjectd*, fcl::CollisionObjectd*>> obb_meshes;  // object → obb
+
+  // What to test robot object r against environment object o with: o's OBB tree when o is a mesh
+  // and r is not.
+  fcl::CollisionObjectd* collider(const fcl::CollisionObjectd* r, fcl::CollisionObjectd* o) const {
+    if (o->getObjectType() != fcl::OT_BVH || r->getObjectType() == fcl::OT_BVH) return o;
+    for (const auto& [from, to] : obb_meshes) {
+      if (from == o) return to;
+    }
+    return o;
+  }
 
   std::size_t n_links() const { return model.links().size(); }
   char& self(int a, int b) { return allowed_self[static_cast<std::size_t>(a) * n_links() + static_cast<std::size_t>(b)]; }
@@ -237,7 +270,7 @@ struct CollisionWorld::Impl {
     // first, so that the answer depends on the pair only (and pairs_in_collision() agrees).
     const std::intptr_t i1 = decode(o1), i2 = decode(o2);
     if (i2 >= 0 && (i1 < 0 || i2 < i1)) std::swap(o1, o2);
-    fcl::collide(o1, o2, d->request, d->result);
+    fcl::collide(o1, decode(o2) < 0 ? d->world->collider(o1, o2) : o2, d->request, d->result);
     if (!d->result.isCollision()) return false;
     d->found = true;
     if (d->pairs != nullptr) d->pairs->push_back(key);
@@ -325,6 +358,10 @@ struct CollisionWorld::Impl {
       g.object = std::make_unique<fcl::CollisionObjectd>(make_geometry(s.geometry, 0.0), s.pose);
       g.object->computeAABB();
       g.object->setUserData(encode(-1 - static_cast<std::intptr_t>(e)));
+      if (const auto* m = std::get_if<shape::TriangleMesh>(&s.geometry)) {
+        g.obb = obb_mesh(*m, s.pose);
+        obb_meshes.emplace_back(g.object.get(), g.obb.get());
+      }
       env_manager.registerObject(g.object.get());
       env.push_back(std::move(g));
     }
@@ -453,7 +490,7 @@ bool CollisionWorld::pairs_in_collision(const Eigen::Ref<const Eigen::VectorXd>&
     const bool self = pairs[i].other_is_robot;
     const std::uint32_t r = self ? std::min(pairs[i].robot, pairs[i].other) : pairs[i].robot;
     fcl::CollisionObjectd* a = placed(r);
-    fcl::CollisionObjectd* b = self ? placed(std::max(pairs[i].robot, pairs[i].other)) : w.env[pairs[i].other].object.get();
+    fcl::CollisionObjectd* b = self ? placed(std::max(pairs[i].robot, pairs[i].other)) : w.collider(a, w.env[pairs[i].other].object.get());
     fcl::CollisionResultd result;
     if (fcl::collide(a, b, request, result) > 0) return true;
   }

@@ -89,6 +89,29 @@ TEST(CollisionCases, MeshObstaclesAreSurfaces) {
   EXPECT_FALSE(w.in_collision(x(1.0)));  // documented: meshes are surfaces, not solids
 }
 
+TEST(CollisionCases, MeshAgainstPrimitivesAnswersAsItsDistance) {
+  // Robot primitives against a turned, moved mesh: collide() (an oriented-box tree for primitive
+  // pairs) and clearance() (FCL's distance on the OBBRSS tree) tell the same story everywhere
+  // but within GJK's tolerance of a touching contact.
+  Shape ball = at(tessellate(Sphere{0.3}, 24), 1.0, 0.05, -0.02);
+  ball.pose.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
+  for (const char* body : {R"(<box size="0.1 0.2 0.05"/>)", R"(<cylinder radius="0.04" length="0.3"/>)",
+                           R"(<sphere radius="0.06"/>)"}) {
+    CollisionWorld w = slider(body, ball);
+    int colliding = 0, apart = 0;
+    for (int i = 0; i <= 2000; ++i) {
+      const double v = 0.3 + 1.4 * i / 2000.0;
+      const double c = w.clearance(x(v));
+      if (c > 0.0 && c < 1e-6) continue;  // touching
+      const bool hit = w.in_collision(x(v));
+      ASSERT_EQ(hit, c == 0.0) << body << " at x = " << v << ", clearance " << c;
+      ++(hit ? colliding : apart);
+    }
+    EXPECT_GT(colliding, 100) << body;
+    EXPECT_GT(apart, 100) << body;
+  }
+}
+
 TEST(CollisionCases, PaddingGrowsTheRobot) {
   CollisionWorld w = slider(R"(<box size="0.2 0.2 0.2"/>)", at(Box{Eigen::Vector3d::Constant(0.2)}, 1.0), 0.002);
   EXPECT_TRUE(w.in_collision(x(0.799)));   // 1 mm apart < 2 mm padding
