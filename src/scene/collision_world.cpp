@@ -28,6 +28,20 @@ namespace garrt::scene {
 
 namespace {
 
+// An FCL tree of bounding volumes BV over a mesh's triangles, in the mesh's frame.
+template <typename BV>
+std::shared_ptr<fcl::BVHModel<BV>> mesh_tree(const shape::TriangleMesh& m) {
+  auto bvh = std::make_shared<fcl::BVHModel<BV>>();
+  std::vector<fcl::Triangle> tris;
+  tris.reserve(m.triangles.size());
+  for (const auto& t : m.triangles) tris.emplace_back(t[0], t[1], t[2]);
+  bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(m.vertices.size()));
+  bvh->addSubModel(m.vertices, tris);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
 std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const shape::Geometry& g, double padding) {
   return std::visit(
       shape::Overloaded{[&](const shape::Box& b) -> std::shared_ptr<fcl::CollisionGeometryd> {
@@ -42,15 +56,7 @@ std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const shape::Geometry& g,
                  },
                  [&](const shape::TriangleMesh& m) -> std::shared_ptr<fcl::CollisionGeometryd> {
                    // Meshes are not grown: padding applies to robot primitives only.
-                   auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-                   std::vector<fcl::Triangle> tris;
-                   tris.reserve(m.triangles.size());
-                   for (const auto& t : m.triangles) tris.emplace_back(t[0], t[1], t[2]);
-                   bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(m.vertices.size()));
-                   bvh->addSubModel(m.vertices, tris);
-                   bvh->endModel();
-                   bvh->computeLocalAABB();
-                   return bvh;
+                   return mesh_tree<fcl::OBBRSSd>(m);
                  }},
       g);
 }
@@ -62,15 +68,7 @@ std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const shape::Geometry& g,
 // prune), so the answers are the same. Mesh–mesh pairs and distances keep the OBBRSS model (FCL
 // pairs trees of one box type only and measures distance with RSS-type trees).
 std::unique_ptr<fcl::CollisionObjectd> obb_mesh(const shape::TriangleMesh& m, const Eigen::Isometry3d& pose) {
-  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBd>>();
-  std::vector<fcl::Triangle> tris;
-  tris.reserve(m.triangles.size());
-  for (const auto& t : m.triangles) tris.emplace_back(t[0], t[1], t[2]);
-  bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(m.vertices.size()));
-  bvh->addSubModel(m.vertices, tris);
-  bvh->endModel();
-  bvh->computeLocalAABB();
-  auto object = std::make_unique<fcl::CollisionObjectd>(bvh, pose);
+  auto object = std::make_unique<fcl::CollisionObjectd>(mesh_tree<fcl::OBBd>(m), pose);
   object->computeAABB();
   return object;
 }
