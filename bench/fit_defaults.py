@@ -8,7 +8,7 @@ fitted by garrt-stroke itself with its defaults). Prints one Markdown row per fi
 chain, R-hat and bulk ESS of K / log-posterior / alpha, converged, wall time, exit status.
 
 Run after scripts/build:
-  /usr/bin/python3 bench/fit_defaults.py [--fit build/tools/garrt-fit] [--extra "ARGS"]
+  /usr/bin/python3 bench/fit_defaults.py [--fit build/tools/garrt-fit] [--extra "ARGS"] [--stroke-extra "ARGS"]
 """
 import argparse
 import json
@@ -48,7 +48,8 @@ def main():
     ap.add_argument("--fit", default=os.path.join(BUILD, "tools", "garrt-fit"))
     ap.add_argument("--sample", default=os.path.join(BUILD, "tools", "garrt-sample"))
     ap.add_argument("--stroke", default=os.path.join(BUILD, "tools", "garrt-stroke"))
-    ap.add_argument("--extra", default="")
+    ap.add_argument("--extra", default="", help="more garrt-fit arguments, e.g. \"--moves split-merge-peel\"")
+    ap.add_argument("--stroke-extra", default="", help="more garrt-stroke arguments")
     a = ap.parse_args()
     extra = shlex.split(a.extra)
     os.makedirs(OUT, exist_ok=True)
@@ -68,7 +69,8 @@ def main():
     rep = os.path.join(OUT, "stroke")
     t0 = time.time()
     p = subprocess.run([a.stroke, os.path.join(ROOT, "data", "recordings", "recordings.csv"), "--targets",
-                        os.path.join(ROOT, "data", "recordings", "targets.csv"), "-o", rep], capture_output=True,
+                        os.path.join(ROOT, "data", "recordings", "targets.csv"), "-o", rep] + shlex.split(a.stroke_extra),
+                       capture_output=True,
                        text=True)
     secs = time.time() - t0
     for line in p.stderr.splitlines():

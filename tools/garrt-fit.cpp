@@ -36,8 +36,9 @@ int main(int argc, char** argv) {
   app.add_option("--orientation-model", orientation, "antipodal-vmf (q = -q) or vmf (the thesis's)")
       ->check(CLI::IsMember({"antipodal-vmf", "vmf"}));
   app.add_option("--moves", moves,
-                 "split-merge (default for --mode joint --combine product) or gibbs (single-site, the thesis's "
-                 "variants' default)");
+                 "split-merge (default for --mode joint --combine product), split-merge-peel (a peel move after "
+                 "each split-merge move: for maps of continuous grasp families, docs/fitting.md) or gibbs "
+                 "(single-site, the thesis's variants' default)");
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
   app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(garrt::tools::kPositive);
   app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs, at most --max-iterations)")->check(garrt::tools::kPositive);

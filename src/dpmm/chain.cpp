@@ -15,7 +15,7 @@ namespace garrt::dpmm {
 Chain::Chain(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior, std::uint64_t chain)
     : gibbs_(data, options, kappa_prior), data_(&data), kprior_(&kappa_prior), moves_(options.moves_or_default()),
       antipodal_(options.orientation_model == density::OrientationModel::kAntipodalVmf) {
-  if (moves_ != Moves::kSplitMerge) return;
+  if (moves_ == Moves::kGibbs) return;
   inv_scale_ = 3.0 / std::max(data.cov.trace(), 1e-300);
   const std::size_t shards = std::max<std::size_t>(1, (data.size() + kShardSize - 1) / kShardSize);
   shard_rng_.reserve(shards);
@@ -52,7 +52,10 @@ void Chain::iterate(stats::Engine& g) {
   const double moves = std::max(std::min(kMaxMoves, kMoveScale / std::sqrt(n)), std::min(kMaxSmallMoves, kMoveWork / n));
   const int whole = static_cast<int>(moves);
   const int count = whole + (stats::uniform01(g) < moves - whole ? 1 : 0);
-  for (int m = 0; m < count; ++m) split_merge(g);
+  for (int m = 0; m < count; ++m) {
+    split_merge(g);
+    if (moves_ == Moves::kSplitMergePeel) peel(g);
+  }
   gibbs_.update_hyper(g);
   if (antipodal_) flip_directions(g);
   point_updates(g);

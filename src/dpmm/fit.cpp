@@ -299,20 +299,27 @@ struct RecordInputs {
 nlohmann::json make_record(const RecordInputs& in, const FitResult& result) {
   const FitOptions& opt = in.opt;
   nlohmann::json j;
-  const bool sm = opt.moves_or_default() == Moves::kSplitMerge;
+  const bool sm = opt.moves_or_default() != Moves::kGibbs;
   j["method"] = sm ? "Dirichlet-process Gaussian x vMF mixture, split-merge MCMC (restricted sweeps, launch-allocated "
                      "split-merge Metropolis-Hastings moves)"
                    : "Dirichlet-process Gaussian x vMF mixture, Gibbs sampling (Neal 2000 alg. 8, ReUse aux)";
   if (sm) {
-    long c[4] = {0, 0, 0, 0};
+    long c[4] = {0, 0, 0, 0}, p[4] = {0, 0, 0, 0};
     for (const auto& r : in.runs) {
       c[0] += r.sampler.splits_proposed();
       c[1] += r.sampler.splits_accepted();
       c[2] += r.sampler.merges_proposed();
       c[3] += r.sampler.merges_accepted();
+      for (int t = 0; t < 4; ++t) p[t] += r.sampler.peel_counts()[t];
     }
     j["moves"] = {{"splits_proposed", c[0]}, {"splits_accepted", c[1]}, {"merges_proposed", c[2]},
                   {"merges_accepted", c[3]}};
+    if (opt.moves_or_default() == Moves::kSplitMergePeel) {
+      j["moves"]["peel_splits_proposed"] = p[0];
+      j["moves"]["peel_splits_accepted"] = p[1];
+      j["moves"]["peel_merges_proposed"] = p[2];
+      j["moves"]["peel_merges_accepted"] = p[3];
+    }
   }
   j["n"] = in.data.size();
   j["settings"] = settings_record(opt);

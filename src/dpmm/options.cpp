@@ -29,7 +29,8 @@ Summary summary_from_string(std::string_view s) {
 Moves moves_from_string(std::string_view s) {
   if (s == "split-merge") return Moves::kSplitMerge;
   if (s == "gibbs") return Moves::kGibbs;
-  throw InvalidArgument(garrt::detail::concat("moves must be split-merge or gibbs, got '", s, "'"));
+  if (s == "split-merge-peel") return Moves::kSplitMergePeel;
+  throw InvalidArgument(garrt::detail::concat("moves must be split-merge, split-merge-peel or gibbs, got '", s, "'"));
 }
 
 Moves FitOptions::moves_or_default() const {
@@ -73,9 +74,9 @@ void FitOptions::validate() const {
             "--max-iterations 20000)");
   check_arg(check_every >= 0, w, "check_every must be >= 1");
   check_arg(min_ess >= 0.0, w, "min_ess must be >= 0");
-  if (moves == Moves::kSplitMerge) {
+  if (moves && *moves != Moves::kGibbs) {
     check_arg(mode == Mode::kJoint && combine == Combine::kProduct, "--moves",
-              "split-merge samples the joint posterior; --mode position|orientation and --combine thesis need "
+              to_string(*moves), " samples the joint posterior; --mode position|orientation and --combine thesis need "
               "--moves gibbs");
   }
   check_arg(rhat_target > 1.0, w, "rhat_target must be > 1");

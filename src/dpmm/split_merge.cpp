@@ -45,6 +45,7 @@ struct Chain::Move {
   Eigen::Vector4d ra, rb, rc;
   double alloc = 0.0;
   double lik_new = 0.0, lik_old = 0.0;
+  ClusterParams fresh[2], old_a, old_b;  ///< proposed parameters, and those of a's and b's components before
   const ClusterParams* new_par[2] = {nullptr, nullptr};
   const ClusterParams* old_par[2] = {nullptr, nullptr};
 };
@@ -67,31 +68,43 @@ double Chain::pair_weight(std::size_t i, std::size_t k) const {
   return (d.y[k] - d.y[i]).squaredNorm() * inv_scale_ + (1.0 - c * c) + 1e-6;
 }
 
-MoveOutcome Chain::split_merge(stats::Engine& g) {
+bool Chain::pick_components(stats::Engine& g, bool& split, std::int32_t& a, std::int32_t& b) const {
   const ChainState& st = state();
   const std::size_t k = st.active.size();
-  // A split of a component drawn uniformly, or a merge of an ordered pair of distinct components
-  // drawn uniformly, each with probability ½; seed i uniformly among the first one's points, seed j
-  // among the points of the same component (split) or of the second (merge) with probability
-  // ∝ pair_weight(i, j), so that a split is mostly seeded far apart.
-  const bool split = stats::uniform01(g) < 0.5;
-  if (!split && k < 2) return {};
-  const std::int32_t a = st.active[stats::uniform_index(g, k)];
-  std::int32_t b = a;
+  split = stats::uniform01(g) < 0.5;
+  if (!split && k < 2) return false;
+  a = st.active[stats::uniform_index(g, k)];
+  b = a;
   if (!split) {
     std::size_t r = stats::uniform_index(g, k - 1);
     if (st.active[r] == a) r = k - 1;
     b = st.active[r];
   }
+  return true;
+}
+
+std::size_t Chain::nth_member(std::int32_t slot, std::uint64_t r) const {
+  std::uint64_t seen = 0;
+  for (const auto& shard : members_)
+    for (std::uint32_t p : shard)
+      if (state().assign[p] == slot && seen++ == r) return p;
+  return 0;
+}
+
+MoveOutcome Chain::split_merge(stats::Engine& g) {
+  const ChainState& st = state();
+  // A split of a component drawn uniformly, or a merge of an ordered pair of distinct components
+  // drawn uniformly, each with probability ½; seed i uniformly among the first one's points, seed j
+  // among the points of the same component (split) or of the second (merge) with probability
+  // ∝ pair_weight(i, j), so that a split is mostly seeded far apart.
+  bool split = false;
+  std::int32_t a = -1, b = -1;
+  if (!pick_components(g, split, a, b)) return {};
   const int na = st.cluster(a).stats.n;
   if (split && na < 2) return {};
   const std::uint64_t ri = stats::uniform_index(g, static_cast<std::uint64_t>(na));
   gather(a, b);
-  std::size_t i = 0;
-  std::uint64_t ca = 0;
-  for (const auto& shard : members_)
-    for (std::uint32_t p : shard)
-      if (st.assign[p] == a && ca++ == ri) i = p;
+  const std::size_t i = nth_member(a, ri);
   // j ∝ pair_weight(i, j) over the candidates, shard sums first (reduced in shard order).
   std::vector<double> sums(shards(), 0.0);
   auto candidate = [&](std::uint32_t p) { return p != i && st.assign[p] == b; };
@@ -199,13 +212,13 @@ void Chain::sequential_allocation(bool split, std::int32_t a, stats::Engine& g, 
   }
 }
 
-void Chain::allocate(bool split, std::int32_t a, stats::Engine& g, Move& mv) {
+void Chain::allocate(bool split, std::int32_t a, stats::Engine& g, Move& mv, bool preset) {
   const FitData& d = *data_;
   const ChainState& st = state();
   std::size_t n_set = 0;
   for (const auto& v : members_) n_set += v.size();
-  const bool sequential = n_set <= kSequentialMax;
-  if (sequential) sequential_allocation(split, a, g, mv);
+  const bool sequential = preset || n_set <= kSequentialMax;
+  if (sequential && !preset) sequential_allocation(split, a, g, mv);
   for (auto& v : mv.side_stats) v.assign(shards(), SetStats{});
   mv.log_alloc.assign(shards(), 0.0);
   for (auto& v : mv.weight_sums) v.assign(shards(), 0.0);
@@ -213,7 +226,7 @@ void Chain::allocate(bool split, std::int32_t a, stats::Engine& g, Move& mv) {
     double lq = 0.0, w[2] = {0.0, 0.0};
     for (std::uint32_t k : members_[s]) {
       int side = k == mv.i ? 0 : 1;
-      if (sequential) {
+      if (sequential) {  // side_ set by the sequential allocation or preset (a peel)
         side = side_[k];
       } else if (k != mv.i && k != mv.j) {
         double la, lb;
@@ -357,60 +370,188 @@ MoveOutcome Chain::evaluate(std::size_t i, std::size_t j, stats::Engine& g) {
     mv.launch = fit_launch(*data_, mv.idx, antipodal_);
   }
   allocate(out.split, a, g, mv);
-  resultants(mv);
-  const Hyper& h = st.hyper;
-  const ComponentProposal qa(mv.a, mv.ra, h, *data_, *kprior_, antipodal_);
-  const ComponentProposal qb(mv.b, mv.rb, h, *data_, *kprior_, antipodal_);
-  const ComponentProposal qc(mv.c, mv.rc, h, *data_, *kprior_, antipodal_);
-  ClusterParams fresh[2];
-  const ClusterParams old_a = st.cluster(a).params, old_b = st.cluster(b).params;
-  bool usable;
-  double log_prior;
-  const double log_split_crp = std::log(h.alpha) + stats::log_gamma(mv.a.n) + stats::log_gamma(mv.b.n) -
-                               stats::log_gamma(mv.c.n);
-  if (out.split) {
-    usable = qa.sample(g, fresh[0]) && qb.sample(g, fresh[1]);
-    mv.new_par[0] = &fresh[0];
-    mv.new_par[1] = &fresh[1];
-    mv.old_par[0] = mv.old_par[1] = &old_a;
-    out.log_allocation = mv.alloc;
-    out.log_proposal_forward = usable ? mv.alloc + qa.log_density(fresh[0]) + qb.log_density(fresh[1]) : kNegInf;
-    out.log_proposal_reverse = qc.log_density(old_a);
-    log_prior = usable ? log_split_crp + gibbs_.log_prior_component(fresh[0]) +
-                             gibbs_.log_prior_component(fresh[1]) - gibbs_.log_prior_component(old_a)
-                       : 0.0;
-  } else {
-    usable = qc.sample(g, fresh[0]);
-    mv.new_par[0] = mv.new_par[1] = &fresh[0];
-    mv.old_par[0] = &old_a;
-    mv.old_par[1] = &old_b;
-    out.log_allocation = mv.alloc;
-    out.log_proposal_forward = usable ? qc.log_density(fresh[0]) : kNegInf;
-    out.log_proposal_reverse = mv.alloc + qa.log_density(old_a) + qb.log_density(old_b);
-    log_prior = usable ? -log_split_crp + gibbs_.log_prior_component(fresh[0]) - gibbs_.log_prior_component(old_a) -
-                             gibbs_.log_prior_component(old_b)
-                       : 0.0;
-  }
-  const double u = stats::uniform_open01(g);
-  if (!usable) {
-    out.log_ratio = kNegInf;
-    return out;
-  }
-  likelihoods(mv);
   // The probabilities of choosing this move and its reverse (split_merge): in a state of K
   // components, a split of C seeded (i, j) with ½ · 1/K · 1/n_C · w_ij / Σ_{k∈C, k≠i} w_ik, the
   // merge of (A, B) with ½ · 1/(K(K − 1)) · 1/n_A · w_ij / Σ_{k∈B} w_ik (w = pair_weight).
   const double k = static_cast<double>(st.active.size());
   const double pair = std::log(static_cast<double>(mv.c.n)) + std::log(mv.weight_c) -
                       std::log(static_cast<double>(mv.a.n)) - std::log(mv.weight_b);
-  const double log_select = out.split ? pair - std::log(k + 1.0) : std::log(k) - pair;
+  return conclude(out, a, b, out.split ? pair - std::log(k + 1.0) : std::log(k) - pair, mv, g);
+}
+
+bool Chain::propose(MoveOutcome& out, bool keep_a, Move& mv, stats::Engine& g, double& log_prior) {
+  const Hyper& h = state().hyper;
+  const ComponentProposal qa(mv.a, mv.ra, h, *data_, *kprior_, antipodal_);
+  const ComponentProposal qb(mv.b, mv.rb, h, *data_, *kprior_, antipodal_);
+  const ComponentProposal qc(mv.c, mv.rc, h, *data_, *kprior_, antipodal_);
+  ClusterParams* fresh = mv.fresh;
+  const ClusterParams &old_a = mv.old_a, &old_b = mv.old_b;
+  const double log_split_crp = std::log(h.alpha) + stats::log_gamma(mv.a.n) + stats::log_gamma(mv.b.n) -
+                               stats::log_gamma(mv.c.n);
+  auto prior = [&](const ClusterParams& p) { return gibbs_.log_prior_component(p); };
+  out.log_allocation = mv.alloc;
+  bool usable = true;
+  if (keep_a && out.split) {  // A keeps the parameters of C; only B's are proposed
+    usable = qb.sample(g, fresh[1]);
+    mv.new_par[0] = &old_a;
+    mv.new_par[1] = &fresh[1];
+    mv.old_par[0] = mv.old_par[1] = &old_a;
+    out.log_proposal_forward = usable ? mv.alloc + qb.log_density(fresh[1]) : kNegInf;
+    out.log_proposal_reverse = 0.0;
+    log_prior = usable ? log_split_crp + prior(fresh[1]) : 0.0;
+  } else if (keep_a) {  // C takes the parameters of A
+    mv.new_par[0] = mv.new_par[1] = &old_a;
+    mv.old_par[0] = &old_a;
+    mv.old_par[1] = &old_b;
+    out.log_proposal_forward = 0.0;
+    out.log_proposal_reverse = mv.alloc + qb.log_density(old_b);
+    log_prior = -log_split_crp - prior(old_b);
+  } else if (out.split) {
+    usable = qa.sample(g, fresh[0]) && qb.sample(g, fresh[1]);
+    mv.new_par[0] = &fresh[0];
+    mv.new_par[1] = &fresh[1];
+    mv.old_par[0] = mv.old_par[1] = &old_a;
+    out.log_proposal_forward = usable ? mv.alloc + qa.log_density(fresh[0]) + qb.log_density(fresh[1]) : kNegInf;
+    out.log_proposal_reverse = qc.log_density(old_a);
+    log_prior = usable ? log_split_crp + prior(fresh[0]) + prior(fresh[1]) - prior(old_a) : 0.0;
+  } else {
+    usable = qc.sample(g, fresh[0]);
+    mv.new_par[0] = mv.new_par[1] = &fresh[0];
+    mv.old_par[0] = &old_a;
+    mv.old_par[1] = &old_b;
+    out.log_proposal_forward = usable ? qc.log_density(fresh[0]) : kNegInf;
+    out.log_proposal_reverse = mv.alloc + qa.log_density(old_a) + qb.log_density(old_b);
+    log_prior = usable ? -log_split_crp + prior(fresh[0]) - prior(old_a) - prior(old_b) : 0.0;
+  }
+  return usable;
+}
+
+MoveOutcome Chain::conclude(MoveOutcome out, std::int32_t a, std::int32_t b, double log_select, Move& mv,
+                            stats::Engine& g, bool keep_a) {
+  resultants(mv);
+  mv.old_a = state().cluster(a).params;
+  mv.old_b = state().cluster(b).params;
+  double log_prior = 0.0;
+  const bool usable = propose(out, keep_a, mv, g, log_prior);
+  const double u = stats::uniform_open01(g);
+  if (!usable) {
+    out.log_ratio = kNegInf;
+    return out;
+  }
+  likelihoods(mv);
   out.log_ratio = log_prior + mv.lik_new - mv.lik_old + out.log_proposal_reverse - out.log_proposal_forward + log_select;
   out.accepted = std::log(u) < out.log_ratio;  // false for NaN
   if (out.accepted) {
-    ++counts_[out.split ? 1 : 3];
+    ++(in_peel_ ? peel_counts_ : counts_)[out.split ? 1 : 3];
     apply(out.split, a, b, mv);
   }
   return out;
+}
+
+// ---- peel moves ----
+
+namespace {
+
+// log P(m) of the size of a peeled set, ∝ 1/m over 1..n − 1 (n ≥ 2 points in the component).
+double log_peel_size(std::size_t m, std::size_t n) {
+  double h = 0.0;
+  for (std::size_t t = 1; t < n; ++t) h += 1.0 / static_cast<double>(t);
+  return -std::log(static_cast<double>(m)) - std::log(h);
+}
+
+std::size_t draw_peel_size(std::size_t n, stats::Engine& g) {
+  double h = 0.0;
+  for (std::size_t t = 1; t < n; ++t) h += 1.0 / static_cast<double>(t);
+  double u = stats::uniform01(g) * h;
+  for (std::size_t t = 1; t + 1 < n; ++t) {
+    u -= 1.0 / static_cast<double>(t);
+    if (u < 0.0) return t;
+  }
+  return n - 1;
+}
+
+}  // namespace
+
+MoveOutcome Chain::peel(stats::Engine& g) {
+  const ChainState& st = state();
+  const std::size_t k = st.active.size();
+  bool split = false;
+  std::int32_t a = -1, b = -1;
+  if (!pick_components(g, split, a, b)) return {};
+  const std::size_t n_b = static_cast<std::size_t>(st.cluster(b).stats.n);  // j's component: C or B
+  if (split && n_b < 2) return {};
+  const std::uint64_t rj = stats::uniform_index(g, static_cast<std::uint64_t>(n_b));
+  gather(a, b);
+  const std::size_t j = nth_member(b, rj);
+  std::vector<std::pair<double, std::uint32_t>> keys;
+  peel_keys(j, g, keys);
+  const std::size_t n_c = keys.size() + 1;
+  MoveOutcome out;
+  out.split = split;
+  ++peel_counts_[split ? 0 : 2];
+  const std::size_t m = split ? draw_peel_size(n_c, g) : n_b;  // |B|
+  if (!peel_sides(split, b, m, keys)) {
+    out.log_ratio = kNegInf;
+    return out;
+  }
+  side_[j] = 1;
+  Move mv;
+  mv.j = j;
+  mv.i = j;
+  for (const auto& key : keys) {
+    if (side_[key.second] == 0) {
+      mv.i = key.second;
+      break;
+    }
+  }
+  allocate(split, a, g, mv, true);
+  mv.alloc = 0.0;
+  // In a state of K components, a peel split of C with ½ · 1/K · 1/n_C · P(m), its reverse merge
+  // of the ordered pair (A, B) with ½ · 1/((K + 1) K) · 1/n_B (B the peeled set, m = n_B).
+  const double kk = static_cast<double>(k);
+  const double lp = log_peel_size(m, n_c);
+  const double ratio_nc_nb = std::log(static_cast<double>(n_c)) - std::log(static_cast<double>(m));
+  const double log_select = split ? ratio_nc_nb - std::log(kk + 1.0) - lp : std::log(kk) - ratio_nc_nb + lp;
+  in_peel_ = true;
+  const MoveOutcome result = conclude(out, a, b, log_select, mv, g, true);
+  in_peel_ = false;
+  return result;
+}
+
+void Chain::peel_keys(std::size_t j, stats::Engine& g, std::vector<std::pair<double, std::uint32_t>>& keys) const {
+  // The neighbourhood's metric, drawn independently of the state: |Δy|² / (tr Σ_y / 3) + w (1 − (q_jᵀq)²)
+  // with w one of 1, 10, 100, 1000 (tight orientation families spread in position need a large w).
+  const double w = std::pow(10.0, static_cast<double>(stats::uniform_index(g, 4)));
+  const FitData& d = *data_;
+  keys.clear();
+  for (const auto& shard : members_)
+    for (std::uint32_t p : shard) {
+      if (p == j) continue;
+      const double c = d.q[j].dot(d.q[p]);
+      keys.emplace_back((d.y[p] - d.y[j]).squaredNorm() * inv_scale_ + w * (1.0 - c * c), p);
+    }
+}
+
+bool Chain::peel_sides(bool split, std::int32_t b, std::size_t m, std::vector<std::pair<double, std::uint32_t>>& keys) {
+  using Key = std::pair<double, std::uint32_t>;
+  if (split) {  // B: the m − 1 smallest keys (with j)
+    std::nth_element(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(m - 1), keys.end());
+    for (std::size_t t = 0; t < keys.size(); ++t) side_[keys[t].second] = t + 1 < m ? 1 : 0;
+    return true;
+  }
+  // A merge is possible only when B is j and its |B| − 1 nearest points of A ∪ B.
+  const ChainState& st = state();
+  Key far_b{-1.0, 0}, near_a{std::numeric_limits<double>::infinity(), 0};
+  for (const Key& key : keys) {
+    const bool in_b = st.assign[key.second] == b;
+    if (in_b) {
+      far_b = std::max(far_b, key);
+    } else {
+      near_a = std::min(near_a, key);
+    }
+    side_[key.second] = in_b ? 1 : 0;
+  }
+  return m == 1 || far_b < near_a;
 }
 
 }  // namespace garrt::dpmm

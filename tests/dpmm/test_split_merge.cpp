@@ -9,7 +9,9 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <set>
 #include <vector>
 
 #include "garrt/density/density_json.hpp"
@@ -97,16 +99,21 @@ std::vector<double> gibbs_reference(const Tiny& t, int replicates, int iteration
   });
 }
 
-/// Partition counts of split–merge chains whose iteration is `steps(chain, engine)`, α held at kAlpha.
+/// Partition counts of chains under `moves` whose iteration is the component draws, `split_merges`
+/// split–merge moves, `peels` peel moves, then `steps(chain, engine)`; α held at kAlpha.
 template <class Steps>
-std::vector<double> chain_counts(const Tiny& t, std::uint64_t seed, Steps steps) {
+std::vector<double> chain_counts(const Tiny& t, std::uint64_t seed, Steps steps, int split_merges = 3, int peels = 0,
+                                 garrt::dpmm::Moves moves = garrt::dpmm::Moves::kSplitMerge) {
+  FitOptions o = t.opt;
+  o.moves = moves;
   return partition_counts(kReplicates, kIterations, seed, [&](garrt::stats::Engine& g, int its) {
-    Chain c(t.data, t.opt, t.prior, 0);
+    Chain c(t.data, o, t.prior, 0);
     c.initialize(g, 1);
     c.state().hyper.alpha = kAlpha;
     for (int it = 0; it < its; ++it) {
       c.gibbs().update_components(g);
-      for (int a = 0; a < 3; ++a) c.split_merge(g);
+      for (int a = 0; a < split_merges; ++a) c.split_merge(g);
+      for (int a = 0; a < peels; ++a) c.peel(g);
       steps(c, g);
     }
     return partition_code(c.state().assign);
@@ -133,6 +140,69 @@ TEST(SplitMerge, WholeIterationKeepsThePartitionPosterior) {
     c.restricted_sweep(g);
   });
   EXPECT_TRUE(garrt::testing::same_distribution(reference, chain));
+}
+
+TEST(SplitMerge, PeelMovesKeepThePartitionPosterior) {
+  // Peel moves alone (eight per iteration) and the component draws: the peels are then the only way
+  // the partition changes, so a wrong ratio shows in the partition frequencies (the test fails
+  // with the size probability P(m) or half of G₀(θ_B) left out of the ratio: checked by editing).
+  const Tiny t;
+  const auto reference = gibbs_reference(t, kReplicates, kIterations);
+  long accepted = 0;
+  const auto moves = chain_counts(
+      t, 14, [&](Chain& c, garrt::stats::Engine&) { accepted = c.peel_counts()[1] + c.peel_counts()[3]; }, 0, 8,
+      garrt::dpmm::Moves::kSplitMergePeel);
+  EXPECT_GT(accepted, 0);
+  EXPECT_TRUE(garrt::testing::same_distribution(reference, moves));
+}
+
+TEST(SplitMerge, WholePeelIterationKeepsThePartitionPosterior) {
+  // A whole iteration of --moves split-merge-peel but the hyperparameters.
+  const Tiny t;
+  const auto reference = gibbs_reference(t, kReplicates, kIterations);
+  const auto chain = chain_counts(
+      t, 15,
+      [](Chain& c, garrt::stats::Engine& g) {
+        c.flip_directions(g);
+        c.point_updates(g);
+        c.restricted_sweep(g);
+      },
+      3, 3, garrt::dpmm::Moves::kSplitMergePeel);
+  EXPECT_TRUE(garrt::testing::same_distribution(reference, chain));
+}
+
+TEST(SplitMerge, PeelShedsOneFamilyOfABroadComponent) {
+  // Two tight orientation families at the same positions in one component: an accepted peel split
+  // takes points of one family only (its nearest by orientation, the metric's w large), and is
+  // accepted although A keeps the broad component's parameters.
+  std::vector<Pose> poses;
+  garrt::stats::Engine g = garrt::stats::make_engine(3, 0);
+  const Eigen::Vector4d qa = Eigen::Vector4d(1, 0, 0, 0), qb = Eigen::Vector4d(0, 1, 0, 0);
+  for (int i = 0; i < 60; ++i) {
+    const Eigen::Vector3d y(garrt::stats::standard_normal(g), garrt::stats::standard_normal(g), garrt::stats::standard_normal(g));
+    Eigen::Vector4d q = (i < 40 ? qa : qb) + 0.01 * Eigen::Vector4d(garrt::stats::standard_normal(g), garrt::stats::standard_normal(g),
+                                                                     garrt::stats::standard_normal(g), garrt::stats::standard_normal(g));
+    poses.push_back({y, q.normalized()});
+  }
+  FitOptions o;
+  o.moves = garrt::dpmm::Moves::kSplitMergePeel;
+  const FitData d = garrt::dpmm::make_fit_data(poses, o.orientation_model);
+  const KappaPrior prior(1.0, 0.99);
+  Chain c(d, o, prior, 0);
+  c.initialize(g, 1);
+  int peeled = 0;
+  for (int a = 0; a < 400 && peeled == 0; ++a) {
+    c.gibbs().update_components(g);
+    if (c.peel(g).accepted && c.state().k() == 2) peeled = 1;
+  }
+  ASSERT_EQ(peeled, 1);
+  // The peeled component holds points of one family only (all of it, or a part).
+  std::map<std::int32_t, std::set<bool>> families;
+  for (int i = 0; i < 60; ++i) families[c.state().assign[i]].insert(i < 40);
+  ASSERT_EQ(families.size(), 2u);
+  int pure = 0;
+  for (const auto& [slot, f] : families) pure += f.size() == 1 ? 1 : 0;
+  EXPECT_GE(pure, 1);
 }
 
 TEST(SplitMerge, LaunchAllocationMatchesADirectComputation) {
@@ -300,10 +370,16 @@ TEST(SplitMerge, BetaGivenWMatchesMonteCarloIntegration) {
   }
 }
 
-TEST(SplitMerge, SameChainForAnyThreadCount) {
+class SplitMergeMoves : public ::testing::TestWithParam<garrt::dpmm::Moves> {};
+
+INSTANTIATE_TEST_SUITE_P(BothMoveSets, SplitMergeMoves,
+                         ::testing::Values(garrt::dpmm::Moves::kSplitMerge, garrt::dpmm::Moves::kSplitMergePeel));
+
+TEST_P(SplitMergeMoves, SameChainForAnyThreadCount) {
   const auto poses = sample("validation", 10000, 3);  // three shards
   const FitData d = garrt::dpmm::make_fit_data(poses, garrt::density::OrientationModel::kAntipodalVmf);
-  const FitOptions opt;
+  FitOptions opt;
+  opt.moves = GetParam();
   const KappaPrior prior(1.0, 0.99);
   Chain one(d, opt, prior, 2), two(d, opt, prior, 2);
   ASSERT_EQ(one.shards(), 3u);
@@ -339,11 +415,12 @@ TEST(SplitMerge, FitIsTheSameForAnyThreadCount) {
   EXPECT_EQ(a.summary.labels, b.summary.labels);
 }
 
-TEST(SplitMerge, SignFlippedInputGivesTheSameChain) {
+TEST_P(SplitMergeMoves, SignFlippedInputGivesTheSameChain) {
   auto poses = sample("opo", 600, 6);
   auto flipped = poses;
   for (std::size_t i = 0; i < flipped.size(); i += 2) flipped[i].orientation = -flipped[i].orientation;
-  const FitOptions opt;
+  FitOptions opt;
+  opt.moves = GetParam();
   const KappaPrior prior(1.0, 0.99);
   const FitData d = garrt::dpmm::make_fit_data(poses, opt.orientation_model);
   const FitData f = garrt::dpmm::make_fit_data(flipped, opt.orientation_model);

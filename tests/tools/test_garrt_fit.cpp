@@ -56,6 +56,16 @@ TEST_F(GarrtFit, BadInputExitsTwoNamingTheProblem) {
   EXPECT_EQ(fit(sample(20, 1) + " -o " + out.string() + " --kappa-prior 1,2").code, 2);
   EXPECT_EQ(fit(sample(20, 1) + " -o " + out.string() + " --iterations many").code, 2);
   EXPECT_EQ(fit(sample(20, 1) + " -o " + out.string() + " --mode sideways").code, 2);
+  {
+    const auto r = fit(sample(20, 1) + " -o " + out.string() + " --moves peel");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("split-merge-peel"), std::string::npos) << "the message lists the choices: " << r.err;
+  }
+  {
+    const auto r = fit(sample(20, 1) + " -o " + out.string() + " --moves split-merge-peel --mode position");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--moves gibbs"), std::string::npos) << r.err;
+  }
   // Issue 15: --kappa-prior 1e300,1 ended in "slice_sample: shrinkage did not terminate".
   {
     const auto r = fit(sample(20, 1) + " -o " + out.string() + " --kappa-prior 1e300,1");
@@ -154,6 +164,18 @@ TEST_F(GarrtFit, CapBelowTheDefaultFloorRunsToTheCap) {
   std::ifstream f(out);
   const auto j = nlohmann::json::parse(f);
   EXPECT_LE(j["fit"]["iterations_per_chain"].get<int>(), 200);
+}
+
+TEST_F(GarrtFit, PeelMovesAreRecorded) {
+  const fs::path out = dir_ / "d.json";
+  const auto r = fit(sample(300, 4) + " -o " + out.string() + " --moves split-merge-peel --iterations 60 --chains 2 -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::ifstream f(out);
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["fit"]["settings"]["moves"], "split-merge-peel");
+  EXPECT_GT(j["fit"]["moves"]["peel_splits_proposed"].get<long>(), 0);
+  EXPECT_GT(j["fit"]["moves"]["peel_merges_proposed"].get<long>(), 0);
+  EXPECT_GT(j["fit"]["moves"]["splits_proposed"].get<long>(), 0);
 }
 
 TEST_F(GarrtFit, AnExplicitBinderSummaryAboveItsLimitWarnsOnStderr) {

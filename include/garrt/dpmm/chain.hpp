@@ -8,7 +8,8 @@
 ///     β with the precisions integrated out and the precisions again
 ///     (GibbsSampler::update_beta_and_precisions);
 ///  2. split–merge Metropolis–Hastings moves (split_merge.cpp), max(min(kMaxMoves, kMoveScale / √n),
-///     min(kMaxSmallMoves, kMoveWork / n)) of them on average;
+///     min(kMaxSmallMoves, kMoveWork / n)) of them on average; under Moves::kSplitMergePeel each
+///     followed by a peel move (peel(): a component sheds a seed's nearest points whole);
 ///  3. the hyperparameters (GibbsSampler::update_hyper);
 ///  4. under the antipodal model, for every component the joint flip (m, s) → (−m, −s) of its mean
 ///     direction and its points' signs, accepted with probability min(1, e^{−2t m₀ᵀm}) (the
@@ -101,6 +102,13 @@ class Chain {
   /// among the same component's (split) or the second's (merge) with probability ∝ pair_weight;
   /// then attempt(i, j, g).
   MoveOutcome split_merge(stats::Engine& g);
+  /// A peel move: with probability ½ a split of a component C drawn uniformly into B, a seed j
+  /// drawn uniformly in C with its m − 1 nearest points of C by pair_weight (ties by index; m drawn
+  /// ∝ 1/m over 1..n_C − 1), and A, the rest; else a merge of an ordered pair (A, B) of components
+  /// drawn uniformly with j uniform in B, possible only when B is j and its n_B − 1 nearest points
+  /// of A ∪ B. The allocation is deterministic, so a broad component can shed one tight family
+  /// whole, which a split into two allocated halves cannot (docs/fitting.md).
+  MoveOutcome peel(stats::Engine& g);
   /// A split of their component if i and j share one (i's part keeps the slot), else a merge of
   /// their two components (into i's slot), with split_merge()'s probabilities of choosing it and
   /// its reverse in the ratio.
@@ -125,6 +133,8 @@ class Chain {
   long splits_accepted() const { return counts_[1]; }
   long merges_proposed() const { return counts_[2]; }
   long merges_accepted() const { return counts_[3]; }
+  /// Peel moves: splits proposed, accepted, merges proposed, accepted.
+  const long* peel_counts() const { return peel_counts_; }
 
   /// The stream of shard s of chain c: disjoint from the chains' own streams 0, 1, …
   static std::uint64_t shard_stream(std::uint64_t chain, std::size_t shard) {
@@ -155,13 +165,33 @@ class Chain {
   /// The restricted sweep over shard s; returns the shard's log-likelihood.
   template <class Candidates>
   double sweep_shard(std::size_t s, const Candidates& cand, const Anchors& an, std::vector<ClusterStats>& acc);
+  /// split_merge()'s and peel()'s choice: a split (of a) or a merge (of the ordered pair a, b);
+  /// false when there is nothing to merge.
+  bool pick_components(stats::Engine& g, bool& split, std::int32_t& a, std::int32_t& b) const;
+  /// The point of members_ that is the r-th (from 0, in shard order) of component `slot`.
+  std::size_t nth_member(std::int32_t slot, std::uint64_t r) const;
+  /// peel(): every point of members_ but j keyed by its distance to j under a metric drawn from g.
+  void peel_keys(std::size_t j, stats::Engine& g, std::vector<std::pair<double, std::uint32_t>>& keys) const;
+  /// peel(): side_ of every keyed point (B = 1); for a merge, false when B is not j's nearest.
+  bool peel_sides(bool split, std::int32_t b, std::size_t m, std::vector<std::pair<double, std::uint32_t>>& keys);
   /// Points of components a and b (a may equal b), shard by shard, into members_.
   void gather(std::int32_t a, std::int32_t b);
   /// The launch's points: the seeds, then a subsample of members_ drawn by hashing with `key`.
   void launch_points(std::uint64_t key, Move& mv) const;
   /// attempt() once members_ holds the points of i's and j's components.
   MoveOutcome evaluate(std::size_t i, std::size_t j, stats::Engine& g);
-  void allocate(bool split, std::int32_t a, stats::Engine& g, Move& mv);
+  /// Sides of the points of members_ (side_), their statistics and the allocation's probability;
+  /// `preset`: side_ already holds the sides (a peel), the probability is left to the caller.
+  void allocate(bool split, std::int32_t a, stats::Engine& g, Move& mv, bool preset = false);
+  /// The rest of a move once mv holds its sides: parameter proposals, the ratio with the log of
+  /// the reverse-to-forward selection probabilities `log_select`, acceptance. `keep_a`: side A keeps
+  /// the parameters of C (a split; a merge gives C those of A) and only B's are proposed.
+  MoveOutcome conclude(MoveOutcome out, std::int32_t a, std::int32_t b, double log_select, Move& mv, stats::Engine& g,
+                       bool keep_a = false);
+  /// The parameters of the move's outcome (mv.new_par, mv.old_par; drawn into mv.fresh), the log
+  /// densities of proposing them and their reverse (out), and the log prior ratio; false when a
+  /// draw was unusable.
+  bool propose(MoveOutcome& out, bool keep_a, Move& mv, stats::Engine& g, double& log_prior);
   /// The allocation of a set of at most kSequentialMax points (serial; sets side_ and mv.alloc).
   void sequential_allocation(bool split, std::int32_t a, stats::Engine& g, Move& mv);
   void resultants(Move& mv);
@@ -186,6 +216,8 @@ class Chain {
   double log_lik_ = 0.0;
   bool log_lik_current_ = false;
   long counts_[4] = {0, 0, 0, 0};
+  long peel_counts_[4] = {0, 0, 0, 0};
+  bool in_peel_ = false;  ///< conclude() counts into peel_counts_
 };
 
 }  // namespace garrt::dpmm

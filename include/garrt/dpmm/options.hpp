@@ -32,9 +32,12 @@ enum class Summary {
 enum class Moves {
   kSplitMerge,  ///< split–merge moves, a restricted data-parallel sweep, component and hyperparameter draws
   kGibbs,       ///< single-site Gibbs (Neal 2000 alg. 8 with ReUse auxiliary components)
+  kSplitMergePeel,  ///< kSplitMerge with a peel move after every split–merge move (Chain::peel)
 };
 
-inline std::string_view to_string(Moves m) { return m == Moves::kSplitMerge ? "split-merge" : "gibbs"; }
+inline std::string_view to_string(Moves m) {
+  return m == Moves::kSplitMerge ? "split-merge" : (m == Moves::kGibbs ? "gibbs" : "split-merge-peel");
+}
 
 inline std::string_view to_string(Mode m) {
   return m == Mode::kJoint ? "joint" : (m == Mode::kPosition ? "position" : "orientation");
