@@ -67,27 +67,27 @@ void grade_run(RunResult& res, const planners::SharedModels& p, double map_scale
   res.grasp_success = by.has_value() && *by >= success_grade;
 }
 
-RunResult run_one(Worker& w, const planners::SharedModels& p, std::size_t planner, int r, const scene::Scene& scene,
-                  const ExperimentOptions& o, double map_scale) {
-  RunResult res;
-  res.run = r;
-  res.seed = run_seed(o.seed, r);
-  const std::uint64_t smoothing_seed = planners::stream_seed(res.seed, 3);
+// One planning attempt of run_one(): plan with the given streams, smooth, re-check finely. Its
+// time, iterations, checks and goal draws are added to res; the rest of res is its own.
+void attempt_run(Worker& w, planners::Instance& instance, const scene::Scene& scene, const ExperimentOptions& o,
+                 const std::uint64_t (&seeds)[3], RunResult& res) {
   const ob::SpaceInformationPtr& si = w.context.space_information();
-  planners::Instance& instance = *w.instances[planner];
   const std::size_t checks0 = w.context.collision_checks(), fcl0 = w.context.fcl_checks();
-  planners::PlanOutcome outcome =
-      instance.plan(planners::RunRequest{scene, o, planners::stream_seed(res.seed, 1), planners::stream_seed(res.seed, 2)});
-  res.time_s = outcome.time_s;
+  planners::PlanOutcome outcome = instance.plan(planners::RunRequest{scene, o, seeds[0], seeds[1]});
+  res.time_s += outcome.time_s;
   res.status = outcome.status;
-  res.iterations = outcome.iterations;
-  res.goal_draws = outcome.goal_draws;
+  res.iterations += outcome.iterations;
+  res.goal_draws.drawn += outcome.goal_draws.drawn;
+  res.goal_draws.ik_solved += outcome.goal_draws.ik_solved;
+  res.goal_draws.valid += outcome.goal_draws.valid;
+  res.goal_draws.configurations += outcome.goal_draws.configurations;
   std::vector<robot::Joints6> raw = std::move(outcome.path);
-  res.collision_checks = w.context.collision_checks() - checks0;
-  res.fcl_checks = w.context.fcl_checks() - fcl0;
-  if (!res.success()) return res;
-
+  res.collision_checks += w.context.collision_checks() - checks0;
+  res.fcl_checks += w.context.fcl_checks() - fcl0;
+  res.path.clear();
+  if (!res.success()) return;
   res.raw_vertices = raw.size();
+  res.raw_length_rad = 0.0;
   for (std::size_t i = 1; i < raw.size(); ++i) res.raw_length_rad += (raw[i] - raw[i - 1]).norm();
   const auto ts = std::chrono::steady_clock::now();
   SmoothingOptions so;
@@ -97,23 +97,47 @@ RunResult run_one(Worker& w, const planners::SharedModels& p, std::size_t planne
   // shortcut not checked in time is not taken and the path stays valid.
   w.context.set_deadline(ts + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                   std::chrono::duration<double>(std::min(o.time_limit_s, 1e9))));
-  smooth_path(si, raw, so, smoothing_seed);
+  smooth_path(si, raw, so, seeds[2]);
   w.context.clear_deadline();
-  res.smoothing_time_s = seconds_since(ts);
+  res.smoothing_time_s += seconds_since(ts);
   res.path = std::move(raw);
+  res.smoothing_reverted = false;
   res.path_valid_fine = path_valid_at_resolution(w.context, res.path, o.recheck_resolution_deg);
-  if (!res.path_valid_fine) {
-    // The motion check bounds the robot's displacement between checked states, so a long smoothed
-    // segment can graze a corner between them. Fall back to the planner's own path if that passes;
-    // a path that fails the fine re-check is never reported as a solution.
-    res.path_valid_fine = path_valid_at_resolution(w.context, unsmoothed, o.recheck_resolution_deg);
-    if (res.path_valid_fine) {
-      res.path = unsmoothed;
-      res.smoothing_reverted = true;
-    } else {
-      res.status = PlanStatus::kInvalidPath;
-    }
+  if (res.path_valid_fine) return;
+  // The motion check bounds the robot's displacement between checked states, so a long smoothed
+  // segment can graze a corner between them. Fall back to the planner's own path if that passes;
+  // a path that fails the fine re-check is never reported as a solution.
+  res.path_valid_fine = path_valid_at_resolution(w.context, unsmoothed, o.recheck_resolution_deg);
+  if (res.path_valid_fine) {
+    res.path = unsmoothed;
+    res.smoothing_reverted = true;
+  } else {
+    res.status = PlanStatus::kInvalidPath;
   }
+}
+
+RunResult run_one(Worker& w, const planners::SharedModels& p, std::size_t planner, int r, const scene::Scene& scene,
+                  const ExperimentOptions& o, double map_scale) {
+  RunResult res;
+  res.run = r;
+  res.seed = run_seed(o.seed, r);
+  planners::Instance& instance = *w.instances[planner];
+  // A path that fails the fine re-check (a grazing contact between the motion check's states) is
+  // planned again with fresh streams in the time left, up to kAttempts times in all; the first
+  // attempt's streams are those of every run (so runs that pass are as before).
+  constexpr int kAttempts = 3;
+  ExperimentOptions left = o;
+  for (int a = 0; a < kAttempts; ++a) {
+    left.time_limit_s = o.time_limit_s - res.time_s;
+    if (a > 0 && !(left.time_limit_s > 0.0)) break;
+    const std::uint64_t k = 3 * static_cast<std::uint64_t>(a);
+    const std::uint64_t seeds[3] = {planners::stream_seed(res.seed, k + 1), planners::stream_seed(res.seed, k + 2),
+                                    planners::stream_seed(res.seed, k + 3)};
+    attempt_run(w, instance, scene, left, seeds, res);
+    res.attempts = a + 1;
+    if (res.status != PlanStatus::kInvalidPath) break;
+  }
+  if (res.path.empty()) return res;
   res.metrics = path_metrics(res.path);
   res.object_T_tcp = w.context.object_T_tcp(res.path.back());
   grade_run(res, p, map_scale, o.success_grade);
@@ -384,6 +408,7 @@ nlohmann::json run_to_json(const RunResult& r) {
           {"line_of_sight", ok && r.metrics.line_of_sight},
           {"path_valid_fine", ok ? nlohmann::json(r.path_valid_fine) : nlohmann::json(nullptr)},
           {"smoothing_reverted", r.smoothing_reverted},
+          {"attempts", r.attempts},
           {"final_pose", final_pose},
           {"grade_map", optional_number(r.grade_map)},
           {"grade_measure", optional_number(r.grade_measure)},

@@ -201,6 +201,36 @@ TEST(Experiment, GoalScreeningByTheMeasureRedrawsBadGoals) {
   EXPECT_THROW(run_experiment(scene, in, o), InvalidArgument);
 }
 
+TEST(Experiment, APathThatFailsTheFineRecheckIsPlannedAgain) {
+  // Motion checks 15 cm of robot displacement apart let paths graze the bridge over the mug in
+  // env4; such a run is planned again (up to 3 attempts), and no run reports a solution whose path
+  // fails the fine re-check.
+  const auto scene = testing::load_test_scene("env4");
+  ExperimentOptions o = small_options(1);
+  o.planners = {"ga-rrt"};
+  o.runs = 16;
+  o.motion_step_m = 0.15;
+  const auto r = run_experiment(scene, handle_inputs(), o);
+  int retried = 0, retried_solved = 0;
+  for (const RunResult& run : r.planners[0].runs) {
+    EXPECT_GE(run.attempts, 1);
+    EXPECT_LE(run.attempts, 3);
+    if (run.success()) {
+      EXPECT_TRUE(run.path_valid_fine) << run.run;
+    }
+    if (run.status == PlanStatus::kInvalidPath) {
+      EXPECT_EQ(run.attempts, 3) << run.run;
+    }
+    EXPECT_LE(run.time_s, o.time_limit_s + 0.5) << run.run;
+    retried += run.attempts > 1 ? 1 : 0;
+    retried_solved += run.attempts > 1 && run.success() ? 1 : 0;
+  }
+  EXPECT_GT(retried, 0);
+  EXPECT_GT(retried_solved, 0);
+  const auto j = results_to_json(r);
+  EXPECT_TRUE(j["runs"][0].contains("attempts"));
+}
+
 TEST(Experiment, ResultsDoNotDependOnTheThreadCount) {
   const auto scene = testing::load_test_scene("env4");
   const auto a = run_experiment(scene, handle_inputs(), small_options(1));

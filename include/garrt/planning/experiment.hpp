@@ -131,6 +131,10 @@ struct RunResult {
   PathMetrics metrics;
   bool path_valid_fine = false;
   bool smoothing_reverted = false;  ///< the smoothed path failed the fine re-check; the planner's path is kept
+  /// Planning attempts: a path that fails the fine re-check (smoothed and not) is planned again
+  /// with fresh streams in the time left, at most 3 attempts; times, iterations, checks and goal
+  /// draws are the sums over the attempts.
+  int attempts = 0;
   std::optional<Eigen::Isometry3d> object_T_tcp;  ///< final TCP pose, object frame, metres
   std::optional<double> grade_map, grade_measure;
   std::string grasp_type;  ///< the measure's type of the final grasp ("" without the measure)
