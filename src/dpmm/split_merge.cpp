@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "garrt/dpmm/chain.hpp"
@@ -381,9 +382,13 @@ MoveOutcome Chain::evaluate(std::size_t i, std::size_t j, stats::Engine& g) {
 
 bool Chain::propose(MoveOutcome& out, bool keep_a, Move& mv, stats::Engine& g, double& log_prior) {
   const Hyper& h = state().hyper;
-  const ComponentProposal qa(mv.a, mv.ra, h, *data_, *kprior_, antipodal_);
   const ComponentProposal qb(mv.b, mv.rb, h, *data_, *kprior_, antipodal_);
-  const ComponentProposal qc(mv.c, mv.rc, h, *data_, *kprior_, antipodal_);
+  // A and C's proposals only when their parameters are drawn or scored (not in a peel move).
+  std::optional<ComponentProposal> qa, qc;
+  if (!keep_a) {
+    qa.emplace(mv.a, mv.ra, h, *data_, *kprior_, antipodal_);
+    qc.emplace(mv.c, mv.rc, h, *data_, *kprior_, antipodal_);
+  }
   ClusterParams* fresh = mv.fresh;
   const ClusterParams &old_a = mv.old_a, &old_b = mv.old_b;
   const double log_split_crp = std::log(h.alpha) + stats::log_gamma(mv.a.n) + stats::log_gamma(mv.b.n) -
@@ -407,20 +412,20 @@ bool Chain::propose(MoveOutcome& out, bool keep_a, Move& mv, stats::Engine& g, d
     out.log_proposal_reverse = mv.alloc + qb.log_density(old_b);
     log_prior = -log_split_crp - prior(old_b);
   } else if (out.split) {
-    usable = qa.sample(g, fresh[0]) && qb.sample(g, fresh[1]);
+    usable = qa->sample(g, fresh[0]) && qb.sample(g, fresh[1]);
     mv.new_par[0] = &fresh[0];
     mv.new_par[1] = &fresh[1];
     mv.old_par[0] = mv.old_par[1] = &old_a;
-    out.log_proposal_forward = usable ? mv.alloc + qa.log_density(fresh[0]) + qb.log_density(fresh[1]) : kNegInf;
-    out.log_proposal_reverse = qc.log_density(old_a);
+    out.log_proposal_forward = usable ? mv.alloc + qa->log_density(fresh[0]) + qb.log_density(fresh[1]) : kNegInf;
+    out.log_proposal_reverse = qc->log_density(old_a);
     log_prior = usable ? log_split_crp + prior(fresh[0]) + prior(fresh[1]) - prior(old_a) : 0.0;
   } else {
-    usable = qc.sample(g, fresh[0]);
+    usable = qc->sample(g, fresh[0]);
     mv.new_par[0] = mv.new_par[1] = &fresh[0];
     mv.old_par[0] = &old_a;
     mv.old_par[1] = &old_b;
-    out.log_proposal_forward = usable ? qc.log_density(fresh[0]) : kNegInf;
-    out.log_proposal_reverse = mv.alloc + qa.log_density(old_a) + qb.log_density(old_b);
+    out.log_proposal_forward = usable ? qc->log_density(fresh[0]) : kNegInf;
+    out.log_proposal_reverse = mv.alloc + qa->log_density(old_a) + qb.log_density(old_b);
     log_prior = usable ? -log_split_crp + prior(fresh[0]) - prior(old_a) - prior(old_b) : 0.0;
   }
   return usable;
