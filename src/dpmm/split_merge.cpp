@@ -193,14 +193,26 @@ void Chain::sequential_allocation(bool split, std::int32_t a, stats::Engine& g, 
   const Eigen::Vector4d seed[2] = {d.q[mv.i], d.q[mv.j]};
   side_[mv.i] = 0;
   side_[mv.j] = 1;
-  auto score = [&](int s, std::size_t k) {
+  // Each side's predictive Gaussian (mean, Cholesky factor, log size − log det), refreshed only for
+  // the side that took the last point.
+  struct Predictive {
+    Eigen::Vector3d mean;
+    Eigen::Matrix3d l;
+    double base = 0.0;
+  } pred[2];
+  auto refresh = [&](int s) {
     const SetStats& t = side[s];
-    const Eigen::Vector3d mean = t.sum_y / t.n;
+    pred[s].mean = t.sum_y / t.n;
     const Eigen::LLT<Eigen::Matrix3d> llt((t.scatter() + 4.0 * shape0) / (t.n + 4.0));
-    const Eigen::Vector3d z = llt.matrixL().solve(d.y[k] - mean);
+    pred[s].l = llt.matrixL();
+    pred[s].base = std::log(static_cast<double>(t.n)) - pred[s].l.diagonal().array().log().sum();
+  };
+  refresh(0);
+  refresh(1);
+  auto score = [&](int s, std::size_t k) {
+    const Eigen::Vector3d z = pred[s].l.triangularView<Eigen::Lower>().solve(d.y[k] - pred[s].mean);
     const double c = seed[s].dot(d.q[k]);
-    return std::log(static_cast<double>(t.n)) - Eigen::Matrix3d(llt.matrixL()).diagonal().array().log().sum() -
-           0.5 * z.squaredNorm() + kappa * (antipodal_ ? std::fabs(c) : c);
+    return pred[s].base - 0.5 * z.squaredNorm() + kappa * (antipodal_ ? std::fabs(c) : c);
   };
   mv.alloc = 0.0;
   for (const auto& [hash, k] : order) {
@@ -210,6 +222,7 @@ void Chain::sequential_allocation(bool split, std::int32_t a, stats::Engine& g, 
     mv.alloc += s == 0 ? la : lb;
     side_[k] = static_cast<std::int8_t>(s);
     side[s].add(d.y[k], d.q[k]);
+    refresh(s);
   }
 }
 
