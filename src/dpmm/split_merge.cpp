@@ -250,7 +250,7 @@ void Chain::allocate(bool split, std::int32_t a, stats::Engine& g, Move& mv, boo
       }
       side_[k] = static_cast<std::int8_t>(side);
       mv.side_stats[side][s].add(d.y[k], d.q[k]);
-      if (k != mv.i) w[side] += pair_weight(mv.i, k);
+      if (k != mv.i && !preset) w[side] += pair_weight(mv.i, k);  // split_merge()'s selection
     }
     mv.log_alloc[s] = lq;
     mv.weight_sums[0][s] = w[0];
@@ -470,16 +470,15 @@ MoveOutcome Chain::conclude(MoveOutcome out, std::int32_t a, std::int32_t b, dou
 
 namespace {
 
-// log P(m) of the size of a peeled set, ∝ 1/m over 1..n − 1 (n ≥ 2 points in the component).
-double log_peel_size(std::size_t m, std::size_t n) {
+// The size m of a peeled set has P(m) = 1/(m · H), m = 1..n − 1 (n ≥ 2 points in the component),
+// H = Σ_{t<n} 1/t.
+double peel_harmonic(std::size_t n) {
   double h = 0.0;
   for (std::size_t t = 1; t < n; ++t) h += 1.0 / static_cast<double>(t);
-  return -std::log(static_cast<double>(m)) - std::log(h);
+  return h;
 }
 
-std::size_t draw_peel_size(std::size_t n, stats::Engine& g) {
-  double h = 0.0;
-  for (std::size_t t = 1; t < n; ++t) h += 1.0 / static_cast<double>(t);
+std::size_t draw_peel_size(std::size_t n, double h, stats::Engine& g) {
   double u = stats::uniform01(g) * h;
   for (std::size_t t = 1; t + 1 < n; ++t) {
     u -= 1.0 / static_cast<double>(t);
@@ -507,7 +506,8 @@ MoveOutcome Chain::peel(stats::Engine& g) {
   MoveOutcome out;
   out.split = split;
   ++peel_counts_[split ? 0 : 2];
-  const std::size_t m = split ? draw_peel_size(n_c, g) : n_b;  // |B|
+  const double harmonic = peel_harmonic(n_c);
+  const std::size_t m = split ? draw_peel_size(n_c, harmonic, g) : n_b;  // |B|
   if (!peel_sides(split, b, m, keys)) {
     out.log_ratio = kNegInf;
     return out;
@@ -527,7 +527,7 @@ MoveOutcome Chain::peel(stats::Engine& g) {
   // In a state of K components, a peel split of C with ½ · 1/K · 1/n_C · P(m), its reverse merge
   // of the ordered pair (A, B) with ½ · 1/((K + 1) K) · 1/n_B (B the peeled set, m = n_B).
   const double kk = static_cast<double>(k);
-  const double lp = log_peel_size(m, n_c);
+  const double lp = -std::log(static_cast<double>(m)) - std::log(harmonic);  // log P(m)
   const double ratio_nc_nb = std::log(static_cast<double>(n_c)) - std::log(static_cast<double>(m));
   const double log_select = split ? ratio_nc_nb - std::log(kk + 1.0) - lp : std::log(kk) - ratio_nc_nb + lp;
   in_peel_ = true;

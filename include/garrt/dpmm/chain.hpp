@@ -103,8 +103,8 @@ class Chain {
   /// then attempt(i, j, g).
   MoveOutcome split_merge(stats::Engine& g);
   /// A peel move: with probability ½ a split of a component C drawn uniformly into B, a seed j
-  /// drawn uniformly in C with its m − 1 nearest points of C by pair_weight (ties by index; m drawn
-  /// ∝ 1/m over 1..n_C − 1), and A, the rest; else a merge of an ordered pair (A, B) of components
+  /// drawn uniformly in C with its m − 1 nearest points of C (|Δy|² / (tr Σ_y / 3) + w (1 − (q_jᵀq)²),
+  /// w drawn from {1, 10, 100, 1000}; ties by index; m drawn ∝ 1/m over 1..n_C − 1), and A, the rest; else a merge of an ordered pair (A, B) of components
   /// drawn uniformly with j uniform in B, possible only when B is j and its n_B − 1 nearest points
   /// of A ∪ B. The allocation is deterministic, so a broad component can shed one tight family
   /// whole, which a split into two allocated halves cannot (docs/fitting.md).
@@ -181,7 +181,8 @@ class Chain {
   /// attempt() once members_ holds the points of i's and j's components.
   MoveOutcome evaluate(std::size_t i, std::size_t j, stats::Engine& g);
   /// Sides of the points of members_ (side_), their statistics and the allocation's probability;
-  /// `preset`: side_ already holds the sides (a peel), the probability is left to the caller.
+  /// `preset`: side_ already holds the sides (a peel), the probability and the pair-weight sums are
+  /// left alone.
   void allocate(bool split, std::int32_t a, stats::Engine& g, Move& mv, bool preset = false);
   /// The rest of a move once mv holds its sides: parameter proposals, the ratio with the log of
   /// the reverse-to-forward selection probabilities `log_select`, acceptance. `keep_a`: side A keeps
