@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
                  "split-merge (default for --mode joint --combine product), split-merge-peel (a peel move after "
                  "each split-merge move: for maps of continuous grasp families, docs/fitting.md) or gibbs "
                  "(single-site, the thesis's variants' default)");
+  app.add_flag("--singletons", o.singletons,
+               "split-merge moves: n singleton births and deaths per iteration (a point to a component of its own "
+               "and back; docs/fitting.md); off by default");
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
   app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(garrt::tools::kPositive);
   app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs, at most --max-iterations)")->check(garrt::tools::kPositive);
@@ -124,7 +127,11 @@ int main(int argc, char** argv) {
     if (!result.converged) {
       std::cerr << "garrt-fit: " << (o.iterations ? "warning" : "did not converge") << ": split R-hat still >= "
                 << o.rhat_target << " after " << result.iterations << " iterations per chain"
-                << (o.iterations ? " (fit.diagnostics.converged = false)\n" : "; raise --max-iterations\n");
+                << (o.iterations ? " (fit.diagnostics.converged = false)\n" : "; raise --max-iterations")
+                << (o.iterations || o.singletons || o.moves_or_default() == garrt::dpmm::Moves::kGibbs
+                        ? ""
+                        : " or try --singletons (docs/fitting.md)")
+                << (o.iterations ? "" : "\n");
       // A fixed --iterations is the user's choice: report, do not fail. Under auto it is a failure.
       if (!o.iterations) return garrt::tools::kExitFailure;
     }

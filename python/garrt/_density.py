@@ -50,7 +50,7 @@ class GraspDensity:
     def __init__(self, mode="joint", combine="product", moves=None, orientation_model="antipodal-vmf",
                  iterations="auto", max_iterations=20000, min_iterations=None, chains=4, seed=1,
                  kappa_prior=None, min_weight=0.05, summary="binder", initial_clusters=1, units="cm",
-                 threads=None, progress=None):
+                 threads=None, progress=None, singletons=False):
         self.mode = mode
         self.combine = combine
         self.moves = moves
@@ -67,6 +67,7 @@ class GraspDensity:
         self.units = units
         self.threads = threads
         self.progress = progress
+        self.singletons = singletons
 
     # ---- scikit-learn's estimator protocol (without depending on scikit-learn) ----
 
@@ -100,6 +101,7 @@ class GraspDensity:
                 "max_iterations": self.max_iterations, "min_iterations": self.min_iterations,
                 "chains": self.chains, "seed": self.seed, "min_weight": self.min_weight,
                 "summary": self.summary, "initial_clusters": self.initial_clusters,
+                "singletons": bool(self.singletons),
                 "threads": self.threads if self.threads is not None else (os.cpu_count() or 1)}
         if self.kappa_prior is not None:
             opts["kappa_prior"] = list(self.kappa_prior)
@@ -213,7 +215,7 @@ class GraspDensity:
     def _from_parts(cls, mixture, record):
         settings = record.get("settings", {}) if isinstance(record, dict) else {}
         keys = ("mode", "combine", "moves", "orientation_model", "iterations", "max_iterations", "chains",
-                "min_weight", "summary", "initial_clusters", "kappa_prior")
+                "min_weight", "summary", "initial_clusters", "kappa_prior", "singletons")
         known = {k: settings[k] for k in keys if k in settings}
         if "kappa_prior" in known:
             known["kappa_prior"] = tuple(known["kappa_prior"])

@@ -30,6 +30,7 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
   in.get("threads", o.threads);
   in.get("seed", o.seed);
   in.get("auxiliary", o.auxiliary);
+  in.get("singletons", o.singletons);
   in.get("initial_clusters", o.initial_clusters);
   in.get("min_weight", o.min_weight);
   in.get("max_binder_points", o.max_binder_points);

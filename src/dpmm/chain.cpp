@@ -14,9 +14,12 @@ namespace garrt::dpmm {
 
 Chain::Chain(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior, std::uint64_t chain)
     : gibbs_(data, options, kappa_prior), data_(&data), kprior_(&kappa_prior), moves_(options.moves_or_default()),
-      antipodal_(options.orientation_model == density::OrientationModel::kAntipodalVmf) {
+      antipodal_(options.orientation_model == density::OrientationModel::kAntipodalVmf),
+      singletons_(options.singletons) {
   if (moves_ == Moves::kGibbs) return;
   inv_scale_ = 3.0 / std::max(data.cov.trace(), 1e-300);
+  log_reference_const_ = 0.5 * std::log(std::max(data.cov_inv.determinant(), 1e-300)) - 1.5 * std::log(2.0 * M_PI) -
+                         std::log(2.0 * M_PI * M_PI);
   const std::size_t shards = std::max<std::size_t>(1, (data.size() + kShardSize - 1) / kShardSize);
   shard_rng_.reserve(shards);
   for (std::size_t s = 0; s < shards; ++s) shard_rng_.push_back(stats::make_engine(options.seed, shard_stream(chain, s)));
@@ -59,6 +62,7 @@ void Chain::iterate(stats::Engine& g) {
   gibbs_.update_hyper(g);
   if (antipodal_) flip_directions(g);
   point_updates(g);
+  if (singletons_) singleton_moves(g);
   restricted_sweep(g);
 }
 

@@ -279,6 +279,7 @@ nlohmann::json settings_record(const FitOptions& opt) {
           {"burn_in", opt.burn_in ? nlohmann::json(*opt.burn_in) : nlohmann::json("half")},
           {"chains", opt.chains},
           {"auxiliary", opt.auxiliary},
+          {"singletons", opt.singletons},
           {"initial_clusters", opt.initial_clusters},
           {"kappa_prior", {opt.kappa_prior_a, opt.kappa_prior_b}},
           {"min_weight", opt.min_weight},
@@ -304,13 +305,14 @@ nlohmann::json make_record(const RecordInputs& in, const FitResult& result) {
                      "split-merge Metropolis-Hastings moves)"
                    : "Dirichlet-process Gaussian x vMF mixture, Gibbs sampling (Neal 2000 alg. 8, ReUse aux)";
   if (sm) {
-    long c[4] = {0, 0, 0, 0}, p[4] = {0, 0, 0, 0};
+    long c[4] = {0, 0, 0, 0}, p[4] = {0, 0, 0, 0}, b[4] = {0, 0, 0, 0};
     for (const auto& r : in.runs) {
       c[0] += r.sampler.splits_proposed();
       c[1] += r.sampler.splits_accepted();
       c[2] += r.sampler.merges_proposed();
       c[3] += r.sampler.merges_accepted();
       for (int t = 0; t < 4; ++t) p[t] += r.sampler.peel_counts()[t];
+      for (int t = 0; t < 4; ++t) b[t] += r.sampler.singleton_counts()[t];
     }
     j["moves"] = {{"splits_proposed", c[0]}, {"splits_accepted", c[1]}, {"merges_proposed", c[2]},
                   {"merges_accepted", c[3]}};
@@ -319,6 +321,12 @@ nlohmann::json make_record(const RecordInputs& in, const FitResult& result) {
       j["moves"]["peel_splits_accepted"] = p[1];
       j["moves"]["peel_merges_proposed"] = p[2];
       j["moves"]["peel_merges_accepted"] = p[3];
+    }
+    if (opt.singletons) {
+      j["moves"]["births_proposed"] = b[0];
+      j["moves"]["births_accepted"] = b[1];
+      j["moves"]["deaths_proposed"] = b[2];
+      j["moves"]["deaths_accepted"] = b[3];
     }
   }
   j["n"] = in.data.size();

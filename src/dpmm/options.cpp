@@ -79,6 +79,8 @@ void FitOptions::validate() const {
               to_string(*moves), " samples the joint posterior; --mode position|orientation and --combine thesis need "
               "--moves gibbs");
   }
+  check_arg(!singletons || moves_or_default() != Moves::kGibbs, "--singletons",
+            "needs the split-merge sampler (--moves split-merge or split-merge-peel), not --moves gibbs");
   check_arg(rhat_target > 1.0, w, "rhat_target must be > 1");
   if (burn_in) check_arg(*burn_in >= 0, w, "burn-in must be >= 0");
   if (burn_in && iterations) check_arg(*burn_in < *iterations, w, "burn-in must be smaller than iterations");

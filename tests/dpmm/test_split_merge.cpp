@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <tuple>
 #include <vector>
 
 #include "garrt/density/density_json.hpp"
@@ -137,6 +138,7 @@ TEST(SplitMerge, WholeIterationKeepsThePartitionPosterior) {
   const auto chain = chain_counts(t, 13, [](Chain& c, garrt::stats::Engine& g) {
     c.flip_directions(g);
     c.point_updates(g);
+    c.singleton_moves(g);
     c.restricted_sweep(g);
   });
   EXPECT_TRUE(garrt::testing::same_distribution(reference, chain));
@@ -165,10 +167,31 @@ TEST(SplitMerge, WholePeelIterationKeepsThePartitionPosterior) {
       [](Chain& c, garrt::stats::Engine& g) {
         c.flip_directions(g);
         c.point_updates(g);
+        c.singleton_moves(g);
         c.restricted_sweep(g);
       },
       3, 3, garrt::dpmm::Moves::kSplitMergePeel);
   EXPECT_TRUE(garrt::testing::same_distribution(reference, chain));
+}
+
+TEST(SplitMerge, SingletonMovesKeepThePartitionPosterior) {
+  // Singleton births and deaths alone (singleton(), ten per iteration) and the component draws:
+  // they are then the only way the partition changes (every partition is reachable: a birth takes
+  // a point out, a death puts a singleton into another component).
+  const Tiny t;
+  const auto reference = gibbs_reference(t, kReplicates, kIterations);
+  long births = 0, deaths = 0;
+  const auto moves = chain_counts(
+      t, 17,
+      [&](Chain& c, garrt::stats::Engine& g) {
+        for (int a = 0; a < 10; ++a) c.singleton(static_cast<std::size_t>(garrt::stats::uniform_index(g, 5)), g);
+        births = c.singleton_counts()[1];
+        deaths = c.singleton_counts()[3];
+      },
+      0);
+  EXPECT_GT(births, 0);
+  EXPECT_GT(deaths, 0);
+  EXPECT_TRUE(garrt::testing::same_distribution(reference, moves));
 }
 
 TEST(SplitMerge, PeelShedsOneFamilyOfABroadComponent) {
@@ -370,16 +393,26 @@ TEST(SplitMerge, BetaGivenWMatchesMonteCarloIntegration) {
   }
 }
 
-class SplitMergeMoves : public ::testing::TestWithParam<garrt::dpmm::Moves> {};
+/// (move set, singleton moves on): both split–merge move sets, each with and without singletons.
+class SplitMergeMoves : public ::testing::TestWithParam<std::tuple<garrt::dpmm::Moves, bool>> {
+ protected:
+  FitOptions options() const {
+    FitOptions o;
+    o.moves = std::get<0>(GetParam());
+    o.singletons = std::get<1>(GetParam());
+    return o;
+  }
+};
 
 INSTANTIATE_TEST_SUITE_P(BothMoveSets, SplitMergeMoves,
-                         ::testing::Values(garrt::dpmm::Moves::kSplitMerge, garrt::dpmm::Moves::kSplitMergePeel));
+                         ::testing::Combine(::testing::Values(garrt::dpmm::Moves::kSplitMerge,
+                                                              garrt::dpmm::Moves::kSplitMergePeel),
+                                            ::testing::Bool()));
 
 TEST_P(SplitMergeMoves, SameChainForAnyThreadCount) {
   const auto poses = sample("validation", 10000, 3);  // three shards
   const FitData d = garrt::dpmm::make_fit_data(poses, garrt::density::OrientationModel::kAntipodalVmf);
-  FitOptions opt;
-  opt.moves = GetParam();
+  FitOptions opt = options();
   const KappaPrior prior(1.0, 0.99);
   Chain one(d, opt, prior, 2), two(d, opt, prior, 2);
   ASSERT_EQ(one.shards(), 3u);
@@ -419,8 +452,7 @@ TEST_P(SplitMergeMoves, SignFlippedInputGivesTheSameChain) {
   auto poses = sample("opo", 600, 6);
   auto flipped = poses;
   for (std::size_t i = 0; i < flipped.size(); i += 2) flipped[i].orientation = -flipped[i].orientation;
-  FitOptions opt;
-  opt.moves = GetParam();
+  FitOptions opt = options();
   const KappaPrior prior(1.0, 0.99);
   const FitData d = garrt::dpmm::make_fit_data(poses, opt.orientation_model);
   const FitData f = garrt::dpmm::make_fit_data(flipped, opt.orientation_model);

@@ -84,6 +84,17 @@ def test_same_seed_gives_the_same_fit_as_garrt_fit(validation_poses, tmp_path, r
     assert a["fit"]["iterations_per_chain"] == b["fit"]["iterations_per_chain"]
 
 
+def test_singletons_option_is_garrt_fits(validation_poses, tmp_path, run_tool):
+    path, X, _ = validation_poses
+    cli = tmp_path / "cli.json"
+    run_tool("garrt-fit", path, "-o", cli, "--seed", 3, "--singletons", "-q")
+    py = garrt.GraspDensity(seed=3, singletons=True, threads=1, progress=False).fit(X)
+    assert py.record_["settings"]["singletons"] is True
+    assert py.record_["moves"]["births_proposed"] > 0
+    a = json.loads(cli.read_text())
+    assert a["fit"]["moves"] == py.record_["moves"]  # the same chains
+
+
 def test_sample_matches_garrt_sample(fitted, tmp_path, run_tool):
     fitted.save(tmp_path / "d.json")
     for truncate in (False, True):

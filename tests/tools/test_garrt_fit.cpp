@@ -178,6 +178,20 @@ TEST_F(GarrtFit, PeelMovesAreRecorded) {
   EXPECT_GT(j["fit"]["moves"]["splits_proposed"].get<long>(), 0);
 }
 
+TEST_F(GarrtFit, SingletonMovesAreRecordedAndNeedSplitMerge) {
+  const fs::path out = dir_ / "d.json";
+  const auto r = fit(sample(300, 4) + " -o " + out.string() + " --singletons --iterations 60 --chains 2 -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::ifstream f(out);
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["fit"]["settings"]["singletons"], true);
+  EXPECT_GT(j["fit"]["moves"]["births_proposed"].get<long>(), 0);
+  EXPECT_GT(j["fit"]["moves"]["deaths_proposed"].get<long>(), 0);
+  const auto gibbs = fit(sample(300, 4) + " -o " + out.string() + " --singletons --moves gibbs --iterations 5 -q");
+  EXPECT_EQ(gibbs.code, 2);
+  EXPECT_NE(gibbs.err.find("--singletons"), std::string::npos) << gibbs.err;
+}
+
 TEST_F(GarrtFit, AnExplicitBinderSummaryAboveItsLimitWarnsOnStderr) {
   // Issue 15: --summary binder above 4,000 points fell back to final with only a note in the JSON.
   const fs::path out = dir_ / "d.json";

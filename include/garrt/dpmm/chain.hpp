@@ -17,6 +17,8 @@
 ///     without it a component stays on the side of ±m it started on (flip_directions);
 ///  5. kPointUpdates single-point Gibbs updates (Neal 2000 alg. 8) of points drawn uniformly: the
 ///     way a spurious small component dies (or a new one is born) without a merge (point_updates);
+///     with FitOptions::singletons, then n singleton births and deaths (singleton_moves: a point to
+///     a component of its own, θ proposed from the point, or a lone point into another component);
 ///  6. the restricted sweep: weights π ~ Dir(n_1, …, n_K) of the occupied components, then every
 ///     point's assignment ∝ π_j N(y | μ_j, S_j⁻¹) f(q | m_j, κ_j) over them and its latent sign,
 ///     all points at once (after Chang & Fisher 2013's restricted Gibbs step). Given π the
@@ -71,6 +73,8 @@ class Chain {
   static constexpr double kMoveWork = 4000.0;
   static constexpr double kMaxSmallMoves = 50.0;
   static constexpr std::size_t kPointUpdates = 256;  ///< single-point updates per iteration (at most n)
+  /// singleton(): a birth is proposed with probability min(1, e^{kBirthMargin} α r(x_i) / Σ_k n_k f(x_i | θ_k)).
+  static constexpr double kBirthMargin = 2.302585092994046;  // log 10
   static constexpr std::size_t kLaunchPoints = 300;  ///< launch subsample size at most
   /// Sets of at most this many points are allocated sequentially (Dahl 2003), larger ones by the
   /// launch (in parallel).
@@ -95,6 +99,13 @@ class Chain {
   /// Step 5: kPointUpdates single-point Gibbs updates (GibbsSampler::update_point) of points drawn
   /// uniformly: they can empty a component or open one, which the restricted sweep cannot.
   void point_updates(stats::Engine& g);
+  /// Step 5b: singleton births and deaths (singletons.cpp) of points drawn uniformly.
+  void singleton_moves(stats::Engine& g);
+  /// One birth (i shares its component: it gets one of its own, θ ~ q(θ | {i})) or death (i is
+  /// alone: it joins another component ∝ n_c f(x_i | θ_c)); true if accepted.
+  bool singleton(std::size_t i, stats::Engine& g);
+  /// Singleton moves: births proposed, accepted, deaths proposed, accepted.
+  const long* singleton_counts() const { return singleton_counts_; }
   /// Step 4 (antipodal model only).
   void flip_directions(stats::Engine& g);
   /// One split–merge move: with probability ½ a split of a component drawn uniformly, else a merge
@@ -203,12 +214,24 @@ class Chain {
   /// How strongly j is preferred as the second seed of i: |y_j − y_i|² / (tr Σ_y / 3) + 1 − (q_iᵀq_j)²
   /// + 1e-6 (positive, sign-invariant, larger for points far apart).
   double pair_weight(std::size_t i, std::size_t k) const;
+  /// log N(y_i | μ, S⁻¹) + log f(q_i | m, κ) (the sign summed out under the antipodal model).
+  double point_log_lik(const ClusterParams& p, std::size_t i) const;
+  /// singleton(): log Σ_k n_k^{−i} f(x_i | θ_k) over the components i could join (those but its
+  /// own if it is alone), keeping each term (scaled by the largest) for join_target().
+  double join_weights(std::size_t i, std::int32_t cur);
+  /// A death's destination ∝ n_c f(x_i | θ_c), from the last join_weights().
+  std::int32_t join_target(stats::Engine& g) const;
+  /// Point i into component `target` with a fresh sign; the statistics of both updated.
+  void move_point(std::size_t i, std::int32_t target, stats::Engine& g);
+  /// log [N(y_i | 0, Σ_y) / (2π²)]: singleton()'s stand-in for a point's marginal likelihood.
+  double log_reference(std::size_t i) const;
 
   GibbsSampler gibbs_;
   const FitData* data_;
   const KappaPrior* kprior_;
   Moves moves_;
   bool antipodal_;
+  bool singletons_;  ///< FitOptions::singletons
   int threads_ = 1;
   double inv_scale_ = 1.0;  ///< 3 / tr Σ_y
   std::vector<stats::Engine> shard_rng_;
@@ -218,6 +241,10 @@ class Chain {
   bool log_lik_current_ = false;
   long counts_[4] = {0, 0, 0, 0};
   long peel_counts_[4] = {0, 0, 0, 0};
+  long singleton_counts_[4] = {0, 0, 0, 0};
+  double log_reference_const_ = 0.0;  ///< −½ log|2πΣ_y| − log 2π²
+  std::vector<std::int32_t> singleton_slots_;  ///< singleton(): the components i could join
+  std::vector<double> singleton_weights_;      ///< singleton(): n_k^{−i} f(x_i | θ_k) of each, scaled
   bool in_peel_ = false;  ///< conclude() counts into peel_counts_
 };
 

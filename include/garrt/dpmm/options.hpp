@@ -83,6 +83,9 @@ struct FitOptions {
   double kappa_prior_a = 1.0;   ///< κ prior ∝ C₄(κ)^a e^{bκ}, a > b > 0, a <= kMaxKappaPriorA
   double kappa_prior_b = 0.99;
   int auxiliary = 3;            ///< m of Neal's algorithm 8
+  /// Split–merge moves only: n singleton births and deaths per iteration after the single-point
+  /// updates (Chain::singleton_moves, --singletons; docs/fitting.md). Off by default.
+  bool singletons = false;
   /// Components each chain starts from (k-means++ seeds, GibbsSampler::initialize(g, k)); 1 = all
   /// points in one component (Rasmussen 2000).
   int initial_clusters = 1;
