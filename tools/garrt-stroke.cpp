@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.fit.seed, "seed of every random stream")->check(garrt::tools::kSeed);
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
   app.add_option("--moves", moves, "sampler: split-merge (default), split-merge-peel, or gibbs (single-site, as before 2026-12-17)");
+  app.add_flag("--singletons", o.fit.singletons, "singleton births and deaths in the split-merge sampler (garrt-fit --singletons)");
   app.add_option("--chains", o.fit.chains, "independent chains")->check(garrt::tools::range(1, 64));
   app.add_option("--threads", o.fit.threads, "threads (the result does not depend on it)")->check(garrt::tools::range(1, 1024));
   app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
