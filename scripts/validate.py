@@ -133,7 +133,7 @@ def figure(name, data_csv, assign_csv, trace_csv, density_json, png):
     for c in np.unique(tr[:, 1]):
         sel = tr[:, 1] == c
         ax.plot(tr[sel, 0], tr[sel, 3] + 0.04 * c, lw=0.7, label="chain %d" % c)
-    ax.set_xlabel("iteration"); ax.set_ylabel("K (weight ≥ 0.05)"); ax.set_title("K per chain"); ax.legend(fontsize=7)
+    ax.set_xlabel("iteration"); ax.set_ylabel("K (kept by --min-weight auto)"); ax.set_title("K per chain"); ax.legend(fontsize=7)
     ax = fig.add_subplot(1, 4, 2)
     for c in np.unique(tr[:, 1]):
         sel = tr[:, 1] == c
@@ -231,7 +231,7 @@ def write_report(results, sk, mstudy):
              "below comes from that one run. Data: %d poses drawn by `garrt-sample` from each synthetic spec of "
              "`data/synthetic/` (thesis Appendix 1; seeds %s). Fits: `garrt-fit` with default settings — "
              "`--iterations auto` (4 chains, stop at split-R̂ < 1.01 and bulk ESS ≥ 100 for K, log-posterior and α), "
-             "antipodal vMF, κ prior (a, b) = (1, 0.99), summary `binder`, min-weight 0.05 — in the mode and with the "
+             "antipodal vMF, κ prior (a, b) = (1, 0.99), summary `binder`, min-weight auto (the lightest components dropped while together they hold at most 5 %% of the poses) — in the mode and with the "
              "combination rule stated. The sampler is the default for each: split–merge for mode joint, combine product; "
              "the single-site Gibbs sampler (m = 3 auxiliary components) for the thesis's variants (docs/fitting.md). Errors are per true cluster after matching fitted to true clusters by label overlap; "
              "the orientation error is sign-insensitive (q ≡ −q).\n" % (N, ", ".join("%s %d" % kv for kv in SEEDS.items())))

@@ -17,7 +17,7 @@
 int main(int argc, char** argv) {
   garrt::dpmm::FitOptions o;
   std::string input, output, assignments, trace, mode = "joint", combine = "product", summary = "binder";
-  std::string orientation = "antipodal-vmf", iterations = "auto", units = "cm", moves;
+  std::string orientation = "antipodal-vmf", iterations = "auto", units = "cm", moves, min_weight = "auto";
   std::optional<double> min_quality;
   std::vector<double> kappa_prior;
   int burn_in = -1;
@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
   app.add_option("--initial-clusters", o.initial_clusters,
                  "components each chain starts from (k-means++ seeds); 1 = all points in one (default)")
       ->check(garrt::tools::range(1, 100000));
-  app.add_option("--min-weight", o.min_weight, "drop components lighter than this")->check(garrt::tools::range(0.0, 0.999));
+  app.add_option("--min-weight", min_weight,
+                 "drop components lighter than this, or auto (default): drop the lightest as long as together "
+                 "they hold at most 5% of the poses");
   app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; up to 4000 poses, final above, with a warning when asked for) or final (best chain's last state)")
       ->check(CLI::IsMember({"final", "binder"}));
   app.add_option("--units", units, "length unit recorded in the density");
@@ -76,6 +78,7 @@ int main(int argc, char** argv) {
     o.summary = garrt::dpmm::summary_from_string(summary);
     o.orientation_model = garrt::density::orientation_model_from_string(orientation);
     o.iterations = garrt::dpmm::parse_iterations(iterations);
+    o.min_weight = garrt::dpmm::parse_min_weight(min_weight);
     if (!moves.empty()) o.moves = garrt::dpmm::moves_from_string(moves);
     if (burn_in >= 0) o.burn_in = burn_in;
     if (!kappa_prior.empty()) {

@@ -49,7 +49,7 @@ class GraspDensity:
 
     def __init__(self, mode="joint", combine="product", moves=None, orientation_model="antipodal-vmf",
                  iterations="auto", max_iterations=20000, min_iterations=None, chains=4, seed=1,
-                 kappa_prior=None, min_weight=0.05, summary="binder", initial_clusters=1, units="cm",
+                 kappa_prior=None, min_weight="auto", summary="binder", initial_clusters=1, units="cm",
                  threads=None, progress=None, singletons=False):
         self.mode = mode
         self.combine = combine
@@ -99,7 +99,8 @@ class GraspDensity:
         opts = {"mode": self.mode, "combine": self.combine, "moves": self.moves,
                 "orientation_model": self.orientation_model, "iterations": self.iterations,
                 "max_iterations": self.max_iterations, "min_iterations": self.min_iterations,
-                "chains": self.chains, "seed": self.seed, "min_weight": self.min_weight,
+                "chains": self.chains, "seed": self.seed,
+                "min_weight": None if self.min_weight in (None, "auto") else self.min_weight,
                 "summary": self.summary, "initial_clusters": self.initial_clusters,
                 "singletons": bool(self.singletons),
                 "threads": self.threads if self.threads is not None else (os.cpu_count() or 1)}

@@ -98,7 +98,8 @@ void thin_partitions(ChainRun& r) {
   r.thin *= 2;
 }
 
-TraceRow trace_row(const Chain& s, int iteration, int chain, double min_weight, Clock::time_point start) {
+TraceRow trace_row(const Chain& s, int iteration, int chain, std::optional<double> min_weight,
+                   Clock::time_point start) {
   TraceRow row;
   row.iteration = iteration;
   row.chain = chain;
@@ -282,7 +283,7 @@ nlohmann::json settings_record(const FitOptions& opt) {
           {"singletons", opt.singletons},
           {"initial_clusters", opt.initial_clusters},
           {"kappa_prior", {opt.kappa_prior_a, opt.kappa_prior_b}},
-          {"min_weight", opt.min_weight},
+          {"min_weight", opt.min_weight ? nlohmann::json(*opt.min_weight) : nlohmann::json("auto")},
           {"summary", std::string(to_string(opt.summary))}};
 }
 

@@ -3,6 +3,8 @@
 
 #include "garrt/dpmm/gibbs.hpp"
 
+#include "garrt/dpmm/summary.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -91,10 +93,11 @@ double GibbsSampler::log_prior_component(const ClusterParams& p) const {
          stats::log_vmf_normalizer(4, data_->t) + data_->t * data_->m0.dot(p.m) + kprior_->log_pdf(p.kappa);
 }
 
-int GibbsSampler::k_above(double min_weight) const {
+int GibbsSampler::k_above(std::optional<double> min_weight) const {
+  std::vector<int> counts;
+  for (std::int32_t s : state_.active) counts.push_back(state_.cluster(s).stats.n);
   int k = 0;
-  const double n = static_cast<double>(data_->size());
-  for (std::int32_t s : state_.active) k += state_.cluster(s).stats.n >= min_weight * n;
+  for (char kept : kept_components(counts, min_weight)) k += kept;
   return k;
 }
 

@@ -62,6 +62,19 @@ std::optional<int> parse_iterations(const std::string& text, const char* option)
   return n;
 }
 
+std::optional<double> parse_min_weight(const std::string& text, const char* option) {
+  if (text == "auto") return std::nullopt;
+  std::size_t used = 0;
+  double w = -1.0;
+  try {
+    w = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  check_arg(used == text.size() && w >= 0.0 && w < 1.0, option, "expected auto or a number in [0, 1), got '", text, "'");
+  return w;
+}
+
 void FitOptions::validate() const {
   const char* w = "garrt::dpmm::FitOptions";
   if (iterations) check_arg(*iterations >= 1, w, "iterations must be >= 1");
@@ -94,7 +107,7 @@ void FitOptions::validate() const {
             kappa_prior_a, "); the thesis's is 5, the default 1");
   check_arg(auxiliary >= 1 && auxiliary <= 50, w, "auxiliary components must be in [1, 50]");
   check_arg(initial_clusters >= 1, w, "initial clusters must be >= 1");
-  check_arg(min_weight >= 0.0 && min_weight < 1.0, w, "min-weight must be in [0, 1)");
+  if (min_weight) check_arg(*min_weight >= 0.0 && *min_weight < 1.0, "--min-weight", "must be auto or in [0, 1), got ", *min_weight);
   check_arg(max_stored_partitions >= 1, w, "max_stored_partitions must be >= 1");
 }
 

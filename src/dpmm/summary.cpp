@@ -27,9 +27,30 @@ Eigen::Matrix3d ensure_spd(Eigen::Matrix3d c, const FitData& data) {
 
 }  // namespace
 
+std::vector<char> kept_components(const std::vector<int>& counts, std::optional<double> min_weight) {
+  const std::size_t k = counts.size();
+  std::vector<char> keep(k, 0);
+  if (k == 0) return keep;
+  double n = 0.0;
+  for (int c : counts) n += c;
+  std::vector<std::size_t> order(k);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return counts[a] > counts[b]; });
+  for (std::size_t j : order) keep[j] = counts[j] > 0 && (!min_weight || counts[j] >= *min_weight * n);
+  if (!min_weight) {  // drop from the lightest while the dropped hold at most kAutoDropMass · n
+    double dropped = 0.0;
+    for (auto it = order.rbegin(); it != order.rend() && keep[*it]; ++it) {
+      if (dropped + counts[*it] > kAutoDropMass * n) break;
+      dropped += counts[*it];
+      keep[*it] = 0;
+    }
+  }
+  if (counts[order.front()] > 0) keep[order.front()] = 1;
+  return keep;
+}
+
 Summarised summarise_state(const ChainState& st, const FitData& data, density::OrientationModel model,
-                           double min_weight, const std::string& units) {
-  const double n = static_cast<double>(data.size());
+                           std::optional<double> min_weight, const std::string& units) {
   std::vector<density::Component> comps;
   std::map<std::int32_t, int> index;
   int dropped = 0;
@@ -37,25 +58,20 @@ Summarised summarise_state(const ChainState& st, const FitData& data, density::O
   std::vector<std::int32_t> order(st.active.begin(), st.active.end());
   std::stable_sort(order.begin(), order.end(),
                    [&](std::int32_t a, std::int32_t b) { return st.cluster(a).stats.n > st.cluster(b).stats.n; });
-  for (std::int32_t s : order) {
-    const Cluster& c = st.cluster(s);
-    if (c.stats.n < min_weight * n || c.stats.n == 0) {
+  std::vector<int> counts;
+  for (std::int32_t s : order) counts.push_back(st.cluster(s).stats.n);
+  const std::vector<char> keep = kept_components(counts, min_weight);
+  for (std::size_t t = 0; t < order.size(); ++t) {
+    const Cluster& c = st.cluster(order[t]);
+    if (!keep[t]) {
       ++dropped;
       continue;
     }
     const Eigen::Matrix3d cov = ensure_spd(c.params.precision.inverse(), data);
     Eigen::Vector4d m = c.params.m;
     if (model == density::OrientationModel::kAntipodalVmf) m = geometry::canonical(m);
-    index[s] = static_cast<int>(comps.size());
+    index[order[t]] = static_cast<int>(comps.size());
     comps.emplace_back(static_cast<double>(c.stats.n), c.params.mu + data.mean, cov, m, c.params.kappa);
-  }
-  if (comps.empty()) {  // every component below min_weight: keep the largest
-    const Cluster& c = st.cluster(order.front());
-    index[order.front()] = 0;
-    comps.emplace_back(1.0, c.params.mu + data.mean, ensure_spd(c.params.precision.inverse(), data),
-                       model == density::OrientationModel::kAntipodalVmf ? geometry::canonical(c.params.m) : c.params.m,
-                       c.params.kappa);
-    --dropped;
   }
   std::vector<int> labels(data.size(), -1);
   for (std::size_t i = 0; i < data.size(); ++i) {
@@ -66,20 +82,20 @@ Summarised summarise_state(const ChainState& st, const FitData& data, density::O
 }
 
 Summarised refit_partition(const std::vector<int>& labels, const FitData& data, density::OrientationModel model,
-                           double min_weight, const std::string& units) {
+                           std::optional<double> min_weight, const std::string& units) {
   const int k = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
   std::vector<int> count(k, 0);
   for (int l : labels) ++count[l];
   std::vector<int> order(k);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return count[a] > count[b]; });
-  const double n = static_cast<double>(data.size());
+  const std::vector<char> keep = kept_components(count, min_weight);
   std::vector<density::Component> comps;
   std::vector<int> remap(k, -1);
   int dropped = 0;
   for (int j : order) {
     if (count[j] == 0) continue;
-    if (count[j] < min_weight * n && j != order.front()) {  // the largest is always kept
+    if (!keep[static_cast<std::size_t>(j)]) {
       ++dropped;
       continue;
     }

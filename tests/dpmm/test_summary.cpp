@@ -3,10 +3,35 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
+#include <optional>
+#include <vector>
 
 namespace {
 
 using garrt::density::OrientationModel;
+
+std::vector<char> keep(std::vector<int> counts, std::optional<double> w) {
+  return garrt::dpmm::kept_components(counts, w);
+}
+
+TEST(KeptComponents, AutoDropsTheLightestUpToFivePercentOfThePoints) {
+  // 86 points: 1 + 2 = 3 ≤ 4.3 are dropped; adding the 3 would make 6 > 4.3.
+  EXPECT_EQ(keep({50, 3, 30, 1, 2}, std::nullopt), (std::vector<char>{1, 1, 1, 0, 0}));
+  // 27 equal families of 37 points (a rich grasp map): one is dropped (37 ≤ 49.95), not two.
+  const std::vector<char> k27 = keep(std::vector<int>(27, 37), std::nullopt);
+  EXPECT_EQ(std::count(k27.begin(), k27.end(), 1), 26);
+  EXPECT_EQ(k27.back(), 0);  // ties: the later one first
+  // A fixed 0.05 drops every family under 5 %, keeping only the largest (the first of equals).
+  const std::vector<char> f27 = keep(std::vector<int>(27, 37), 0.05);
+  EXPECT_EQ(std::count(f27.begin(), f27.end(), 1), 1);
+  EXPECT_EQ(f27.front(), 1);
+  EXPECT_EQ(keep({50, 3, 30, 1, 2}, 0.05), (std::vector<char>{1, 0, 1, 0, 0}));
+  // Empty components are dropped; one component is kept whatever its rule.
+  EXPECT_EQ(keep({0, 10, 0}, std::nullopt), (std::vector<char>{0, 1, 0}));
+  EXPECT_EQ(keep({7}, 0.99), (std::vector<char>{1}));
+  EXPECT_TRUE(keep({}, std::nullopt).empty());
+}
 
 TEST(BinderLoss, PicksThePartitionClosestToTheConsensus) {
   // Six points; the sampled partitions mostly say {0,1,2}{3,4,5}: that one must win over the

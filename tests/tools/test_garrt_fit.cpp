@@ -192,6 +192,20 @@ TEST_F(GarrtFit, SingletonMovesAreRecordedAndNeedSplitMerge) {
   EXPECT_NE(gibbs.err.find("--singletons"), std::string::npos) << gibbs.err;
 }
 
+TEST_F(GarrtFit, MinWeightIsAutoOrANumber) {
+  const fs::path out = dir_ / "d.json";
+  const std::string data = sample(300, 4);
+  const auto r = fit(data + " -o " + out.string() + " --iterations 5 --chains 1 -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::ifstream f(out);
+  EXPECT_EQ(nlohmann::json::parse(f)["fit"]["settings"]["min_weight"], "auto");
+  for (const char* bad : {"1.5", "-0.1", "x", "0.05y"}) {
+    const auto b = fit(data + " -o " + out.string() + " --iterations 5 --min-weight " + bad + " -q");
+    EXPECT_EQ(b.code, 2) << bad;
+    EXPECT_NE(b.err.find("--min-weight"), std::string::npos) << b.err;
+  }
+}
+
 TEST_F(GarrtFit, AnExplicitBinderSummaryAboveItsLimitWarnsOnStderr) {
   // Issue 15: --summary binder above 4,000 points fell back to final with only a note in the JSON.
   const fs::path out = dir_ / "d.json";

@@ -137,7 +137,7 @@ class Chain {
   /// restricted sweep summed, shard by shard, when it is current).
   double log_likelihood() const;
   double log_posterior(double log_lik) const { return gibbs_.log_posterior(log_lik); }
-  int k_above(double min_weight) const { return gibbs_.k_above(min_weight); }
+  int k_above(std::optional<double> min_weight) const { return gibbs_.k_above(min_weight); }
 
   /// Split–merge moves proposed and accepted so far.
   long splits_proposed() const { return counts_[0]; }

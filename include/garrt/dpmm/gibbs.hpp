@@ -397,8 +397,8 @@ class GibbsSampler {
   /// (the terms log_posterior() adds per component).
   double log_prior_component(const ClusterParams& p) const;
 
-  /// Number of components whose share of the points is at least `min_weight`.
-  int k_above(double min_weight) const;
+  /// Number of components a density of this state keeps (kept_components, summary.hpp).
+  int k_above(std::optional<double> min_weight) const;
 
  private:
   /// The hyperparameters' start: λ = 0, R = Σ_y⁻¹, W = Σ_y, β = D, α = 1.

@@ -56,6 +56,10 @@ Moves moves_from_string(std::string_view s);
 /// @throws InvalidArgument naming `option` otherwise.
 std::optional<int> parse_iterations(const std::string& text, const char* option = "--iterations");
 
+/// Parses a minimum weight as given on a command line: "auto" (std::nullopt) or a number in [0, 1).
+/// @throws InvalidArgument naming `option` otherwise.
+std::optional<double> parse_min_weight(const std::string& text, const char* option = "--min-weight");
+
 /// Every setting of a fit. Defaults are the ones chosen by validation (docs/validation.md).
 struct FitOptions {
   Mode mode = Mode::kJoint;
@@ -89,7 +93,10 @@ struct FitOptions {
   /// Components each chain starts from (k-means++ seeds, GibbsSampler::initialize(g, k)); 1 = all
   /// points in one component (Rasmussen 2000).
   int initial_clusters = 1;
-  double min_weight = 0.05;     ///< summary: components lighter than this are dropped
+  /// Summary: components lighter than this are dropped; std::nullopt ("auto", the default): the
+  /// lightest are dropped as long as together they hold at most 5 % of the points
+  /// (kept_components, summary.hpp).
+  std::optional<double> min_weight;
   /// Binder by default: its components are refitted by maximum likelihood to the consensus
   /// partition, so they carry no single-draw noise (docs/validation.md). Above max_binder_points
   /// the fit falls back to `final` and says so in its record.

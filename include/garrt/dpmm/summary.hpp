@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,16 @@
 
 namespace garrt::dpmm {
 
+/// --min-weight auto: the lightest components are dropped as long as together they hold at most
+/// this share of the points.
+inline constexpr double kAutoDropMass = 0.05;
+
+/// Which components of sizes `counts` a density keeps (1) or drops (0). With a min_weight, those of
+/// n_j ≥ min_weight · n (n = Σ counts); without (auto), every one but the lightest whose sizes sum to
+/// at most kAutoDropMass · n (ties: the later one first). Empty ones are dropped; the largest is
+/// always kept.
+std::vector<char> kept_components(const std::vector<int>& counts, std::optional<double> min_weight);
+
 /// A density plus, for every data point, the index of its component in that density (−1 when
 /// the component was dropped for weighing less than min_weight).
 struct Summarised {
@@ -24,17 +35,17 @@ struct Summarised {
   int dropped = 0;  ///< components dropped by min_weight
 };
 
-/// The density of one chain state: components with n_j ≥ min_weight · n, weight n_j (renormalised),
+/// The density of one chain state: the components kept_components() keeps, weight n_j (renormalised),
 /// mean μ_j + μ_y, covariance S_j⁻¹, orientation m_j (w ≥ 0 under the antipodal model), κ_j.
 Summarised summarise_state(const ChainState& st, const FitData& data, density::OrientationModel model,
-                           double min_weight, const std::string& units);
+                           std::optional<double> min_weight, const std::string& units);
 
 /// Maximum-likelihood components of a partition (labels 0..K−1): weight n_j/n, sample mean and
 /// covariance (floored to stay positive definite), orientation mean the principal eigenvector of
 /// Σ q qᵀ (antipodal) or the normalised resultant (vMF), κ from the mean resultant length of the
-/// sign-aligned quaternions. Clusters under min_weight are dropped.
+/// sign-aligned quaternions. Clusters kept_components() drops are dropped.
 Summarised refit_partition(const std::vector<int>& labels, const FitData& data, density::OrientationModel model,
-                           double min_weight, const std::string& units);
+                           std::optional<double> min_weight, const std::string& units);
 
 /// Index of the partition of least Binder loss Σ_{i<j} (δ_ij − π_ij)² among `partitions`, where
 /// π is their own posterior similarity matrix (Dahl 2006). O(n²) memory (float).
