@@ -96,6 +96,9 @@ class GraspDensity:
     # ---- fitting ----
 
     def _options(self):
+        if isinstance(self.min_weight, str) and self.min_weight != "auto":
+            raise ValueError(f'GraspDensity: min_weight: expected "auto", None or a number in [0, 1), '
+                             f'got {self.min_weight!r}')
         opts = {"mode": self.mode, "combine": self.combine, "moves": self.moves,
                 "orientation_model": self.orientation_model, "iterations": self.iterations,
                 "max_iterations": self.max_iterations, "min_iterations": self.min_iterations,

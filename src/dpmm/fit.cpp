@@ -60,7 +60,7 @@ struct RunOutcome {
   bool converged = false;
 };
 
-/// The best chain (highest mean log-posterior after burn-in) and the posterior of K above min_weight.
+/// The best chain (highest mean log-posterior after burn-in) and the posterior of K kept by min_weight.
 struct ChainChoice {
   int best = 0;
   std::map<int, double> k_posterior;  ///< draw counts

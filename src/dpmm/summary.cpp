@@ -39,7 +39,8 @@ std::vector<char> kept_components(const std::vector<int>& counts, std::optional<
   for (std::size_t j : order) keep[j] = counts[j] > 0 && (!min_weight || counts[j] >= *min_weight * n);
   if (!min_weight) {  // drop from the lightest while the dropped hold at most kAutoDropMass · n
     double dropped = 0.0;
-    for (auto it = order.rbegin(); it != order.rend() && keep[*it]; ++it) {
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      if (counts[*it] == 0) continue;  // empty: dropped already
       if (dropped + counts[*it] > kAutoDropMass * n) break;
       dropped += counts[*it];
       keep[*it] = 0;

@@ -29,7 +29,9 @@ TEST(KeptComponents, AutoDropsTheLightestUpToFivePercentOfThePoints) {
   EXPECT_EQ(keep({50, 3, 30, 1, 2}, 0.05), (std::vector<char>{1, 0, 1, 0, 0}));
   // Empty components are dropped; one component is kept whatever its rule.
   EXPECT_EQ(keep({0, 10, 0}, std::nullopt), (std::vector<char>{0, 1, 0}));
+  EXPECT_EQ(keep({0, 100, 1}, std::nullopt), (std::vector<char>{0, 1, 0}));  // an empty one does not stop the drops
   EXPECT_EQ(keep({7}, 0.99), (std::vector<char>{1}));
+  EXPECT_EQ(keep({3, 4}, 0.9), (std::vector<char>{0, 1}));  // none reaches w: the largest is kept
   EXPECT_TRUE(keep({}, std::nullopt).empty());
 }
 

@@ -143,6 +143,10 @@ def test_bad_options_name_the_option(validation_poses):
         garrt.GraspDensity(iterations=0, progress=False).fit(X)
     with pytest.raises(ValueError, match="kappa_prior"):
         garrt.GraspDensity(kappa_prior=(1, 2, 3), progress=False).fit(X)
+    with pytest.raises(ValueError, match='min_weight: expected "auto"'):
+        garrt.GraspDensity(min_weight="heavy", progress=False).fit(X)
+    with pytest.raises(ValueError, match="min-weight"):
+        garrt.GraspDensity(min_weight=1.5, progress=False).fit(X)
     with pytest.raises(ValueError, match="chains"):
         garrt.GraspDensity(chains="four", progress=False).fit(X)
     with pytest.raises(OSError, match="missing.json"):

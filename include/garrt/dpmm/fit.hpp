@@ -21,7 +21,7 @@ struct TraceRow {
   int iteration = 0;
   int chain = 0;
   int k = 0;
-  int k_above = 0;  ///< components with weight ≥ min_weight
+  int k_above = 0;  ///< components a density of this state keeps under min_weight (kept_components)
   double alpha = 0.0;
   double log_likelihood = 0.0;
   double log_posterior = 0.0;

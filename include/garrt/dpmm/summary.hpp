@@ -28,11 +28,11 @@ inline constexpr double kAutoDropMass = 0.05;
 std::vector<char> kept_components(const std::vector<int>& counts, std::optional<double> min_weight);
 
 /// A density plus, for every data point, the index of its component in that density (−1 when
-/// the component was dropped for weighing less than min_weight).
+/// the component was dropped under min_weight, kept_components()).
 struct Summarised {
   density::Mixture mixture;
   std::vector<int> labels;
-  int dropped = 0;  ///< components dropped by min_weight
+  int dropped = 0;  ///< components dropped under min_weight
 };
 
 /// The density of one chain state: the components kept_components() keeps, weight n_j (renormalised),

@@ -15,7 +15,7 @@
 ///                    for the figures (events in trials.csv);
 ///  - summary.md      the tables above in Markdown.
 /// Clusters are numbered from 1 within a group, heaviest first (the fit's component order). A
-/// trial whose fitted component was dropped for weighing less than min_weight is "unassigned".
+/// trial whose fitted component the fit dropped under min_weight (kept_components) is "unassigned".
 
 #include <Eigen/Core>
 #include <cstddef>
