@@ -125,11 +125,7 @@ void Chain::move_point(std::size_t i, std::int32_t target, stats::Engine& g) {
   auto signed_q = [&](std::int8_t s) { return s > 0 ? d.q[i] : Eigen::Vector4d(-d.q[i]); };
   st.cluster(st.assign[i]).stats.remove(d.y[i], signed_q(st.sign[i]));
   Cluster& c = st.cluster(target);
-  std::int8_t sign = 1;
-  if (antipodal_) {
-    const double t = c.params.orientation_dot(d.q[i]);
-    sign = (t >= 0.0) == (stats::uniform01(g) < stats::logistic(2.0 * std::fabs(t))) ? 1 : -1;
-  }
+  const std::int8_t sign = antipodal_ ? c.params.sign_given(d.q[i], stats::uniform01(g)) : 1;
   st.assign[i] = target;
   st.sign[i] = sign;
   c.stats.add(d.y[i], signed_q(sign));

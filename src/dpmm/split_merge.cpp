@@ -344,12 +344,7 @@ void Chain::apply(bool split, std::int32_t a, std::int32_t b, Move& mv) {
       const int side = split ? side_[k] : 0;
       const ClusterParams& p = st.cluster(target[side]).params;
       st.assign[k] = target[side];
-      std::int8_t sign = 1;
-      if (antipodal_) {
-        const double t = p.orientation_dot(d.q[k]);
-        const bool al = stats::uniform01(shard_rng_[s]) < stats::logistic(2.0 * std::fabs(t));
-        sign = (t >= 0.0) == al ? 1 : -1;
-      }
+      const std::int8_t sign = antipodal_ ? p.sign_given(d.q[k], stats::uniform01(shard_rng_[s])) : 1;
       st.sign[k] = sign;
       acc[side][s].add(d.y[k], sign > 0 ? d.q[k] : Eigen::Vector4d(-d.q[k]));
     }

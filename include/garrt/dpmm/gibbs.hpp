@@ -219,14 +219,7 @@ class GibbsSampler {
       }
       state_.assign[i] = slot;
       Cluster& c = state_.cluster(slot);
-      if (antipodal_) {
-        // P(s_i q_i = a) = σ(2|t|) for the representative a = sign(t) q_i on the side of m, with
-        // t = κ mᵀq_i. Drawn this way round, flipping the sign of an input quaternion changes
-        // nothing in the chain (not one bit).
-        const double t = c.params.orientation_dot(q);
-        const bool aligned = stats::uniform01(g) < stats::logistic(2.0 * std::fabs(t));
-        state_.sign[i] = static_cast<std::int8_t>((t >= 0.0) == aligned ? 1 : -1);
-      }
+      if (antipodal_) state_.sign[i] = c.params.sign_given(q, stats::uniform01(g));
       c.stats.add(y, signed_q(i));
     }
   }

@@ -79,6 +79,13 @@ struct ClusterParams {
   }
   /// κ mᵀq.
   double orientation_dot(const Eigen::Vector4d& q) const { return kappa_m.dot(q); }
+  /// The antipodal model's latent sign s of q given a uniform u: P(s q = a) = σ(2|t|) for the
+  /// representative a = sign(t) q on the side of m, t = κ mᵀq. Drawn this way round, flipping the
+  /// sign of an input quaternion changes nothing in a chain (not one bit).
+  std::int8_t sign_given(const Eigen::Vector4d& q, double u) const {
+    const double t = orientation_dot(q);
+    return (t >= 0.0) == (u < stats::logistic(2.0 * std::fabs(t))) ? 1 : -1;
+  }
   /// log f(q | m, κ): the antipodal C₄ cosh(κmᵀq) or the plain C₄ exp(κmᵀq).
   double log_lik_orientation(const Eigen::Vector4d& q, bool antipodal) const {
     const double t = orientation_dot(q);
