@@ -76,7 +76,11 @@ std::vector<double> partition_counts(int replicates, int iterations, std::uint64
 }
 
 struct Tiny {
-  FitData data = garrt::dpmm::make_fit_data(tiny(), garrt::density::OrientationModel::kAntipodalVmf);
+  explicit Tiny(garrt::density::OrientationModel model = garrt::density::OrientationModel::kAntipodalVmf)
+      : data(garrt::dpmm::make_fit_data(tiny(), model)) {
+    opt.orientation_model = model;
+  }
+  FitData data;
   FitOptions opt;
   KappaPrior prior{1.0, 0.99};
 };
@@ -174,11 +178,18 @@ TEST(SplitMerge, WholePeelIterationKeepsThePartitionPosterior) {
   EXPECT_TRUE(garrt::testing::same_distribution(reference, chain));
 }
 
-TEST(SplitMerge, SingletonMovesKeepThePartitionPosterior) {
+class SingletonMoves : public ::testing::TestWithParam<garrt::density::OrientationModel> {};
+
+INSTANTIATE_TEST_SUITE_P(BothOrientationModels, SingletonMoves,
+                         ::testing::Values(garrt::density::OrientationModel::kAntipodalVmf,
+                                           garrt::density::OrientationModel::kVmf));
+
+TEST_P(SingletonMoves, KeepThePartitionPosterior) {
   // Singleton births and deaths alone (singleton(), ten per iteration) and the component draws:
   // they are then the only way the partition changes (every partition is reachable: a birth takes
-  // a point out, a death puts a singleton into another component).
-  const Tiny t;
+  // a point out, a death puts a singleton into another component). Both orientation models: the
+  // plain vMF's proposal resultant is q itself, the antipodal one's q on a fixed side.
+  const Tiny t(GetParam());
   const auto reference = gibbs_reference(t, kReplicates, kIterations);
   long births = 0, deaths = 0;
   const auto moves = chain_counts(
