@@ -39,9 +39,12 @@ int main(int argc, char** argv) {
                  "split-merge (default for --mode joint --combine product), split-merge-peel (a peel move after "
                  "each split-merge move: for maps of continuous grasp families, docs/fitting.md) or gibbs "
                  "(single-site, the thesis's variants' default)");
-  app.add_flag("--singletons", o.singletons,
-               "split-merge moves: n singleton births and deaths per iteration (a point to a component of its own "
-               "and back; docs/fitting.md); off by default");
+  bool singletons_on = false, singletons_off = false;
+  auto* on = app.add_flag("--singletons", singletons_on,
+                          "split-merge moves: n singleton births and deaths per iteration (a point to a component of "
+                          "its own and back; docs/fitting.md) from the start. Default (under --iterations auto): from "
+                          "the first failed R-hat check at 1000 iterations or later");
+  app.add_flag("--no-singletons", singletons_off, "never singleton moves")->excludes(on);
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
   app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(garrt::tools::kPositive);
   app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs, at most --max-iterations)")->check(garrt::tools::kPositive);
@@ -80,6 +83,8 @@ int main(int argc, char** argv) {
     o.iterations = garrt::dpmm::parse_iterations(iterations);
     o.min_weight = garrt::dpmm::parse_min_weight(min_weight);
     if (!moves.empty()) o.moves = garrt::dpmm::moves_from_string(moves);
+    if (singletons_on) o.singletons = garrt::dpmm::Singletons::kOn;
+    if (singletons_off) o.singletons = garrt::dpmm::Singletons::kOff;
     if (burn_in >= 0) o.burn_in = burn_in;
     if (!kappa_prior.empty()) {
       o.kappa_prior_a = kappa_prior[0];
@@ -120,7 +125,11 @@ int main(int argc, char** argv) {
       std::cerr << "garrt-fit: " << rows.size() << " poses, " << o.chains << " chains x " << result.iterations
                 << " iterations in " << result.seconds << " s; K = " << result.summary.mixture.size()
                 << " (R-hat K " << record["diagnostics"]["rhat"]["k"] << ", log-posterior "
-                << record["diagnostics"]["rhat"]["log_posterior"] << ") -> " << output << '\n';
+                << record["diagnostics"]["rhat"]["log_posterior"] << ")"
+                << (result.singletons_from && *result.singletons_from > 0
+                        ? "; singleton moves from iteration " + std::to_string(*result.singletons_from) + " on"
+                        : "")
+                << " -> " << output << '\n';
       for (std::size_t j = 0; j < result.summary.mixture.size(); ++j) {
         const auto& c = result.summary.mixture.component(j);
         std::fprintf(stderr, "  %zu  weight %.3f  mean (%.3f, %.3f, %.3f)  kappa %.1f\n", j, c.weight(),
@@ -131,7 +140,7 @@ int main(int argc, char** argv) {
       std::cerr << "garrt-fit: " << (o.iterations ? "warning" : "did not converge") << ": split R-hat still >= "
                 << o.rhat_target << " after " << result.iterations << " iterations per chain"
                 << (o.iterations ? " (fit.diagnostics.converged = false)\n" : "; raise --max-iterations")
-                << (o.iterations || o.singletons || o.moves_or_default() == garrt::dpmm::Moves::kGibbs
+                << (o.iterations || result.singletons_from || o.moves_or_default() == garrt::dpmm::Moves::kGibbs
                         ? ""
                         : " or try --singletons (docs/fitting.md)")
                 << (o.iterations ? "" : "\n");

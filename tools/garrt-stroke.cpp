@@ -55,7 +55,10 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.fit.seed, "seed of every random stream")->check(garrt::tools::kSeed);
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
   app.add_option("--moves", moves, "sampler: split-merge (default), split-merge-peel, or gibbs (single-site, as before 2026-12-17)");
-  app.add_flag("--singletons", o.fit.singletons, "singleton births and deaths in the split-merge sampler (garrt-fit --singletons)");
+  bool singletons_on = false, singletons_off = false;
+  auto* on = app.add_flag("--singletons", singletons_on,
+                          "singleton births and deaths in the split-merge sampler from the start (garrt-fit --singletons)");
+  app.add_flag("--no-singletons", singletons_off, "never singleton moves (garrt-fit --no-singletons)")->excludes(on);
   app.add_option("--chains", o.fit.chains, "independent chains")->check(garrt::tools::range(1, 64));
   app.add_option("--threads", o.fit.threads, "threads (the result does not depend on it)")->check(garrt::tools::range(1, 1024));
   app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
@@ -71,6 +74,8 @@ int main(int argc, char** argv) {
   return garrt::tools::run("garrt-stroke", [&] {
     o.fit.iterations = garrt::dpmm::parse_iterations(iterations);
     if (!moves.empty()) o.fit.moves = garrt::dpmm::moves_from_string(moves);
+    if (singletons_on) o.fit.singletons = garrt::dpmm::Singletons::kOn;
+    if (singletons_off) o.fit.singletons = garrt::dpmm::Singletons::kOff;
     if (!kappa_prior.empty()) {
       o.fit.kappa_prior_a = kappa_prior[0];
       o.fit.kappa_prior_b = kappa_prior[1];

@@ -11,6 +11,18 @@ from . import _garrt
 from ._progress import end_line, fit_progress
 
 
+def _singletons_name(value):
+    """garrt-fit's singleton-move setting from GraspDensity(singletons=...): True is --singletons, False
+    --no-singletons, "auto" (or None) the default; "on" and "off" are accepted as they are."""
+    if value is None:
+        return "auto"
+    if isinstance(value, (bool, np.bool_)):
+        return "on" if value else "off"
+    if isinstance(value, str):
+        return value
+    raise ValueError("GraspDensity: singletons must be \"auto\", True or False, got %r" % (value,))
+
+
 def _split(X, positions, quaternions, what):
     """(n, 3) positions and (n, 4) quaternions from X (n, 7) or the two arrays given separately."""
     if X is not None:
@@ -50,7 +62,7 @@ class GraspDensity:
     def __init__(self, mode="joint", combine="product", moves=None, orientation_model="antipodal-vmf",
                  iterations="auto", max_iterations=20000, min_iterations=None, chains=4, seed=1,
                  kappa_prior=None, min_weight="auto", summary="binder", initial_clusters=1, units="cm",
-                 threads=None, progress=None, singletons=False):
+                 threads=None, progress=None, singletons="auto"):
         self.mode = mode
         self.combine = combine
         self.moves = moves
@@ -105,7 +117,7 @@ class GraspDensity:
                 "chains": self.chains, "seed": self.seed,
                 "min_weight": None if self.min_weight in (None, "auto") else self.min_weight,
                 "summary": self.summary, "initial_clusters": self.initial_clusters,
-                "singletons": bool(self.singletons),
+                "singletons": _singletons_name(self.singletons),
                 "threads": self.threads if self.threads is not None else (os.cpu_count() or 1)}
         if self.kappa_prior is not None:
             opts["kappa_prior"] = list(self.kappa_prior)

@@ -30,7 +30,8 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
   in.get("threads", o.threads);
   in.get("seed", o.seed);
   in.get("auxiliary", o.auxiliary);
-  in.get("singletons", o.singletons);
+  std::string singletons = "auto";
+  in.get("singletons", singletons);
   in.get("initial_clusters", o.initial_clusters);
   in.get("min_weight", o.min_weight);
   in.get("max_binder_points", o.max_binder_points);
@@ -44,6 +45,7 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
   o.summary = dpmm::summary_from_string(summary);
   o.orientation_model = density::orientation_model_from_string(orientation);
   if (!moves.empty()) o.moves = dpmm::moves_from_string(moves);
+  o.singletons = dpmm::singletons_from_string(singletons, "singletons");
   if (py::isinstance<py::str>(iterations)) {
     o.iterations = dpmm::parse_iterations(iterations.cast<std::string>(), "iterations");
   } else {

@@ -58,6 +58,7 @@ struct RunOutcome {
   int iterations = 0;      ///< per chain
   int burn_in = 0;
   bool converged = false;
+  std::optional<int> singletons_from;  ///< singleton moves ran after this iteration
 };
 
 /// The best chain (highest mean log-posterior after burn-in) and the posterior of K kept by min_weight.
@@ -190,27 +191,40 @@ Progress progress_of(const std::vector<ChainRun>& runs, int done, int cap, const
 }
 
 /// Runs the chains block by block until the cap or, under "auto", until the R̂ check passes (at
-/// most every block, from min_iterations on, over the second half of the draws); then fixes the
-/// burn-in and computes the final diagnostics (which decide `converged` for a fixed count).
+/// most every block, from min_iterations on, over the second half of the draws — of those after
+/// the singleton moves started, when they did); then fixes the burn-in and computes the final
+/// diagnostics (which decide `converged` for a fixed count). Under Singletons::kAuto the first
+/// failed check at kSingletonsAfter iterations or later turns the singleton moves on in every
+/// chain: each chain is from there a Markov chain with one fixed kernel that keeps the posterior,
+/// started where it was, and the draws before are burn-in.
 RunOutcome run_chains(std::vector<ChainRun>& runs, const Plan& plan, const ProgressCallback& progress,
                       Clock::time_point t0, Diagnostics& diag) {
   const FitOptions& opt = plan.opt;
   RunOutcome out;
+  if (runs[0].sampler.singletons()) out.singletons_from = 0;
+  const bool may_start = opt.singletons == Singletons::kAuto && opt.singletons_possible();
   int done = 0;
   while (done < plan.cap) {
     const int to = std::min(plan.cap, done + plan.block);
     run_block(runs, done, to, plan);
     done = to;
+    const int from = out.singletons_from.value_or(0);
+    const int burn = std::max(done / 2, from);
     bool checked = false;
-    if (!opt.iterations && done >= plan.min_iterations && done / 2 >= 4) {
+    if (!opt.iterations && done - from >= plan.min_iterations && std::min(done / 2, done - burn) >= 4) {
       checked = true;
-      out.converged = diagnose(runs, opt, done, done / 2, diag);
+      out.converged = diagnose(runs, opt, done, burn, diag);
     }
     if (progress) progress(progress_of(runs, done, plan.cap, checked ? &diag : nullptr, seconds_since(t0)));
     if (out.converged) break;
+    if (checked && may_start && !out.singletons_from && done >= FitOptions::kSingletonsAfter) {
+      for (auto& r : runs) r.sampler.set_singletons(true);
+      out.singletons_from = done;
+    }
   }
   out.iterations = done;
-  out.burn_in = opt.burn_in ? std::min(*opt.burn_in, out.iterations - 1) : out.iterations / 2;
+  out.burn_in = opt.burn_in ? std::min(*opt.burn_in, out.iterations - 1)
+                            : std::max(out.iterations / 2, std::min(out.singletons_from.value_or(0), out.iterations - 1));
   if (out.iterations - out.burn_in >= 4) {
     const bool ok = diagnose(runs, opt, out.iterations, out.burn_in, diag);
     if (opt.iterations) out.converged = ok;
@@ -280,7 +294,7 @@ nlohmann::json settings_record(const FitOptions& opt) {
           {"burn_in", opt.burn_in ? nlohmann::json(*opt.burn_in) : nlohmann::json("half")},
           {"chains", opt.chains},
           {"auxiliary", opt.auxiliary},
-          {"singletons", opt.singletons},
+          {"singletons", std::string(to_string(opt.singletons))},
           {"initial_clusters", opt.initial_clusters},
           {"kappa_prior", {opt.kappa_prior_a, opt.kappa_prior_b}},
           {"min_weight", opt.min_weight ? nlohmann::json(*opt.min_weight) : nlohmann::json("auto")},
@@ -323,7 +337,7 @@ nlohmann::json make_record(const RecordInputs& in, const FitResult& result) {
       j["moves"]["peel_merges_proposed"] = p[2];
       j["moves"]["peel_merges_accepted"] = p[3];
     }
-    if (opt.singletons) {
+    if (result.singletons_from) {
       j["moves"]["births_proposed"] = b[0];
       j["moves"]["births_accepted"] = b[1];
       j["moves"]["deaths_proposed"] = b[2];
@@ -335,6 +349,8 @@ nlohmann::json make_record(const RecordInputs& in, const FitResult& result) {
   j["seed"] = opt.seed;
   j["iterations_per_chain"] = result.iterations;
   j["burn_in"] = result.burn_in;
+  // After which iteration the chains ran singleton moves (0: from the start; absent: never).
+  if (result.singletons_from) j["singletons_from"] = *result.singletons_from;
   j["wall_time_s"] = result.seconds;
   j["chain_seconds"] = nlohmann::json::array();
   for (const auto& r : in.runs) j["chain_seconds"].push_back(r.seconds);
@@ -378,7 +394,7 @@ FitResult fit(const std::vector<geometry::Pose>& poses, const FitOptions& opt, c
 
   const ChainChoice choice = choose_chain(runs, run.burn_in);
   FitResult result{summarise_state(runs[choice.best].sampler.state(), data, opt.orientation_model, opt.min_weight, units),
-                   {}, std::move(all), run.converged, run.iterations, run.burn_in, 0.0};
+                   {}, std::move(all), run.converged, run.iterations, run.burn_in, 0.0, run.singletons_from};
   BinderOutcome binder;
   if (summary_kind == Summary::kBinder) binder = binder_summary(runs, run.burn_in, data, opt, units, result.summary);
   result.seconds = seconds_since(t0);

@@ -33,6 +33,18 @@ Moves moves_from_string(std::string_view s) {
   throw InvalidArgument(garrt::detail::concat("moves must be split-merge, split-merge-peel or gibbs, got '", s, "'"));
 }
 
+Singletons singletons_from_string(std::string_view s, std::string_view option) {
+  if (s == "auto") return Singletons::kAuto;
+  if (s == "on") return Singletons::kOn;
+  if (s == "off") return Singletons::kOff;
+  throw InvalidArgument(garrt::detail::concat(option, " must be auto, on or off, got '", s, "'"));
+}
+
+bool FitOptions::singletons_possible() const {
+  if (moves_or_default() == Moves::kGibbs || singletons == Singletons::kOff) return false;
+  return singletons == Singletons::kOn || !iterations;
+}
+
 Moves FitOptions::moves_or_default() const {
   if (moves) return *moves;
   return mode == Mode::kJoint && combine == Combine::kProduct ? Moves::kSplitMerge : Moves::kGibbs;
@@ -92,7 +104,7 @@ void FitOptions::validate() const {
               to_string(*moves), " samples the joint posterior; --mode position|orientation and --combine thesis need "
               "--moves gibbs");
   }
-  check_arg(!singletons || moves_or_default() != Moves::kGibbs, "--singletons",
+  check_arg(singletons != Singletons::kOn || moves_or_default() != Moves::kGibbs, "--singletons",
             "needs the split-merge sampler (--moves split-merge or split-merge-peel), not --moves gibbs");
   check_arg(rhat_target > 1.0, w, "rhat_target must be > 1");
   if (burn_in) check_arg(*burn_in >= 0, w, "burn-in must be >= 0");

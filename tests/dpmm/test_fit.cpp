@@ -122,6 +122,45 @@ TEST(Fit, AutoStopsOnRhat) {
   for (const char* q : {"k", "log_posterior", "alpha"}) EXPECT_LT(r.record["diagnostics"]["rhat"][q].get<double>(), 1.02) << q;
 }
 
+TEST(Fit, AutoStartsSingletonMovesAfterAFailedCheck) {
+  // An ESS no chain reaches: every check fails, so under the default (auto) the singleton moves
+  // start at the first check at FitOptions::kSingletonsAfter iterations or later, and the draws
+  // before are burn-in; with them on from the start, or off, nothing switches.
+  const auto poses = sample("validation", 60, 7);
+  FitOptions o;
+  o.chains = 2;
+  o.max_iterations = garrt::dpmm::FitOptions::kSingletonsAfter + 150;
+  o.check_every = 100;
+  o.min_ess = 1e9;
+  const auto r = garrt::dpmm::fit(poses, o);
+  EXPECT_FALSE(r.converged);
+  ASSERT_TRUE(r.singletons_from.has_value());
+  EXPECT_EQ(*r.singletons_from, garrt::dpmm::FitOptions::kSingletonsAfter);
+  EXPECT_EQ(r.burn_in, garrt::dpmm::FitOptions::kSingletonsAfter);
+  EXPECT_EQ(r.record["singletons_from"], garrt::dpmm::FitOptions::kSingletonsAfter);
+  EXPECT_EQ(r.record["settings"]["singletons"], "auto");
+  EXPECT_TRUE(r.record["moves"].contains("births_proposed"));
+  o.singletons = garrt::dpmm::Singletons::kOn;
+  const auto on = garrt::dpmm::fit(poses, o);
+  EXPECT_EQ(on.singletons_from, 0);
+  EXPECT_EQ(on.burn_in, on.iterations / 2);
+  o.singletons = garrt::dpmm::Singletons::kOff;
+  const auto off = garrt::dpmm::fit(poses, o);
+  EXPECT_FALSE(off.singletons_from.has_value());
+  EXPECT_FALSE(off.record["moves"].contains("births_proposed"));
+  EXPECT_FALSE(off.record.contains("singletons_from"));
+  // Until the switch the chains are those of --no-singletons, draw for draw; after it they differ.
+  ASSERT_EQ(r.trace.size(), off.trace.size());
+  std::size_t differ = 0;
+  for (std::size_t t = 0; t < r.trace.size(); ++t) {
+    if (r.trace[t].iteration <= garrt::dpmm::FitOptions::kSingletonsAfter)
+      ASSERT_EQ(r.trace[t].log_posterior, off.trace[t].log_posterior) << t;
+    else
+      differ += r.trace[t].log_posterior != off.trace[t].log_posterior;
+  }
+  EXPECT_GT(differ, 0u);
+}
+
 TEST(Fit, DegenerateInputGivesAWellDefinedFit) {
   const garrt::geometry::Pose p{Eigen::Vector3d(1, 2, 3), Eigen::Vector4d(0, 1, 0, 0)};
   const garrt::geometry::Pose p2{Eigen::Vector3d(2, 3, 4), Eigen::Vector4d(0, 0, 1, 0)};

@@ -410,7 +410,7 @@ class SplitMergeMoves : public ::testing::TestWithParam<std::tuple<garrt::dpmm::
   FitOptions options() const {
     FitOptions o;
     o.moves = std::get<0>(GetParam());
-    o.singletons = std::get<1>(GetParam());
+    o.singletons = std::get<1>(GetParam()) ? garrt::dpmm::Singletons::kOn : garrt::dpmm::Singletons::kOff;
     return o;
   }
 };

@@ -89,10 +89,15 @@ def test_singletons_option_is_garrt_fits(validation_poses, tmp_path, run_tool):
     cli = tmp_path / "cli.json"
     run_tool("garrt-fit", path, "-o", cli, "--seed", 3, "--singletons", "-q")
     py = garrt.GraspDensity(seed=3, singletons=True, threads=1, progress=False).fit(X)
-    assert py.record_["settings"]["singletons"] is True
+    assert py.record_["settings"]["singletons"] == "on"
     assert py.record_["moves"]["births_proposed"] > 0
     a = json.loads(cli.read_text())
     assert a["fit"]["moves"] == py.record_["moves"]  # the same chains
+    off = garrt.GraspDensity(seed=3, singletons=False, iterations=30, threads=1, progress=False).fit(X)
+    assert off.record_["settings"]["singletons"] == "off"
+    assert garrt.GraspDensity().singletons == "auto"
+    with pytest.raises(ValueError, match="singletons"):
+        garrt.GraspDensity(singletons="sometimes", iterations=5, progress=False).fit(X)
 
 
 def test_sample_matches_garrt_sample(fitted, tmp_path, run_tool):

@@ -184,9 +184,23 @@ TEST_F(GarrtFit, SingletonMovesAreRecordedAndNeedSplitMerge) {
   EXPECT_EQ(r.code, 0) << r.err;
   std::ifstream f(out);
   const auto j = nlohmann::json::parse(f);
-  EXPECT_EQ(j["fit"]["settings"]["singletons"], true);
+  EXPECT_EQ(j["fit"]["settings"]["singletons"], "on");
+  EXPECT_EQ(j["fit"]["singletons_from"], 0);
   EXPECT_GT(j["fit"]["moves"]["births_proposed"].get<long>(), 0);
   EXPECT_GT(j["fit"]["moves"]["deaths_proposed"].get<long>(), 0);
+  // A fixed count leaves the default (auto) nothing to switch on; --no-singletons never does.
+  for (const std::string flag : {"", " --no-singletons"}) {
+    const auto off = fit(sample(300, 4) + " -o " + out.string() + flag + " --iterations 20 --chains 2 -q");
+    EXPECT_EQ(off.code, 0) << off.err;
+    std::ifstream g(out);
+    const auto k = nlohmann::json::parse(g);
+    EXPECT_EQ(k["fit"]["settings"]["singletons"], flag.empty() ? "auto" : "off");
+    EXPECT_FALSE(k["fit"].contains("singletons_from"));
+    EXPECT_FALSE(k["fit"]["moves"].contains("births_proposed"));
+  }
+  const auto both = fit(sample(300, 4) + " -o " + out.string() + " --singletons --no-singletons --iterations 5 -q");
+  EXPECT_EQ(both.code, 2);
+  EXPECT_NE(both.err.find("--no-singletons"), std::string::npos) << both.err;
   const auto gibbs = fit(sample(300, 4) + " -o " + out.string() + " --singletons --moves gibbs --iterations 5 -q");
   EXPECT_EQ(gibbs.code, 2);
   EXPECT_NE(gibbs.err.find("--singletons"), std::string::npos) << gibbs.err;

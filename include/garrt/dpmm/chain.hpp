@@ -17,7 +17,7 @@
 ///     without it a component stays on the side of ±m it started on (flip_directions);
 ///  5. kPointUpdates single-point Gibbs updates (Neal 2000 alg. 8) of points drawn uniformly: the
 ///     way a spurious small component dies (or a new one is born) without a merge (point_updates);
-///     with FitOptions::singletons, then n singleton births and deaths (singleton_moves: a point to
+///     with singleton moves on (FitOptions::singletons, set_singletons), then n singleton births and deaths (singleton_moves: a point to
 ///     a component of its own, θ proposed from the point, or a lone point into another component);
 ///  6. the restricted sweep: weights π ~ Dir(n_1, …, n_K) of the occupied components, then every
 ///     point's assignment ∝ π_j N(y | μ_j, S_j⁻¹) f(q | m_j, κ_j) over them and its latent sign,
@@ -85,6 +85,10 @@ class Chain {
 
   /// GibbsSampler::initialize(g, clusters).
   void initialize(stats::Engine& g, int clusters);
+  /// Singleton moves on or off from the next iteration on (FitOptions::singletons kOn starts them
+  /// on; the fit driver turns them on under kAuto). Ignored under Moves::kGibbs.
+  void set_singletons(bool on) { singletons_ = on && moves_ != Moves::kGibbs; }
+  bool singletons() const { return singletons_; }
   /// Threads for the shards of this chain (the result does not depend on it).
   void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
 
@@ -231,7 +235,7 @@ class Chain {
   const KappaPrior* kprior_;
   Moves moves_;
   bool antipodal_;
-  bool singletons_;  ///< FitOptions::singletons
+  bool singletons_;  ///< singleton moves in iterate()
   int threads_ = 1;
   double inv_scale_ = 1.0;  ///< 3 / tr Σ_y
   std::vector<stats::Engine> shard_rng_;

@@ -49,6 +49,9 @@ struct FitResult {
   int iterations = 0;           ///< per chain
   int burn_in = 0;
   double seconds = 0.0;
+  /// After which iteration the chains ran singleton moves (0: from the start, FitOptions::singletons
+  /// kOn; std::nullopt: never); the draws before it are burn-in.
+  std::optional<int> singletons_from;
 };
 
 /// Fits the DP Gaussian × vMF mixture to poses (units carried into the density).
@@ -57,7 +60,10 @@ struct FitResult {
 /// min(threads, chains) threads (the result does not depend on the thread count). With a fixed
 /// iteration count the chains run that long; under "auto" they stop at the first multiple of
 /// check_every ≥ min_iterations at which the rank-normalised split-R̂ of K, the log-posterior and α
-/// over the second half of the draws are all below rhat_target, or at max_iterations. The best chain
+/// over the second half of the draws are all below rhat_target, or at max_iterations. Under
+/// Singletons::kAuto the first failed check at FitOptions::kSingletonsAfter iterations or later
+/// turns singleton moves on in every chain, and from then on the checks and the burn-in use only
+/// the draws after it (FitResult::singletons_from). The best chain
 /// (highest mean log-posterior after burn-in) gives the `final` summary; the Binder summary takes
 /// the stored partition of least Binder loss over all chains after burn-in and refits it.
 /// @throws InvalidArgument for invalid options or data; NumericalError when a chain fails in

@@ -39,6 +39,20 @@ inline std::string_view to_string(Moves m) {
   return m == Moves::kSplitMerge ? "split-merge" : (m == Moves::kGibbs ? "gibbs" : "split-merge-peel");
 }
 
+/// When a split–merge chain adds singleton births and deaths (Chain::singleton_moves; docs/fitting.md).
+enum class Singletons {
+  kAuto,  ///< off until an R̂ check fails at FitOptions::kSingletonsAfter iterations or later, then on
+  kOn,    ///< from the first iteration
+  kOff,   ///< never
+};
+
+inline std::string_view to_string(Singletons s) {
+  return s == Singletons::kAuto ? "auto" : (s == Singletons::kOn ? "on" : "off");
+}
+/// "auto", "on" or "off".
+/// @throws InvalidArgument naming `option`.
+Singletons singletons_from_string(std::string_view s, std::string_view option = "singletons");
+
 inline std::string_view to_string(Mode m) {
   return m == Mode::kJoint ? "joint" : (m == Mode::kPosition ? "position" : "orientation");
 }
@@ -88,8 +102,12 @@ struct FitOptions {
   double kappa_prior_b = 0.99;
   int auxiliary = 3;            ///< m of Neal's algorithm 8
   /// Split–merge moves only: n singleton births and deaths per iteration after the single-point
-  /// updates (Chain::singleton_moves, --singletons; docs/fitting.md). Off by default.
-  bool singletons = false;
+  /// updates (Chain::singleton_moves, --singletons; docs/fitting.md). Under kAuto (the default)
+  /// they start once an R̂ check at kSingletonsAfter iterations or later fails, and the draws
+  /// before are discarded; that needs --iterations auto, so with a fixed count, or under gibbs,
+  /// kAuto is off.
+  Singletons singletons = Singletons::kAuto;
+  static constexpr int kSingletonsAfter = 1000;
   /// Components each chain starts from (k-means++ seeds, GibbsSampler::initialize(g, k)); 1 = all
   /// points in one component (Rasmussen 2000).
   int initial_clusters = 1;
@@ -105,6 +123,9 @@ struct FitOptions {
   int max_stored_partitions = 400;  ///< per chain, for the Binder summary (thinned evenly)
 
   Moves moves_or_default() const;
+  /// Whether the chains may run singleton moves at all (kOn, or kAuto under split–merge moves and
+  /// --iterations auto).
+  bool singletons_possible() const;
   /// min_iterations if set, else 400 under gibbs, 100 under split–merge, at most max_iterations.
   int min_iterations_or_default() const;
   /// 100 under gibbs, 50 under split–merge.
