@@ -4,11 +4,14 @@
 Inputs: 500 poses of each synthetic spec (garrt-sample, seeds as scripts/validate.py: validation 1,
 op 2, oo 3, opo 4); the mug's standard and rich graspability maps at --min-quality 0.7; each group of
 the bundled stroke cohort (the accepted trials' wrist poses that garrt-stroke writes to trials.csv,
-fitted by garrt-stroke itself with its defaults). Prints one Markdown row per fit: n, K, iterations per
+fitted by garrt-stroke itself with its defaults); with --mesh-maps also the box's and the duck's maps
+(data/objects/box, data/objects/duck) at --min-quality 0.7, which do not meet the stopping rule (each
+runs to the cap of 20,000 iterations: minutes). Prints one Markdown row per fit: n, K, iterations per
 chain, R-hat and bulk ESS of K / log-posterior / alpha, converged, wall time, exit status.
 
 Run after scripts/build:
   /usr/bin/python3 bench/fit_defaults.py [--fit build/tools/garrt-fit] [--extra "ARGS"] [--stroke-extra "ARGS"]
+      [--mesh-maps]
 """
 import argparse
 import json
@@ -50,6 +53,7 @@ def main():
     ap.add_argument("--stroke", default=os.path.join(BUILD, "tools", "garrt-stroke"))
     ap.add_argument("--extra", default="", help="more garrt-fit arguments, e.g. \"--moves split-merge-peel\"")
     ap.add_argument("--stroke-extra", default="", help="more garrt-stroke arguments")
+    ap.add_argument("--mesh-maps", action="store_true", help="also the box's and the duck's maps (minutes)")
     a = ap.parse_args()
     extra = shlex.split(a.extra)
     os.makedirs(OUT, exist_ok=True)
@@ -65,6 +69,10 @@ def main():
         data = os.path.join(ROOT, "data", "objects", "mug", m + ".csv")
         print(row("mug %s, --min-quality 0.7" % m,
                   *fit(a.fit, data, os.path.join(OUT, m + ".json"), ["--min-quality", "0.7"] + extra)), flush=True)
+    for obj in ("box", "duck") if a.mesh_maps else ():
+        data = os.path.join(ROOT, "data", "objects", obj, "graspmap.csv")
+        print(row("%s graspmap, --min-quality 0.7" % obj,
+                  *fit(a.fit, data, os.path.join(OUT, obj + ".json"), ["--min-quality", "0.7"] + extra)), flush=True)
     # The stroke groups, as garrt-stroke fits them (its defaults: seed 1, auto, the default kappa prior).
     rep = os.path.join(OUT, "stroke")
     t0 = time.time()

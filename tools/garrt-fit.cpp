@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   auto* on = app.add_flag("--singletons", singletons_on,
                           "split-merge moves: n singleton births and deaths per iteration (a point to a component of "
                           "its own and back; docs/fitting.md) from the start. Default (under --iterations auto): from "
-                          "the first failed R-hat check at 1000 iterations or later");
+                          "the first failed check of the stopping rule at 1000 iterations or later");
   app.add_flag("--no-singletons", singletons_off, "never singleton moves")->excludes(on);
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
   app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(garrt::tools::kPositive);

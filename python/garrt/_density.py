@@ -18,9 +18,10 @@ def _singletons_name(value):
         return "auto"
     if isinstance(value, (bool, np.bool_)):
         return "on" if value else "off"
-    if isinstance(value, str):
+    if isinstance(value, str) and value in ("auto", "on", "off"):
         return value
-    raise ValueError("GraspDensity: singletons must be \"auto\", True or False, got %r" % (value,))
+    raise ValueError("GraspDensity: singletons must be \"auto\", True (or \"on\") or False (or \"off\"), got %r"
+                     % (value,))
 
 
 def _split(X, positions, quaternions, what):

@@ -190,13 +190,31 @@ Progress progress_of(const std::vector<ChainRun>& runs, int done, int cap, const
   return p;
 }
 
+/// The first draw the rule looks at is the one after this: half of the draws, or of those after
+/// the singleton moves started at iteration `from` (0: at the start or never).
+int window_start(int done, int from) { return from + (done - from) / 2; }
+
+/// Singleton moves on in every chain from iteration `done` on; the partitions stored for the
+/// Binder summary are dropped (all are burn-in now) and stored at every iteration again.
+void start_singletons(std::vector<ChainRun>& runs, int done, RunOutcome& out) {
+  for (auto& r : runs) {
+    r.sampler.set_singletons(true);
+    r.partitions.clear();
+    r.partition_iterations.clear();
+    r.thin = 1;
+  }
+  out.singletons_from = done;
+}
+
 /// Runs the chains block by block until the cap or, under "auto", until the R̂ check passes (at
 /// most every block, from min_iterations on, over the second half of the draws — of those after
 /// the singleton moves started, when they did); then fixes the burn-in and computes the final
 /// diagnostics (which decide `converged` for a fixed count). Under Singletons::kAuto the first
-/// failed check at kSingletonsAfter iterations or later turns the singleton moves on in every
-/// chain: each chain is from there a Markov chain with one fixed kernel that keeps the posterior,
-/// started where it was, and the draws before are burn-in.
+/// failed check at kSingletonsAfter iterations or later — if at least kSingletonsMinDraws
+/// iterations remain — turns the singleton moves on in every chain: each chain is from there a
+/// Markov chain with one fixed kernel that keeps the posterior, started where it was. The draws
+/// before the switch are burn-in, and so is the first half of those after it (the rule's "second
+/// half", counted from the switch); the stored partitions start afresh.
 RunOutcome run_chains(std::vector<ChainRun>& runs, const Plan& plan, const ProgressCallback& progress,
                       Clock::time_point t0, Diagnostics& diag) {
   const FitOptions& opt = plan.opt;
@@ -209,22 +227,24 @@ RunOutcome run_chains(std::vector<ChainRun>& runs, const Plan& plan, const Progr
     run_block(runs, done, to, plan);
     done = to;
     const int from = out.singletons_from.value_or(0);
-    const int burn = std::max(done / 2, from);
+    const int burn = window_start(done, from);
+    const int floor = from > 0 ? FitOptions::kSingletonsMinDraws : 0;
     bool checked = false;
-    if (!opt.iterations && done - from >= plan.min_iterations && std::min(done / 2, done - burn) >= 4) {
+    if (!opt.iterations && done >= plan.min_iterations && done - from >= floor &&
+        std::min(done / 2, done - burn) >= 4) {
       checked = true;
       out.converged = diagnose(runs, opt, done, burn, diag);
     }
     if (progress) progress(progress_of(runs, done, plan.cap, checked ? &diag : nullptr, seconds_since(t0)));
     if (out.converged) break;
-    if (checked && may_start && !out.singletons_from && done >= FitOptions::kSingletonsAfter) {
-      for (auto& r : runs) r.sampler.set_singletons(true);
-      out.singletons_from = done;
-    }
+    if (checked && may_start && !out.singletons_from && done >= FitOptions::kSingletonsAfter &&
+        done + FitOptions::kSingletonsMinDraws <= plan.cap)
+      start_singletons(runs, done, out);
   }
   out.iterations = done;
-  out.burn_in = opt.burn_in ? std::min(*opt.burn_in, out.iterations - 1)
-                            : std::max(out.iterations / 2, std::min(out.singletons_from.value_or(0), out.iterations - 1));
+  const int from = out.singletons_from.value_or(0);
+  out.burn_in = opt.burn_in ? std::min(std::max(*opt.burn_in, from), out.iterations - 1)
+                            : window_start(out.iterations, from);
   if (out.iterations - out.burn_in >= 4) {
     const bool ok = diagnose(runs, opt, out.iterations, out.burn_in, diag);
     if (opt.iterations) out.converged = ok;

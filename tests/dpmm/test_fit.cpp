@@ -125,21 +125,27 @@ TEST(Fit, AutoStopsOnRhat) {
 TEST(Fit, AutoStartsSingletonMovesAfterAFailedCheck) {
   // An ESS no chain reaches: every check fails, so under the default (auto) the singleton moves
   // start at the first check at FitOptions::kSingletonsAfter iterations or later, and the draws
-  // before are burn-in; with them on from the start, or off, nothing switches.
-  const auto poses = sample("validation", 60, 7);
+  // before are burn-in, with half of those after; with them on from the start, or off, nothing
+  // switches.
+  constexpr int kAfter = garrt::dpmm::FitOptions::kSingletonsAfter;
+  const auto poses = sample("opo", 150, 7);
   FitOptions o;
   o.chains = 2;
-  o.max_iterations = garrt::dpmm::FitOptions::kSingletonsAfter + 150;
-  o.check_every = 100;
+  o.max_iterations = kAfter + 150;
+  o.check_every = 50;
   o.min_ess = 1e9;
   const auto r = garrt::dpmm::fit(poses, o);
   EXPECT_FALSE(r.converged);
   ASSERT_TRUE(r.singletons_from.has_value());
-  EXPECT_EQ(*r.singletons_from, garrt::dpmm::FitOptions::kSingletonsAfter);
-  EXPECT_EQ(r.burn_in, garrt::dpmm::FitOptions::kSingletonsAfter);
-  EXPECT_EQ(r.record["singletons_from"], garrt::dpmm::FitOptions::kSingletonsAfter);
+  EXPECT_EQ(*r.singletons_from, kAfter);
+  EXPECT_EQ(r.burn_in, kAfter + 75);
+  EXPECT_EQ(r.record["singletons_from"], kAfter);
   EXPECT_EQ(r.record["settings"]["singletons"], "auto");
-  EXPECT_TRUE(r.record["moves"].contains("births_proposed"));
+  EXPECT_GT(r.record["moves"]["births_proposed"].get<long>(), 0);
+  // An explicit burn-in below the switch is raised to it.
+  o.burn_in = 100;
+  EXPECT_EQ(garrt::dpmm::fit(poses, o).burn_in, kAfter);
+  o.burn_in.reset();
   o.singletons = garrt::dpmm::Singletons::kOn;
   const auto on = garrt::dpmm::fit(poses, o);
   EXPECT_EQ(on.singletons_from, 0);
@@ -153,12 +159,42 @@ TEST(Fit, AutoStartsSingletonMovesAfterAFailedCheck) {
   ASSERT_EQ(r.trace.size(), off.trace.size());
   std::size_t differ = 0;
   for (std::size_t t = 0; t < r.trace.size(); ++t) {
-    if (r.trace[t].iteration <= garrt::dpmm::FitOptions::kSingletonsAfter)
+    if (r.trace[t].iteration <= kAfter)
       ASSERT_EQ(r.trace[t].log_posterior, off.trace[t].log_posterior) << t;
     else
       differ += r.trace[t].log_posterior != off.trace[t].log_posterior;
   }
   EXPECT_GT(differ, 0u);
+  // No switch when fewer than kSingletonsMinDraws iterations would remain after it.
+  o.singletons = garrt::dpmm::Singletons::kAuto;
+  o.max_iterations = kAfter + garrt::dpmm::FitOptions::kSingletonsMinDraws - 50;
+  const auto late = garrt::dpmm::fit(poses, o);
+  EXPECT_FALSE(late.singletons_from.has_value());
+  EXPECT_EQ(late.burn_in, late.iterations / 2);
+}
+
+TEST(Fit, AutoConvergesAfterTheSwitchWhateverTheMinimum) {
+  // 500 OPO poses (the validation table's, garrt-sample seed 4) do not meet the rule by 1,000
+  // iterations without singleton moves; with them from the switch on they do, judged on the draws
+  // after it — also under a --min-iterations of 1,000, which counts from the start: the same
+  // chains and checks, so the same stop.
+  const auto poses = sample("opo", 500, 4);
+  std::vector<int> stops;
+  for (int min_iterations : {0, 1000}) {
+    FitOptions o;
+    if (min_iterations) o.min_iterations = min_iterations;
+    o.max_iterations = 6000;
+    const auto r = garrt::dpmm::fit(poses, o);
+    EXPECT_TRUE(r.converged) << min_iterations;
+    ASSERT_TRUE(r.singletons_from.has_value()) << min_iterations;
+    EXPECT_EQ(*r.singletons_from, garrt::dpmm::FitOptions::kSingletonsAfter);
+    EXPECT_EQ(r.burn_in, (r.iterations + *r.singletons_from) / 2);
+    EXPECT_GE(r.iterations - *r.singletons_from, garrt::dpmm::FitOptions::kSingletonsMinDraws);
+    for (const char* q : {"k", "log_posterior", "alpha"})
+      EXPECT_LT(r.record["diagnostics"]["rhat"][q].get<double>(), 1.01) << q;
+    stops.push_back(r.iterations);
+  }
+  EXPECT_EQ(stops[0], stops[1]);
 }
 
 TEST(Fit, DegenerateInputGivesAWellDefinedFit) {

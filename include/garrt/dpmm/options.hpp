@@ -103,11 +103,14 @@ struct FitOptions {
   int auxiliary = 3;            ///< m of Neal's algorithm 8
   /// Split–merge moves only: n singleton births and deaths per iteration after the single-point
   /// updates (Chain::singleton_moves, --singletons; docs/fitting.md). Under kAuto (the default)
-  /// they start once an R̂ check at kSingletonsAfter iterations or later fails, and the draws
-  /// before are discarded; that needs --iterations auto, so with a fixed count, or under gibbs,
-  /// kAuto is off.
+  /// they start once a check of the stopping rule at kSingletonsAfter iterations or later fails,
+  /// and the draws before are discarded (also under an explicit burn_in); that needs --iterations
+  /// auto, so with a fixed count, or under gibbs, kAuto is off.
   Singletons singletons = Singletons::kAuto;
   static constexpr int kSingletonsAfter = 1000;
+  /// kAuto switches only if this many iterations remain before the cap, and a check after the
+  /// switch needs this many draws after it (whatever min_iterations).
+  static constexpr int kSingletonsMinDraws = 100;
   /// Components each chain starts from (k-means++ seeds, GibbsSampler::initialize(g, k)); 1 = all
   /// points in one component (Rasmussen 2000).
   int initial_clusters = 1;
