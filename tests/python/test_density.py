@@ -98,6 +98,13 @@ def test_singletons_option_is_garrt_fits(validation_poses, tmp_path, run_tool):
     assert garrt.GraspDensity().singletons == "auto"
     with pytest.raises(ValueError, match="singletons"):
         garrt.GraspDensity(singletons="sometimes", iterations=5, progress=False).fit(X)
+    # A record of before 2026-12-24 07:40 holds a bool: false (no singleton moves) refits as "off".
+    text = json.loads(py.to_json())
+    text["fit"]["settings"]["singletons"] = False
+    old = garrt.GraspDensity.from_json(json.dumps(text))
+    assert old.get_params()["singletons"] is False
+    old.set_params(iterations=5, threads=1, progress=False).fit(X)
+    assert old.record_["settings"]["singletons"] == "off"
 
 
 def test_sample_matches_garrt_sample(fitted, tmp_path, run_tool):
