@@ -17,8 +17,9 @@
 ///     without it a component stays on the side of ±m it started on (flip_directions);
 ///  5. kPointUpdates single-point Gibbs updates (Neal 2000 alg. 8) of points drawn uniformly: the
 ///     way a spurious small component dies (or a new one is born) without a merge (point_updates);
-///     with singleton moves on (FitOptions::singletons, set_singletons), then n singleton births and deaths (singleton_moves: a point to
-///     a component of its own, θ proposed from the point, or a lone point into another component);
+///     with singleton moves on (FitOptions::singletons, set_singletons), then n singleton births
+///     and deaths (singleton_moves: a point to a component of its own, θ proposed from the point,
+///     or a lone point into another component);
 ///  6. the restricted sweep: weights π ~ Dir(n_1, …, n_K) of the occupied components, then every
 ///     point's assignment ∝ π_j N(y | μ_j, S_j⁻¹) f(q | m_j, κ_j) over them and its latent sign,
 ///     all points at once (after Chang & Fisher 2013's restricted Gibbs step). Given π the

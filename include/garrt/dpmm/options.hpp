@@ -41,7 +41,7 @@ inline std::string_view to_string(Moves m) {
 
 /// When a split–merge chain adds singleton births and deaths (Chain::singleton_moves; docs/fitting.md).
 enum class Singletons {
-  kAuto,  ///< off until an R̂ check fails at FitOptions::kSingletonsAfter iterations or later, then on
+  kAuto,  ///< off until a check of the stopping rule at FitOptions::kSingletonsAfter iterations or later fails, then on
   kOn,    ///< from the first iteration
   kOff,   ///< never
 };
