@@ -15,7 +15,7 @@ namespace garrt::dpmm {
 Chain::Chain(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior, std::uint64_t chain)
     : gibbs_(data, options, kappa_prior), data_(&data), kprior_(&kappa_prior), moves_(options.moves_or_default()),
       antipodal_(options.orientation_model == density::OrientationModel::kAntipodalVmf),
-      singletons_(options.singletons == Singletons::kOn && options.moves_or_default() != Moves::kGibbs) {
+      singletons_(options.singletons == Singletons::kOn && moves_ != Moves::kGibbs) {
   if (moves_ == Moves::kGibbs) return;
   inv_scale_ = 3.0 / std::max(data.cov.trace(), 1e-300);
   log_reference_const_ = 0.5 * std::log(std::max(data.cov_inv.determinant(), 1e-300)) - 1.5 * std::log(2.0 * M_PI) -

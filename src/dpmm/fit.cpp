@@ -220,7 +220,8 @@ RunOutcome run_chains(std::vector<ChainRun>& runs, const Plan& plan, const Progr
   const FitOptions& opt = plan.opt;
   RunOutcome out;
   if (runs[0].sampler.singletons()) out.singletons_from = 0;
-  const bool may_start = opt.singletons == Singletons::kAuto && opt.singletons_possible();
+  const bool may_start =
+      opt.singletons == Singletons::kAuto && !opt.iterations && opt.moves_or_default() != Moves::kGibbs;
   int done = 0;
   while (done < plan.cap) {
     const int to = std::min(plan.cap, done + plan.block);

@@ -40,11 +40,6 @@ Singletons singletons_from_string(std::string_view s, std::string_view option) {
   throw InvalidArgument(garrt::detail::concat(option, " must be auto, on or off, got '", s, "'"));
 }
 
-bool FitOptions::singletons_possible() const {
-  if (moves_or_default() == Moves::kGibbs || singletons == Singletons::kOff) return false;
-  return singletons == Singletons::kOn || !iterations;
-}
-
 Moves FitOptions::moves_or_default() const {
   if (moves) return *moves;
   return mode == Mode::kJoint && combine == Combine::kProduct ? Moves::kSplitMerge : Moves::kGibbs;

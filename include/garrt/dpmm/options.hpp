@@ -126,9 +126,6 @@ struct FitOptions {
   int max_stored_partitions = 400;  ///< per chain, for the Binder summary (thinned evenly)
 
   Moves moves_or_default() const;
-  /// Whether the chains may run singleton moves at all (kOn, or kAuto under split–merge moves and
-  /// --iterations auto).
-  bool singletons_possible() const;
   /// min_iterations if set, else 400 under gibbs, 100 under split–merge, at most max_iterations.
   int min_iterations_or_default() const;
   /// 100 under gibbs, 50 under split–merge.
