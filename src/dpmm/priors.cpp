@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "garrt/dpmm/state.hpp"
 #include "garrt/stats/wishart.hpp"
 
 #include <Eigen/Cholesky>
@@ -93,13 +94,20 @@ double log_alpha_prior(double alpha) {
 double BetaGivenW::operator()(double u) const {
   const double beta = kD - 1.0 + std::exp(u);
   if (!std::isfinite(beta)) return -std::numeric_limits<double>::infinity();
-  const double log_det_bw = kD * std::log(beta) + std::log(w.determinant());
+  // W drawn from a nearly singular scale (points of components on a line or a plane, or a couple of
+  // poses) can be SPD while its LU determinant comes out ≤ 0: then log |W| by Cholesky.
+  const double det_w = w.determinant();
+  const double log_det_w = det_w > 0.0 && std::isfinite(det_w) ? std::log(det_w) : log_det_spd(w);
+  if (!std::isfinite(log_det_w)) return -std::numeric_limits<double>::infinity();
+  const double log_det_bw = kD * std::log(beta) + log_det_w;
   double s = log_beta_prior(beta) + u;
   const double lg_half = stats::log_multivariate_gamma(kD, 0.5 * beta);
   for (std::size_t j = 0; j < n.size(); ++j) {
-    const Eigen::LLT<Eigen::Matrix3d> llt(beta * w + scatter[j]);
-    if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
-    const double log_det = 2.0 * Eigen::Matrix3d(llt.matrixU()).diagonal().array().log().sum();
+    Eigen::LLT<Eigen::Matrix3d> llt(beta * w + scatter[j]);
+    const double log_det = llt.info() == Eigen::Success
+                               ? 2.0 * Eigen::Matrix3d(llt.matrixU()).diagonal().array().log().sum()
+                               : log_det_spd(beta * w + scatter[j]);
+    if (!std::isfinite(log_det)) return -std::numeric_limits<double>::infinity();
     s += 0.5 * beta * log_det_bw - 0.5 * (beta + n[j]) * log_det +
          stats::log_multivariate_gamma(kD, 0.5 * (beta + n[j])) - lg_half;
   }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 
 #include "garrt/stats/bessel.hpp"
 #include "garrt/error.hpp"
@@ -11,22 +12,14 @@ namespace garrt::dpmm {
 
 // A precision drawn from a nearly singular Wishart scale (a component whose points lie on a line or
 // a plane, or repeat one position: see inverse_spd()) is SPD in exact arithmetic but may fail the
-// Cholesky factorisation in floating point. Symmetrised, with the ridge inverse_spd() uses (1e-12,
-// 1e-10, ... 1e-4 times the mean diagonal; the first that factorises is kept in `precision`), it is
-// definite again; a precision that is not finite stays refused. Draws that factorise are untouched.
+// Cholesky factorisation in floating point (the caller tried). Symmetrised, with the ridge of
+// ridged_llt() (kept in `precision`), it is definite again; a precision that is not finite stays refused. Draws that
+// factorise are untouched.
 bool ClusterParams::make_definite(Eigen::LLT<Eigen::Matrix3d>& llt) {
-  const Eigen::Matrix3d s = 0.5 * (precision + precision.transpose());
-  const double scale = s.diagonal().cwiseAbs().sum() / 3.0;
-  if (!s.allFinite() || !(scale > 0.0) || !std::isfinite(scale)) return false;
-  for (double ridge = 1e-12; ridge <= 1e-4; ridge *= 100.0) {
-    const Eigen::Matrix3d p = s + ridge * scale * Eigen::Matrix3d::Identity();
-    llt.compute(p);
-    if (llt.info() == Eigen::Success) {
-      precision = p;
-      return true;
-    }
-  }
-  return false;
+  Eigen::Matrix3d p;
+  if (!ridged_llt(0.5 * (precision + precision.transpose()), llt, &p, false)) return false;
+  precision = p;
+  return true;
 }
 
 bool ClusterParams::refresh_definite() {
@@ -72,18 +65,40 @@ void ChainState::close(std::int32_t s) {
   free.push_back(s);
 }
 
-Eigen::Matrix3d inverse_spd(const Eigen::Matrix3d& a) {
-  Eigen::Matrix3d s = 0.5 * (a + a.transpose());
-  Eigen::LLT<Eigen::Matrix3d> llt(s);
-  const double scale = s.diagonal().cwiseAbs().sum() / 3.0;
-  for (double ridge = 1e-12; llt.info() != Eigen::Success && ridge <= 1e-4 && scale > 0.0; ridge *= 100.0) {
-    llt.compute(s + ridge * scale * Eigen::Matrix3d::Identity());
+bool ridged_llt(const Eigen::Matrix3d& s, Eigen::LLT<Eigen::Matrix3d>& llt, Eigen::Matrix3d* ridged,
+                bool unridged_first) {
+  if (!s.allFinite()) return false;  // Eigen's LLT "factorises" NaN
+  if (unridged_first) {
+    llt.compute(s);
+    if (ridged) *ridged = s;
+    if (llt.info() == Eigen::Success) return true;
   }
-  if (llt.info() != Eigen::Success || !std::isfinite(scale)) {
+  const double scale = s.diagonal().cwiseAbs().sum() / 3.0;
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  for (double ridge = 1e-12; ridge <= 1e-4; ridge *= 100.0) {
+    const Eigen::Matrix3d p = s + ridge * scale * Eigen::Matrix3d::Identity();
+    llt.compute(p);
+    if (llt.info() == Eigen::Success) {
+      if (ridged) *ridged = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+Eigen::Matrix3d inverse_spd(const Eigen::Matrix3d& a) {
+  Eigen::LLT<Eigen::Matrix3d> llt;
+  if (!ridged_llt(0.5 * (a + a.transpose()), llt)) {
     throw NumericalError("garrt::dpmm: a scale matrix is not positive definite");
   }
   Eigen::Matrix3d inv = llt.solve(Eigen::Matrix3d::Identity());
   return 0.5 * (inv + inv.transpose());
+}
+
+double log_det_spd(const Eigen::Matrix3d& a) {
+  Eigen::LLT<Eigen::Matrix3d> llt;
+  if (!ridged_llt(0.5 * (a + a.transpose()), llt)) return -std::numeric_limits<double>::infinity();
+  return 2.0 * Eigen::Matrix3d(llt.matrixL()).diagonal().array().log().sum();
 }
 
 }  // namespace garrt::dpmm

@@ -254,6 +254,27 @@ TEST(Fit, ComponentsOnLinesAndPlanesStayWellDefined) {
   for (const auto& c : l.summary.mixture.components()) EXPECT_TRUE(c.position().covariance().allFinite());
 }
 
+TEST(Fit, TwoPosesAndCollinearPositionsConvergeWithTheDefaults) {
+  // With the defaults, two poses failed for most seeds and collinear positions for every seed
+  // ("log density at the current point is not finite": log |W| of a nearly singular W, BetaGivenW).
+  std::vector<garrt::geometry::Pose> two{{Eigen::Vector3d(1.36, 5.48, -6.10), Eigen::Vector4d(-0.59, -0.33, -0.74, 0.04).normalized()},
+                                         {Eigen::Vector3d(0.51, 6.33, -5.38), Eigen::Vector4d(-0.58, -0.36, -0.73, 0.03).normalized()}};
+  std::vector<garrt::geometry::Pose> line;
+  for (int i = 0; i < 120; ++i) {
+    const double t = std::sin(1.7 * i) * 2.0, a = 0.02 * std::cos(2.3 * i);
+    line.push_back({Eigen::Vector3d(t, 2.0 * t, -t), Eigen::Vector4d(std::cos(a), std::sin(a), 0.1, 0.0).normalized()});
+  }
+  // Seeds for which the old code failed (two poses: 6 of seeds 1–8; the line: all).
+  for (const auto& [set, seed] : {std::pair{&two, 2u}, std::pair{&line, 1u}}) {
+    FitOptions o;
+    o.seed = seed;
+    const auto r = garrt::dpmm::fit(*set, o);
+    EXPECT_TRUE(r.converged) << set->size() << " poses, seed " << seed;
+    ASSERT_GE(r.summary.mixture.size(), 1u);
+    for (const auto& c : r.summary.mixture.components()) EXPECT_TRUE(c.position().covariance().allFinite());
+  }
+}
+
 TEST(Fit, BinderFallsBackToFinalForLargeN) {
   const auto poses = sample("validation", 120, 9);
   FitOptions o = quick();

@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <cmath>
+#include <limits>
 #include <vector>
 
+#include "garrt/dpmm/state.hpp"
+#include "garrt/stats/random.hpp"
 #include "garrt/stats/wishart.hpp"
 #include "stat_test_util.hpp"
 
@@ -86,6 +91,33 @@ TEST(BetaConditional, SatisfiesTheCandidateFormula) {
     const double h = 1e-5;
     EXPECT_NEAR(bc(u).slope, (bc(u + h).value - bc(u - h).value) / (2 * h), 1e-5 * (1 + std::fabs(bc(u).slope))) << u;
   }
+}
+
+// W drawn from a nearly singular scale (two poses, or collinear positions: garrt-fit failed with
+// "log density at the current point is not finite" in the β | W slice step): SPD by Cholesky, but
+// its 3 × 3 determinant by cofactors comes out ≤ 0 for some rotations. log |W| must stay exact.
+TEST(BetaGivenW, StaysFiniteWhereTheDeterminantOfWComesOutNonPositive) {
+  garrt::stats::Engine g(11);
+  const double eps = 1e-9;
+  const double exact = 2.0 * std::log(eps);  // log |R diag(1, ε, ε) Rᵀ|
+  int nonpositive = 0;
+  for (int t = 0; t < 300; ++t) {
+    const Eigen::Matrix3d r = Eigen::Quaterniond(Eigen::Vector4d::NullaryExpr([&](Eigen::Index) {
+                                                   return garrt::stats::standard_normal(g);
+                                                 }).normalized()).toRotationMatrix();
+    Eigen::Matrix3d w = r * Eigen::Vector3d(1.0, eps, eps).asDiagonal() * r.transpose();
+    w = 0.5 * (w + w.transpose());
+    if (w.determinant() <= 0.0) ++nonpositive;
+    EXPECT_NEAR(garrt::dpmm::log_det_spd(w), exact, 1e-5) << t;
+    garrt::dpmm::BetaGivenW bw;
+    bw.w = w;
+    bw.n = {2};
+    bw.scatter = {Eigen::Matrix3d::Zero()};
+    for (double u : {-3.0, 0.0, 4.94}) EXPECT_TRUE(std::isfinite(bw(u))) << t << " " << u;
+  }
+  EXPECT_GT(nonpositive, 10);  // the case is exercised (about 15 % of rotations)
+  EXPECT_EQ(garrt::dpmm::log_det_spd(Eigen::Matrix3d::Identity() * std::nan("")), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(garrt::dpmm::log_det_spd(-Eigen::Matrix3d::Identity()), -std::numeric_limits<double>::infinity());
 }
 
 TEST(AlphaConditional, MatchesTheFormulaAndItsDerivative) {

@@ -102,6 +102,18 @@ struct ClusterParams {
 /// @throws NumericalError when even the largest ridge leaves it indefinite.
 Eigen::Matrix3d inverse_spd(const Eigen::Matrix3d& a);
 
+/// The Cholesky factorisation of a symmetric s (tried first unless `unridged_first` is false), or of
+/// s plus the smallest ridge of 1e-12, 1e-10, ... 1e-4 times its mean |diagonal| that factorises in
+/// floating point (inverse_spd()'s ridge); the matrix factorised is written to `ridged` if given.
+/// False if s is not finite or no ridge helps.
+bool ridged_llt(const Eigen::Matrix3d& s, Eigen::LLT<Eigen::Matrix3d>& llt, Eigen::Matrix3d* ridged = nullptr,
+                bool unridged_first = true);
+
+/// log |a| of a symmetric positive-definite 3 × 3 matrix through ridged_llt(): finite for a matrix
+/// that is SPD in exact arithmetic but nearly singular, where the determinant by LU can come out
+/// zero or negative; −∞ if a is not finite or indefinite beyond the largest ridge.
+double log_det_spd(const Eigen::Matrix3d& a);
+
 /// A component: statistics and parameters.
 struct Cluster {
   ClusterStats stats;
