@@ -38,10 +38,13 @@ std::vector<char> kept_components(const std::vector<int>& counts, std::optional<
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return counts[a] > counts[b]; });
   for (std::size_t j : order) keep[j] = counts[j] > 0 && (!min_weight || counts[j] >= *min_weight * n);
   if (!min_weight) {  // drop from the lightest while the dropped hold at most kAutoDropMass · n
+    double sum_sq = 0.0;
+    for (int c : counts) sum_sq += static_cast<double>(c) * c;
+    const double small = n > 0.0 ? kAutoDropRelative * sum_sq / n : 0.0;  // of the size-biased mean
     double dropped = 0.0;
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
       if (counts[*it] == 0) continue;  // empty: dropped already
-      if (dropped + counts[*it] > kAutoDropMass * n) break;
+      if (dropped + counts[*it] > kAutoDropMass * n || !(counts[*it] < small)) break;
       dropped += counts[*it];
       keep[*it] = 0;
     }

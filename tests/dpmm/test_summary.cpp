@@ -18,10 +18,23 @@ std::vector<char> keep(std::vector<int> counts, std::optional<double> w) {
 TEST(KeptComponents, AutoDropsTheLightestUpToFivePercentOfThePoints) {
   // 86 points: 1 + 2 = 3 ≤ 4.3 are dropped; adding the 3 would make 6 > 4.3.
   EXPECT_EQ(keep({50, 3, 30, 1, 2}, std::nullopt), (std::vector<char>{1, 1, 1, 0, 0}));
-  // 27 equal families of 37 points (a rich grasp map): one is dropped (37 ≤ 49.95), not two.
+  // 27 equal families of 37 points (a rich grasp map; 30 equal clusters, bench/fit_hostile.py):
+  // none is dropped although one would fit in the 5 % (37 ≤ 49.95) — it is as large as the others.
   const std::vector<char> k27 = keep(std::vector<int>(27, 37), std::nullopt);
-  EXPECT_EQ(std::count(k27.begin(), k27.end(), 1), 26);
-  EXPECT_EQ(k27.back(), 0);  // ties: the later one first
+  EXPECT_EQ(std::count(k27.begin(), k27.end(), 1), 27);
+  // Only those under half the size-biased mean size Σn²/Σn go: 25 families of 40, one of 30 and
+  // one of 8 (1,038 points; 5 % is 51.9, which 8 + 30 fit in; half the mean is 19.7): the 8 only.
+  std::vector<int> mixed(25, 40);
+  mixed.push_back(30);
+  mixed.push_back(8);
+  std::vector<char> expect(27, 1);
+  expect.back() = 0;
+  EXPECT_EQ(keep(mixed, std::nullopt), expect);
+  // And within the 5 %: 10 families of 37 and 3 of 10 (400 points, half the mean 17.5): two 10s.
+  EXPECT_EQ(keep({37, 37, 37, 37, 37, 37, 37, 37, 37, 37, 10, 10, 10}, std::nullopt),
+            (std::vector<char>{1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0}));
+  // Ties among those that go: the later one first.
+  EXPECT_EQ(keep({100, 2, 2, 2}, std::nullopt), (std::vector<char>{1, 1, 0, 0}));
   // A fixed 0.05 drops every family under 5 %, keeping only the largest (the first of equals).
   const std::vector<char> f27 = keep(std::vector<int>(27, 37), 0.05);
   EXPECT_EQ(std::count(f27.begin(), f27.end(), 1), 1);

@@ -115,8 +115,8 @@ struct FitOptions {
   /// points in one component (Rasmussen 2000).
   int initial_clusters = 1;
   /// Summary: components lighter than this are dropped; std::nullopt ("auto", the default): the
-  /// lightest are dropped as long as together they hold at most 5 % of the points
-  /// (kept_components, summary.hpp).
+  /// lightest are dropped as long as together they hold at most 5 % of the points, each under
+  /// half the size-biased mean size (kept_components, summary.hpp).
   std::optional<double> min_weight;
   /// Binder by default: its components are refitted by maximum likelihood to the consensus
   /// partition, so they carry no single-draw noise (docs/validation.md). Above max_binder_points

@@ -18,13 +18,16 @@
 namespace garrt::dpmm {
 
 /// --min-weight auto: the lightest components are dropped as long as together they hold at most
-/// this share of the points.
+/// this share of the points ...
 inline constexpr double kAutoDropMass = 0.05;
+/// ... and each holds fewer than this share of the size-biased mean size Σ n_j² / Σ n_j (the size
+/// of the component an average point is in): of 30 equal clusters none is dropped.
+inline constexpr double kAutoDropRelative = 0.5;
 
 /// Which components of sizes `counts` a density keeps (1) or drops (0). With a min_weight, those of
 /// n_j ≥ min_weight · n (n = Σ counts); without (auto), every one but the lightest whose sizes sum to
-/// at most kAutoDropMass · n (ties: the later one first). Empty ones are dropped; the largest is
-/// always kept.
+/// at most kAutoDropMass · n, each under kAutoDropRelative of the size-biased mean size (ties: the
+/// later one first). Empty ones are dropped; the largest is always kept.
 std::vector<char> kept_components(const std::vector<int>& counts, std::optional<double> min_weight);
 
 /// A density plus, for every data point, the index of its component in that density (−1 when
