@@ -94,10 +94,10 @@ double log_alpha_prior(double alpha) {
 double BetaGivenW::operator()(double u) const {
   const double beta = kD - 1.0 + std::exp(u);
   if (!std::isfinite(beta)) return -std::numeric_limits<double>::infinity();
-  // W drawn from a nearly singular scale (points of components on a line or a plane, or a couple of
-  // poses) can be SPD while its LU determinant comes out ≤ 0: then log |W| by Cholesky.
-  const double det_w = w.determinant();
-  const double log_det_w = det_w > 0.0 && std::isfinite(det_w) ? std::log(det_w) : log_det_spd(w);
+  // log |W| by Cholesky, as stats::Wishart does: W drawn from a nearly singular scale (components on
+  // a line or a plane, a couple of poses) is SPD, but its 3 × 3 determinant by cofactors can be off
+  // by nats there, or come out ≤ 0.
+  const double log_det_w = log_det_spd(w);
   if (!std::isfinite(log_det_w)) return -std::numeric_limits<double>::infinity();
   const double log_det_bw = kD * std::log(beta) + log_det_w;
   double s = log_beta_prior(beta) + u;

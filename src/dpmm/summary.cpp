@@ -37,7 +37,9 @@ std::vector<char> kept_components(const std::vector<int>& counts, std::optional<
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return counts[a] > counts[b]; });
   for (std::size_t j : order) keep[j] = counts[j] > 0 && (!min_weight || counts[j] >= *min_weight * n);
-  if (!min_weight) {  // drop from the lightest while the dropped hold at most kAutoDropMass · n
+  // auto: drop from the lightest while the dropped hold at most kAutoDropMass · n and each holds
+  // under kAutoDropRelative of the size-biased mean size Σ n_j² / n.
+  if (!min_weight) {
     double sum_sq = 0.0;
     for (int c : counts) sum_sq += static_cast<double>(c) * c;
     const double small = n > 0.0 ? kAutoDropRelative * sum_sq / n : 0.0;  // of the size-biased mean

@@ -95,8 +95,9 @@ TEST(BetaConditional, SatisfiesTheCandidateFormula) {
 
 // W drawn from a nearly singular scale (two poses, or collinear positions: garrt-fit failed with
 // "log density at the current point is not finite" in the β | W slice step): SPD by Cholesky, but
-// its 3 × 3 determinant by cofactors comes out ≤ 0 for some rotations. log |W| must stay exact.
-TEST(BetaGivenW, StaysFiniteWhereTheDeterminantOfWComesOutNonPositive) {
+// its 3 × 3 determinant by cofactors comes out ≤ 0 for some rotations, and is inaccurate for the
+// others. BetaGivenW must use the exact log |W|.
+TEST(BetaGivenW, IsExactWhereTheDeterminantOfWLosesItsDigits) {
   garrt::stats::Engine g(11);
   const double eps = 1e-9;
   const double exact = 2.0 * std::log(eps);  // log |R diag(1, ε, ε) Rᵀ|
@@ -113,7 +114,15 @@ TEST(BetaGivenW, StaysFiniteWhereTheDeterminantOfWComesOutNonPositive) {
     bw.w = w;
     bw.n = {2};
     bw.scatter = {Eigen::Matrix3d::Zero()};
-    for (double u : {-3.0, 0.0, 4.94}) EXPECT_TRUE(std::isfinite(bw(u))) << t << " " << u;
+    // With A = 0 and n = 2 the sum is log p(β) + u − log|βW| + log Γ₃((β + 2)/2) − log Γ₃(β/2),
+    // log|βW| = 3 log β + log|W| exactly (the cofactor determinant is off by up to nats here).
+    for (double u : {-3.0, 0.0, 4.94}) {
+      const double beta = 2.0 + std::exp(u);
+      const double want = garrt::dpmm::log_beta_prior(beta) + u - (3.0 * std::log(beta) + exact) +
+                          garrt::stats::log_multivariate_gamma(3, 0.5 * (beta + 2.0)) -
+                          garrt::stats::log_multivariate_gamma(3, 0.5 * beta);
+      EXPECT_NEAR(bw(u), want, 1e-4) << t << " " << u;
+    }
   }
   EXPECT_GT(nonpositive, 10);  // the case is exercised (about 15 % of rotations)
   EXPECT_EQ(garrt::dpmm::log_det_spd(Eigen::Matrix3d::Identity() * std::nan("")), -std::numeric_limits<double>::infinity());

@@ -109,9 +109,10 @@ Eigen::Matrix3d inverse_spd(const Eigen::Matrix3d& a);
 bool ridged_llt(const Eigen::Matrix3d& s, Eigen::LLT<Eigen::Matrix3d>& llt, Eigen::Matrix3d* ridged = nullptr,
                 bool unridged_first = true);
 
-/// log |a| of a symmetric positive-definite 3 × 3 matrix through ridged_llt(): finite for a matrix
-/// that is SPD in exact arithmetic but nearly singular, where the determinant by LU can come out
-/// zero or negative; −∞ if a is not finite or indefinite beyond the largest ridge.
+/// log |a| of a symmetric positive-definite 3 × 3 matrix through ridged_llt(): accurate for a matrix
+/// that is SPD in exact arithmetic but nearly singular, where Eigen's 3 × 3 determinant (cofactors)
+/// loses digits or comes out zero or negative; −∞ if a is not finite or indefinite beyond the
+/// largest ridge.
 double log_det_spd(const Eigen::Matrix3d& a);
 
 /// A component: statistics and parameters.
