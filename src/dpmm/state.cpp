@@ -13,8 +13,8 @@ namespace garrt::dpmm {
 // A precision drawn from a nearly singular Wishart scale (a component whose points lie on a line or
 // a plane, or repeat one position: see inverse_spd()) is SPD in exact arithmetic but may fail the
 // Cholesky factorisation in floating point (the caller tried). Symmetrised, with the ridge of
-// ridged_llt() (kept in `precision`), it is definite again; a precision that is not finite stays refused. Draws that
-// factorise are untouched.
+// ridged_llt() (kept in `precision`), it is definite again; a precision that is not finite stays
+// refused. Draws that factorise are untouched.
 bool ClusterParams::make_definite(Eigen::LLT<Eigen::Matrix3d>& llt) {
   Eigen::Matrix3d p;
   if (!ridged_llt(0.5 * (precision + precision.transpose()), llt, &p, false)) return false;
