@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "tool_test_util.hpp"
 
@@ -204,6 +206,35 @@ TEST_F(GarrtFit, SingletonMovesAreRecordedAndNeedSplitMerge) {
   const auto gibbs = fit(sample(300, 4) + " -o " + out.string() + " --singletons --moves gibbs --iterations 5 -q");
   EXPECT_EQ(gibbs.code, 2);
   EXPECT_NE(gibbs.err.find("--singletons"), std::string::npos) << gibbs.err;
+}
+
+TEST_F(GarrtFit, AFitShortOfTheRuleNamesTheChecksItFails) {
+  // The warning said "split R-hat still >= 1.01" whichever check failed (an ESS under 100 too).
+  const fs::path out = dir_ / "d.json";
+  const auto r = fit(sample(300, 4) + " -o " + out.string() + " --iterations 30 -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  ASSERT_NE(r.err.find("warning: not converged after 30 iterations per chain: "), std::string::npos) << r.err;
+  std::ifstream f(out);
+  const auto d = nlohmann::json::parse(f)["fit"]["diagnostics"];
+  ASSERT_FALSE(d["converged"].get<bool>());
+  const std::size_t rhat_end = r.err.find("(need < 1.01)"), ess_at = r.err.find("bulk ESS of ");
+  const std::pair<const char*, const char*> names[] = {{"k", "K"}, {"log_posterior", "the log-posterior"}, {"alpha", "alpha"}};
+  for (const auto& [key, label] : names) {
+    char rhat[64], ess[64];
+    std::snprintf(rhat, sizeof rhat, "%s %.3f", label, d["rhat"][key].get<double>());
+    std::snprintf(ess, sizeof ess, "%s %.0f", label, d["ess"][key].get<double>());
+    const std::size_t at_r = r.err.find(rhat), at_e = r.err.rfind(ess);
+    if (d["rhat"][key].get<double>() >= 1.01) {
+      EXPECT_TRUE(at_r != std::string::npos && at_r < rhat_end) << key << ": " << r.err;
+    } else {
+      EXPECT_TRUE(at_r == std::string::npos || rhat_end == std::string::npos || at_r > rhat_end) << key << ": " << r.err;
+    }
+    if (d["ess"][key].get<double>() < 100.0) {
+      EXPECT_TRUE(ess_at != std::string::npos && at_e != std::string::npos && at_e > ess_at) << key << ": " << r.err;
+    } else {
+      EXPECT_TRUE(at_e == std::string::npos || ess_at == std::string::npos || at_e < ess_at) << key << ": " << r.err;
+    }
+  }
 }
 
 TEST_F(GarrtFit, MinWeightIsAutoOrANumber) {
