@@ -27,11 +27,17 @@ std::string unmet_checks(const nlohmann::json& diagnostics, double rhat_target, 
   rhat << std::fixed;
   ess << std::fixed;
   ess.precision(0);
+  const auto value = [&](const char* kind, const char* key) {
+    const auto k = diagnostics.find(kind);
+    if (k == diagnostics.end() || !k->contains(key) || !(*k)[key].is_number()) return std::optional<double>();
+    return std::optional<double>((*k)[key].get<double>());
+  };
   for (const auto& [key, label] : names) {
-    const double r = diagnostics["rhat"][key].get<double>(), e = diagnostics["ess"][key].get<double>();
-    if (!(r < rhat_target)) rhat << (rhat.tellp() > 0 ? ", of " : "split R-hat of ") << label << ' ' << r;
-    if (!(e >= min_ess)) ess << (ess.tellp() > 0 ? ", of " : "bulk ESS of ") << label << ' ' << e;
+    const auto r = value("rhat", key), e = value("ess", key);
+    if (r && !(*r < rhat_target)) rhat << (rhat.tellp() > 0 ? ", of " : "split R-hat of ") << label << ' ' << *r;
+    if (e && !(*e >= min_ess)) ess << (ess.tellp() > 0 ? ", of " : "bulk ESS of ") << label << ' ' << *e;
   }
+  if (rhat.tellp() == 0 && ess.tellp() == 0) return "too few draws to check";
   std::ostringstream out;
   if (rhat.tellp() > 0) out << rhat.str() << " (need < " << rhat_target << ')';
   if (rhat.tellp() > 0 && ess.tellp() > 0) out << "; ";

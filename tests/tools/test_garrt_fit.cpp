@@ -235,6 +235,11 @@ TEST_F(GarrtFit, AFitShortOfTheRuleNamesTheChecksItFails) {
       EXPECT_TRUE(at_e == std::string::npos || ess_at == std::string::npos || at_e < ess_at) << key << ": " << r.err;
     }
   }
+  // Five draws are too few for the diagnostics (the record's rhat and ess are empty).
+  const auto few = fit(sample(300, 4) + " -o " + out.string() + " --iterations 5 -q");
+  EXPECT_EQ(few.code, 0) << few.err;
+  EXPECT_NE(few.err.find("not converged after 5 iterations per chain: too few draws to check"), std::string::npos)
+      << few.err;
 }
 
 TEST_F(GarrtFit, MinWeightIsAutoOrANumber) {
