@@ -103,10 +103,7 @@ double BetaGivenW::operator()(double u) const {
   double s = log_beta_prior(beta) + u;
   const double lg_half = stats::log_multivariate_gamma(kD, 0.5 * beta);
   for (std::size_t j = 0; j < n.size(); ++j) {
-    Eigen::LLT<Eigen::Matrix3d> llt(beta * w + scatter[j]);
-    const double log_det = llt.info() == Eigen::Success
-                               ? 2.0 * Eigen::Matrix3d(llt.matrixU()).diagonal().array().log().sum()
-                               : log_det_spd(beta * w + scatter[j]);
+    const double log_det = log_det_spd(beta * w + scatter[j]);
     if (!std::isfinite(log_det)) return -std::numeric_limits<double>::infinity();
     s += 0.5 * beta * log_det_bw - 0.5 * (beta + n[j]) * log_det +
          stats::log_multivariate_gamma(kD, 0.5 * (beta + n[j])) - lg_half;
