@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <ostream>
@@ -41,8 +43,11 @@ Eigen::Matrix4d to_eigen(const aiMatrix4x4& m) {
   return out;
 }
 
+// The scene assimp returns, walked defensively: some importers hand back null children (RAW) or
+// indices past the vertices, which were followed and crashed the tools.
 struct Collector {
   const aiScene* scene = nullptr;
+  std::filesystem::path path;
   std::string fallback_name;
   std::vector<MeshPart> parts;
 
@@ -54,47 +59,104 @@ struct Collector {
     return parts.back();
   }
 
-  void visit(const aiNode* node, const Eigen::Matrix4d& parent) {
+  void visit(const aiNode* node, const Eigen::Matrix4d& parent, int depth = 0) {
+    if (node == nullptr) return;
+    if (depth > 1000) fail(path, "node tree deeper than 1000 levels");
     const Eigen::Matrix4d t = parent * to_eigen(node->mTransformation);
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      if (node->mMeshes == nullptr || node->mMeshes[k] >= scene->mNumMeshes) fail(path, "a node names a mesh the file does not have");
       const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
+      if (m == nullptr) continue;
       std::string name = m->mName.C_Str();
       if (name.empty()) name = node->mName.C_Str();
       if (name.empty() || name == "<STL_BINARY>" || name == "defaultobject") name = fallback_name;
-      add(part(name).mesh, *m, t);
+      add(part(name), *m, t);
     }
-    for (unsigned c = 0; c < node->mNumChildren; ++c) visit(node->mChildren[c], t);
+    if (node->mChildren == nullptr) return;
+    for (unsigned c = 0; c < node->mNumChildren; ++c) visit(node->mChildren[c], t, depth + 1);
   }
 
-  static void add(TriangleMesh& out, const aiMesh& m, const Eigen::Matrix4d& t) {
+  void add(MeshPart& part, const aiMesh& m, const Eigen::Matrix4d& t) const {
+    TriangleMesh& out = part.mesh;
     const auto base = static_cast<std::uint32_t>(out.vertices.size());
+    if (m.mNumVertices > 0 && m.mVertices == nullptr) fail(path, "part '" + part.name + "': vertices missing");
     for (unsigned i = 0; i < m.mNumVertices; ++i) {
       const aiVector3D& v = m.mVertices[i];
       const Eigen::Vector4d p = t * Eigen::Vector4d(v.x, v.y, v.z, 1.0);
-      out.vertices.emplace_back(p.head<3>() / p.w());
+      const Eigen::Vector3d x = p.head<3>() / p.w();
+      if (!x.allFinite()) {
+        fail(path, "part '" + part.name + "': vertex " + std::to_string(i + 1) + " is not finite (" + number(v.x) + ", " +
+                       number(v.y) + ", " + number(v.z) + ")");
+      }
+      out.vertices.push_back(x);
     }
+    if (m.mNumFaces > 0 && m.mFaces == nullptr) return;
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
-      if (face.mNumIndices != 3) continue;
+      if (face.mNumIndices != 3 || face.mIndices == nullptr) continue;
+      for (unsigned k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= m.mNumVertices) {
+          fail(path, "part '" + part.name + "': face " + std::to_string(f + 1) + " names vertex " +
+                         std::to_string(face.mIndices[k] + 1) + " of " + std::to_string(m.mNumVertices));
+        }
+      }
       out.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
 };
 
+// OFF and PLY files declare their element counts up front, and assimp reserves memory for them
+// before reading a single element: the 309 bytes of assimp-testmodels' invalid/OutOfMemory.off
+// declare 3.5e11 vertices and took 16 GB and 25 s. Every element takes at least a byte, so a count
+// above the file's size is refused before assimp sees the file.
+void check_declared_counts(const std::filesystem::path& path, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  std::istringstream words(head);
+  std::vector<std::string> tokens;  // the header's words, '#' comments left out
+  for (std::string line; std::getline(words, line) && tokens.size() < 4096;) {
+    std::istringstream ws(line.substr(0, line.find('#')));
+    for (std::string w; ws >> w;) tokens.push_back(w);
+    if (!tokens.empty() && tokens.back() == "end_header") break;
+  }
+  auto too_many = [&](const std::string& count, const std::string& what) {
+    char* end = nullptr;
+    const double n = std::strtod(count.c_str(), &end);
+    if (end == count.c_str() || *end != '\0' || !(n > static_cast<double>(size))) return;
+    fail(path, "declares " + count + " " + what + " but is only " + std::to_string(size) + " bytes long");
+  };
+  if (tokens.size() >= 3 && tokens[0].size() >= 3 && tokens[0].compare(tokens[0].size() - 3, 3, "OFF") == 0) {
+    too_many(tokens[1], "vertices");
+    too_many(tokens[2], "faces");
+  } else if (!tokens.empty() && tokens[0] == "ply") {
+    for (std::size_t t = 0; t + 2 < tokens.size(); ++t) {
+      if (tokens[t] == "element") too_many(tokens[t + 2], tokens[t + 1] + " elements");
+    }
+  }
+}
+
 std::vector<MeshPart> import_parts(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError(path.string() + ": mesh file does not exist");
   if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a directory, not a mesh file");
-  if (std::filesystem::file_size(path, ec) == 0 && !ec) fail(path, "empty file (no triangles)");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (size == 0 && !ec) fail(path, "empty file (no triangles)");
+  if (!ec) check_declared_counts(path, size);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType);
+  // ValidateDataStructure runs first and refuses a scene that would trip assimp's own assertions in
+  // Triangulate (a face of more indices than vertices, say: invalid/OutOfMemory.off aborted).
+  const aiScene* scene =
+      importer.ReadFile(path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     fail(path, std::string("not a readable mesh file (assimp: ") + importer.GetErrorString() + ")");
   }
   Collector c;
   c.scene = scene;
+  c.path = path;
   c.fallback_name = path.stem().string();
   c.visit(scene->mRootNode, Eigen::Matrix4d::Identity());
   return std::move(c.parts);
@@ -127,10 +189,15 @@ void check_size(const std::filesystem::path& path, const std::vector<MeshPart>& 
                  " to " + number(o.max_extent) + " m)" + hint);
 }
 
-void check_closed(const std::filesystem::path& path, MeshPart& part, std::vector<std::string>& repairs) {
+// `dropped`: the degenerate triangles dropped from this part, which can open a surface that only a
+// zero-area triangle closed (a T-junction's sliver): the message says so.
+void check_closed(const std::filesystem::path& path, MeshPart& part, std::size_t dropped, std::vector<std::string>& repairs) {
   const std::size_t open = open_edge_count(part.mesh);
   if (open > 0) {
-    fail(path, "part '" + part.name + "' is not closed: " + std::to_string(open) +
+    const std::string after =
+        dropped == 0 ? "" : " after dropping its " + std::to_string(dropped) +
+                                " degenerate triangles (zero-area ones can be what closed a seam, as at a T-junction)";
+    fail(path, "part '" + part.name + "' is not closed" + after + ": " + std::to_string(open) +
                    " edges are not shared by exactly two triangles in opposite directions (a grasp needs a closed, "
                    "consistently oriented surface)");
   }
@@ -211,10 +278,12 @@ LoadedMesh read_mesh_file(const std::filesystem::path& path, const MeshReadOptio
   LoadedMesh out;
   std::vector<MeshPart> parts = import_parts(path);
   std::size_t dropped = 0, total = 0;
+  std::map<std::string, std::size_t> dropped_in;  // per part
   for (auto& p : parts) {
     total += p.mesh.triangles.size();
     for (auto& v : p.mesh.vertices) v = o.frame_T_file * (o.scale * v);
-    dropped += weld_and_drop_degenerate(p.mesh);
+    dropped_in[p.name] = weld_and_drop_degenerate(p.mesh);
+    dropped += dropped_in[p.name];
   }
   if (total == 0) fail(path, "no triangles in the file");
   parts.erase(std::remove_if(parts.begin(), parts.end(), [](const MeshPart& p) { return p.mesh.triangles.empty(); }),
@@ -223,7 +292,7 @@ LoadedMesh read_mesh_file(const std::filesystem::path& path, const MeshReadOptio
   if (dropped > 0) out.repairs.push_back("dropped " + std::to_string(dropped) + " degenerate triangles (zero area or a repeated vertex)");
   check_size(path, parts, o);
   if (o.require_closed) {
-    for (auto& p : parts) check_closed(path, p, out.repairs);
+    for (auto& p : parts) check_closed(path, p, dropped_in[p.name], out.repairs);
   }
   out.parts = std::move(parts);
   return out;

@@ -145,6 +145,68 @@ TEST(MeshFile, DebianColladaCube) {
   EXPECT_TRUE(t.bounds().sizes().isApprox(Eigen::Vector3d::Ones(), 1e-6));
 }
 
+// Files of Debian's assimp-testmodels that crashed the reader: RAW files (assimp hands back a null
+// child node: segmentation fault) and invalid/OutOfMemory.off (16 GB and 25 s for the 3.5e11
+// vertices its 309 bytes declare, then assimp's own assertion in its Triangulate step: abort).
+// Now bad input with the file's name, like every other unreadable mesh.
+TEST(MeshFile, AssimpScenesThatCrashedTheReaderAreRefused) {
+  for (const char* file : {"/usr/share/assimp/models/RAW/WithColor.raw", "/usr/share/assimp/models/RAW/WithTexture.raw",
+                           "/usr/share/assimp/models/invalid/OutOfMemory.off"}) {
+    ASSERT_TRUE(std::filesystem::exists(file)) << file << " missing: install assimp-testmodels (scripts/install-deps)";
+    MeshReadOptions o;
+    o.require_closed = true;
+    try {
+      read_mesh_file(file, o);
+      ADD_FAILURE() << file << ": no error";
+    } catch (const ParseError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(std::string(file) + ": ")) << file;
+    }
+  }
+  EXPECT_THAT(message_of([] { read_mesh_file("/usr/share/assimp/models/invalid/OutOfMemory.off"); }),
+              HasSubstr("declares 353535235358 vertices but is only 309 bytes long"));
+  test::MeshDir dir;  // the same for a PLY header
+  const auto ply = dir.text("lies.ply", "ply\nformat ascii 1.0\ncomment made up\nelement vertex 99999999999\n"
+                                        "property float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n");
+  EXPECT_THAT(message_of([&] { read_mesh_file(ply); }), HasSubstr("declares 99999999999 vertex elements but is only"));
+}
+
+// A NaN or infinite coordinate was reported as "all 12 triangles are degenerate" or "not closed".
+TEST(MeshFile, ANonFiniteVertexIsNamed) {
+  test::MeshDir dir;
+  std::string box = "v -25 -35 0\nv 25 -35 0\nv 25 35 0\nv -25 35 0\nv -25 -35 150\nv 25 -35 150\nv 25 35 150\n"
+                    "v -25 35 150\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\n"
+                    "f 3 8 7\nf 4 1 5\nf 4 5 8\n";
+  MeshReadOptions mm;
+  mm.scale = 0.001;
+  mm.units = "mm";
+  mm.require_closed = true;
+  EXPECT_NO_THROW(read_mesh_file(dir.text("box.obj", box), mm));
+  for (const char* bad : {"nan nan nan", "25 inf 150"}) {
+    std::string text = box;
+    text.replace(text.find("25 35 150"), 9, bad);
+    const auto path = dir.text("bad.obj", text);
+    const std::string msg = message_of([&] { read_mesh_file(path, mm); });
+    EXPECT_THAT(msg, HasSubstr(path.string() + ": part 'bad': vertex ")) << bad;
+    EXPECT_THAT(msg, HasSubstr(" is not finite (")) << bad;
+  }
+}
+
+// A closed box whose bottom has a T-junction sealed by a zero-area sliver: dropping the sliver opens
+// the surface, and the message says that dropping is why.
+TEST(MeshFile, NotClosedAfterDroppingDegenerateTrianglesSaysSo) {
+  test::MeshDir dir;
+  const auto path = dir.text("tjunction.obj",
+                             "v -25 -35 0\nv 25 -35 0\nv 25 35 0\nv -25 35 0\nv -25 -35 150\nv 25 -35 150\nv 25 35 150\n"
+                             "v -25 35 150\nv 0 -35 0\nf 1 3 9\nf 9 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+                             "f 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\nf 1 9 2\n");
+  MeshReadOptions mm;
+  mm.scale = 0.001;
+  mm.units = "mm";
+  mm.require_closed = true;
+  EXPECT_THAT(message_of([&] { read_mesh_file(path, mm); }),
+              HasSubstr("is not closed after dropping its 1 degenerate triangles"));
+}
+
 TEST(MeshFile, FormatFromTheFileName) {
   EXPECT_EQ(mesh_format_for("a.STL"), MeshFormat::kStlAscii);
   EXPECT_EQ(mesh_format_for("a.stl", true), MeshFormat::kStlBinary);
