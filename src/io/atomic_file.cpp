@@ -98,11 +98,11 @@ extern "C" void remove_temporaries_and_reraise(int sig) {
   ::raise(sig);  // delivered with the default action when the handler returns
 }
 
-/// Installs the handler for SIGINT, SIGTERM and SIGHUP where their disposition is the default.
+/// Installs the handler for SIGINT, SIGTERM, SIGHUP and SIGPIPE where their disposition is the default.
 void install_signal_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) {
       struct sigaction old {};
       if (::sigaction(sig, nullptr, &old) != 0 || (old.sa_flags & SA_SIGINFO) || old.sa_handler != SIG_DFL) continue;
       struct sigaction sa {};
@@ -156,8 +156,17 @@ thread_local OutputTransaction* g_transaction = nullptr;
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   check_arg(!target_.empty(), "garrt::io::AtomicFile", "empty target path");
-  file_ = follow_links(target_);
   std::error_code ec;
+  // The kernel's view first: /dev/stdout on a pipe leads to /proc/self/fd/1, a link to "pipe:[N]",
+  // which names no file that follow_links() could find, but is a FIFO to write through.
+  const auto through = std::filesystem::status(target_, ec);
+  if (!ec && std::filesystem::exists(through) && !std::filesystem::is_regular_file(through) &&
+      !std::filesystem::is_directory(through)) {
+    file_ = target_;
+    open_direct();
+    return;
+  }
+  file_ = follow_links(target_);
   const auto st = std::filesystem::status(file_, ec);
   if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) &&
       !std::filesystem::is_directory(st)) {

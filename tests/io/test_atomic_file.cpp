@@ -286,6 +286,26 @@ TEST_F(AtomicFileTest, FifoIsWrittenThroughNotReplaced) {
   EXPECT_EQ(entries(), std::vector<std::string>{"pipe"});
 }
 
+// `-o /dev/stdout | cat`: /dev/stdout leads to /proc/self/fd/1, a link to "pipe:[N]" that names no
+// file; it was followed there and the temporary "pipe:[N].tmp-..." could not be created.
+TEST_F(AtomicFileTest, AnAnonymousPipeReachedThroughProcFdIsWrittenThrough) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0) << std::strerror(errno);
+  const fs::path through = "/proc/self/fd/" + std::to_string(fds[1]);
+  {
+    AtomicFile file(through);
+    EXPECT_TRUE(file.direct());
+    file.stream() << "down the pipe";
+    file.commit();
+  }
+  ::close(fds[1]);
+  std::string received;
+  char buffer[64];
+  for (ssize_t got; (got = ::read(fds[0], buffer, sizeof buffer)) > 0;) received.append(buffer, static_cast<std::size_t>(got));
+  ::close(fds[0]);
+  EXPECT_EQ(received, "down the pipe");
+}
+
 TEST_F(AtomicFileTest, NullDeviceStaysADevice) {
   const fs::path null_device = "/dev/null";
   ASSERT_EQ(fs::status(null_device).type(), fs::file_type::character);
@@ -317,7 +337,7 @@ int child_killed_while_writing(const fs::path& dir, int sig) {
 }
 
 TEST_F(AtomicFileTest, SignalsRemoveTemporariesAndStillEndTheProcess) {
-  for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
+  for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGPIPE}) {
     put(dir_ / "out.csv", "old");
     const int status = child_killed_while_writing(dir_, sig);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "signal " << sig << ", status " << status;

@@ -13,7 +13,8 @@
 /// - A target that exists and is not a regular file or a directory — a character device such as
 ///   the null device or a terminal, a FIFO, a socket — is written straight through: it has no
 ///   previous contents to keep, and replacing it would destroy it.
-/// - SIGINT, SIGTERM and SIGHUP remove every temporary file still open in the process, then end it
+/// - SIGINT, SIGTERM, SIGHUP and SIGPIPE (a reader of stdout or stderr gone, `tool | head`) remove
+///   every temporary file still open in the process, then end it
 ///   as the signal would have (the handlers are installed by the first AtomicFile, for the signals
 ///   whose disposition is still the default: a program's own handler, Python's for SIGINT say, is
 ///   left alone, and its exception unwinding removes the temporaries instead).
