@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <sstream>
 #include <map>
 #include <thread>
 
@@ -178,6 +179,41 @@ bool any_reachable(PlanningContext& ctx, std::size_t n, Draw&& draw, double& dmi
   return false;
 }
 
+// A number for a message: 4 significant digits.
+std::string short_text(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+// Map-grade screening redraws a goal pose at most 1000 times and then keeps the last draw: with a map
+// and a density that do not describe the same grasps (another object, unit or frame) every goal
+// would be unscreened, and its grade the grade of an entry centimetres away. Refused up front when
+// none of n draws from `draw` passes the screen (either jaw order).
+template <class Draw>
+void check_screening_possible(const grasp::GradeLookup& lookup, double map_scale, const ExperimentOptions& o,
+                              const ExperimentInputs& inputs, std::size_t n, Draw&& draw) {
+  double dmin = std::numeric_limits<double>::infinity();
+  std::size_t near = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Isometry3d pose = draw(i);
+    for (const Eigen::Isometry3d& p : {pose, rolled_180(pose)}) {
+      const grasp::GradeLookup::Match m = lookup.nearest(from_metres(p, map_scale));
+      dmin = std::min(dmin, m.distance);
+      if (m.distance > o.goal_max_map_distance) continue;
+      ++near;
+      if (m.quality >= o.goal_min_map_grade) return;
+    }
+  }
+  throw InvalidArgument(detail::concat(
+      inputs.map_source, ": goal screening impossible: none of ", n, " grasp poses drawn from ", inputs.density_source,
+      " (either jaw order) has a map entry graded >= ", o.goal_min_map_grade, " within distance ",
+      o.goal_max_map_distance, " (", near, " had an entry that near; the nearest entry of any lay ", dmin,
+      " away) - do the map and the density describe the same object, in the same units and frame? "
+      "(--goal-min-grade 0 turns screening off)"));
+}
+
 }  // namespace
 
 void check_density_for_scene(const density::DensityDocument& density, const scene::Scene& scene,
@@ -275,12 +311,18 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
                        [&](std::size_t) { return source(g); }, dmin, dmax)) {
       throw InvalidArgument(detail::concat(
           scene.source.string(), ": object unreachable: none of ", options.reachability_draws, " grasp poses drawn from ",
-          inputs.density_source, " has an inverse-kinematics solution (TCP ", dmin, " to ", dmax,
-          " m from the robot base)"));
+          inputs.density_source, " has an inverse-kinematics solution (TCP ", short_text(dmin), " to ",
+          short_text(dmax), " m from the robot base)"));
     }
   }
   if (inputs.map) {
     p.lookup.emplace(grasp::GradeLookup::from_table(*inputs.map));
+  }
+  if (want_density && p.lookup && options.goal_min_map_grade > 0.0) {
+    const PoseSource source = density_pose_source(*p.mixture, options.truncation_sigma, options.orientation_mass);
+    stats::Engine g = stats::make_engine(options.seed, 0x73637265656eULL);  // "screen"
+    check_screening_possible(*p.lookup, map_scale, options, inputs, std::max<std::size_t>(1, options.reachability_draws),
+                             [&](std::size_t) { return source(g); });
   }
   if (inputs.grade_with_measure && scene.gripper) {
     grasp::QualityOptions qo;

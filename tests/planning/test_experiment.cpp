@@ -289,6 +289,31 @@ TEST(Experiment, UnreachableObjectIsBadInput) {
   }
 }
 
+// A map in mm read as cm (every position ten times too far out): no density draw can pass map-grade
+// screening, which would keep each goal's last, unscreened draw. Refused before any run, naming the
+// map; the right map under the same options plans.
+TEST(Experiment, MapThatNoDrawCanPassIsBadInputWhenScreening) {
+  const auto scene = testing::load_test_scene("env1");
+  ExperimentOptions o = small_options(1);
+  o.planners = {"ga-rrt"};
+  o.runs = 1;
+  o.goal_min_map_grade = 0.7;
+  o.goal_max_map_distance = 1.0;
+  ExperimentInputs in = handle_inputs();
+  EXPECT_NO_THROW(run_experiment(scene, in, o));
+  for (auto& pose : in.map->poses) pose.position *= 10.0;
+  try {
+    run_experiment(scene, in, o);
+    FAIL() << "no exception";
+  } catch (const InvalidArgument& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("test_map.csv: goal screening impossible", 0), 0u) << what;
+    EXPECT_NE(what.find("handle.json"), std::string::npos) << what;
+  }
+  o.goal_min_map_grade = 0.0;  // no screening: the thesis's method plans with any map
+  EXPECT_NO_THROW(run_experiment(scene, in, o));
+}
+
 TEST(Experiment, MissingInputsAndBadOptions) {
   const auto scene = testing::load_test_scene("env1");
   ExperimentInputs none;
