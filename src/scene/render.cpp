@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <iomanip>
 #include <sstream>
 
 #include "garrt/error.hpp"
@@ -388,6 +389,38 @@ std::vector<RenderItem> render_items(const Scene& scene, const Eigen::Ref<const 
   return items;
 }
 
+namespace {
+
+// A scene with something far away (a pose in mm read as m, say) would give a drawing of millions of
+// pixels and a file of gigabytes: refused beyond kMaxSvgPixels a side, naming the farthest item.
+void check_drawing_size(double width, double height, const std::vector<RenderItem>& items,
+                        const Eigen::AlignedBox3d& bounds, double ppm) {
+  if (width <= kMaxSvgPixels && height <= kMaxSvgPixels) return;
+  const RenderItem* far = &items.front();
+  double far_d = -1.0;
+  for (const auto& it : items) {
+    const Eigen::AlignedBox3d b = it.mesh.bounds();
+    const double d = std::max(b.min().cwiseAbs().maxCoeff(), b.max().cwiseAbs().maxCoeff());
+    if (d > far_d) far = &it, far_d = d;
+  }
+  const auto px = [](double v) {
+    std::ostringstream p;
+    if (v < 1e12) p << std::fixed << std::setprecision(0);
+    else p << std::setprecision(3);
+    p << v;
+    return p.str();
+  };
+  std::ostringstream os;
+  os.precision(4);
+  os << "the drawing would be " << px(width) << " x " << px(height) << " px (at most " << px(kMaxSvgPixels)
+     << " a side): the scene spans " << bounds.sizes().maxCoeff() << " m, its farthest part '" << far->name
+     << "' reaching " << far_d << " m from the world origin - a pose or size in the wrong units? (" << ppm
+     << " px per metre; garrt-scene --scale sets it)";
+  throw InvalidArgument(os.str());
+}
+
+}  // namespace
+
 void write_svg(std::ostream& os, const std::vector<RenderItem>& items, const SvgOptions& options) {
   check_arg(!items.empty(), "garrt::scene::write_svg", "nothing to draw");
   check_arg(std::isfinite(options.pixels_per_metre) && options.pixels_per_metre > 0.0, "garrt::scene::write_svg",
@@ -423,6 +456,7 @@ void write_svg(std::ostream& os, const std::vector<RenderItem>& items, const Svg
   const double legend_y = std::max(top.y0 + top.height, oblique.y0 + oblique.height) + 30;
   const double width = std::max(front.x0 + front.width, oblique.x0 + oblique.width) + margin * 0.5;
   const double height = legend_y + 14;
+  check_drawing_size(width, height, items, bounds, ppm);
 
   os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(width) << "\" height=\"" << fmt(height)

@@ -62,6 +62,34 @@ TEST(Render, SvgHasFourViewsAndATitle) {
   EXPECT_THROW(write_svg(os, {}), InvalidArgument);
 }
 
+// An obstacle 1 km away (a pose in mm read as m) made a drawing 434,147 px wide, and one at 1e6 m a
+// file of 775 MB; one at 1e300 wrote until the disk was full. Refused, naming the far item; the
+// scene drawn at the largest --scale (5000 px/m) is still within the bound.
+TEST(Render, ADrawingOfMillionsOfPixelsIsRefusedNamingTheFarItem) {
+  const Scene s = load_scene(test::scene_file(1));
+  auto items = render_items(s, s.start);
+  std::ostringstream ok;
+  SvgOptions big;
+  big.pixels_per_metre = 5000.0;
+  EXPECT_NO_THROW(write_svg(ok, items, big));
+  for (double x : {1e3, 1e6, 1e300}) {
+    auto far = items;
+    RenderItem post;
+    post.name = "far post";
+    post.mesh.append(shape::tessellate(shape::Box{Eigen::Vector3d(0.05, 0.05, 0.3)}, 8),
+                     Eigen::Isometry3d(Eigen::Translation3d(x, 0.0, 0.15)));
+    far.push_back(post);
+    std::ostringstream os;
+    try {
+      write_svg(os, far);
+      FAIL() << "no exception at x = " << x;
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("'far post'"), std::string::npos) << e.what();
+    }
+    EXPECT_LT(os.str().size(), 1000u) << x;
+  }
+}
+
 TEST(Render, ObjHasAGroupPerItemAndValidIndices) {
   const Scene s = load_scene(test::scene_file(2));
   const auto items = render_items(s, s.start);

@@ -56,7 +56,11 @@ struct SvgOptions {
   std::vector<SvgPolyline> polylines;  ///< drawn on top of the meshes, start marked by a dot
 };
 
-/// Writes the three views as one SVG document. @throws InvalidArgument if `items` is empty.
+/// Largest width or height of a drawing write_svg() makes, px.
+inline constexpr double kMaxSvgPixels = 50000.0;
+
+/// Writes the three views as one SVG document. @throws InvalidArgument if `items` is empty, or if
+/// the drawing would be wider or higher than kMaxSvgPixels (something far away: the message names it).
 void write_svg(std::ostream& out, const std::vector<RenderItem>& items, const SvgOptions& options = {});
 
 /// Writes the items as one OBJ file, a group ("g name") per item. Vertices in metres, world frame.
