@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <set>
@@ -57,6 +58,39 @@ void reject_percent(const TiXmlElement* e, const std::string& source) {
   }
 }
 
+/// The numeric attributes of the elements that define the arm's kinematics and collision shapes,
+/// each a list of numbers separated by spaces.
+bool numeric_attribute(const std::string& tag, const std::string& attribute) {
+  static const std::map<std::string, std::vector<std::string>> kNumeric = {
+      {"origin", {"xyz", "rpy"}}, {"axis", {"xyz"}},     {"limit", {"lower", "upper", "effort", "velocity"}},
+      {"box", {"size"}},          {"sphere", {"radius"}}, {"cylinder", {"radius", "length"}}};
+  const auto it = kNumeric.find(tag);
+  return it != kNumeric.end() && std::find(it->second.begin(), it->second.end(), attribute) != it->second.end();
+}
+
+/// Refuses a numeric attribute (numeric_attribute()) holding anything but finite numbers, with its line
+/// and the joint or link it belongs to: urdfdom's own message names neither ("lower value (nan) is
+/// not a valid float").
+void check_numbers(const TiXmlElement* e, const std::string& owner, const std::string& source) {
+  for (; e != nullptr; e = e->NextSiblingElement()) {
+    const std::string tag = e->Value();
+    std::string here = owner;
+    if ((tag == "joint" || tag == "link") && e->Attribute("name") != nullptr) here = tag + " '" + e->Attribute("name") + "'";
+    for (const TiXmlAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
+      if (!numeric_attribute(tag, a->Name())) continue;
+      std::istringstream words(a->Value());
+      for (std::string w; words >> w;) {
+        char* end = nullptr;
+        const double v = std::strtod(w.c_str(), &end);
+        if (end == w.c_str() + w.size() && std::isfinite(v)) continue;
+        throw ParseError(detail::concat(source, ":", e->Row(), ": ", here.empty() ? "" : here + ": ", "<", tag, "> ",
+                                        a->Name(), ": not a finite number: '", w, "'"));
+      }
+    }
+    check_numbers(e->FirstChildElement(), here, source);
+  }
+}
+
 XmlLines index_xml(const std::string& xml, const std::string& source) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
@@ -67,6 +101,7 @@ XmlLines index_xml(const std::string& xml, const std::string& source) {
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) throw ParseError(source + ":1: robot: no <robot> element (not a URDF file)");
   reject_percent(robot, source);
+  check_numbers(robot->FirstChildElement(), "", source);
   lines.robot = robot->Row();
   for (const TiXmlElement* e = robot->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
@@ -86,10 +121,12 @@ XmlLines index_xml(const std::string& xml, const std::string& source) {
   return lines;
 }
 
-/// "<source>:<line>" for the element that urdfdom's message names in brackets ("joint [x] ...").
+/// "<source>:<line>" for the first element that urdfdom's message names in brackets and the file has
+/// ("child link [l] of joint [j] not found": j's line, l being the missing one).
 std::string locate_message(const std::string& message, const XmlLines& lines, const std::string& source) {
-  const auto open = message.find('['), close = message.find(']');
-  if (open != std::string::npos && close != std::string::npos && close > open) {
+  for (std::size_t open = message.find('['); open != std::string::npos; open = message.find('[', open + 1)) {
+    const auto close = message.find(']', open);
+    if (close == std::string::npos) break;
     const std::string name = message.substr(open + 1, close - open - 1);
     for (const auto* table : {&lines.joint, &lines.link}) {
       const auto it = table->find(name);
@@ -140,7 +177,8 @@ RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& sourc
       parsed = urdf::parseURDF(xml);
     } catch (const std::exception& e) {
       console_bridge::restorePreviousOutputHandler();
-      throw ParseError(detail::concat(source, ":", lines.robot, ": URDF: ", trim_message(e.what())));
+      const std::string why = trim_message(e.what());
+      throw ParseError(locate_message(why, lines, source) + ": URDF: " + why);
     }
     console_bridge::restorePreviousOutputHandler();
     // urdfdom returns a model after some errors (a <collision> it cannot parse is dropped): any

@@ -230,7 +230,25 @@ TEST(RobotModelLoad, UrdfdomErrorsAreLocated) {
   <link name="a"/>
   <joint name="j" type="fixed"><parent link="a"/><child link="ghost"/></joint>
 </robot>)";
-  EXPECT_NE(parse_error(xml2).find("bad.urdf:"), std::string::npos) << parse_error(xml2);
+  // The message names the missing link first, then the joint: located at the joint (it said :1).
+  EXPECT_EQ(parse_error(xml2).rfind("bad.urdf:3: URDF: ", 0), 0u) << parse_error(xml2);
+}
+
+TEST(RobotModelLoad, ANumberThatIsNotFiniteNamesItsLineAndJoint) {
+  // urdfdom's own message names neither: "bad.urdf:1: URDF: lower value (nan) is not a valid float".
+  const std::string xml = R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j2" type="revolute">
+    <parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="nan" upper="1" velocity="1" effort="1"/>
+  </joint>
+</robot>)";
+  EXPECT_EQ(parse_error(xml), "bad.urdf:6: joint 'j2': <limit> lower: not a finite number: 'nan'");
+  std::string origin = xml;
+  origin.replace(origin.find("<axis xyz=\"0 0 1\"/>"), 19, "<origin xyz=\"0 inf 0\"/>");
+  origin.replace(origin.find("nan"), 3, "-1");
+  EXPECT_EQ(parse_error(origin), "bad.urdf:5: joint 'j2': <origin> xyz: not a finite number: 'inf'");
 }
 
 TEST(RobotModelLoad, UnsupportedGeometryAndLimitsAreRejected) {
@@ -274,9 +292,14 @@ TEST(RobotModelLoad, ErrorsUrdfdomOnlyLogsStillReject) {
   const std::string bad_size = R"(<robot name="r">
   <link name="a"><collision><geometry><box size="1 x 1"/></geometry></collision></link>
 </robot>)";
-  const std::string e = parse_error(bad_size);
-  EXPECT_NE(e.find("bad.urdf:"), std::string::npos) << e;
-  EXPECT_NE(e.find("URDF"), std::string::npos) << e;
+  const std::string e = parse_error(bad_size);  // (now refused before urdfdom, naming the link)
+  EXPECT_EQ(e, "bad.urdf:2: link 'a': <box> size: not a finite number: 'x'");
+  const std::string no_length = R"(<robot name="r">
+  <link name="a"><collision><geometry><cylinder radius="1"/></geometry></collision></link>
+</robot>)";
+  const std::string e2 = parse_error(no_length);
+  EXPECT_EQ(e2.rfind("bad.urdf:", 0), 0u) << e2;
+  EXPECT_NE(e2.find("URDF"), std::string::npos) << e2;
   // '%' would reach urdfdom's printf formats: refused up front, with its line.
   const std::string percent = "<robot name=\"r\">\n  <link name=\"a\"><collision><geometry><box size=\"1 %n 1\"/>"
                               "</geometry></collision></link>\n</robot>";
