@@ -57,11 +57,13 @@ int main(int argc, char** argv) {
   bool quiet = false;
   o.threads = garrt::tools::default_threads();
   CLI::App app{"Fit a Dirichlet-process mixture of 3-D Gaussians x von Mises-Fisher distributions on unit\n"
-               "quaternions to wrist poses, by Gibbs sampling; the number of components is inferred.",
+               "quaternions to wrist poses, by MCMC (split-merge moves; --moves gibbs: single-site Gibbs); the number of\n"
+               "components is inferred.",
                "garrt-fit"};
   app.add_option("poses", input, "pose CSV: x,y,z,qw,qx,qy,qz[,quality][,...]")->required();
   app.add_option("-o,--output", output, "density JSON to write")->required();
-  app.add_option("--min-quality", min_quality, "fit only rows with quality >= Q (needs a quality column)");
+  app.add_option("--min-quality", min_quality, "fit only rows with quality >= Q (needs a quality column)")
+      ->check(garrt::tools::kFinite);
   app.add_option("--mode", mode, "what decides assignments: joint, position or orientation")
       ->check(CLI::IsMember({"joint", "position", "orientation"}));
   app.add_option("--combine", combine, "product (joint likelihood) or thesis (normalised, mixed 0.5/0.5)")
@@ -98,7 +100,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"final", "binder"}));
   app.add_option("--units", units, "length unit recorded in the density");
   app.add_option("--assignments", assignments, "CSV: input columns + cluster + membership probabilities");
-  app.add_option("--trace", trace, "CSV: iteration, chain, K, alpha, log-likelihood, log-posterior, seconds");
+  app.add_option("--trace", trace, "CSV: iteration, chain, K, K above the min weight, alpha, log-likelihood, log-posterior, seconds");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.footer("Examples:\n"
              "  garrt-fit grasps.csv -o density.json --min-quality 0.7\n"
@@ -169,7 +171,8 @@ int main(int argc, char** argv) {
                      c.position().mean()[0], c.position().mean()[1], c.position().mean()[2], c.kappa());
       }
     }
-    if (!result.converged) {
+    // Not converged under a fixed --iterations is a warning (quiet under -q); under auto a failure.
+    if (!result.converged && !(quiet && o.iterations)) {
       std::cerr << "garrt-fit: " << (o.iterations ? "warning: not converged" : "did not converge") << " after "
                 << result.iterations << " iterations per chain: "
                 << unmet_checks(record["diagnostics"], o.rhat_target, o.min_ess)
@@ -178,9 +181,8 @@ int main(int argc, char** argv) {
                         ? ""
                         : " or try --singletons (docs/fitting.md)")
                 << (o.iterations ? "" : "\n");
-      // A fixed --iterations is the user's choice: report, do not fail. Under auto it is a failure.
-      if (!o.iterations) return garrt::tools::kExitFailure;
     }
-    return garrt::tools::kExitOk;
+    // A fixed --iterations is the user's choice: report, do not fail. Under auto it is a failure.
+    return result.converged || o.iterations ? garrt::tools::kExitOk : garrt::tools::kExitFailure;
   });
 }

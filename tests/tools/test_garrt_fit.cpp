@@ -211,8 +211,12 @@ TEST_F(GarrtFit, SingletonMovesAreRecordedAndNeedSplitMerge) {
 TEST_F(GarrtFit, AFitShortOfTheRuleNamesTheChecksItFails) {
   // The warning said "split R-hat still >= 1.01" whichever check failed (an ESS under 100 too).
   const fs::path out = dir_ / "d.json";
-  const auto r = fit(sample(300, 4) + " -o " + out.string() + " --iterations 30 -q");
+  const auto r = fit(sample(300, 4) + " -o " + out.string() + " --iterations 30");
   EXPECT_EQ(r.code, 0) << r.err;
+  // Under a fixed --iterations it is a warning, which -q ("nothing but errors") keeps quiet.
+  const auto quiet = fit(sample(300, 4) + " -o " + out.string() + " --iterations 30 -q");
+  EXPECT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
   ASSERT_NE(r.err.find("warning: not converged after 30 iterations per chain: "), std::string::npos) << r.err;
   std::ifstream f(out);
   const auto d = nlohmann::json::parse(f)["fit"]["diagnostics"];
@@ -236,7 +240,7 @@ TEST_F(GarrtFit, AFitShortOfTheRuleNamesTheChecksItFails) {
     }
   }
   // Five draws are too few for the diagnostics (the record's rhat and ess are empty).
-  const auto few = fit(sample(300, 4) + " -o " + out.string() + " --iterations 5 -q");
+  const auto few = fit(sample(300, 4) + " -o " + out.string() + " --iterations 5");
   EXPECT_EQ(few.code, 0) << few.err;
   EXPECT_NE(few.err.find("not converged after 5 iterations per chain: too few draws to check"), std::string::npos)
       << few.err;
