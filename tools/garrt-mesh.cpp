@@ -53,10 +53,15 @@ int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"Write a triangle mesh file: an object model's mesh, a box or a cylinder (metres, or --units).", "garrt-mesh"};
   auto* object = app.add_option("--object", opt.object, "object model YAML (the mug: parts body and handle)");
-  auto* box = app.add_option("--box", opt.box, "X,Y,Z: a box centred on the origin (m)")->delimiter(',')->expected(3);
+  // Sides from a micrometre to a kilometre: 1e300 wrote "-inf" vertices, 1e-300 a flat box.
+  auto* box = app.add_option("--box", opt.box, "X,Y,Z: a box centred on the origin (m)")
+                  ->delimiter(',')
+                  ->expected(3)
+                  ->check(garrt::tools::range(1e-6, 1e3));
   auto* cyl = app.add_option("--cylinder", opt.cylinder, "R,L: a cylinder about z centred on the origin (m)")
                   ->delimiter(',')
-                  ->expected(2);
+                  ->expected(2)
+                  ->check(garrt::tools::range(1e-6, 1e3));
   object->excludes(box)->excludes(cyl);
   box->excludes(cyl);
   app.add_option("--segments", opt.segments, "cylinder: sides of the prism")->check(garrt::tools::range(3, 4096))->capture_default_str();

@@ -47,7 +47,13 @@ void print_summary(std::ostream& os, const Options& opt, const garrt::density::M
     os << "  " << std::setw(9) << j << "  " << std::fixed << std::setprecision(3) << c.weight() << "   "
        << (t.total == 0 ? 0.0 : static_cast<double>(t.counts[j]) / static_cast<double>(t.total)) << "   ("
        << std::setprecision(2) << std::setw(8) << mu[0] << ", " << std::setw(8) << mu[1] << ", " << std::setw(8)
-       << mu[2] << ")  " << std::setprecision(1) << c.kappa() << '\n';
+       << mu[2] << ")  ";
+    // Fixed notation up to 1e6 (a kappa of 1e308 is 309 digits in it).
+    if (c.kappa() < 1e6) {
+      os << std::setprecision(1) << c.kappa() << '\n';
+    } else {
+      os << std::scientific << std::setprecision(3) << c.kappa() << std::fixed << '\n';
+    }
   }
 }
 

@@ -48,8 +48,10 @@ std::string ik_text(const garrt::robot::RobotModel& model) {
   os << ik.method();
   if (ik.analytic()) {
     const auto& p = ik.opw()->parameters();
-    os << std::setprecision(6) << ": a1 " << p.a1 << ", a2 " << p.a2 << ", b " << p.b << ", c1 " << p.c1 << ", c2 "
-       << p.c2 << ", c3 " << p.c3 << ", c4 " << p.c4 << " m";
+    // To the micrometre: rounding noise of a rotated frame (2.1e-17) and -0 print as 0.
+    const auto um = [](double v) { return std::round(v * 1e6) / 1e6 + 0.0; };
+    os << std::setprecision(6) << ": a1 " << um(p.a1) << ", a2 " << um(p.a2) << ", b " << um(p.b) << ", c1 " << um(p.c1)
+       << ", c2 " << um(p.c2) << ", c3 " << um(p.c3) << ", c4 " << um(p.c4) << " m";
   } else {
     os << ": not OPW: " << ik.why_not_analytic();
   }
