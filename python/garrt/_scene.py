@@ -34,7 +34,7 @@ class Robot:
 class Run:
     """One planning run: the fields of a run in the results JSON (docs/formats.md) as attributes,
     with ``path`` the smoothed path as an (n, 6) array in radians (empty without a path) and
-    ``path_deg`` the same in degrees, as in the file."""
+    ``path_deg`` the same in degrees, as in the file (an (n, 6) array too)."""
 
     def __init__(self, fields, path):
         self.__dict__.update(fields)
@@ -67,8 +67,8 @@ class PlanResult:
         out = []
         for r, p in zip(items, paths):
             fields = dict(r)
-            fields["path_deg"] = fields.pop("path")
-            out.append(Run(fields, np.asarray(p)))
+            fields["path_deg"] = np.asarray(fields.pop("path"), dtype=float).reshape(-1, 6)
+            out.append(Run(fields, np.asarray(p, dtype=float).reshape(-1, 6)))
         return out
 
     def save(self, path):

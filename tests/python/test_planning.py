@@ -89,7 +89,9 @@ def test_plan_with_a_python_density_in_python_and_in_garrt_plan(env1, mug_densit
              "--runs", 4, "--seed", 1, "-q", "-o", tmp_path / "r.json")
     cli = json.loads((tmp_path / "r.json").read_text())
     assert [r["status"] for r in cli["runs"]] == [r.status for r in result.runs]
-    assert [r["path"] for r in cli["runs"]] == [r.path_deg for r in result.runs]
+    assert all(np.array_equal(np.asarray(c["path"], dtype=float).reshape(-1, 6), r.path_deg)
+               for c, r in zip(cli["runs"], result.runs, strict=True))
+    assert all(isinstance(r.path_deg, np.ndarray) and r.path_deg.shape == r.path.shape for r in result.runs)
     result.save(tmp_path / "py_results.json")
     assert json.loads((tmp_path / "py_results.json").read_text())["runs"][0]["status"] == result.runs[0].status
 
