@@ -10,9 +10,9 @@ b="${1:-build}/tools"
 "$b/garrt-mesh" --box 0.05,0.07,0.15 --units mm --binary -o data/objects/box/box.stl
 "$b/garrt-graspmap" --object data/objects/box/box.yaml --gripper data/robots/up6/gripper.yaml --samples 100 --seed 1 \
   -o data/objects/box/graspmap.csv
-# The default stopping rule (--iterations auto) had not stopped after 5 minutes (over 1 min of CPU;
-# the fixed fit below takes 9 s of CPU) on this map (its
-# grasp families are continuous: anywhere along a face, every roll), so the fit runs a fixed 600
+# The default stopping rule (--iterations auto) does not converge on this map (it stops at the cap of
+# 20000 iterations per chain, split-R-hat of K 2.11, exit 1, about a minute; the fixed fit below
+# takes 9 s of CPU): its grasp families are continuous (anywhere along a face, every roll), so the fit runs a fixed 600
 # iterations per chain and does not converge (split-R-hat of K 4.3): docs/graspmap.md, "Any mesh".
 "$b/garrt-fit" data/objects/box/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 --iterations 600 \
   -o data/objects/box/density.json
