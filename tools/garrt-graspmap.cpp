@@ -190,6 +190,13 @@ int main(int argc, char** argv) {
       const auto entries = garrt::grasp::generate_mesh_graspmap(quality, opt.mesh);
       table = garrt::grasp::to_pose_table(entries);
       for (const auto& e : entries) grades.push_back(e.grade);
+      if (entries.empty() && !opt.quiet) {  // written all the same (a header only), but said why
+        std::cerr << "garrt-graspmap: warning: no candidate grasp on " << opt.object
+                  << ": no antipodal pair of surface points (normals opposed within the friction cone) lies within "
+                     "the gripper's usable opening ("
+                  << std::setprecision(3) << 1000.0 * (quality.opening() - opt.mesh.width_margin)
+                  << " mm) - is the object too large for the gripper, or are its units wrong?\n";
+      }
     } else if (opt.grade.empty() && opt.around.empty()) {
       opt.map.elevation_min_deg = opt.elevation[0];
       opt.map.elevation_max_deg = opt.elevation[1];

@@ -144,6 +144,20 @@ TEST_F(GarrtGraspmap, AMeshObjectFromGarrtMesh) {
   EXPECT_NE(slurp(dir_ / "map.csv").find("type: the contacts' surface region"), std::string::npos);
 }
 
+// A 20 cm cube is wider than the gripper's opening on every side: the map is empty (a header), which
+// was written without a word.
+TEST_F(GarrtGraspmap, AnObjectTooLargeForTheGripperIsSaid) {
+  ASSERT_EQ(run_tool(GARRT_MESH_EXE, "--box 0.2,0.2,0.2 -o " + path("big.stl")).code, 0);
+  const std::string object = write("big.yaml", "format: garrt-object\nversion: 1\ntype: mesh\nmesh: big.stl\nunits: m\n");
+  const auto r = run_tool(exe(), "--object " + object + gripper() + " --samples 20 -o " + path("map.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: no candidate grasp on " + object), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("usable opening (96 mm)"), std::string::npos) << r.err;
+  EXPECT_EQ(io::read_pose_csv(dir_ / "map.csv").size(), 0u);
+  const auto quiet = run_tool(exe(), "--object " + object + gripper() + " --samples 20 -q -o " + path("map.csv"));
+  EXPECT_EQ(quiet.err, "");
+}
+
 TEST_F(GarrtGraspmap, BadMeshesExitTwoNamingTheFile) {
   const std::string missing = write("missing.yaml", "format: garrt-object\nversion: 1\ntype: mesh\nmesh: nope.stl\n");
   auto r = run_tool(exe(), "--object " + missing + gripper() + " -o " + path("m.csv"));
