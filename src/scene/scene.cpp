@@ -2,7 +2,9 @@
 
 #include "garrt/scene/scene.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -287,14 +289,16 @@ Eigen::VectorXd parse_joint_values(std::string_view text, const robot::RobotMode
   std::vector<double> v;
   std::string token;
   while (is >> token) {
-    std::size_t used = 0;
+    // Decimal only, as the scene file reads numbers (std::stod took "0x10" as 16); an underflow is 0.
+    const char* first = token.c_str() + (token[0] == '+' ? 1 : 0);
+    const char* last = token.c_str() + token.size();
     double x = 0.0;
-    try {
-      x = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    check_arg(used == token.size() && std::isfinite(x), what.c_str(), "not a number: '", token, "'");
+    const auto r = std::from_chars(first, last, x, std::chars_format::general);
+    if (r.ec == std::errc::result_out_of_range) x = std::strtod(first, nullptr);  // ±HUGE_VAL or ~0
+    const bool signed_twice = token[0] == '+' && first != last && *first == '-';  // "+-1"
+    const bool number = first != last && !signed_twice && r.ptr == last &&
+                        (r.ec == std::errc() || r.ec == std::errc::result_out_of_range);
+    check_arg(number && std::isfinite(x), what.c_str(), "not a number: '", token, "'");
     v.push_back(x);
   }
   check_arg(v.size() == model.dof(), what.c_str(), "expected ", model.dof(), " joint values, got ", v.size());

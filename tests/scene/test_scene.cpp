@@ -260,6 +260,12 @@ TEST(ParseJointValues, CountsUnitsAndLimits) {
   };
   EXPECT_EQ(what("0,0,0"), "--joints: expected 6 joint values, got 3");
   EXPECT_EQ(what("0,0,0,0,x,0"), "--joints: not a number: 'x'");
+  // Decimal only, as in the scene file (std::stod read "0x1" as 1); an underflow reads as 0.
+  EXPECT_EQ(what("0x1,0,0,0,90,0"), "--joints: not a number: '0x1'");
+  EXPECT_EQ(what("+-1,0,0,0,90,0"), "--joints: not a number: '+-1'");
+  EXPECT_EQ(what("1e999,0,0,0,90,0"), "--joints: not a number: '1e999'");
+  EXPECT_EQ(parse_joint_values("1e-400,+2,0,0,-90,0", m, "--joints")[0], 0.0);
+  EXPECT_NEAR(parse_joint_values("1e-400,+2,0,0,-90,0", m, "--joints")[1], deg(2), 1e-15);
   EXPECT_EQ(what("0,0,0,0,0,351"), "--joints: joint_t = 351 deg is outside its limits [-350 deg, 350 deg]");
 }
 
