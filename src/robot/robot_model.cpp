@@ -91,6 +91,45 @@ void check_numbers(const TiXmlElement* e, const std::string& owner, const std::s
   }
 }
 
+/// A cycle of joints that leaves no root link (every link a child), which urdfdom reports only as
+/// "No root link found": refused naming a joint of it and its links. (A cycle cut off from the root
+/// passes urdfdom and is refused by RobotModel::fail_unreachable().)
+void check_no_cycle(const TiXmlElement* robot, const std::string& source) {
+  struct Edge {
+    std::string parent, joint;
+    int row;
+  };
+  std::map<std::string, Edge> up;  // child link -> its parent link and joint (the first one seen)
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e != nullptr; e = e->NextSiblingElement("joint")) {
+    const TiXmlElement* parent = e->FirstChildElement("parent");
+    const TiXmlElement* child = e->FirstChildElement("child");
+    const char* name = e->Attribute("name");
+    if (!parent || !child || !name || !parent->Attribute("link") || !child->Attribute("link")) continue;
+    up.emplace(child->Attribute("link"), Edge{parent->Attribute("link"), name, e->Row()});
+  }
+  for (const TiXmlElement* e = robot->FirstChildElement("link"); e != nullptr; e = e->NextSiblingElement("link")) {
+    if (e->Attribute("name") && !up.count(e->Attribute("name"))) return;  // a root
+  }
+  std::set<std::string> cleared;  // links known to reach a root
+  for (const auto& start : up) {
+    std::vector<std::string> path{start.first};
+    std::set<std::string> on_path{start.first};
+    for (auto it = up.find(start.first); it != up.end() && !cleared.count(it->second.parent); it = up.find(it->second.parent)) {
+      const std::string& next = it->second.parent;
+      if (on_path.count(next)) {
+        std::string links;
+        for (auto p = std::find(path.begin(), path.end(), next); p != path.end(); ++p) links = " -> " + *p + links;
+        throw ParseError(detail::concat(source, ":", it->second.row, ": joint '", it->second.joint,
+                                        "': kinematic loop: links ", next, links,
+                                        " form a cycle, and every link is the child of a joint: no root link"));
+      }
+      path.push_back(next);
+      on_path.insert(next);
+    }
+    cleared.insert(path.begin(), path.end());
+  }
+}
+
 XmlLines index_xml(const std::string& xml, const std::string& source) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
@@ -102,6 +141,7 @@ XmlLines index_xml(const std::string& xml, const std::string& source) {
   if (robot == nullptr) throw ParseError(source + ":1: robot: no <robot> element (not a URDF file)");
   reject_percent(robot, source);
   check_numbers(robot->FirstChildElement(), "", source);
+  check_no_cycle(robot, source);
   lines.robot = robot->Row();
   for (const TiXmlElement* e = robot->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");

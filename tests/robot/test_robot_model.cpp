@@ -234,6 +234,21 @@ TEST(RobotModelLoad, UrdfdomErrorsAreLocated) {
   EXPECT_EQ(parse_error(xml2).rfind("bad.urdf:3: URDF: ", 0), 0u) << parse_error(xml2);
 }
 
+// A cycle that leaves no root was "bad.urdf:1: URDF: Failed to find root link: No root link found".
+TEST(RobotModelLoad, ACycleOfJointsNamesItsLinks) {
+  const std::string xml = R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="bc" type="fixed"><parent link="b"/><child link="c"/></joint>
+  <joint name="ca" type="fixed"><parent link="c"/><child link="a"/></joint>
+</robot>)";
+  EXPECT_EQ(parse_error(xml),
+            "bad.urdf:5: joint 'ab': kinematic loop: links a -> b -> c -> a form a cycle, and every link is the child "
+            "of a joint: no root link");
+}
+
 TEST(RobotModelLoad, ANumberThatIsNotFiniteNamesItsLineAndJoint) {
   // urdfdom's own message names neither: "bad.urdf:1: URDF: lower value (nan) is not a valid float".
   const std::string xml = R"(<robot name="r">
