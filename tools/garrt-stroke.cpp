@@ -63,6 +63,12 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.fit.threads, "threads (the result does not depend on it)")->check(garrt::tools::range(1, 1024));
   app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
       ->delimiter(',')->expected(2);
+  garrt::motion::AnalysisOptions ao;
+  app.add_option("--wrist-sensor", ao.wrist_sensor, "sensor on the distal forearm (speed, onset/offset, final pose)")
+      ->capture_default_str();
+  app.add_option("--hand-sensor", ao.hand_sensor, "sensor on the index MCP (hand angular speed, closure)")->capture_default_str();
+  app.add_option("--trunk-sensor", ao.trunk_sensor, "sensor on the sternum (trunk displacement); \"\" = none")
+      ->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.footer("Examples:\n"
              "  garrt-stroke data/recordings/recordings.csv --targets data/recordings/targets.csv -o report\n"
@@ -82,7 +88,8 @@ int main(int argc, char** argv) {
     }
     const auto table = garrt::tools::read_input([&] { return garrt::motion::read_targets(targets); });
     const auto rec = garrt::tools::read_input([&] { return garrt::motion::read_recording(recordings); });
-    const garrt::motion::TrialAnalysis trials = garrt::motion::analyse_recording(rec, table);
+    if (ao.wrist_sensor.empty() || ao.hand_sensor.empty()) throw garrt::InvalidArgument("--wrist-sensor and --hand-sensor must not be empty");
+    const garrt::motion::TrialAnalysis trials = garrt::motion::analyse_recording(rec, table, ao);
     if (trials.accepted_count() == 0) return report_all_rejected(trials, output);
     const bool tty = !quiet && ::isatty(STDERR_FILENO);
     const auto groups = garrt::motion::analyse_groups(trials, o, [&](const garrt::dpmm::Progress& p) {

@@ -171,6 +171,9 @@ GridTrack resample(const SensorTrack& s, std::int64_t first, std::size_t n) {
 void check_options(const AnalysisOptions& o) {
   constexpr const char* kWhere = "garrt::motion::analyse_trial";
   check_arg(!o.wrist_sensor.empty() && !o.hand_sensor.empty(), kWhere, "wrist and hand sensor names must be given");
+  // Higher orders are unstable in the transfer-function (b, a) form that scipy's filtfilt and this
+  // filter use (order 20 at 120 Hz: "peak speed -nan"; scipy's own poles leave the unit circle).
+  check_arg(o.filter_order >= 1 && o.filter_order <= 8, kWhere, "filter_order must lie in [1, 8], got ", o.filter_order);
   check_arg(o.max_gap_s >= 0.0 && o.max_gap_s <= 60.0, kWhere, "max_gap_s must lie in [0, 60] s");
   check_arg(o.max_sensor_speed_m_s > 0.0 && o.max_sensor_angular_speed_deg_s > 0.0, kWhere,
             "maximum sensor speeds must be positive");
@@ -419,6 +422,14 @@ TrialResult analyse_trial(const TrialRecording& trial, const RecordingHeader& he
 }
 
 TrialAnalysis analyse_recording(const Recording& recording, const TargetTable& targets, const AnalysisOptions& options) {
+  check_options(options);
+  const double fs = recording.header.sampling_rate_hz;
+  if (!(options.cutoff_hz < 0.5 * fs)) {  // the file's fault, not the options': named as bad input
+    throw ParseError(garrt::detail::concat(recording.source, ": sampling_rate_hz: ", short_number(fs),
+                                           " Hz is too low for the ", short_number(options.cutoff_hz),
+                                           " Hz low-pass filter (the rate must exceed ", short_number(2.0 * options.cutoff_hz),
+                                           " Hz)"));
+  }
   TrialAnalysis a;
   a.recordings_source = recording.source;
   a.targets_source = targets.source;

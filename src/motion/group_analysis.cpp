@@ -32,6 +32,8 @@ int max_clusters(const GroupAnalysis& g) {
   return k;
 }
 
+constexpr int kFewPoses = 4;  // a cluster of fewer poses has no estimable 3-D covariance
+
 std::string fmt(double v, int digits = 4) {
   if (!std::isfinite(v)) return "–";
   std::ostringstream os;
@@ -39,6 +41,48 @@ std::string fmt(double v, int digits = 4) {
   os.precision(digits);
   os << v;
   return os.str();
+}
+
+// Decimals of a length and of a squared length in summary.md, the same relative precision for
+// every unit (in m, two decimals showed every covariance as 0.00).
+int length_digits(LengthUnit u) { return u == LengthUnit::m ? 4 : (u == LengthUnit::mm ? 1 : 2); }
+int area_digits(LengthUnit u) { return u == LengthUnit::m ? 6 : (u == LengthUnit::mm ? 0 : 2); }
+
+// summary.md's dominant cell: the cluster with most trials, every one of them on a tie.
+std::string dominant_text(const SubjectRow& s) {
+  if (s.dominant <= 0) return "–";
+  const std::size_t top = s.counts[static_cast<std::size_t>(s.dominant - 1)];
+  std::string tied;
+  for (std::size_t j = 0; j < s.counts.size(); ++j)
+    if (s.counts[j] == top && static_cast<int>(j) + 1 != s.dominant) tied += ", " + std::to_string(j + 1);
+  return tied.empty() ? std::to_string(s.dominant) : "tie: " + std::to_string(s.dominant) + tied;
+}
+
+// Lines of summary.md's notes: groups with no accepted trial, subjects under two groups or sides.
+std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysis& g) {
+  std::vector<std::string> notes;
+  std::map<std::string, std::size_t> all, fitted;
+  for (const TrialResult& t : a.trials) ++all[group_key(t, g.group_by)];
+  for (const GroupFit& gf : g.groups) fitted[gf.group] = 1;
+  for (const auto& [group, n] : all)
+    if (!fitted.count(group))
+      notes.push_back(g.group_by + " **" + (group.empty() ? "(none)" : group) + "**: no accepted trial of " + std::to_string(n) +
+                      " (reasons in `trials.csv`), no density");
+  std::map<std::string, std::set<std::string>> groups_of, sides_of;
+  for (const TrialResult& t : a.trials) {
+    groups_of[t.subject].insert(t.group);
+    sides_of[t.subject].insert(t.affected_side);
+  }
+  auto list = [](const std::set<std::string>& v) {
+    std::string out;
+    for (const auto& x : v) out += (out.empty() ? "" : ", ") + (x.empty() ? std::string("(none)") : x);
+    return out;
+  };
+  for (const auto& [subject, v] : groups_of)
+    if (v.size() > 1) notes.push_back("subject " + subject + " has trials in more than one group: " + list(v));
+  for (const auto& [subject, v] : sides_of)
+    if (v.size() > 1) notes.push_back("subject " + subject + " has trials with more than one affected side: " + list(v));
+  return notes;
 }
 
 template <class Write>
@@ -268,25 +312,33 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
     os << " details in `trials.csv`.\n\n";
   }
   for (const GroupFit& gf : g.groups) {
-    os << "- " << g.group_by << " **" << gf.group << "**: " << gf.trials.size() << " poses, K = "
+    os << "- " << g.group_by << " **" << (gf.group.empty() ? "(none)" : gf.group) << "**: " << gf.trials.size() << " poses, K = "
        << gf.fit.summary.mixture.size() << ", " << gf.fit.iterations << " iterations per chain"
        << (gf.fit.converged ? "" : " (did **not** converge: split R̂ ≥ target)") << "\n";
   }
+  for (const std::string& note : report_notes(a, g)) os << "- **Note**: " << note << "\n";
   os << "\n## Clusters\n\n| " << g.group_by << " | cluster | weight | n | mean (" << u << ") | cov diag (" << u
      << "²) | trace | κ | mean q [w,x,y,z] | mean angle to q̄ (deg) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  const int ld = length_digits(a.units), ad = area_digits(a.units);
+  std::size_t few = 0;
   for (const ClusterSummary& c : g.clusters) {
+    few += c.count < kFewPoses;
     os << "| " << c.group << " | " << c.cluster << " | " << fmt(c.weight, 3) << " | " << c.count << " | ["
-       << fmt(c.mean[0], 2) << ", " << fmt(c.mean[1], 2) << ", " << fmt(c.mean[2], 2) << "] | "
-       << fmt(c.covariance(0, 0), 2) << ", " << fmt(c.covariance(1, 1), 2) << ", "
-       << fmt(c.covariance(2, 2), 2) << " | " << fmt(c.position_variance, 2) << " | "
+       << fmt(c.mean[0], ld) << ", " << fmt(c.mean[1], ld) << ", " << fmt(c.mean[2], ld) << "] | "
+       << fmt(c.covariance(0, 0), ad) << ", " << fmt(c.covariance(1, 1), ad) << ", "
+       << fmt(c.covariance(2, 2), ad) << " | " << fmt(c.position_variance, ad) << " | "
        << fmt(c.kappa, 1) << " | [" << fmt(c.orientation[0], 3) << ", " << fmt(c.orientation[1], 3)
        << ", " << fmt(c.orientation[2], 3) << ", " << fmt(c.orientation[3], 3) << "] | "
        << fmt(c.mean_angle_deg, 1) << " |\n";
   }
+  if (few > 0) {
+    os << "\n" << few << " cluster(s) hold fewer than " << kFewPoses
+       << " poses: their covariance and κ are not estimates (one pose gives covariance 0 and κ at its cap, 1e6).\n";
+  }
   os << "\n## Distances between cluster means\n\n| " << g.group_by << " | clusters | position (" << u
      << ") | orientation (deg) |\n|---|---|---|---|\n";
   for (const ClusterDistance& d : g.distances)
-    os << "| " << d.group << " | " << d.a << "–" << d.b << " | " << fmt(d.position, 2) << " | "
+    os << "| " << d.group << " | " << d.a << "–" << d.b << " | " << fmt(d.position, ld) << " | "
        << fmt(d.orientation_deg, 1) << " |\n";
   os << "\n## Composition by target\n\n| " << g.group_by << " | cluster | target | trials |\n|---|---|---|---|\n";
   for (const CompositionRow& r : g.composition)
@@ -302,7 +354,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
     os << "| " << s.subject << " | " << s.group << " | " << s.affected_side << " | " << s.trials << " |";
     for (int j = 0; j < K; ++j)
       os << " " << (j < static_cast<int>(s.counts.size()) ? std::to_string(s.counts[static_cast<std::size_t>(j)]) : "") << " |";
-    os << " " << s.unassigned << " | " << (s.dominant > 0 ? std::to_string(s.dominant) : "–") << " |\n";
+    os << " " << s.unassigned << " | " << dominant_text(s) << " |\n";
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -87,6 +88,65 @@ TEST_F(GarrtStroke, EveryTrialRejectedWritesTheTrialsAndExitsOne) {
   const std::string trials = slurp(dir_ / "report" / "trials.csv");
   EXPECT_NE(trials.find("unknown_target"), std::string::npos) << trials.substr(0, 500);
   EXPECT_FALSE(fs::exists(dir_ / "report" / "clusters.csv"));
+}
+
+// Recordings of other sensor names and no trunk sensor: the CLI could not analyse them (every trial
+// missing_sensor), the library could. A rate too low for the 6 Hz filter named no file.
+TEST_F(GarrtStroke, OtherSensorNamesNoTrunkAndARateTooLow) {
+  garrt::motion::CohortSpec spec;
+  spec.patients = 1;
+  spec.controls = 1;
+  spec.repetitions_per_target = 2;
+  spec.defects = false;
+  auto c = garrt::motion::generate_cohort(spec);
+  garrt::motion::write_targets(dir_ / "targets.csv", c.targets);
+  for (auto& t : c.recording.trials) {
+    t.sensors.erase(std::remove_if(t.sensors.begin(), t.sensors.end(), [](const auto& s) { return s.name == "M5"; }),
+                    t.sensors.end());
+    for (auto& s : t.sensors)
+      if (s.name == "M2") s.name = "wrist";
+  }
+  garrt::motion::write_recording(dir_ / "rec.csv", c.recording, garrt::motion::cohort_write_options());
+  const std::string in = path("rec.csv") + " --targets " + path("targets.csv") + " --iterations 50 --chains 1 -o ";
+  const auto defaults = stroke(in + path("a"));
+  EXPECT_EQ(defaults.code, 1) << defaults.err;
+  EXPECT_NE(defaults.err.find("missing_sensor 16"), std::string::npos) << defaults.err;
+  const auto named = stroke(in + path("b") + " --wrist-sensor wrist --trunk-sensor \"\"");
+  ASSERT_EQ(named.code, 0) << named.err;
+  EXPECT_NE(named.err.find("16 trials, 16 accepted"), std::string::npos) << named.err;
+  c.recording.header.sampling_rate_hz = 11.0;
+  garrt::motion::write_recording(dir_ / "slow.csv", c.recording, garrt::motion::cohort_write_options());
+  const auto slow = stroke(path("slow.csv") + " --targets " + path("targets.csv") + " -o " + path("c"));
+  EXPECT_EQ(slow.code, 2) << slow.err;
+  EXPECT_NE(slow.err.find("slow.csv: sampling_rate_hz: 11 Hz is too low for the 6 Hz low-pass filter"), std::string::npos)
+      << slow.err;
+}
+
+// summary.md says what a reader would otherwise miss: a group with no accepted trial (it vanished),
+// a subject under two groups, and covariances in m (two decimals showed them all as 0.00).
+TEST_F(GarrtStroke, SummaryNotesMissingGroupsMixedSubjectsAndKeepsMetresPrecise) {
+  garrt::motion::CohortSpec spec;
+  spec.patients = 2;
+  spec.controls = 2;
+  spec.repetitions_per_target = 2;
+  spec.defects = false;
+  auto c = garrt::motion::generate_cohort(spec);
+  garrt::motion::write_targets(dir_ / "targets.csv", c.targets);
+  c.recording.trials[0].group = "control";  // P01's first trial
+  c.recording.trials[1].group = "pilot";    // a group of one trial, of an unknown target
+  c.recording.trials[1].target = "ZZ";
+  for (auto& t : c.recording.trials)
+    for (auto& s : t.sensors)
+      for (auto& p : s.position) p /= 100.0;  // cm -> m
+  c.recording.header.units = garrt::motion::LengthUnit::m;
+  garrt::motion::write_recording(dir_ / "rec.csv", c.recording, garrt::motion::cohort_write_options());
+  const auto r = stroke(path("rec.csv") + " --targets " + path("targets.csv") +
+                        " --iterations 100 --chains 1 --kappa-prior 5,4.7 -q -o " + path("report"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string md = slurp(dir_ / "report" / "summary.md");
+  EXPECT_NE(md.find("**Note**: group **pilot**: no accepted trial of 1"), std::string::npos) << md;
+  EXPECT_NE(md.find("**Note**: subject P01 has trials in more than one group: control, patient, pilot"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| 0.00, 0.00, 0.00 |"), std::string::npos) << md;
 }
 
 }  // namespace
