@@ -35,7 +35,7 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--density", o.density, "density JSON (object frame): samples as gripper glyphs, component ellipsoids");
   app.add_option("-n,--samples", o.samples, "density samples to draw")->check(garrt::tools::range(0, 100000));
   app.add_option("--graspmap", o.graspmap, "graspability map CSV (object frame): grasps coloured by grade");
-  app.add_option("--path", o.results, "garrt-plan results JSON of this scene: every run, animated");
+  app.add_option("--path", o.results, "garrt-plan results JSON of this scene: the runs of its first planner, animated (not its baselines)");
   app.add_option("--poses", o.poses, "pose CSV (object frame, e.g. final wrist poses) coloured by --colour-by");
   app.add_option("--colour-by", o.colour_by, "column of --poses giving the colour (default: its first extra column)");
   app.add_option("--units", o.units, "length unit of --graspmap and --poses (mm, cm, m, in)");
@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
   return garrt::tools::run("garrt-view", [&] {
     const nlohmann::json data = page_data(opt);
     garrt::tools::write_view_page(opt.output, data);
-    if (!opt.quiet) std::cerr << "garrt-view: wrote " << opt.output << " (" << data["title"].get<std::string>() << ")\n";
+    if (!opt.quiet) std::cerr << "garrt-view: page -> " << opt.output << " (" << data["title"].get<std::string>() << ")\n";
     return garrt::tools::kExitOk;
   });
 }

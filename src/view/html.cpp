@@ -15,14 +15,20 @@ std::string lower(std::string s) {
 }
 
 
-/// The JSON text with every "</" written "<\/" (the same string to a JSON parser).
+/// The JSON text with every "<" written "\u003c" (the same string to a JSON parser; outside strings
+/// JSON has no "<"). Escaping "</" alone was not enough: "<!--" followed by "<script" anywhere in
+/// the data puts the HTML tokenizer in the script's double-escaped state, where "</script>" no
+/// longer ends the data block, and the page came out blank.
 std::string embeddable(const nlohmann::json& data) {
   const std::string text = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::string out;
   out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    out += text[i];
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += '\\';
+  for (const char c : text) {
+    if (c == '<') {
+      out += "\\u003c";
+    } else {
+      out += c;
+    }
   }
   return out;
 }

@@ -62,6 +62,18 @@ void sample_path(const std::vector<Eigen::VectorXd>& path, double step, std::vec
   dist.push_back(total);
 }
 
+/// The frames sample_path() makes of `path`.
+std::size_t frame_count(const std::vector<Eigen::VectorXd>& path, double step) {
+  double n = 1.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    n += std::max(1.0, std::ceil((path[i + 1] - path[i]).cwiseAbs().maxCoeff() / step - 1e-9));
+  return n < 1e15 ? static_cast<std::size_t>(n) : std::size_t{1} << 50;
+}
+
+/// Frames of every run of a page together: ~0.3 kB each in the page (a 20,000-waypoint path of
+/// ±170° swings at the default step made a 2.6 GB page).
+constexpr std::size_t kMaxFrames = 200000;
+
 nlohmann::json frames_json(const scene::Scene& scene, const std::vector<Eigen::VectorXd>& path, double step) {
   std::vector<Eigen::VectorXd> qs;
   std::vector<double> dist;
@@ -80,7 +92,7 @@ nlohmann::json frames_json(const scene::Scene& scene, const std::vector<Eigen::V
 }
 
 nlohmann::json run_json(const nlohmann::json& run, std::size_t index, const std::string& source,
-                        const scene::Scene& scene, double step) {
+                        const scene::Scene& scene, double step, std::size_t& frames) {
   const std::string where = source + ": runs[" + std::to_string(index) + "]";
   if (!run.is_object()) throw ParseError(where + ": not an object");
   nlohmann::json j = {{"run", run.value("run", static_cast<int>(index))},
@@ -88,6 +100,12 @@ nlohmann::json run_json(const nlohmann::json& run, std::size_t index, const std:
                       {"success", run.value("success", false)}};
   for (const char* key : {"time_s", "grade_map", "grade_measure", "grasp_type"}) j[key] = run.value(key, nlohmann::json());
   const auto path = waypoints(run.value("path", nlohmann::json::array()), where + ".path", scene.robot);
+  frames += frame_count(path, step);
+  if (frames > kMaxFrames) {
+    throw InvalidArgument(garrt::detail::concat(where, ": the runs up to this one need ", frames, " frames at a step of ",
+                                                step * 180.0 / kPi, " deg (at most ", kMaxFrames,
+                                                " in a page): a larger --step, or fewer runs"));
+  }
   if (path.empty()) {
     j.update({{"t", nlohmann::json::array()}, {"poses", nlohmann::json::array()}, {"tcp", nlohmann::json::array()},
               {"goal", nullptr}});
@@ -115,7 +133,9 @@ nlohmann::json runs_json(const nlohmann::json& results, const std::string& sourc
   check_results(results, source, scene);
   nlohmann::json items = nlohmann::json::array();
   const auto& runs = results["runs"];
-  for (std::size_t i = 0; i < runs.size(); ++i) items.push_back(run_json(runs[i], i, source, scene, step_deg * kPi / 180.0));
+  std::size_t frames = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    items.push_back(run_json(runs[i], i, source, scene, step_deg * kPi / 180.0, frames));
   return {{"source", source}, {"planner", results.value("planner", std::string())}, {"items", items}};
 }
 

@@ -9,8 +9,10 @@
 
 namespace {
 
+// "<!--<script>" in any string put the tokenizer in the double-escaped state: "</script>" no longer
+// closed the data block and the page came out blank.
 const nlohmann::json kData = {{"format", "garrt-view"}, {"version", 1}, {"title", "a <b> & \"c\""},
-                              {"note", "</script><script>alert(1)</script>"}};
+                              {"note", "</script><script>alert(1)</script>"}, {"name", "<!--<script>"}};
 
 std::string page(const nlohmann::json& data, const std::string& script) {
   std::ostringstream os;
@@ -26,7 +28,7 @@ TEST(WriteHtml, TheEmbeddedDataParsesBackUnchanged) {
   const auto b = html.find("</script>", a);
   const std::string json = html.substr(a + open.size(), b - a - open.size());
   EXPECT_EQ(nlohmann::json::parse(json), kData);
-  EXPECT_EQ(json.find("</"), std::string::npos);
+  EXPECT_EQ(json.find('<'), std::string::npos);  // no "</", "<!--" or "<script" in any form
   EXPECT_NE(html.find("<title>a &lt;b&gt; &amp; &quot;c&quot;</title>"), std::string::npos);
   EXPECT_NE(html.find("<script>console.log(1)</script>"), std::string::npos);
   EXPECT_EQ(html.rfind("</html>\n"), html.size() - 8);

@@ -179,6 +179,25 @@ TEST(RunsJson, FramesRunFromStartToGoal) {
   EXPECT_EQ(j["items"][1]["status"], "timeout");
 }
 
+// 20,000 waypoints swinging joint 1 between -170 and 170 deg made a 2.6 GB page at the default
+// step; here 600 swings of 340 frames each at 1 deg, over the cap of 200,000 frames (refused before
+// any frame is made); 10 swings make a page.
+TEST(RunsJson, TooManyFramesAreRefusedNamingTheRunAndTheStep) {
+  const auto scene = env("env1");
+  nlohmann::json path = nlohmann::json::array();
+  for (int i = 0; i < 600; ++i) path.push_back({i % 2 ? 170 : -170, 0, 0, 0, -90, 0});
+  try {
+    gv::runs_json(results(kData + "/scenes/env1.yaml", path), "r.json", scene, 1.0);
+    FAIL() << "no exception";
+  } catch (const garrt::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("r.json: runs[0]: the runs up to this one need 203661 frames at a step of 1 deg"),
+              std::string::npos) << e.what();
+  }
+  path.erase(path.begin() + 10, path.end());
+  EXPECT_EQ(gv::runs_json(results(kData + "/scenes/env1.yaml", path), "r.json", scene, 1.0)["items"][0]["t"].size(),
+            340u * 9u + 1u);
+}
+
 TEST(RunsJson, AFileOfAnotherSceneOrRobotNamesTheField) {
   const auto scene = env("env1");
   const nlohmann::json path = {{0, 0, 0, 0, -90, 0}, {20, 10, -5, 0, -60, 30}};
