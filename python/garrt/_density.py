@@ -204,6 +204,21 @@ class GraspDensity:
                                           float(orientation_mass), int(threads))
         return X, comp
 
+    # ---- pickling (joblib, copy.deepcopy): the mixture travels as its density JSON, exactly ----
+
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        if "mixture_" in state:
+            state["mixture_"] = self.to_json()
+        return state
+
+    def __setstate__(self, state):
+        text = state.get("mixture_")
+        self.__dict__.update(state)
+        if isinstance(text, str):
+            mixture, record = _garrt.parse_density(text, "<pickle>")
+            self._set_fitted(mixture, json.loads(record))
+
     # ---- files ----
 
     def to_json(self):

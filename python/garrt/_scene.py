@@ -73,9 +73,14 @@ class PlanResult:
 
     def save(self, path):
         tmp = f"{os.fspath(path)}.tmp-{os.getpid()}"
-        with open(tmp, "w") as f:
-            json.dump(self.results, f, indent=2)
-        os.replace(tmp, path)
+        try:
+            with open(tmp, "w") as f:
+                json.dump(self.results, f, indent=2)
+            os.replace(tmp, path)
+        except BaseException:  # onto a directory, a full disk, Ctrl-C: no temporary left behind
+            if os.path.exists(tmp):
+                os.remove(tmp)
+            raise
 
     def __repr__(self):
         s = self.summary

@@ -92,7 +92,12 @@ py::array_t<double> membership(const Mixture& m, const Doubles& p, const py::obj
   {
     py::gil_scoped_release release;
     for (std::size_t i = 0; i < poses.size(); ++i) {
-      const auto pm = dpmm::membership(m, poses[i]);
+      std::vector<double> pm;
+      try {
+        pm = dpmm::membership(m, poses[i]);
+      } catch (const InvalidArgument& e) {
+        throw InvalidArgument("row " + std::to_string(i) + ": " + e.what());
+      }
       for (std::size_t j = 0; j < pm.size(); ++j) o(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = pm[j];
     }
   }

@@ -5,6 +5,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <fstream>
 #include <memory>
 #include <mutex>
 
@@ -58,8 +59,12 @@ Eigen::Isometry3d isometry(const Doubles& a, const char* name) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) t.matrix()(r, c) = a.at(r, c);
     const Eigen::Matrix3d rot = t.linear();
-    if (!t.matrix().allFinite() || (rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm() > 1e-6)
-      throw InvalidArgument(std::string(name) + ": the 3 x 3 block is not a rotation matrix");
+    // A reflection (determinant -1) is orthogonal too, and gave "solutions" 1.2-2 m off.
+    if (!t.matrix().allFinite() || (rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+        !(rot.determinant() > 0.0))
+      throw InvalidArgument(std::string(name) + ": the 3 x 3 block is not a rotation matrix (orthonormal, determinant +1)");
+    const bool homogeneous = a.at(3, 0) == 0.0 && a.at(3, 1) == 0.0 && a.at(3, 2) == 0.0 && a.at(3, 3) == 1.0;
+    if (!homogeneous) throw InvalidArgument(std::string(name) + ": the last row of a 4 x 4 pose must be [0, 0, 0, 1]");
     return t;
   }
   if (a.ndim() == 1 && a.shape(0) == 7) {
@@ -117,6 +122,9 @@ py::tuple plan(PyScene& s, py::object mixture, const std::string& fit, const std
   for (const auto& name : o.planners)
     if (mixture.is_none() || !planning::planner_info(name).needs_density) needing_file.push_back(name);
   planning::InputPaths paths{"", graspmap, grade_with_measure};
+  // A map file that cannot be read is an OSError, as a density file is (resolve_inputs() reports it
+  // as bad input, garrt-plan's exit 2).
+  if (!graspmap.empty() && !std::ifstream(graspmap)) throw IoError(graspmap + ": cannot be read");
   planning::ExperimentInputs in = planning::resolve_inputs(*s.scene, paths, needing_file);
   if (!screening_given) o.goal_min_map_grade = in.map ? planning::kDefaultGoalMinMapGrade : 0.0;
   if (!distance_given) o.goal_max_map_distance = planning::kDefaultGoalMaxMapDistance;

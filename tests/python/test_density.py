@@ -1,6 +1,8 @@
 """garrt.GraspDensity: the fit, the scikit-learn protocol, agreement with the C++ tools, bad input."""
 
+import copy
 import json
+import pickle
 import warnings
 
 import numpy as np
@@ -70,6 +72,19 @@ def test_save_load_round_trip_gives_identical_predictions(fitted, validation_pos
     assert back.get_params()["seed"] == 3
     assert back.diagnostics_["converged"] is True
     assert json.loads(back.to_json())["components"] == json.loads(fitted.to_json())["components"]
+
+
+def test_a_fitted_density_pickles_and_deep_copies_exactly(fitted, validation_poses):
+    # pickle.dumps raised "cannot pickle 'garrt._garrt.Mixture' object" (joblib.dump too).
+    _, X, _ = validation_poses
+    for back in (pickle.loads(pickle.dumps(fitted)), copy.deepcopy(fitted)):
+        assert back.n_components_ == fitted.n_components_
+        assert np.array_equal(back.predict_proba(X), fitted.predict_proba(X))
+        assert np.array_equal(back.score_samples(X), fitted.score_samples(X))
+        assert np.array_equal(back.labels_, fitted.labels_)
+        assert back.get_params() == fitted.get_params()
+    unfitted = pickle.loads(pickle.dumps(garrt.GraspDensity(seed=4)))
+    assert unfitted.get_params()["seed"] == 4 and not hasattr(unfitted, "mixture_")
 
 
 def test_same_seed_gives_the_same_fit_as_garrt_fit(validation_poses, tmp_path, run_tool):
@@ -205,3 +220,14 @@ def test_a_fit_that_does_not_converge_warns(validation_poses):
     with pytest.warns(garrt.ConvergenceWarning, match="not converged after 8 iterations"):
         d = garrt.GraspDensity(iterations=8, initial_clusters=40, progress=False).fit(X)
     assert d.diagnostics_["converged"] is False
+
+
+def test_a_pose_too_far_for_every_component_is_an_error_not_nan(fitted):
+    # At |x| ~ 1e155 every component's squared distance overflows: predict_proba gave a row of NaN.
+    X = np.array([[1.0, 2.0, 3.0, 1, 0, 0, 0], [1e155, 0, 5, 1, 0, 0, 0]])
+    with pytest.raises(ValueError, match="row 1: the pose at .* has density 0 under every component"):
+        fitted.predict_proba(X)
+    with pytest.raises(ValueError, match="row 1"):
+        fitted.predict(X)
+    assert np.isclose(fitted.predict_proba(X[:1]).sum(), 1.0)
+    assert fitted.score_samples(X)[1] == -np.inf  # a log density of -inf is the right answer there

@@ -70,6 +70,18 @@ def test_collision_queries(env1):
         env1.in_collision([0, 0, np.nan, 0, 0, 0])
     with pytest.raises(ValueError, match="7-vector"):
         env1.robot.ik(np.zeros(5))
+    # A reflection is orthogonal but no rotation: it gave IK "solutions" 1.2-1.4 m off; a bad last row passed.
+    T = env1.robot.fk(env1.start)
+    mirrored = T.copy()
+    mirrored[:3, 0] *= -1
+    with pytest.raises(ValueError, match="determinant"):
+        env1.robot.ik(mirrored)
+    with pytest.raises(ValueError, match="determinant"):
+        env1.grasp_ik(mirrored)
+    skewed = T.copy()
+    skewed[3] = [1, 2, 3, 4]
+    with pytest.raises(ValueError, match=r"last row .* \[0, 0, 0, 1\]"):
+        env1.robot.ik(skewed)
 
 
 def test_plan_with_a_python_density_in_python_and_in_garrt_plan(env1, mug_density, tmp_path, run_tool, data_dir):
@@ -92,6 +104,10 @@ def test_plan_with_a_python_density_in_python_and_in_garrt_plan(env1, mug_densit
     assert all(np.array_equal(np.asarray(c["path"], dtype=float).reshape(-1, 6), r.path_deg)
                for c, r in zip(cli["runs"], result.runs, strict=True))
     assert all(isinstance(r.path_deg, np.ndarray) and r.path_deg.shape == r.path.shape for r in result.runs)
+    (tmp_path / "adir").mkdir()
+    with pytest.raises(OSError):  # onto a directory: it left adir.tmp-PID behind
+        result.save(tmp_path / "adir")
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith("adir")) == ["adir"]
     result.save(tmp_path / "py_results.json")
     assert json.loads((tmp_path / "py_results.json").read_text())["runs"][0]["status"] == result.runs[0].status
 
@@ -130,3 +146,14 @@ def test_progress_of_a_plan_batch(env1):
     seen = []
     env1.plan(runs=3, threads=1, progress=lambda done, total: seen.append((done, total)))
     assert seen == [(1, 3), (2, 3), (3, 3)]
+
+
+def test_plan_options_are_checked_as_garrt_plan_checks_them(env1, mug_density, data_dir):
+    # Scene.plan took range=-1, a NaN grade (written as null), padding 5 m and success_grade 5.
+    for bad, match in [({"range": -1}, "range must be >= 0"), ({"goal_min_measure_grade": float("nan")}, "goal_min_measure_grade"),
+                       ({"padding": 5}, "padding_m must be in"), ({"motion_step": 5}, "motion_step_m must be in"),
+                       ({"success_grade": 5}, "success_grade must be in")]:
+        with pytest.raises(ValueError, match=match):
+            env1.plan(mug_density, runs=1, seed=1, progress=False, **bad)
+    with pytest.raises(OSError, match="nothere.csv"):  # was a ValueError; a missing density file is an OSError
+        env1.plan(mug_density, runs=1, seed=1, progress=False, graspmap=str(data_dir / "nothere.csv"))
