@@ -159,7 +159,24 @@ void check_options(const ExperimentOptions& o) {
   check_arg(std::isfinite(o.recheck_resolution_deg) && o.recheck_resolution_deg > 0.0, kWhere,
             "recheck_resolution_deg must be > 0");
   check_arg(o.threads >= 1, kWhere, "threads must be >= 1, got ", o.threads);
-  check_arg(std::isfinite(o.success_grade), kWhere, "success_grade must be finite");
+  check_arg(o.success_grade >= 0.0 && o.success_grade <= 1.0, kWhere, "success_grade must be in [0, 1], got ",
+            o.success_grade);
+  // The ranges garrt-plan's options have, for every caller (Python's Scene.plan accepted range -1,
+  // a NaN grade, padding 5 m and motion steps of 5 m).
+  check_arg(o.range >= 0.0, kWhere, "range must be >= 0 (0: OMPL's default), got ", o.range);
+  check_arg(o.padding_m >= 0.0 && o.padding_m <= 0.1, kWhere, "padding_m must be in [0, 0.1] m, got ", o.padding_m);
+  check_arg(o.motion_step_m >= 0.0 && o.motion_step_m <= 1.0, kWhere, "motion_step_m must be in [0, 1] m, got ",
+            o.motion_step_m);
+  check_arg(std::isfinite(o.resolution_deg) && o.resolution_deg > 0.0, kWhere, "resolution_deg must be > 0, got ",
+            o.resolution_deg);
+  check_arg(std::isfinite(o.truncation_sigma) && o.truncation_sigma > 0.0, kWhere, "truncation_sigma must be > 0, got ",
+            o.truncation_sigma);
+  check_arg(o.orientation_mass >= 0.01 && o.orientation_mass <= 0.9999, kWhere,
+            "orientation_mass must be in [0.01, 0.9999], got ", o.orientation_mass);
+  check_arg(o.goal_min_map_grade >= 0.0 && o.goal_min_map_grade <= 1.0, kWhere,
+            "goal_min_map_grade must be in [0, 1], got ", o.goal_min_map_grade);
+  check_arg(o.goal_min_measure_grade >= 0.0 && o.goal_min_measure_grade <= 1.0, kWhere,
+            "goal_min_measure_grade must be in [0, 1], got ", o.goal_min_measure_grade);
   check_arg(o.goal_max_map_distance > 0.0, kWhere, "goal_max_map_distance must be > 0, got ", o.goal_max_map_distance);
 }
 
@@ -208,9 +225,9 @@ void check_screening_possible(const grasp::GradeLookup& lookup, double map_scale
   }
   throw InvalidArgument(detail::concat(
       inputs.map_source, ": goal screening impossible: none of ", n, " grasp poses drawn from ", inputs.density_source,
-      " (either jaw order) has a map entry graded >= ", o.goal_min_map_grade, " within distance ",
-      o.goal_max_map_distance, " (", near, " had an entry that near; the nearest entry of any lay ", dmin,
-      " away) - do the map and the density describe the same object, in the same units and frame? "
+      " (either jaw order) has a map entry graded >= ", short_text(o.goal_min_map_grade), " within distance ",
+      short_text(o.goal_max_map_distance), " (", near, " had an entry that near; the nearest entry of any lay ",
+      short_text(dmin), " away) - do the map and the density describe the same object, in the same units and frame? "
       "(--goal-min-grade 0 turns screening off)"));
 }
 
