@@ -36,7 +36,11 @@ int main(int argc, char** argv) {
     }
     std::vector<std::size_t> rows(table.size());
     std::iota(rows.begin(), rows.end(), std::size_t{0});
-    garrt::dpmm::write_assignments_csv(output, table, rows, doc.mixture, true);
+    try {
+      garrt::dpmm::write_assignments_csv(output, table, rows, doc.mixture, true);
+    } catch (const garrt::InvalidArgument& e) {  // a pose no component can weigh: "line N: ..."
+      throw garrt::InvalidArgument(poses + ": " + e.what());
+    }
     if (!quiet)
       std::cerr << "garrt-predict: " << rows.size() << " poses scored under " << doc.mixture.size()
                 << " components of " << density << " -> " << output << '\n';

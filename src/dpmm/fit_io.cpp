@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
@@ -58,6 +59,15 @@ std::vector<double> membership(const density::Mixture& m, const geometry::Pose& 
     lp[j] = m.component_log_pdf(j, pose.position, pose.orientation);
     mx = std::max(mx, lp[j]);
   }
+  // Every component's density underflows to 0 (a position ~1e155 from the means, whose squared
+  // distance overflows): the probabilities would be 0/0.
+  if (!(mx > -std::numeric_limits<double>::infinity())) {
+    std::ostringstream os;
+    os.precision(6);
+    os << "the pose at (" << pose.position[0] << ", " << pose.position[1] << ", " << pose.position[2]
+       << ") has density 0 under every component (too far from all of them to weigh them)";
+    throw InvalidArgument(os.str());
+  }
   double s = 0.0;
   for (double& v : lp) s += (v = std::exp(v - mx));
   for (double& v : lp) v /= s;
@@ -85,7 +95,13 @@ void write_assignments_csv(const std::filesystem::path& path, const io::PoseTabl
     if (table.has_quality()) fields.push_back(io::format_double(table.quality[r]));
     if (r < table.extra_values.size())
       for (const auto& e : table.extra_values[r]) fields.push_back(e);
-    const auto pm = membership(m, p);
+    std::vector<double> pm;
+    try {
+      pm = membership(m, p);
+    } catch (const InvalidArgument& e) {
+      const std::string where = r < table.lines.size() ? "line " + std::to_string(table.lines[r]) : "row " + std::to_string(r + 1);
+      throw InvalidArgument(where + ": " + e.what());
+    }
     fields.push_back(std::to_string(std::max_element(pm.begin(), pm.end()) - pm.begin()));
     for (double v : pm) fields.push_back(io::format_double(v));
     if (log_density) fields.push_back(io::format_double(m.log_pdf(p.position, p.orientation)));

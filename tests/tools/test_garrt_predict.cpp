@@ -74,6 +74,12 @@ TEST_F(GarrtPredict, BadInputExitsTwoNamingTheFile) {
   r = predict(density_ + " " + scored + " -o " + out.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("scored_before.csv: column 'p1'"), std::string::npos) << r.err;
+  // A pose ~1e155 from every component: its probabilities were written as -nan.
+  const std::string far = write("far.csv", "x,y,z,qw,qx,qy,qz\n1,2,3,1,0,0,0\n1e155,0,5,1,0,0,0\n");
+  r = predict(density_ + " " + far + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("far.csv: line 3: the pose at (1e+155, 0, 5) has density 0 under every component"), std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
 
