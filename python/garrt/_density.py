@@ -103,12 +103,40 @@ class GraspDensity:
 
     def __repr__(self):
         defaults = {k: v.default for k, v in inspect.signature(type(self).__init__).parameters.items() if k != "self"}
-        changed = [f"{k}={getattr(self, k)!r}" for k in self._get_param_names() if getattr(self, k) != defaults[k]]
+        def same(a, b):  # an array parameter compares element-wise: not equal to its default then
+            try:
+                return bool(a == b)
+            except (TypeError, ValueError):
+                return False
+        changed = [f"{k}={getattr(self, k)!r}" for k in self._get_param_names() if not same(getattr(self, k), defaults[k])]
         return f"GraspDensity({', '.join(changed)})"
 
     # ---- fitting ----
 
+    def _check_types(self):
+        """ValueErrors naming the parameter, as for every bad option (pybind11 said "Unable to cast Python instance to C++ type")."""
+        def integer(v):
+            return isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
+        for name in ("max_iterations", "chains", "seed", "initial_clusters"):
+            if not integer(getattr(self, name)):
+                raise ValueError(f"GraspDensity: {name}: expected an integer, got {getattr(self, name)!r}")
+        for name in ("min_iterations", "threads"):
+            if getattr(self, name) is not None and not integer(getattr(self, name)):
+                raise ValueError(f"GraspDensity: {name}: expected an integer or None, got {getattr(self, name)!r}")
+        if not (self.iterations == "auto" if isinstance(self.iterations, str) else integer(self.iterations)):
+            raise ValueError(f'GraspDensity: iterations: expected "auto" or an integer, got {self.iterations!r}')
+        for name in ("mode", "combine", "orientation_model", "summary", "units"):
+            if not isinstance(getattr(self, name), str):
+                raise ValueError(f"GraspDensity: {name}: expected a string, got {getattr(self, name)!r}")
+        if self.moves is not None and not isinstance(self.moves, str):
+            raise ValueError(f"GraspDensity: moves: expected a string or None, got {self.moves!r}")
+        k = self.kappa_prior
+        if k is not None and (isinstance(k, (str, bytes)) or not hasattr(k, "__len__") or len(k) != 2 or
+                              not all(isinstance(v, (int, float, np.integer, np.floating)) for v in k)):
+            raise ValueError(f"GraspDensity: kappa_prior: expected None or two numbers (a, b), got {k!r}")
+
     def _options(self):
+        self._check_types()
         if isinstance(self.min_weight, str) and self.min_weight != "auto":
             raise ValueError(f'GraspDensity: min_weight: expected "auto", None or a number in [0, 1), '
                              f'got {self.min_weight!r}')

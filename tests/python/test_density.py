@@ -231,3 +231,18 @@ def test_a_pose_too_far_for_every_component_is_an_error_not_nan(fitted):
         fitted.predict(X)
     assert np.isclose(fitted.predict_proba(X[:1]).sum(), 1.0)
     assert fitted.score_samples(X)[1] == -np.inf  # a log density of -inf is the right answer there
+
+
+def test_parameters_of_the_wrong_type_are_value_errors_naming_them(validation_poses):
+    # iterations=2.5 raised RuntimeError "Unable to cast Python instance to C++ type", kappa_prior=5
+    # "'int' object is not iterable", and repr() of an array kappa_prior a ValueError.
+    _, X, _ = validation_poses
+    for params, name in [({"iterations": 2.5}, "iterations"), ({"iterations": "many"}, "iterations"),
+                         ({"chains": 2.0}, "chains"), ({"seed": True}, "seed"), ({"kappa_prior": 5}, "kappa_prior"),
+                         ({"kappa_prior": (1, "b")}, "kappa_prior"), ({"units": 3}, "units"),
+                         ({"threads": 1.5}, "threads")]:
+        with pytest.raises(ValueError, match=f"GraspDensity: {name}: expected"):
+            garrt.GraspDensity(**params).fit(X)
+    d = garrt.GraspDensity(kappa_prior=np.array([5, 4.7]), seed=np.int64(3), max_iterations=200, progress=False)
+    assert "kappa_prior=array" in repr(d)
+    assert d.fit(X).n_components_ >= 1
