@@ -9,10 +9,16 @@ import numpy as np
 from . import _garrt
 
 
+# trials.csv's labels and texts: lists of str whatever they hold (an all-numeric subject column, or
+# reason / detail when every trial was accepted, came back as float arrays).
+_TEXT_COLUMNS = ("subject", "group", "affected_side", "target", "trial", "reason", "detail")
+
+
 class TrialAnalysis:
     """The analysis of a recordings file.
 
-    ``trials``: the per-trial table, a dict column -> numpy array (numbers) or list (text), with
+    ``trials``: the per-trial table, a dict column -> numpy array (numbers) or list of str (the labels
+    subject, group, affected_side, target, trial and the texts reason, detail, always), with
     the columns and order of trials.csv; ``columns``: the column names; ``poses``: (m, 7) final
     wrist poses x, y, z, qw, qx, qy, qz of the accepted trials (target frame, the recording's
     ``units``), ready for ``GraspDensity().fit``; ``pose_info``: per pose, its subject, group,
@@ -26,6 +32,9 @@ class TrialAnalysis:
         self.trials = {}
         for c, name in enumerate(self.columns):
             values = [r[c] for r in body]
+            if name in _TEXT_COLUMNS:  # by name, not by content: subjects "01" and "1" stay apart
+                self.trials[name] = values
+                continue
             try:
                 self.trials[name] = np.array([float(v) if v != "" else np.nan for v in values])
             except ValueError:

@@ -28,6 +28,9 @@ def test_analyse_shipped_recordings(data_dir):
     assert sum(len(a.poses_of(g)) for g in groups) == len(a.poses)
     assert len(a.poses_of("no-such-group")) == 0
     assert np.all(a.trials["movement_time_s"][accepted] > 0)
+    # Labels and texts are lists of str by name (a numeric "trial" column came back as floats).
+    for c in ("subject", "group", "affected_side", "target", "trial", "reason", "detail"):
+        assert isinstance(a.trials[c], list) and all(isinstance(v, str) for v in a.trials[c]), c
 
 
 def test_analyse_bad_input(tmp_path, data_dir):
@@ -37,5 +40,8 @@ def test_analyse_bad_input(tmp_path, data_dir):
         garrt.motion.analyse(bad, data_dir / "recordings" / "targets.csv")
     with pytest.raises(ValueError, match="unknown option"):
         garrt.motion.analyse(bad, data_dir / "recordings" / "targets.csv", cutof_hz=3)
+    rec = data_dir / "recordings" / "recordings.csv"
+    with pytest.raises(ValueError, match=r"filter_order must lie in \[1, 8\]"):  # order 20 gave "peak speed -nan"
+        garrt.motion.analyse(rec, data_dir / "recordings" / "targets.csv", filter_order=20)
     with pytest.raises(OSError):
         garrt.motion.analyse(tmp_path / "missing.csv", data_dir / "recordings" / "targets.csv")
