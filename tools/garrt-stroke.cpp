@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
     }
     const auto table = garrt::tools::read_input([&] { return garrt::motion::read_targets(targets); });
     const auto rec = garrt::tools::read_input([&] { return garrt::motion::read_recording(recordings); });
+    if (rec.trials.empty()) throw garrt::ParseError(recordings + ": no trials (a header and no data rows)");
     if (ao.wrist_sensor.empty() || ao.hand_sensor.empty()) throw garrt::InvalidArgument("--wrist-sensor and --hand-sensor must not be empty");
     const garrt::motion::TrialAnalysis trials = garrt::motion::analyse_recording(rec, table, ao);
     if (trials.accepted_count() == 0) return report_all_rejected(trials, output);

@@ -48,6 +48,15 @@ TEST_F(GarrtStroke, BadInputExitsTwoNamingTheFile) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("bad.csv:5"), std::string::npos) << "names file and line: " << r.err;
   EXPECT_NE(r.err.find("abc"), std::string::npos) << r.err;
+  // A header only said "all 0 trials were rejected" (exit 1); a second rate line silently won.
+  const std::string head = "# sampling_rate_hz: 120\n# units: cm\n"
+                           "subject,group,affected_side,trial,target,sensor,frame,time_s,x,y,z,qw,qx,qy,qz\n";
+  r = stroke(write("head.csv", head) + " --targets " + path("targets.csv") + out);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("head.csv: no trials"), std::string::npos) << r.err;
+  r = stroke(write("tworates.csv", "# sampling_rate_hz: 60\n" + head) + " --targets " + path("targets.csv") + out);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("tworates.csv:2: the sampling rate given a second time (first on line 1)"), std::string::npos) << r.err;
   r = stroke(path("rec.csv") + " --targets " + path("targets.csv") + " -o " + path("report") + " --iterations many");
   EXPECT_EQ(r.code, 2) << r.err;
   r = stroke(path("rec.csv") + " --targets " + path("targets.csv") + " -o " + path("report") + " --group-by colour");
