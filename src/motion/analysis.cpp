@@ -174,6 +174,7 @@ void check_options(const AnalysisOptions& o) {
   // Higher orders are unstable in the transfer-function (b, a) form that scipy's filtfilt and this
   // filter use (order 20 at 120 Hz: "peak speed -nan"; scipy's own poles leave the unit circle).
   check_arg(o.filter_order >= 1 && o.filter_order <= 8, kWhere, "filter_order must lie in [1, 8], got ", o.filter_order);
+  check_arg(std::isfinite(o.cutoff_hz) && o.cutoff_hz > 0.0, kWhere, "cutoff_hz must be > 0, got ", o.cutoff_hz);
   check_arg(o.max_gap_s >= 0.0 && o.max_gap_s <= 60.0, kWhere, "max_gap_s must lie in [0, 60] s");
   check_arg(o.max_sensor_speed_m_s > 0.0 && o.max_sensor_angular_speed_deg_s > 0.0, kWhere,
             "maximum sensor speeds must be positive");
@@ -425,8 +426,8 @@ TrialAnalysis analyse_recording(const Recording& recording, const TargetTable& t
   check_options(options);
   const double fs = recording.header.sampling_rate_hz;
   if (!(options.cutoff_hz < 0.5 * fs)) {  // the file's fault, not the options': named as bad input
-    throw ParseError(garrt::detail::concat(recording.source, ": sampling_rate_hz: ", short_number(fs),
-                                           " Hz is too low for the ", short_number(options.cutoff_hz),
+    throw ParseError(garrt::detail::concat(recording.source, ": the sampling rate, ", short_number(fs),
+                                           " Hz, is too low for the ", short_number(options.cutoff_hz),
                                            " Hz low-pass filter (the rate must exceed ", short_number(2.0 * options.cutoff_hz),
                                            " Hz)"));
   }

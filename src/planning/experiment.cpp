@@ -165,8 +165,8 @@ void check_options(const ExperimentOptions& o) {
   // a NaN grade, padding 5 m and motion steps of 5 m).
   check_arg(o.range >= 0.0, kWhere, "range must be >= 0 (0: OMPL's default), got ", o.range);
   check_arg(o.padding_m >= 0.0 && o.padding_m <= 0.1, kWhere, "padding_m must be in [0, 0.1] m, got ", o.padding_m);
-  check_arg(o.motion_step_m >= 0.0 && o.motion_step_m <= 1.0, kWhere, "motion_step_m must be in [0, 1] m, got ",
-            o.motion_step_m);
+  check_arg(std::isfinite(o.motion_step_m) && o.motion_step_m <= 1.0, kWhere,
+            "motion_step_m must be at most 1 m (<= 0: the joint step), got ", o.motion_step_m);
   check_arg(std::isfinite(o.resolution_deg) && o.resolution_deg > 0.0, kWhere, "resolution_deg must be > 0, got ",
             o.resolution_deg);
   check_arg(std::isfinite(o.truncation_sigma) && o.truncation_sigma > 0.0, kWhere, "truncation_sigma must be > 0, got ",
@@ -228,7 +228,7 @@ void check_screening_possible(const grasp::GradeLookup& lookup, double map_scale
       " (either jaw order) has a map entry graded >= ", short_text(o.goal_min_map_grade), " within distance ",
       short_text(o.goal_max_map_distance), " (", near, " had an entry that near; the nearest entry of any lay ",
       short_text(dmin), " away) - do the map and the density describe the same object, in the same units and frame? "
-      "(--goal-min-grade 0 turns screening off)"));
+      "(garrt-plan --goal-min-grade 0, Scene.plan(goal_min_map_grade=0), turns screening off)"));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -80,9 +81,13 @@ void check_numbers(const TiXmlElement* e, const std::string& owner, const std::s
       if (!numeric_attribute(tag, a->Name())) continue;
       std::istringstream words(a->Value());
       for (std::string w; words >> w;) {
-        char* end = nullptr;
-        const double v = std::strtod(w.c_str(), &end);
-        if (end == w.c_str() + w.size() && std::isfinite(v)) continue;
+        // from_chars: no locale (strtod would refuse "0.5" under a host's de_DE); an underflow is fine.
+        const char* first = w.c_str() + (w[0] == '+' ? 1 : 0);
+        const char* last = w.c_str() + w.size();
+        double v = 0.0;
+        const auto r = std::from_chars(first, last, v, std::chars_format::general);
+        const bool underflow = r.ec == std::errc::result_out_of_range && !std::isinf(std::strtod(first, nullptr));
+        if (first != last && r.ptr == last && (r.ec == std::errc() || underflow) && std::isfinite(v)) continue;
         throw ParseError(detail::concat(source, ":", e->Row(), ": ", here.empty() ? "" : here + ": ", "<", tag, "> ",
                                         a->Name(), ": not a finite number: '", w, "'"));
       }

@@ -114,25 +114,68 @@ void check_declared_counts(const std::filesystem::path& path, std::uintmax_t siz
   std::string head(4096, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
-  std::istringstream words(head);
-  std::vector<std::string> tokens;  // the header's words, '#' comments left out
-  for (std::string line; std::getline(words, line) && tokens.size() < 4096;) {
-    std::istringstream ws(line.substr(0, line.find('#')));
-    for (std::string w; ws >> w;) tokens.push_back(w);
-    if (!tokens.empty() && tokens.back() == "end_header") break;
-  }
   auto too_many = [&](const std::string& count, const std::string& what) {
     char* end = nullptr;
     const double n = std::strtod(count.c_str(), &end);
     if (end == count.c_str() || *end != '\0' || !(n > static_cast<double>(size))) return;
     fail(path, "declares " + count + " " + what + " but is only " + std::to_string(size) + " bytes long");
   };
-  if (tokens.size() >= 3 && tokens[0].size() >= 3 && tokens[0].compare(tokens[0].size() - 3, 3, "OFF") == 0) {
-    too_many(tokens[1], "vertices");
-    too_many(tokens[2], "faces");
-  } else if (!tokens.empty() && tokens[0] == "ply") {
-    for (std::size_t t = 0; t + 2 < tokens.size(); ++t) {
-      if (tokens[t] == "element") too_many(tokens[t + 2], tokens[t + 1] + " elements");
+  std::istringstream lines(head);
+  std::vector<std::string> off;  // OFF: the first words, '#' comments left out
+  bool ply = false;
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream ws(ply ? line : line.substr(0, line.find('#')));
+    std::vector<std::string> w;
+    for (std::string x; ws >> x;) w.push_back(x);
+    if (w.empty()) continue;
+    if (off.empty() && !ply && w[0] == "ply") {
+      ply = true;
+    } else if (ply) {  // only "element NAME COUNT" lines; a comment's words are not declarations
+      if (w[0] == "end_header") return;
+      if (w[0] == "element" && w.size() >= 3) too_many(w[2], w[1] + " elements");
+    } else {
+      off.insert(off.end(), w.begin(), w.end());
+      if (off.size() >= 3) break;
+    }
+  }
+  if (off.size() >= 3 && off[0].size() >= 3 && off[0].compare(off[0].size() - 3, 3, "OFF") == 0) {
+    too_many(off[1], "vertices");
+    too_many(off[2], "faces");
+  }
+}
+
+// What assimp's ValidateDataStructure step would refuse and the code below or assimp's Triangulate
+// step cannot take (a null child node: RAW files; a face without indices or past the vertices:
+// Triangulate's assertion). ValidateDataStructure itself also refuses what does no harm here — an
+// empty solid in an STL, a light without a node — so it is not run.
+void check_scene(const std::filesystem::path& path, const aiScene& scene, const aiNode* node, int depth = 0) {
+  if (node == nullptr) fail(path, "not a readable mesh file (a node of the scene graph is missing)");
+  if (depth > 1000) fail(path, "node tree deeper than 1000 levels");
+  if (node->mNumMeshes > 0 && node->mMeshes == nullptr) fail(path, "a node's mesh list is missing");
+  for (unsigned k = 0; k < node->mNumMeshes; ++k)
+    if (node->mMeshes[k] >= scene.mNumMeshes) fail(path, "a node names a mesh the file does not have");
+  if (node->mNumChildren > 0 && node->mChildren == nullptr) fail(path, "a node's child list is missing");
+  for (unsigned c = 0; c < node->mNumChildren; ++c) check_scene(path, scene, node->mChildren[c], depth + 1);
+}
+
+void check_meshes(const std::filesystem::path& path, const aiScene& scene) {
+  if (scene.mNumMeshes > 0 && scene.mMeshes == nullptr) fail(path, "the mesh list is missing");
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh* mesh = scene.mMeshes[m];
+    if (mesh == nullptr) fail(path, "mesh " + std::to_string(m + 1) + " is missing");
+    if (mesh->mNumVertices > 0 && mesh->mVertices == nullptr) fail(path, "mesh " + std::to_string(m + 1) + ": vertices missing");
+    if (mesh->mNumFaces > 0 && mesh->mFaces == nullptr) fail(path, "mesh " + std::to_string(m + 1) + ": faces missing");
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices == 0 || face.mIndices == nullptr) {
+        fail(path, "mesh " + std::to_string(m + 1) + ": face " + std::to_string(f + 1) + " has no vertex indices");
+      }
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= mesh->mNumVertices) {
+          fail(path, "mesh " + std::to_string(m + 1) + ": face " + std::to_string(f + 1) + " names vertex " +
+                         std::to_string(face.mIndices[k] + 1) + " of " + std::to_string(mesh->mNumVertices));
+        }
+      }
     }
   }
 }
@@ -145,12 +188,17 @@ std::vector<MeshPart> import_parts(const std::filesystem::path& path) {
   if (size == 0 && !ec) fail(path, "empty file (no triangles)");
   if (!ec) check_declared_counts(path, size);
   Assimp::Importer importer;
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  // ValidateDataStructure runs first and refuses a scene that would trip assimp's own assertions in
-  // Triangulate (a face of more indices than vertices, say: invalid/OutOfMemory.off aborted).
-  const aiScene* scene =
-      importer.ReadFile(path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType);
+  // Read without post-processing, checked (check_scene, check_meshes), then triangulated.
+  const aiScene* scene = importer.ReadFile(path.string(), 0);
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    fail(path, std::string("not a readable mesh file (assimp: ") + importer.GetErrorString() + ")");
+  }
+  check_scene(path, *scene, scene->mRootNode);
+  check_meshes(path, *scene);
+  // Not SortByPType: it refuses an empty mesh ("Mesh with invalid primitive type": an STL's empty
+  // solid), and Collector::add() keeps the triangles alone anyway (points and lines dropped).
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     fail(path, std::string("not a readable mesh file (assimp: ") + importer.GetErrorString() + ")");
   }

@@ -8,6 +8,7 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -45,6 +46,12 @@ class MeshDir {
  private:
   std::filesystem::path dir_;
 };
+
+/// The contents of a file.
+inline std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
 
 /// The message of what f() throws, or "(no error)".
 inline std::string message_of(const std::function<void()>& f) {

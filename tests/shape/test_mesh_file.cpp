@@ -170,6 +170,24 @@ TEST(MeshFile, AssimpScenesThatCrashedTheReaderAreRefused) {
   EXPECT_THAT(message_of([&] { read_mesh_file(ply); }), HasSubstr("declares 99999999999 vertex elements but is only"));
 }
 
+// assimp's ValidateDataStructure step (tried first for the files above) also refused valid meshes:
+// an STL with an empty solid beside the body, a light without a node. And a PLY comment's words
+// are not element declarations.
+TEST(MeshFile, EmptySolidsAndHeaderCommentsAreNoReasonToRefuse) {
+  test::MeshDir dir;
+  const auto cube = dir.write("cube.stl", {{"cube", tessellate(Box{Eigen::Vector3d(0.1, 0.1, 0.1)})}}, MeshFormat::kStlAscii);
+  std::string text = test::slurp(cube) + "solid emptySolid\nendsolid emptySolid\n";
+  MeshReadOptions o;
+  o.require_closed = true;
+  const LoadedMesh m = read_mesh_file(dir.text("cube_and_empty.stl", text), o);
+  EXPECT_EQ(m.combined().triangles.size(), 12u);
+  EXPECT_NO_THROW(read_mesh_file("/usr/share/assimp/models/STL/triangle_with_empty_solid.stl"));
+  const auto ply = dir.write("cube.ply", {{"cube", tessellate(Box{Eigen::Vector3d(0.1, 0.1, 0.1)})}}, MeshFormat::kPly);
+  std::string p = test::slurp(ply);
+  p.insert(p.find('\n', p.find("format")) + 1, "comment element counts of the scan: element vertex 1000000\n");
+  EXPECT_EQ(read_mesh_file(dir.text("commented.ply", p), o).combined().triangles.size(), 12u);
+}
+
 // A NaN or infinite coordinate was reported as "all 12 triangles are degenerate" or "not closed".
 TEST(MeshFile, ANonFiniteVertexIsNamed) {
   test::MeshDir dir;

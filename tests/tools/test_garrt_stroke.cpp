@@ -127,7 +127,7 @@ TEST_F(GarrtStroke, OtherSensorNamesNoTrunkAndARateTooLow) {
   garrt::motion::write_recording(dir_ / "slow.csv", c.recording, garrt::motion::cohort_write_options());
   const auto slow = stroke(path("slow.csv") + " --targets " + path("targets.csv") + " -o " + path("c"));
   EXPECT_EQ(slow.code, 2) << slow.err;
-  EXPECT_NE(slow.err.find("slow.csv: sampling_rate_hz: 11 Hz is too low for the 6 Hz low-pass filter"), std::string::npos)
+  EXPECT_NE(slow.err.find("slow.csv: the sampling rate, 11 Hz, is too low for the 6 Hz low-pass filter"), std::string::npos)
       << slow.err;
 }
 

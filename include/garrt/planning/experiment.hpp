@@ -73,7 +73,7 @@ struct ExperimentOptions {
   /// (docs/planning.md, "Extension step").
   double range = 0.3;
   double padding_m = 0.0;              ///< planning safety margin (PlanningContext), not in the re-check
-  double motion_step_m = 0.01;         ///< in (0, 1] m: workspace-bounded motion check; 0: joint step
+  double motion_step_m = 0.01;         ///< in (0, 1] m: workspace-bounded motion check; ≤ 0: joint step
   double resolution_deg = 1.0;         ///< motion check: joint-space step (deg)
   double recheck_resolution_deg = 0.1; ///< fine re-check of the returned path
   bool shortcut = false;               ///< shortcutting besides vertex removal
