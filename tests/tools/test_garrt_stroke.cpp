@@ -16,16 +16,20 @@ namespace {
 class GarrtStroke : public garrt::testing::ToolTest {
  protected:
   garrt::testing::CommandResult stroke(const std::string& args) const { return run_tool(GARRT_STROKE_EXE, args); }
-  /// A small defect-free synthetic cohort written as recordings.csv and targets.csv.
-  void write_cohort() const {
+  /// A small defect-free synthetic cohort (2 repetitions per target); its targets written as targets.csv.
+  garrt::motion::SyntheticCohort cohort(int patients, int controls) const {
     garrt::motion::CohortSpec spec;
-    spec.patients = 2;
-    spec.controls = 2;
+    spec.patients = patients;
+    spec.controls = controls;
     spec.repetitions_per_target = 2;
     spec.defects = false;
-    const auto c = garrt::motion::generate_cohort(spec);
-    garrt::motion::write_recording(dir_ / "rec.csv", c.recording, garrt::motion::cohort_write_options());
+    auto c = garrt::motion::generate_cohort(spec);
     garrt::motion::write_targets(dir_ / "targets.csv", c.targets);
+    return c;
+  }
+  /// cohort(2, 2) written as recordings.csv and targets.csv.
+  void write_cohort() const {
+    garrt::motion::write_recording(dir_ / "rec.csv", cohort(2, 2).recording, garrt::motion::cohort_write_options());
   }
   std::string path(const char* name) const { return (dir_ / name).string(); }
 };
@@ -102,13 +106,7 @@ TEST_F(GarrtStroke, EveryTrialRejectedWritesTheTrialsAndExitsOne) {
 // Recordings of other sensor names and no trunk sensor: the CLI could not analyse them (every trial
 // missing_sensor), the library could. A rate too low for the 6 Hz filter named no file.
 TEST_F(GarrtStroke, OtherSensorNamesNoTrunkAndARateTooLow) {
-  garrt::motion::CohortSpec spec;
-  spec.patients = 1;
-  spec.controls = 1;
-  spec.repetitions_per_target = 2;
-  spec.defects = false;
-  auto c = garrt::motion::generate_cohort(spec);
-  garrt::motion::write_targets(dir_ / "targets.csv", c.targets);
+  auto c = cohort(1, 1);
   for (auto& t : c.recording.trials) {
     t.sensors.erase(std::remove_if(t.sensors.begin(), t.sensors.end(), [](const auto& s) { return s.name == "M5"; }),
                     t.sensors.end());
@@ -134,13 +132,7 @@ TEST_F(GarrtStroke, OtherSensorNamesNoTrunkAndARateTooLow) {
 // summary.md says what a reader would otherwise miss: a group with no accepted trial (it vanished),
 // a subject under two groups, and covariances in m (two decimals showed them all as 0.00).
 TEST_F(GarrtStroke, SummaryNotesMissingGroupsMixedSubjectsAndKeepsMetresPrecise) {
-  garrt::motion::CohortSpec spec;
-  spec.patients = 2;
-  spec.controls = 2;
-  spec.repetitions_per_target = 2;
-  spec.defects = false;
-  auto c = garrt::motion::generate_cohort(spec);
-  garrt::motion::write_targets(dir_ / "targets.csv", c.targets);
+  auto c = cohort(2, 2);
   c.recording.trials[0].group = "control";  // P01's first trial
   c.recording.trials[1].group = "pilot";    // a group of one trial, of an unknown target
   c.recording.trials[1].target = "ZZ";
