@@ -43,8 +43,7 @@ Eigen::Matrix4d to_eigen(const aiMatrix4x4& m) {
   return out;
 }
 
-// The scene assimp returns, walked defensively: some importers hand back null children (RAW) or
-// indices past the vertices, which were followed and crashed the tools.
+// The parts of a scene that check_scene() and check_meshes() accepted and Triangulate rebuilt.
 struct Collector {
   const aiScene* scene = nullptr;
   std::filesystem::path path;
@@ -59,27 +58,21 @@ struct Collector {
     return parts.back();
   }
 
-  void visit(const aiNode* node, const Eigen::Matrix4d& parent, int depth = 0) {
-    if (node == nullptr) return;
-    if (depth > 1000) fail(path, "node tree deeper than 1000 levels");
+  void visit(const aiNode* node, const Eigen::Matrix4d& parent) {
     const Eigen::Matrix4d t = parent * to_eigen(node->mTransformation);
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      if (node->mMeshes == nullptr || node->mMeshes[k] >= scene->mNumMeshes) fail(path, "a node names a mesh the file does not have");
       const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
-      if (m == nullptr) continue;
       std::string name = m->mName.C_Str();
       if (name.empty()) name = node->mName.C_Str();
       if (name.empty() || name == "<STL_BINARY>" || name == "defaultobject") name = fallback_name;
       add(part(name), *m, t);
     }
-    if (node->mChildren == nullptr) return;
-    for (unsigned c = 0; c < node->mNumChildren; ++c) visit(node->mChildren[c], t, depth + 1);
+    for (unsigned c = 0; c < node->mNumChildren; ++c) visit(node->mChildren[c], t);
   }
 
   void add(MeshPart& part, const aiMesh& m, const Eigen::Matrix4d& t) const {
     TriangleMesh& out = part.mesh;
     const auto base = static_cast<std::uint32_t>(out.vertices.size());
-    if (m.mNumVertices > 0 && m.mVertices == nullptr) fail(path, "part '" + part.name + "': vertices missing");
     for (unsigned i = 0; i < m.mNumVertices; ++i) {
       const aiVector3D& v = m.mVertices[i];
       const Eigen::Vector4d p = t * Eigen::Vector4d(v.x, v.y, v.z, 1.0);
@@ -90,16 +83,9 @@ struct Collector {
       }
       out.vertices.push_back(x);
     }
-    if (m.mNumFaces > 0 && m.mFaces == nullptr) return;
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
-      if (face.mNumIndices != 3 || face.mIndices == nullptr) continue;
-      for (unsigned k = 0; k < 3; ++k) {
-        if (face.mIndices[k] >= m.mNumVertices) {
-          fail(path, "part '" + part.name + "': face " + std::to_string(f + 1) + " names vertex " +
-                         std::to_string(face.mIndices[k] + 1) + " of " + std::to_string(m.mNumVertices));
-        }
-      }
+      if (face.mNumIndices != 3) continue;  // points and lines
       out.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }

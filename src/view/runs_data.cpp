@@ -43,6 +43,9 @@ std::vector<Eigen::VectorXd> waypoints(const nlohmann::json& path, const std::st
   return out;
 }
 
+/// The frames of one segment of `span` radians (its largest joint motion): 30 deg / 2 deg: 15.
+double segment_frames(double span, double step) { return std::max(1.0, std::ceil(span / step - 1e-9)); }
+
 /// Configurations every `step` radians of the largest joint motion, with their joint-space
 /// distance from the start.
 void sample_path(const std::vector<Eigen::VectorXd>& path, double step, std::vector<Eigen::VectorXd>& qs,
@@ -51,7 +54,7 @@ void sample_path(const std::vector<Eigen::VectorXd>& path, double step, std::vec
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const Eigen::VectorXd d = path[i + 1] - path[i];
     const double span = d.cwiseAbs().maxCoeff();
-    const int steps = std::max(1, static_cast<int>(std::ceil(span / step - 1e-9)));  // 30 deg / 2 deg: 15
+    const int steps = static_cast<int>(segment_frames(span, step));  // frame_count() bounded the total
     for (int k = 0; k < steps; ++k) {
       qs.push_back(path[i] + d * (static_cast<double>(k) / steps));
       dist.push_back(total + span * k / steps);
@@ -66,7 +69,7 @@ void sample_path(const std::vector<Eigen::VectorXd>& path, double step, std::vec
 std::size_t frame_count(const std::vector<Eigen::VectorXd>& path, double step) {
   double n = 1.0;
   for (std::size_t i = 0; i + 1 < path.size(); ++i)
-    n += std::max(1.0, std::ceil((path[i + 1] - path[i]).cwiseAbs().maxCoeff() / step - 1e-9));
+    n += segment_frames((path[i + 1] - path[i]).cwiseAbs().maxCoeff(), step);
   return n < 1e15 ? static_cast<std::size_t>(n) : std::size_t{1} << 50;
 }
 
