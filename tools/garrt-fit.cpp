@@ -80,6 +80,10 @@ int main(int argc, char** argv) {
                           "its own and back; docs/fitting.md) from the start. Default (under --iterations auto): from "
                           "the first failed check of the stopping rule at 1000 iterations or later");
   app.add_flag("--no-singletons", singletons_off, "never singleton moves")->excludes(on);
+  bool no_broad_peels = false;
+  app.add_flag("--no-broad-peels", no_broad_peels,
+               "split-merge: no peel moves on broad components (kappa < 3; the defaults before 2026-12-24, "
+               "docs/fitting.md)");
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
   app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(garrt::tools::kPositive);
   app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs, at most --max-iterations)")->check(garrt::tools::kPositive);
@@ -120,6 +124,7 @@ int main(int argc, char** argv) {
     if (!moves.empty()) o.moves = garrt::dpmm::moves_from_string(moves);
     if (singletons_on) o.singletons = garrt::dpmm::Singletons::kOn;
     if (singletons_off) o.singletons = garrt::dpmm::Singletons::kOff;
+    if (no_broad_peels) o.broad_peels = false;
     if (burn_in >= 0) o.burn_in = burn_in;
     if (!kappa_prior.empty()) {
       o.kappa_prior_a = kappa_prior[0];

@@ -63,7 +63,7 @@ class GraspDensity:
     def __init__(self, mode="joint", combine="product", moves=None, orientation_model="antipodal-vmf",
                  iterations="auto", max_iterations=20000, min_iterations=None, chains=4, seed=1,
                  kappa_prior=None, min_weight="auto", summary="binder", initial_clusters=1, units="cm",
-                 threads=None, progress=None, singletons="auto"):
+                 threads=None, progress=None, singletons="auto", broad_peels=True):
         self.mode = mode
         self.combine = combine
         self.moves = moves
@@ -81,6 +81,7 @@ class GraspDensity:
         self.threads = threads
         self.progress = progress
         self.singletons = singletons
+        self.broad_peels = broad_peels
 
     # ---- scikit-learn's estimator protocol (without depending on scikit-learn) ----
 
@@ -147,6 +148,7 @@ class GraspDensity:
                 "min_weight": None if self.min_weight in (None, "auto") else self.min_weight,
                 "summary": self.summary, "initial_clusters": self.initial_clusters,
                 "singletons": _singletons_name(self.singletons),
+                "broad_peels": self.broad_peels,
                 "threads": self.threads if self.threads is not None else (os.cpu_count() or 1)}
         if self.kappa_prior is not None:
             opts["kappa_prior"] = list(self.kappa_prior)
@@ -275,7 +277,7 @@ class GraspDensity:
     def _from_parts(cls, mixture, record):
         settings = record.get("settings", {}) if isinstance(record, dict) else {}
         keys = ("mode", "combine", "moves", "orientation_model", "iterations", "max_iterations", "chains",
-                "min_weight", "summary", "initial_clusters", "kappa_prior", "singletons")
+                "min_weight", "summary", "initial_clusters", "kappa_prior", "singletons", "broad_peels")
         known = {k: settings[k] for k in keys if k in settings}
         if "kappa_prior" in known:
             known["kappa_prior"] = tuple(known["kappa_prior"])

@@ -32,6 +32,7 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
   in.get("auxiliary", o.auxiliary);
   std::string singletons = "auto";
   in.get("singletons", singletons);
+  in.get("broad_peels", o.broad_peels);
   in.get("initial_clusters", o.initial_clusters);
   in.get("min_weight", o.min_weight);
   in.get("max_binder_points", o.max_binder_points);

@@ -17,6 +17,7 @@ Chain::Chain(const FitData& data, const FitOptions& options, const KappaPrior& k
       antipodal_(options.orientation_model == density::OrientationModel::kAntipodalVmf),
       singletons_(options.singletons == Singletons::kOn && moves_ != Moves::kGibbs) {
   if (moves_ == Moves::kGibbs) return;
+  if (options.broad_peels) set_broad_peels(kBroadKappa, kBroadMinPoints);
   inv_scale_ = 3.0 / std::max(data.cov.trace(), 1e-300);
   log_reference_const_ = 0.5 * std::log(std::max(data.cov_inv.determinant(), 1e-300)) - 1.5 * std::log(2.0 * M_PI) -
                          std::log(2.0 * M_PI * M_PI);
@@ -57,7 +58,7 @@ void Chain::iterate(stats::Engine& g) {
   const int count = whole + (stats::uniform01(g) < moves - whole ? 1 : 0);
   for (int m = 0; m < count; ++m) {
     split_merge(g);
-    if (moves_ == Moves::kSplitMergePeel) peel(g);
+    if (moves_ == Moves::kSplitMergePeel || broad_kappa_ > 0.0) peel(g);
   }
   gibbs_.update_hyper(g);
   if (antipodal_) flip_directions(g);

@@ -484,12 +484,27 @@ std::size_t draw_peel_size(std::size_t n, double h, stats::Engine& g) {
 
 }  // namespace
 
+bool Chain::any_broad() const {
+  const ChainState& st = state();
+  for (std::int32_t slot : st.active)
+    if (st.cluster(slot).params.kappa < broad_kappa_) return true;
+  return false;
+}
+
 MoveOutcome Chain::peel(stats::Engine& g) {
   const ChainState& st = state();
   const std::size_t k = st.active.size();
   bool split = false;
   std::int32_t a = -1, b = -1;
+  // Broad peels (broad_kappa_ > 0): only a component C (a split) or A (a merge) of κ < broad_kappa_
+  // whose set C = A ∪ B holds broad_min_points_ points or more. A keeps θ_C and a merged C takes θ_A,
+  // so a move passes the gate exactly when its reverse does, and no peel changes whether any
+  // component is broad: skipping when none is leaves the posterior invariant too.
+  if (broad_kappa_ > 0.0 && !any_broad()) return {};
   if (!pick_components(g, split, a, b)) return {};
+  if (broad_kappa_ > 0.0 && !(st.cluster(a).params.kappa < broad_kappa_ &&
+                              st.cluster(a).stats.n + (split ? 0 : st.cluster(b).stats.n) >= broad_min_points_))
+    return {};
   const std::size_t n_b = static_cast<std::size_t>(st.cluster(b).stats.n);  // j's component: C or B
   if (split && n_b < 2) return {};
   const std::uint64_t rj = stats::uniform_index(g, static_cast<std::uint64_t>(n_b));

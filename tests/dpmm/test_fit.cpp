@@ -275,6 +275,40 @@ TEST(Fit, TwoPosesAndCollinearPositionsConvergeWithTheDefaults) {
   }
 }
 
+TEST(Fit, BroadPeelsLeaveTheOneComponentTrapOfAPlanarGraspFamily) {
+  // The box's grasps across its ±x faces whose TCP lies on the mid-plane x = 0 (within 1e-9; 794 of
+  // data/objects/box/graspmap.csv at quality >= 0.7): a continuous family, anywhere on the face at
+  // every roll. Without broad peels every chain keeps all of them in one component of near-uniform
+  // orientation (κ ≈ 2) and the four chains agree, so the rule declares convergence at K = 1 after
+  // 150 iterations — while tilings of ~30 tight components score ~1,400 log-posterior units
+  // higher (docs/benchmarks.md, "Broad peels"). With them the chains leave that state.
+  const auto table = garrt::io::read_pose_csv(std::string(GARRT_DATA_DIR) + "/objects/box/graspmap.csv");
+  std::vector<garrt::geometry::Pose> poses;
+  for (std::size_t r = 0; r < table.poses.size(); ++r)
+    if (table.quality[r] >= 0.7 && std::fabs(table.poses[r].position.x()) < 1e-9) poses.push_back(table.poses[r]);
+  ASSERT_EQ(poses.size(), 794u);
+  FitOptions o;
+  o.max_iterations = 400;
+  o.threads = 2;
+  o.broad_peels = false;
+  const auto trapped = garrt::dpmm::fit(poses, o);
+  EXPECT_TRUE(trapped.converged);
+  EXPECT_EQ(trapped.summary.mixture.size(), 1u);
+  o.broad_peels = true;
+  const auto r = garrt::dpmm::fit(poses, o);
+  EXPECT_GE(r.summary.mixture.size(), 10u);
+  const auto last_mean = [](const garrt::dpmm::FitResult& f) {
+    double s = 0.0, n = 0.0;
+    for (const auto& t : f.trace)
+      if (t.iteration == f.iterations) {
+        s += t.log_posterior;
+        n += 1.0;
+      }
+    return s / n;
+  };
+  EXPECT_GT(last_mean(r), last_mean(trapped) + 500.0);
+}
+
 TEST(Fit, BinderFallsBackToFinalForLargeN) {
   const auto poses = sample("validation", 120, 9);
   FitOptions o = quick();

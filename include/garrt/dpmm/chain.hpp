@@ -9,7 +9,9 @@
 ///     (GibbsSampler::update_beta_and_precisions);
 ///  2. split–merge Metropolis–Hastings moves (split_merge.cpp), max(min(kMaxMoves, kMoveScale / √n),
 ///     min(kMaxSmallMoves, kMoveWork / n)) of them on average; under Moves::kSplitMergePeel each
-///     followed by a peel move (peel(): a component sheds a seed's nearest points whole);
+///     followed by a peel move (peel(): a component sheds a seed's nearest points whole), under
+///     Moves::kSplitMerge with FitOptions::broad_peels by a broad peel (a peel of a component of
+///     κ < kBroadKappa and at least kBroadMinPoints points, skipped when no component has κ < kBroadKappa);
 ///  3. the hyperparameters (GibbsSampler::update_hyper);
 ///  4. under the antipodal model, for every component the joint flip (m, s) → (−m, −s) of its mean
 ///     direction and its points' signs, accepted with probability min(1, e^{−2t m₀ᵀm}) (the
@@ -80,6 +82,12 @@ class Chain {
   /// Sets of at most this many points are allocated sequentially (Dahl 2003), larger ones by the
   /// launch (in parallel).
   static constexpr std::size_t kSequentialMax = 2000;
+  /// Broad peels: components of κ below this (the antipodal density cosh(κ mᵀq) then varies less
+  /// than tenfold over all rotations: a component that hardly places orientations) ...
+  static constexpr double kBroadKappa = 3.0;
+  /// ... and sets (C, or A ∪ B) of at least this many points (smaller ones mix by the split–merge
+  /// moves; docs/fitting.md, "Broad peels").
+  static constexpr int kBroadMinPoints = 20;
 
   /// `data`, `kappa_prior` must outlive the chain; `chain` is its index (it names the shard streams).
   Chain(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior, std::uint64_t chain);
@@ -90,6 +98,12 @@ class Chain {
   /// on; the fit driver turns them on under kAuto). Ignored under Moves::kGibbs.
   void set_singletons(bool on) { singletons_ = on && moves_ != Moves::kGibbs; }
   bool singletons() const { return singletons_; }
+  /// The broad peels' gate (κ below `kappa`, at least `min_points` points; kappa 0: no broad peels).
+  /// Set from FitOptions::broad_peels by the constructor; exposed for tests.
+  void set_broad_peels(double kappa, int min_points) {
+    broad_kappa_ = moves_ == Moves::kSplitMerge ? kappa : 0.0;
+    broad_min_points_ = min_points;
+  }
   /// Threads for the shards of this chain (the result does not depend on it).
   void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
 
@@ -184,6 +198,8 @@ class Chain {
   /// split_merge()'s and peel()'s choice: a split (of a) or a merge (of the ordered pair a, b);
   /// false when there is nothing to merge.
   bool pick_components(stats::Engine& g, bool& split, std::int32_t& a, std::int32_t& b) const;
+  /// Some component has κ < broad_kappa_.
+  bool any_broad() const;
   /// The point of members_ that is the r-th (from 0, in shard order) of component `slot`.
   std::size_t nth_member(std::int32_t slot, std::uint64_t r) const;
   /// peel(): every point of members_ but j keyed by its distance to j under a metric drawn from g.
@@ -251,6 +267,8 @@ class Chain {
   std::vector<std::int32_t> singleton_slots_;  ///< singleton(): the components i could join
   std::vector<double> singleton_weights_;      ///< singleton(): n_k^{−i} f(x_i | θ_k) of each, scaled
   bool in_peel_ = false;  ///< conclude() counts into peel_counts_
+  double broad_kappa_ = 0.0;  ///< broad peels' κ gate (0: none)
+  int broad_min_points_ = kBroadMinPoints;
 };
 
 }  // namespace garrt::dpmm

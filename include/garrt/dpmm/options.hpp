@@ -108,6 +108,11 @@ struct FitOptions {
   /// auto, so with a fixed count, or under gibbs, kAuto is off.
   Singletons singletons = Singletons::kAuto;
   static constexpr int kSingletonsAfter = 1000;
+  /// Moves::kSplitMerge only: a peel move after every split–merge move, restricted to broad
+  /// components (κ < Chain::kBroadKappa, at least Chain::kBroadMinPoints points): the way out of a
+  /// component of near-uniform orientation holding several grasp families (docs/fitting.md,
+  /// "Broad peels"; --no-broad-peels).
+  bool broad_peels = true;
   /// kAuto switches only if this many iterations remain before the cap, and a check after the
   /// switch needs this many draws after it (whatever min_iterations).
   static constexpr int kSingletonsMinDraws = 100;
