@@ -122,6 +122,24 @@ def test_singletons_option_is_garrt_fits(validation_poses, tmp_path, run_tool):
     assert old.record_["settings"]["singletons"] == "off"
 
 
+def test_broad_peels_option_is_garrt_fits(validation_poses, tmp_path, run_tool):
+    path, X, _ = validation_poses
+    cli = tmp_path / "cli.json"
+    run_tool("garrt-fit", path, "-o", cli, "--seed", 3, "--no-broad-peels", "--iterations", 40, "-q")
+    py = garrt.GraspDensity(seed=3, broad_peels=False, iterations=40, threads=1, progress=False).fit(X)
+    a = json.loads(cli.read_text())
+    assert a["fit"]["settings"]["broad_peels"] is False
+    assert py.record_["settings"]["broad_peels"] is False
+    assert a["components"] == json.loads(py.to_json())["components"]  # the same chains
+    assert garrt.GraspDensity().broad_peels is True
+    on = garrt.GraspDensity(seed=3, iterations=40, threads=1, progress=False).fit(X)
+    assert on.record_["settings"]["broad_peels"] is True
+    assert "peel_splits_proposed" in on.record_["moves"]
+    assert garrt.GraspDensity.from_json(py.to_json()).get_params()["broad_peels"] is False
+    with pytest.raises(ValueError, match="broad_peels"):
+        garrt.GraspDensity(broad_peels="yes", iterations=5, progress=False).fit(X)
+
+
 def test_sample_matches_garrt_sample(fitted, tmp_path, run_tool):
     fitted.save(tmp_path / "d.json")
     for truncate in (False, True):
