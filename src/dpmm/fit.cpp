@@ -353,7 +353,8 @@ nlohmann::json make_record(const RecordInputs& in, const FitResult& result) {
     }
     j["moves"] = {{"splits_proposed", c[0]}, {"splits_accepted", c[1]}, {"merges_proposed", c[2]},
                   {"merges_accepted", c[3]}};
-    if (opt.moves_or_default() == Moves::kSplitMergePeel || (opt.moves_or_default() == Moves::kSplitMerge && opt.broad_peels)) {
+    const Moves moves = opt.moves_or_default();
+    if (moves == Moves::kSplitMergePeel || (moves == Moves::kSplitMerge && opt.broad_peels)) {
       j["moves"]["peel_splits_proposed"] = p[0];
       j["moves"]["peel_splits_accepted"] = p[1];
       j["moves"]["peel_merges_proposed"] = p[2];
