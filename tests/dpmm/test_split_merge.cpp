@@ -404,30 +404,6 @@ TEST(SplitMerge, BetaGivenWMatchesMonteCarloIntegration) {
   }
 }
 
-/// Partition counts of split–merge chains whose iteration is the component draws, three split–merge
-/// moves and eight broad peels gated at κ < `kappa` and `min_points` points; `gated` gets the peels
-/// that passed the gate and `calls` those attempted, over all chains.
-std::vector<double> broad_peel_counts(const Tiny& t, std::uint64_t seed, double kappa, int min_points, long& gated,
-                                      long& calls) {
-  FitOptions o = t.opt;
-  o.moves = garrt::dpmm::Moves::kSplitMerge;
-  gated = calls = 0;
-  return partition_counts(kReplicates, kIterations, seed, [&](garrt::stats::Engine& g, int its) {
-    Chain c(t.data, o, t.prior, 0);
-    c.set_broad_peels(kappa, min_points);
-    c.initialize(g, 1);
-    c.state().hyper.alpha = kAlpha;
-    for (int it = 0; it < its; ++it) {
-      c.gibbs().update_components(g);
-      for (int a = 0; a < 3; ++a) c.split_merge(g);
-      for (int a = 0; a < 8; ++a) c.peel(g);
-    }
-    gated += c.peel_counts()[0] + c.peel_counts()[2];
-    calls += 8L * its;
-    return partition_code(c.state().assign);
-  });
-}
-
 TEST(SplitMerge, BroadPeelsKeepThePartitionPosterior) {
   // The gate (κ of the component that keeps its parameters, the size of the whole set) is passed
   // by some peels and not by others, and the peels make most of the changes of the partition, so
@@ -435,9 +411,18 @@ TEST(SplitMerge, BroadPeelsKeepThePartitionPosterior) {
   // on n_A instead of n_A + n_B, or on the peeled component's κ: checked by editing).
   const Tiny t;
   const auto reference = gibbs_reference(t, kReplicates, kIterations);
-  for (const auto& [kappa, points] : {std::pair<double, int>{100.0, 2}, {300.0, 3}}) {
+  for (const auto& gate : {std::pair<double, int>{100.0, 2}, {300.0, 3}}) {
+    const double kappa = gate.first;  // lambdas may not capture structured bindings in C++17
+    const int points = gate.second;
+    // chain_counts' iteration (component draws, three split–merge moves), then eight broad peels.
     long gated = 0, calls = 0;
-    const auto moves = broad_peel_counts(t, 18, kappa, points, gated, calls);
+    const auto moves = chain_counts(t, 18, [&](Chain& c, garrt::stats::Engine& g) {
+      c.set_broad_peels(kappa, points);
+      const long before = c.peel_counts()[0] + c.peel_counts()[2];
+      for (int a = 0; a < 8; ++a) c.peel(g);
+      gated += c.peel_counts()[0] + c.peel_counts()[2] - before;
+      calls += 8;
+    });
     EXPECT_GT(gated, calls / 20) << kappa;
     EXPECT_LT(gated, calls - calls / 20) << kappa;
     EXPECT_TRUE(garrt::testing::same_distribution(reference, moves)) << kappa;
