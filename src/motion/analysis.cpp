@@ -36,8 +36,13 @@ std::string line_ref(std::size_t line) {
   return line == 0 ? std::string() : garrt::detail::concat(" (line ", line, ")");
 }
 
-/// Frames from a to b as a double: exact for any realistic count, no signed overflow for any.
-double frame_step(std::int64_t a, std::int64_t b) { return static_cast<double>(b) - static_cast<double>(a); }
+/// Frames from a to b as a double: the integer difference rounded once (exact up to 2⁵³ frames,
+/// however large the frame numbers), through doubles only where it overflows 64 bits.
+double frame_step(std::int64_t a, std::int64_t b) {
+  std::int64_t d = 0;
+  if (!__builtin_sub_overflow(b, a, &d)) return static_cast<double>(d);
+  return static_cast<double>(b) - static_cast<double>(a);
+}
 
 /// The limits of step 3 of analysis.hpp's file comment, in the recording's units.
 struct TrackLimits {

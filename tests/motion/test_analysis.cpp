@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -103,6 +104,22 @@ TEST(Analysis, ShortGapsAreInterpolated) {
   const TrialResult full = analyse(syn::make_trial({}));
   EXPECT_NEAR(r.events.onset_s, full.events.onset_s, 1e-9);
   EXPECT_NEAR(r.measures.peak_speed, full.measures.peak_speed, 0.01 * full.measures.peak_speed);
+}
+
+TEST(Analysis, FrameNumbersBeyondTwoToThe53AreExact) {
+  // Frames counted from 2⁵³ + 1, where doubles step by 2: the steps must still be one frame each,
+  // and the trial the same as from frame 0 but for its times.
+  TrialRecording t = syn::make_trial({});
+  const TrialResult from_zero = analyse(t);
+  ASSERT_TRUE(from_zero.accepted()) << from_zero.detail;
+  constexpr std::int64_t kOffset = (std::int64_t{1} << 53) + 1;
+  for (SensorTrack& s : t.sensors)
+    for (std::int64_t& f : s.frame) f += kOffset;
+  const TrialResult far = analyse(t);
+  ASSERT_TRUE(far.accepted()) << status_code(far.status) << ": " << far.detail;
+  EXPECT_DOUBLE_EQ(far.events.onset_s, from_zero.events.onset_s);
+  EXPECT_DOUBLE_EQ(far.measures.peak_speed, from_zero.measures.peak_speed);
+  EXPECT_DOUBLE_EQ(far.measures.movement_time_s, from_zero.measures.movement_time_s);
 }
 
 TEST(Analysis, RejectsWithReasons) {
