@@ -24,6 +24,16 @@ def _singletons_name(value):
                      % (value,))
 
 
+def _integer(v):
+    """An int or numpy integer, not a bool (True is an int to Python, and would count as 1)."""
+    return isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
+
+
+def _real(v):
+    """A real number, not a bool."""
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
+
+
 def _split(X, positions, quaternions, what):
     """(n, 3) positions and (n, 4) quaternions from X (n, 7) or the two arrays given separately."""
     if X is not None:
@@ -116,8 +126,7 @@ class GraspDensity:
 
     def _check_types(self):
         """ValueErrors naming the parameter, as for every bad option (pybind11 said "Unable to cast Python instance to C++ type")."""
-        def integer(v):
-            return isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
+        integer = _integer
         for name in ("max_iterations", "chains", "seed", "initial_clusters"):
             if not integer(getattr(self, name)):
                 raise ValueError(f"GraspDensity: {name}: expected an integer, got {getattr(self, name)!r}")
@@ -228,8 +237,16 @@ class GraspDensity:
         self._check_fitted("sample")
         seed = self.seed if seed is None else seed
         threads = threads if threads is not None else (os.cpu_count() or 1)
-        if not isinstance(n_samples, (int, np.integer)) or n_samples < 0:
-            raise ValueError(f"GraspDensity.sample: n_samples must be a non-negative integer, got {n_samples!r}")
+        for name, value in (("n_samples", n_samples), ("seed", seed)):
+            if not _integer(value) or value < 0:
+                raise ValueError(f"GraspDensity.sample: {name} must be a non-negative integer, got {value!r}")
+        if not _integer(threads) or threads < 1:
+            raise ValueError(f"GraspDensity.sample: threads must be a positive integer or None, got {threads!r}")
+        if not isinstance(truncate, (bool, np.bool_)):
+            raise ValueError(f"GraspDensity.sample: truncate must be True or False, got {truncate!r}")
+        for name, value in (("sigma", sigma), ("orientation_mass", orientation_mass)):
+            if not _real(value):
+                raise ValueError(f"GraspDensity.sample: {name} must be a number, got {value!r}")
         X, comp, _ = self.mixture_.sample(int(n_samples), int(seed), bool(truncate), float(sigma),
                                           float(orientation_mass), int(threads))
         return X, comp

@@ -131,6 +131,13 @@ void run_watched(Watch& watch, const std::function<void()>& work) {
   }
 }
 
+bool Options::is_bool(const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return true;
+  const py::handle type = reinterpret_cast<PyObject*>(Py_TYPE(v.ptr()));
+  return py::hasattr(type, "__module__") && py::str(type.attr("__module__")).cast<std::string>() == "numpy" &&
+         py::str(type.attr("__name__")).cast<std::string>() == "bool_";
+}
+
 void Options::finish() const {
   if (py::len(d_) == 0) return;
   std::string keys;

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "garrt/geometry/pose.hpp"
@@ -62,12 +63,17 @@ class Options {
     py::object v = d_[key];
     d_.attr("pop")(key);
     if (v.is_none()) return;
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      if (is_bool(v)) fail(key, "expected a number, got " + std::string(py::repr(v)));
+    }
     try {
       out = v.cast<T>();
     } catch (const py::cast_error&) {
       fail(key, "cannot be converted (wrong type or out of range): " + std::string(py::repr(v)));
     }
   }
+  /// Python's True/False or numpy's bool_ (which pybind11 would otherwise read as 1/0).
+  static bool is_bool(const py::handle& v);
   /// @throws InvalidArgument naming every key that was not read.
   void finish() const;
   [[noreturn]] void fail(const char* key, const std::string& what) const;

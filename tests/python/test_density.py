@@ -108,7 +108,8 @@ def test_singletons_option_is_garrt_fits(validation_poses, tmp_path, run_tool):
     assert py.record_["moves"]["births_proposed"] > 0
     a = json.loads(cli.read_text())
     assert a["fit"]["moves"] == py.record_["moves"]  # the same chains
-    off = garrt.GraspDensity(seed=3, singletons=False, iterations=30, threads=1, progress=False).fit(X)
+    with pytest.warns(garrt.ConvergenceWarning):  # 30 iterations: too few for the rule's ESS
+        off = garrt.GraspDensity(seed=3, singletons=False, iterations=30, threads=1, progress=False).fit(X)
     assert off.record_["settings"]["singletons"] == "off"
     assert garrt.GraspDensity().singletons == "auto"
     with pytest.raises(ValueError, match="singletons"):
@@ -118,7 +119,8 @@ def test_singletons_option_is_garrt_fits(validation_poses, tmp_path, run_tool):
     text["fit"]["settings"]["singletons"] = False
     old = garrt.GraspDensity.from_json(json.dumps(text))
     assert old.get_params()["singletons"] is False
-    old.set_params(iterations=5, threads=1, progress=False).fit(X)
+    with pytest.warns(garrt.ConvergenceWarning):
+        old.set_params(iterations=5, threads=1, progress=False).fit(X)
     assert old.record_["settings"]["singletons"] == "off"
 
 
@@ -126,13 +128,15 @@ def test_broad_peels_option_is_garrt_fits(validation_poses, tmp_path, run_tool):
     path, X, _ = validation_poses
     cli = tmp_path / "cli.json"
     run_tool("garrt-fit", path, "-o", cli, "--seed", 3, "--no-broad-peels", "--iterations", 40, "-q")
-    py = garrt.GraspDensity(seed=3, broad_peels=False, iterations=40, threads=1, progress=False).fit(X)
+    with pytest.warns(garrt.ConvergenceWarning):
+        py = garrt.GraspDensity(seed=3, broad_peels=False, iterations=40, threads=1, progress=False).fit(X)
     a = json.loads(cli.read_text())
     assert a["fit"]["settings"]["broad_peels"] is False
     assert py.record_["settings"]["broad_peels"] is False
     assert a["components"] == json.loads(py.to_json())["components"]  # the same chains
     assert garrt.GraspDensity().broad_peels is True
-    on = garrt.GraspDensity(seed=3, iterations=40, threads=1, progress=False).fit(X)
+    with pytest.warns(garrt.ConvergenceWarning):
+        on = garrt.GraspDensity(seed=3, iterations=40, threads=1, progress=False).fit(X)
     assert on.record_["settings"]["broad_peels"] is True
     assert "peel_splits_proposed" in on.record_["moves"]
     assert garrt.GraspDensity.from_json(py.to_json()).get_params()["broad_peels"] is False
@@ -150,6 +154,18 @@ def test_sample_matches_garrt_sample(fitted, tmp_path, run_tool):
         _, table = read_pose_csv(out)
         assert np.array_equal(X, table[:, :7]) and np.array_equal(comp, table[:, 7].astype(int))
     assert np.array_equal(fitted.sample(100, seed=4, threads=1)[0], fitted.sample(100, seed=4, threads=2)[0])
+
+
+@pytest.mark.parametrize("kwargs, name", [({"n_samples": True}, "n_samples"), ({"n_samples": np.bool_(True)}, "n_samples"),
+                                          ({"n_samples": 2.0}, "n_samples"), ({"n_samples": 5, "seed": -1}, "seed"),
+                                          ({"n_samples": 5, "seed": True}, "seed"), ({"n_samples": 5, "threads": 0}, "threads"),
+                                          ({"n_samples": 5, "truncate": "no"}, "truncate"),
+                                          ({"n_samples": 5, "sigma": True}, "sigma"),
+                                          ({"n_samples": 5, "orientation_mass": "0.9"}, "orientation_mass")])
+def test_sample_refuses_bools_and_wrong_types(fitted, kwargs, name):
+    # True is an int to Python: sample(True) drew one pose, truncate="no" truncated.
+    with pytest.raises(ValueError, match=f"GraspDensity.sample: {name} must be"):
+        fitted.sample(**kwargs)
 
 
 def test_sklearn_clone_and_pipeline(fitted, validation_poses):
@@ -261,6 +277,7 @@ def test_parameters_of_the_wrong_type_are_value_errors_naming_them(validation_po
                          ({"threads": 1.5}, "threads")]:
         with pytest.raises(ValueError, match=f"GraspDensity: {name}: expected"):
             garrt.GraspDensity(**params).fit(X)
-    d = garrt.GraspDensity(kappa_prior=np.array([5, 4.7]), seed=np.int64(3), max_iterations=200, progress=False)
+    d = garrt.GraspDensity(kappa_prior=np.array([5, 4.7]), seed=np.int64(3), iterations=np.int64(20), progress=False)
     assert "kappa_prior=array" in repr(d)
-    assert d.fit(X).n_components_ >= 1
+    with pytest.warns(garrt.ConvergenceWarning):  # 20 iterations: too few for the rule's ESS
+        assert d.fit(X).n_components_ >= 1

@@ -117,6 +117,10 @@ def test_plan_bad_input(env1, mug_density, data_dir):
         env1.plan(mug_density, runs=1, time_limt=1)
     with pytest.raises(ValueError):
         env1.plan(mug_density, planner="no-such-planner", runs=1)
+    with pytest.raises(ValueError, match="runs: expected a number, got True"):  # was one run
+        env1.plan(mug_density, runs=True)
+    with pytest.raises(ValueError, match="time_limit: expected a number, got True"):
+        env1.plan(mug_density, runs=1, time_limit=True)
     with pytest.raises(OSError):
         garrt.Scene.load("no/such/scene.yaml")
     doc = json.loads(mug_density.to_json())
