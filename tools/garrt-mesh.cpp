@@ -15,7 +15,7 @@
 namespace {
 
 struct Options {
-  std::string object, output, units = "m";
+  std::string object, output, format, units = "m";
   std::vector<double> box, cylinder;
   int segments = 64;
   bool binary = false, quiet = false;
@@ -47,6 +47,22 @@ std::vector<garrt::shape::MeshPart> parts_of(const Options& opt) {
   return parts;
 }
 
+garrt::shape::MeshFormat output_format(const Options& opt) {
+  using garrt::shape::MeshFormat;
+  MeshFormat f = MeshFormat::kStlAscii;
+  if (opt.format.empty()) {
+    try {
+      f = garrt::shape::mesh_format_for(opt.output, opt.binary);
+    } catch (const garrt::InvalidArgument& e) {
+      throw garrt::InvalidArgument(std::string(e.what()) + "; or give --format");
+    }
+  } else {
+    f = garrt::shape::mesh_format_for("mesh." + opt.format, opt.binary);
+  }
+  if (opt.binary && f != MeshFormat::kStlBinary) throw garrt::InvalidArgument("--binary: only STL output can be binary");
+  return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,21 +84,24 @@ int main(int argc, char** argv) {
   app.add_option("--units", opt.units, "units of the written coordinates: m, cm or mm")
       ->check(CLI::IsMember({"m", "cm", "mm"}))
       ->capture_default_str();
-  app.add_flag("--binary", opt.binary, "binary STL (with a .stl output)");
-  app.add_option("-o,--output", opt.output, "output mesh: .stl, .obj or .ply")->required();
+  app.add_flag("--binary", opt.binary, "binary STL (STL output only)");
+  app.add_option("-o,--output", opt.output, "output mesh: .stl, .obj or .ply (or any name with --format)")->required();
+  app.add_option("--format", opt.format, "stl, obj or ply: the output's format whatever its name (default: by its extension)")
+      ->check(CLI::IsMember({"stl", "obj", "ply"}));
   app.add_flag("-q,--quiet", opt.quiet, "print nothing but errors");
   app.footer(
       "Examples:\n"
       "  garrt-mesh --object data/objects/mug/mug.yaml -o mug.obj\n"
       "  garrt-mesh --box 0.05,0.07,0.15 --units mm -o box.stl --binary\n"
       "  garrt-mesh --cylinder 0.03,0.12 --segments 64 -o cylinder.ply\n"
+      "  garrt-mesh --box 0.1,0.1,0.1 --format obj -o /dev/stdout\n"
       "Exit status: 0 success, 2 bad usage or bad input, 1 failure (e.g. the output cannot be written).");
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
   return garrt::tools::run("garrt-mesh", [&] {
     if (opt.object.empty() && opt.box.empty() && opt.cylinder.empty()) {
       throw garrt::InvalidArgument("one of --object, --box, --cylinder is required");
     }
-    const garrt::shape::MeshFormat format = garrt::shape::mesh_format_for(opt.output, opt.binary);
+    const garrt::shape::MeshFormat format = output_format(opt);
     std::vector<garrt::shape::MeshPart> parts = parts_of(opt);
     const double per_metre = 1.0 / garrt::shape::length_unit_scale(opt.units);
     std::size_t triangles = 0;

@@ -144,6 +144,27 @@ TEST_F(GarrtGraspmap, AMeshObjectFromGarrtMesh) {
   EXPECT_NE(slurp(dir_ / "map.csv").find("type: the contacts' surface region"), std::string::npos);
 }
 
+TEST_F(GarrtGraspmap, GarrtMeshFormatByOptionOrExtension) {
+  // A name without an extension (or the null device) needs --format; --binary is STL's only.
+  const auto none = run_tool(GARRT_MESH_EXE, "--box 0.05,0.07,0.15 -o " + path("box"));
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.err.find("unknown mesh format ''"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("--format"), std::string::npos) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "box"));
+  const auto obj = run_tool(GARRT_MESH_EXE, "--box 0.05,0.07,0.15 --format obj -o " + path("box"));
+  ASSERT_EQ(obj.code, 0) << obj.err;
+  const std::string text = slurp(dir_ / "box");
+  EXPECT_EQ(text.rfind("o box\nv ", 0), 0u) << text;  // an OBJ file: the part, then its vertices
+  EXPECT_NE(text.find("\nf "), std::string::npos) << text;
+  const auto binary_obj = run_tool(GARRT_MESH_EXE, "--box 0.05,0.07,0.15 --binary -o " + path("b.obj"));
+  EXPECT_EQ(binary_obj.code, 2);
+  EXPECT_NE(binary_obj.err.find("--binary: only STL output can be binary"), std::string::npos) << binary_obj.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "b.obj"));
+  const auto stl = run_tool(GARRT_MESH_EXE, "--box 0.05,0.07,0.15 --format stl --binary -o " + path("box.obj"));
+  ASSERT_EQ(stl.code, 0) << stl.err;  // the option wins over the name
+  EXPECT_EQ(std::filesystem::file_size(dir_ / "box.obj"), 84u + 12u * 50u);  // 12 triangles
+}
+
 // A 20 cm cube is wider than the gripper's opening on every side: the map is empty (a header), which
 // was written without a word.
 TEST_F(GarrtGraspmap, AnObjectTooLargeForTheGripperIsSaid) {
