@@ -50,7 +50,7 @@ std::string unmet_checks(const nlohmann::json& diagnostics, double rhat_target, 
 int main(int argc, char** argv) {
   garrt::dpmm::FitOptions o;
   std::string input, output, assignments, trace, mode = "joint", combine = "product", summary = "binder";
-  std::string orientation = "antipodal-vmf", iterations = "auto", units = "cm", moves, min_weight = "auto";
+  std::string orientation = "antipodal-vmf", iterations = "auto", units = "cm", moves, min_weight = "auto", object;
   std::optional<double> min_quality;
   std::vector<double> kappa_prior;
   int burn_in = -1;
@@ -103,6 +103,10 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; up to 4000 poses, final above, with a warning when asked for) or final (best chain's last state)")
       ->check(CLI::IsMember({"final", "binder"}));
   app.add_option("--units", units, "length unit recorded in the density");
+  app.add_option("--object", object,
+                 "the object the poses grasp, recorded as fit.object: garrt-plan and garrt-view refuse the density "
+                 "in a scene whose object has another name")
+      ->check([](const std::string& v) { return v.empty() ? std::string("an empty object name") : std::string(); });
   app.add_option("--assignments", assignments, "CSV: input columns + cluster + membership probabilities");
   app.add_option("--trace", trace, "CSV: iteration, chain, K, K above the min weight, alpha, log-likelihood, log-posterior, seconds");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
@@ -158,6 +162,7 @@ int main(int argc, char** argv) {
     record["data"] = {{"file", input}, {"sha256", garrt::io::sha256_hex(text)}, {"rows", table.size()},
                       {"fitted", rows.size()}};
     if (min_quality) record["data"]["min_quality"] = *min_quality;
+    if (!object.empty()) record["object"] = object;
     garrt::density::write_density(output, result.summary.mixture, record);
     if (!trace.empty()) garrt::dpmm::write_trace_csv(trace, result.trace);
     if (!assignments.empty()) garrt::dpmm::write_assignments_csv(assignments, table, rows, result.summary.mixture);

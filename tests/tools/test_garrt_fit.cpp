@@ -168,6 +168,21 @@ TEST_F(GarrtFit, CapBelowTheDefaultFloorRunsToTheCap) {
   EXPECT_LE(j["fit"]["iterations_per_chain"].get<int>(), 200);
 }
 
+TEST_F(GarrtFit, ObjectNameIsRecordedAsFitObject) {
+  // --object: the name garrt-plan and garrt-view compare with the scene's object (fit.object).
+  const fs::path out = dir_ / "d.json";
+  const std::string poses = sample(40, 2);
+  const auto r = fit(poses + " -o " + out.string() + " --object box --iterations 20 --chains 1 -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(out))["fit"]["object"], "box");
+  ASSERT_EQ(fit(poses + " -o " + out.string() + " --iterations 20 --chains 1 -q").code, 0);
+  EXPECT_FALSE(nlohmann::json::parse(slurp(out))["fit"].contains("object"));
+  const auto empty = fit(poses + " -o " + (dir_ / "e.json").string() + " --object '' --iterations 20 --chains 1 -q");
+  EXPECT_EQ(empty.code, 2);
+  EXPECT_NE(empty.err.find("--object"), std::string::npos) << empty.err;
+  EXPECT_FALSE(fs::exists(dir_ / "e.json"));
+}
+
 TEST_F(GarrtFit, PeelMovesAreRecorded) {
   const fs::path out = dir_ / "d.json";
   const auto r = fit(sample(300, 4) + " -o " + out.string() + " --moves split-merge-peel --iterations 60 --chains 2 -q");
