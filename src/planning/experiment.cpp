@@ -359,6 +359,7 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
   ExperimentResult result;
   result.scene_name = scene.name;
   result.scene_source = scene.source.string();
+  result.scene_sha256 = scene.sha256;
   result.options = options;
   result.density_source = inputs.density_source;
   result.map_source = inputs.map_source;
@@ -589,7 +590,7 @@ nlohmann::json results_to_json(const ExperimentResult& result) {
       {"total_seconds", result.total_seconds},
       {"build", dependency_versions()}};
   nlohmann::json j = {{"format", "garrt-plan-results"}, {"version", 1}, {"scene", result.scene_source},
-                      {"scene_name", result.scene_name}};
+                      {"scene_sha256", result.scene_sha256}, {"scene_name", result.scene_name}};
   if (result.planners.empty()) return j;
   auto runs_json = [](const PlannerResults& pr) {
     nlohmann::json a = nlohmann::json::array();

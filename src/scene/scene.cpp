@@ -11,6 +11,7 @@
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
+#include "garrt/io/sha256.hpp"
 #include "garrt/shape/mesh_file.hpp"
 #include "yaml/yaml_reader.hpp"
 
@@ -139,6 +140,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
 
   Scene scene;
   scene.source = source;
+  scene.sha256 = io::sha256_hex(yaml);
   scene.name = r.has(root, "name") ? r.string(root["name"], "name") : source.stem().string();
 
   // Robot.

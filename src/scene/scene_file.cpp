@@ -16,10 +16,25 @@ bool is_scene_file(const std::string& named, const Scene& scene) {
   return fs::path(named).filename() == scene.source.filename();
 }
 
-void check_planned_in(const std::string& named, const Scene& scene, const std::string& source) {
-  if (!is_scene_file(named, scene)) {
-    throw ParseError(source + ": scene: the runs were planned in " + named + ", not in " + scene.source.string());
+void check_planned_in(const std::string& named, const std::string& sha256, const Scene& scene,
+                      const std::string& source) {
+  if (sha256.empty() ? !is_scene_file(named, scene) : sha256 != scene.sha256) {
+    std::error_code ec;
+    const bool same_file = !sha256.empty() && std::filesystem::exists(named, ec) && std::filesystem::equivalent(named, scene.source, ec);
+    throw ParseError(source + ": scene: the runs were planned in " + named +
+                     (same_file ? " as it was then (scene_sha256 differs: edited since?)" : "") + ", not in " +
+                     scene.source.string());
   }
+}
+
+void check_results_scene(const nlohmann::json& doc, const Scene& scene, const std::string& source) {
+  if (!doc.contains("scene") || !doc["scene"].is_string()) throw ParseError(source + ": scene: missing or not a string");
+  std::string sha;
+  if (doc.contains("scene_sha256")) {
+    if (!doc["scene_sha256"].is_string()) throw ParseError(source + ": scene_sha256: not a string");
+    sha = doc["scene_sha256"].get<std::string>();
+  }
+  check_planned_in(doc["scene"].get<std::string>(), sha, scene, source);
 }
 
 namespace {
@@ -74,8 +89,7 @@ std::vector<Eigen::VectorXd> parse_plan_path(std::string_view text, const std::s
   if (!ok || !doc.contains("runs") || !doc["runs"].is_array()) {
     throw ParseError(source + ": format: not a garrt-plan results file");
   }
-  if (!doc.contains("scene") || !doc["scene"].is_string()) throw ParseError(source + ": scene: missing or not a string");
-  check_planned_in(doc["scene"].get<std::string>(), scene, source);
+  check_results_scene(doc, scene, source);
   const std::size_t i = pick_run(doc["runs"], source, run);
   chosen = static_cast<int>(i);
   return waypoints(doc["runs"][i], source + ": runs[" + std::to_string(i) + "]", scene.robot);

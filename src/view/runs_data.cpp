@@ -20,8 +20,7 @@ void check_results(const nlohmann::json& doc, const std::string& source, const s
     throw ParseError(source + ": format: not a garrt-plan results file");
   }
   if (!doc.contains("runs") || !doc["runs"].is_array()) throw ParseError(source + ": runs: missing or not an array");
-  if (!doc.contains("scene") || !doc["scene"].is_string()) throw ParseError(source + ": scene: missing or not a string");
-  scene::check_planned_in(doc["scene"].get<std::string>(), scene, source);
+  scene::check_results_scene(doc, scene, source);
 }
 
 /// The run's waypoints in radians (metres for prismatic joints).

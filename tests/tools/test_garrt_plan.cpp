@@ -8,6 +8,7 @@
 #include <string>
 
 #include "garrt/density/density_json.hpp"
+#include "garrt/io/sha256.hpp"
 #include "planning/planning_test_util.hpp"
 #include "tool_test_util.hpp"
 
@@ -40,6 +41,7 @@ TEST_F(GarrtPlan, PlansAndWritesResultsAndBenchmarkLog) {
   EXPECT_EQ(j["format"], "garrt-plan-results");
   EXPECT_EQ(j["runs"].size(), 3u);
   EXPECT_EQ(j["settings"]["seed"].get<int>(), 4);
+  EXPECT_EQ(j["scene_sha256"], garrt::io::sha256_hex(slurp(env1())));  // what garrt-scene --path checks
   EXPECT_EQ(j["summary"]["success_rate"].get<double>(), 1.0);
   EXPECT_TRUE(j["runs"][0]["line_of_sight"].get<bool>());
   EXPECT_EQ(slurp(dir_ / "r.log").rfind("OMPL version", 0), 0u);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "garrt/io/sha256.hpp"
 #include "robot/robot_test_util.hpp"
 
 namespace {
@@ -95,6 +96,36 @@ TEST_F(GarrtScene, DrawsAPlannedPathFromAResultsFile) {
   EXPECT_EQ(elsewhere.code, 2);
   EXPECT_NE(elsewhere.err.find("the runs were planned in"), std::string::npos) << elsewhere.err;
   EXPECT_FALSE(std::filesystem::exists(svg));
+}
+
+TEST_F(GarrtScene, ResultsAreMatchedToTheSceneBySha256) {
+  // The scene named by the results need not exist here: with scene_sha256 the text decides (a
+  // moved copy is the same scene, an edited file is not); without it (files written before it was
+  // recorded) the file name does.
+  const std::string env1 = garrt::test::scene_file(1);
+  const std::string sha = garrt::io::sha256_hex(slurp(env1)), other = garrt::io::sha256_hex("another scene");
+  auto results = [&](const std::string& name, const std::string& scene, const std::string& hash) {
+    return dir_.write(name, R"({"format": "garrt-plan-results", "version": 1, "scene": ")" + scene + "\"" +
+                                (hash.empty() ? "" : R"(, "scene_sha256": ")" + hash + "\"") +
+                                R"(, "runs": [{"success": true, "path": [[0, 0, 0, 0, -90, 0], [10, 20, 0, 0, -80, 0]]}]})");
+  };
+  const auto svg = dir_.path() / "plan.svg";
+  auto draw = [&](const std::string& file) { return run(env1 + " --path " + file + " -o " + svg.string()); };
+  EXPECT_EQ(draw(results("old.json", "moved/env1.yaml", "")).code, 0);
+  const RunResult moved = draw(results("moved.json", "moved/env1.yaml", sha));
+  EXPECT_EQ(moved.code, 0) << moved.err;
+  const RunResult renamed = draw(results("renamed.json", "elsewhere/mine.yaml", sha));
+  EXPECT_EQ(renamed.code, 0) << renamed.err;
+  const RunResult another = draw(results("another.json", "moved/env1.yaml", other));
+  EXPECT_EQ(another.code, 2);
+  EXPECT_NE(another.err.find("the runs were planned in moved/env1.yaml, not in"), std::string::npos) << another.err;
+  const RunResult edited = draw(results("edited.json", env1, other));
+  EXPECT_EQ(edited.code, 2);
+  EXPECT_NE(edited.err.find("as it was then (scene_sha256 differs: edited since?)"), std::string::npos) << edited.err;
+  const RunResult typed = draw(dir_.write("typed.json", R"({"format": "garrt-plan-results", "version": 1, "scene": "x.yaml",
+                                                          "scene_sha256": 7, "runs": []})"));
+  EXPECT_EQ(typed.code, 2);
+  EXPECT_NE(typed.err.find("scene_sha256: not a string"), std::string::npos) << typed.err;
 }
 
 TEST_F(GarrtScene, BadInputExitsTwoAndWritesNothing) {

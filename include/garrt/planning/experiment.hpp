@@ -156,6 +156,7 @@ struct PlannerResults {
 struct ExperimentResult {
   std::string scene_name;
   std::string scene_source;
+  std::string scene_sha256;  ///< of the scene file's text (Scene::sha256)
   ExperimentOptions options;
   std::string density_source, map_source;
   std::string grasp_success_by;  ///< "map", "measure" or "none"

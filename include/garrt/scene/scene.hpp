@@ -62,6 +62,7 @@ struct SceneObject {
 /// A loaded, validated scene.
 struct Scene {
   std::filesystem::path source;          ///< the scene file
+  std::string sha256;                    ///< SHA-256 of the scene file's text (garrt-plan's results record it)
   std::string name;                      ///< `name:` or the file stem
   std::filesystem::path urdf_path;
   robot::RobotModel robot;               ///< gripper opening already applied

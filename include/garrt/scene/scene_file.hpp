@@ -4,6 +4,7 @@
 /// file, so that paths planned in one scene are not drawn on another without a word.
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,8 +18,14 @@ namespace garrt::scene {
 bool is_scene_file(const std::string& named, const Scene& scene);
 
 /// Throws ParseError "<source>: scene: the runs were planned in <named>, not in <scene file>"
-/// unless is_scene_file(named, scene).
-void check_planned_in(const std::string& named, const Scene& scene, const std::string& source);
+/// unless the runs' scene is this one: with `sha256` (the results' scene_sha256, empty in files
+/// written before it was recorded) the scene file's text must have that SHA-256 — wherever either
+/// file is now —, without it is_scene_file(named, scene).
+void check_planned_in(const std::string& named, const std::string& sha256, const Scene& scene,
+                      const std::string& source);
+/// check_planned_in() with the `scene` and `scene_sha256` fields of a results document.
+/// @throws ParseError when `scene` is missing or either is not a string.
+void check_results_scene(const nlohmann::json& doc, const Scene& scene, const std::string& source);
 
 /// The joint waypoints (radians; metres for prismatic joints) of one run of a garrt-plan results
 /// file (docs/formats.md), given its text; run < 0 takes the first successful run, whose index is
