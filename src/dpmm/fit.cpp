@@ -107,6 +107,7 @@ TraceRow trace_row(const Chain& s, int iteration, int chain, std::optional<doubl
   row.k = s.state().k();
   row.k_above = s.k_above(min_weight);
   row.alpha = s.state().hyper.alpha;
+  row.beta = s.state().hyper.beta;
   row.log_likelihood = s.log_likelihood();
   row.log_posterior = s.log_posterior(row.log_likelihood);
   row.seconds = seconds_since(start);

@@ -43,9 +43,10 @@ std::vector<std::size_t> select_rows(const io::PoseTable& table, std::optional<d
 void write_trace_csv(const std::filesystem::path& path, const std::vector<TraceRow>& trace) {
   io::AtomicFile f(path);
   auto& os = f.stream();
-  os << "iteration,chain,k,k_above_min_weight,alpha,log_likelihood,log_posterior,seconds\n";
+  os << "iteration,chain,k,k_above_min_weight,alpha,beta,log_likelihood,log_posterior,seconds\n";
   for (const auto& r : trace) {
     os << r.iteration << ',' << r.chain << ',' << r.k << ',' << r.k_above << ',' << io::format_double(r.alpha) << ','
+       << io::format_double(r.beta) << ','
        << io::format_double(r.log_likelihood) << ',' << io::format_double(r.log_posterior) << ','
        << io::format_double(r.seconds) << '\n';
   }

@@ -124,7 +124,7 @@ TEST_F(GarrtFit, SameComponentsWhateverTheThreadsAndAllFilesWritten) {
   EXPECT_EQ(ja["fit"]["seed"], 9);
   EXPECT_EQ(ja["fit"]["summary"]["kind"], "binder");
   const std::string t = slurp(trace);
-  EXPECT_EQ(t.substr(0, t.find('\n')), "iteration,chain,k,k_above_min_weight,alpha,log_likelihood,log_posterior,seconds");
+  EXPECT_EQ(t.substr(0, t.find('\n')), "iteration,chain,k,k_above_min_weight,alpha,beta,log_likelihood,log_posterior,seconds");
   EXPECT_EQ(std::count(t.begin(), t.end(), '\n'), 1 + 4 * 200);
   const std::string s = slurp(assign);
   EXPECT_EQ(s.substr(0, s.find('\n')), "x,y,z,qw,qx,qy,qz,component,cluster,p0,p1,p2");

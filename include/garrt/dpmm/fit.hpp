@@ -23,6 +23,7 @@ struct TraceRow {
   int k = 0;
   int k_above = 0;  ///< components a density of this state keeps under min_weight (kept_components)
   double alpha = 0.0;
+  double beta = 0.0;  ///< the precisions' Wishart degrees of freedom (Hyper::beta)
   double log_likelihood = 0.0;
   double log_posterior = 0.0;
   double seconds = 0.0;  ///< since the chain started
