@@ -14,5 +14,5 @@ b="${1:-build}/tools"
 # 20000 iterations per chain, split-R-hat of K 1.89, exit 1, minutes; the fixed fit below takes
 # about 7 s): its grasp families are continuous (anywhere along a face, every roll), so the fit runs a fixed 600
 # iterations per chain and does not converge (split-R-hat of K 2.99, K = 35): docs/graspmap.md, "Any mesh".
-"$b/garrt-fit" data/objects/box/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 --iterations 600 \
+"$b/garrt-fit" data/objects/box/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 --iterations 600 --object box \
   -o data/objects/box/density.json

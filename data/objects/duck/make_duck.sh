@@ -15,5 +15,5 @@ cd "$(dirname "$0")/../../.."
 b="${1:-build}/tools"
 "$b/garrt-graspmap" --object data/objects/duck/duck.yaml --gripper data/robots/up6/gripper.yaml --seed 1 \
   -o data/objects/duck/graspmap.csv
-"$b/garrt-fit" data/objects/duck/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 --max-iterations 2000 \
+"$b/garrt-fit" data/objects/duck/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 --max-iterations 2000 --object duck \
   -o data/objects/duck/density.json

@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 fit=${GARRT_FIT:-build/tools/garrt-fit}
-"$fit" data/objects/mug/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 \
+"$fit" data/objects/mug/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 --object mug \
   -o data/objects/mug/density.json
-"$fit" data/objects/mug/graspmap_rich.csv --min-quality 0.7 --seed 1 --min-weight 0.01 \
+"$fit" data/objects/mug/graspmap_rich.csv --min-quality 0.7 --seed 1 --min-weight 0.01 --object mug \
   -o data/objects/mug/density_rich.json
