@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
                  "in a scene whose object has another name")
       ->check([](const std::string& v) { return v.empty() ? std::string("an empty object name") : std::string(); });
   app.add_option("--assignments", assignments, "CSV: input columns + cluster + membership probabilities");
-  app.add_option("--trace", trace, "CSV: iteration, chain, K, K above the min weight, alpha, log-likelihood, log-posterior, seconds");
+  app.add_option("--trace", trace, "CSV: iteration, chain, K, K above the min weight, alpha, beta, log-likelihood, log-posterior, seconds");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.footer("Examples:\n"
              "  garrt-fit grasps.csv -o density.json --min-quality 0.7\n"
