@@ -47,19 +47,15 @@ std::vector<garrt::shape::MeshPart> parts_of(const Options& opt) {
   return parts;
 }
 
+/// --format, else the output's extension; --binary only for STL.
 garrt::shape::MeshFormat output_format(const Options& opt) {
-  using garrt::shape::MeshFormat;
-  MeshFormat f = MeshFormat::kStlAscii;
-  if (opt.format.empty()) {
-    try {
-      f = garrt::shape::mesh_format_for(opt.output, opt.binary);
-    } catch (const garrt::InvalidArgument& e) {
-      throw garrt::InvalidArgument(std::string(e.what()) + "; or give --format");
-    }
-  } else {
-    f = garrt::shape::mesh_format_for("mesh." + opt.format, opt.binary);
+  garrt::shape::MeshFormat f;
+  try {
+    f = garrt::shape::mesh_format_for(opt.format.empty() ? opt.output : "mesh." + opt.format, opt.binary);
+  } catch (const garrt::InvalidArgument& e) {
+    throw garrt::InvalidArgument(std::string(e.what()) + "; or give --format");
   }
-  if (opt.binary && f != MeshFormat::kStlBinary) throw garrt::InvalidArgument("--binary: only STL output can be binary");
+  if (opt.binary && f != garrt::shape::MeshFormat::kStlBinary) throw garrt::InvalidArgument("--binary: only STL output can be binary");
   return f;
 }
 

@@ -126,14 +126,13 @@ class GraspDensity:
 
     def _check_types(self):
         """ValueErrors naming the parameter, as for every bad option (pybind11 said "Unable to cast Python instance to C++ type")."""
-        integer = _integer
         for name in ("max_iterations", "chains", "seed", "initial_clusters"):
-            if not integer(getattr(self, name)):
+            if not _integer(getattr(self, name)):
                 raise ValueError(f"GraspDensity: {name}: expected an integer, got {getattr(self, name)!r}")
         for name in ("min_iterations", "threads"):
-            if getattr(self, name) is not None and not integer(getattr(self, name)):
+            if getattr(self, name) is not None and not _integer(getattr(self, name)):
                 raise ValueError(f"GraspDensity: {name}: expected an integer or None, got {getattr(self, name)!r}")
-        if not (self.iterations == "auto" if isinstance(self.iterations, str) else integer(self.iterations)):
+        if not (self.iterations == "auto" if isinstance(self.iterations, str) else _integer(self.iterations)):
             raise ValueError(f'GraspDensity: iterations: expected "auto" or an integer, got {self.iterations!r}')
         for name in ("mode", "combine", "orientation_model", "summary", "units"):
             if not isinstance(getattr(self, name), str):

@@ -317,7 +317,7 @@ nlohmann::json settings_record(const FitOptions& opt) {
           {"chains", opt.chains},
           {"auxiliary", opt.auxiliary},
           {"singletons", std::string(to_string(opt.singletons))},
-          {"broad_peels", opt.broad_peels && opt.moves_or_default() == Moves::kSplitMerge},
+          {"broad_peels", opt.broad_peels_on()},
           {"initial_clusters", opt.initial_clusters},
           {"kappa_prior", {opt.kappa_prior_a, opt.kappa_prior_b}},
           {"min_weight", opt.min_weight ? nlohmann::json(*opt.min_weight) : nlohmann::json("auto")},
@@ -354,8 +354,7 @@ nlohmann::json make_record(const RecordInputs& in, const FitResult& result) {
     }
     j["moves"] = {{"splits_proposed", c[0]}, {"splits_accepted", c[1]}, {"merges_proposed", c[2]},
                   {"merges_accepted", c[3]}};
-    const Moves moves = opt.moves_or_default();
-    if (moves == Moves::kSplitMergePeel || (moves == Moves::kSplitMerge && opt.broad_peels)) {
+    if (opt.moves_or_default() == Moves::kSplitMergePeel || opt.broad_peels_on()) {
       j["moves"]["peel_splits_proposed"] = p[0];
       j["moves"]["peel_splits_accepted"] = p[1];
       j["moves"]["peel_merges_proposed"] = p[2];

@@ -16,6 +16,9 @@ bool is_scene_file(const std::string& named, const Scene& scene) {
   return fs::path(named).filename() == scene.source.filename();
 }
 
+namespace {
+
+/// check_results_scene() once the fields are read (`sha256` empty: the file-name rule).
 void check_planned_in(const std::string& named, const std::string& sha256, const Scene& scene,
                       const std::string& source) {
   if (sha256.empty() ? !is_scene_file(named, scene) : sha256 != scene.sha256) {
@@ -26,6 +29,8 @@ void check_planned_in(const std::string& named, const std::string& sha256, const
                      scene.source.string());
   }
 }
+
+}  // namespace
 
 void check_results_scene(const nlohmann::json& doc, const Scene& scene, const std::string& source) {
   if (!doc.contains("scene") || !doc["scene"].is_string()) throw ParseError(source + ": scene: missing or not a string");

@@ -131,6 +131,8 @@ struct FitOptions {
   int max_stored_partitions = 400;  ///< per chain, for the Binder summary (thinned evenly)
 
   Moves moves_or_default() const;
+  /// broad_peels under the move set they apply to (Moves::kSplitMerge).
+  bool broad_peels_on() const { return broad_peels && moves_or_default() == Moves::kSplitMerge; }
   /// min_iterations if set, else 400 under gibbs, 100 under split–merge, at most max_iterations.
   int min_iterations_or_default() const;
   /// 100 under gibbs, 50 under split–merge.

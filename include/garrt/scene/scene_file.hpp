@@ -18,18 +18,15 @@ namespace garrt::scene {
 bool is_scene_file(const std::string& named, const Scene& scene);
 
 /// Throws ParseError "<source>: scene: the runs were planned in <named>, not in <scene file>"
-/// unless the runs' scene is this one: with `sha256` (the results' scene_sha256, empty in files
-/// written before it was recorded) the scene file's text must have that SHA-256 — wherever either
-/// file is now —, without it is_scene_file(named, scene).
-void check_planned_in(const std::string& named, const std::string& sha256, const Scene& scene,
-                      const std::string& source);
-/// check_planned_in() with the `scene` and `scene_sha256` fields of a results document.
-/// @throws ParseError when `scene` is missing or either is not a string.
+/// unless the results document's runs were planned in `scene`: with its `scene_sha256` (absent in
+/// files written before it was recorded) the scene file's text must have that SHA-256 — wherever
+/// either file is now —, without it is_scene_file(<named>, scene), <named> its `scene`; also when
+/// `scene` is missing or either field is not a string.
 void check_results_scene(const nlohmann::json& doc, const Scene& scene, const std::string& source);
 
 /// The joint waypoints (radians; metres for prismatic joints) of one run of a garrt-plan results
 /// file (docs/formats.md), given its text; run < 0 takes the first successful run, whose index is
-/// returned in `chosen`. The file must have been planned in `scene` (check_planned_in).
+/// returned in `chosen`. The file must have been planned in `scene` (check_results_scene).
 /// @throws ParseError "<source>: <field>: <what>" for anything else: not JSON, another format, no
 /// such run, a run without a path, waypoints of another robot, non-numbers.
 std::vector<Eigen::VectorXd> parse_plan_path(std::string_view text, const std::string& source, int run,
