@@ -162,19 +162,21 @@ std::string fmt(double v) {
 }
 
 
-void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>& items, double ppm, bool labels,
-                const std::vector<SvgPolyline>& polylines) {
+/// Where a world point lands in a panel at `ppm` pixels per metre.
+struct Projector {
+  const Panel& p;
+  double ppm;
+  void operator()(const Eigen::Vector3d& w, double& x, double& y) const {
+    x = p.x0 + (w.dot(p.view.right) - p.min_right) * ppm;
+    y = p.y0 + (p.max_up - w.dot(p.view.up)) * ppm;
+  }
+};
+
+/// Grid every 0.25 m, labelled every 0.5 m, and the floor z = 0 in the side and front views.
+void draw_grid(std::ostream& os, const Panel& p, double ppm) {
   const View& v = p.view;
-  auto project = [&](const Eigen::Vector3d& w, double& x, double& y) {
-    x = p.x0 + (w.dot(v.right) - p.min_right) * ppm;
-    y = p.y0 + (p.max_up - w.dot(v.up)) * ppm;
-  };
-  os << "<g>\n<rect x=\"" << fmt(p.x0) << "\" y=\"" << fmt(p.y0) << "\" width=\"" << fmt(p.width) << "\" height=\""
-     << fmt(p.height) << "\" fill=\"#fbfbf8\" stroke=\"#999\"/>\n";
-  // Grid every 0.25 m, labelled every 0.5 m.
   const double r_lo = p.min_right, r_hi = p.min_right + p.width / ppm;
   const double u_hi = p.max_up, u_lo = p.max_up - p.height / ppm;
-  if (p.grid) {
   os << "<g stroke=\"#e3e3dc\" stroke-width=\"0.6\">\n";
   for (double g = std::ceil(r_lo / 0.25) * 0.25; g <= r_hi; g += 0.25) {
     const double x = p.x0 + (g - r_lo) * ppm;
@@ -194,15 +196,48 @@ void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>&
        << fmt(g + 0.0) << "</text>\n";
   }
   os << "</g>\n";
-  // The floor z = 0 in the side and front views.
   if (std::abs(v.up.z()) > 0.5 && u_lo < 0.0 && u_hi > 0.0) {
     const double y = p.y0 + u_hi * ppm;
     os << "<line x1=\"" << fmt(p.x0) << "\" y1=\"" << fmt(y) << "\" x2=\"" << fmt(p.x0 + p.width) << "\" y2=\"" << fmt(y)
        << "\" stroke=\"#888\" stroke-width=\"1.2\"/>\n";
   }
-  }
+}
 
-  // Faces, back to front.
+/// Appends a projected polygon of `count` corners filled with `fill`.
+void add_face(std::vector<Face>& faces, const Projector& project, const Eigen::Vector3d& toward,
+              const Eigen::Vector3d* corners, int count, const std::string& fill) {
+  Face face;
+  face.corners = count;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int k = 0; k < count; ++k) {
+    centroid += corners[k];
+    project(corners[k], face.xy[static_cast<std::size_t>(2 * k)], face.xy[static_cast<std::size_t>(2 * k + 1)]);
+  }
+  face.depth = (centroid / count).dot(toward);
+  face.fill = fill;
+  faces.push_back(std::move(face));
+}
+
+/// Painter's order by centroid fails for large faces (a table top drawn over the mug on it):
+/// a quad a, b, c, d is split into pieces of at most kMaxPiece so that depth is sorted locally.
+void add_quad_pieces(std::vector<Face>& faces, const Projector& project, const Eigen::Vector3d& toward,
+                     const std::array<Eigen::Vector3d, 4>& q, const std::string& fill) {
+  const Eigen::Vector3d &a = q[0], &b = q[1], &c = q[2], &d = q[3];
+  constexpr double kMaxPiece = 0.2;
+  const int nu = std::max(1, static_cast<int>(std::ceil(std::max((b - a).norm(), (c - d).norm()) / kMaxPiece)));
+  const int nv = std::max(1, static_cast<int>(std::ceil(std::max((d - a).norm(), (c - b).norm()) / kMaxPiece)));
+  auto at = [&](double u, double w) { return (1 - u) * (1 - w) * a + u * (1 - w) * b + u * w * c + (1 - u) * w * d; };
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const double u0 = double(i) / nu, u1 = double(i + 1) / nu, w0 = double(j) / nv, w1 = double(j + 1) / nv;
+      const Eigen::Vector3d piece[4] = {at(u0, w0), at(u1, w0), at(u1, w1), at(u0, w1)};
+      add_face(faces, project, toward, piece, 4, fill);
+    }
+  }
+}
+
+/// The items' front faces, shaded, in back-to-front order.
+std::vector<Face> visible_faces(const View& v, const Projector& project, const std::vector<RenderItem>& items) {
   const Eigen::Vector3d light = (v.toward + 0.7 * v.up + 0.35 * v.right).normalized();
   std::vector<Face> faces;
   for (const auto& item : items) {
@@ -219,40 +254,19 @@ void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>&
       if (n.dot(v.toward) <= 1e-9) continue;  // back face or edge-on
       const double shade = 0.45 + 0.55 * std::max(0.0, n.dot(light));
       const std::string fill = to_hex({base.r * shade, base.g * shade, base.b * shade});
-      auto emit = [&](const Eigen::Vector3d* corners, int count) {
-        Face face;
-        face.corners = count;
-        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-        for (int k = 0; k < count; ++k) {
-          centroid += corners[k];
-          project(corners[k], face.xy[static_cast<std::size_t>(2 * k)], face.xy[static_cast<std::size_t>(2 * k + 1)]);
-        }
-        face.depth = (centroid / count).dot(v.toward);
-        face.fill = fill;
-        faces.push_back(std::move(face));
-      };
       if (f.size() == 4) {
-        // Painter's order by centroid fails for large faces (a table top drawn over the mug on it):
-        // split quads into pieces of at most kMaxPiece so that depth is sorted locally.
-        const Eigen::Vector3d& d = item.mesh.vertices[f[3]];
-        constexpr double kMaxPiece = 0.2;
-        const int nu = std::max(1, static_cast<int>(std::ceil(std::max((b - a).norm(), (c - d).norm()) / kMaxPiece)));
-        const int nv = std::max(1, static_cast<int>(std::ceil(std::max((d - a).norm(), (c - b).norm()) / kMaxPiece)));
-        auto at = [&](double u, double w) { return (1 - u) * (1 - w) * a + u * (1 - w) * b + u * w * c + (1 - u) * w * d; };
-        for (int i = 0; i < nu; ++i) {
-          for (int j = 0; j < nv; ++j) {
-            const double u0 = double(i) / nu, u1 = double(i + 1) / nu, w0 = double(j) / nv, w1 = double(j + 1) / nv;
-            const Eigen::Vector3d piece[4] = {at(u0, w0), at(u1, w0), at(u1, w1), at(u0, w1)};
-            emit(piece, 4);
-          }
-        }
+        add_quad_pieces(faces, project, v.toward, {a, b, c, item.mesh.vertices[f[3]]}, fill);
       } else {
         const Eigen::Vector3d tri[3] = {a, b, c};
-        emit(tri, 3);
+        add_face(faces, project, v.toward, tri, 3, fill);
       }
     }
   }
   std::stable_sort(faces.begin(), faces.end(), [](const Face& x, const Face& y) { return x.depth < y.depth; });
+  return faces;
+}
+
+void draw_faces(std::ostream& os, const std::vector<Face>& faces) {
   for (const auto& f : faces) {
     // A hairline stroke in the fill colour hides the seams between neighbouring faces.
     os << "<polygon points=\"";
@@ -261,7 +275,10 @@ void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>&
     }
     os << "\" fill=\"" << f.fill << "\" stroke=\"" << f.fill << "\"/>\n";
   }
-  // The object's outline, dashed, on top: it stays visible behind obstacles.
+}
+
+/// The object's outline, dashed, on top: it stays visible behind obstacles.
+void draw_object_outlines(std::ostream& os, const Projector& project, const std::vector<RenderItem>& items) {
   for (const auto& item : items) {
     if (item.part != RenderPart::kObject || item.mesh.vertices.empty()) continue;
     std::vector<Eigen::Vector2d> pts;
@@ -278,6 +295,9 @@ void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>&
     }
     os << "\" fill=\"none\" stroke=\"#1f6f66\" stroke-width=\"1\" stroke-dasharray=\"3,2\"/>\n";
   }
+}
+
+void draw_polylines(std::ostream& os, const Projector& project, const std::vector<SvgPolyline>& polylines) {
   for (const auto& line : polylines) {
     if (line.points.empty()) continue;
     os << "<polyline points=\"";
@@ -291,32 +311,45 @@ void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>&
     project(line.points.front(), x, y);
     os << "<circle cx=\"" << fmt(x) << "\" cy=\"" << fmt(y) << "\" r=\"2.5\" fill=\"" << line.colour << "\"/>\n";
   }
-  if (labels) {
-    // Names at the items' centres, moved down until they do not overlap earlier names.
-    os << "<g font-family=\"sans-serif\" font-size=\"9\" text-anchor=\"middle\" fill=\"#222\" stroke=\"#fff\" "
-          "stroke-width=\"2.5\" paint-order=\"stroke\">\n";
-    std::vector<Eigen::AlignedBox2d> placed;
-    for (const auto& item : items) {
-      if (item.part != RenderPart::kObstacle && item.part != RenderPart::kObject) continue;
-      const Eigen::AlignedBox3d b = item.mesh.bounds();
-      if (b.isEmpty()) continue;
-      double x = 0, y = 0;
-      project(b.center(), x, y);
-      const double half = 2.7 * static_cast<double>(item.name.size());
-      Eigen::AlignedBox2d box(Eigen::Vector2d(x - half, y - 5), Eigen::Vector2d(x + half, y + 5));
-      for (int tries = 0; tries < 8; ++tries) {
-        const bool clash = std::any_of(placed.begin(), placed.end(), [&](const Eigen::AlignedBox2d& o) { return o.intersects(box); });
-        if (!clash) break;
-        box.translate(Eigen::Vector2d(0.0, 10.0));
-      }
-      placed.push_back(box);
-      os << "<text x=\"" << fmt(box.center().x()) << "\" y=\"" << fmt(box.center().y() + 3) << "\">" << markup_escaped(item.name)
-         << "</text>\n";
+}
+
+/// Names at the obstacles' and the object's centres, moved down until they do not overlap earlier names.
+void draw_labels(std::ostream& os, const Projector& project, const std::vector<RenderItem>& items) {
+  os << "<g font-family=\"sans-serif\" font-size=\"9\" text-anchor=\"middle\" fill=\"#222\" stroke=\"#fff\" "
+        "stroke-width=\"2.5\" paint-order=\"stroke\">\n";
+  std::vector<Eigen::AlignedBox2d> placed;
+  for (const auto& item : items) {
+    if (item.part != RenderPart::kObstacle && item.part != RenderPart::kObject) continue;
+    const Eigen::AlignedBox3d b = item.mesh.bounds();
+    if (b.isEmpty()) continue;
+    double x = 0, y = 0;
+    project(b.center(), x, y);
+    const double half = 2.7 * static_cast<double>(item.name.size());
+    Eigen::AlignedBox2d box(Eigen::Vector2d(x - half, y - 5), Eigen::Vector2d(x + half, y + 5));
+    for (int tries = 0; tries < 8; ++tries) {
+      const bool clash = std::any_of(placed.begin(), placed.end(), [&](const Eigen::AlignedBox2d& o) { return o.intersects(box); });
+      if (!clash) break;
+      box.translate(Eigen::Vector2d(0.0, 10.0));
     }
-    os << "</g>\n";
+    placed.push_back(box);
+    os << "<text x=\"" << fmt(box.center().x()) << "\" y=\"" << fmt(box.center().y() + 3) << "\">" << markup_escaped(item.name)
+       << "</text>\n";
   }
+  os << "</g>\n";
+}
+
+void draw_panel(std::ostream& os, const Panel& p, const std::vector<RenderItem>& items, double ppm, bool labels,
+                const std::vector<SvgPolyline>& polylines) {
+  const Projector project{p, ppm};
+  os << "<g>\n<rect x=\"" << fmt(p.x0) << "\" y=\"" << fmt(p.y0) << "\" width=\"" << fmt(p.width) << "\" height=\""
+     << fmt(p.height) << "\" fill=\"#fbfbf8\" stroke=\"#999\"/>\n";
+  if (p.grid) draw_grid(os, p, ppm);
+  draw_faces(os, visible_faces(p.view, project, items));
+  draw_object_outlines(os, project, items);
+  draw_polylines(os, project, polylines);
+  if (labels) draw_labels(os, project, items);
   os << "<text x=\"" << fmt(p.x0 + 4) << "\" y=\"" << fmt(p.y0 + 13) << "\" font-family=\"sans-serif\" font-size=\"11\" "
-     << "fill=\"#333\">" << markup_escaped(v.title) << "</text>\n</g>\n";
+     << "fill=\"#333\">" << markup_escaped(p.view.title) << "</text>\n</g>\n";
 }
 
 }  // namespace
