@@ -49,18 +49,29 @@ struct Extraction {
   std::string why;
 };
 
-Extraction extract(const RobotModel& model, const OpwExtractionOptions& opt) {
-  Extraction out;
-  const double tol = opt.tolerance;
-  auto fail = [&](std::string why) {
-    out.why = std::move(why);
-    return out;
-  };
-  if (model.dof() != 6) return fail("the chain has " + std::to_string(model.dof()) + " active joints, not 6");
+struct JointLimits {
+  Joints6 lower, upper;
+  std::array<bool, 6> wraps{};
+};
+
+JointLimits joint_limits(const RobotModel& model) {
+  JointLimits l;
   for (std::size_t i = 0; i < 6; ++i) {
-    if (!model.active_joint(i).is_revolute()) return fail("joint '" + model.active_joint(i).name + "' is not revolute");
+    const Joint& j = model.active_joint(i);
+    l.lower[static_cast<Eigen::Index>(i)] = j.lower;
+    l.upper[static_cast<Eigen::Index>(i)] = j.upper;
+    l.wraps[i] = j.type == JointType::kContinuous;
   }
-  const int flange = opt.flange_link.empty() ? -1 : model.link_index(opt.flange_link);
+  return l;
+}
+
+/// Six revolute joints and a flange link on the chain after the last; "" or why not.
+std::string check_joints(const RobotModel& model, const OpwExtractionOptions& opt, int& flange) {
+  if (model.dof() != 6) return "the chain has " + std::to_string(model.dof()) + " active joints, not 6";
+  for (std::size_t i = 0; i < 6; ++i) {
+    if (!model.active_joint(i).is_revolute()) return "joint '" + model.active_joint(i).name + "' is not revolute";
+  }
+  flange = opt.flange_link.empty() ? -1 : model.link_index(opt.flange_link);
   const int after6 = model.active_joint(5).child_link;
   if (flange >= 0) {
     check_arg(model.is_ancestor(after6, flange) && model.is_ancestor(flange, model.tip_link()),
@@ -68,118 +79,115 @@ Extraction extract(const RobotModel& model, const OpwExtractionOptions& opt) {
               "' must lie on the chain after joint '", model.active_joint(5).name, "' and before the tip '",
               model.tip_name(), "'");
   }
+  return "";
+}
 
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+/// The joint axes at the zero configuration and the OPW base frame (x, y, z at origin).
+struct Axes {
+  std::vector<Eigen::Vector3d> pt, k;  // a point on each axis and its direction
+  Eigen::Vector3d origin, x, y, z, wrist;
+  Eigen::Vector2d xz(const Eigen::Vector3d& v) const { return {(v - origin).dot(x), (v - origin).dot(z)}; }
+};
+
+/// The axes of an ortho-parallel arm with a spherical wrist, or why they are not; "" when they are.
+std::string opw_axes(const RobotModel& model, double tol, Axes& a) {
   std::vector<Eigen::Isometry3d> frames;
-  std::vector<Eigen::Vector3d> k;
-  model.joint_frames(zero, frames, k);
-  std::vector<Eigen::Vector3d> pt(6);
-  for (int i = 0; i < 6; ++i) pt[static_cast<std::size_t>(i)] = frames[static_cast<std::size_t>(i)].translation();
-
-  OpwParameters p;
+  model.joint_frames(Eigen::VectorXd::Zero(6), frames, a.k);
+  a.pt.resize(6);
+  for (std::size_t i = 0; i < 6; ++i) a.pt[i] = frames[i].translation();
+  const auto& k = a.k;
   // Base frame O: z along axis 1, origin the foot of the model origin on axis 1.
-  const Eigen::Vector3d z = k[0];
-  const Eigen::Vector3d origin = pt[0] + (-pt[0]).dot(z) * z;
-  if (std::abs(z.dot(k[1])) > tol) return fail("axis 2 is not perpendicular to axis 1");
-  if (k[1].cross(k[2]).norm() > tol) return fail("axes 2 and 3 are not parallel");
-  Eigen::Vector3d y = k[1];
-  Eigen::Vector3d x = y.cross(z);
-
+  a.z = k[0];
+  a.origin = a.pt[0] + (-a.pt[0]).dot(a.z) * a.z;
+  if (std::abs(a.z.dot(k[1])) > tol) return "axis 2 is not perpendicular to axis 1";
+  if (k[1].cross(k[2]).norm() > tol) return "axes 2 and 3 are not parallel";
+  a.y = k[1];
+  a.x = a.y.cross(a.z);
   // Wrist centre: intersection of axes 4, 5 and 6.
-  if (k[3].cross(k[4]).norm() < 1e-6) return fail("axes 4 and 5 are parallel");
+  if (k[3].cross(k[4]).norm() < 1e-6) return "axes 4 and 5 are parallel";
   Eigen::Vector3d c45, c54;
-  closest_points(pt[3], k[3], pt[4], k[4], c45, c54);
-  if ((c45 - c54).norm() > tol) return fail("axes 4 and 5 do not intersect (no spherical wrist)");
-  const Eigen::Vector3d wrist = 0.5 * (c45 + c54);
-  if (line_distance(wrist, pt[5], k[5]) > tol) return fail("axis 6 does not pass through the wrist centre");
-  if (std::abs(k[3].dot(k[2])) > tol) return fail("axis 4 is not perpendicular to axis 3");
-  if (std::abs(k[4].dot(k[3])) > tol) return fail("axis 5 is not perpendicular to axis 4");
-  if (std::abs(k[5].dot(k[4])) > tol) return fail("axis 6 is not perpendicular to axis 5");
-
-  auto xz = [&](const Eigen::Vector3d& v) { return Eigen::Vector2d((v - origin).dot(x), (v - origin).dot(z)); };
-  Eigen::Vector2d j2 = xz(pt[1]);
+  closest_points(a.pt[3], k[3], a.pt[4], k[4], c45, c54);
+  if ((c45 - c54).norm() > tol) return "axes 4 and 5 do not intersect (no spherical wrist)";
+  a.wrist = 0.5 * (c45 + c54);
+  if (line_distance(a.wrist, a.pt[5], k[5]) > tol) return "axis 6 does not pass through the wrist centre";
+  if (std::abs(k[3].dot(k[2])) > tol) return "axis 4 is not perpendicular to axis 3";
+  if (std::abs(k[4].dot(k[3])) > tol) return "axis 5 is not perpendicular to axis 4";
+  if (std::abs(k[5].dot(k[4])) > tol) return "axis 6 is not perpendicular to axis 5";
   // a1 ≥ 0 by the choice of y's sign; with a1 = 0, put the wrist centre at x ≥ 0.
-  if (j2.x() < -tol || (std::abs(j2.x()) <= tol && xz(wrist).x() < 0.0)) {
-    y = -y;
-    x = -x;
-    j2 = xz(pt[1]);
+  const Eigen::Vector2d j2 = a.xz(a.pt[1]);
+  if (j2.x() < -tol || (std::abs(j2.x()) <= tol && a.xz(a.wrist).x() < 0.0)) {
+    a.y = -a.y;
+    a.x = -a.x;
   }
+  return "";
+}
+
+/// The arm's lengths a1, a2, b, c1, c2, c3 and joints 1–3's offsets and 1–4's signs; sets phi, the
+/// angle of axis 4 in the arm plane. "" or why not.
+std::string arm_parameters(const Axes& a, double tol, OpwParameters& p, double& phi) {
+  const auto& k = a.k;
+  const Eigen::Vector2d j2 = a.xz(a.pt[1]);
   p.a1 = j2.x();
   p.c1 = j2.y();
-  p.b = (wrist - origin).dot(y);
-  const Eigen::Vector2d j3 = xz(pt[2]);
-  const Eigen::Vector2d cw = xz(wrist);
-  const Eigen::Vector2d v23 = j3 - j2;
+  p.b = (a.wrist - a.origin).dot(a.y);
+  const Eigen::Vector2d v23 = a.xz(a.pt[2]) - j2;
   p.c2 = v23.norm();
-  if (p.c2 <= tol) return fail("axes 2 and 3 coincide (c2 = 0)");
+  if (p.c2 <= tol) return "axes 2 and 3 coincide (c2 = 0)";
   const double o2 = std::atan2(v23.x(), v23.y());
-  const Eigen::Vector2d v3c = cw - j3;
-  Eigen::Vector2d u4(k[3].dot(x), k[3].dot(z));
+  const Eigen::Vector2d v3c = a.xz(a.wrist) - a.xz(a.pt[2]);
+  Eigen::Vector2d u4(k[3].dot(a.x), k[3].dot(a.z));
   if (u4.dot(v3c) < 0.0) u4 = -u4;
   p.c3 = u4.dot(v3c);
-  const double phi = std::atan2(u4.x(), u4.y());
+  phi = std::atan2(u4.x(), u4.y());
   p.a2 = v3c.dot(Eigen::Vector2d(std::cos(phi), -std::sin(phi)));
-  const Eigen::Vector3d u4w = u4.x() * x + u4.y() * z;
-
-  p.signs[0] = k[0].dot(z) > 0 ? 1 : -1;
-  p.signs[1] = k[1].dot(y) > 0 ? 1 : -1;
-  p.signs[2] = k[2].dot(y) > 0 ? 1 : -1;
+  const Eigen::Vector3d u4w = u4.x() * a.x + u4.y() * a.z;
+  p.signs[0] = k[0].dot(a.z) > 0 ? 1 : -1;
+  p.signs[1] = k[1].dot(a.y) > 0 ? 1 : -1;
+  p.signs[2] = k[2].dot(a.y) > 0 ? 1 : -1;
   p.signs[3] = k[3].dot(u4w) > 0 ? 1 : -1;
   p.offsets[0] = 0.0;
   p.offsets[1] = o2;
   p.offsets[2] = phi - o2;
+  return "";
+}
 
+/// c4, joints 4–6's offsets and signs, and the base frame; "" or why not.
+std::string wrist_parameters(const RobotModel& model, int flange, const Axes& a, double phi, double tol,
+                             OpwParameters& p) {
   Eigen::Matrix3d base_R_opw;
-  base_R_opw.col(0) = x;
-  base_R_opw.col(1) = y;
-  base_R_opw.col(2) = z;
+  base_R_opw.col(0) = a.x;
+  base_R_opw.col(1) = a.y;
+  base_R_opw.col(2) = a.z;
   const Eigen::Matrix3d opw_R_c = rot_y(phi);
-  const Eigen::Vector3d v5c = opw_R_c.transpose() * (base_R_opw.transpose() * k[4]);
+  const Eigen::Vector3d v5c = opw_R_c.transpose() * (base_R_opw.transpose() * a.k[4]);
   const double o4 = std::atan2(-v5c.x(), v5c.y());
   p.offsets[3] = o4;
   p.signs[4] = 1;
-
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
   const Eigen::Vector3d flange_point =
       flange >= 0 ? model.link_pose(zero, flange).translation() : model.link_pose(zero, model.tip_link()).translation();
-  Eigen::Vector3d u6 = k[5];
-  if ((flange_point - wrist).dot(u6) < 0.0) u6 = -u6;
-  p.c4 = (flange_point - wrist).dot(u6);
-  if (flange >= 0 && line_distance(flange_point, wrist, u6) > tol) {
-    return fail("the flange link's origin is not on axis 6");
-  }
+  Eigen::Vector3d u6 = a.k[5];
+  if ((flange_point - a.wrist).dot(u6) < 0.0) u6 = -u6;
+  p.c4 = (flange_point - a.wrist).dot(u6);
+  if (flange >= 0 && line_distance(flange_point, a.wrist, u6) > tol) return "the flange link's origin is not on axis 6";
   const Eigen::Vector3d w = (opw_R_c * rot_z(o4)).transpose() * (base_R_opw.transpose() * u6);
-  if (std::abs(w.y()) > tol) return fail("axis 6 is not in the plane normal to axis 5");
+  if (std::abs(w.y()) > tol) return "axis 6 is not in the plane normal to axis 5";
   p.offsets[4] = std::atan2(w.x(), w.z());
-  p.signs[5] = k[5].dot(u6) > 0 ? 1 : -1;
+  p.signs[5] = a.k[5].dot(u6) > 0 ? 1 : -1;
   p.offsets[5] = 0.0;
-
   p.base_T_opw.setIdentity();
   p.base_T_opw.linear() = base_R_opw;
-  p.base_T_opw.translation() = origin;
+  p.base_T_opw.translation() = a.origin;
+  return "";
+}
 
-  // e_T_tip from the zero configuration.
-  Joints6 lower, upper;
-  std::array<bool, 6> wraps{};
-  for (std::size_t i = 0; i < 6; ++i) {
-    const Joint& j = model.active_joint(i);
-    lower[static_cast<Eigen::Index>(i)] = j.lower;
-    upper[static_cast<Eigen::Index>(i)] = j.upper;
-    wraps[i] = j.type == JointType::kContinuous;
-  }
-  if (std::hypot(p.a2, p.c3) <= tol) return fail("the wrist centre lies on axis 3 (k = 0)");
-  {
-    const OpwKinematics probe(p, lower, upper, wraps);
-    const Eigen::Isometry3d base_T_e = p.base_T_opw * probe.canonical_forward(probe.to_canonical(Joints6::Zero()));
-    p.e_T_tip = base_T_e.inverse() * model.tip_pose(zero);
-  }
-
-  // Verify: OPW forward kinematics must reproduce the model at spread configurations.
-  const OpwKinematics opw(p, lower, upper, wraps);
+/// OPW forward kinematics must reproduce the model at spread configurations; "" or the difference.
+std::string verify(const OpwKinematics& opw, const RobotModel& model, const JointLimits& l, double tol) {
   for (int n = 0; n <= 64; ++n) {
     Joints6 q = Joints6::Zero();
     if (n > 0) {
       for (int i = 0; i < 6; ++i) {
-        const double lo = std::max(lower[i], -kPi), hi = std::min(upper[i], kPi);
+        const double lo = std::max(l.lower[i], -kPi), hi = std::min(l.upper[i], kPi);
         q[i] = lo + (hi - lo) * weyl(n, i);
       }
     }
@@ -189,10 +197,33 @@ Extraction extract(const RobotModel& model, const OpwExtractionOptions& opt) {
     if (dp > 10 * tol || dr > 10 * tol) {
       std::ostringstream os;
       os << "OPW forward kinematics differs from the model by " << dp << " m, " << dr << " rad";
-      return fail(os.str());
+      return os.str();
     }
   }
-  out.parameters = p;
+  return "";
+}
+
+Extraction extract(const RobotModel& model, const OpwExtractionOptions& opt) {
+  Extraction out;
+  const double tol = opt.tolerance;
+  int flange = -1;
+  Axes axes;
+  OpwParameters p;
+  double phi = 0.0;
+  out.why = check_joints(model, opt, flange);
+  if (out.why.empty()) out.why = opw_axes(model, tol, axes);
+  if (out.why.empty()) out.why = arm_parameters(axes, tol, p, phi);
+  if (out.why.empty()) out.why = wrist_parameters(model, flange, axes, phi, tol, p);
+  if (out.why.empty() && std::hypot(p.a2, p.c3) <= tol) out.why = "the wrist centre lies on axis 3 (k = 0)";
+  if (!out.why.empty()) return out;
+  const JointLimits l = joint_limits(model);
+  {  // e_T_tip from the zero configuration.
+    const OpwKinematics probe(p, l.lower, l.upper, l.wraps);
+    const Eigen::Isometry3d base_T_e = p.base_T_opw * probe.canonical_forward(probe.to_canonical(Joints6::Zero()));
+    p.e_T_tip = base_T_e.inverse() * model.tip_pose(Eigen::VectorXd::Zero(6));
+  }
+  out.why = verify(OpwKinematics(p, l.lower, l.upper, l.wraps), model, l, tol);
+  if (out.why.empty()) out.parameters = p;
   return out;
 }
 
@@ -222,14 +253,8 @@ OpwKinematics::OpwKinematics(const OpwParameters& parameters, const Joints6& low
 std::optional<OpwKinematics> OpwKinematics::from_model(const RobotModel& model, const OpwExtractionOptions& options) {
   const Extraction e = extract(model, options);
   if (!e.parameters) return std::nullopt;
-  Joints6 lower, upper;
-  std::array<bool, 6> wraps{};
-  for (std::size_t i = 0; i < 6; ++i) {
-    lower[static_cast<Eigen::Index>(i)] = model.active_joint(i).lower;
-    upper[static_cast<Eigen::Index>(i)] = model.active_joint(i).upper;
-    wraps[i] = model.active_joint(i).type == JointType::kContinuous;
-  }
-  return OpwKinematics(*e.parameters, lower, upper, wraps);
+  const JointLimits l = joint_limits(model);
+  return OpwKinematics(*e.parameters, l.lower, l.upper, l.wraps);
 }
 
 std::string OpwKinematics::why_not_opw(const RobotModel& model, const OpwExtractionOptions& options) {
