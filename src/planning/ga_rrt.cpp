@@ -199,6 +199,47 @@ std::size_t GaRrt::draw_goals(std::vector<robot::Joints6>& out) {
   return 1;
 }
 
+std::optional<GaRrt::Junction> GaRrt::goal_step(std::vector<robot::Joints6>& new_goals) {
+  new_goals.clear();
+  draw_goals(new_goals);
+  const std::size_t first = goal_->q.size();
+  for (const auto& q : new_goals) goal_->add(q, -1);
+  if (!options_.connect_new_goals) return std::nullopt;
+  for (std::size_t r = first; r < goal_->q.size(); ++r) {
+    std::size_t added = 0;
+    if (connect(*start_, goal_->q[r], added) == Grow::kReached) return Junction{added, static_cast<int>(r)};
+  }
+  return std::nullopt;
+}
+
+std::optional<GaRrt::Junction> GaRrt::tree_step(bool a_is_start) {
+  Tree& a = a_is_start ? *start_ : *goal_;
+  Tree& b = a_is_start ? *goal_ : *start_;
+  robot::Joints6 q_rand;
+  for (int i = 0; i < 6; ++i) q_rand[i] = stats::uniform(engine_, lower_[i], upper_[i]);
+  std::size_t ia = 0;
+  if (extend(a, q_rand, ia) == Grow::kTrapped) return std::nullopt;
+  const robot::Joints6 q_new = a.q[ia];
+  std::size_t ib = 0;
+  if (connect(b, q_new, ib) != Grow::kReached) return std::nullopt;
+  return Junction{a_is_start ? ia : ib, static_cast<int>(a_is_start ? ib : ia)};
+}
+
+void GaRrt::publish_solution(const Junction& j) {
+  // start root → start_node, then the goal node's parent → its goal root.
+  std::vector<robot::Joints6> head;
+  start_->chain(j.start_node, head);
+  solution_.assign(head.rbegin(), head.rend());
+  const int after = j.goal_node >= 0 ? goal_->parent[static_cast<std::size_t>(j.goal_node)] : -1;
+  if (after >= 0) goal_->chain(static_cast<std::size_t>(after), solution_);
+  auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
+  for (const auto& q : solution_) {
+    PlanningContext::to_state(q, scratch_a_);
+    path->append(scratch_a_);
+  }
+  pdef_->addSolutionPath(path, false, 0.0, getName());
+}
+
 ompl::base::PlannerStatus GaRrt::solve(const ompl::base::PlannerTerminationCondition& ptc) {
   checkValidity();
   start_->clear();
@@ -216,75 +257,28 @@ ompl::base::PlannerStatus GaRrt::solve(const ompl::base::PlannerTerminationCondi
     status_ = PlanStatus::kInvalidStart;
     return ompl::base::PlannerStatus::INVALID_START;
   }
-
   std::vector<robot::Joints6> new_goals;
   bool a_is_start = true;
-  bool solved = false;
-  // The solution: start root → start_node, then goal_side's parent → its goal root (goal_side has
-  // start_node's configuration; −1 when start_node is itself a copy of a goal root).
-  std::size_t start_node = 0;
-  int goal_side = -1;
-  for (;;) {
+  std::optional<Junction> junction;
+  while (!junction) {
     if (ptc) {
       status_ = goal_->roots == 0 ? PlanStatus::kNoGoal : PlanStatus::kTimeout;
-      break;
+      return to_ompl_status(status_);
     }
     if (iterations_ >= options_.max_iterations) {
       status_ = goal_->roots == 0 ? PlanStatus::kNoGoal : PlanStatus::kIterationLimit;
-      break;
+      return to_ompl_status(status_);
     }
     ++iterations_;
-    const bool add_goals = goal_->roots == 0 || stats::uniform01(engine_) < options_.p_sample;
-    if (add_goals) {
-      new_goals.clear();
-      draw_goals(new_goals);
-      const std::size_t first = goal_->q.size();
-      for (const auto& q : new_goals) goal_->add(q, -1);
-      if (options_.connect_new_goals) {
-        for (std::size_t r = first; r < goal_->q.size() && !solved; ++r) {
-          std::size_t added = 0;
-          if (connect(*start_, goal_->q[r], added) == Grow::kReached) {
-            solved = true;
-            start_node = added;
-            goal_side = static_cast<int>(r);
-          }
-        }
-      }
+    if (goal_->roots == 0 || stats::uniform01(engine_) < options_.p_sample) {
+      junction = goal_step(new_goals);
     } else {
-      Tree& a = a_is_start ? *start_ : *goal_;
-      Tree& b = a_is_start ? *goal_ : *start_;
-      robot::Joints6 q_rand;
-      for (int i = 0; i < 6; ++i) q_rand[i] = stats::uniform(engine_, lower_[i], upper_[i]);
-      std::size_t ia = 0;
-      if (extend(a, q_rand, ia) != Grow::kTrapped) {
-        const robot::Joints6 q_new = a.q[ia];
-        std::size_t ib = 0;
-        if (connect(b, q_new, ib) == Grow::kReached) {
-          solved = true;
-          start_node = a_is_start ? ia : ib;
-          goal_side = static_cast<int>(a_is_start ? ib : ia);
-        }
-      }
+      junction = tree_step(a_is_start);
       a_is_start = !a_is_start;
     }
-    if (solved) {
-      status_ = PlanStatus::kExactSolution;
-      break;
-    }
   }
-
-  if (status_ != PlanStatus::kExactSolution) return to_ompl_status(status_);
-  std::vector<robot::Joints6> head;
-  start_->chain(start_node, head);
-  solution_.assign(head.rbegin(), head.rend());
-  const int after = goal_side >= 0 ? goal_->parent[static_cast<std::size_t>(goal_side)] : -1;
-  if (after >= 0) goal_->chain(static_cast<std::size_t>(after), solution_);
-  auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
-  for (const auto& q : solution_) {
-    PlanningContext::to_state(q, scratch_a_);
-    path->append(scratch_a_);
-  }
-  pdef_->addSolutionPath(path, false, 0.0, getName());
+  status_ = PlanStatus::kExactSolution;
+  publish_solution(*junction);
   return ompl::base::PlannerStatus::EXACT_SOLUTION;
 }
 

@@ -28,6 +28,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <ompl/base/Planner.h>
 #include <string_view>
 #include <vector>
@@ -124,6 +125,18 @@ class GaRrt : public ompl::base::Planner {
   Grow extend(Tree& tree, const robot::Joints6& target, std::size_t& added);
   Grow connect(Tree& tree, const robot::Joints6& target, std::size_t& added);
   std::size_t draw_goals(std::vector<robot::Joints6>& out);
+  /// Where a solution joins the trees: the start tree's node, and the goal tree's node of the same
+  /// configuration (−1 when the start node is itself a copy of a goal root).
+  struct Junction {
+    std::size_t start_node = 0;
+    int goal_node = -1;
+  };
+  /// One iteration: new goal roots (connected to the start tree if so configured), or an RRT-Connect
+  /// step from tree a to tree b. A junction when the trees met.
+  std::optional<Junction> goal_step(std::vector<robot::Joints6>& scratch);
+  std::optional<Junction> tree_step(bool a_is_start);
+  /// solution_ and the OMPL path through the junction.
+  void publish_solution(const Junction& j);
 
   GaRrtOptions options_;
   std::uint64_t seed_;
