@@ -2,6 +2,7 @@
 // given poses (docs/graspmap.md).
 
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <array>
 #include <iostream>
@@ -59,6 +60,23 @@ void print_region_summary(std::ostream& os, const std::vector<garrt::grasp::Gras
   }
 }
 
+// Text for a `#` comment line: control characters (a newline in an argument) as \xNN, so that
+// the text cannot end the comment.
+std::string one_line(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+      continue;
+    }
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "\\x%02x", u);
+    out += buf;
+  }
+  return out;
+}
+
 // The command line without the output file, --threads and --quiet, so that the file is the same
 // byte for byte whatever the thread count and wherever it is written.
 std::string command_line(int argc, char** argv) {
@@ -72,7 +90,7 @@ std::string command_line(int argc, char** argv) {
     if (a.rfind("--output=", 0) == 0 || a.rfind("--threads=", 0) == 0 || a == "-q" || a == "--quiet") continue;
     out += " " + a;
   }
-  return out;
+  return one_line(out);
 }
 
 }  // namespace
@@ -169,8 +187,8 @@ int main(int argc, char** argv) {
     garrt::io::PoseTable table;
     std::vector<garrt::grasp::GraspGrade> grades;
     std::ostringstream header;
-    header << "# " << (opt.grade.empty() ? "Graspability map" : "Graded poses") << ": TCP poses of the " << gripper.name()
-           << " gripper on the " << object.name()
+    header << "# " << (opt.grade.empty() ? "Graspability map" : "Graded poses") << ": TCP poses of the " << one_line(gripper.name())
+           << " gripper on the " << one_line(object.name())
            << (mesh ? ", graded by garrt's grasp-quality measure on the mesh (docs/graspmap.md).\n"
                     : ", graded by garrt's analytic grasp-quality measure (docs/graspmap.md).\n")
            << (mesh ? "# units: cm; frame: the TCP pose in the object's frame (x,y,z; quaternion qw,qx,qy,qz); quality in [0, 1]; "

@@ -108,7 +108,16 @@ int main(int argc, char** argv) {
     garrt::io::AtomicFile out(opt.output);
     garrt::shape::write_mesh(out.stream(), parts, format);
     out.commit();
-    if (!opt.quiet) std::cerr << "garrt-mesh: " << opt.output << ": " << parts.size() << " parts, " << triangles << " triangles\n";
+    if (opt.quiet) return garrt::tools::kExitOk;
+    const bool named = format == garrt::shape::MeshFormat::kStlAscii || format == garrt::shape::MeshFormat::kObj;
+    if (named || parts.size() == 1) {
+      std::cerr << "garrt-mesh: " << opt.output << ": " << parts.size() << (parts.size() == 1 ? " part, " : " parts, ")
+                << triangles << " triangles\n";
+    } else {
+      std::cerr << "garrt-mesh: " << opt.output << ": one mesh of " << triangles << " triangles: warning: this format has no "
+                << "part names, so the " << parts.size() << " parts are one part when read back (a graspability map's "
+                << "types then come from the surface normals); OBJ and ASCII STL keep them\n";
+    }
     return garrt::tools::kExitOk;
   });
 }

@@ -345,6 +345,7 @@ io::PoseTable jittered_table(const io::PoseTable& canonical, const JitterOptions
 void set_grades(io::PoseTable& table, const std::vector<GraspGrade>& grades) {
   check_arg(grades.size() == table.size(), "garrt::grasp::set_grades", "one grade per row is needed");
   table.quality.clear();
+  table.quality_column = true;
   std::size_t type_column = table.extra_names.size();
   if (const auto i = table.extra_index("type")) {
     type_column = *i;
@@ -375,6 +376,7 @@ std::vector<GraspGrade> grade_poses_cm(const GraspQuality& quality, const std::v
 io::PoseTable to_pose_table(const std::vector<GraspMapEntry>& entries) {
   io::PoseTable table;
   table.extra_names = {"type"};
+  table.quality_column = true;
   table.poses.reserve(entries.size());
   table.quality.reserve(entries.size());
   table.extra_values.reserve(entries.size());

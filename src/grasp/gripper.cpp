@@ -77,7 +77,7 @@ Gripper read_gripper(const std::filesystem::path& path) {
   r.check_keys(root, "", {"format", "version", "name", "units", "palm", "finger", "stroke", "tcp", "urdf"});
   r.check_format(root, "garrt-gripper");
   if (r.has(root, "units") && r.string(root["units"], "units") != "m") r.fail(root["units"], "units", "must be 'm'");
-  const std::string name = r.has(root, "name") ? r.string(root["name"], "name") : std::string("gripper");
+  const std::string name = r.has(root, "name") ? r.name(root["name"], "name") : std::string("gripper");
   const Eigen::Vector3d palm = r.positive3(r.require(root, "", "palm"), "palm");
   const Eigen::Vector3d finger = r.positive3(r.require(root, "", "finger"), "finger");
   const double stroke = r.positive(r.require(root, "", "stroke"), "stroke");

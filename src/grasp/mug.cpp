@@ -156,7 +156,7 @@ Mug read_mug(const std::filesystem::path& path) {
   const YAML::Node type = r.require(root, "", "type");
   if (r.string(type, "type") != "mug") r.fail(type, "type", "unsupported object type '" + type.Scalar() + "' (supported: mug)");
   if (r.has(root, "units") && r.string(root["units"], "units") != "m") r.fail(root["units"], "units", "must be 'm'");
-  const std::string name = r.has(root, "name") ? r.string(root["name"], "name") : std::string("mug");
+  const std::string name = r.has(root, "name") ? r.name(root["name"], "name") : std::string("mug");
 
   MugDimensions d;
   const YAML::Node body = r.require(root, "", "body");

@@ -2,6 +2,7 @@
 
 #include "garrt/grasp/object.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "garrt/error.hpp"
@@ -48,6 +49,26 @@ int nearest_direction(const Codebook& book, const Eigen::Vector3d& n) {
   return best;
 }
 
+/// The grasp-type region of each part: its name, but with '/' (which joins the two contacts'
+/// regions in a type) and control characters as '_', "none" (the type of quality 0) and an empty
+/// name as "part", and made unique with a suffix. A renamed part is said in `notes`.
+std::vector<std::string> region_names_of(const std::vector<std::string>& parts, std::vector<std::string>& notes) {
+  std::vector<std::string> out;
+  for (const auto& name : parts) {
+    std::string r = name;
+    for (char& c : r) {
+      if (c == '/' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';
+    }
+    if (r.empty() || r == "none") r = "part";
+    const std::string base = r;
+    for (int k = 2; std::find(out.begin(), out.end(), r) != out.end(); ++k) r = base + "_" + std::to_string(k);
+    if (r != name) notes.push_back("part '" + name + "' is grasp type region '" + r +
+                                   "' ('/' joins the two contacts' regions in a type, 'none' is the type of quality 0)");
+    out.push_back(r);
+  }
+  return out;
+}
+
 }  // namespace
 
 MeshObject MeshObject::from_parts(std::string name, std::filesystem::path source, std::vector<std::string> part_names,
@@ -66,7 +87,7 @@ MeshObject MeshObject::from_parts(std::string name, std::filesystem::path source
     o.triangle_part.insert(o.triangle_part.end(), parts[p].triangles.size(), static_cast<int>(p));
   }
   if (parts.size() >= 2) {
-    o.region_names = o.part_names;
+    o.region_names = region_names_of(o.part_names, o.repairs);
     o.triangle_region = o.triangle_part;
   } else {
     static const Codebook book;
@@ -153,9 +174,9 @@ MeshObject read_mesh_object(const detail::YamlReader& r, const YAML::Node& root,
     names.push_back(p.name);
     parts.push_back(std::move(p.mesh));
   }
-  const std::string name = r.has(root, "name") ? r.string(root["name"], "name") : mesh_path.stem().string();
+  const std::string name = r.has(root, "name") ? r.name(root["name"], "name") : mesh_path.stem().string();
   MeshObject m = MeshObject::from_parts(name, mesh_path, std::move(names), parts);
-  m.repairs = std::move(loaded.repairs);
+  m.repairs.insert(m.repairs.begin(), loaded.repairs.begin(), loaded.repairs.end());
   return m;
 }
 

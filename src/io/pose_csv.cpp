@@ -152,6 +152,7 @@ PoseTable parse_pose_csv(std::string_view text, const std::string& source) {
   PoseTable table;
   const PoseLayout layout = map_header(CsvColumns(fields, source, line), table);
   reserve_rows(text, layout, table);
+  table.quality_column = layout.quality != kNone;
   while (scanner.next(fields, line)) {
     if (fields.size() != layout.columns) throw_field_count(source, line, layout.columns, fields.size());
     add_row(fields, layout, source, line, table);
@@ -166,7 +167,7 @@ PoseTable read_pose_csv(const std::filesystem::path& path) {
 
 void write_pose_csv(std::ostream& os, const PoseTable& table) {
   check_pose_table(table);
-  const bool quality = table.has_quality();
+  const bool quality = table.has_quality() || (table.quality_column && table.size() == 0);
   std::vector<std::string> fields;
   fields.reserve(kPoseColumns.size() + 1 + table.extra_names.size());
   for (std::string_view name : kPoseColumns) fields.emplace_back(name);

@@ -141,7 +141,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
   Scene scene;
   scene.source = source;
   scene.sha256 = io::sha256_hex(yaml);
-  scene.name = r.has(root, "name") ? r.string(root["name"], "name") : source.stem().string();
+  scene.name = r.has(root, "name") ? r.name(root["name"], "name") : source.stem().string();
 
   // Robot.
   const YAML::Node robot = r.require(root, "", "robot");
@@ -220,7 +220,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
     const YAML::Node o = root["object"];
     r.check_keys(o, "object", {"name", "model", "pose", "density", "graspmap"});
     SceneObject obj;
-    obj.name = r.has(o, "name") ? r.string(o["name"], "object.name") : std::string("object");
+    obj.name = r.has(o, "name") ? r.name(o["name"], "object.name") : std::string("object");
     if (!names.insert(obj.name).second) r.fail(o, "object.name", "'" + obj.name + "' is already the name of a link");
     const YAML::Node m = r.require(o, "object", "model");
     obj.model_path = resolve(source, r.string(m, "object.model"));
@@ -246,7 +246,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
       const std::string field = "obstacles[" + std::to_string(i) + "]";
       r.check_keys(o, field, {"name", "box", "cylinder", "sphere", "mesh", "units", "scale", "pose", "colour"});
       Obstacle ob;
-      ob.name = r.string(r.require(o, field, "name"), field + ".name");
+      ob.name = r.name(r.require(o, field, "name"), field + ".name");
       if (ob.name.empty()) r.fail(o["name"], field + ".name", "must not be empty");
       if (!names.insert(ob.name).second) {
         r.fail(o["name"], field + ".name", "'" + ob.name + "' is already used (by a link, the object or an obstacle)");

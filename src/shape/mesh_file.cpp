@@ -60,12 +60,15 @@ struct Collector {
 
   void visit(const aiNode* node, const Eigen::Matrix4d& parent) {
     const Eigen::Matrix4d t = parent * to_eigen(node->mTransformation);
-    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
-      std::string name = m->mName.C_Str();
+    // A node's meshes are one part, named by its first mesh: assimp cuts an OBJ object into one
+    // mesh per material (named after the material from the second on), whose edges only the
+    // welding of the whole part joins.
+    if (node->mNumMeshes > 0) {
+      std::string name = scene->mMeshes[node->mMeshes[0]]->mName.C_Str();
       if (name.empty()) name = node->mName.C_Str();
       if (name.empty() || name == "<STL_BINARY>" || name == "defaultobject") name = fallback_name;
-      add(part(name), *m, t);
+      MeshPart& p = part(name);
+      for (unsigned k = 0; k < node->mNumMeshes; ++k) add(p, *scene->mMeshes[node->mMeshes[k]], t);
     }
     for (unsigned c = 0; c < node->mNumChildren; ++c) visit(node->mChildren[c], t);
   }
@@ -196,15 +199,21 @@ std::vector<MeshPart> import_parts(const std::filesystem::path& path) {
   return std::move(c.parts);
 }
 
-Eigen::AlignedBox3d bounds_of(const std::vector<MeshPart>& parts) {
+/// The bounds of the vertices that triangles use (a file's unused vertices do not count).
+Eigen::AlignedBox3d used_bounds(const std::vector<MeshPart>& parts) {
   Eigen::AlignedBox3d b;
-  for (const auto& p : parts) b.extend(p.mesh.bounds());
+  for (const auto& p : parts) {
+    for (const auto& t : p.mesh.triangles) {
+      for (auto i : t) b.extend(p.mesh.vertices[i]);
+    }
+  }
   return b;
 }
 
-void check_size(const std::filesystem::path& path, const std::vector<MeshPart>& parts, const MeshReadOptions& o) {
-  const Eigen::AlignedBox3d b = bounds_of(parts);
-  const double extent = b.sizes().maxCoeff();
+double extent_of(const Eigen::AlignedBox3d& b) { return b.isEmpty() ? 0.0 : b.sizes().maxCoeff(); }
+
+void check_size(const std::filesystem::path& path, const Eigen::AlignedBox3d& b, const MeshReadOptions& o) {
+  const double extent = extent_of(b);
   if (extent >= o.min_extent && extent <= o.max_extent) return;
   // Suggest the unit that brings the size nearest (on a log scale) to the middle of the range.
   std::string hint;
@@ -312,19 +321,35 @@ LoadedMesh read_mesh_file(const std::filesystem::path& path, const MeshReadOptio
   LoadedMesh out;
   std::vector<MeshPart> parts = import_parts(path);
   std::size_t dropped = 0, total = 0;
-  std::map<std::string, std::size_t> dropped_in;  // per part
   for (auto& p : parts) {
     total += p.mesh.triangles.size();
-    for (auto& v : p.mesh.vertices) v = o.frame_T_file * (o.scale * v);
+    for (auto& v : p.mesh.vertices) v = o.scale * v;
+  }
+  if (total == 0) fail(path, "no triangles in the file");
+  // The size before the degenerate triangles: their threshold is relative to the extent, so a
+  // stray vertex or an absurd scale would otherwise be reported as degenerate triangles.
+  // The size in the file's axes, before the frame moves it.
+  const Eigen::AlignedBox3d scaled = used_bounds(parts);
+  const double size = extent_of(scaled);
+  if (size > 0.0) check_size(path, scaled, o);
+  for (auto& p : parts) {
+    for (auto& v : p.mesh.vertices) v = o.frame_T_file * v;
+  }
+  const Eigen::AlignedBox3d placed = used_bounds(parts);
+  const double far = placed.isEmpty() ? 0.0 : std::max(placed.min().lpNorm<Eigen::Infinity>(), placed.max().lpNorm<Eigen::Infinity>());
+  if (size > 0.0 && !(far <= 1e6 * size)) {
+    fail(path, "the mesh lies " + number(far) + " m from the frame's origin, over 10^6 times its size of " + number(size) +
+                   " m (its coordinates would lose their digits): is the frame's xyz in the file's units?");
+  }
+  std::map<std::string, std::size_t> dropped_in;  // per part
+  for (auto& p : parts) {
     dropped_in[p.name] = weld_and_drop_degenerate(p.mesh);
     dropped += dropped_in[p.name];
   }
-  if (total == 0) fail(path, "no triangles in the file");
   parts.erase(std::remove_if(parts.begin(), parts.end(), [](const MeshPart& p) { return p.mesh.triangles.empty(); }),
               parts.end());
   if (parts.empty()) fail(path, "all " + std::to_string(total) + " triangles are degenerate (zero area)");
   if (dropped > 0) out.repairs.push_back("dropped " + std::to_string(dropped) + " degenerate triangles (zero area or a repeated vertex)");
-  check_size(path, parts, o);
   if (o.require_closed) {
     for (auto& p : parts) check_closed(path, p, dropped_in[p.name], out.repairs);
   }

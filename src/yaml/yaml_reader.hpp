@@ -141,6 +141,18 @@ class YamlReader {
     return node.Scalar();
   }
 
+  /// A name: one line of text, no control characters (names go into CSV comment lines, SVG, logs;
+  /// a YAML block scalar `name: |` ends in a newline).
+  std::string name(const YAML::Node& node, const std::string& field) const {
+    const std::string s = string(node, field);
+    for (const char c : s) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f) fail(node, field, "a name must be one line without control characters");
+    }
+    if (s.empty()) fail(node, field, "a name must not be empty");
+    return s;
+  }
+
   std::vector<double> numbers(const YAML::Node& node, const std::string& field) const {
     if (!node.IsSequence()) fail(node, field, "expected a sequence of numbers [a, b, ...]");
     std::vector<double> out;

@@ -117,6 +117,45 @@ TEST(MeshObject, BadObjectFilesNameFileLineAndField) {
   EXPECT_THAT(message_of([&] { read_object(y6); }), HasSubstr(":6: colour: unknown field"));
 }
 
+// A name goes into the map's `#` comment line: a YAML block scalar (`name: |`) ends in a newline,
+// which ended the comment, and the next header line was read as the CSV header.
+TEST(MeshObject, ANameWithAControlCharacterIsRefused) {
+  test::MeshDir dir;
+  dir.write("box.stl", {{"box", shape::tessellate(shape::Box{Eigen::Vector3d(50, 70, 150)})}}, shape::MeshFormat::kStlAscii);
+  const auto y = dir.text("n.yaml", "format: garrt-object\nversion: 1\ntype: mesh\nmesh: box.stl\nunits: mm\nname: |\n  my box\n");
+  EXPECT_THAT(message_of([&] { read_object(y); }), HasSubstr(y.string() + ":6: name: a name must be one line without control characters"));
+  const auto ok = dir.text("ok.yaml", object_yaml("box.stl", "units: mm\n"));
+  EXPECT_EQ(read_object(ok).name(), "test object");
+}
+
+// Region names are grasp types "a/b": a part named "none" (the type of quality 0) or with a '/'
+// gets another region name, said in the repairs.
+TEST(MeshObject, PartNamesThatClashWithGraspTypesAreRenamed) {
+  test::MeshDir dir;
+  shape::TriangleMesh far = shape::tessellate(shape::Box{Eigen::Vector3d(50, 70, 150)});
+  for (auto& v : far.vertices) v.x() += 200;
+  dir.write("p.obj", {{"none", shape::tessellate(shape::Box{Eigen::Vector3d(50, 70, 150)})}, {"a/b", far}}, shape::MeshFormat::kObj);
+  const MeshObject m = read_object(dir.text("p.yaml", object_yaml("p.obj", "units: mm\n"))).mesh_object();
+  EXPECT_EQ(m.part_names, (std::vector<std::string>{"none", "a/b"}));
+  EXPECT_EQ(m.region_names, (std::vector<std::string>{"part", "a_b"}));
+  ASSERT_EQ(m.repairs.size(), 2u);
+  EXPECT_THAT(m.repairs[0], HasSubstr("part 'none' is grasp type region 'part'"));
+  EXPECT_THAT(m.repairs[1], HasSubstr("part 'a/b' is grasp type region 'a_b'"));
+}
+
+// A map with no candidate (an object too large for the gripper) keeps the header of a map.
+TEST(MeshGrasp, AnEmptyMapKeepsItsQualityColumn) {
+  io::PoseTable t = to_pose_table({});
+  std::ostringstream os;
+  io::write_pose_csv(os, t);
+  EXPECT_EQ(os.str(), "x,y,z,qw,qx,qy,qz,quality,type\n");
+  const io::PoseTable back = io::parse_pose_csv(os.str(), "m.csv");
+  EXPECT_TRUE(back.quality_column);
+  std::ostringstream again;
+  io::write_pose_csv(again, back);
+  EXPECT_EQ(again.str(), os.str());
+}
+
 TEST(MeshGrasp, BoxAnalyticGraspsGradeHighAndTheLongSideZero) {
   test::MeshDir dir;
   const GraspQuality q(box_object(dir), gripper());

@@ -129,6 +129,63 @@ TEST(MeshFile, BadMeshesNameTheFileAndTheProblem) {
   EXPECT_THAT(huge_msg, HasSubstr("are its units mm? (set units: mm)"));
 }
 
+// assimp cuts an OBJ object into one mesh per material (`usemtl`), named after the material from
+// the second on: the object is still one closed part (it was refused as "not closed", 8 open edges).
+TEST(MeshFile, AnObjObjectOfSeveralMaterialsIsOnePart) {
+  test::MeshDir dir;
+  std::string obj = "o box\n";
+  const TriangleMesh box = tessellate(Box{Eigen::Vector3d(0.1, 0.1, 0.1)});
+  for (const auto& v : box.vertices) obj += "v " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (std::size_t t = 0; t < box.triangles.size(); ++t) {
+    if (t % 4 == 0) obj += "usemtl m" + std::to_string(t / 4) + "\n";
+    const auto& f = box.triangles[t];
+    obj += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+  }
+  MeshReadOptions o;
+  o.require_closed = true;
+  const LoadedMesh m = read_mesh_file(dir.text("materials.obj", obj), o);
+  ASSERT_EQ(m.parts.size(), 1u);
+  EXPECT_EQ(m.parts[0].name, "box");
+  EXPECT_EQ(m.parts[0].mesh.triangles.size(), 12u);
+  EXPECT_TRUE(m.parts[0].mesh.is_closed());
+  EXPECT_NEAR(m.parts[0].mesh.volume(), 1e-3, 1e-9);  // assimp reads float32
+}
+
+// The size is checked before degenerate triangles are dropped (their threshold is relative to the
+// extent): a stray vertex far away, or an absurd scale, was reported as "all 12 triangles are
+// degenerate"; a frame far from the mesh as "not closed after dropping its degenerate triangles".
+TEST(MeshFile, AbsurdSizesAndFarFramesAreReportedAsSuch) {
+  test::MeshDir dir;
+  TriangleMesh box = tessellate(Box{Eigen::Vector3d(50, 70, 150)});  // mm
+  const auto path = dir.write("box.obj", {{"box", box}}, MeshFormat::kObj);
+  box.vertices[0] = Eigen::Vector3d(1e15, -35, -75);
+  const auto stray = dir.write("stray.obj", {{"box", box}}, MeshFormat::kObj);
+  MeshReadOptions mm;
+  mm.scale = 0.001;
+  mm.units = "mm";
+  mm.require_closed = true;
+  EXPECT_THAT(message_of([&] { read_mesh_file(stray, mm); }), HasSubstr("mesh is 1e+12 m across in units 'mm'"));
+  for (const double factor : {1e300, 1e-300}) {
+    MeshReadOptions o = mm;
+    o.scale = 0.001 * factor;
+    o.factor = factor;
+    EXPECT_THAT(message_of([&] { read_mesh_file(path, o); }), HasSubstr("m across in units 'mm' and scale")) << factor;
+  }
+  MeshReadOptions far = mm;
+  far.frame_T_file.translation() = Eigen::Vector3d(0, 0, 1e17);
+  EXPECT_THAT(message_of([&] { read_mesh_file(path, far); }),
+              HasSubstr("the mesh lies 1e+17 m from the frame's origin, over 10^6 times its size of 0.15 m"));
+  // An unused vertex does not count in the size (OBJ files can carry them).
+  const auto unused = dir.text("unused.obj", "v 1e9 0 0\n" + [&] {
+    std::string s;
+    const TriangleMesh b = tessellate(Box{Eigen::Vector3d(50, 70, 150)});
+    for (const auto& v : b.vertices) s += "v " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+    for (const auto& f : b.triangles) s += "f " + std::to_string(f[0] + 2) + " " + std::to_string(f[1] + 2) + " " + std::to_string(f[2] + 2) + "\n";
+    return s;
+  }());
+  EXPECT_NEAR(read_mesh_file(unused, mm).combined().bounds().sizes().maxCoeff(), 0.15, 1e-12);
+}
+
 // A DAE that nobody here wrote, from Debian's assimp-testmodels (scripts/install-deps installs it;
 // data/objects/duck needs it too, so its absence is a failure, not a skip).
 TEST(MeshFile, DebianColladaCube) {

@@ -31,7 +31,8 @@
 namespace garrt::grasp {
 
 /// A closed mesh object in its object frame (metres), with a surface region for each triangle: the
-/// file's named parts when it has two or more, else the nearest of the 26 directions
+/// file's named parts when it has two or more (a part named "none" or with a '/' gets another region
+/// name, said in repairs), else the nearest of the 26 directions
 /// {−1, 0, 1}³ \ 0 to the triangle's outward normal ("+x", "-y+z", ...).
 struct MeshObject {
   std::string name;

@@ -30,6 +30,9 @@ struct PoseTable {
   std::vector<std::string> extra_names;                ///< every other column (type included), input order
   std::vector<std::vector<std::string>> extra_values;  ///< [row][extra column], text as read
   std::vector<std::size_t> lines;                      ///< source line of each row (empty if built in code)
+  /// A graded table with no rows still has a quality column: the writer writes it when this is
+  /// set (the reader sets it from the header), so an empty graspability map keeps its header.
+  bool quality_column = false;
 
   /// Number of rows.
   std::size_t size() const { return poses.size(); }
