@@ -1,10 +1,12 @@
 #include "garrt/io/atomic_file.hpp"
+#include "garrt/io/output_files.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -152,6 +154,21 @@ std::filesystem::path follow_links(const std::filesystem::path& target) {
 /// The innermost open OutputTransaction of this thread.
 thread_local OutputTransaction* g_transaction = nullptr;
 
+/// Files remove_on_commit() handed to an open transaction of this thread; its commit() stages them
+/// as removals (a Staged entry without a temporary).
+struct PendingRemoval {
+  const OutputTransaction* transaction;
+  std::filesystem::path target, file;
+};
+thread_local std::vector<PendingRemoval> g_removals;
+
+/// Drops the removals handed to `t` (its commit() took them, or it is destroyed).
+void forget_removals(const OutputTransaction* t) {
+  g_removals.erase(std::remove_if(g_removals.begin(), g_removals.end(),
+                                  [t](const PendingRemoval& r) { return r.transaction == t; }),
+                   g_removals.end());
+}
+
 }  // namespace
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
@@ -224,10 +241,7 @@ void AtomicFile::commit() {
   stream_.close();
   if (stream_.fail()) fail("write failed on close", errno != 0 ? errno : probe_write_error(temporary_, !direct_));
   if (!direct_ && g_transaction != nullptr) {
-    std::error_code ec;
-    std::filesystem::path key = std::filesystem::weakly_canonical(file_, ec);
-    if (ec) key = std::filesystem::absolute(file_).lexically_normal();
-    g_transaction->stage({target_, key, temporary_, {}, signal_slot_, false});
+    g_transaction->stage({target_, output_identity(file_), temporary_, {}, signal_slot_, false});
     signal_slot_ = -1;  // the transaction owns the temporary now
     committed_ = true;
     return;
@@ -257,6 +271,7 @@ OutputTransaction::OutputTransaction() : outer_(g_transaction) { g_transaction =
 
 OutputTransaction::~OutputTransaction() {
   g_transaction = outer_;
+  forget_removals(this);
   if (committed_) return;
   for (auto& s : staged_) {
     std::error_code ec;
@@ -269,7 +284,7 @@ void OutputTransaction::stage(Staged s) {
   for (const auto& other : staged_) {
     if (other.file == s.file) {
       std::error_code ec;
-      std::filesystem::remove(s.temporary, ec);
+      if (!s.temporary.empty()) std::filesystem::remove(s.temporary, ec);
       unregister_temporary(s.signal_slot);
       throw InvalidArgument(garrt::detail::concat(s.target.string(), ": two outputs of this run name the same file",
                                                   other.target != s.target ? " ('" + other.target.string() + "')" : std::string(),
@@ -303,12 +318,12 @@ void OutputTransaction::roll_back(std::size_t done) {
     if (i < done || s.moved_aside) {
       if (!s.backup.empty()) {
         std::filesystem::rename(s.backup, s.file, ec);
-      } else if (i < done) {
+      } else if (i < done && !s.temporary.empty()) {  // a new file (not a removal): nothing to restore
         std::filesystem::remove(s.file, ec);
       }
     }
     if (i >= done) {
-      std::filesystem::remove(s.temporary, ec);
+      if (!s.temporary.empty()) std::filesystem::remove(s.temporary, ec);
       if (!s.moved_aside && !s.backup.empty()) std::filesystem::remove(s.backup, ec);  // an unused link
     }
   }
@@ -316,6 +331,10 @@ void OutputTransaction::roll_back(std::size_t done) {
 
 void OutputTransaction::commit() {
   check_arg(!committed_, "garrt::io::OutputTransaction::commit", "already committed");
+  // Removals join as entries without a temporary (refused, as a file, when an output names it too).
+  for (const PendingRemoval& r : g_removals)
+    if (r.transaction == this) stage({r.target, r.file, {}, {}, -1, false});
+  forget_removals(this);
   std::size_t done = 0;
   // Hard-link backups are registered with the signal handler like temporaries (removing one never
   // loses data: the previous file is in place or replaced by the complete new one); a previous
@@ -331,6 +350,13 @@ void OutputTransaction::commit() {
     }
     for (; done < staged_.size(); ++done) {
       std::error_code ec;
+      if (staged_[done].temporary.empty()) {  // a removal (remove_on_commit)
+        // The previous file is kept as a hard link (removed below) or was moved aside already.
+        if (!staged_[done].backup.empty() && !staged_[done].moved_aside) std::filesystem::remove(staged_[done].file, ec);
+        if (ec)
+          throw IoError(garrt::detail::concat(staged_[done].target.string(), ": cannot remove: ", ec.message()));
+        continue;
+      }
       std::filesystem::rename(staged_[done].temporary, staged_[done].file, ec);
       if (ec)
         throw IoError(garrt::detail::concat(staged_[done].target.string(), ": cannot rename '",
@@ -350,6 +376,35 @@ void OutputTransaction::commit() {
   }
   release_backups();
   committed_ = true;
+}
+
+std::filesystem::path output_identity(const std::filesystem::path& target) {
+  if (target.empty()) return target;
+  std::filesystem::path file = target;
+  try {
+    file = follow_links(target);
+  } catch (const IoError&) {
+    // A loop of links: AtomicFile refuses it when the file is opened; compare the path as given.
+  }
+  std::error_code ec;
+  std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+  if (ec) absolute = file;
+  std::filesystem::path key = std::filesystem::weakly_canonical(absolute, ec);
+  if (ec) key = absolute.lexically_normal();
+  return key;
+}
+
+void remove_on_commit(const std::filesystem::path& target) {
+  check_arg(!target.empty(), "garrt::io::remove_on_commit", "empty target path");
+  if (g_transaction == nullptr) {
+    const std::filesystem::path file = follow_links(target);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) return;
+    std::filesystem::remove(file, ec);
+    if (ec) throw IoError(garrt::detail::concat(target.string(), ": cannot remove: ", ec.message()));
+    return;
+  }
+  g_removals.push_back({g_transaction, target, output_identity(target)});
 }
 
 void write_file_atomically(const std::filesystem::path& target, std::string_view contents) {

@@ -1,4 +1,5 @@
 #include "garrt/io/atomic_file.hpp"
+#include "garrt/io/output_files.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -416,6 +417,77 @@ TEST_F(AtomicFileTest, TransactionRefusesTwoOutputsOfOneFile) {
   }
   EXPECT_EQ(slurp(dir_ / "x.csv"), "old");
   EXPECT_EQ(tx.size(), 1u);
+}
+
+// Defect of 2026-12-24: the key of a file that did not exist yet was the path as given ("n.json"
+// and "./n.json" differed), so the second output silently replaced the first.
+TEST_F(AtomicFileTest, TransactionRefusesOneNewFileByTwoNames) {
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir_);
+  fs::create_directory("adir");
+  for (const std::string& other : {std::string("./n.json"), (dir_ / "n.json").string(), std::string("adir/../n.json")}) {
+    OutputTransaction tx;
+    garrt::io::write_file_atomically("n.json", "first");
+    EXPECT_THROW(garrt::io::write_file_atomically(other, "second"), garrt::InvalidArgument) << other;
+    EXPECT_EQ(garrt::io::output_identity(other), garrt::io::output_identity("n.json")) << other;
+    EXPECT_EQ(tx.size(), 1u);
+  }
+  EXPECT_FALSE(fs::exists("n.json"));
+  EXPECT_EQ(garrt::io::output_identity("nodir/../n.json"), garrt::io::output_identity("n.json"));
+  fs::create_symlink("n.json", "link.json");  // a dangling link names the file it would create
+  EXPECT_EQ(garrt::io::output_identity("link.json"), garrt::io::output_identity("n.json"));
+  EXPECT_NE(garrt::io::output_identity("m.json"), garrt::io::output_identity("n.json"));
+  fs::current_path(cwd);
+}
+
+TEST_F(AtomicFileTest, TransactionRemovesFilesAtCommitAndPutsThemBackOnRollback) {
+  put(dir_ / "old.md", "old report");
+  put(dir_ / "a.txt", "old a");
+  {
+    OutputTransaction tx;
+    garrt::io::write_file_atomically(dir_ / "a.txt", "new a");
+    garrt::io::remove_on_commit(dir_ / "old.md");
+    garrt::io::remove_on_commit(dir_ / "missing.md");  // nothing to remove: left alone
+    EXPECT_TRUE(fs::exists(dir_ / "old.md"));           // not before the commit
+    tx.commit();
+  }
+  std::vector<std::string> names = entries();
+  EXPECT_EQ(names, std::vector<std::string>{"a.txt"});
+  EXPECT_EQ(slurp(dir_ / "a.txt"), "new a");
+
+  // A failed commit puts the removed file back.
+  put(dir_ / "old.md", "old report");
+  const fs::path blocked = dir_ / "blocked";
+  fs::create_directory(blocked);
+  put(blocked / "inside", "x");
+  {
+    OutputTransaction tx;
+    garrt::io::remove_on_commit(dir_ / "old.md");
+    garrt::io::write_file_atomically(dir_ / "a.txt", "newer a");
+    garrt::io::write_file_atomically(blocked, "cannot go there");
+    EXPECT_THROW(tx.commit(), garrt::IoError);
+  }
+  EXPECT_EQ(slurp(dir_ / "old.md"), "old report");
+  EXPECT_EQ(slurp(dir_ / "a.txt"), "new a");
+  // Abandoned: nothing removed. A removal of a file that is also written is refused at commit.
+  {
+    OutputTransaction tx;
+    garrt::io::remove_on_commit(dir_ / "old.md");
+  }
+  EXPECT_EQ(slurp(dir_ / "old.md"), "old report");
+  {
+    OutputTransaction tx;
+    garrt::io::write_file_atomically(dir_ / "old.md", "new");
+    garrt::io::remove_on_commit(dir_ / "." / "old.md");
+    EXPECT_THROW(tx.commit(), garrt::InvalidArgument);
+  }
+  EXPECT_EQ(slurp(dir_ / "old.md"), "old report");
+  names = entries();
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"a.txt", "blocked", "old.md"}));
+  // Without a transaction: at once.
+  garrt::io::remove_on_commit(dir_ / "old.md");
+  EXPECT_FALSE(fs::exists(dir_ / "old.md"));
 }
 
 }  // namespace

@@ -1,0 +1,26 @@
+#pragma once
+/// @file
+/// Two helpers of the all-or-nothing output layer (garrt/io/atomic_file.hpp), kept in their own
+/// header: how two output paths are compared, and a file removed by the run's OutputTransaction.
+
+#include <filesystem>
+
+namespace garrt::io {
+
+/// The file an output path names, as two outputs are compared: symbolic links followed, then
+/// absolute and std::filesystem::weakly_canonical (lexically normal, links of the existing parents
+/// resolved), so "n.json", "./n.json", "$PWD/n.json" and "dir/../n.json" give one key whether or
+/// not the file exists yet. OutputTransaction refuses two outputs of one key; the tools check
+/// their output options with it before any work (tools/tool_common.hpp, check_outputs).
+std::filesystem::path output_identity(const std::filesystem::path& target);
+
+/// Removes the regular file `target` names (links followed) as part of the innermost open
+/// OutputTransaction of this thread: in its commit(), with the files it puts in place, and put
+/// back when that commit rolls back; a target that does not exist or is not a regular file is left
+/// alone. Without an open transaction the file is removed at once.
+/// @throws InvalidArgument for an empty path; from the transaction's commit(), InvalidArgument
+///         when one of its outputs names the same file.
+/// @throws IoError when the file cannot be removed (at once, or in the transaction's commit()).
+void remove_on_commit(const std::filesystem::path& target);
+
+}  // namespace garrt::io
