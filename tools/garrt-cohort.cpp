@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-cohort", [&] {
-    garrt::tools::check_distinct_outputs({{"-o", opt.output}, {"--targets", opt.targets}, {"--truth", opt.truth}});
+    garrt::tools::check_outputs(app, {{"-o", opt.output}, {"--targets", opt.targets}, {"--truth", opt.truth}});
     garrt::motion::CohortSpec spec;
     spec.seed = opt.seed;
     spec.patients = opt.patients;

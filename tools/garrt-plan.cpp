@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
   return garrt::tools::run("garrt-plan", [&] {
     ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
     ompl::RNG::setSeed(static_cast<std::uint_fast32_t>((o.seed ^ (o.seed >> 32)) & 0xffffffffULL) | 1U);
+    garrt::tools::check_outputs(app, {{"-o", output}, {"--benchmark-log", log_path}});
     o.planners = parse_planners(planners);
     o.try_roll_180 = !no_roll;
     const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(scene_path); });

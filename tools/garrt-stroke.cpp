@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
     if (singletons_off) o.fit.singletons = garrt::dpmm::Singletons::kOff;
     if (!kappa_prior.empty()) {
       o.fit.kappa_prior_a = kappa_prior[0];
+    garrt::tools::check_outputs(app, {{"-o", output}});
       o.fit.kappa_prior_b = kappa_prior[1];
     }
     const auto table = garrt::tools::read_input([&] { return garrt::motion::read_targets(targets); });

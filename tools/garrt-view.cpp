@@ -152,6 +152,7 @@ int main(int argc, char** argv) {
   add_options(app, opt);
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
   return garrt::tools::run("garrt-view", [&] {
+    garrt::tools::check_outputs(app, {{"-o", opt.output}});
     const nlohmann::json data = page_data(opt);
     garrt::tools::write_view_page(opt.output, data);
     if (!opt.quiet) std::cerr << "garrt-view: page -> " << opt.output << " (" << data["title"].get<std::string>() << ")\n";

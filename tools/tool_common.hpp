@@ -27,6 +27,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 
+#include "garrt/io/output_files.hpp"
 namespace detail {
 /// The whole of `text` as a finite double ("nan", "inf", "1e999", "1e-999", "3x" are not).
 inline bool finite_number(const std::string& text, double& value) {
@@ -128,11 +129,14 @@ int run(const std::string& tool, Body&& body) {
   }
 }
 
-/// Refuses two output options naming one file (one output would silently replace the other):
-/// InvalidArgument "<opt1> and <opt2> name the same file '<path>'". Empty paths (an option not
-/// given) are skipped. Run before the work, so that nothing is computed for nothing; the tool's
-/// OutputTransaction refuses such a pair in any case.
-inline void check_distinct_outputs(std::initializer_list<std::pair<const char*, std::string>> outputs) {
+/// Checks a tool's output options before the work, so that nothing is computed for nothing:
+/// - an option given with an empty file name (`-o ""`): InvalidArgument "<opt>: an empty file name";
+/// - two options naming one file (one output would silently replace the other), compared by
+///   io::output_identity (links followed, absolute, weakly canonical: "n.json", "./n.json",
+///   "$PWD/n.json" are one file, existing or not): InvalidArgument "<opt1> and <opt2> name the
+///   same file '<path>'". Options not given (empty, not on the command line) are skipped.
+/// The OutputTransaction refuses such a pair in any case, but only after the work.
+inline void check_outputs(const CLI::App& app, std::initializer_list<std::pair<const char*, std::string>> outputs) {
   std::vector<std::pair<const char*, std::filesystem::path>> seen;
   for (const auto& [option, path] : outputs) {
     if (path.empty()) continue;

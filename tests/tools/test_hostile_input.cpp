@@ -2,6 +2,7 @@
 // gave a wrong answer with exit 0, lost a file or gave a message naming no option or file.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tool_test_util.hpp"
@@ -125,6 +127,64 @@ TEST_F(HostileInput, AFullDiskNamesTheReasonAndTheHelpsLargestCountStreams) {
   EXPECT_NE(huge.err.find("No space left on device"), std::string::npos) << huge.err;
   EXPECT_EQ(huge.err.find("bad_alloc"), std::string::npos) << huge.err;
   EXPECT_LT(s, 20.0);
+}
+
+// ---- the defects of the option checks found on 2026-12-24 (docs/reliability.md) ----
+
+/// `cd DIR && EXE`: for relative output names.
+std::string in_dir(const fs::path& dir, const char* exe) { return "cd '" + dir.string() + "' && " + exe; }
+
+TEST_F(HostileInput, TwoOutputsNamingOneFileAreRefusedAlsoBeforeItExists) {
+  const std::string poses = (dir_ / "v.csv").string();
+  ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + poses).code, 0);
+  fs::create_directory(dir_ / "adir");
+  const std::pair<const char*, std::string> fits[] = {{"--trace", "./n.json"},
+                                                      {"--assignments", (dir_ / "n.json").string()},
+                                                      {"--trace", "adir/../n.json"}};
+  for (const auto& [option, other] : fits) {
+    const auto r = run_tool(in_dir(dir_, GARRT_FIT_EXE), std::string("v.csv -o n.json --iterations 20 -q ") + option + " " + other);
+    EXPECT_EQ(r.code, 2) << option << ' ' << other << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string("-o and ") + option + " name the same file"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "n.json")) << option << ' ' << other;
+  }
+  for (const std::string& args : {std::string("-o c.csv --truth ./c.csv"), std::string("--targets c.csv --truth ./c.csv"),
+                                  "-o c.csv --targets ../" + dir_.filename().string() + "/c.csv"}) {
+    const auto r = run_tool(in_dir(dir_, GARRT_COHORT_EXE), args + " -q --patients 1 --controls 0 --repetitions 1");
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("name the same file"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "c.csv")) << args;
+  }
+#ifdef GARRT_PLAN_EXE
+  // Tools with two outputs that did not check them: refused before the scene is even read.
+  auto r = run_tool(in_dir(dir_, GARRT_PLAN_EXE), "nosuch.yaml -o r.json --benchmark-log ./r.json");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o and --benchmark-log name the same file"), std::string::npos) << r.err;
+  r = run_tool(in_dir(dir_, GARRT_SCENE_EXE), "nosuch.yaml -o x.svg --html ./x.svg");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o and --html name the same file"), std::string::npos) << r.err;
+#endif
+}
+
+TEST_F(HostileInput, EmptyOutputNamesAreRefusedNamingTheOption) {
+  const std::string poses = (dir_ / "v.csv").string();
+  ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + poses).code, 0);
+  double s = 0.0;
+  auto r = timed(GARRT_FIT_EXE, poses + " -o '' --iterations 1000 -q", s);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: an empty file name"), std::string::npos) << r.err;
+  EXPECT_LT(s, 5.0) << "refused before the fit";
+  r = run_tool(GARRT_FIT_EXE, poses + " -o d.json --trace '' --iterations 20 -q");
+  EXPECT_NE(r.err.find("--trace: an empty file name"), std::string::npos) << r.err;
+  r = run_tool(GARRT_PREDICT_EXE, spec("validation") + " " + poses + " -o ''");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: an empty file name"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("v.csv"), std::string::npos) << "the input file is not to blame: " << r.err;
+  r = run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 3 -o ''");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: an empty file name"), std::string::npos) << r.err;
+  r = run_tool(GARRT_COHORT_EXE, "--truth '' --patients 1 --controls 0 --repetitions 1 -q -o " + (dir_ / "c.csv").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--truth: an empty file name"), std::string::npos) << r.err;
 }
 
 }  // namespace
