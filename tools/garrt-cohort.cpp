@@ -59,6 +59,10 @@ int main(int argc, char** argv) {
 
   return garrt::tools::run("garrt-cohort", [&] {
     garrt::tools::check_outputs(app, {{"-o", opt.output}, {"--targets", opt.targets}, {"--truth", opt.truth}});
+    for (std::size_t i = 0; i < opt.sensors.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (opt.sensors[i] == opt.sensors[j])
+          throw garrt::InvalidArgument("--sensors: " + opt.sensors[i] + " is given twice (each sensor once)");
     garrt::motion::CohortSpec spec;
     spec.seed = opt.seed;
     spec.patients = opt.patients;

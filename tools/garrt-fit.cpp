@@ -102,11 +102,12 @@ int main(int argc, char** argv) {
                  "they hold at most 5% of the poses, each under half the size-biased mean size");
   app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; up to 4000 poses, final above, with a warning when asked for) or final (best chain's last state)")
       ->check(CLI::IsMember({"final", "binder"}));
-  app.add_option("--units", units, "length unit recorded in the density");
+  app.add_option("--units", units, "length unit recorded in the density")->check(garrt::tools::kUtf8);
   app.add_option("--object", object,
                  "the object the poses grasp, recorded as fit.object: garrt-plan and garrt-view refuse the density "
                  "in a scene whose object has another name")
-      ->check([](const std::string& v) { return v.empty() ? std::string("an empty object name") : std::string(); });
+      ->check([](const std::string& v) { return v.empty() ? std::string("an empty object name") : std::string(); })
+      ->check(garrt::tools::kUtf8);
   app.add_option("--assignments", assignments, "CSV: input columns + cluster + membership probabilities");
   app.add_option("--trace", trace, "CSV: iteration, chain, K, K above the min weight, alpha, beta, log-likelihood, log-posterior, seconds");
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
@@ -159,7 +160,7 @@ int main(int argc, char** argv) {
     });
     if (tty) std::fprintf(stderr, "\n");
     nlohmann::json record = result.record;
-    record["data"] = {{"file", input}, {"sha256", garrt::io::sha256_hex(text)}, {"rows", table.size()},
+    record["data"] = {{"file", garrt::tools::recorded_name(input)}, {"sha256", garrt::io::sha256_hex(text)}, {"rows", table.size()},
                       {"fitted", rows.size()}};
     if (min_quality) record["data"]["min_quality"] = *min_quality;
     if (!object.empty()) record["object"] = object;

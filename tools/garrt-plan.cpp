@@ -125,10 +125,13 @@ int main(int argc, char** argv) {
     o.broad_phase = !exact_check;
     if (!in.map && app.count("--goal-min-grade") == 0) o.goal_min_map_grade = 0.0;  // the default needs a map
     const bool tty = !quiet && ::isatty(STDERR_FILENO);
-    const auto result = garrt::planning::run_experiment(scene, in, o, [&](std::size_t done, std::size_t total) {
+    auto result = garrt::planning::run_experiment(scene, in, o, [&](std::size_t done, std::size_t total) {
       if (tty) std::fprintf(stderr, "\rgarrt-plan: run %zu/%zu ", done, total);
     });
     if (tty) std::fprintf(stderr, "\n");
+    // File names are recorded as text: bytes that are not UTF-8 become U+FFFD (any file can be planned).
+    for (std::string* name : {&result.scene_source, &result.density_source, &result.map_source, &result.scene_name})
+      *name = garrt::tools::recorded_name(*name);
     garrt::planning::write_results(output, result);
     if (!log_path.empty()) garrt::planning::write_benchmark_log(log_path, result);
     bool any = false;

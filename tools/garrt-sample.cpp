@@ -85,8 +85,8 @@ int main(int argc, char** argv) {
                "keep only poses inside each component's 3-sigma position ellipsoid and 99.7 % orientation cone");
   app.add_option("--sigma", opt.sigma, "truncation: position region radius in standard deviations")
       ->check(garrt::tools::kPositive);
-  app.add_option("--orientation-mass", opt.orientation_mass, "truncation: orientation mass kept")
-      ->check(garrt::tools::range(1e-9, 1.0 - 1e-9));
+  app.add_option("--orientation-mass", opt.orientation_mass, "truncation: orientation mass kept (below 1)")
+      ->check(garrt::tools::range(1e-9, 1.0, true));
   app.add_option("-o,--output", opt.output, "output CSV (x,y,z,qw,qx,qy,qz,component); standard output if omitted");
   app.add_option("--threads", opt.threads, "worker threads (the output does not depend on it)")
       ->check(garrt::tools::range(1, 1024));

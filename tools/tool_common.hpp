@@ -2,8 +2,15 @@
 // Shared plumbing of the command-line tools: exit codes (docs/design.md, "The command-line contract") and error reporting.
 //   0 success · 2 bad usage or bad input (the message names file, line and field) · 1 the work failed.
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <type_traits>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -20,6 +27,7 @@
 
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
+#include "garrt/io/output_files.hpp"
 
 namespace garrt::tools {
 
@@ -27,7 +35,6 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 
-#include "garrt/io/output_files.hpp"
 namespace detail {
 /// The whole of `text` as a finite double ("nan", "inf", "1e999", "1e-999", "3x" are not).
 inline bool finite_number(const std::string& text, double& value) {
@@ -35,7 +42,25 @@ inline bool finite_number(const std::string& text, double& value) {
   char* end = nullptr;
   errno = 0;
   value = std::strtod(text.c_str(), &end);
-  return *end == '\0' && errno != ERANGE && std::isfinite(value);
+  return *end == '\0' && std::isfinite(value);
+}
+
+/// `v` in the fewest significant digits that read back as `v` (1 - 1e-9 is "0.999999999", not
+/// the "1" of the stream's default 6 digits).
+template <class T>
+std::string shortest(T v) {
+  std::ostringstream out;
+  if constexpr (std::is_integral_v<T>) {
+    out << v;
+  } else {
+    for (int digits = 6; digits <= 17; ++digits) {
+      out.str("");
+      out.precision(digits);
+      out << static_cast<double>(v);
+      if (std::strtod(out.str().c_str(), nullptr) == static_cast<double>(v)) break;
+    }
+  }
+  return out.str();
 }
 
 inline CLI::Validator number_check(const char* description, bool (*accept)(double)) {
@@ -58,14 +83,14 @@ inline const CLI::Validator kFinite = detail::number_check("a finite number", []
 
 /// A value in [lo, hi] (NaN and infinities are not; CLI::Range lets NaN through).
 template <class T>
-CLI::Validator range(T lo, T hi) {
-  std::ostringstream desc;
-  desc << "in [" << lo << " - " << hi << "]";
-  const std::string d = desc.str();
+CLI::Validator range(T lo, T hi, bool below_hi = false) {
+  const std::string d = "in [" + detail::shortest(lo) + " - " + detail::shortest(hi) + (below_hi ? ")" : "]");
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         double v = 0.0;
-        if (detail::finite_number(text, v) && v >= static_cast<double>(lo) && v <= static_cast<double>(hi)) return {};
+        if (detail::finite_number(text, v) && v >= static_cast<double>(lo) &&
+            (below_hi ? v < static_cast<double>(hi) : v <= static_cast<double>(hi)))
+          return {};
         return "must be a number " + d + ", got '" + text + "'";
       },
       d, "range");
@@ -74,6 +99,48 @@ CLI::Validator range(T lo, T hi) {
 /// A seed: decimal digits only, at most 18446744073709551615 (2^64 − 1). CLI11 alone reads "-1" as
 /// 2^64 − 1 and saturates larger values there, so that different seeds would give one stream.
 inline const CLI::Validator kSeed = CLI::Validator(
+/// Integer options are decimal: CLI11 reads them with strtoll(…, 0), so "010" was 8 (octal),
+/// "0x10" 16 and "08" an error. Every integer option of a tool gets this transform from parse():
+/// an optional sign and decimal digits, leading zeros read as decimal ("010" is 10); anything else
+/// ("0x10", "1e3", "0b1") is refused naming the option.
+inline const CLI::Validator kDecimalInteger = CLI::Validator(
+    [](std::string& text) -> std::string {
+      const std::size_t sign = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
+      const bool digits = text.size() > sign && std::all_of(text.begin() + static_cast<std::ptrdiff_t>(sign), text.end(),
+                                                            [](char c) { return c >= '0' && c <= '9'; });
+      if (!digits) return "must be a whole number in decimal digits, got '" + text + "'";
+      std::size_t first = text.find_first_not_of('0', sign);
+      if (first == std::string::npos) first = text.size() - 1;  // all zeros: keep one
+      text = (sign == 1 && text[0] == '-' ? "-" : "") + text.substr(first);
+      return {};
+    },
+    "", "decimal");
+
+/// Text recorded in a JSON output (a density's units, its object name): nlohmann::json refuses
+/// to write a string that is not valid UTF-8, so such a value is refused when the options are
+/// read, naming the option, instead of after the work.
+inline bool valid_utf8(const std::string& text) {
+  try {
+    (void)nlohmann::json(text).dump();
+    return true;
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
+}
+
+inline const CLI::Validator kUtf8 = CLI::Validator(
+    [](std::string& text) -> std::string { return valid_utf8(text) ? std::string() : "must be valid UTF-8 text"; },
+    "", "utf8");
+
+/// A file name as recorded in a JSON output: any bytes a file name may hold, with the bytes that
+/// are not valid UTF-8 replaced by U+FFFD (as nlohmann's error_handler_t::replace writes them),
+/// so that any legal file name can be read and recorded.
+inline std::string recorded_name(const std::string& name) {
+  if (valid_utf8(name)) return name;
+  return nlohmann::json::parse(nlohmann::json(name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace))
+      .get<std::string>();
+}
+
     [](std::string& text) -> std::string {
       const bool digits = !text.empty() && text.size() <= 20 &&
                           std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
@@ -84,11 +151,18 @@ inline const CLI::Validator kSeed = CLI::Validator(
     },
     "", "seed");
 
-/// Parses the command line; returns an exit code to stop with, or -1 to go on.
+/// Parses the command line; returns an exit code to stop with, or -1 to go on. Every integer
+/// option (CLI11's type INT or UINT, a vector's elements included) is read in decimal
+/// (kDecimalInteger).
 inline int parse(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+  for (CLI::Option* option : app.get_options()) {
+    const std::string type = option->get_type_name();
+    const std::string base = type.substr(0, type.find(':'));
+    if (base == "INT" || base == "UINT") option->transform(kDecimalInteger);
+  }
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);

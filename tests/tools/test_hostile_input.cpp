@@ -165,6 +165,95 @@ TEST_F(HostileInput, TwoOutputsNamingOneFileAreRefusedAlsoBeforeItExists) {
 #endif
 }
 
+TEST_F(HostileInput, IntegerOptionsAreDecimal) {
+  const std::string csv = (dir_ / "s.csv").string();
+  const auto rows = [&] {
+    const std::string t = slurp(csv);
+    return std::count(t.begin(), t.end(), '\n') - 1;
+  };
+  ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 010 -q -o " + csv).code, 0);
+  EXPECT_EQ(rows(), 10) << "-n 010 is ten poses (CLI11 alone read octal: 8)";
+  ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 0 -q -o " + csv).code, 0);
+  EXPECT_EQ(rows(), 0);
+  for (const char* bad : {"0x10", "0X10", "1e3", "0b1", "10.0", "+", " 10"}) {
+    const auto r = run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -q -o " + csv + " -n '" + bad + "'");
+    EXPECT_EQ(r.code, 2) << "-n '" << bad << "': " << r.err;
+    EXPECT_NE(r.err.find("--count"), std::string::npos) << r.err;
+  }
+  // Seeds: "010" is 10 and "08" is 8 (CLI11 alone: 8, and "Could not convert").
+  const std::string a = (dir_ / "a.csv").string(), b = (dir_ / "b.csv").string();
+  for (const auto& [padded, plain] : {std::pair<const char*, const char*>{"010", "10"}, {"08", "8"}, {"000", "0"}}) {
+    ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 20 -q --seed " + padded + " -o " + a).code, 0) << padded;
+    ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 20 -q --seed " + plain + " -o " + b).code, 0);
+    EXPECT_EQ(slurp(a), slurp(b)) << "--seed " << padded;
+  }
+  // garrt-fit records the seed it used; --max-iterations 0x20 is refused, not 32.
+  ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + csv).code, 0);
+  const std::string d = (dir_ / "d.json").string();
+  auto r = run_tool(GARRT_FIT_EXE, csv + " -o " + d + " --iterations 20 --seed 010 -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(d))["fit"]["seed"], 10);
+  r = run_tool(GARRT_FIT_EXE, csv + " -o " + d + " --max-iterations 0x20 -q");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--max-iterations"), std::string::npos) << r.err;
+  r = run_tool(GARRT_FIT_EXE, csv + " -o " + d + " --chains 0x2 -q");
+  EXPECT_EQ(r.code, 2) << r.err;
+}
+
+TEST_F(HostileInput, OrientationMassCheckAndHelpAgree) {
+  const std::string out = " --truncate -n 200 -q -o " + (dir_ / "m.csv").string();
+  for (const char* ok : {"0.999999999", "0.9999999999", "0.9999999999999999", "1e-9"}) {
+    const auto r = run_tool(GARRT_SAMPLE_EXE, spec("validation") + out + " --orientation-mass " + ok);
+    EXPECT_EQ(r.code, 0) << ok << ": " << r.err;
+  }
+  const auto r = run_tool(GARRT_SAMPLE_EXE, spec("validation") + out + " --orientation-mass 1");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--orientation-mass: must be a number in [1e-09 - 1), got '1'"), std::string::npos) << r.err;
+  const std::string help = (dir_ / "help.txt").string();
+  ASSERT_EQ(std::system((std::string(GARRT_SAMPLE_EXE) + " --help > " + help).c_str()), 0);
+  EXPECT_NE(slurp(help).find("FLOAT:in [1e-09 - 1)"), std::string::npos) << slurp(help);
+}
+
+TEST_F(HostileInput, SubnormalOptionValuesAreNumbers) {
+  const std::string out = " -n 100 -q -o " + (dir_ / "t.csv").string();
+  for (const char* sigma : {"1e-310", "4.9406564584124654e-324", "2.2250738585072014e-308"}) {
+    double s = 0.0;
+    const auto r = timed(GARRT_SAMPLE_EXE, spec("validation") + out + " --truncate --sigma " + sigma, s);
+    EXPECT_EQ(r.code, 0) << "--sigma " << sigma << ": " << r.err;
+  }
+  // 1e-400 rounds to 0: a number (here refused as not > 0, which it is once read).
+  auto r = run_tool(GARRT_SAMPLE_EXE, spec("validation") + out + " --truncate --sigma 1e-400");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--sigma: must be a finite number > 0"), std::string::npos) << r.err;
+  const std::string poses = write("q.csv", "x,y,z,qw,qx,qy,qz,quality\n0,0,0,1,0,0,0,0.5\n1,0,0,1,0,0,0,0.5\n"
+                                          "0,1,0,1,0,0,0,0.5\n0,0,1,0,1,0,0,0.5\n");
+  r = run_tool(GARRT_FIT_EXE, poses + " -o " + (dir_ / "d.json").string() + " --iterations 20 -q --min-quality 1e-400");
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run_tool(GARRT_FIT_EXE, poses + " -o " + (dir_ / "d.json").string() + " --iterations 20 -q --min-quality -1e-320");
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST_F(HostileInput, TextOfTheRecordMustBeUtf8AndAnyFileNameCanBeFitted) {
+  const std::string poses = (dir_ / "v.csv").string();
+  ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + poses).code, 0);
+  const std::string d = (dir_ / "d.json").string();
+  for (const char* option : {"--units", "--object"}) {
+    double s = 0.0;
+    const auto r = timed(GARRT_FIT_EXE, poses + " -o " + d + " --iterations 2000 -q " + option + " '\xff'", s);  // the byte itself (sh has no $'...')
+    EXPECT_EQ(r.code, 2) << option << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(option) + ": must be valid UTF-8"), std::string::npos) << r.err;
+    EXPECT_LT(s, 5.0) << "refused before the fit";
+  }
+  EXPECT_FALSE(fs::exists(d));
+  // A file name with a byte that is not UTF-8: fitted, recorded with U+FFFD in its place.
+  const fs::path odd = dir_ / "v\xff.csv";
+  fs::copy_file(poses, odd);
+  const auto r = run_tool(GARRT_FIT_EXE, "'" + odd.string() + "' -o " + d + " --iterations 20 -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string file = nlohmann::json::parse(slurp(d))["fit"]["data"]["file"].get<std::string>();
+  EXPECT_EQ(file, (dir_ / "v\xef\xbf\xbd.csv").string());
+}
+
 TEST_F(HostileInput, EmptyOutputNamesAreRefusedNamingTheOption) {
   const std::string poses = (dir_ / "v.csv").string();
   ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + poses).code, 0);
@@ -185,6 +274,18 @@ TEST_F(HostileInput, EmptyOutputNamesAreRefusedNamingTheOption) {
   r = run_tool(GARRT_COHORT_EXE, "--truth '' --patients 1 --controls 0 --repetitions 1 -q -o " + (dir_ / "c.csv").string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--truth: an empty file name"), std::string::npos) << r.err;
+}
+
+TEST_F(HostileInput, ASensorGivenTwiceIsRefused) {
+  for (const char* sensors : {"M1 M2 M5 M2", "M1,M2,M5,M2", "M1,M1"}) {
+    const auto r = run_tool(GARRT_COHORT_EXE, std::string("-q --patients 1 --controls 0 --repetitions 1 -o ") +
+                                                  (dir_ / "c.csv").string() + " --targets " + (dir_ / "t.csv").string() +
+                                                  " --sensors " + sensors);
+    EXPECT_EQ(r.code, 2) << sensors << ": " << r.err;
+    EXPECT_NE(r.err.find("--sensors: M"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("given twice"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(files_in_dir(), 0u);
 }
 
 }  // namespace
