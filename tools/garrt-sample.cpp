@@ -110,9 +110,9 @@ int main(int argc, char** argv) {
     so.threads = opt.threads;
     Tally tally;
     if (opt.output.empty()) {
-      tally = draw_into(std::cout, doc.mixture, so, [] { throw garrt::IoError("standard output: write failed"); });
+      tally = draw_into(std::cout, doc.mixture, so, [] { garrt::tools::stdout_write_failed(); });
       std::cout.flush();
-      if (!std::cout) throw garrt::IoError("standard output: write failed");
+      if (!std::cout) garrt::tools::stdout_write_failed();
     } else {
       garrt::io::AtomicFile file(opt.output);
       // On a failed write commit() reports the file and the system's reason (and throws).

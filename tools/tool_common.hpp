@@ -36,11 +36,12 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 
 namespace detail {
-/// The whole of `text` as a finite double ("nan", "inf", "1e999", "1e-999", "3x" are not).
+/// The whole of `text` as a finite double ("nan", "inf", "1e999", "3x" are not). A value below the
+/// smallest normal double is a number: strtod sets ERANGE for it too, but returns the subnormal
+/// ("1e-310", "4.9406564584124654e-324") or 0 ("1e-400") it rounds to; an overflow returns ±inf.
 inline bool finite_number(const std::string& text, double& value) {
   if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return false;
   char* end = nullptr;
-  errno = 0;
   value = std::strtod(text.c_str(), &end);
   return *end == '\0' && std::isfinite(value);
 }
@@ -81,7 +82,9 @@ inline const CLI::Validator kNonNegative =
     detail::number_check("a finite number >= 0", [](double v) { return v >= 0.0; });
 inline const CLI::Validator kFinite = detail::number_check("a finite number", [](double) { return true; });
 
-/// A value in [lo, hi] (NaN and infinities are not; CLI::Range lets NaN through).
+/// A value in [lo, hi] (NaN and infinities are not; CLI::Range lets NaN through). With
+/// `below_hi`, a value in [lo, hi): hi itself is refused. The bounds are shown as they are
+/// checked (in the fewest digits that read back exactly).
 template <class T>
 CLI::Validator range(T lo, T hi, bool below_hi = false) {
   const std::string d = "in [" + detail::shortest(lo) + " - " + detail::shortest(hi) + (below_hi ? ")" : "]");
@@ -96,9 +99,6 @@ CLI::Validator range(T lo, T hi, bool below_hi = false) {
       d, "range");
 }
 
-/// A seed: decimal digits only, at most 18446744073709551615 (2^64 − 1). CLI11 alone reads "-1" as
-/// 2^64 − 1 and saturates larger values there, so that different seeds would give one stream.
-inline const CLI::Validator kSeed = CLI::Validator(
 /// Integer options are decimal: CLI11 reads them with strtoll(…, 0), so "010" was 8 (octal),
 /// "0x10" 16 and "08" an error. Every integer option of a tool gets this transform from parse():
 /// an optional sign and decimal digits, leading zeros read as decimal ("010" is 10); anything else
@@ -141,6 +141,9 @@ inline std::string recorded_name(const std::string& name) {
       .get<std::string>();
 }
 
+/// A seed: decimal digits only, at most 18446744073709551615 (2^64 − 1). CLI11 alone reads "-1" as
+/// 2^64 − 1 and saturates larger values there, so that different seeds would give one stream.
+inline const CLI::Validator kSeed = CLI::Validator(
     [](std::string& text) -> std::string {
       const bool digits = !text.empty() && text.size() <= 20 &&
                           std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
@@ -155,14 +158,14 @@ inline std::string recorded_name(const std::string& name) {
 /// option (CLI11's type INT or UINT, a vector's elements included) is read in decimal
 /// (kDecimalInteger).
 inline int parse(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
   for (CLI::Option* option : app.get_options()) {
     const std::string type = option->get_type_name();
     const std::string base = type.substr(0, type.find(':'));
     if (base == "INT" || base == "UINT") option->transform(kDecimalInteger);
   }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
@@ -213,15 +216,32 @@ int run(const std::string& tool, Body&& body) {
 inline void check_outputs(const CLI::App& app, std::initializer_list<std::pair<const char*, std::string>> outputs) {
   std::vector<std::pair<const char*, std::filesystem::path>> seen;
   for (const auto& [option, path] : outputs) {
-    if (path.empty()) continue;
-    std::error_code ec;
-    std::filesystem::path key = std::filesystem::weakly_canonical(path, ec);
-    if (ec) key = std::filesystem::absolute(path).lexically_normal();
+    if (path.empty()) {
+      if (app.count(option) > 0) throw InvalidArgument(std::string(option) + ": an empty file name");
+      continue;
+    }
+    const std::filesystem::path key = io::output_identity(path);
     for (const auto& [other, other_key] : seen)
       if (other_key == key)
         throw InvalidArgument(std::string(other) + " and " + option + " name the same file '" + path + "'");
     seen.emplace_back(option, key);
   }
+}
+
+/// Throws IoError "standard output: write failed: <reason>" for a failed write to std::cout. The
+/// stream keeps no errno; the reason is learnt by flushing C's stdout again and, on a character
+/// device (/dev/full), by writing one byte to it (a pipe or a file never gets a stray byte).
+[[noreturn]] inline void stdout_write_failed() {
+  errno = 0;
+  int error = std::fflush(stdout) != 0 ? errno : 0;
+  struct stat st {};
+  if (error == 0 && ::fstat(STDOUT_FILENO, &st) == 0 && S_ISCHR(st.st_mode)) {
+    const char byte = 0;
+    errno = 0;
+    if (::write(STDOUT_FILENO, &byte, 1) != 1) error = errno;
+  }
+  throw IoError(std::string("standard output: write failed: ") +
+                (error != 0 ? std::strerror(error) : "the system gave no reason"));
 }
 
 /// Reads an input file with `reader`, reporting a missing or unreadable file as bad input (2).

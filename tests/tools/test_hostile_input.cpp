@@ -233,6 +233,16 @@ TEST_F(HostileInput, SubnormalOptionValuesAreNumbers) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+TEST_F(HostileInput, AFailedWriteToStandardOutputNamesTheReason) {
+  ASSERT_TRUE(fs::exists("/dev/full")) << "this test needs /dev/full";
+  const fs::path err = dir_ / "err.txt";
+  const int status =
+      std::system((std::string(GARRT_SAMPLE_EXE) + " " + spec("validation") + " -n 3 -q > /dev/full 2> " + err.string()).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(slurp(err).find("standard output: write failed: No space left on device"), std::string::npos) << slurp(err);
+}
+
 TEST_F(HostileInput, TextOfTheRecordMustBeUtf8AndAnyFileNameCanBeFitted) {
   const std::string poses = (dir_ / "v.csv").string();
   ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + poses).code, 0);
