@@ -17,12 +17,17 @@
 namespace {
 
 /// Every trial rejected: nothing to fit, but trials.csv (one row per trial, with its reason) is
-/// written so that the user sees why; the reasons are counted on stderr. Exit 1.
+/// written so that the user sees why; the reasons are counted on stderr. Exit 1. The other files of
+/// a previous report in the directory are removed with the same commit (the directory is then this
+/// run's: a summary.md of an earlier run would contradict its trials.csv).
 int report_all_rejected(const garrt::motion::TrialAnalysis& trials, const std::string& output) {
   std::error_code ec;
   std::filesystem::create_directories(output, ec);
   if (ec) throw garrt::IoError(output + ": cannot create directory: " + ec.message());
   garrt::motion::write_trials_csv(std::filesystem::path(output) / "trials.csv", trials);
+  // The other files of a report (garrt::motion::write_group_report), removed by the run's commit.
+  for (const char* name : {"clusters.csv", "composition.csv", "subjects.csv", "distances.csv", "profiles.csv", "summary.md"})
+    garrt::io::remove_on_commit(std::filesystem::path(output) / name);
   std::map<std::string, std::size_t> reasons;
   for (const auto& t : trials.trials) ++reasons[garrt::motion::status_code(t.status)];
   std::cerr << "garrt-stroke: error: all " << trials.trials.size() << " trials were rejected, nothing to fit (";
@@ -74,17 +79,18 @@ int main(int argc, char** argv) {
              "  garrt-stroke data/recordings/recordings.csv --targets data/recordings/targets.csv -o report\n"
              "  garrt-stroke rec.csv --targets t.csv -o report --kappa-prior 5,4.7 --iterations 2000 --seed 3\n"
              "Exit status: 0 success, 2 bad usage or bad input (file, line and column named), 1 a fit did not\n"
-             "converge under --iterations auto (the report is still written) or another failure.");
+             "converge under --iterations auto (the report is still written), every trial rejected (only\n"
+             "trials.csv is written; the previous report's other files are removed) or another failure.");
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-stroke", [&] {
+    garrt::tools::check_outputs(app, {{"-o", output}});
     o.fit.iterations = garrt::dpmm::parse_iterations(iterations);
     if (!moves.empty()) o.fit.moves = garrt::dpmm::moves_from_string(moves);
     if (singletons_on) o.fit.singletons = garrt::dpmm::Singletons::kOn;
     if (singletons_off) o.fit.singletons = garrt::dpmm::Singletons::kOff;
     if (!kappa_prior.empty()) {
       o.fit.kappa_prior_a = kappa_prior[0];
-    garrt::tools::check_outputs(app, {{"-o", output}});
       o.fit.kappa_prior_b = kappa_prior[1];
     }
     const auto table = garrt::tools::read_input([&] { return garrt::motion::read_targets(targets); });

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cohort/cohort.hpp"
 #include "tool_test_util.hpp"
@@ -101,6 +102,31 @@ TEST_F(GarrtStroke, EveryTrialRejectedWritesTheTrialsAndExitsOne) {
   const std::string trials = slurp(dir_ / "report" / "trials.csv");
   EXPECT_NE(trials.find("unknown_target"), std::string::npos) << trials.substr(0, 500);
   EXPECT_FALSE(fs::exists(dir_ / "report" / "clusters.csv"));
+}
+
+// Defect of 2026-12-24: a run that ended with only trials.csv (every trial rejected) left the
+// previous run's summary.md, clusters.csv... beside it, so the directory contradicted itself.
+TEST_F(GarrtStroke, EveryTrialRejectedRemovesThePreviousReportsOtherFiles) {
+  write_cohort();
+  const fs::path report = dir_ / "report";
+  fs::create_directory(report);
+  const char* previous[] = {"trials.csv", "clusters.csv", "composition.csv", "subjects.csv",
+                            "distances.csv", "profiles.csv", "summary.md"};
+  for (const char* name : previous) write(std::string("report/") + name, "previous run\n");
+  write("report/notes.txt", "mine\n");  // not a report file: kept
+  const std::string targets = write("other.csv", "# units: cm\nsubject,target,x,y,z,qw,qx,qy,qz\n,ZZ,0,22,0,1,0,0,0\n");
+  const auto r = stroke(path("rec.csv") + " --targets " + targets + " -o " + report.string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(report)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"notes.txt", "trials.csv"}));
+  EXPECT_NE(slurp(report / "trials.csv").find("unknown_target"), std::string::npos);
+  // A run refused before its commit (bad input, exit 2) leaves the previous report as it was.
+  for (const char* name : previous) write(std::string("report/") + name, "previous run\n");
+  const auto bad = stroke(path("rec.csv") + " --targets " + path("missing.csv") + " -o " + report.string());
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  for (const char* name : previous) EXPECT_EQ(slurp(report / name), "previous run\n") << name;
 }
 
 // Recordings of other sensor names and no trunk sensor: the CLI could not analyse them (every trial
