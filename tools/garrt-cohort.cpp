@@ -58,7 +58,11 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-cohort", [&] {
-    garrt::tools::check_distinct_outputs({{"-o", opt.output}, {"--targets", opt.targets}, {"--truth", opt.truth}});
+    garrt::tools::check_outputs(app, {{"-o", opt.output}, {"--targets", opt.targets}, {"--truth", opt.truth}});
+    for (std::size_t i = 0; i < opt.sensors.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (opt.sensors[i] == opt.sensors[j])
+          throw garrt::InvalidArgument("--sensors: " + opt.sensors[i] + " is given twice (each sensor once)");
     garrt::motion::CohortSpec spec;
     spec.seed = opt.seed;
     spec.patients = opt.patients;

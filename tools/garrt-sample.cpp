@@ -85,8 +85,8 @@ int main(int argc, char** argv) {
                "keep only poses inside each component's 3-sigma position ellipsoid and 99.7 % orientation cone");
   app.add_option("--sigma", opt.sigma, "truncation: position region radius in standard deviations")
       ->check(garrt::tools::kPositive);
-  app.add_option("--orientation-mass", opt.orientation_mass, "truncation: orientation mass kept")
-      ->check(garrt::tools::range(1e-9, 1.0 - 1e-9));
+  app.add_option("--orientation-mass", opt.orientation_mass, "truncation: orientation mass kept (below 1)")
+      ->check(garrt::tools::range(1e-9, 1.0, true));
   app.add_option("-o,--output", opt.output, "output CSV (x,y,z,qw,qx,qy,qz,component); standard output if omitted");
   app.add_option("--threads", opt.threads, "worker threads (the output does not depend on it)")
       ->check(garrt::tools::range(1, 1024));
@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-sample", [&] {
+    garrt::tools::check_outputs(app, {{"-o", opt.output}});
     const auto doc = garrt::tools::read_input([&] { return garrt::density::read_density(opt.density); });
     garrt::density::SampleOptions so;
     so.count = opt.count;
@@ -109,9 +110,9 @@ int main(int argc, char** argv) {
     so.threads = opt.threads;
     Tally tally;
     if (opt.output.empty()) {
-      tally = draw_into(std::cout, doc.mixture, so, [] { throw garrt::IoError("standard output: write failed"); });
+      tally = draw_into(std::cout, doc.mixture, so, [] { garrt::tools::stdout_write_failed(); });
       std::cout.flush();
-      if (!std::cout) throw garrt::IoError("standard output: write failed");
+      if (!std::cout) garrt::tools::stdout_write_failed();
     } else {
       garrt::io::AtomicFile file(opt.output);
       // On a failed write commit() reports the file and the system's reason (and throws).
