@@ -72,15 +72,10 @@ class PlanResult:
         return out
 
     def save(self, path):
-        tmp = f"{os.fspath(path)}.tmp-{os.getpid()}"
-        try:
-            with open(tmp, "w") as f:
-                json.dump(self.results, f, indent=2)
-            os.replace(tmp, path)
-        except BaseException:  # onto a directory, a full disk, Ctrl-C: no temporary left behind
-            if os.path.exists(tmp):
-                os.remove(tmp)
-            raise
+        """Writes the results JSON through the library's AtomicFile, as garrt-plan writes its files: a
+        symbolic link is followed (its target replaced, the link kept), a device or FIFO is written
+        straight through, and a regular file is replaced only when complete (docs/reliability.md)."""
+        _garrt.write_file(os.fspath(path), json.dumps(self.results, indent=2))
 
     def __repr__(self):
         s = self.summary

@@ -9,6 +9,7 @@
 #include "garrt/density/density_json.hpp"
 #include "garrt/density/sampling.hpp"
 #include "garrt/dpmm/fit_io.hpp"
+#include "garrt/io/atomic_file.hpp"
 
 namespace garrt::python {
 
@@ -169,6 +170,11 @@ void bind_density(py::module_& m) {
           py::arg("path"), py::arg("fit") = "{}");
   m.def("parse_density", &parse, py::arg("text"), py::arg("source"));
   m.def("read_density", &read, py::arg("path"));
+  m.def(
+      "write_file", [](const std::string& path, const std::string& contents) { io::write_file_atomically(path, contents); },
+      py::arg("path"), py::arg("contents"),
+      "Writes a file through io::AtomicFile, as the tools do: a symbolic link is followed and stays a link, a "
+      "device or FIFO is written straight through, a regular file is replaced only when complete.");
 }
 
 }  // namespace garrt::python

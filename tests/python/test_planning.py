@@ -161,3 +161,51 @@ def test_plan_options_are_checked_as_garrt_plan_checks_them(env1, mug_density, d
             env1.plan(mug_density, runs=1, seed=1, progress=False, **bad)
     with pytest.raises(OSError, match="nothere.csv"):  # was a ValueError; a missing density file is an OSError
         env1.plan(mug_density, runs=1, seed=1, progress=False, graspmap=str(data_dir / "nothere.csv"))
+
+
+def _small_result():
+    return garrt.PlanResult({"planner": "ga-rrt", "runs": [], "summary": {"runs": 0}}, [[]])
+
+
+def test_plan_result_save_follows_a_symlink(tmp_path):
+    # It did its own temporary file + os.replace: the link became a regular file, its target kept
+    # the old contents.
+    target = tmp_path / "results.json"
+    target.write_text("old")
+    link = tmp_path / "link.json"
+    link.symlink_to(target)
+    _small_result().save(link)
+    assert link.is_symlink() and json.loads(target.read_text())["planner"] == "ga-rrt"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.json", "results.json"]  # no temporary left
+
+
+def test_plan_result_save_writes_through_a_fifo(tmp_path):
+    # A FIFO is written through, not replaced by a regular file.
+    import os, stat, threading
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_text()), daemon=True)
+    reader.start()
+    try:
+        _small_result().save(fifo)
+    finally:
+        reader.join(10)
+        if reader.is_alive():  # nothing was written into the FIFO: release the reader
+            os.close(os.open(fifo, os.O_WRONLY | os.O_NONBLOCK))
+            reader.join(10)
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode) and json.loads(got[0])["planner"] == "ga-rrt"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo"]
+
+
+def test_plan_result_save_writes_through_a_device(tmp_path):
+    # As root, r.save("/dev/null") replaced the null device by a regular file.
+    import os, stat
+    null = tmp_path / "null"
+    try:
+        os.mknod(null, stat.S_IFCHR | 0o666, os.makedev(1, 3))  # a node of the null device, in the temp dir
+    except PermissionError:
+        pytest.skip("making a device node needs root")
+    _small_result().save(null)
+    assert stat.S_ISCHR(os.lstat(null).st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["null"]
