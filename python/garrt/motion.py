@@ -14,6 +14,18 @@ from . import _garrt
 _TEXT_COLUMNS = ("subject", "group", "affected_side", "target", "trial", "reason", "detail")
 
 
+def _records(text):
+    """The lines of a CSV text without its comments: lines whose raw text starts with '#', outside
+    a quoted field (a quoted subject "#P01" is a field, not a comment: its trials vanished)."""
+    quoted = False  # inside a quoted field that runs over a line break
+    for line in io.StringIO(text):
+        if not quoted and line.startswith("#"):
+            continue
+        if line.count('"') % 2:
+            quoted = not quoted
+        yield line
+
+
 class TrialAnalysis:
     """The analysis of a recordings file.
 
@@ -25,8 +37,7 @@ class TrialAnalysis:
     affected_side, target and trial; ``poses_of(group)`` the poses of one group."""
 
     def __init__(self, out):
-        rows = list(csv.reader(io.StringIO(out["trials_csv"])))
-        rows = [r for r in rows if r and not r[0].startswith("#")]
+        rows = [r for r in csv.reader(_records(out["trials_csv"])) if r]
         self.columns = rows[0]
         body = rows[1:]
         self.trials = {}

@@ -45,3 +45,21 @@ def test_analyse_bad_input(tmp_path, data_dir):
         garrt.motion.analyse(rec, data_dir / "recordings" / "targets.csv", filter_order=20)
     with pytest.raises(OSError):
         garrt.motion.analyse(tmp_path / "missing.csv", data_dir / "recordings" / "targets.csv")
+
+
+def test_a_subject_starting_with_hash_is_not_a_comment(tmp_path, data_dir):
+    # trials.csv quotes a field "#P01" at the start of a line; the parser took those rows for comments
+    # (after the quotes were removed) and the trials vanished.
+    lines = (data_dir / "recordings" / "recordings.csv").read_text().splitlines(keepends=True)
+    header = [l for l in lines if l.startswith("#")] + [next(l for l in lines if l.startswith("subject,"))]
+    rows = [l for l in lines if l.startswith("P01,")]
+    (tmp_path / "plain.csv").write_text("".join(header + rows))
+    (tmp_path / "hash.csv").write_text("".join(header + ['"#P01"' + r[len("P01"):] for r in rows]))
+    targets = (data_dir / "recordings" / "targets.csv").read_text()  # P01 has targets of its own
+    (tmp_path / "hash_targets.csv").write_text(targets.replace("\nP01,", '\n"#P01",'))
+    plain = garrt.motion.analyse(tmp_path / "plain.csv", data_dir / "recordings" / "targets.csv")
+    hashed = garrt.motion.analyse(tmp_path / "hash.csv", tmp_path / "hash_targets.csv")
+    assert len(plain) > 0 and len(hashed) == len(plain)
+    assert set(plain.trials["subject"]) == {"P01"} and set(hashed.trials["subject"]) == {"#P01"}
+    assert hashed.accepted == plain.accepted and np.array_equal(hashed.poses, plain.poses)
+    assert set(hashed.pose_info["subject"]) == ({"#P01"} if hashed.accepted else set())
