@@ -49,6 +49,62 @@ def _split(X, positions, quaternions, what):
     return np.asarray(positions, dtype=float), np.asarray(quaternions, dtype=float)
 
 
+_INT_MAX = 2**31 - 1  # garrt-fit reads the iteration counts as int
+_SEED_MAX = 2**64 - 1
+_MAX_SAMPLES = 2**40  # garrt-sample -n
+
+# The integer parameters and garrt-fit's limits for them (tools/garrt-fit.cpp), and whether None is allowed.
+_INTEGER_LIMITS = {"iterations": (1, _INT_MAX, False), "max_iterations": (1, _INT_MAX, False),
+                   "min_iterations": (1, _INT_MAX, True), "chains": (1, 64, False), "seed": (0, _SEED_MAX, False),
+                   "initial_clusters": (1, 100000, False), "threads": (1, 1024, True)}
+_STRING_PARAMETERS = ("mode", "combine", "orientation_model", "summary", "units")
+_PARAMETER_NAMES = ("iterations", "max_iterations", "min_iterations", "chains", "seed", "initial_clusters",
+                    "threads", "mode", "combine", "orientation_model", "summary", "units", "moves", "kappa_prior",
+                    "min_weight", "singletons", "broad_peels", "progress")
+
+
+def _parameter_error(name, value):
+    """Why ``value`` is not a valid GraspDensity parameter ``name`` (its type, or an integer beyond
+    garrt-fit's limits), or None. The values of the strings and numbers are checked by the library."""
+    if name in _INTEGER_LIMITS:
+        lo, hi, none_ok = _INTEGER_LIMITS[name]
+        if value is None and none_ok:
+            return None
+        if name == "iterations" and isinstance(value, str):
+            return None if value == "auto" else f'expected "auto" or an integer, got {value!r}'
+        if not _integer(value):
+            what = '"auto" or an integer' if name == "iterations" else "an integer or None" if none_ok else "an integer"
+            return f"expected {what}, got {value!r}"
+        if not lo <= value <= hi:
+            alternative = '"auto" or ' if name == "iterations" else "None or " if none_ok else ""
+            return f"must be {alternative}an integer in [{lo}, {hi}], got {value!r}"
+        return None
+    if name in _STRING_PARAMETERS:
+        return None if isinstance(value, str) else f"expected a string, got {value!r}"
+    if name == "moves":
+        return None if value is None or isinstance(value, str) else f"expected a string or None, got {value!r}"
+    if name == "kappa_prior":
+        if value is None or (not isinstance(value, (str, bytes)) and hasattr(value, "__len__") and len(value) == 2
+                             and all(_real(v) for v in value)):
+            return None
+        return f"expected None or two numbers (a, b), got {value!r}"
+    if name == "min_weight":
+        if value is None or (isinstance(value, str) and value == "auto") or _real(value):
+            return None
+        return f'expected "auto", None or a number in [0, 1), got {value!r}'
+    if name == "singletons":
+        if value is None or isinstance(value, (bool, np.bool_)) or (isinstance(value, str) and value in ("auto", "on", "off")):
+            return None
+        return f'expected "auto", True (or "on") or False (or "off"), got {value!r}'
+    if name == "broad_peels":
+        return None if isinstance(value, (bool, np.bool_)) else f"expected True or False, got {value!r}"
+    if name == "progress":
+        if value is None or isinstance(value, (bool, np.bool_)) or callable(value):
+            return None
+        return f"expected None, True, False or a callable, got {value!r}"
+    return None
+
+
 class ConvergenceWarning(UserWarning):
     """A fit stopped at max_iterations (or ran a fixed count) with its chains still disagreeing:
     diagnostics_["converged"] is False (garrt-fit exits 1 in this case under iterations="auto")."""
@@ -125,30 +181,16 @@ class GraspDensity:
     # ---- fitting ----
 
     def _check_types(self):
-        """ValueErrors naming the parameter, as for every bad option (pybind11 said "Unable to cast Python instance to C++ type")."""
-        for name in ("max_iterations", "chains", "seed", "initial_clusters"):
-            if not _integer(getattr(self, name)):
-                raise ValueError(f"GraspDensity: {name}: expected an integer, got {getattr(self, name)!r}")
-        for name in ("min_iterations", "threads"):
-            if getattr(self, name) is not None and not _integer(getattr(self, name)):
-                raise ValueError(f"GraspDensity: {name}: expected an integer or None, got {getattr(self, name)!r}")
-        if not (self.iterations == "auto" if isinstance(self.iterations, str) else _integer(self.iterations)):
-            raise ValueError(f'GraspDensity: iterations: expected "auto" or an integer, got {self.iterations!r}')
-        for name in ("mode", "combine", "orientation_model", "summary", "units"):
-            if not isinstance(getattr(self, name), str):
-                raise ValueError(f"GraspDensity: {name}: expected a string, got {getattr(self, name)!r}")
-        if self.moves is not None and not isinstance(self.moves, str):
-            raise ValueError(f"GraspDensity: moves: expected a string or None, got {self.moves!r}")
-        k = self.kappa_prior
-        if k is not None and (isinstance(k, (str, bytes)) or not hasattr(k, "__len__") or len(k) != 2 or
-                              not all(isinstance(v, (int, float, np.integer, np.floating)) for v in k)):
-            raise ValueError(f"GraspDensity: kappa_prior: expected None or two numbers (a, b), got {k!r}")
+        """ValueErrors naming the parameter, as for every bad option (pybind11 said "Unable to cast Python
+        instance to C++ type"), with garrt-fit's limits for the integers (it refuses the same values
+        with exit 2; iterations=2**31 was clamped to 2**30)."""
+        for name in _PARAMETER_NAMES:
+            message = _parameter_error(name, getattr(self, name))
+            if message is not None:
+                raise ValueError(f"GraspDensity: {name}: {message}")
 
     def _options(self):
         self._check_types()
-        if isinstance(self.min_weight, str) and self.min_weight != "auto":
-            raise ValueError(f'GraspDensity: min_weight: expected "auto", None or a number in [0, 1), '
-                             f'got {self.min_weight!r}')
         opts = {"mode": self.mode, "combine": self.combine, "moves": self.moves,
                 "orientation_model": self.orientation_model, "iterations": self.iterations,
                 "max_iterations": self.max_iterations, "min_iterations": self.min_iterations,
@@ -166,9 +208,10 @@ class GraspDensity:
         """Fits the density to poses: X (n, 7) = x, y, z, qw, qx, qy, qz, or positions (n, 3) and
         quaternions (n, 4). Quaternions within 1e-3 of unit length are normalised. ``y`` is ignored."""
         p, q = _split(X, positions, quaternions, "GraspDensity.fit")
+        opts = self._options()  # checks the parameters, progress included, before a progress line starts
         callback = fit_progress(self.progress)
         try:
-            out = _garrt.fit(p, q, self._options(), self.units, callback)
+            out = _garrt.fit(p, q, opts, self.units, callback)
         finally:
             end_line(callback, self.progress)
         self._set_fitted(out["mixture"], json.loads(out["record"]))
@@ -235,12 +278,14 @@ class GraspDensity:
         same poses as garrt-sample, whatever ``threads``."""
         self._check_fitted("sample")
         seed = self.seed if seed is None else seed
-        threads = threads if threads is not None else (os.cpu_count() or 1)
-        for name, value in (("n_samples", n_samples), ("seed", seed)):
-            if not _integer(value) or value < 0:
-                raise ValueError(f"GraspDensity.sample: {name} must be a non-negative integer, got {value!r}")
-        if not _integer(threads) or threads < 1:
-            raise ValueError(f"GraspDensity.sample: threads must be a positive integer or None, got {threads!r}")
+        threads = threads if threads is not None else min(os.cpu_count() or 1, 1024)
+        # garrt-sample's limits (tools/garrt-sample.cpp): -n up to 2^40, --seed up to 2^64 - 1,
+        # --threads up to 1024 (seed=2**64 was pybind11's TypeError, n_samples=2**63 "vector::reserve").
+        for name, value, hi in (("n_samples", n_samples, _MAX_SAMPLES), ("seed", seed, _SEED_MAX)):
+            if not _integer(value) or not 0 <= value <= hi:
+                raise ValueError(f"GraspDensity.sample: {name} must be an integer in [0, {hi}], got {value!r}")
+        if not _integer(threads) or not 1 <= threads <= 1024:
+            raise ValueError(f"GraspDensity.sample: threads must be None or an integer in [1, 1024], got {threads!r}")
         if not isinstance(truncate, (bool, np.bool_)):
             raise ValueError(f"GraspDensity.sample: truncate must be True or False, got {truncate!r}")
         for name, value in (("sigma", sigma), ("orientation_mass", orientation_mass)):

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -52,6 +53,16 @@ struct Watch {
 /// rethrown (and translated by the module's exception translators).
 void run_watched(Watch& watch, const std::function<void()>& work);
 
+/// A number other than bool, or an optional one; a vector of such numbers.
+template <class T>
+struct is_number : std::bool_constant<std::is_arithmetic_v<T> && !std::is_same_v<T, bool>> {};
+template <class T>
+struct is_number<std::optional<T>> : is_number<T> {};
+template <class T>
+struct is_numbers : std::false_type {};
+template <class T, class A>
+struct is_numbers<std::vector<T, A>> : is_number<T> {};
+
 /// Reads keyword options into C++ settings: each key must be consumed, so a misspelt option is an
 /// error naming it.
 class Options {
@@ -63,8 +74,13 @@ class Options {
     py::object v = d_[key];
     d_.attr("pop")(key);
     if (v.is_none()) return;
-    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    // True would be read as 1 (sampling_rate=True was 1 Hz, kappa_prior=(True, 1) a = 1).
+    if constexpr (is_number<T>::value) {
       if (is_bool(v)) fail(key, "expected a number, got " + std::string(py::repr(v)));
+    } else if constexpr (is_numbers<T>::value) {
+      if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v))
+        for (auto item : py::reinterpret_borrow<py::sequence>(v))
+          if (is_bool(item)) fail(key, "expected numbers, got " + std::string(py::repr(v)));
     }
     try {
       out = v.cast<T>();

@@ -2,8 +2,13 @@
 
 #include <pybind11/stl.h>
 
+#include <cctype>
+#include <limits>
+#include <string>
+
 #include "common.hpp"
 #include "garrt/dpmm/fit.hpp"
+#include "garrt/error.hpp"
 
 namespace garrt::python {
 
@@ -50,9 +55,18 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
   if (py::isinstance<py::str>(iterations)) {
     o.iterations = dpmm::parse_iterations(iterations.cast<std::string>(), "iterations");
   } else {
-    const long long n = iterations.cast<long long>();
-    if (n < 1) in.fail("iterations", "must be \"auto\" or a positive integer, got " + std::to_string(n));
-    o.iterations = static_cast<int>(std::min<long long>(n, 1LL << 30));
+    // garrt-fit's limits: a count from 1 to INT_MAX (2^31 was clamped to 2^30 here, 2^70 failed to cast).
+    long long n = 0;
+    bool ok = !Options::is_bool(iterations);
+    try {
+      if (ok) n = iterations.cast<long long>();
+    } catch (const py::cast_error&) {
+      ok = false;
+    }
+    if (!ok || n < 1 || n > std::numeric_limits<int>::max())
+      in.fail("iterations", "must be \"auto\" or an integer in [1, " + std::to_string(std::numeric_limits<int>::max()) +
+                                "], got " + std::string(py::repr(iterations)));
+    o.iterations = static_cast<int>(n);
   }
   if (burn_in >= 0) o.burn_in = burn_in;
   if (!kappa_prior.empty()) {
@@ -61,6 +75,32 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
     o.kappa_prior_b = kappa_prior[1];
   }
   return o;
+}
+
+/// A message of FitOptions::validate() with GraspDensity's parameter names in place of garrt-fit's
+/// options (`--max-iterations: must be >= 1` is `GraspDensity: max_iterations: must be >= 1`).
+std::string python_names(std::string message) {
+  static const char* const kFlags[][2] = {
+      {"--max-iterations", "max_iterations"}, {"--min-iterations", "min_iterations"}, {"--kappa-prior", "kappa_prior"},
+      {"--min-weight", "min_weight"}, {"--moves", "moves"}, {"--mode", "mode"}, {"--combine", "combine"},
+      {"--singletons", "singletons"}, {"--iterations", "iterations"}, {"--burn-in", "burn_in"}, {"--chains", "chains"},
+      {"--threads", "threads"}, {"--seed", "seed"}};
+  for (const auto& f : kFlags) {
+    const std::string flag = f[0];
+    for (std::size_t at = message.find(flag); at != std::string::npos; at = message.find(flag, at)) {
+      const std::size_t end = at + flag.size();
+      // Whole options only: --min-iterations is not --min-iterations-x.
+      if (end < message.size() && (std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '-')) {
+        at = end;
+        continue;
+      }
+      message.replace(at, flag.size(), f[1]);
+      at += std::char_traits<char>::length(f[1]);
+    }
+  }
+  const std::string library = "garrt::dpmm::FitOptions: ";
+  if (message.compare(0, library.size(), library) == 0) message.erase(0, library.size());
+  return "GraspDensity: " + message;
 }
 
 py::dict progress_dict(const dpmm::Progress& p) {
@@ -79,7 +119,11 @@ py::dict fit(const Doubles& positions, const py::object& quaternions, py::dict k
              py::object progress) {
   const auto poses = poses_from_arrays(positions, quaternions);
   const dpmm::FitOptions o = fit_options(std::move(kwargs));
-  o.validate();
+  try {
+    o.validate();
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(python_names(e.what()));
+  }
   Watch watch;
   std::optional<dpmm::FitResult> result;
   run_watched(watch, [&] {

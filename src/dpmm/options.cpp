@@ -86,7 +86,7 @@ void FitOptions::validate() const {
   const char* w = "garrt::dpmm::FitOptions";
   if (iterations) check_arg(*iterations >= 1, w, "iterations must be >= 1");
   check_arg(max_iterations >= 1, "--max-iterations", "must be >= 1, got ", max_iterations);
-  check_arg(min_iterations >= 0, "--min-iterations", "must be >= 1, got ", min_iterations);
+  check_arg(min_iterations >= 0, "--min-iterations", "must be >= 0 (0: the moves' default), got ", min_iterations);
   check_arg(min_iterations <= max_iterations, "--min-iterations",
             "must not exceed --max-iterations: got --min-iterations ", min_iterations, " and --max-iterations ",
             max_iterations, " (defaults: --min-iterations ", moves_or_default() == Moves::kGibbs ? 400 : 100,

@@ -206,7 +206,7 @@ def test_bad_options_name_the_option(validation_poses):
         garrt.GraspDensity(kappa_prior=(1, 2, 3), progress=False).fit(X)
     with pytest.raises(ValueError, match='min_weight: expected "auto"'):
         garrt.GraspDensity(min_weight="heavy", progress=False).fit(X)
-    with pytest.raises(ValueError, match="min-weight"):
+    with pytest.raises(ValueError, match="min_weight"):
         garrt.GraspDensity(min_weight=1.5, progress=False).fit(X)
     with pytest.raises(ValueError, match="chains"):
         garrt.GraspDensity(chains="four", progress=False).fit(X)
@@ -281,3 +281,78 @@ def test_parameters_of_the_wrong_type_are_value_errors_naming_them(validation_po
     assert "kappa_prior=array" in repr(d)
     with pytest.warns(garrt.ConvergenceWarning):  # 20 iterations: too few for the rule's ESS
         assert d.fit(X).n_components_ >= 1
+
+
+@pytest.mark.parametrize("params, name", [
+    ({"iterations": 2**31}, "iterations"), ({"iterations": 2**70}, "iterations"), ({"iterations": -3}, "iterations"),
+    ({"max_iterations": 2**31}, "max_iterations"), ({"max_iterations": 0}, "max_iterations"),
+    ({"min_iterations": -1}, "min_iterations"), ({"min_iterations": 0}, "min_iterations"),
+    ({"min_iterations": 2**31}, "min_iterations"), ({"chains": 0}, "chains"), ({"chains": 65}, "chains"),
+    ({"threads": 0}, "threads"), ({"threads": 1025}, "threads"), ({"seed": -1}, "seed"), ({"seed": 2**64}, "seed"),
+    ({"initial_clusters": 0}, "initial_clusters"), ({"initial_clusters": 100001}, "initial_clusters")])
+def test_integer_parameters_have_garrt_fits_limits(validation_poses, params, name):
+    # iterations=2**31 was clamped to 2**30 (garrt-fit refuses it, exit 2), 2**70 a RuntimeError
+    # "Unable to cast Python instance to C++ type"; min_iterations=-1 said "must be >= 1".
+    _, X, _ = validation_poses
+    with pytest.raises(ValueError, match=rf"^GraspDensity: {name}: must be .*integer in \[\d+, \d+\], got"):
+        garrt.GraspDensity(progress=_must_not_start, **params).fit(X)
+
+
+def _must_not_start(progress):
+    raise AssertionError("the fit started (a count of 2**31 ran for 2**30 iterations)")
+
+
+def test_integer_limits_are_garrt_fits(validation_poses, run_tool):
+    path, X, _ = validation_poses
+    for flag, value in [("--iterations", 2**31), ("--max-iterations", 2**31), ("--min-iterations", 0),
+                        ("--chains", 65), ("--threads", 1025), ("--seed", 2**64), ("--initial-clusters", 100001)]:
+        assert run_tool("garrt-fit", path, "-o", "/dev/null", flag, value, "-q", check=False).returncode == 2, flag
+    # The largest values are accepted (garrt-fit takes them too).
+    with pytest.warns(garrt.ConvergenceWarning):
+        d = garrt.GraspDensity(iterations=5, seed=2**64 - 1, chains=64, threads=2, max_iterations=2**31 - 1,
+                               progress=False).fit(X[:40])
+    assert d.record_["seed"] == 2**64 - 1
+    # The module itself no longer clamps a count (nor fails to cast one).
+    for options in [{"iterations": 2**31}, {"iterations": 2**70}, {"burn_in": 2**40}]:
+        with pytest.raises(ValueError, match=next(iter(options))):
+            garrt._garrt.fit(X, None, dict(options, threads=1), "cm", _must_not_start)
+
+
+def test_sample_has_garrt_samples_limits(fitted, tmp_path, run_tool):
+    # seed=2**64 was pybind11's TypeError dump, n_samples=2**63 "ValueError: vector::reserve".
+    for kwargs, name in [({"n_samples": 2, "seed": 2**64}, "seed"), ({"n_samples": 2**63}, "n_samples"),
+                         ({"n_samples": 2**40 + 1}, "n_samples"), ({"n_samples": 2, "threads": 1025}, "threads")]:
+        with pytest.raises(ValueError, match=rf"GraspDensity.sample: {name} must be .*integer in \[\d+, \d+\]"):
+            fitted.sample(**kwargs)
+    fitted.save(tmp_path / "d.json")
+    out = tmp_path / "s.csv"
+    run_tool("garrt-sample", tmp_path / "d.json", "-n", 5, "--seed", 2**64 - 1, "-q", "-o", out)
+    assert np.array_equal(fitted.sample(5, seed=2**64 - 1)[0], read_pose_csv(out)[1][:, :7])
+    assert run_tool("garrt-sample", tmp_path / "d.json", "-n", 2**40 + 1, "-q", "-o", out, check=False).returncode == 2
+
+
+def test_fit_errors_name_the_python_parameters(validation_poses):
+    # They said --max-iterations, --kappa-prior, --min-weight (garrt-fit's flags).
+    _, X, _ = validation_poses
+    for params, message in [({"min_weight": 1.5}, r"^GraspDensity: min_weight: must be auto or in \[0, 1\)"),
+                            ({"kappa_prior": (1, 2)}, r"^GraspDensity: kappa_prior: needs a > b > 0"),
+                            ({"kappa_prior": (1e9, 2)}, r"^GraspDensity: kappa_prior: a must be at most"),
+                            ({"min_iterations": 300, "max_iterations": 200},
+                             r"^GraspDensity: min_iterations: must not exceed max_iterations: got min_iterations 300"),
+                            ({"moves": "split-merge", "mode": "position"}, r"^GraspDensity: moves: split-merge samples")]:
+        with pytest.raises(ValueError, match=message) as e:
+            garrt.GraspDensity(progress=False, **params).fit(X)
+        assert "--" not in str(e.value), str(e.value)
+
+
+@pytest.mark.parametrize("params, name", [({"kappa_prior": (True, 1)}, "kappa_prior"),
+                                          ({"kappa_prior": (5, np.bool_(False))}, "kappa_prior"),
+                                          ({"min_weight": True}, "min_weight"), ({"progress": "yes"}, "progress"),
+                                          ({"progress": 1}, "progress")])
+def test_bools_and_wrong_types_are_refused(validation_poses, params, name):
+    # kappa_prior=(True, 1) was a = 1, progress="yes" a terminal line.
+    _, X, _ = validation_poses
+    with pytest.raises(ValueError, match=f"^GraspDensity: {name}: expected"):
+        garrt.GraspDensity(**params).fit(X)
+    with pytest.raises(ValueError, match="kappa_prior: expected numbers"):
+        garrt._garrt.fit(X, None, {"kappa_prior": [True, 1], "threads": 1}, "cm", None)

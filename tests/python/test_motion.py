@@ -63,3 +63,11 @@ def test_a_subject_starting_with_hash_is_not_a_comment(tmp_path, data_dir):
     assert set(plain.trials["subject"]) == {"P01"} and set(hashed.trials["subject"]) == {"#P01"}
     assert hashed.accepted == plain.accepted and np.array_equal(hashed.poses, plain.poses)
     assert set(hashed.pose_info["subject"]) == ({"#P01"} if hashed.accepted else set())
+
+
+def test_analyse_refuses_bools(data_dir):
+    # sampling_rate=True was read as 1 Hz.
+    rec, targets = data_dir / "recordings" / "recordings.csv", data_dir / "recordings" / "targets.csv"
+    for name in ("sampling_rate", "cutoff_hz", "filter_order", "max_gap"):
+        with pytest.raises(ValueError, match=f"garrt.motion.analyse: {name}: expected a number, got True"):
+            garrt.motion.analyse(rec, targets, **{name: True})
