@@ -63,6 +63,12 @@ _PARAMETER_NAMES = ("iterations", "max_iterations", "min_iterations", "chains", 
                     "min_weight", "singletons", "broad_peels", "progress")
 
 
+# The values the library takes for the string parameters a density file's settings can give.
+_CHOICES = {"mode": ("joint", "position", "orientation"), "combine": ("product", "thesis"),
+            "summary": ("binder", "final"), "orientation_model": ("antipodal-vmf", "vmf"),
+            "moves": ("split-merge", "split-merge-peel", "gibbs")}
+
+
 def _parameter_error(name, value):
     """Why ``value`` is not a valid GraspDensity parameter ``name`` (its type, or an integer beyond
     garrt-fit's limits), or None. The values of the strings and numbers are checked by the library."""
@@ -241,7 +247,8 @@ class GraspDensity:
         self.kappas_ = mixture.kappas
         self.n_components_ = mixture.size
         self.units_ = mixture.units
-        diag = dict(record.get("diagnostics", {})) if isinstance(record, dict) else {}
+        diag = record.get("diagnostics") if isinstance(record, dict) else None
+        diag = dict(diag) if isinstance(diag, dict) else {}
         if isinstance(record, dict):
             diag["iterations"] = record.get("iterations_per_chain")
             diag["burn_in"] = record.get("burn_in")
@@ -336,13 +343,20 @@ class GraspDensity:
 
     @classmethod
     def _from_parts(cls, mixture, record):
-        settings = record.get("settings", {}) if isinstance(record, dict) else {}
+        # The fit record is free-form (docs/formats.md) and kept as read; its settings give the
+        # parameters (get_params) only where they are well-formed, the others keep their defaults.
+        settings = record.get("settings") if isinstance(record, dict) else None
+        settings = settings if isinstance(settings, dict) else {}
         keys = ("mode", "combine", "moves", "orientation_model", "iterations", "max_iterations", "chains",
                 "min_weight", "summary", "initial_clusters", "kappa_prior", "singletons", "broad_peels")
-        known = {k: settings[k] for k in keys if k in settings}
-        if "kappa_prior" in known:
-            known["kappa_prior"] = tuple(known["kappa_prior"])
-        if isinstance(record, dict) and isinstance(record.get("seed"), int):
+        known = {}
+        for k in keys:
+            if k not in settings:
+                continue
+            v = tuple(settings[k]) if k == "kappa_prior" and isinstance(settings[k], list) else settings[k]
+            if _parameter_error(k, v) is None and (k not in _CHOICES or v in _CHOICES[k]):
+                known[k] = v
+        if isinstance(record, dict) and _parameter_error("seed", record.get("seed")) is None:
             known["seed"] = record["seed"]
         d = cls(**known)
         d.units = mixture.units

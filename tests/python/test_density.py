@@ -331,6 +331,36 @@ def test_sample_has_garrt_samples_limits(fitted, tmp_path, run_tool):
     assert run_tool("garrt-sample", tmp_path / "d.json", "-n", 2**40 + 1, "-q", "-o", out, check=False).returncode == 2
 
 
+_SPEC = {"format": "garrt-density", "version": 1,
+         "components": [{"weight": 1, "position": {"mean": [0, 0, 0], "covariance": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]},
+                         "orientation": {"mean": [1, 0, 0, 0], "kappa": 1}}]}
+
+
+@pytest.mark.parametrize("fit", [{"settings": None}, {"settings": "mode"}, {"settings": {"kappa_prior": 3}},
+                                 {"diagnostics": "x"}, {"settings": {"kappa_prior": "5,4.7"}},
+                                 {"settings": {"chains": True, "iterations": [1], "mode": 3, "max_iterations": 2**40,
+                                               "singletons": "sometimes", "broad_peels": "yes",
+                                               "min_weight": "much"}, "seed": True},
+                                 {"seed": -5}, {"diagnostics": None, "iterations_per_chain": "many"}])
+def test_density_files_with_an_unusual_fit_record_load(fit, tmp_path, run_tool):
+    # The fit record is free-form (docs/formats.md): these raised TypeError or ValueError, or gave
+    # kappa_prior ('5', ',', '4', '.', '7'). Settings that are not well-formed keep the defaults.
+    text = json.dumps(dict(_SPEC, fit=fit))
+    (tmp_path / "d.json").write_text(text)
+    defaults = garrt.GraspDensity().get_params()
+    for d in (garrt.GraspDensity.from_json(text), garrt.GraspDensity.load(tmp_path / "d.json")):
+        assert d.n_components_ == 1
+        assert d.record_ == fit  # kept as read
+        assert d.get_params() == defaults
+        assert isinstance(d.diagnostics_, dict)
+        assert np.isfinite(d.score_samples(np.array([[0, 0, 0, 1, 0, 0, 0.0]]))).all()
+    run_tool("garrt-sample", tmp_path / "d.json", "-n", 3, "-q", "-o", tmp_path / "s.csv")  # as garrt-sample reads it
+    # Well-formed settings still give the parameters.
+    good = garrt.GraspDensity.from_json(json.dumps(dict(_SPEC, fit={"settings": {"kappa_prior": [5, 4.7], "chains": 2},
+                                                                   "seed": 9})))
+    assert good.kappa_prior == (5, 4.7) and good.chains == 2 and good.seed == 9
+
+
 def test_fit_errors_name_the_python_parameters(validation_poses):
     # They said --max-iterations, --kappa-prior, --min-weight (garrt-fit's flags).
     _, X, _ = validation_poses
