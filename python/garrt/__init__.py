@@ -13,11 +13,18 @@ garrt.NumericalError when a computation fails in floating point.
 """
 
 from . import _garrt
-from ._density import ConvergenceWarning, GraspDensity
+from ._density import ConvergenceWarning, GraspDensity, not_fitted_error as _not_fitted_error
 from ._scene import PlanResult, Robot, Run, Scene
 from . import motion
 
 NumericalError = _garrt.NumericalError
 Mixture = _garrt.Mixture
 
-__all__ = ["GraspDensity", "ConvergenceWarning", "Scene", "Robot", "PlanResult", "Run", "Mixture", "NumericalError", "motion"]
+__all__ = ["GraspDensity", "ConvergenceWarning", "NotFittedError", "Scene", "Robot", "PlanResult", "Run", "Mixture", "NumericalError", "motion"]
+
+
+def __getattr__(name):
+    # garrt.NotFittedError: scikit-learn's when it can be imported, looked up on first use.
+    if name == "NotFittedError":
+        return _not_fitted_error()
+    raise AttributeError(f"module 'garrt' has no attribute {name!r}")

@@ -111,6 +111,27 @@ def _parameter_error(name, value):
     return None
 
 
+class _LocalNotFittedError(ValueError, AttributeError):
+    """A GraspDensity used before fit() or load(), where scikit-learn is not installed."""
+
+
+def not_fitted_error():
+    """The exception of a density used before fit() or load(): scikit-learn's NotFittedError when it
+    can be imported (so that its check_is_fitted and estimator checks recognise it), else a local
+    class with the same bases (ValueError, AttributeError). Looked up on first use: importing
+    scikit-learn takes half a second, and it is not a dependency."""
+    global _not_fitted
+    if _not_fitted is None:
+        try:
+            from sklearn.exceptions import NotFittedError as _not_fitted
+        except ImportError:
+            _not_fitted = _LocalNotFittedError
+    return _not_fitted
+
+
+_not_fitted = None
+
+
 class ConvergenceWarning(UserWarning):
     """A fit stopped at max_iterations (or ran a fixed count) with its chains still disagreeing:
     diagnostics_["converged"] is False (garrt-fit exits 1 in this case under iterations="auto")."""
@@ -257,7 +278,7 @@ class GraspDensity:
 
     def _check_fitted(self, what):
         if not hasattr(self, "mixture_"):
-            raise ValueError(f"GraspDensity.{what}: this density is not fitted yet; call fit() or load() first")
+            raise not_fitted_error()(f"GraspDensity.{what}: this density is not fitted yet; call fit() or load() first")
 
     # ---- using the fitted density ----
 

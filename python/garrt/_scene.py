@@ -6,6 +6,7 @@ import os
 import numpy as np
 
 from . import _garrt
+from ._density import GraspDensity
 from ._progress import end_line, plan_progress
 
 
@@ -133,9 +134,14 @@ class Scene:
             if isinstance(density, (str, os.PathLike)):
                 mixture, record = _garrt.read_density(os.fspath(density))
                 source = os.fspath(density)
+            elif not isinstance(density, GraspDensity):
+                raise TypeError(f"Scene.plan: density: expected a GraspDensity, a density file (str or path) or "
+                                f"None, got {type(density).__name__}")
             else:
                 density._check_fitted("plan")
                 mixture, record, source = density.mixture_, json.dumps(density.record_), "<GraspDensity>"
+        if not (progress is None or isinstance(progress, (bool, np.bool_)) or callable(progress)):
+            raise ValueError(f"Scene.plan: progress: expected None, True, False or a callable, got {progress!r}")
         opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else (os.cpu_count() or 1))
         if isinstance(planner, str):
             opts["planner"] = planner

@@ -43,12 +43,22 @@ struct PyScene {
   }
 };
 
-Eigen::VectorXd joints(const PyScene& s, const Eigen::VectorXd& q) {
+/// The joint values of a 1-D array of dof numbers (a (1, 6) array was pybind11's TypeError).
+Eigen::VectorXd joints(const PyScene& s, const Doubles& a) {
   const std::size_t dof = s.scene->robot.dof();
-  if (static_cast<std::size_t>(q.size()) != dof)
-    throw InvalidArgument(detail::concat("q: expected ", dof, " joint values (radians), got ", q.size()));
-  for (Eigen::Index i = 0; i < q.size(); ++i)
+  if (a.ndim() != 1) {
+    std::string shape;
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) shape += (d ? ", " : "") + std::to_string(a.shape(d));
+    throw InvalidArgument(detail::concat("q: expected an array of shape (", dof, ",) (joint values in radians), got shape (",
+                                         shape, a.ndim() == 1 ? ",)" : ")"));
+  }
+  if (static_cast<std::size_t>(a.shape(0)) != dof)
+    throw InvalidArgument(detail::concat("q: expected ", dof, " joint values (radians), got ", a.shape(0)));
+  Eigen::VectorXd q(a.shape(0));
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    q[i] = a.at(i);
     if (!std::isfinite(q[i])) throw InvalidArgument(detail::concat("q[", i, "]: not finite: ", q[i]));
+  }
   return q;
 }
 
@@ -56,6 +66,10 @@ Eigen::VectorXd joints(const PyScene& s, const Eigen::VectorXd& q) {
 Eigen::Isometry3d isometry(const Doubles& a, const char* name) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   if (a.ndim() == 2 && a.shape(0) == 4 && a.shape(1) == 4) {
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c)
+        if (!std::isfinite(a.at(r, c)))  // a NaN translation was "not a rotation matrix"
+          throw InvalidArgument(detail::concat(name, ": not finite: row ", r, ", column ", c, " is ", a.at(r, c)));
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) t.matrix()(r, c) = a.at(r, c);
     const Eigen::Matrix3d rot = t.linear();
@@ -161,7 +175,7 @@ void bind_robot(py::class_<PyScene>& c) {
       .def_property_readonly("lower_limits", [](const PyScene& s) { return s.scene->robot.lower_limits(); })
       .def_property_readonly("upper_limits", [](const PyScene& s) { return s.scene->robot.upper_limits(); })
       .def_property_readonly("tip_link", [](const PyScene& s) { return s.scene->robot.tip_name(); })
-      .def("fk", [](PyScene& s, const Eigen::VectorXd& q) -> Eigen::Matrix4d {
+      .def("fk", [](PyScene& s, const Doubles& q) -> Eigen::Matrix4d {
         return s.scene->robot.tip_pose(joints(s, q)).matrix();
       }, py::arg("q"))
       .def("ik", [](PyScene& s, const Doubles& pose) {
@@ -194,12 +208,12 @@ void bind_planning(py::module_& m) {
         return s.scene->object ? s.scene->object->density_path.string() : std::string();
       })
       .def_property_readonly("world_T_base", [](const PyScene& s) -> Eigen::Matrix4d { return s.scene->world_T_base.matrix(); })
-      .def("in_collision", [](PyScene& s, const Eigen::VectorXd& q) {
+      .def("in_collision", [](PyScene& s, const Doubles& q) {
         const Eigen::VectorXd v = joints(s, q);
         std::lock_guard<std::mutex> lock(s.mutex);
         return s.collision_world().in_collision(v);
       }, py::arg("q"))
-      .def("contacts", [](PyScene& s, const Eigen::VectorXd& q) {
+      .def("contacts", [](PyScene& s, const Doubles& q) {
         const Eigen::VectorXd v = joints(s, q);
         std::lock_guard<std::mutex> lock(s.mutex);
         std::vector<std::pair<std::string, std::string>> out;
@@ -215,7 +229,7 @@ void bind_planning(py::module_& m) {
         for (const auto& q : sol) qs.emplace_back(q);
         return rows(qs, 6);
       }, py::arg("pose"))
-      .def("grasp_fk", [](PyScene& s, const Eigen::VectorXd& q) -> Eigen::Matrix4d {
+      .def("grasp_fk", [](PyScene& s, const Doubles& q) -> Eigen::Matrix4d {
         const Eigen::VectorXd v = joints(s, q);
         std::lock_guard<std::mutex> lock(s.mutex);
         const robot::Joints6 j = v.head<6>();

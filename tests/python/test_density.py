@@ -361,6 +361,17 @@ def test_density_files_with_an_unusual_fit_record_load(fit, tmp_path, run_tool):
     assert good.kappa_prior == (5, 4.7) and good.chains == 2 and good.seed == 9
 
 
+def test_not_fitted_is_sklearns_not_fitted_error(validation_poses):
+    from sklearn.exceptions import NotFittedError
+    _, X, _ = validation_poses
+    assert garrt.NotFittedError is NotFittedError and issubclass(NotFittedError, (ValueError, AttributeError))
+    for method in ("predict", "predict_proba", "score_samples", "score"):
+        with pytest.raises(NotFittedError, match="not fitted"):
+            getattr(garrt.GraspDensity(), method)(X)
+    with pytest.raises(NotFittedError):
+        garrt.GraspDensity().sample(3)
+
+
 def test_fit_errors_name_the_python_parameters(validation_poses):
     # They said --max-iterations, --kappa-prior, --min-weight (garrt-fit's flags).
     _, X, _ = validation_poses

@@ -209,3 +209,20 @@ def test_plan_result_save_writes_through_a_device(tmp_path):
     _small_result().save(null)
     assert stat.S_ISCHR(os.lstat(null).st_mode)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["null"]
+
+
+def test_kinematics_and_plan_refuse_wrong_shapes_and_types(env1, mug_density):
+    q = env1.start
+    for f in (env1.robot.fk, env1.in_collision, env1.contacts, env1.grasp_fk):  # were pybind11's TypeError dumps
+        with pytest.raises(ValueError, match=r"q: expected an array of shape \(6,\) .*got shape \(1, 6\)"):
+            f(q[None])
+    T = env1.robot.fk(q)
+    T[0, 3] = np.nan  # was "the 3 x 3 block is not a rotation matrix"
+    with pytest.raises(ValueError, match="pose: not finite: row 0, column 3"):
+        env1.robot.ik(T)
+    with pytest.raises(ValueError, match="pose: not finite"):
+        env1.grasp_ik(T)
+    with pytest.raises(TypeError, match="Scene.plan: density: expected a GraspDensity"):  # was an AttributeError
+        env1.plan(density={}, runs=1)
+    with pytest.raises(ValueError, match="Scene.plan: progress: expected"):
+        env1.plan(mug_density, runs=1, progress="yes")
