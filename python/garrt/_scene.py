@@ -6,6 +6,7 @@ import os
 import numpy as np
 
 from . import _garrt
+from ._density import GraspDensity
 from ._progress import end_line, plan_progress
 
 
@@ -72,15 +73,10 @@ class PlanResult:
         return out
 
     def save(self, path):
-        tmp = f"{os.fspath(path)}.tmp-{os.getpid()}"
-        try:
-            with open(tmp, "w") as f:
-                json.dump(self.results, f, indent=2)
-            os.replace(tmp, path)
-        except BaseException:  # onto a directory, a full disk, Ctrl-C: no temporary left behind
-            if os.path.exists(tmp):
-                os.remove(tmp)
-            raise
+        """Writes the results JSON through the library's AtomicFile, as garrt-plan writes its files: a
+        symbolic link is followed (its target replaced, the link kept), a device or FIFO is written
+        straight through, and a regular file is replaced only when complete (docs/reliability.md)."""
+        _garrt.write_file(os.fspath(path), json.dumps(self.results, indent=2))
 
     def __repr__(self):
         s = self.summary
@@ -138,9 +134,14 @@ class Scene:
             if isinstance(density, (str, os.PathLike)):
                 mixture, record = _garrt.read_density(os.fspath(density))
                 source = os.fspath(density)
+            elif not isinstance(density, GraspDensity):
+                raise TypeError(f"Scene.plan: density: expected a GraspDensity, a density file (str or path) or "
+                                f"None, got {type(density).__name__}")
             else:
                 density._check_fitted("plan")
                 mixture, record, source = density.mixture_, json.dumps(density.record_), "<GraspDensity>"
+        if not (progress is None or isinstance(progress, (bool, np.bool_)) or callable(progress)):
+            raise ValueError(f"Scene.plan: progress: expected None, True, False or a callable, got {progress!r}")
         opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else (os.cpu_count() or 1))
         if isinstance(planner, str):
             opts["planner"] = planner
