@@ -15,7 +15,7 @@ namespace garrt::robot {
 namespace {
 
 constexpr double kLimitTolerance = 1e-12;
-constexpr int kMaxAlternatives = 8;
+constexpr int kMaxAlternatives = 8;  // per joint and branch
 
 Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 Eigen::Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
@@ -283,34 +283,95 @@ Eigen::Isometry3d OpwKinematics::forward(const Joints6& q) const {
   return p_.base_T_opw * canonical_forward(to_canonical(q)) * p_.e_T_tip;
 }
 
-void OpwKinematics::emit(const Joints6& theta, IkSolutions& out) const {
-  // q_i = sign_i·(θ_i − offset_i), then every representative q_i + 2πn within the limits.
-  std::array<std::array<double, kMaxAlternatives>, 6> alt{};
-  std::array<int, 6> count{};
-  for (int i = 0; i < 6; ++i) {
-    const auto si = static_cast<std::size_t>(i);
-    const double q = std::remainder(p_.signs[si] * (theta[i] - p_.offsets[si]), kTwoPi);
-    if (wraps_[si]) {
-      alt[si][0] = q;
-      count[si] = 1;
-      continue;
-    }
-    const double lo = lower_[i], hi = upper_[i];
-    const double n_min = std::ceil((lo - kLimitTolerance - q) / kTwoPi);
-    const double n_max = std::floor((hi + kLimitTolerance - q) / kTwoPi);
-    for (double n = n_min; n <= n_max && count[si] < kMaxAlternatives; n += 1.0) {
-      alt[si][static_cast<std::size_t>(count[si]++)] = std::clamp(q + n * kTwoPi, lo, hi);
-    }
-    if (count[si] == 0) return;
+namespace {
+
+/// One branch's joint values: every representative q_i + 2πn of each joint within its limits
+/// (ascending; at most kMaxAlternatives, a window around the one nearest 0 when there are more).
+struct Alternatives {
+  std::array<std::array<double, kMaxAlternatives>, 6> value;  // set by alternatives(), not zeroed
+  std::array<int, 6> count, nearest;  // nearest: the index of the value nearest 0
+
+  std::size_t combinations() const {
+    std::size_t n = 1;
+    for (const int c : count) n *= static_cast<std::size_t>(c);
+    return n;
   }
+};
+
+/// The representatives q + 2πn of a joint's angle q (in [−π, π]) within [lo, hi]: n from `first`,
+/// `count` of them, the one nearest 0 at index `nearest`; false if none.
+bool representatives(double q, double lo, double hi, double& first, int& count, int& nearest) {
+  const double n_min = std::ceil((lo - kLimitTolerance - q) / kTwoPi);
+  const double n_max = std::floor((hi + kLimitTolerance - q) / kTwoPi);
+  if (n_max < n_min) return false;
+  const double n_zero = std::clamp(std::round(-q / kTwoPi), n_min, n_max);
+  first = std::clamp(n_zero - kMaxAlternatives / 2, n_min, std::max(n_min, n_max - kMaxAlternatives + 1));
+  count = static_cast<int>(std::min(n_max - first + 1.0, static_cast<double>(kMaxAlternatives)));
+  nearest = static_cast<int>(n_zero - first);
+  return true;
+}
+
+/// A branch's canonical angles θ as joint values: q_i = sign_i·(θ_i − offset_i) and its
+/// representatives within the limits (continuous joints: q_i alone); false if a joint has none.
+bool alternatives(const OpwParameters& p, const Joints6& lower, const Joints6& upper, const std::array<bool, 6>& wraps,
+                  const Joints6& theta, Alternatives& a) {
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto e = static_cast<Eigen::Index>(i);
+    const double q = std::remainder(p.signs[i] * (theta[e] - p.offsets[i]), kTwoPi);
+    a.value[i][0] = q;
+    a.count[i] = 1;
+    a.nearest[i] = 0;
+    if (wraps[i]) continue;
+    double first = 0.0;
+    if (!representatives(q, lower[e], upper[e], first, a.count[i], a.nearest[i])) return false;
+    for (int k = 0; k < a.count[i]; ++k) {
+      a.value[i][static_cast<std::size_t>(k)] = std::clamp(q + (first + k) * kTwoPi, lower[e], upper[e]);
+    }
+  }
+  return true;
+}
+
+/// Pushes the branch's combinations (joint 6 varying fastest), skipping the all-nearest one when
+/// `skip_nearest`; stops when `out` is full (marking it truncated).
+void push_combinations(const Alternatives& a, bool skip_nearest, IkSolutions& out) {
   std::array<int, 6> idx{};
   for (;;) {
-    Joints6 q;
-    for (int i = 0; i < 6; ++i) q[i] = alt[static_cast<std::size_t>(i)][static_cast<std::size_t>(idx[static_cast<std::size_t>(i)])];
-    out.push_back(q);
+    if (!(skip_nearest && idx == a.nearest)) {
+      Joints6 q;
+      for (std::size_t i = 0; i < 6; ++i) q[static_cast<Eigen::Index>(i)] = a.value[i][static_cast<std::size_t>(idx[i])];
+      const bool full = out.size() == IkSolutions::kCapacity;
+      out.push_back(q);
+      if (full) return;
+    }
     int i = 5;
-    while (i >= 0 && ++idx[static_cast<std::size_t>(i)] == count[static_cast<std::size_t>(i)]) idx[static_cast<std::size_t>(i--)] = 0;
-    if (i < 0) break;
+    while (i >= 0 && ++idx[static_cast<std::size_t>(i)] == a.count[static_cast<std::size_t>(i)]) idx[static_cast<std::size_t>(i--)] = 0;
+    if (i < 0) return;
+  }
+}
+
+}  // namespace
+
+void OpwKinematics::emit(const std::array<Joints6, kMaxBranches>& branches, int n, IkSolutions& out) const {
+  std::array<Alternatives, kMaxBranches> alt;
+  std::array<bool, kMaxBranches> within{};
+  std::size_t total = 0;
+  for (int b = 0; b < n; ++b) {
+    const auto bi = static_cast<std::size_t>(b);
+    within[bi] = alternatives(p_, lower_, upper_, wraps_, branches[bi], alt[bi]);
+    if (within[bi]) total += alt[bi].combinations();
+  }
+  // All fit: branch by branch, each with its periodic copies. Too many: one solution of every
+  // branch first (each joint at its value nearest 0), then the copies until the list is full.
+  const bool all_fit = total <= IkSolutions::kCapacity;
+  for (int b = 0; b < n && !all_fit; ++b) {
+    const auto bi = static_cast<std::size_t>(b);
+    if (!within[bi]) continue;
+    Joints6 q;
+    for (std::size_t i = 0; i < 6; ++i) q[static_cast<Eigen::Index>(i)] = alt[bi].value[i][static_cast<std::size_t>(alt[bi].nearest[i])];
+    out.push_back(q);
+  }
+  for (int b = 0; b < n; ++b) {
+    if (within[static_cast<std::size_t>(b)]) push_combinations(alt[static_cast<std::size_t>(b)], !all_fit, out);
   }
 }
 
@@ -330,7 +391,8 @@ std::size_t OpwKinematics::solve(const Eigen::Isometry3d& base_T_tip, IkSolution
   const double phi0 = std::atan2(c.y(), c.x());
   const double v = c.z() - p_.c1;
   const double c2 = p_.c2, k = k_;
-
+  std::array<Joints6, kMaxBranches> branches;
+  int n = 0;
   for (int side = 0; side < 2; ++side) {
     if (side == 1 && d == 0.0 && p_.b == 0.0) break;  // wrist centre on axis 1: both sides coincide
     const double cx1 = side == 0 ? d : -d;
@@ -367,11 +429,11 @@ std::size_t OpwKinematics::solve(const Eigen::Isometry3d& base_T_tip, IkSolution
         th[3] = std::atan2(m(1, 2), m(0, 2));
         th[4] = std::atan2(sb, m(2, 2));
         th[5] = std::atan2(m(2, 1), -m(2, 0));
-        emit(th, out);
+        branches[static_cast<std::size_t>(n++)] = th;
         th[3] += kPi;
         th[4] = -th[4];
         th[5] += kPi;
-        emit(th, out);
+        branches[static_cast<std::size_t>(n++)] = th;
       } else {
         th[3] = p_.offsets[3];  // q4 = 0: only θ4 ± θ6 is determined here
         if (m(2, 2) > 0.0) {
@@ -381,10 +443,11 @@ std::size_t OpwKinematics::solve(const Eigen::Isometry3d& base_T_tip, IkSolution
           th[4] = kPi;
           th[5] = th[3] - std::atan2(-m(0, 1), m(1, 1));
         }
-        emit(th, out);
+        branches[static_cast<std::size_t>(n++)] = th;
       }
     }
   }
+  emit(branches, n, out);
   return out.size();
 }
 

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -67,6 +68,19 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// The text of a file (a bundled URDF, to write a variant of it).
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// `text` with every `from` replaced by `to` (at least one must be there).
+inline std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  EXPECT_NE(text.find(from), std::string::npos) << from;
+  for (std::size_t p = 0; (p = text.find(from, p)) != std::string::npos; p += to.size()) text.replace(p, from.size(), to);
+  return text;
+}
 
 /// A one-link robot: a fixed base and one box link on a prismatic x joint, for collision cases.
 inline std::string slider_urdf(const std::string& geometry) {

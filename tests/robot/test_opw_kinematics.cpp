@@ -126,6 +126,58 @@ TEST(OpwUp6, AtMostSixteenSolutionsAndBothTAlternatives) {
   }
 }
 
+/// x with every joint in [−π, π]: its branch, periodic copies aside.
+Joints6 wrapped(const Joints6& x) {
+  Joints6 w;
+  for (int i = 0; i < 6; ++i) w[i] = std::remainder(x[i], 2 * kPi);
+  return w;
+}
+
+// Every joint over 4π: 8 branches with 2^6 copies each overflow the 64-solution list, which used to
+// hold copies of the first branch only (q itself missing). Every branch now comes first.
+TEST(OpwUp6, EveryBranchComesFirstWhenCopiesOverflowTheList) {
+  const OpwKinematics wide(up6_opw().parameters(), Joints6::Constant(-2 * kPi), Joints6::Constant(2 * kPi));
+  const OpwKinematics once(up6_opw().parameters(), Joints6::Constant(-kPi), Joints6::Constant(kPi));
+  Joints6 q;
+  q << deg(20), deg(30), deg(-10), deg(40), deg(-60), deg(15);
+  const IkSolutions branches = once.solve(once.forward(q));
+  ASSERT_GE(branches.size(), 4u);
+  const IkSolutions s = wide.solve(wide.forward(q));
+  EXPECT_EQ(s.size(), IkSolutions::kCapacity);
+  EXPECT_TRUE(s.truncated());
+  for (std::size_t b = 0; b < branches.size(); ++b) {
+    EXPECT_LT((s[b] - branches[b]).cwiseAbs().maxCoeff(), 1e-9) << b;  // each at its value nearest 0
+  }
+  for (const auto& x : s) {
+    EXPECT_LT(test::position_error(wide.forward(x), wide.forward(q)), 1e-9);
+    const bool known = std::any_of(branches.begin(), branches.end(),
+                                   [&](const Joints6& y) { return (wrapped(x) - y).cwiseAbs().maxCoeff() < 1e-9; });
+    EXPECT_TRUE(known);
+  }
+}
+
+// The widest ranges allowed (±100 turns, RobotModel): the solutions are exact, q is among them.
+TEST(OpwUp6, HundredTurnLimitsGiveExactSolutions) {
+  const RobotModel m = RobotModel::parse(
+      test::replaced(test::read_text(test::up6_urdf()), R"(lower="-2.9670597283903604" upper="2.9670597283903604")",
+                     R"(lower="-628.3" upper="628.3")"),
+      "wide.urdf");
+  const auto opw = OpwKinematics::from_model(m);
+  ASSERT_TRUE(opw.has_value());
+  Eigen::VectorXd q(6);
+  q << deg(20), deg(30), deg(-10), deg(40), deg(-60), deg(15);
+  const IkSolutions s = opw->solve(m.tip_pose(q));
+  ASSERT_FALSE(s.empty());
+  double nearest = 1e9;
+  for (const auto& x : s) {
+    EXPECT_LT(test::position_error(m.tip_pose(x), m.tip_pose(q)), 1e-9);
+    EXPECT_LT(test::rotation_error(m.tip_pose(x), m.tip_pose(q)), 1e-9);
+    EXPECT_TRUE(m.within_limits(x, 1e-12));
+    nearest = std::min(nearest, (x - j6(q)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(nearest, 1e-9);
+}
+
 TEST(OpwUp6, UnreachablePosesGiveNoSolution) {
   IkSolutions s;
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();

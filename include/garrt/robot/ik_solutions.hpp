@@ -18,7 +18,8 @@ using Joints6 = Eigen::Matrix<double, 6, 1>;
 /// Up to kCapacity solutions stored inline. An OPW arm has at most 8 solutions up to joint
 /// periodicity; each joint whose range exceeds 2π multiplies that (the UP6's T axis, ±350°,
 /// doubles it: at most 16). When more would be produced, the extra ones are dropped and
-/// truncated() reports it.
+/// truncated() reports it; OpwKinematics::solve() then lists one solution of every branch first, so
+/// only periodic copies are dropped.
 class IkSolutions {
  public:
   static constexpr std::size_t kCapacity = 64;

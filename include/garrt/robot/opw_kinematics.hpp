@@ -86,7 +86,11 @@ class OpwKinematics {
   Eigen::Isometry3d forward(const Joints6& q) const;
 
   /// Every solution within the joint limits (± 1e-12 rad) whose tip pose is base_T_tip, appended to
-  /// `out` after clearing it; ±2π alternatives of joints whose range exceeds 2π included.
+  /// `out` after clearing it; ±2π alternatives of joints whose range exceeds 2π included. Up to 8
+  /// branches (arm side, elbow, wrist flip), each followed by its ±2π copies; when there are more
+  /// solutions than IkSolutions::kCapacity, one solution of every branch comes first (each joint at
+  /// its representative nearest 0), then the copies in branch order until the list is full
+  /// (truncated()). At most 8 representatives per joint and branch (around the one nearest 0).
   /// Unreachable poses (and non-finite input) give no solution. Allocation-free.
   /// @returns out.size().
   std::size_t solve(const Eigen::Isometry3d& base_T_tip, IkSolutions& out) const;
@@ -104,7 +108,9 @@ class OpwKinematics {
   Eigen::Isometry3d canonical_forward(const Joints6& theta) const;
 
  private:
-  void emit(const Joints6& theta, IkSolutions& out) const;
+  static constexpr int kMaxBranches = 8;  ///< arm sides × elbows × wrist flips
+  /// Appends the solutions of the n branches (canonical angles) within the limits to out.
+  void emit(const std::array<Joints6, kMaxBranches>& branches, int n, IkSolutions& out) const;
 
   OpwParameters p_;
   Joints6 lower_, upper_;
