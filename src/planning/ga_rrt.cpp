@@ -254,15 +254,16 @@ ompl::base::PlannerStatus GaRrt::solve(const ompl::base::PlannerTerminationCondi
   }
   while (const ompl::base::State* st = pis_.nextStart()) start_->add(PlanningContext::from_state(st), -1);
   if (start_->q.empty()) {
-    status_ = PlanStatus::kInvalidStart;
-    return ompl::base::PlannerStatus::INVALID_START;
+    // Past the time limit every validity check answers "invalid" (PlanningContext's deadline).
+    status_ = ptc ? PlanStatus::kTimeout : PlanStatus::kInvalidStart;
+    return to_ompl_status(status_);
   }
   std::vector<robot::Joints6> new_goals;
   bool a_is_start = true;
   std::optional<Junction> junction;
   while (!junction) {
     if (ptc) {
-      status_ = goal_->roots == 0 ? PlanStatus::kNoGoal : PlanStatus::kTimeout;
+      status_ = PlanStatus::kTimeout;
       return to_ompl_status(status_);
     }
     if (iterations_ >= options_.max_iterations) {

@@ -169,7 +169,7 @@ TEST(GaRrt, TimeLimitStopsBeforeTheFirstIteration) {
   const auto scene = testing::load_test_scene("env1");
   PlanningContext ctx(scene);
   const Plan p = plan(ctx, testing::handle_density(), 2, {}, 0.0);
-  EXPECT_EQ(p.status, PlanStatus::kNoGoal);  // stopped before any goal was drawn
+  EXPECT_EQ(p.status, PlanStatus::kTimeout);  // stopped by the limit before any goal was drawn (not no_goal)
   EXPECT_EQ(p.iterations, 0u);
   EXPECT_TRUE(p.path.empty());
 }

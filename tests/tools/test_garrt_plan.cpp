@@ -166,6 +166,16 @@ TEST_F(GarrtPlan, TimeLimitHoldsInGoalSamplingAndMotionChecks) {
   }
 }
 
+// A run ended by the time limit is a timeout: with 1e-6 s run 0 was invalid_start (its start's check
+// came after the limit) and the others no_goal.
+TEST_F(GarrtPlan, ARunEndedByTheTimeLimitIsATimeout) {
+  const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --runs 5 --seed 1 --time-limit 1e-6 -q -o " + (dir_ / "t.json").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto runs = json("t.json")["runs"];
+  ASSERT_EQ(runs.size(), 5u);
+  for (const auto& run : runs) EXPECT_EQ(run["status"], "timeout") << run["run"];
+}
+
 TEST_F(GarrtPlan, HeaderOnlyMapAndDuplicateKeysAreNamed) {
   const std::string map = write("empty.csv", "x,y,z,qw,qx,qy,qz,quality,type\n");
   const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --graspmap " + map + " -o " + (dir_ / "x.json").string());

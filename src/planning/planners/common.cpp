@@ -80,7 +80,7 @@ PlanOutcome plan_ompl(PlanningContext& context, const RunRequest& run, const Omp
                       std::chrono::steady_clock::time_point t0) {
   const ExperimentOptions& o = run.options;
   const ob::SpaceInformationPtr& si = context.space_information();
-  bool solved = false;
+  bool solved = false, timed_out = false;
   if (any_goal) {
     const ob::PlannerPtr planner = make(si, run.planner_seed);
     planner->setProblemDefinition(pdef);
@@ -90,10 +90,11 @@ PlanOutcome plan_ompl(PlanningContext& context, const RunRequest& run, const Omp
       return samples >= cap || (region != nullptr && region->sampler().counts().drawn >= cap);
     });
     context.set_deadline(t0 + limit_duration(o.time_limit_s));
-    const ob::PlannerStatus st =
-        planner->solve(ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(o.time_limit_s), limit));
+    const ob::PlannerTerminationCondition timed = ob::timedPlannerTerminationCondition(o.time_limit_s);
+    const ob::PlannerStatus st = planner->solve(ob::plannerOrTerminationCondition(timed, limit));
     context.clear_deadline();
     solved = st == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
+    timed_out = !solved && timed();
   }
   PlanOutcome out;
   out.time_s = seconds_since(t0);
@@ -104,7 +105,7 @@ PlanOutcome plan_ompl(PlanningContext& context, const RunRequest& run, const Omp
     out.status = PlanStatus::kExactSolution;
     const auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
     for (std::size_t i = 0; i < path->getStateCount(); ++i) out.path.push_back(PlanningContext::from_state(path->getState(i)));
-  } else if (!any_goal || out.goal_draws.valid == 0) {
+  } else if (!any_goal || (out.goal_draws.valid == 0 && !timed_out)) {
     out.status = PlanStatus::kNoGoal;
   } else if (samples >= o.max_iterations) {
     out.status = PlanStatus::kIterationLimit;
