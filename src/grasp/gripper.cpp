@@ -100,6 +100,58 @@ Gripper read_gripper(const std::filesystem::path& path) {
   return Gripper(name, palm, finger, stroke, tcp, b);
 }
 
+namespace {
+
+std::optional<shape::Shape> only_box(const robot::RobotModel& model, int link) {
+  const auto& c = model.links()[static_cast<std::size_t>(link)].collision;
+  if (c.size() != 1 || !std::holds_alternative<shape::Box>(c[0].geometry)) return std::nullopt;
+  return c[0];
+}
+
+/// The finger joints' type, limits and boxes; "" or what differs.
+std::string check_finger_joints(const Gripper& g, const robot::RobotModel& model) {
+  for (const auto& jn : g.urdf().finger_joints) {
+    const int ji = model.find_joint(jn);
+    if (ji < 0) return "no finger joint '" + jn + "'";
+    const auto& j = model.joints()[static_cast<std::size_t>(ji)];
+    if (j.type != robot::JointType::kPrismatic) return "finger joint '" + jn + "' is not prismatic";
+    if (j.passive_index < 0) return "finger joint '" + jn + "' is on the kinematic chain";
+    if (std::abs(j.upper - 0.5 * g.stroke()) > 1e-9 || std::abs(j.lower) > 1e-9) {
+      return "finger joint '" + jn + "' limits are not [0, stroke/2]";
+    }
+    const auto finger_box = only_box(model, j.child_link);
+    if (!finger_box) return "finger link of '" + jn + "' must have exactly one box collision";
+    if (!std::get<shape::Box>(finger_box->geometry).size.isApprox(g.finger_size(), 1e-9)) {
+      return "finger box of '" + jn + "' differs from the gripper's finger";
+    }
+  }
+  return {};
+}
+
+/// With the model's fingers set to `opening` (mimic joints follow their source), each finger box
+/// where the gripper puts it, one on each side; "" or which is not.
+std::string check_fingers_at(const Gripper& g, robot::RobotModel& model, int mount, double opening) {
+  g.apply_opening(model, opening);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.dof()));
+  const Eigen::Isometry3d base_T_mount = model.link_pose(zero, mount);
+  const auto expected = g.shapes(opening, true);
+  bool side_taken[2] = {false, false};
+  for (const auto& jn : g.urdf().finger_joints) {
+    const int link = model.joints()[static_cast<std::size_t>(model.find_joint(jn))].child_link;
+    const Eigen::Isometry3d mount_T_finger = base_T_mount.inverse() * model.link_pose(zero, link) * only_box(model, link)->pose;
+    const int side = mount_T_finger.translation().y() > 0.0 ? 0 : 1;
+    if (!mount_T_finger.isApprox(expected[static_cast<std::size_t>(1 + side)].pose, 1e-9) || side_taken[side]) {
+      std::ostringstream os;
+      os << "finger box of '" << jn << "' is not where the gripper puts it at opening " << opening << " m";
+      return os.str();
+    }
+    side_taken[side] = g.urdf().finger_joints.size() == 2;
+  }
+  return {};
+}
+
+}  // namespace
+
 std::string compare_with_model(const Gripper& g, const robot::RobotModel& model) {
   const auto& b = g.urdf();
   const int mount = model.find_link(b.mount_link), palm = model.find_link(b.palm_link), tcp = model.find_link(b.tcp_link);
@@ -110,44 +162,21 @@ std::string compare_with_model(const Gripper& g, const robot::RobotModel& model)
   const Eigen::Isometry3d mount_pose = model.link_pose(zero, mount);
   const Eigen::Isometry3d mount_T_tcp = mount_pose.inverse() * model.link_pose(zero, tcp);
   if (!mount_T_tcp.isApprox(g.mount_T_tcp(), 1e-9)) return "the tcp link is not at the gripper's tcp offset from the mount link";
-  auto box_of = [&](int link) -> std::optional<shape::Shape> {
-    const auto& c = model.links()[static_cast<std::size_t>(link)].collision;
-    if (c.size() != 1 || !std::holds_alternative<shape::Box>(c[0].geometry)) return std::nullopt;
-    return c[0];
-  };
-  // Compare the boxes in the mount frame at the model's current finger opening.
-  const auto expected = [&](double o) { return g.shapes(o, true); };
-  const auto palm_box = box_of(palm);
+  const auto palm_box = only_box(model, palm);
   if (!palm_box) return "palm link '" + b.palm_link + "' must have exactly one box collision";
   const Eigen::Isometry3d mount_T_palm = mount_pose.inverse() * model.link_pose(zero, palm) * palm_box->pose;
-  const auto exp0 = expected(0.0);
   if (!std::get<shape::Box>(palm_box->geometry).size.isApprox(g.palm_size(), 1e-9) ||
-      !mount_T_palm.isApprox(exp0[0].pose, 1e-9)) {
+      !mount_T_palm.isApprox(g.shapes(0.0, true)[0].pose, 1e-9)) {
     return "palm box differs from the gripper's palm";
   }
-  for (const auto& jn : b.finger_joints) {
-    const int ji = model.find_joint(jn);
-    if (ji < 0) return "no finger joint '" + jn + "'";
-    const auto& j = model.joints()[static_cast<std::size_t>(ji)];
-    if (j.type != robot::JointType::kPrismatic) return "finger joint '" + jn + "' is not prismatic";
-    if (j.passive_index < 0) return "finger joint '" + jn + "' is on the kinematic chain";
-    if (std::abs(j.upper - 0.5 * g.stroke()) > 1e-9 || std::abs(j.lower) > 1e-9) {
-      return "finger joint '" + jn + "' limits are not [0, stroke/2]";
-    }
-    const auto finger_box = box_of(j.child_link);
-    if (!finger_box) return "finger link of '" + jn + "' must have exactly one box collision";
-    if (!std::get<shape::Box>(finger_box->geometry).size.isApprox(g.finger_size(), 1e-9)) {
-      return "finger box of '" + jn + "' differs from the gripper's finger";
-    }
-    const auto exp = expected(2.0 * model.passive_position(jn));
-    const Eigen::Isometry3d mount_T_finger =
-        mount_pose.inverse() * model.link_pose(zero, j.child_link) * finger_box->pose;
-    const bool left = mount_T_finger.translation().y() > 0.0;
-    if (!mount_T_finger.isApprox(exp[left ? 1 : 2].pose, 1e-9)) {
-      return "finger box of '" + jn + "' is not where the gripper puts it";
-    }
+  std::string why = check_finger_joints(g, model);
+  // The fingers closed, half open and fully open: a mimic joint's multiplier or offset shows only
+  // when the fingers move.
+  robot::RobotModel moved = model;
+  for (const double opening : {0.0, 0.5 * g.stroke(), g.stroke()}) {
+    if (why.empty()) why = check_fingers_at(g, moved, mount, opening);
   }
-  return {};
+  return why;
 }
 
 }  // namespace garrt::grasp

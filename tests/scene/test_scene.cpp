@@ -189,6 +189,19 @@ TEST_F(BadScene, UnknownLinkNames) {
   EXPECT_NE(g.find("no mount link 'wrist_plate'"), std::string::npos) << g;
 }
 
+// A mimic finger moving the wrong way (multiplier -1) or offset (5 m) passed: the fingers were
+// compared at opening 0 only (the offset threw "opening 10 m is outside [0, 0.1]", naming nothing).
+TEST_F(BadScene, AMisModelledMimicFingerIsAMismatch) {
+  const std::string mimic = R"(<mimic joint="finger_left_joint" multiplier="1" offset="0"/>)";
+  for (const std::string bad : {R"(<mimic joint="finger_left_joint" multiplier="-1" offset="0"/>)",
+                                R"(<mimic joint="finger_left_joint" multiplier="1" offset="5"/>)"}) {
+    dir_.write("m.urdf", test::replaced(test::read_text(test::up6_urdf()), mimic, bad));
+    const std::string e = error_of("robot: { urdf: m.urdf }\ngripper: { model: " + test::up6_gripper() + " }\n" + good_tail());
+    EXPECT_NE(e.find("bad.yaml:2: gripper.model: does not match "), std::string::npos) << e;
+    EXPECT_NE(e.find("finger box of 'finger_right_joint' is not where the gripper puts it at opening"), std::string::npos) << e;
+  }
+}
+
 TEST_F(BadScene, StartConfiguration) {
   const std::string count = error_of(robot() + "start: [0, 0, 0]\n");
   EXPECT_NE(count.find("bad.yaml:3: start: expected 6 joint values (joint_s, joint_l, joint_u, joint_r, joint_b, joint_t), got 3"),
