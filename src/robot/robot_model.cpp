@@ -521,7 +521,7 @@ int RobotModel::first_violated_limit(const Eigen::Ref<const Eigen::VectorXd>& q,
     const Joint& j = active_joint(i);
     const double v = q[static_cast<Eigen::Index>(i)];
     if (!std::isfinite(v)) return static_cast<int>(i);
-    if (j.type == JointType::kContinuous) continue;
+    // Continuous joints are checked against their planning limits, the stored ±π.
     if (v < j.lower - tolerance || v > j.upper + tolerance) return static_cast<int>(i);
   }
   return -1;

@@ -186,6 +186,23 @@ TEST_F(Up6, LimitsAndFileUnits) {
   EXPECT_THROW(m().link_index("nope"), InvalidArgument);
 }
 
+// A continuous joint is planned within [-180 deg, 180 deg]: a value outside was accepted as a start
+// and then every run was invalid_start.
+TEST(RobotModelLoad, ContinuousJointsAreLimitedToTheirPlanningRange) {
+  const RobotModel m = RobotModel::parse(
+      test::replaced(test::read_text(test::up6_urdf()), R"(<joint name="joint_t" type="revolute">)",
+                     R"(<joint name="joint_t" type="continuous">)"),
+      "cont.urdf");
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[5] = kPi;
+  EXPECT_TRUE(m.within_limits(q));
+  q[5] = deg(270);
+  EXPECT_FALSE(m.within_limits(q));
+  EXPECT_EQ(m.first_violated_limit(q), 5);
+  q[5] = 1e300;
+  EXPECT_EQ(m.first_violated_limit(q), 5);
+}
+
 TEST(RobotModelLoad, ExplicitTipShortensTheChain) {
   RobotModelOptions o;
   o.tip = "link_b";

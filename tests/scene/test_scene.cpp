@@ -282,5 +282,23 @@ TEST(ParseJointValues, CountsUnitsAndLimits) {
   EXPECT_EQ(what("0,0,0,0,0,351"), "--joints: joint_t = 351 deg is outside its limits [-350 deg, 350 deg]");
 }
 
+// A continuous joint is planned within [-180, 180] deg: a start or --joints outside was accepted and
+// then every run was invalid_start (--joints 1e300 printed a 309-digit angle).
+TEST_F(BadScene, AContinuousJointOutsideItsPlanningLimits) {
+  dir_.write("c.urdf", test::replaced(test::read_text(test::up6_urdf()), R"(<joint name="joint_t" type="revolute">)",
+                                      R"(<joint name="joint_t" type="continuous">)"));
+  const std::string head = "robot: { urdf: c.urdf }\ngripper: { model: " + test::up6_gripper() + " }\n";
+  EXPECT_EQ(error_of(head + "start: [0, 0, 0, 0, -90, 180]\n"), "(no error)");
+  const std::string e = error_of(head + "start: [0, 0, 0, 0, -90, 270]\n");
+  EXPECT_NE(e.find("bad.yaml:3: start[5]: joint_t = 270 deg is outside its limits [-180 deg, 180 deg]"), std::string::npos) << e;
+  const Scene s = load_scene(dir_.write("ok.yaml", head + "start: [0, 0, 0, 0, -90, 180]\n"));
+  EXPECT_THROW(parse_joint_values("0,0,0,0,0,1e300", s.robot, "--joints"), InvalidArgument);
+  try {
+    parse_joint_values("0,0,0,0,0,1e300", s.robot, "--joints");
+  } catch (const InvalidArgument& x) {
+    EXPECT_EQ(std::string(x.what()), "--joints: joint_t = 5.72958e+301 deg is outside its limits [-180 deg, 180 deg]");
+  }
+}
+
 }  // namespace
 }  // namespace garrt::scene

@@ -39,8 +39,8 @@ struct Joint {
   int child_link = -1;   ///< index into RobotModel::links()
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< parent_T_joint at zero motion
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           ///< unit axis in the joint frame
-  /// Position limits (rad or m). Continuous joints have no limit: ±π is stored, within_limits()
-  /// accepts any value, and IK reports them in (−π, π].
+  /// Position limits (rad or m). Continuous joints are planned within ±π (stored here, checked by
+  /// within_limits(); IK reports them in (−π, π]).
   double lower = 0.0;
   double upper = 0.0;
   double max_velocity = 0.0;  ///< URDF `<limit velocity>` (rad/s or m/s); 0 when not given
@@ -118,8 +118,8 @@ class RobotModel {
   /// Lower and upper limits of the active joints (±π for continuous joints).
   Eigen::VectorXd lower_limits() const;
   Eigen::VectorXd upper_limits() const;
-  /// True when q has dof() finite entries within the limits (± tolerance); continuous joints
-  /// accept any finite value.
+  /// True when q has dof() finite entries within the limits (± tolerance); for continuous joints
+  /// the planning limits [−π, π].
   bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance = 0.0) const;
   /// Index of the first active joint outside its limits, or −1 (see within_limits()).
   int first_violated_limit(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance = 0.0) const;
