@@ -23,6 +23,10 @@ namespace garrt::robot {
 
 namespace {
 
+/// The largest |limit| of a revolute joint: 100 turns. Far beyond any real joint (multi-turn wrists
+/// have a few turns), and small enough that q + 2πn stays exact to ~1e-13 rad in IK and the
+/// planner's joint box keeps a sensible extent (at ±1e15 IK solutions were 0.1 m off).
+constexpr double kMaxRevoluteLimit = 100.0 * kTwoPi;
 
 /// Collects urdfdom's console_bridge messages while a parse runs, instead of printing them.
 class CapturingHandler : public console_bridge::OutputHandler {
@@ -201,6 +205,33 @@ std::string join(const std::vector<std::string>& names) {
   return out;
 }
 
+/// The joint's position limits and speed from its <limit> (continuous: ±π, the planning limits);
+/// `at` and `at_limit` prefix messages ("<file>:<line>: joint 'j'").
+void read_limits(const urdf::Joint& uj, const std::string& at, const std::string& at_limit, Joint& j) {
+  if (j.type == JointType::kContinuous) {
+    j.lower = -kPi;
+    j.upper = kPi;
+  } else if (j.type != JointType::kFixed) {
+    if (!uj.limits) throw ParseError(at + ": limit: missing <limit lower upper>");
+    j.lower = uj.limits->lower;
+    j.upper = uj.limits->upper;
+    if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.lower <= j.upper)) {
+      throw ParseError(detail::concat(at_limit, ": limit: need finite lower <= upper, got lower ", j.lower, ", upper ", j.upper));
+    }
+    if (j.type == JointType::kRevolute && std::max(-j.lower, j.upper) > kMaxRevoluteLimit) {
+      std::ostringstream os;
+      os.precision(6);
+      os << at_limit << ": limit: lower " << j.lower << ", upper " << j.upper << ": beyond the ±" << kMaxRevoluteLimit
+         << " rad (100 turns) a revolute joint may have";
+      throw ParseError(os.str());
+    }
+  }
+  if (uj.limits) {
+    j.max_velocity = uj.limits->velocity;
+    if (!std::isfinite(j.max_velocity) || j.max_velocity < 0.0) throw ParseError(at_limit + ": limit: velocity must be >= 0");
+  }
+}
+
 }  // namespace
 
 RobotModel RobotModel::load(const std::filesystem::path& urdf, const RobotModelOptions& options) {
@@ -324,21 +355,7 @@ RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& sourc
     }
     const auto limit_it = lines.joint_limit.find(name);
     const int limit_line = limit_it == lines.joint_limit.end() ? line : limit_it->second;
-    if (j.type == JointType::kContinuous) {
-      j.lower = -kPi;
-      j.upper = kPi;
-    } else if (j.type != JointType::kFixed) {
-      if (!uj->limits) fail_at(line, what + ": limit: missing <limit lower upper>");
-      j.lower = uj->limits->lower;
-      j.upper = uj->limits->upper;
-      if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.lower <= j.upper)) {
-        fail_at(limit_line, detail::concat(what, ": limit: need finite lower <= upper, got lower ", j.lower, ", upper ", j.upper));
-      }
-    }
-    if (uj->limits) {
-      j.max_velocity = uj->limits->velocity;
-      if (!std::isfinite(j.max_velocity) || j.max_velocity < 0.0) fail_at(limit_line, what + ": limit: velocity must be >= 0");
-    }
+    read_limits(*uj, detail::concat(source, ":", line, ": ", what), detail::concat(source, ":", limit_line, ": ", what), j);
     if (uj->mimic) {
       j.mimic = uj->mimic->joint_name;
       j.mimic_multiplier = uj->mimic->multiplier;

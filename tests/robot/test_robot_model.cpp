@@ -319,6 +319,26 @@ TEST(RobotModelLoad, UnsupportedGeometryAndLimitsAreRejected) {
       << parse_error(zero_box);
 }
 
+// A revolute limit of ±1e15 rad was accepted; IK then returned poses 0.13 m off and OMPL refused its
+// joint box with a message naming nothing. Up to 100 turns is accepted.
+TEST(RobotModelLoad, RevoluteLimitsBeyondAHundredTurnsAreRefused) {
+  auto urdf = [](const std::string& type, const std::string& limit) {
+    return R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type=")" + type + R"(">
+    <parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper=")" + limit + R"(" velocity="1" effort="1"/>
+  </joint>
+</robot>)";
+  };
+  EXPECT_EQ(parse_error(urdf("revolute", "628.3")), "(no error)");
+  EXPECT_EQ(parse_error(urdf("prismatic", "1000")), "(no error)");
+  const std::string e = parse_error(urdf("revolute", "1e15"));
+  EXPECT_NE(e.find("bad.urdf:6: joint 'j': limit: lower -1, upper 1e+15: beyond the ±628.319 rad (100 turns)"),
+            std::string::npos) << e;
+}
+
 TEST(RobotModelLoad, ErrorsUrdfdomOnlyLogsStillReject) {
   // urdfdom drops a <collision> whose box size it cannot parse and returns a model: we refuse it.
   const std::string bad_size = R"(<robot name="r">

@@ -40,7 +40,8 @@ struct Joint {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< parent_T_joint at zero motion
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           ///< unit axis in the joint frame
   /// Position limits (rad or m). Continuous joints are planned within ±π (stored here, checked by
-  /// within_limits(); IK reports them in (−π, π]).
+  /// within_limits(); IK reports them in (−π, π]); a revolute limit beyond ±100 turns (±200π rad)
+  /// is refused on load.
   double lower = 0.0;
   double upper = 0.0;
   double max_velocity = 0.0;  ///< URDF `<limit velocity>` (rad/s or m/s); 0 when not given
@@ -76,7 +77,8 @@ class RobotModel {
  public:
   /// Loads a URDF file with urdfdom.
   /// @throws ParseError "<file>:<line>: <element or field>: <what>" for malformed XML, URDF errors
-  ///         reported by urdfdom, unsupported joints or geometry (meshes), invalid limits, an
+  ///         reported by urdfdom, unsupported joints or geometry (meshes), invalid limits (a
+  ///         revolute limit beyond ±200π rad among them), an
   ///         unknown tip link, or a URDF that is not a tree (a link that is the child of two
   ///         joints, or a cycle of links cut off from the root: a kinematic loop); IoError if the
   ///         file cannot be read.
