@@ -115,6 +115,75 @@ std::string pair_list(const std::vector<Contact>& contacts) {
   return out;
 }
 
+/// The gripper's file (gripper.model): scene.gripper and scene.gripper_path.
+void read_gripper_file(const detail::YamlReader& r, const YAML::Node& g, const std::filesystem::path& source, Scene& scene) {
+  r.check_keys(g, "gripper", {"model", "opening"});
+  const YAML::Node model = r.require(g, "gripper", "model");
+  scene.gripper_path = resolve(source, r.string(model, "gripper.model"));
+  try {
+    scene.gripper = grasp::read_gripper(scene.gripper_path);
+  } catch (const ParseError& e) {
+    fail_referenced(r, model, "gripper.model", e);
+  } catch (const IoError& e) {
+    fail_referenced(r, model, "gripper.model", e);
+  }
+}
+
+/// The robot: its chain ends at robot.tip, which must be the gripper's tcp_link (the planner puts
+/// the tip on the grasp's TCP pose), and by default at that link (without a gripper: the URDF's
+/// default tip, RobotModelOptions::tip).
+void read_robot(const detail::YamlReader& r, const YAML::Node& root, const std::filesystem::path& source,
+                const SceneLoadOptions& options, Scene& scene) {
+  const YAML::Node robot = r.require(root, "", "robot");
+  r.check_keys(robot, "robot", {"urdf", "base", "tip"});
+  const YAML::Node urdf = r.require(robot, "robot", "urdf");
+  scene.urdf_path = resolve(source, r.string(urdf, "robot.urdf"));
+  const bool explicit_tip = r.has(robot, "tip");
+  robot::RobotModelOptions model_options;
+  if (explicit_tip) model_options.tip = r.string(robot["tip"], "robot.tip");
+  const std::string tcp = scene.gripper ? scene.gripper->urdf().tcp_link : std::string();
+  if (!explicit_tip) model_options.tip = tcp;
+  try {
+    scene.robot = robot::RobotModel::load(scene.urdf_path, model_options);
+  } catch (const ParseError& e) {
+    const std::string what = e.what();
+    const auto at = what.find(": tip: ");
+    if (explicit_tip && at != std::string::npos) r.fail(robot["tip"], "robot.tip", what.substr(at + 7));
+    if (!tcp.empty() && at != std::string::npos) {
+      r.fail(root["gripper"]["model"], "gripper.model", "does not match " + scene.urdf_path.string() + ": no tcp link '" + tcp + "'");
+    }
+    fail_referenced(r, urdf, "robot.urdf", e);
+  } catch (const IoError& e) {
+    fail_referenced(r, urdf, "robot.urdf", e);
+  }
+  if (explicit_tip && !tcp.empty() && model_options.tip != tcp) {
+    r.fail(robot["tip"], "robot.tip", "'" + model_options.tip + "' is not the gripper's tcp_link '" + tcp + "' (" +
+                                          scene.gripper_path.string() + "): the planner puts the tip on the grasp's TCP; "
+                                          "set robot.tip to '" + tcp + "' or leave it out");
+  }
+  const std::string not_an_arm = robot::why_not_six_revolute(scene.robot);
+  if (options.require_arm && !not_an_arm.empty()) r.fail(urdf, "robot.urdf", scene.urdf_path.string() + ": " + not_an_arm);
+  if (r.has(robot, "base")) scene.world_T_base = r.pose(robot["base"], "robot.base");
+}
+
+/// The gripper against the URDF, its opening, and the model's fingers set to it.
+void bind_gripper(const detail::YamlReader& r, const YAML::Node& g, Scene& scene) {
+  const std::string mismatch = grasp::compare_with_model(*scene.gripper, scene.robot);
+  if (!mismatch.empty()) {
+    r.fail(g["model"], "gripper.model", "does not match " + scene.urdf_path.string() + ": " + mismatch);
+  }
+  scene.gripper_opening = scene.gripper->stroke();
+  if (r.has(g, "opening")) {
+    const YAML::Node o = g["opening"];
+    scene.gripper_opening = r.number(o, "gripper.opening");
+    if (scene.gripper_opening < 0.0 || scene.gripper_opening > scene.gripper->stroke() + 1e-12) {
+      r.fail(o, "gripper.opening", "must be in [0, " + number_text(scene.gripper->stroke()) + "] m, got " +
+                                       number_text(scene.gripper_opening));
+    }
+  }
+  scene.gripper->apply_opening(scene.robot, scene.gripper_opening);
+}
+
 }  // namespace
 
 std::vector<shape::Shape> Scene::object_world_shapes() const {
@@ -143,55 +212,10 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
   scene.sha256 = io::sha256_hex(yaml);
   scene.name = r.has(root, "name") ? r.name(root["name"], "name") : source.stem().string();
 
-  // Robot.
-  const YAML::Node robot = r.require(root, "", "robot");
-  r.check_keys(robot, "robot", {"urdf", "base", "tip"});
-  const YAML::Node urdf = r.require(robot, "robot", "urdf");
-  scene.urdf_path = resolve(source, r.string(urdf, "robot.urdf"));
-  robot::RobotModelOptions model_options;
-  if (r.has(robot, "tip")) model_options.tip = r.string(robot["tip"], "robot.tip");
-  try {
-    scene.robot = robot::RobotModel::load(scene.urdf_path, model_options);
-  } catch (const ParseError& e) {
-    const std::string what = e.what();
-    const auto at = what.find(": tip: ");
-    if (r.has(robot, "tip") && at != std::string::npos) r.fail(robot["tip"], "robot.tip", what.substr(at + 7));
-    fail_referenced(r, urdf, "robot.urdf", e);
-  } catch (const IoError& e) {
-    fail_referenced(r, urdf, "robot.urdf", e);
-  }
-  const std::string not_an_arm = robot::why_not_six_revolute(scene.robot);
-  if (options.require_arm && !not_an_arm.empty()) r.fail(urdf, "robot.urdf", scene.urdf_path.string() + ": " + not_an_arm);
-  if (r.has(robot, "base")) scene.world_T_base = r.pose(robot["base"], "robot.base");
-
-  // Gripper.
-  if (r.has(root, "gripper")) {
-    const YAML::Node g = root["gripper"];
-    r.check_keys(g, "gripper", {"model", "opening"});
-    const YAML::Node model = r.require(g, "gripper", "model");
-    scene.gripper_path = resolve(source, r.string(model, "gripper.model"));
-    try {
-      scene.gripper = grasp::read_gripper(scene.gripper_path);
-    } catch (const ParseError& e) {
-      fail_referenced(r, model, "gripper.model", e);
-    } catch (const IoError& e) {
-      fail_referenced(r, model, "gripper.model", e);
-    }
-    const std::string mismatch = grasp::compare_with_model(*scene.gripper, scene.robot);
-    if (!mismatch.empty()) {
-      r.fail(model, "gripper.model", "does not match " + scene.urdf_path.string() + ": " + mismatch);
-    }
-    scene.gripper_opening = scene.gripper->stroke();
-    if (r.has(g, "opening")) {
-      const YAML::Node o = g["opening"];
-      scene.gripper_opening = r.number(o, "gripper.opening");
-      if (scene.gripper_opening < 0.0 || scene.gripper_opening > scene.gripper->stroke() + 1e-12) {
-        r.fail(o, "gripper.opening", "must be in [0, " + number_text(scene.gripper->stroke()) + "] m, got " +
-                                         number_text(scene.gripper_opening));
-      }
-    }
-    scene.gripper->apply_opening(scene.robot, scene.gripper_opening);
-  }
+  // The gripper first: its tcp_link is the default tip of the chain.
+  if (r.has(root, "gripper")) read_gripper_file(r, root["gripper"], source, scene);
+  read_robot(r, root, source, options, scene);
+  if (scene.gripper) bind_gripper(r, root["gripper"], scene);
 
   // Start configuration.
   const YAML::Node start = r.require(root, "", "start");

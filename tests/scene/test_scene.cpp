@@ -189,6 +189,29 @@ TEST_F(BadScene, UnknownLinkNames) {
   EXPECT_NE(g.find("no mount link 'wrist_plate'"), std::string::npos) << g;
 }
 
+// robot.tip other than the gripper's tcp_link was taken as the TCP (grasp poses solved for the
+// flange: the true TCP 0.14 m off), and a URDF without a 'tcp' link (ROS-Industrial: tool0 and
+// gripper_tcp) got tool0 as its default tip.
+TEST_F(BadScene, TheTipIsTheGrippersTcpLink) {
+  const std::string gripper_line = "gripper: { model: " + test::up6_gripper() + " }\n";
+  const std::string flange = error_of("robot: { urdf: " + test::up6_urdf() + ", tip: flange }\n" + gripper_line + good_tail());
+  EXPECT_NE(flange.find("bad.yaml:1: robot.tip: 'flange' is not the gripper's tcp_link 'tcp'"), std::string::npos) << flange;
+  EXPECT_EQ(error_of("robot: { urdf: " + test::up6_urdf() + ", tip: tcp }\n" + gripper_line + good_tail()), "(no error)");
+  std::string urdf = test::replaced(test::read_text(test::up6_urdf()), "\"flange\"", "\"tool0\"");
+  dir_.write("rosi.urdf", test::replaced(urdf, "\"tcp\"", "\"gripper_tcp\""));
+  std::string gripper = test::replaced(test::read_text(test::up6_gripper()), "mount_link: flange", "mount_link: tool0");
+  dir_.write("rosi.yaml", test::replaced(gripper, "tcp_link: tcp", "tcp_link: gripper_tcp"));
+  EXPECT_EQ(error_of("robot: { urdf: rosi.urdf }\ngripper: { model: rosi.yaml }\n" + good_tail()), "(no error)");
+  const Scene s = load_scene((dir_.path() / "bad.yaml").string());
+  EXPECT_EQ(s.robot.tip_name(), "gripper_tcp");
+  // Without a gripper the URDF's default tip (tool0 here) stands.
+  EXPECT_EQ(load_scene(dir_.write("bare.yaml", "robot: { urdf: rosi.urdf }\n" + good_tail())).robot.tip_name(), "tool0");
+  // A gripper whose tcp_link the URDF lacks is named as the gripper's mismatch.
+  const std::string none = error_of("robot: { urdf: " + test::up6_urdf() + " }\ngripper: { model: rosi.yaml }\n" + good_tail());
+  EXPECT_NE(none.find("bad.yaml:2: gripper.model: does not match "), std::string::npos) << none;
+  EXPECT_NE(none.find("no tcp link 'gripper_tcp'"), std::string::npos) << none;
+}
+
 // A mimic finger moving the wrong way (multiplier -1) or offset (5 m) passed: the fingers were
 // compared at opening 0 only (the offset threw "opening 10 m is outside [0, 0.1]", naming nothing).
 TEST_F(BadScene, AMisModelledMimicFingerIsAMismatch) {

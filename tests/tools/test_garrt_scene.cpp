@@ -144,6 +144,9 @@ TEST_F(GarrtScene, BadInputExitsTwoAndWritesNothing) {
   expect_bad(dir_.write("syntax.yaml", "robot: { urdf: x\nstart: [0,\n"), "syntax.yaml:");
   expect_bad(dir_.write("tip.yaml", "robot: { urdf: " + garrt::test::up6_urdf() + ", tip: hand }\nstart: [0, 0, 0, 0, -90, 0]\n"),
              "tip.yaml:1: robot.tip: unknown link 'hand'");
+  expect_bad(dir_.write("flange.yaml", "robot: { urdf: " + garrt::test::up6_urdf() + ", tip: flange }\ngripper: { model: " +
+                                           garrt::test::up6_gripper() + " }\nstart: [0, 0, 0, 0, -90, 0]\n"),
+             "flange.yaml:1: robot.tip: 'flange' is not the gripper's tcp_link 'tcp'");
   const std::string urdf = dir_.write("broken.urdf", "<robot name=\"r\"><link name=\"a\"></robot>");
   expect_bad(dir_.write("b2.yaml", "robot: { urdf: broken.urdf }\nstart: []\n"), "b2.yaml:1: robot.urdf: ");
   const std::string hit = dir_.write("hit.yaml", "robot: { urdf: " + garrt::test::up6_urdf() +
