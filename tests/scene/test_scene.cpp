@@ -319,7 +319,7 @@ TEST_F(BadScene, AContinuousJointOutsideItsPlanningLimits) {
   try {
     parse_joint_values("0,0,0,0,0,1e300", s.robot, "--joints");
   } catch (const InvalidArgument& x) {
-    EXPECT_EQ(std::string(x.what()), "--joints: joint_t = 5.72958e+301 deg is outside its limits [-180 deg, 180 deg]");
+    EXPECT_EQ(std::string(x.what()), "--joints: joint_t = 1e+300 deg is outside its limits [-180 deg, 180 deg]");
   }
 }
 
