@@ -186,6 +186,23 @@ TEST_F(Up6, LimitsAndFileUnits) {
   EXPECT_THROW(m().link_index("nope"), InvalidArgument);
 }
 
+// A continuous joint is planned within [-180 deg, 180 deg]: a value outside was accepted as a start
+// and then every run was invalid_start.
+TEST(RobotModelLoad, ContinuousJointsAreLimitedToTheirPlanningRange) {
+  const RobotModel m = RobotModel::parse(
+      test::replaced(test::read_text(test::up6_urdf()), R"(<joint name="joint_t" type="revolute">)",
+                     R"(<joint name="joint_t" type="continuous">)"),
+      "cont.urdf");
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[5] = kPi;
+  EXPECT_TRUE(m.within_limits(q));
+  q[5] = deg(270);
+  EXPECT_FALSE(m.within_limits(q));
+  EXPECT_EQ(m.first_violated_limit(q), 5);
+  q[5] = 1e300;
+  EXPECT_EQ(m.first_violated_limit(q), 5);
+}
+
 TEST(RobotModelLoad, ExplicitTipShortensTheChain) {
   RobotModelOptions o;
   o.tip = "link_b";
@@ -300,6 +317,26 @@ TEST(RobotModelLoad, UnsupportedGeometryAndLimitsAreRejected) {
 </robot>)";
   EXPECT_NE(parse_error(zero_box).find("bad.urdf:2: link 'a': collision: geometry: box size"), std::string::npos)
       << parse_error(zero_box);
+}
+
+// A revolute limit of ±1e15 rad was accepted; IK then returned poses 0.13 m off and OMPL refused its
+// joint box with a message naming nothing. Up to 100 turns is accepted.
+TEST(RobotModelLoad, RevoluteLimitsBeyondAHundredTurnsAreRefused) {
+  auto urdf = [](const std::string& type, const std::string& limit) {
+    return R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type=")" + type + R"(">
+    <parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper=")" + limit + R"(" velocity="1" effort="1"/>
+  </joint>
+</robot>)";
+  };
+  EXPECT_EQ(parse_error(urdf("revolute", "628.3")), "(no error)");
+  EXPECT_EQ(parse_error(urdf("prismatic", "1000")), "(no error)");
+  const std::string e = parse_error(urdf("revolute", "1e15"));
+  EXPECT_NE(e.find("bad.urdf:6: joint 'j': limit: lower -1, upper 1e+15: beyond the ±628.319 rad (100 turns)"),
+            std::string::npos) << e;
 }
 
 TEST(RobotModelLoad, ErrorsUrdfdomOnlyLogsStillReject) {

@@ -189,6 +189,42 @@ TEST_F(BadScene, UnknownLinkNames) {
   EXPECT_NE(g.find("no mount link 'wrist_plate'"), std::string::npos) << g;
 }
 
+// robot.tip other than the gripper's tcp_link was taken as the TCP (grasp poses solved for the
+// flange: the true TCP 0.14 m off), and a URDF without a 'tcp' link (ROS-Industrial: tool0 and
+// gripper_tcp) got tool0 as its default tip.
+TEST_F(BadScene, TheTipIsTheGrippersTcpLink) {
+  const std::string gripper_line = "gripper: { model: " + test::up6_gripper() + " }\n";
+  const std::string flange = error_of("robot: { urdf: " + test::up6_urdf() + ", tip: flange }\n" + gripper_line + good_tail());
+  EXPECT_NE(flange.find("bad.yaml:1: robot.tip: 'flange' is not the gripper's tcp_link 'tcp'"), std::string::npos) << flange;
+  EXPECT_EQ(error_of("robot: { urdf: " + test::up6_urdf() + ", tip: tcp }\n" + gripper_line + good_tail()), "(no error)");
+  std::string urdf = test::replaced(test::read_text(test::up6_urdf()), "\"flange\"", "\"tool0\"");
+  dir_.write("rosi.urdf", test::replaced(urdf, "\"tcp\"", "\"gripper_tcp\""));
+  std::string gripper = test::replaced(test::read_text(test::up6_gripper()), "mount_link: flange", "mount_link: tool0");
+  dir_.write("rosi.yaml", test::replaced(gripper, "tcp_link: tcp", "tcp_link: gripper_tcp"));
+  EXPECT_EQ(error_of("robot: { urdf: rosi.urdf }\ngripper: { model: rosi.yaml }\n" + good_tail()), "(no error)");
+  const Scene s = load_scene((dir_.path() / "bad.yaml").string());
+  EXPECT_EQ(s.robot.tip_name(), "gripper_tcp");
+  // Without a gripper the URDF's default tip (tool0 here) stands.
+  EXPECT_EQ(load_scene(dir_.write("bare.yaml", "robot: { urdf: rosi.urdf }\n" + good_tail())).robot.tip_name(), "tool0");
+  // A gripper whose tcp_link the URDF lacks is named as the gripper's mismatch.
+  const std::string none = error_of("robot: { urdf: " + test::up6_urdf() + " }\ngripper: { model: rosi.yaml }\n" + good_tail());
+  EXPECT_NE(none.find("bad.yaml:2: gripper.model: does not match "), std::string::npos) << none;
+  EXPECT_NE(none.find("no tcp link 'gripper_tcp'"), std::string::npos) << none;
+}
+
+// A mimic finger moving the wrong way (multiplier -1) or offset (5 m) passed: the fingers were
+// compared at opening 0 only (the offset threw "opening 10 m is outside [0, 0.1]", naming nothing).
+TEST_F(BadScene, AMisModelledMimicFingerIsAMismatch) {
+  const std::string mimic = R"(<mimic joint="finger_left_joint" multiplier="1" offset="0"/>)";
+  for (const std::string bad : {R"(<mimic joint="finger_left_joint" multiplier="-1" offset="0"/>)",
+                                R"(<mimic joint="finger_left_joint" multiplier="1" offset="5"/>)"}) {
+    dir_.write("m.urdf", test::replaced(test::read_text(test::up6_urdf()), mimic, bad));
+    const std::string e = error_of("robot: { urdf: m.urdf }\ngripper: { model: " + test::up6_gripper() + " }\n" + good_tail());
+    EXPECT_NE(e.find("bad.yaml:2: gripper.model: does not match "), std::string::npos) << e;
+    EXPECT_NE(e.find("finger box of 'finger_right_joint' is not where the gripper puts it at opening"), std::string::npos) << e;
+  }
+}
+
 TEST_F(BadScene, StartConfiguration) {
   const std::string count = error_of(robot() + "start: [0, 0, 0]\n");
   EXPECT_NE(count.find("bad.yaml:3: start: expected 6 joint values (joint_s, joint_l, joint_u, joint_r, joint_b, joint_t), got 3"),
@@ -267,6 +303,24 @@ TEST(ParseJointValues, CountsUnitsAndLimits) {
   EXPECT_EQ(parse_joint_values("1e-400,+2,0,0,-90,0", m, "--joints")[0], 0.0);
   EXPECT_NEAR(parse_joint_values("1e-400,+2,0,0,-90,0", m, "--joints")[1], deg(2), 1e-15);
   EXPECT_EQ(what("0,0,0,0,0,351"), "--joints: joint_t = 351 deg is outside its limits [-350 deg, 350 deg]");
+}
+
+// A continuous joint is planned within [-180, 180] deg: a start or --joints outside was accepted and
+// then every run was invalid_start (--joints 1e300 printed a 309-digit angle).
+TEST_F(BadScene, AContinuousJointOutsideItsPlanningLimits) {
+  dir_.write("c.urdf", test::replaced(test::read_text(test::up6_urdf()), R"(<joint name="joint_t" type="revolute">)",
+                                      R"(<joint name="joint_t" type="continuous">)"));
+  const std::string head = "robot: { urdf: c.urdf }\ngripper: { model: " + test::up6_gripper() + " }\n";
+  EXPECT_EQ(error_of(head + "start: [0, 0, 0, 0, -90, 180]\n"), "(no error)");
+  const std::string e = error_of(head + "start: [0, 0, 0, 0, -90, 270]\n");
+  EXPECT_NE(e.find("bad.yaml:3: start[5]: joint_t = 270 deg is outside its limits [-180 deg, 180 deg]"), std::string::npos) << e;
+  const Scene s = load_scene(dir_.write("ok.yaml", head + "start: [0, 0, 0, 0, -90, 180]\n"));
+  EXPECT_THROW(parse_joint_values("0,0,0,0,0,1e300", s.robot, "--joints"), InvalidArgument);
+  try {
+    parse_joint_values("0,0,0,0,0,1e300", s.robot, "--joints");
+  } catch (const InvalidArgument& x) {
+    EXPECT_EQ(std::string(x.what()), "--joints: joint_t = 1e+300 deg is outside its limits [-180 deg, 180 deg]");
+  }
 }
 
 }  // namespace
