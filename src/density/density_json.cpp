@@ -8,6 +8,7 @@
 
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
+#include "garrt/io/json.hpp"
 
 namespace garrt::density {
 
@@ -94,12 +95,7 @@ Component read_component(const JsonReader& r, const nlohmann::json& c, const std
 }  // namespace
 
 DensityDocument parse_density(const std::string& text, const std::string& source) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e999
-    throw ParseError(source + ": invalid JSON: " + e.what());
-  }
+  const nlohmann::json j = io::parse_json(source, "invalid JSON", text);
   const JsonReader r(source);
   if (!j.is_object()) r.fail("(root)", "expected a JSON object");
   if (r.string(r.member(j, "(root)", "format"), "format") != "garrt-density") {

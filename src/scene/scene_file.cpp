@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "garrt/error.hpp"
+#include "garrt/io/json.hpp"
 #include "garrt/robot/robot_model.hpp"
 
 namespace garrt::scene {
@@ -84,12 +85,7 @@ std::vector<Eigen::VectorXd> waypoints(const nlohmann::json& run, const std::str
 
 std::vector<Eigen::VectorXd> parse_plan_path(std::string_view text, const std::string& source, int run,
                                              const Scene& scene, int& chosen) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::exception& e) {
-    throw ParseError(source + ": not JSON: " + e.what());
-  }
+  nlohmann::json doc = io::parse_json(source, "not JSON", text.begin(), text.end());
   const bool ok = doc.is_object() && doc.contains("format") && doc["format"] == "garrt-plan-results";
   if (!ok || !doc.contains("runs") || !doc["runs"].is_array()) {
     throw ParseError(source + ": format: not a garrt-plan results file");

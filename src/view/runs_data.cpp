@@ -6,6 +6,7 @@
 
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
+#include "garrt/io/json.hpp"
 #include "garrt/scene/scene_file.hpp"
 #include "garrt/view/view_data.hpp"
 #include "json_util.hpp"
@@ -122,11 +123,7 @@ nlohmann::json run_json(const nlohmann::json& run, std::size_t index, const std:
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path + ": cannot be read");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw ParseError(path + ": not JSON: " + e.what());
-  }
+  return io::parse_json(path, "not JSON", in);
 }
 
 nlohmann::json runs_json(const nlohmann::json& results, const std::string& source, const scene::Scene& scene,

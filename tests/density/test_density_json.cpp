@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -114,5 +115,30 @@ TEST(DensityJson, BadInputNamesTheField) {
   expect_error(replace(kValid, "\"mean\": [1, 2, 3], ", ""), "components[1].position", "missing field 'mean'");
   expect_error(R"({"format": "garrt-density", "version": 1, "components": []})", "components", "non-empty");
 }
+
+std::string nested_fit(int levels, bool arrays) {
+  std::string fit;
+  for (int i = 0; i < levels; ++i) fit += arrays ? "[" : "{\"a\":";
+  fit += "1";
+  for (int i = 0; i < levels; ++i) fit += arrays ? "]" : "}";
+  return replace(kValid, "{ \"seed\": 7 }", fit);
+}
+
+// A fit record nested 50,000 deep overflowed the stack (nlohmann copies and compares by recursion):
+// nesting beyond io::kMaxJsonDepth is refused while parsing.
+TEST(DensityJson, DeepNestingIsRefusedWhileParsing) {
+  // The root object is one level, so a fit of 999 levels makes 1000 in all.
+  EXPECT_NO_THROW(parse_density(nested_fit(999, false), "d.json"));
+  EXPECT_NO_THROW(parse_density(nested_fit(999, true), "d.json"));
+  for (const auto& [levels, arrays] : {std::pair{1000, false}, {1000, true}, {50000, false}, {300000, true}}) {
+    try {
+      parse_density(nested_fit(levels, arrays), "d.json");
+      ADD_FAILURE() << levels;
+    } catch (const garrt::ParseError& e) {
+      EXPECT_EQ(std::string(e.what()), "d.json: JSON nested deeper than 1000 levels of arrays and objects");
+    }
+  }
+}
+
 
 }  // namespace

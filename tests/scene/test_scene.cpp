@@ -2,6 +2,7 @@
 // line and field.
 
 #include "garrt/scene/scene.hpp"
+#include "garrt/scene/scene_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -267,6 +268,28 @@ TEST(ParseJointValues, CountsUnitsAndLimits) {
   EXPECT_EQ(parse_joint_values("1e-400,+2,0,0,-90,0", m, "--joints")[0], 0.0);
   EXPECT_NEAR(parse_joint_values("1e-400,+2,0,0,-90,0", m, "--joints")[1], deg(2), 1e-15);
   EXPECT_EQ(what("0,0,0,0,0,351"), "--joints: joint_t = 351 deg is outside its limits [-350 deg, 350 deg]");
+}
+
+}  // namespace
+}  // namespace garrt::scene
+
+namespace garrt::scene {
+namespace {
+
+// garrt-scene --path and garrt-view read plan results: nesting beyond 1000 levels is refused while
+// parsing, naming the file (nlohmann copies and compares by recursion; 50,000 levels overflowed the stack).
+TEST(ParsePlanPath, DeeplyNestedResultsAreRefused) {
+  const Scene s = load_scene(test::scene_file(1));
+  const int levels = 50000;
+  const std::string text = std::string(R"({"format":"garrt-plan-results","x":)") + std::string(levels, '[') + "1" +
+                           std::string(levels, ']') + R"(,"runs":[]})";
+  int chosen = -1;
+  try {
+    parse_plan_path(text, "r.json", 0, s, chosen);
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), "r.json: JSON nested deeper than 1000 levels of arrays and objects");
+  }
 }
 
 }  // namespace

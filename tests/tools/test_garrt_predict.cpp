@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "garrt/density/density_json.hpp"
 #include "garrt/io/pose_csv.hpp"
@@ -81,6 +83,38 @@ TEST_F(GarrtPredict, BadInputExitsTwoNamingTheFile) {
   EXPECT_NE(r.err.find("far.csv: line 3: the pose at (1e+155, 0, 5) has density 0 under every component"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+
+namespace {
+
+// A density whose fit record is nested 50,000 deep (300 kB) killed garrt-sample and garrt-predict by
+// a stack overflow (SIGSEGV); arrays 300,000 deep too. Nesting beyond 1000 levels is refused while
+// parsing, exit 2 naming the file.
+TEST_F(GarrtPredict, DeeplyNestedDensityJsonIsRefusedNamingTheFile) {
+  const std::string component =
+      R"({"weight":1,"position":{"mean":[0,0,0],"covariance":[[1,0,0],[0,1,0],[0,0,1]]},)"
+      R"("orientation":{"mean":[1,0,0,0],"kappa":1}})";
+  const fs::path poses = dir_ / "poses.csv", out = dir_ / "out.csv";
+  const std::string cmd = std::string(GARRT_SAMPLE_EXE) + " " + density_ + " -n 5 --seed 7 -q -o " + poses.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  for (const auto& [levels, open, close] :
+       {std::tuple{50000, "{\"a\":", "}"}, std::tuple{300000, "[", "]"}}) {
+    std::string fit;
+    for (int i = 0; i < levels; ++i) fit += open;
+    fit += "1";
+    for (int i = 0; i < levels; ++i) fit += close;
+    const std::string deep =
+        write("deep.json", R"({"format":"garrt-density","version":1,"fit":)" + fit + R"(,"components":[)" + component + "]}");
+    for (const auto& [exe, args] : {std::pair{GARRT_SAMPLE_EXE, deep + " -n 2 -o " + out.string()},
+                                    std::pair{GARRT_PREDICT_EXE, deep + " " + poses.string() + " -o " + out.string()}}) {
+      const auto r = run_tool(exe, args);
+      EXPECT_EQ(r.code, 2) << exe << " " << levels << ": " << r.err;
+      EXPECT_NE(r.err.find(deep + ": JSON nested deeper than 1000 levels"), std::string::npos) << r.err;
+      EXPECT_FALSE(fs::exists(out));
+    }
+  }
 }
 
 }  // namespace
