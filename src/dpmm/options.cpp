@@ -1,9 +1,12 @@
 #include "garrt/dpmm/options.hpp"
 
+#include "garrt/dpmm/priors.hpp"
+
 #include <algorithm>
 #include <exception>
 
 #include "garrt/error.hpp"
+#include "garrt/io/csv.hpp"
 
 namespace garrt::dpmm {
 
@@ -107,11 +110,18 @@ void FitOptions::validate() const {
   check_arg(chains >= 1 && chains <= 64, w, "chains must be in [1, 64]");
   check_arg(threads >= 1, w, "threads must be >= 1");
   check_arg(kappa_prior_a > kappa_prior_b && kappa_prior_b > 0.0, "--kappa-prior",
-            "needs a > b > 0 (the prior is improper otherwise), got a = ", kappa_prior_a, ", b = ", kappa_prior_b);
+            "needs a > b > 0 (the prior is improper otherwise), got a = ", a, ", b = ", b);
+  // The values as the user wrote them (shortest round trip: 4.7, not 4.7000000000000002).
+  const std::string a = io::format_double(kappa_prior_a), b = io::format_double(kappa_prior_b);
   // C₄(κ)^a with a far above the data's n swamps the likelihood, and at a ~ 1e300 the κ conditional
   // (a + n) log C₄(κ) + … loses every digit: the slice sampler's shrinkage cannot terminate.
-  check_arg(kappa_prior_a <= kMaxKappaPriorA, "--kappa-prior", "a must be at most ", kMaxKappaPriorA, " (got a = ",
-            kappa_prior_a, "); the thesis's is 5, the default 1");
+  check_arg(kappa_prior_a <= kMaxKappaPriorA, "--kappa-prior", "a must be at most ", io::format_double(kMaxKappaPriorA),
+            " (got a = ", a, "); the thesis's is 5, the default 1");
+  // The prior's mass lies near κ = (1.5a + 1)/(a − b) with a tail e^{−(a−b)κ}: a − b below
+  // 1e-9 max(1, a) puts it beyond the κ ≤ 1e12 the samplers keep (1e-320,1e-321 put it at 1e320).
+  check_arg(KappaPrior::sampleable(kappa_prior_a, kappa_prior_b), "--kappa-prior",
+            "needs a - b >= 1e-9 max(1, a) (the prior's kappa would lie beyond 1e12, where the sampler cannot go), "
+            "got a = ", a, ", b = ", b);
   check_arg(auxiliary >= 1 && auxiliary <= 50, w, "auxiliary components must be in [1, 50]");
   check_arg(initial_clusters >= 1, w, "initial clusters must be >= 1");
   if (min_weight) check_arg(*min_weight >= 0.0 && *min_weight < 1.0, "--min-weight", "must be auto or in [0, 1), got ", *min_weight);

@@ -22,14 +22,45 @@ double digamma(double x) {
 
 KappaPrior::KappaPrior(double a, double b) : a_(a), b_(b) {
   check_arg(a > b && b > 0.0, "garrt::dpmm::KappaPrior", "need a > b > 0, got a = ", a, ", b = ", b);
+  check_arg(sampleable(a, b), "garrt::dpmm::KappaPrior", "need a - b >= 1e-9 max(1, a), got a = ", a, ", b = ", b);
   // Support: the density in w is g(e^w) e^w; go right until the tail is e^{-60} below its peak.
-  const double lo = -14.0;
+  double lo = -14.0;
   double hi = 2.0;
   const auto logw = [&](double w) { return a_ * stats::log_vmf_normalizer(4, std::exp(w)) + b_ * std::exp(w) + w; };
-  double peak = -std::numeric_limits<double>::infinity();
-  for (double w = lo; w < 40.0; w += 0.05) peak = std::max(peak, logw(w));
-  while (logw(hi) > peak - 60.0 || hi < std::log(10.0 / (a_ - b_))) hi += 0.25;
+  double peak = -std::numeric_limits<double>::infinity(), w_peak = lo;
+  for (double w = lo; w < 40.0; w += 0.05) {
+    const double v = logw(w);
+    if (v > peak) peak = v, w_peak = w;
+  }
+  // Past the peak first: a peak right of w = 2 whose left side is more than 60 below it (a = 1e4,
+  // b = 9e3: κ ≈ 15) stopped the grid before the mode, with every point 0 (a NaN normaliser).
+  while (logw(hi) > peak - 60.0 || hi < std::log(10.0 / (a_ - b_)) || hi <= w_peak) hi += 0.25;
   constexpr int kN = 8192;
+  {
+    // The mode (g is unimodal in w) by golden section in the coarse grid's bracket, its width from
+    // the curvature. A peak narrower than 8 grid steps (width ≈ 1/√(1.5a) for large a) would be
+    // integrated and inverted by a handful of points: it gets a grid over its own 60-nat range.
+    double l = w_peak - 0.05, r = w_peak + 0.05;
+    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+    for (int i = 0; i < 80; ++i) {
+      const double x1 = r - phi * (r - l), x2 = l + phi * (r - l);
+      if (logw(x1) < logw(x2)) {
+        l = x1;
+      } else {
+        r = x2;
+      }
+    }
+    const double mode = 0.5 * (l + r), top = logw(mode), d = 1e-3;
+    const double sigma = 1.0 / std::sqrt(-(logw(mode + d) - 2.0 * top + logw(mode - d)) / (d * d));
+    if (std::isfinite(sigma) && sigma > 0.0 && sigma < 8.0 * (hi - lo) / (kN - 1)) {
+      double left = mode, right = mode;
+      while (left > lo && logw(left) > top - 60.0) left -= 0.25 * sigma;
+      while (logw(right) > top - 60.0) right += 0.25 * sigma;
+      lo = std::max(lo, left);
+      hi = right;
+      peak = std::max(peak, top);
+    }
+  }
   w_.resize(kN);
   cdf_.resize(kN);
   std::vector<double> f(kN);

@@ -4,10 +4,12 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "garrt/dpmm/options.hpp"
 #include "garrt/dpmm/state.hpp"
 #include "garrt/stats/random.hpp"
 #include "garrt/stats/wishart.hpp"
@@ -57,6 +59,77 @@ TEST(KappaPrior, DrawsMatchItsQuantiles) {
   std::vector<double> xs(20000);
   for (double& x : xs) x = p.sample(g);
   EXPECT_TRUE(garrt::testing::matches_quantiles(xs, quantile, 10));
+}
+
+// log g(κ) against mpmath (tests/oracle/make_kappa_prior_oracle.py), the thesis's prior and ones with
+// large a and b near a. Those (a = 1e4, b = 9e3: a peak at κ ≈ 15 of width 0.008 in log κ) had a
+// table that ended before the peak: every point 0, a NaN normaliser and NaN draws ("kappa must be
+// finite and >= 0, got -nan" from garrt-fit), or (a = 1e3, b = 900) a prior cut off at κ = 7.4.
+TEST(KappaPrior, MatchesMpmathForPeaksFarFromOneAndNarrow) {
+  const struct {
+    double a, b, kappa, log_g;
+  } cases[] = {
+#include "kappa_prior_oracle.inc"
+  };
+  for (const auto& c : cases) {
+    const KappaPrior p(c.a, c.b);
+    // a log C₄(κ) and bκ, each about aκ, cancel: their rounding is the limit (1e-4 at a = 1e6,
+    // κ = 1.5e6). At a = 1e6, b = 1 (mode at κ = 4e-6) the table's lower end, κ = e^{-14}, drops
+    // 3e-4 of the mass.
+    const double tol = 1e-6 + 2e-16 * (c.a + c.b) * c.kappa + (c.b < 1e-3 * c.a ? 4e-4 : 0.0);
+    EXPECT_NEAR(p.log_pdf(c.kappa), c.log_g, tol) << "a = " << c.a << ", b = " << c.b << ", kappa = " << c.kappa;
+  }
+}
+
+// Draws from a prior whose peak is narrower than the default grid's step (a = 1e6, b = 9e5: width
+// 8e-4 in log κ, the grid of −14 to 2.75 has a step of 0.002) follow its CDF, integrated here
+// independently on a fine grid.
+TEST(KappaPrior, DrawsFromANarrowPeakMatchItsQuantiles) {
+  const KappaPrior p(1e6, 9e5);
+  const int n = 200000;
+  const double lo = std::log(14.5), hi = std::log(15.5), h = (hi - lo) / n;
+  std::vector<double> cum(n + 1, 0.0);
+  for (int i = 1; i <= n; ++i) {
+    const auto f = [&](int j) { return std::exp(p.log_pdf(std::exp(lo + j * h)) + lo + j * h); };
+    cum[i] = cum[i - 1] + 0.5 * h * (f(i - 1) + f(i));
+  }
+  EXPECT_NEAR(cum[n], 1.0, 1e-6);
+  const auto quantile = [&](double u) {
+    const auto i = std::lower_bound(cum.begin(), cum.end(), u * cum[n]) - cum.begin();
+    return std::exp(lo + static_cast<double>(i) * h);
+  };
+  garrt::stats::Engine g(5);
+  std::vector<double> xs(20000);
+  for (double& x : xs) x = p.sample(g);
+  EXPECT_TRUE(garrt::testing::matches_quantiles(xs, quantile, 20));
+}
+
+// a − b below 1e-9 max(1, a) puts the prior's mass beyond the κ ≤ 1e12 the samplers keep
+// (1e-320, 1e-321: ~1e320); it is refused, and FitOptions names --kappa-prior.
+TEST(KappaPrior, RefusesPriorsBeyondTheSamplersRange) {
+  EXPECT_FALSE(KappaPrior::sampleable(1e-320, 1e-321));
+  EXPECT_FALSE(KappaPrior::sampleable(1.0, 1.0 - 1e-10));
+  EXPECT_TRUE(KappaPrior::sampleable(1e6, 999999.0));
+  EXPECT_TRUE(KappaPrior::sampleable(1.0, 0.99));
+  EXPECT_THROW(KappaPrior(1e-320, 1e-321), garrt::InvalidArgument);
+  garrt::dpmm::FitOptions o;
+  o.kappa_prior_a = 1e-320;
+  o.kappa_prior_b = 1e-321;
+  try {
+    o.validate();
+    ADD_FAILURE() << "no error";
+  } catch (const garrt::InvalidArgument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--kappa-prior: ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a = 1e-320, b = 1e-321"), std::string::npos) << e.what();
+  }
+  o.kappa_prior_a = 4.7;  // as given, not 4.7000000000000002
+  o.kappa_prior_b = 5.0;
+  try {
+    o.validate();
+    ADD_FAILURE() << "no error";
+  } catch (const garrt::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("got a = 4.7, b = 5"), std::string::npos) << e.what();
+  }
 }
 
 // The collapsed β conditional log p(S | β) must satisfy the candidate's formula

@@ -293,3 +293,27 @@ TEST_F(GarrtFit, AnExplicitBinderSummaryAboveItsLimitWarnsOnStderr) {
 }
 
 }  // namespace
+
+namespace {
+
+// κ priors within the documented rule (a > b > 0, a <= 1e6) with large a and b near a ended in
+// "log_vmf_normalizer: kappa must be finite and >= 0, got -nan" (the prior's table stopped before
+// its peak); they sample now, under either sampler. One whose mass lies beyond κ = 1e12 is refused.
+TEST_F(GarrtFit, KappaPriorsWithLargeAAndBNearASample) {
+  const std::string data = sample(100, 1);
+  const fs::path out = dir_ / "d.json";
+  for (const char* prior : {"1e4,9e3", "1e5,9e4", "5e5,4.5e5", "1e6,9e5", "1e6,999999"}) {
+    for (const char* moves : {"split-merge", "gibbs"}) {
+      const auto r = fit(data + " -o " + out.string() + " --iterations 20 --chains 2 -q --kappa-prior " + prior +
+                         " --moves " + moves);
+      EXPECT_EQ(r.code, 0) << prior << " " << moves << ": " << r.err;
+    }
+  }
+  const auto r = fit(data + " -o " + (dir_ / "tiny.json").string() + " --iterations 20 --kappa-prior 1e-320,1e-321");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--kappa-prior: needs a - b >= 1e-9 max(1, a)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a = 1e-320, b = 1e-321"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "tiny.json"));
+}
+
+}  // namespace

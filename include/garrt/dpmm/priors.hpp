@@ -25,11 +25,19 @@ inline constexpr double kLogHyperUpper = 20.0;
 /// κ ~ g(κ) ∝ C₄(κ)^a e^{bκ} on κ > 0, proper for a > b > 0 (its tail is e^{−(a−b)κ}).
 /// The normaliser and the inverse CDF are tabulated once on a grid of log κ (8192 points,
 /// trapezoidal in w = log κ, linear interpolation of the inverse CDF): prior draws are exact to
-/// the table's resolution, about 1e-4 in the quantile.
+/// the table's resolution, about 1e-4 in the quantile. The grid runs from log κ = −14 to past the
+/// mode and its right tail; a peak narrower than 8 grid steps (large a with b near a: the mode is
+/// near κ = 1.5a/(a − b), its width in log κ about 1/√(1.5a)) gets a grid over its own 60-nat
+/// range instead. The mass below κ = e^{−14} is left out: negligible but for a prior whose mode is
+/// near 0 with large a (3e-4 of it at a = 1e6, b = 1).
 class KappaPrior {
  public:
-  /// @throws InvalidArgument unless a > b > 0.
+  /// @throws InvalidArgument unless a > b > 0 and sampleable(a, b).
   KappaPrior(double a, double b);
+
+  /// Whether the prior's mass lies where the samplers keep κ (≤ 1e12): a − b ≥ 1e-9 max(1, a), so the
+  /// mode (≈ (1.5a + 1)/(a − b)) stays below 2.5e9 and the tail below 1e11.
+  static bool sampleable(double a, double b) { return a - b >= 1e-9 * std::max(1.0, a); }
 
   double a() const { return a_; }
   double b() const { return b_; }
