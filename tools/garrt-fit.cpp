@@ -137,6 +137,7 @@ int main(int argc, char** argv) {
     const std::string text = garrt::tools::read_input([&] { return garrt::io::read_text_file(input); });
     const auto table = garrt::io::parse_pose_csv(text, input);
     const auto rows = garrt::dpmm::select_rows(table, min_quality, input);
+    if (!assignments.empty()) garrt::dpmm::check_assignment_columns(table, input, "--assignments", false);
     std::vector<garrt::geometry::Pose> poses;
     for (std::size_t r : rows) poses.push_back(table.poses[r]);
     if (!quiet && app.count("--summary") > 0 && o.summary == garrt::dpmm::Summary::kBinder &&

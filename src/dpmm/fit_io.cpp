@@ -75,6 +75,17 @@ std::vector<double> membership(const density::Mixture& m, const geometry::Pose& 
   return lp;
 }
 
+void check_assignment_columns(const io::PoseTable& table, const std::string& source, const std::string& option,
+                              bool log_density) {
+  for (const std::string& name : table.extra_names) {
+    const bool p_digits = name.size() > 1 && name[0] == 'p' && name.find_first_not_of("0123456789", 1) == std::string::npos;
+    if (name == "cluster" || p_digits || (log_density && name == "log_density")) {
+      throw ParseError((option.empty() ? "" : option + ": ") + source + ": column '" + name +
+                       "': the output adds a column of this name; rename it");
+    }
+  }
+}
+
 void write_assignments_csv(const std::filesystem::path& path, const io::PoseTable& table,
                            const std::vector<std::size_t>& rows, const density::Mixture& m, bool log_density) {
   io::AtomicFile f(path);

@@ -316,4 +316,26 @@ TEST_F(GarrtFit, KappaPriorsWithLargeAAndBNearASample) {
   EXPECT_FALSE(fs::exists(dir_ / "tiny.json"));
 }
 
+// --assignments on an input that already has `cluster` or `p0..` (garrt-predict's output) wrote a
+// CSV with two columns of one name; it is refused before the fit, naming the option and the column.
+TEST_F(GarrtFit, AssignmentsRefuseAnInputColumnTheyWouldAdd) {
+  const std::string body = "1,2,3,1,0,0,0,1,0.5\n1.1,2,3,1,0,0,0,0,0.5\n";
+  const fs::path out = dir_ / "d.json", a = dir_ / "a.csv";
+  for (const char* column : {"cluster", "p0", "p12"}) {
+    const std::string in = write(std::string(column) + ".csv", std::string("x,y,z,qw,qx,qy,qz,") + column + ",other\n" + body);
+    const auto r = fit(in + " -o " + out.string() + " --iterations 20 --assignments " + a.string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--assignments: " + in + ": column '" + column + "'"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("iterations in"), std::string::npos) << "refused before the fit: " << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(a));
+    // Without --assignments the column is only carried along.
+    EXPECT_EQ(fit(in + " -o " + out.string() + " --iterations 20 --chains 1 -q").code, 0);
+    fs::remove(out);
+  }
+  // log_density is not a column garrt-fit's assignments add.
+  const std::string in = write("ld.csv", "x,y,z,qw,qx,qy,qz,log_density\n1,2,3,1,0,0,0,1\n1.1,2,3,1,0,0,0,0\n");
+  EXPECT_EQ(fit(in + " -o " + out.string() + " --iterations 20 --chains 1 -q --assignments " + a.string()).code, 0);
+}
+
 }  // namespace

@@ -29,6 +29,13 @@ void write_trace_csv(const std::filesystem::path& path, const std::vector<TraceR
 /// p(component j | pose) under the mixture, for every component.
 std::vector<double> membership(const density::Mixture& m, const geometry::Pose& pose);
 
+/// Refuses a table with a column the assignments CSV adds after the input's (docs/formats.md: a
+/// column name appears once): `cluster`, `p` followed by digits (any K: the refusal comes before the
+/// fit) and, when `log_density`, `log_density`.
+/// @throws ParseError "OPTION: SOURCE: column 'NAME': ..." (OPTION omitted when empty).
+void check_assignment_columns(const io::PoseTable& table, const std::string& source, const std::string& option,
+                              bool log_density);
+
 /// Assignments CSV: every listed row's input columns, then `cluster` (the index of the most probable
 /// component of the density), `p0..p{K−1}` (membership probabilities) and, when `log_density`,
 /// `log_density` (Mixture::log_pdf). garrt-fit writes it for the fitted rows, garrt-predict for
