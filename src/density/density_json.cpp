@@ -78,11 +78,18 @@ Component read_component(const JsonReader& r, const nlohmann::json& c, const std
   if (llt.info() != Eigen::Success || !(Eigen::Matrix3d(llt.matrixL()).diagonal().array() > 0.0).all()) {
     r.fail(pp + ".covariance", "not positive definite");
   }
+  try {  // the Gaussian's own test, on the symmetrised matrix (a diagonal of 5e-324 halves to 0 there)
+    (void)Component::Gaussian(mean, cov);
+  } catch (const InvalidArgument&) {
+    r.fail(pp + ".covariance", "not positive definite");
+  }
   const std::string op = path + ".orientation";
   const auto& ori = r.member(c, path, "orientation");
   if (!ori.is_object()) r.fail(op, "expected an object");
   const Eigen::Vector4d q = r.vector<4>(r.member(ori, op, "mean"), op + ".mean");
-  if (!(q.norm() > 1e-12)) r.fail(op + ".mean", "zero-length quaternion");
+  // Only all zeros is refused: the vMF normalises by the largest entry first where the norm
+  // would underflow or overflow ([1e-200, 1e-200, 1e-200, 1e-200] is [0.5, 0.5, 0.5, 0.5]).
+  if (!(q.cwiseAbs().maxCoeff() > 0.0)) r.fail(op + ".mean", "zero-length quaternion");
   const double kappa = r.number(r.member(ori, op, "kappa"), op + ".kappa");
   if (!(kappa >= 0.0)) r.fail(op + ".kappa", "must be >= 0, got " + detail_number(kappa));
   try {

@@ -14,26 +14,26 @@ Mode mode_from_string(std::string_view s) {
   if (s == "joint") return Mode::kJoint;
   if (s == "position") return Mode::kPosition;
   if (s == "orientation") return Mode::kOrientation;
-  throw InvalidArgument(garrt::detail::concat("mode must be joint, position or orientation, got '", s, "'"));
+  throw InvalidArgument(garrt::detail::concat("--mode: must be joint, position or orientation, got '", s, "'"));
 }
 
 Combine combine_from_string(std::string_view s) {
   if (s == "product") return Combine::kProduct;
   if (s == "thesis") return Combine::kThesis;
-  throw InvalidArgument(garrt::detail::concat("combine must be product or thesis, got '", s, "'"));
+  throw InvalidArgument(garrt::detail::concat("--combine: must be product or thesis, got '", s, "'"));
 }
 
 Summary summary_from_string(std::string_view s) {
   if (s == "final") return Summary::kFinal;
   if (s == "binder") return Summary::kBinder;
-  throw InvalidArgument(garrt::detail::concat("summary must be final or binder, got '", s, "'"));
+  throw InvalidArgument(garrt::detail::concat("--summary: must be final or binder, got '", s, "'"));
 }
 
 Moves moves_from_string(std::string_view s) {
   if (s == "split-merge") return Moves::kSplitMerge;
   if (s == "gibbs") return Moves::kGibbs;
   if (s == "split-merge-peel") return Moves::kSplitMergePeel;
-  throw InvalidArgument(garrt::detail::concat("moves must be split-merge, split-merge-peel or gibbs, got '", s, "'"));
+  throw InvalidArgument(garrt::detail::concat("--moves: must be split-merge, split-merge-peel or gibbs, got '", s, "'"));
 }
 
 Singletons singletons_from_string(std::string_view s, std::string_view option) {
@@ -105,14 +105,16 @@ void FitOptions::validate() const {
   check_arg(singletons != Singletons::kOn || moves_or_default() != Moves::kGibbs, "--singletons",
             "needs the split-merge sampler (--moves split-merge or split-merge-peel), not --moves gibbs");
   check_arg(rhat_target > 1.0, w, "rhat_target must be > 1");
-  if (burn_in) check_arg(*burn_in >= 0, w, "burn-in must be >= 0");
-  if (burn_in && iterations) check_arg(*burn_in < *iterations, w, "burn-in must be smaller than iterations");
+  if (burn_in) check_arg(*burn_in >= 0, "--burn-in", "must be >= 0, got ", *burn_in);
+  if (burn_in && iterations)
+    check_arg(*burn_in < *iterations, "--burn-in", "must be smaller than --iterations: got --burn-in ", *burn_in,
+              " and --iterations ", *iterations);
   check_arg(chains >= 1 && chains <= 64, w, "chains must be in [1, 64]");
   check_arg(threads >= 1, w, "threads must be >= 1");
-  check_arg(kappa_prior_a > kappa_prior_b && kappa_prior_b > 0.0, "--kappa-prior",
-            "needs a > b > 0 (the prior is improper otherwise), got a = ", a, ", b = ", b);
   // The values as the user wrote them (shortest round trip: 4.7, not 4.7000000000000002).
   const std::string a = io::format_double(kappa_prior_a), b = io::format_double(kappa_prior_b);
+  check_arg(kappa_prior_a > kappa_prior_b && kappa_prior_b > 0.0, "--kappa-prior",
+            "needs a > b > 0 (the prior is improper otherwise), got a = ", a, ", b = ", b);
   // C₄(κ)^a with a far above the data's n swamps the likelihood, and at a ~ 1e300 the κ conditional
   // (a + n) log C₄(κ) + … loses every digit: the slice sampler's shrinkage cannot terminate.
   check_arg(kappa_prior_a <= kMaxKappaPriorA, "--kappa-prior", "a must be at most ", io::format_double(kMaxKappaPriorA),

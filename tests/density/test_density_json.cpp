@@ -116,6 +116,25 @@ TEST(DensityJson, BadInputNamesTheField) {
   expect_error(R"({"format": "garrt-density", "version": 1, "components": []})", "components", "non-empty");
 }
 
+// A covariance that passes the Cholesky test but not the Gaussian's (its symmetrised diagonal
+// underflows to 0) is named by its field, not by the library class that refused it.
+TEST(DensityJson, SubnormalCovarianceNamesTheField) {
+  expect_error(replace(kValid, "[[2,0,0],[0,2,0],[0,0,2]]", "[[5e-324,0,0],[0,5e-324,0],[0,0,5e-324]]"),
+               "components[1].position.covariance: not positive definite", "");
+}
+
+// formats.md: a quaternion is refused only when all zero; tiny and huge ones are normalised.
+TEST(DensityJson, TinyAndHugeQuaternionsAreNormalised) {
+  for (const char* q : {"[1e-200, 1e-200, 1e-200, 1e-200]", "[1e308, 1e308, 1e308, 1e308]", "[0, 0, 5e-324, 0]"}) {
+    const auto doc = parse_density(replace(kValid, "[0, 0.707, 0.707, 0]", q), "d.json");
+    const auto& m = doc.mixture.component(0).orientation().mean();
+    EXPECT_NEAR(m.norm(), 1.0, 1e-15) << q;
+    EXPECT_TRUE(m.allFinite()) << q;
+  }
+  const auto doc = parse_density(replace(kValid, "[0, 0.707, 0.707, 0]", "[1e-200, 1e-200, 1e-200, 1e-200]"), "d.json");
+  EXPECT_NEAR(doc.mixture.component(0).orientation().mean()[0], 0.5, 1e-15);
+}
+
 std::string nested_fit(int levels, bool arrays) {
   std::string fit;
   for (int i = 0; i < levels; ++i) fit += arrays ? "[" : "{\"a\":";
@@ -139,6 +158,5 @@ TEST(DensityJson, DeepNestingIsRefusedWhileParsing) {
     }
   }
 }
-
 
 }  // namespace

@@ -338,4 +338,23 @@ TEST_F(GarrtFit, AssignmentsRefuseAnInputColumnTheyWouldAdd) {
   EXPECT_EQ(fit(in + " -o " + out.string() + " --iterations 20 --chains 1 -q --assignments " + a.string()).code, 0);
 }
 
+// The options' messages name the option and echo the values as given.
+TEST_F(GarrtFit, OptionMessagesNameTheOption) {
+  const std::string data = sample(20, 1);
+  const fs::path out = dir_ / "d.json";
+  const struct {
+    std::string args, expect;
+  } cases[] = {
+      {"--iterations 20 --burn-in 20", "--burn-in: must be smaller than --iterations: got --burn-in 20 and --iterations 20"},
+      {"--moves foo", "--moves: must be split-merge, split-merge-peel or gibbs, got 'foo'"},
+      {"--kappa-prior 4.7,5", "--kappa-prior: needs a > b > 0 (the prior is improper otherwise), got a = 4.7, b = 5"},
+  };
+  for (const auto& c : cases) {
+    const auto r = fit(data + " -o " + out.string() + " " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
