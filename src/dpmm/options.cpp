@@ -1,9 +1,12 @@
 #include "garrt/dpmm/options.hpp"
 
+#include "garrt/dpmm/priors.hpp"
+
 #include <algorithm>
 #include <exception>
 
 #include "garrt/error.hpp"
+#include "garrt/io/csv.hpp"
 
 namespace garrt::dpmm {
 
@@ -11,26 +14,26 @@ Mode mode_from_string(std::string_view s) {
   if (s == "joint") return Mode::kJoint;
   if (s == "position") return Mode::kPosition;
   if (s == "orientation") return Mode::kOrientation;
-  throw InvalidArgument(garrt::detail::concat("mode must be joint, position or orientation, got '", s, "'"));
+  throw InvalidArgument(garrt::detail::concat("--mode: must be joint, position or orientation, got '", s, "'"));
 }
 
 Combine combine_from_string(std::string_view s) {
   if (s == "product") return Combine::kProduct;
   if (s == "thesis") return Combine::kThesis;
-  throw InvalidArgument(garrt::detail::concat("combine must be product or thesis, got '", s, "'"));
+  throw InvalidArgument(garrt::detail::concat("--combine: must be product or thesis, got '", s, "'"));
 }
 
 Summary summary_from_string(std::string_view s) {
   if (s == "final") return Summary::kFinal;
   if (s == "binder") return Summary::kBinder;
-  throw InvalidArgument(garrt::detail::concat("summary must be final or binder, got '", s, "'"));
+  throw InvalidArgument(garrt::detail::concat("--summary: must be final or binder, got '", s, "'"));
 }
 
 Moves moves_from_string(std::string_view s) {
   if (s == "split-merge") return Moves::kSplitMerge;
   if (s == "gibbs") return Moves::kGibbs;
   if (s == "split-merge-peel") return Moves::kSplitMergePeel;
-  throw InvalidArgument(garrt::detail::concat("moves must be split-merge, split-merge-peel or gibbs, got '", s, "'"));
+  throw InvalidArgument(garrt::detail::concat("--moves: must be split-merge, split-merge-peel or gibbs, got '", s, "'"));
 }
 
 Singletons singletons_from_string(std::string_view s, std::string_view option) {
@@ -102,16 +105,25 @@ void FitOptions::validate() const {
   check_arg(singletons != Singletons::kOn || moves_or_default() != Moves::kGibbs, "--singletons",
             "needs the split-merge sampler (--moves split-merge or split-merge-peel), not --moves gibbs");
   check_arg(rhat_target > 1.0, w, "rhat_target must be > 1");
-  if (burn_in) check_arg(*burn_in >= 0, w, "burn-in must be >= 0");
-  if (burn_in && iterations) check_arg(*burn_in < *iterations, w, "burn-in must be smaller than iterations");
+  if (burn_in) check_arg(*burn_in >= 0, "--burn-in", "must be >= 0, got ", *burn_in);
+  if (burn_in && iterations)
+    check_arg(*burn_in < *iterations, "--burn-in", "must be smaller than --iterations: got --burn-in ", *burn_in,
+              " and --iterations ", *iterations);
   check_arg(chains >= 1 && chains <= 64, w, "chains must be in [1, 64]");
   check_arg(threads >= 1, w, "threads must be >= 1");
+  // The values as the user wrote them (shortest round trip: 4.7, not 4.7000000000000002).
+  const std::string a = io::format_double(kappa_prior_a), b = io::format_double(kappa_prior_b);
   check_arg(kappa_prior_a > kappa_prior_b && kappa_prior_b > 0.0, "--kappa-prior",
-            "needs a > b > 0 (the prior is improper otherwise), got a = ", kappa_prior_a, ", b = ", kappa_prior_b);
+            "needs a > b > 0 (the prior is improper otherwise), got a = ", a, ", b = ", b);
   // C₄(κ)^a with a far above the data's n swamps the likelihood, and at a ~ 1e300 the κ conditional
   // (a + n) log C₄(κ) + … loses every digit: the slice sampler's shrinkage cannot terminate.
-  check_arg(kappa_prior_a <= kMaxKappaPriorA, "--kappa-prior", "a must be at most ", kMaxKappaPriorA, " (got a = ",
-            kappa_prior_a, "); the thesis's is 5, the default 1");
+  check_arg(kappa_prior_a <= kMaxKappaPriorA, "--kappa-prior", "a must be at most ", io::format_double(kMaxKappaPriorA),
+            " (got a = ", a, "); the thesis's is 5, the default 1");
+  // The prior's mass lies near κ = (1.5a + 1)/(a − b) with a tail e^{−(a−b)κ}: a − b below
+  // 1e-9 max(1, a) puts it beyond the κ ≤ 1e12 the samplers keep (1e-320,1e-321 put it at 1e320).
+  check_arg(KappaPrior::sampleable(kappa_prior_a, kappa_prior_b), "--kappa-prior",
+            "needs a - b >= 1e-9 max(1, a) (the prior's kappa would lie beyond 1e12, where the sampler cannot go), "
+            "got a = ", a, ", b = ", b);
   check_arg(auxiliary >= 1 && auxiliary <= 50, w, "auxiliary components must be in [1, 50]");
   check_arg(initial_clusters >= 1, w, "initial clusters must be >= 1");
   if (min_weight) check_arg(*min_weight >= 0.0 && *min_weight < 1.0, "--min-weight", "must be auto or in [0, 1), got ", *min_weight);

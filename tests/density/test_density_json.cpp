@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -113,6 +114,49 @@ TEST(DensityJson, BadInputNamesTheField) {
   expect_error(replace(kValid, "\"mean\": [1, 2, 3]", "\"mean\": [1, 2, 1e999]"), "invalid JSON", "");
   expect_error(replace(kValid, "\"mean\": [1, 2, 3], ", ""), "components[1].position", "missing field 'mean'");
   expect_error(R"({"format": "garrt-density", "version": 1, "components": []})", "components", "non-empty");
+}
+
+// A covariance that passes the Cholesky test but not the Gaussian's (its symmetrised diagonal
+// underflows to 0) is named by its field, not by the library class that refused it.
+TEST(DensityJson, SubnormalCovarianceNamesTheField) {
+  expect_error(replace(kValid, "[[2,0,0],[0,2,0],[0,0,2]]", "[[5e-324,0,0],[0,5e-324,0],[0,0,5e-324]]"),
+               "components[1].position.covariance: not positive definite", "");
+}
+
+// formats.md: a quaternion is refused only when all zero; tiny and huge ones are normalised.
+TEST(DensityJson, TinyAndHugeQuaternionsAreNormalised) {
+  for (const char* q : {"[1e-200, 1e-200, 1e-200, 1e-200]", "[1e308, 1e308, 1e308, 1e308]", "[0, 0, 5e-324, 0]"}) {
+    const auto doc = parse_density(replace(kValid, "[0, 0.707, 0.707, 0]", q), "d.json");
+    const auto& m = doc.mixture.component(0).orientation().mean();
+    EXPECT_NEAR(m.norm(), 1.0, 1e-15) << q;
+    EXPECT_TRUE(m.allFinite()) << q;
+  }
+  const auto doc = parse_density(replace(kValid, "[0, 0.707, 0.707, 0]", "[1e-200, 1e-200, 1e-200, 1e-200]"), "d.json");
+  EXPECT_NEAR(doc.mixture.component(0).orientation().mean()[0], 0.5, 1e-15);
+}
+
+std::string nested_fit(int levels, bool arrays) {
+  std::string fit;
+  for (int i = 0; i < levels; ++i) fit += arrays ? "[" : "{\"a\":";
+  fit += "1";
+  for (int i = 0; i < levels; ++i) fit += arrays ? "]" : "}";
+  return replace(kValid, "{ \"seed\": 7 }", fit);
+}
+
+// A fit record nested 50,000 deep overflowed the stack (nlohmann copies and compares by recursion):
+// nesting beyond io::kMaxJsonDepth is refused while parsing.
+TEST(DensityJson, DeepNestingIsRefusedWhileParsing) {
+  // The root object is one level, so a fit of 999 levels makes 1000 in all.
+  EXPECT_NO_THROW(parse_density(nested_fit(999, false), "d.json"));
+  EXPECT_NO_THROW(parse_density(nested_fit(999, true), "d.json"));
+  for (const auto& [levels, arrays] : {std::pair{1000, false}, {1000, true}, {50000, false}, {300000, true}}) {
+    try {
+      parse_density(nested_fit(levels, arrays), "d.json");
+      ADD_FAILURE() << levels;
+    } catch (const garrt::ParseError& e) {
+      EXPECT_EQ(std::string(e.what()), "d.json: JSON nested deeper than 1000 levels of arrays and objects");
+    }
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // line and field.
 
 #include "garrt/scene/scene.hpp"
+#include "garrt/scene/scene_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -320,6 +321,28 @@ TEST_F(BadScene, AContinuousJointOutsideItsPlanningLimits) {
     parse_joint_values("0,0,0,0,0,1e300", s.robot, "--joints");
   } catch (const InvalidArgument& x) {
     EXPECT_EQ(std::string(x.what()), "--joints: joint_t = 1e+300 deg is outside its limits [-180 deg, 180 deg]");
+  }
+}
+
+}  // namespace
+}  // namespace garrt::scene
+
+namespace garrt::scene {
+namespace {
+
+// garrt-scene --path and garrt-view read plan results: nesting beyond 1000 levels is refused while
+// parsing, naming the file (nlohmann copies and compares by recursion; 50,000 levels overflowed the stack).
+TEST(ParsePlanPath, DeeplyNestedResultsAreRefused) {
+  const Scene s = load_scene(test::scene_file(1));
+  const int levels = 50000;
+  const std::string text = std::string(R"({"format":"garrt-plan-results","x":)") + std::string(levels, '[') + "1" +
+                           std::string(levels, ']') + R"(,"runs":[]})";
+  int chosen = -1;
+  try {
+    parse_plan_path(text, "r.json", 0, s, chosen);
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), "r.json: JSON nested deeper than 1000 levels of arrays and objects");
   }
 }
 

@@ -293,3 +293,68 @@ TEST_F(GarrtFit, AnExplicitBinderSummaryAboveItsLimitWarnsOnStderr) {
 }
 
 }  // namespace
+
+namespace {
+
+// κ priors within the documented rule (a > b > 0, a <= 1e6) with large a and b near a ended in
+// "log_vmf_normalizer: kappa must be finite and >= 0, got -nan" (the prior's table stopped before
+// its peak); they sample now, under either sampler. One whose mass lies beyond κ = 1e12 is refused.
+TEST_F(GarrtFit, KappaPriorsWithLargeAAndBNearASample) {
+  const std::string data = sample(100, 1);
+  const fs::path out = dir_ / "d.json";
+  for (const char* prior : {"1e4,9e3", "1e5,9e4", "5e5,4.5e5", "1e6,9e5", "1e6,999999"}) {
+    for (const char* moves : {"split-merge", "gibbs"}) {
+      const auto r = fit(data + " -o " + out.string() + " --iterations 20 --chains 2 -q --kappa-prior " + prior +
+                         " --moves " + moves);
+      EXPECT_EQ(r.code, 0) << prior << " " << moves << ": " << r.err;
+    }
+  }
+  const auto r = fit(data + " -o " + (dir_ / "tiny.json").string() + " --iterations 20 --kappa-prior 1e-320,1e-321");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--kappa-prior: needs a - b >= 1e-9 max(1, a)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a = 1e-320, b = 1e-321"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "tiny.json"));
+}
+
+// --assignments on an input that already has `cluster` or `p0..` (garrt-predict's output) wrote a
+// CSV with two columns of one name; it is refused before the fit, naming the option and the column.
+TEST_F(GarrtFit, AssignmentsRefuseAnInputColumnTheyWouldAdd) {
+  const std::string body = "1,2,3,1,0,0,0,1,0.5\n1.1,2,3,1,0,0,0,0,0.5\n";
+  const fs::path out = dir_ / "d.json", a = dir_ / "a.csv";
+  for (const char* column : {"cluster", "p0", "p12"}) {
+    const std::string in = write(std::string(column) + ".csv", std::string("x,y,z,qw,qx,qy,qz,") + column + ",other\n" + body);
+    const auto r = fit(in + " -o " + out.string() + " --iterations 20 --assignments " + a.string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--assignments: " + in + ": column '" + column + "'"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("iterations in"), std::string::npos) << "refused before the fit: " << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(a));
+    // Without --assignments the column is only carried along.
+    EXPECT_EQ(fit(in + " -o " + out.string() + " --iterations 20 --chains 1 -q").code, 0);
+    fs::remove(out);
+  }
+  // log_density is not a column garrt-fit's assignments add.
+  const std::string in = write("ld.csv", "x,y,z,qw,qx,qy,qz,log_density\n1,2,3,1,0,0,0,1\n1.1,2,3,1,0,0,0,0\n");
+  EXPECT_EQ(fit(in + " -o " + out.string() + " --iterations 20 --chains 1 -q --assignments " + a.string()).code, 0);
+}
+
+// The options' messages name the option and echo the values as given.
+TEST_F(GarrtFit, OptionMessagesNameTheOption) {
+  const std::string data = sample(20, 1);
+  const fs::path out = dir_ / "d.json";
+  const struct {
+    std::string args, expect;
+  } cases[] = {
+      {"--iterations 20 --burn-in 20", "--burn-in: must be smaller than --iterations: got --burn-in 20 and --iterations 20"},
+      {"--moves foo", "--moves: must be split-merge, split-merge-peel or gibbs, got 'foo'"},
+      {"--kappa-prior 4.7,5", "--kappa-prior: needs a > b > 0 (the prior is improper otherwise), got a = 4.7, b = 5"},
+  };
+  for (const auto& c : cases) {
+    const auto r = fit(data + " -o " + out.string() + " " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
