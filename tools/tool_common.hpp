@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -28,6 +27,7 @@
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
 #include "garrt/io/output_files.hpp"
+#include "garrt/io/utf8.hpp"
 
 namespace garrt::tools {
 
@@ -116,30 +116,16 @@ inline const CLI::Validator kDecimalInteger = CLI::Validator(
     },
     "", "decimal");
 
-/// Text recorded in a JSON output (a density's units, its object name): nlohmann::json refuses
-/// to write a string that is not valid UTF-8, so such a value is refused when the options are
+/// Text recorded in a JSON output (a density's units, its object name) must be valid UTF-8
+/// (nlohmann::json refuses to write other strings): such a value is refused when the options are
 /// read, naming the option, instead of after the work.
-inline bool valid_utf8(const std::string& text) {
-  try {
-    (void)nlohmann::json(text).dump();
-    return true;
-  } catch (const nlohmann::json::type_error&) {
-    return false;
-  }
-}
-
 inline const CLI::Validator kUtf8 = CLI::Validator(
-    [](std::string& text) -> std::string { return valid_utf8(text) ? std::string() : "must be valid UTF-8 text"; },
+    [](std::string& text) -> std::string { return io::is_valid_utf8(text) ? std::string() : "must be valid UTF-8 text"; },
     "", "utf8");
 
-/// A file name as recorded in a JSON output: any bytes a file name may hold, with the bytes that
-/// are not valid UTF-8 replaced by U+FFFD (as nlohmann's error_handler_t::replace writes them),
-/// so that any legal file name can be read and recorded.
-inline std::string recorded_name(const std::string& name) {
-  if (valid_utf8(name)) return name;
-  return nlohmann::json::parse(nlohmann::json(name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace))
-      .get<std::string>();
-}
+/// A file name as recorded in a JSON output: any bytes a file name may hold, those that are not
+/// UTF-8 as U+FFFD, so that any legal file name can be read and recorded.
+inline std::string recorded_name(const std::string& name) { return io::utf8_replaced(name); }
 
 /// A seed: decimal digits only, at most 18446744073709551615 (2^64 − 1). CLI11 alone reads "-1" as
 /// 2^64 − 1 and saturates larger values there, so that different seeds would give one stream.

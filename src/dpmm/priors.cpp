@@ -9,6 +9,7 @@
 #include <Eigen/LU>
 #include <boost/math/special_functions/digamma.hpp>
 #include <limits>
+#include <utility>
 
 namespace garrt::dpmm {
 
@@ -20,6 +21,52 @@ double digamma(double x) {
 }
 }  // namespace
 
+namespace {
+
+/// The largest logw on the coarse grid lo, lo + 0.05, … below 40: {value, place}.
+template <class F>
+std::pair<double, double> coarse_peak(const F& logw, double lo) {
+  double peak = -std::numeric_limits<double>::infinity(), w_peak = lo;
+  for (double w = lo; w < 40.0; w += 0.05) {
+    const double v = logw(w);
+    if (v > peak) peak = v, w_peak = w;
+  }
+  return {peak, w_peak};
+}
+
+/// The mode of a unimodal logw in [l, r], by 80 steps of golden section.
+template <class F>
+double golden_mode(const F& logw, double l, double r) {
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 80; ++i) {
+    const double x1 = r - phi * (r - l), x2 = l + phi * (r - l);
+    if (logw(x1) < logw(x2)) {
+      l = x1;
+    } else {
+      r = x2;
+    }
+  }
+  return 0.5 * (l + r);
+}
+
+/// A peak narrower than 8 steps of the grid of `grid_points` over [lo, hi] (width ≈ 1/√(1.5a) for large a) would be integrated
+/// and inverted by a handful of points: the grid [lo, hi] becomes the peak's own 60-nat range
+/// (and `peak` its top). The mode is found near the coarse grid's w_peak, its width from the curvature.
+template <class F>
+void narrow_to_a_sharp_peak(const F& logw, double w_peak, int grid_points, double& lo, double& hi, double& peak) {
+  const double mode = golden_mode(logw, w_peak - 0.05, w_peak + 0.05), top = logw(mode), d = 1e-3;
+  const double sigma = 1.0 / std::sqrt(-(logw(mode + d) - 2.0 * top + logw(mode - d)) / (d * d));
+  if (!(std::isfinite(sigma) && sigma > 0.0 && sigma < 8.0 * (hi - lo) / (grid_points - 1))) return;
+  double left = mode, right = mode;
+  while (left > lo && logw(left) > top - 60.0) left -= 0.25 * sigma;
+  while (logw(right) > top - 60.0) right += 0.25 * sigma;
+  lo = std::max(lo, left);
+  hi = right;
+  peak = std::max(peak, top);
+}
+
+}  // namespace
+
 KappaPrior::KappaPrior(double a, double b) : a_(a), b_(b) {
   check_arg(a > b && b > 0.0, "garrt::dpmm::KappaPrior", "need a > b > 0, got a = ", a, ", b = ", b);
   check_arg(sampleable(a, b), "garrt::dpmm::KappaPrior", "need a - b >= 1e-9 max(1, a), got a = ", a, ", b = ", b);
@@ -27,40 +74,12 @@ KappaPrior::KappaPrior(double a, double b) : a_(a), b_(b) {
   double lo = -14.0;
   double hi = 2.0;
   const auto logw = [&](double w) { return a_ * stats::log_vmf_normalizer(4, std::exp(w)) + b_ * std::exp(w) + w; };
-  double peak = -std::numeric_limits<double>::infinity(), w_peak = lo;
-  for (double w = lo; w < 40.0; w += 0.05) {
-    const double v = logw(w);
-    if (v > peak) peak = v, w_peak = w;
-  }
+  auto [peak, w_peak] = coarse_peak(logw, lo);
   // Past the peak first: a peak right of w = 2 whose left side is more than 60 below it (a = 1e4,
   // b = 9e3: κ ≈ 15) stopped the grid before the mode, with every point 0 (a NaN normaliser).
   while (logw(hi) > peak - 60.0 || hi < std::log(10.0 / (a_ - b_)) || hi <= w_peak) hi += 0.25;
   constexpr int kN = 8192;
-  {
-    // The mode (g is unimodal in w) by golden section in the coarse grid's bracket, its width from
-    // the curvature. A peak narrower than 8 grid steps (width ≈ 1/√(1.5a) for large a) would be
-    // integrated and inverted by a handful of points: it gets a grid over its own 60-nat range.
-    double l = w_peak - 0.05, r = w_peak + 0.05;
-    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-    for (int i = 0; i < 80; ++i) {
-      const double x1 = r - phi * (r - l), x2 = l + phi * (r - l);
-      if (logw(x1) < logw(x2)) {
-        l = x1;
-      } else {
-        r = x2;
-      }
-    }
-    const double mode = 0.5 * (l + r), top = logw(mode), d = 1e-3;
-    const double sigma = 1.0 / std::sqrt(-(logw(mode + d) - 2.0 * top + logw(mode - d)) / (d * d));
-    if (std::isfinite(sigma) && sigma > 0.0 && sigma < 8.0 * (hi - lo) / (kN - 1)) {
-      double left = mode, right = mode;
-      while (left > lo && logw(left) > top - 60.0) left -= 0.25 * sigma;
-      while (logw(right) > top - 60.0) right += 0.25 * sigma;
-      lo = std::max(lo, left);
-      hi = right;
-      peak = std::max(peak, top);
-    }
-  }
+  narrow_to_a_sharp_peak(logw, w_peak, kN, lo, hi, peak);
   w_.resize(kN);
   cdf_.resize(kN);
   std::vector<double> f(kN);

@@ -1,4 +1,4 @@
-garrt_add_test(io test_atomic_file.cpp test_csv.cpp test_pose_csv.cpp)
+garrt_add_test(io test_atomic_file.cpp test_csv.cpp test_pose_csv.cpp test_utf8.cpp)
 
 # Fuzz target for the pose CSV parser. By default (any compiler) it is a plain executable whose
 # main() runs a fixed-seed mutation loop over the seed corpus; with GARRT_LIBFUZZER=ON (clang only)
