@@ -221,7 +221,7 @@ inline void check_outputs(const CLI::App& app, std::initializer_list<std::pair<c
   errno = 0;
   int error = std::fflush(stdout) != 0 ? errno : 0;
   struct stat st {};
-  if (error == 0 && ::fstat(STDOUT_FILENO, &st) == 0 && S_ISCHR(st.st_mode)) {
+  if (error == 0 && ::isatty(STDOUT_FILENO) == 0 && ::fstat(STDOUT_FILENO, &st) == 0 && S_ISCHR(st.st_mode)) {
     const char byte = 0;
     errno = 0;
     if (::write(STDOUT_FILENO, &byte, 1) != 1) error = errno;

@@ -396,15 +396,19 @@ std::filesystem::path output_identity(const std::filesystem::path& target) {
 
 void remove_on_commit(const std::filesystem::path& target) {
   check_arg(!target.empty(), "garrt::io::remove_on_commit", "empty target path");
+  // A symbolic link is removed itself, never the file it points to (which may lie anywhere).
+  std::error_code ec;
   if (g_transaction == nullptr) {
-    const std::filesystem::path file = follow_links(target);
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(file, ec)) return;
-    std::filesystem::remove(file, ec);
+    const auto st = std::filesystem::symlink_status(target, ec);
+    if (!std::filesystem::is_symlink(st) && !std::filesystem::is_regular_file(st)) return;
+    std::filesystem::remove(target, ec);
     if (ec) throw IoError(garrt::detail::concat(target.string(), ": cannot remove: ", ec.message()));
     return;
   }
-  g_removals.push_back({g_transaction, target, output_identity(target)});
+  std::filesystem::path absolute = std::filesystem::absolute(target, ec);
+  if (ec) absolute = target;
+  const std::filesystem::path link = output_identity(absolute.parent_path()) / absolute.filename();
+  g_removals.push_back({g_transaction, target, link});
 }
 
 void write_file_atomically(const std::filesystem::path& target, std::string_view contents) {

@@ -331,7 +331,7 @@ LoadedMesh read_mesh_file(const std::filesystem::path& path, const MeshReadOptio
   // The size in the file's axes, before the frame moves it.
   const Eigen::AlignedBox3d scaled = used_bounds(parts);
   const double size = extent_of(scaled);
-  if (size > 0.0) check_size(path, scaled, o);
+  check_size(path, scaled, o);
   for (auto& p : parts) {
     for (auto& v : p.mesh.vertices) v = o.frame_T_file * v;
   }

@@ -440,6 +440,24 @@ TEST_F(AtomicFileTest, TransactionRefusesOneNewFileByTwoNames) {
   fs::current_path(cwd);
 }
 
+// A removal takes a symbolic link away, never the file it points to (a report's summary.md linked
+// to a file elsewhere lost that file), in a transaction and without one.
+TEST_F(AtomicFileTest, RemovingALinkLeavesTheFileItPointsTo) {
+  put(dir_ / "elsewhere.md", "keep me");
+  fs::create_symlink(dir_ / "elsewhere.md", dir_ / "summary.md");
+  {
+    OutputTransaction tx;
+    garrt::io::remove_on_commit(dir_ / "summary.md");
+    tx.commit();
+  }
+  EXPECT_FALSE(fs::exists(fs::symlink_status(dir_ / "summary.md")));
+  EXPECT_EQ(slurp(dir_ / "elsewhere.md"), "keep me");
+  fs::create_symlink(dir_ / "elsewhere.md", dir_ / "summary.md");
+  garrt::io::remove_on_commit(dir_ / "summary.md");
+  EXPECT_FALSE(fs::exists(fs::symlink_status(dir_ / "summary.md")));
+  EXPECT_EQ(slurp(dir_ / "elsewhere.md"), "keep me");
+}
+
 TEST_F(AtomicFileTest, TransactionRemovesFilesAtCommitAndPutsThemBackOnRollback) {
   put(dir_ / "old.md", "old report");
   put(dir_ / "a.txt", "old a");

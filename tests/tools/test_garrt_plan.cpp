@@ -174,6 +174,17 @@ TEST_F(GarrtPlan, ARunEndedByTheTimeLimitIsATimeout) {
   const auto runs = json("t.json")["runs"];
   ASSERT_EQ(runs.size(), 5u);
   for (const auto& run : runs) EXPECT_EQ(run["status"], "timeout") << run["run"];
+  // Limits about as long as a planner's setup: the state checks' deadline and the planners'
+  // termination condition are one (the condition counted from solve() let a check past the
+  // deadline pass for an invalid start or no goal while the condition had not yet fired).
+  for (const char* limit : {"2e-5", "1e-4", "5e-4"}) {
+    const auto t = run_tool(GARRT_PLAN_EXE, env1() + " --runs 4 --seed 2 --planner all --time-limit " + limit + " -q -o " +
+                                                (dir_ / "s.json").string());
+    for (const auto& run : json("s.json")["runs"]) {
+      const std::string status = run["status"];
+      EXPECT_TRUE(status == "timeout" || status == "exact_solution") << limit << " " << run["planner"] << ": " << status;
+    }
+  }
 }
 
 TEST_F(GarrtPlan, HeaderOnlyMapAndDuplicateKeysAreNamed) {

@@ -14,7 +14,8 @@ namespace garrt::io {
 /// their output options with it before any work (tools/tool_common.hpp, check_outputs).
 std::filesystem::path output_identity(const std::filesystem::path& target);
 
-/// Removes the regular file `target` names (links followed) as part of the innermost open
+/// Removes the regular file `target` names, or the symbolic link it is (never the file a link points
+/// to, which may lie anywhere), as part of the innermost open
 /// OutputTransaction of this thread: in its commit(), with the files it puts in place, and put
 /// back when that commit rolls back; a target that does not exist or is not a regular file is left
 /// alone. Without an open transaction the file is removed at once.

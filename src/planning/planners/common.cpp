@@ -73,6 +73,17 @@ std::chrono::steady_clock::duration limit_duration(double seconds) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(std::min(seconds, cap)));
 }
 
+// Sets the context's deadline t0 + seconds and returns a termination condition of that same
+// deadline: state checks past it answer "invalid", so a condition counted from a later start
+// (OMPL's timed condition starts when solve() does, after setup) let a short limit's end pass
+// for an invalid start or for no goal.
+ob::PlannerTerminationCondition until_deadline(PlanningContext& context, std::chrono::steady_clock::time_point t0,
+                                               double seconds) {
+  const auto deadline = t0 + limit_duration(seconds);
+  context.set_deadline(deadline);
+  return ob::PlannerTerminationCondition([deadline] { return std::chrono::steady_clock::now() >= deadline; });
+}
+
 // The common part of plan_with_ompl(): `goal` set on the problem, `region` (or null) counted.
 PlanOutcome plan_ompl(PlanningContext& context, const RunRequest& run, const OmplPlannerFactory& make,
                       const std::shared_ptr<ob::ProblemDefinition>& pdef, DensityGoalRegion* region, bool any_goal,
@@ -89,8 +100,7 @@ PlanOutcome plan_ompl(PlanningContext& context, const RunRequest& run, const Omp
     const ob::PlannerTerminationCondition limit([&samples, region, cap] {
       return samples >= cap || (region != nullptr && region->sampler().counts().drawn >= cap);
     });
-    context.set_deadline(t0 + limit_duration(o.time_limit_s));
-    const ob::PlannerTerminationCondition timed = ob::timedPlannerTerminationCondition(o.time_limit_s);
+    const ob::PlannerTerminationCondition timed = until_deadline(context, t0, o.time_limit_s);
     const ob::PlannerStatus st = planner->solve(ob::plannerOrTerminationCondition(timed, limit));
     context.clear_deadline();
     solved = st == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
@@ -177,8 +187,7 @@ PlanOutcome plan_with_ga_rrt(PlanningContext& context, const RunRequest& run,
   GaRrt planner(context.space_information(), go, run.planner_seed);
   planner.setProblemDefinition(pdef);
   planner.setup();
-  context.set_deadline(t0 + limit_duration(o.time_limit_s));
-  planner.solve(ob::timedPlannerTerminationCondition(o.time_limit_s));
+  planner.solve(until_deadline(context, t0, o.time_limit_s));
   context.clear_deadline();
   PlanOutcome out;
   out.time_s = seconds_since(t0);
