@@ -180,7 +180,8 @@ TEST_F(GarrtPlan, ARunEndedByTheTimeLimitIsATimeout) {
   for (const char* limit : {"2e-5", "1e-4", "5e-4"}) {
     const auto t = run_tool(GARRT_PLAN_EXE, env1() + " --runs 4 --seed 2 --planner all --time-limit " + limit + " -q -o " +
                                                 (dir_ / "s.json").string());
-    for (const auto& run : json("s.json")["runs"]) {
+    const auto results = json("s.json");  // a named value: a range over a temporary's member dangles
+    for (const auto& run : results["runs"]) {
       const std::string status = run["status"];
       EXPECT_TRUE(status == "timeout" || status == "exact_solution") << limit << " " << run["planner"] << ": " << status;
     }
