@@ -5,9 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <string>
-#include <utility>
 
 #include "garrt/density/density_json.hpp"
 #include "garrt/dpmm/fit.hpp"
@@ -15,37 +13,6 @@
 #include "garrt/io/pose_csv.hpp"
 #include "garrt/io/sha256.hpp"
 #include "tool_common.hpp"
-
-namespace {
-
-// The checks of the stopping rule (docs/fitting.md) that the diagnostics fail, with their values:
-// "split R-hat of K 2.110, of the log-posterior 2.392 (need < 1.01); bulk ESS of K 5 (need >= 100)".
-std::string unmet_checks(const nlohmann::json& diagnostics, double rhat_target, double min_ess) {
-  const std::pair<const char*, const char*> names[] = {{"k", "K"}, {"log_posterior", "the log-posterior"}, {"alpha", "alpha"}};
-  std::ostringstream rhat, ess;
-  rhat.precision(3);
-  rhat << std::fixed;
-  ess << std::fixed;
-  ess.precision(0);
-  const auto value = [&](const char* kind, const char* key) {
-    const auto k = diagnostics.find(kind);
-    if (k == diagnostics.end() || !k->contains(key) || !(*k)[key].is_number()) return std::optional<double>();
-    return std::optional<double>((*k)[key].get<double>());
-  };
-  for (const auto& [key, label] : names) {
-    const auto r = value("rhat", key), e = value("ess", key);
-    if (r && !(*r < rhat_target)) rhat << (rhat.tellp() > 0 ? ", of " : "split R-hat of ") << label << ' ' << *r;
-    if (e && !(*e >= min_ess)) ess << (ess.tellp() > 0 ? ", of " : "bulk ESS of ") << label << ' ' << *e;
-  }
-  if (rhat.tellp() == 0 && ess.tellp() == 0) return "too few draws to check";
-  std::ostringstream out;
-  if (rhat.tellp() > 0) out << rhat.str() << " (need < " << rhat_target << ')';
-  if (rhat.tellp() > 0 && ess.tellp() > 0) out << "; ";
-  if (ess.tellp() > 0) out << ess.str() << " (need >= " << min_ess << ')';
-  return out.str();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   garrt::dpmm::FitOptions o;
@@ -187,7 +154,7 @@ int main(int argc, char** argv) {
     if (!result.converged && !(quiet && o.iterations)) {
       std::cerr << "garrt-fit: " << (o.iterations ? "warning: not converged" : "did not converge") << " after "
                 << result.iterations << " iterations per chain: "
-                << unmet_checks(record["diagnostics"], o.rhat_target, o.min_ess)
+                << garrt::dpmm::unmet_checks(record["diagnostics"], o.rhat_target, o.min_ess)
                 << (o.iterations ? " (fit.diagnostics.converged = false)\n" : "; raise --max-iterations")
                 << (o.iterations || result.singletons_from || o.moves_or_default() == garrt::dpmm::Moves::kGibbs
                         ? ""

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "garrt/dpmm/fit_io.hpp"
 #include "garrt/motion/analysis.hpp"
 #include "garrt/motion/group_analysis.hpp"
 #include "garrt/motion/trials_csv.hpp"
@@ -59,6 +60,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"group", "affected_side", "target", "subject"}));
   app.add_option("--seed", o.fit.seed, "seed of every random stream")->check(garrt::tools::kSeed);
   app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
+  app.add_option("--max-iterations", o.fit.max_iterations, "auto: cap per chain (default 20000)")->check(garrt::tools::kPositive);
+  app.add_option("--min-iterations", o.fit.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs)")
+      ->check(garrt::tools::kPositive);
   app.add_option("--moves", moves, "sampler: split-merge (default), split-merge-peel, or gibbs (single-site, as before 2026-12-17)");
   bool singletons_on = false, singletons_off = false;
   auto* on = app.add_flag("--singletons", singletons_on,
@@ -116,7 +120,13 @@ int main(int argc, char** argv) {
       }
     }
     if (!converged && !o.fit.iterations) {
-      std::cerr << "garrt-stroke: did not converge: split R-hat still above target; raise --iterations\n";
+      for (const auto& g : groups.groups) {
+        if (g.fit.converged) continue;
+        std::cerr << "garrt-stroke: group '" << g.group << "' did not converge after " << g.fit.iterations
+                  << " iterations per chain: "
+                  << garrt::dpmm::unmet_checks(g.fit.record["diagnostics"], o.fit.rhat_target, o.fit.min_ess)
+                  << "; raise --max-iterations (the report is written)\n";
+      }
       return garrt::tools::kExitFailure;
     }
     return garrt::tools::kExitOk;

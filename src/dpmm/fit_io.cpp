@@ -4,12 +4,38 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
 #include "garrt/io/csv.hpp"
 
 namespace garrt::dpmm {
+
+std::string unmet_checks(const nlohmann::json& diagnostics, double rhat_target, double min_ess) {
+  const std::pair<const char*, const char*> names[] = {{"k", "K"}, {"log_posterior", "the log-posterior"}, {"alpha", "alpha"}};
+  std::ostringstream rhat, ess;
+  rhat.precision(3);
+  rhat << std::fixed;
+  ess << std::fixed;
+  ess.precision(0);
+  const auto value = [&](const char* kind, const char* key) {
+    const auto k = diagnostics.find(kind);
+    if (k == diagnostics.end() || !k->contains(key) || !(*k)[key].is_number()) return std::optional<double>();
+    return std::optional<double>((*k)[key].get<double>());
+  };
+  for (const auto& [key, label] : names) {
+    const auto r = value("rhat", key), e = value("ess", key);
+    if (r && !(*r < rhat_target)) rhat << (rhat.tellp() > 0 ? ", of " : "split R-hat of ") << label << ' ' << *r;
+    if (e && !(*e >= min_ess)) ess << (ess.tellp() > 0 ? ", of " : "bulk ESS of ") << label << ' ' << *e;
+  }
+  if (rhat.tellp() == 0 && ess.tellp() == 0) return "too few draws to check";
+  std::ostringstream out;
+  if (rhat.tellp() > 0) out << rhat.str() << " (need < " << rhat_target << ')';
+  if (rhat.tellp() > 0 && ess.tellp() > 0) out << "; ";
+  if (ess.tellp() > 0) out << ess.str() << " (need >= " << min_ess << ')';
+  return out.str();
+}
 
 std::vector<std::size_t> select_rows(const io::PoseTable& table, std::optional<double> min_quality,
                                      const std::string& source) {

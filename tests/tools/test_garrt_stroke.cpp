@@ -91,6 +91,28 @@ TEST_F(GarrtStroke, SmallRunWritesTheReport) {
   EXPECT_EQ(slurp(dir_ / "again" / "clusters.csv"), slurp(dir_ / "report" / "clusters.csv"));
 }
 
+// Under --iterations auto a fit that misses the rule is exit 1, the report written, and stderr names
+// each such group with the checks it fails (it said only "raise --iterations", an option that turns
+// the rule off). 60 iterations leave 2 x 30 draws, fewer than the ESS of 100 the rule needs.
+TEST_F(GarrtStroke, AGroupThatDoesNotConvergeIsNamedWithItsChecks) {
+  write_cohort();
+  const auto r = stroke(path("rec.csv") + " --targets " + path("targets.csv") + " -o " + path("report") +
+                        " --max-iterations 60 --min-iterations 60 --chains 2 --seed 5");
+  EXPECT_EQ(r.code, 1) << r.err;
+  for (const char* group : {"group 'patient' did not converge after 60", "group 'control' did not converge after 60"})
+    EXPECT_NE(r.err.find(group), std::string::npos) << group << " in\n" << r.err;
+  EXPECT_NE(r.err.find("bulk ESS of"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(need >= 100)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("raise --max-iterations"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "report" / "summary.md"));
+  // The options are checked as garrt-fit's are.
+  const auto bad = stroke(path("rec.csv") + " --targets " + path("targets.csv") + " -o " + path("bad") +
+                          " --max-iterations 50 --min-iterations 80");
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--min-iterations"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
 // Every trial rejected (no target matches): nothing to fit, but trials.csv shows why; exit 1.
 TEST_F(GarrtStroke, EveryTrialRejectedWritesTheTrialsAndExitsOne) {
   write_cohort();

@@ -26,6 +26,11 @@ std::vector<std::size_t> select_rows(const io::PoseTable& table, std::optional<d
 /// Trace CSV: iteration,chain,k,k_above_min_weight,alpha,log_likelihood,log_posterior,seconds.
 void write_trace_csv(const std::filesystem::path& path, const std::vector<TraceRow>& trace);
 
+/// The checks of the stopping rule (docs/fitting.md) that a fit record's `diagnostics` fail, with
+/// their values: "split R-hat of K 2.110, of the log-posterior 2.392 (need < 1.01); bulk ESS of K 5
+/// (need >= 100)"; "too few draws to check" when no check has a value.
+std::string unmet_checks(const nlohmann::json& diagnostics, double rhat_target, double min_ess);
+
 /// p(component j | pose) under the mixture, for every component.
 std::vector<double> membership(const density::Mixture& m, const geometry::Pose& pose);
 
