@@ -25,6 +25,28 @@ Eigen::Matrix3d ensure_spd(Eigen::Matrix3d c, const FitData& data) {
   return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
 }
 
+// --min-weight auto (kept_components), on the components in `order` (largest first): drop from the
+// lightest while the dropped hold at most kAutoDropMass · n and each holds under kAutoDropRelative of
+// the size-biased mean size Σ n_j² / n; then keep again, heaviest first, each dropped one that is not
+// under kAutoDropGap of the lightest kept (of equal rim families none is dropped).
+void drop_lightest(const std::vector<int>& counts, const std::vector<std::size_t>& order, std::vector<char>& keep) {
+  double n = 0.0, sum_sq = 0.0;
+  for (int c : counts) {
+    n += c;
+    sum_sq += static_cast<double>(c) * c;
+  }
+  const double small = n > 0.0 ? kAutoDropRelative * sum_sq / n : 0.0;  // of the size-biased mean
+  std::vector<std::size_t> light;  // the occupied components, lightest first
+  for (auto it = order.rbegin(); it != order.rend(); ++it)
+    if (counts[*it] > 0) light.push_back(*it);
+  double dropped = 0.0;
+  std::size_t gone = 0;  // light[0 .. gone) are dropped
+  while (gone + 1 < light.size() && dropped + counts[light[gone]] <= kAutoDropMass * n && counts[light[gone]] < small)
+    dropped += counts[light[gone++]];
+  while (gone > 0 && !(counts[light[gone - 1]] < kAutoDropGap * counts[light[gone]])) --gone;
+  for (std::size_t i = 0; i < gone; ++i) keep[light[i]] = 0;
+}
+
 }  // namespace
 
 std::vector<char> kept_components(const std::vector<int>& counts, std::optional<double> min_weight) {
@@ -37,20 +59,7 @@ std::vector<char> kept_components(const std::vector<int>& counts, std::optional<
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return counts[a] > counts[b]; });
   for (std::size_t j : order) keep[j] = counts[j] > 0 && (!min_weight || counts[j] >= *min_weight * n);
-  // auto: drop from the lightest while the dropped hold at most kAutoDropMass · n and each holds
-  // under kAutoDropRelative of the size-biased mean size Σ n_j² / n.
-  if (!min_weight) {
-    double sum_sq = 0.0;
-    for (int c : counts) sum_sq += static_cast<double>(c) * c;
-    const double small = n > 0.0 ? kAutoDropRelative * sum_sq / n : 0.0;  // of the size-biased mean
-    double dropped = 0.0;
-    for (auto it = order.rbegin(); it != order.rend(); ++it) {
-      if (counts[*it] == 0) continue;  // empty: dropped already
-      if (dropped + counts[*it] > kAutoDropMass * n || !(counts[*it] < small)) break;
-      dropped += counts[*it];
-      keep[*it] = 0;
-    }
-  }
+  if (!min_weight) drop_lightest(counts, order, keep);
   if (counts[order.front()] > 0) keep[order.front()] = 1;
   return keep;
 }

@@ -16,8 +16,11 @@ std::vector<char> keep(std::vector<int> counts, std::optional<double> w) {
 }
 
 TEST(KeptComponents, AutoDropsTheLightestUpToFivePercentOfThePoints) {
-  // 86 points: 1 + 2 = 3 ≤ 4.3 are dropped; adding the 3 would make 6 > 4.3.
-  EXPECT_EQ(keep({50, 3, 30, 1, 2}, std::nullopt), (std::vector<char>{1, 1, 1, 0, 0}));
+  // 86 points: 1 + 2 = 3 ≤ 4.3 fit in the 5 %, but 2 is not under half the 3 that would be kept, and
+  // 1 not under half the 2: a cut between components of alike size is not made, so none is dropped.
+  EXPECT_EQ(keep({50, 3, 30, 1, 2}, std::nullopt), (std::vector<char>{1, 1, 1, 1, 1}));
+  // 90 points: 1 and 2 (3 ≤ 4.5) go: 2 is under half the lightest kept, 7.
+  EXPECT_EQ(keep({50, 30, 1, 2, 7}, std::nullopt), (std::vector<char>{1, 1, 0, 0, 1}));
   // 27 equal families of 37 points (a rich grasp map; 30 equal clusters, bench/fit_hostile.py):
   // none is dropped although one would fit in the 5 % (37 ≤ 49.95) — it is as large as the others.
   const std::vector<char> k27 = keep(std::vector<int>(27, 37), std::nullopt);
@@ -30,11 +33,19 @@ TEST(KeptComponents, AutoDropsTheLightestUpToFivePercentOfThePoints) {
   std::vector<char> expect(27, 1);
   expect.back() = 0;
   EXPECT_EQ(keep(mixed, std::nullopt), expect);
-  // And within the 5 %: 10 families of 37 and 3 of 10 (400 points, half the mean 17.5): two 10s.
-  EXPECT_EQ(keep({37, 37, 37, 37, 37, 37, 37, 37, 37, 37, 10, 10, 10}, std::nullopt),
-            (std::vector<char>{1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0}));
-  // Ties among those that go: the later one first.
-  EXPECT_EQ(keep({100, 2, 2, 2}, std::nullopt), (std::vector<char>{1, 1, 0, 0}));
+  // The mug's standard map (garrt-fit seed 1, sizes rounded to 1,725 grasps): five families of 274–299
+  // grasps and three rim families of 86, 91 and 95. The rim families are under half the size-biased
+  // mean (129.7) and the 86 fits in the 5 % (86.25): the rules before the gap dropped one rim family of three.
+  EXPECT_EQ(keep({299, 297, 295, 288, 274, 95, 91, 86}, std::nullopt), std::vector<char>(8, 1));
+  // Within the 5 %: 10 families of 37 and 3 of 10 (400 points, 5 % is 20): two 10s would fit, but
+  // they are as large as the third, kept: none is dropped. With three of 2 and one of 10 (386 points,
+  // 5 % is 19.3, half the mean 17.9) all four go: 10 is under half the lightest kept, 37.
+  EXPECT_EQ(keep({37, 37, 37, 37, 37, 37, 37, 37, 37, 37, 10, 10, 10}, std::nullopt), std::vector<char>(13, 1));
+  EXPECT_EQ(keep({37, 37, 37, 37, 37, 37, 37, 37, 37, 37, 10, 2, 2, 2}, std::nullopt),
+            (std::vector<char>{1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0}));
+  // Alike among those that would go: all stay; well under the lightest kept: all go.
+  EXPECT_EQ(keep({100, 2, 2, 2}, std::nullopt), (std::vector<char>{1, 1, 1, 1}));
+  EXPECT_EQ(keep({1000, 900, 2, 2, 2}, std::nullopt), (std::vector<char>{1, 1, 0, 0, 0}));
   // A fixed 0.05 drops every family under 5 %, keeping only the largest (the first of equals).
   const std::vector<char> f27 = keep(std::vector<int>(27, 37), 0.05);
   EXPECT_EQ(std::count(f27.begin(), f27.end(), 1), 1);

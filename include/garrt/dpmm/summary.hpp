@@ -23,11 +23,15 @@ inline constexpr double kAutoDropMass = 0.05;
 /// ... and each holds fewer than this share of the size-biased mean size Σ n_j² / Σ n_j (the size
 /// of the component an average point is in): of 30 equal clusters none is dropped.
 inline constexpr double kAutoDropRelative = 0.5;
+/// ... and each holds under this share of the lightest component kept: a component is dropped only
+/// when it is much lighter than every one kept (of three rim families of 4.98 %, 5.3 % and 5.5 % of a
+/// map none is dropped, where the rules above alone dropped one of the three).
+inline constexpr double kAutoDropGap = 0.5;
 
 /// Which components of sizes `counts` a density keeps (1) or drops (0). With a min_weight, those of
 /// n_j ≥ min_weight · n (n = Σ counts); without (auto), every one but the lightest whose sizes sum to
 /// at most kAutoDropMass · n, each under kAutoDropRelative of the size-biased mean size (ties: the
-/// later one first). Empty ones are dropped; the largest is always kept.
+/// later one first) and under kAutoDropGap of the lightest one kept. Empty ones are dropped; the largest is always kept.
 std::vector<char> kept_components(const std::vector<int>& counts, std::optional<double> min_weight);
 
 /// A density plus, for every data point, the index of its component in that density (−1 when
