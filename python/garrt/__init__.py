@@ -8,7 +8,8 @@
     result = scene.plan(d, runs=20, seed=1)
 
 The numbers come from the C++ library (the module garrt._garrt); errors carry its messages:
-ValueError for bad input (naming the argument, row or field), OSError for files,
+ValueError for bad input (naming the argument, row or field), TypeError for an argument of the
+wrong type (naming it and the type given), OSError for files,
 garrt.NumericalError when a computation fails in floating point.
 """
 

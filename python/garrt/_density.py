@@ -1,13 +1,13 @@
 """GraspDensity: the Dirichlet-process Gaussian x vMF fit in scikit-learn's vocabulary."""
 
 import inspect
-import json
 import os
 import warnings
 
 import numpy as np
 
 from . import _garrt
+from ._args import floats as _floats, path as _path, wrong_type
 from ._progress import end_line, fit_progress
 
 
@@ -29,6 +29,15 @@ def _integer(v):
     return isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
 
 
+def _utf8(text):
+    """Whether a str can be recorded in a JSON file (a name from os.listdir may hold lone surrogates)."""
+    try:
+        text.encode("utf-8")
+        return True
+    except UnicodeEncodeError:
+        return False
+
+
 def _real(v):
     """A real number, not a bool."""
     return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
@@ -39,14 +48,15 @@ def _split(X, positions, quaternions, what):
     if X is not None:
         if positions is not None or quaternions is not None:
             raise ValueError(f"{what}: give X or positions and quaternions, not both")
-        X = np.asarray(X, dtype=float)
+        X = _floats(X, f"{what}: X")
         if X.ndim != 2 or X.shape[1] != 7:
             raise ValueError(f"{what}: X: expected an array of shape (n, 7) = x, y, z, qw, qx, qy, qz, "
                              f"got shape {X.shape}")
         return X, None  # read in place when C-contiguous
     if positions is None or quaternions is None:
         raise ValueError(f"{what}: give X (n, 7) or both positions (n, 3) and quaternions (n, 4)")
-    return np.asarray(positions, dtype=float), np.asarray(quaternions, dtype=float)
+    return _floats(positions, f"{what}: positions"), _floats(quaternions, f"{what}: quaternions")
+
 
 
 _INT_MAX = 2**31 - 1  # garrt-fit reads the iteration counts as int
@@ -70,44 +80,66 @@ _CHOICES = {"mode": ("joint", "position", "orientation"), "combine": ("product",
 
 
 def _parameter_error(name, value):
-    """Why ``value`` is not a valid GraspDensity parameter ``name`` (its type, or an integer beyond
-    garrt-fit's limits), or None. The values of the strings and numbers are checked by the library."""
+    """Why ``value`` is not a valid GraspDensity parameter ``name``, or None: a TypeError for a value of
+    the wrong type, a ValueError for an integer beyond garrt-fit's limits, a string that is not one of
+    the parameter's words or a kappa_prior that is not a pair. Their messages follow "NAME: ". The
+    values of the other strings and numbers are checked by the library."""
     if name in _INTEGER_LIMITS:
-        lo, hi, none_ok = _INTEGER_LIMITS[name]
-        if value is None and none_ok:
-            return None
-        if name == "iterations" and isinstance(value, str):
-            return None if value == "auto" else f'expected "auto" or an integer, got {value!r}'
-        if not _integer(value):
-            what = '"auto" or an integer' if name == "iterations" else "an integer or None" if none_ok else "an integer"
-            return f"expected {what}, got {value!r}"
-        if not lo <= value <= hi:
-            alternative = '"auto" or ' if name == "iterations" else "None or " if none_ok else ""
-            return f"must be {alternative}an integer in [{lo}, {hi}], got {value!r}"
-        return None
+        return _integer_error(name, value)
     if name in _STRING_PARAMETERS:
-        return None if isinstance(value, str) else f"expected a string, got {value!r}"
+        if not isinstance(value, str):
+            return wrong_type(name, "a string", value)
+        return None if _utf8(value) else ValueError(f"{name}: not valid UTF-8 text: {value!r}")
     if name == "moves":
-        return None if value is None or isinstance(value, str) else f"expected a string or None, got {value!r}"
+        return None if value is None or isinstance(value, str) else wrong_type(name, "a string or None", value)
     if name == "kappa_prior":
-        if value is None or (not isinstance(value, (str, bytes)) and hasattr(value, "__len__") and len(value) == 2
-                             and all(_real(v) for v in value)):
-            return None
-        return f"expected None or two numbers (a, b), got {value!r}"
+        return _kappa_prior_error(value)
     if name == "min_weight":
-        if value is None or (isinstance(value, str) and value == "auto") or _real(value):
+        if value is None or _real(value):
             return None
-        return f'expected "auto", None or a number in [0, 1), got {value!r}'
+        if isinstance(value, str):
+            return None if value == "auto" else ValueError(f'{name}: expected "auto", None or a number in [0, 1), '
+                                                           f'got {value!r}')
+        return wrong_type(name, '"auto", None or a number in [0, 1)', value)
     if name == "singletons":
-        if value is None or isinstance(value, (bool, np.bool_)) or (isinstance(value, str) and value in ("auto", "on", "off")):
+        expected = '"auto", True (or "on") or False (or "off")'
+        if value is None or isinstance(value, (bool, np.bool_)):
             return None
-        return f'expected "auto", True (or "on") or False (or "off"), got {value!r}'
+        if isinstance(value, str):
+            return None if value in ("auto", "on", "off") else ValueError(f"{name}: expected {expected}, got {value!r}")
+        return wrong_type(name, expected, value)
     if name == "broad_peels":
-        return None if isinstance(value, (bool, np.bool_)) else f"expected True or False, got {value!r}"
+        return None if isinstance(value, (bool, np.bool_)) else wrong_type(name, "True or False", value)
     if name == "progress":
         if value is None or isinstance(value, (bool, np.bool_)) or callable(value):
             return None
-        return f"expected None, True, False or a callable, got {value!r}"
+        return wrong_type(name, "None, True, False or a callable", value)
+    return None
+
+
+def _integer_error(name, value):
+    """The error of an integer parameter (garrt-fit's limits), or None."""
+    lo, hi, none_ok = _INTEGER_LIMITS[name]
+    if value is None and none_ok:
+        return None
+    if name == "iterations" and isinstance(value, str):
+        return None if value == "auto" else ValueError(f'{name}: expected "auto" or an integer, got {value!r}')
+    alternative = '"auto" or ' if name == "iterations" else "None or " if none_ok else ""
+    if not _integer(value):
+        return wrong_type(name, f"{alternative}an integer", value)
+    if not lo <= value <= hi:
+        return ValueError(f"{name}: must be {alternative}an integer in [{lo}, {hi}], got {value!r}")
+    return None
+
+
+def _kappa_prior_error(value):
+    """The error of a kappa_prior: None or a pair of numbers a, b (their values are the library's)."""
+    if value is None:
+        return None
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or not all(_real(v) for v in value):
+        return wrong_type("kappa_prior", "None or two numbers (a, b)", value)
+    if len(value) != 2:
+        return ValueError(f"kappa_prior: expected None or two numbers (a, b), got {len(value)}: {value!r}")
     return None
 
 
@@ -208,13 +240,13 @@ class GraspDensity:
     # ---- fitting ----
 
     def _check_types(self):
-        """ValueErrors naming the parameter, as for every bad option (pybind11 said "Unable to cast Python
-        instance to C++ type"), with garrt-fit's limits for the integers (it refuses the same values
-        with exit 2; iterations=2**31 was clamped to 2**30)."""
+        """A TypeError naming the parameter for a value of the wrong type (pybind11 said "Unable to cast
+        Python instance to C++ type"), a ValueError beyond garrt-fit's limits for the integers (it
+        refuses the same values with exit 2; iterations=2**31 was clamped to 2**30)."""
         for name in _PARAMETER_NAMES:
-            message = _parameter_error(name, getattr(self, name))
-            if message is not None:
-                raise ValueError(f"GraspDensity: {name}: {message}")
+            error = _parameter_error(name, getattr(self, name))
+            if error is not None:
+                raise type(error)(f"GraspDensity: {error}")
 
     def _options(self):
         self._check_types()
@@ -241,7 +273,7 @@ class GraspDensity:
             out = _garrt.fit(p, q, opts, self.units, callback)
         finally:
             end_line(callback, self.progress)
-        self._set_fitted(out["mixture"], json.loads(out["record"]))
+        self._set_fitted(out["mixture"], out["record"])
         self.labels_ = out["labels"]
         if not out["converged"]:
             rhat, ess = self.diagnostics_.get("rhat", {}), self.diagnostics_.get("ess", {})
@@ -297,8 +329,11 @@ class GraspDensity:
         return self.mixture_.log_pdf(*_split(X, positions, quaternions, "GraspDensity.score_samples"))
 
     def score(self, X=None, y=None, *, positions=None, quaternions=None):
-        """Mean log-density of the poses."""
-        return float(np.mean(self.score_samples(X, positions=positions, quaternions=quaternions)))
+        """Mean log-density of the poses (a ValueError for none: the mean of nothing was NaN)."""
+        scores = self.score_samples(X, positions=positions, quaternions=quaternions)
+        if scores.size == 0:
+            raise ValueError("GraspDensity.score: no poses (the mean log-density of none is undefined)")
+        return float(np.mean(scores))
 
     def sample(self, n_samples=1, truncate=False, seed=None, sigma=3.0, orientation_mass=0.997, threads=None):
         """Draws poses: (X (n, 7), components (n,)). ``truncate`` keeps draws inside each component's
@@ -309,16 +344,23 @@ class GraspDensity:
         threads = threads if threads is not None else min(os.cpu_count() or 1, 1024)
         # garrt-sample's limits (tools/garrt-sample.cpp): -n up to 2^40, --seed up to 2^64 - 1,
         # --threads up to 1024 (seed=2**64 was pybind11's TypeError, n_samples=2**63 "vector::reserve").
-        for name, value, hi in (("n_samples", n_samples, _MAX_SAMPLES), ("seed", seed, _SEED_MAX)):
-            if not _integer(value) or not 0 <= value <= hi:
-                raise ValueError(f"GraspDensity.sample: {name} must be an integer in [0, {hi}], got {value!r}")
-        if not _integer(threads) or not 1 <= threads <= 1024:
-            raise ValueError(f"GraspDensity.sample: threads must be None or an integer in [1, 1024], got {threads!r}")
+        for name, value, lo, hi in (("n_samples", n_samples, 0, _MAX_SAMPLES), ("seed", seed, 0, _SEED_MAX),
+                                    ("threads", threads, 1, 1024)):
+            expected = "None or an integer" if name == "threads" else "an integer"
+            if not _integer(value):
+                raise wrong_type(f"GraspDensity.sample: {name}", expected, value)
+            if not lo <= value <= hi:
+                raise ValueError(f"GraspDensity.sample: {name} must be {expected} in [{lo}, {hi}], got {value!r}")
         if not isinstance(truncate, (bool, np.bool_)):
-            raise ValueError(f"GraspDensity.sample: truncate must be True or False, got {truncate!r}")
+            raise wrong_type("GraspDensity.sample: truncate", "True or False", truncate)
         for name, value in (("sigma", sigma), ("orientation_mass", orientation_mass)):
             if not _real(value):
-                raise ValueError(f"GraspDensity.sample: {name} must be a number, got {value!r}")
+                raise wrong_type(f"GraspDensity.sample: {name}", "a number", value)
+        # The truncation's domain, checked here: it was the library's "TruncatedSampler: sigma must be > 0", untruncated too.
+        if not (np.isfinite(sigma) and sigma > 0):
+            raise ValueError(f"GraspDensity.sample: sigma must be a finite number > 0, got {sigma!r}")
+        if not 0 < orientation_mass < 1:
+            raise ValueError(f"GraspDensity.sample: orientation_mass must be in (0, 1), got {orientation_mass!r}")
         X, comp, _ = self.mixture_.sample(int(n_samples), int(seed), bool(truncate), float(sigma),
                                           float(orientation_mass), int(threads))
         return X, comp
@@ -329,38 +371,40 @@ class GraspDensity:
         state = self.__dict__.copy()
         if "mixture_" in state:
             state["mixture_"] = self.to_json()
+            # In the JSON: a record nested ~1000 deep, as density files may be, overflowed pickle's recursion.
+            state.pop("record_", None)
+            state.pop("diagnostics_", None)
         return state
 
     def __setstate__(self, state):
         text = state.get("mixture_")
         self.__dict__.update(state)
         if isinstance(text, str):
-            mixture, record = _garrt.parse_density(text, "<pickle>")
-            self._set_fitted(mixture, json.loads(record))
+            self._set_fitted(*_garrt.parse_density(text, "<pickle>"))
 
     # ---- files ----
 
     def to_json(self):
         """The density JSON text (docs/formats.md), as garrt-fit writes it."""
         self._check_fitted("to_json")
-        return self.mixture_.to_json(json.dumps(self.record_))
+        return self.mixture_.to_json(self.record_)
 
     def save(self, path):
         """Writes the density JSON (atomically), readable by garrt-sample, garrt-plan and load()."""
         self._check_fitted("save")
-        self.mixture_.write(os.fspath(path), json.dumps(self.record_))
+        self.mixture_.write(_path(path, "GraspDensity.save: path"), self.record_)
         return self
 
     @classmethod
     def load(cls, path):
         """A fitted GraspDensity from a density JSON file (garrt-fit's or a hand-written spec)."""
-        mixture, record = _garrt.read_density(os.fspath(path))
-        return cls._from_parts(mixture, json.loads(record))
+        return cls._from_parts(*_garrt.read_density(_path(path, "GraspDensity.load: path")))
 
     @classmethod
     def from_json(cls, text, source="<string>"):
-        mixture, record = _garrt.parse_density(text, source)
-        return cls._from_parts(mixture, json.loads(record))
+        if not isinstance(text, (str, bytes)):
+            raise wrong_type("GraspDensity.from_json: text", "a str", text)
+        return cls._from_parts(*_garrt.parse_density(text, _path(source, "GraspDensity.from_json: source")))
 
     @classmethod
     def _from_parts(cls, mixture, record):

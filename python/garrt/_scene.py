@@ -1,11 +1,11 @@
 """Scene: a planning scene, its robot's kinematics and collisions, and GA-RRT plans."""
 
-import json
 import os
 
 import numpy as np
 
 from . import _garrt
+from ._args import floats as _floats, path as _path, wrong_type
 from ._density import GraspDensity
 from ._progress import end_line, plan_progress
 
@@ -26,10 +26,10 @@ class Robot:
     analytic_ik = property(lambda self: self._s.ik_analytic())
 
     def fk(self, q):
-        return self._s.fk(np.asarray(q, dtype=float))
+        return self._s.fk(_floats(q, "q"))
 
     def ik(self, pose):
-        return self._s.ik(np.asarray(pose, dtype=float))
+        return self._s.ik(_floats(pose, "pose"))
 
 
 class Run:
@@ -76,7 +76,7 @@ class PlanResult:
         """Writes the results JSON through the library's AtomicFile, as garrt-plan writes its files: a
         symbolic link is followed (its target replaced, the link kept), a device or FIFO is written
         straight through, and a regular file is replaced only when complete (docs/reliability.md)."""
-        _garrt.write_file(os.fspath(path), json.dumps(self.results, indent=2))
+        _garrt.write_json(_path(path, "PlanResult.save: path"), self.results)
 
     def __repr__(self):
         s = self.summary
@@ -92,7 +92,7 @@ class Scene:
 
     @classmethod
     def load(cls, path):
-        return cls(_garrt.Scene.load(os.fspath(path)))
+        return cls(_garrt.Scene.load(_path(path, "Scene.load: path")))
 
     name = property(lambda self: self._s.name)
     source = property(lambda self: self._s.source)
@@ -101,20 +101,20 @@ class Scene:
 
     def in_collision(self, q):
         """Whether the robot at joint values q (radians) collides with itself, the obstacles or the object."""
-        return self._s.in_collision(np.asarray(q, dtype=float))
+        return self._s.in_collision(_floats(q, "q"))
 
     def contacts(self, q):
         """The colliding pairs (names) at q."""
-        return self._s.contacts(np.asarray(q, dtype=float))
+        return self._s.contacts(_floats(q, "q"))
 
     def grasp_ik(self, pose):
         """All joint solutions (k, 6) that put the gripper's TCP at ``pose`` in the object frame
         (metres; 4 x 4 or x, y, z, qw, qx, qy, qz), within the joint limits; collisions not checked."""
-        return self._s.grasp_ik(np.asarray(pose, dtype=float))
+        return self._s.grasp_ik(_floats(pose, "pose"))
 
     def grasp_fk(self, q):
         """The gripper TCP's pose in the object frame (4 x 4, metres) at q."""
-        return self._s.grasp_fk(np.asarray(q, dtype=float))
+        return self._s.grasp_fk(_floats(q, "q"))
 
     def plan(self, density=None, planner="ga-rrt", runs=20, seed=1, graspmap="", grade_with_measure=True,
              threads=None, progress=None, **options):
@@ -131,30 +131,33 @@ class Scene:
         (done, total). Ctrl-C stops the batch (KeyboardInterrupt)."""
         mixture, record, source = None, "{}", ""
         if density is not None:
-            if isinstance(density, (str, os.PathLike)):
-                mixture, record = _garrt.read_density(os.fspath(density))
-                source = os.fspath(density)
+            if isinstance(density, (str, bytes, os.PathLike)):
+                source = _path(density, "Scene.plan: density")
+                mixture, record = _garrt.read_density(source)
             elif not isinstance(density, GraspDensity):
-                raise TypeError(f"Scene.plan: density: expected a GraspDensity, a density file (str or path) or "
-                                f"None, got {type(density).__name__}")
+                raise wrong_type("Scene.plan: density", "a GraspDensity, a density file (str or path) or None", density)
             else:
                 density._check_fitted("plan")
-                mixture, record, source = density.mixture_, json.dumps(density.record_), "<GraspDensity>"
+                mixture, record, source = density.mixture_, density.record_, "<GraspDensity>"
+        graspmap = _path(graspmap, "Scene.plan: graspmap")
+        if not isinstance(grade_with_measure, (bool, np.bool_)):
+            raise wrong_type("Scene.plan: grade_with_measure", "True or False", grade_with_measure)
         if not (progress is None or isinstance(progress, (bool, np.bool_)) or callable(progress)):
-            raise ValueError(f"Scene.plan: progress: expected None, True, False or a callable, got {progress!r}")
+            raise wrong_type("Scene.plan: progress", "None, True, False or a callable", progress)
         opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else (os.cpu_count() or 1))
         if isinstance(planner, str):
             opts["planner"] = planner
-        else:
+        elif isinstance(planner, (list, tuple)):
             opts["planners"] = list(planner)
+        else:
+            raise wrong_type("Scene.plan: planner", "a planner name or a list of them", planner)
         callback = plan_progress(progress)
         wrapped = None if callback is None else (lambda p: callback(*p)) if callable(progress) else callback
         try:
-            text, paths = self._s._plan(mixture, record, source, os.fspath(graspmap), bool(grade_with_measure),
-                                        opts, wrapped)
+            results, paths = self._s._plan(mixture, record, source, graspmap, grade_with_measure, opts, wrapped)
         finally:
             end_line(callback, progress)
-        return PlanResult(json.loads(text), paths)
+        return PlanResult(results, paths)
 
     def __repr__(self):
         return f"Scene({self.name!r}, {self.source!r})"

@@ -2,11 +2,11 @@
 
 import csv
 import io
-import os
 
 import numpy as np
 
 from . import _garrt
+from ._args import path as _path
 
 
 # trials.csv's labels and texts: lists of str whatever they hold (an all-numeric subject column, or
@@ -72,4 +72,5 @@ def analyse(recordings, targets, **options):
 
     Options: wrist_sensor, hand_sensor, trunk_sensor, filter_order, cutoff_hz, min_peak_speed (m/s),
     max_gap (s), and sampling_rate / units for files whose header lacks them."""
-    return TrialAnalysis(_garrt.analyse_motion(os.fspath(recordings), os.fspath(targets), options))
+    return TrialAnalysis(_garrt.analyse_motion(_path(recordings, "garrt.motion.analyse: recordings"),
+                                               _path(targets, "garrt.motion.analyse: targets"), options))

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "garrt/error.hpp"
+#include "garrt/io/json.hpp"
 #include "garrt/io/pose_csv.hpp"
 
 namespace garrt::python {
@@ -75,6 +76,100 @@ py::array_t<double> poses_to_array(const std::vector<geometry::Pose>& poses) {
   return out;
 }
 
+py::object json_to_python(const nlohmann::json& j) {
+  using value_t = nlohmann::json::value_t;
+  switch (j.type()) {
+    case value_t::object: {
+      py::dict d;
+      for (const auto& item : j.items()) d[decoded(item.key())] = json_to_python(item.value());
+      return std::move(d);
+    }
+    case value_t::array: {
+      py::list l;
+      for (const auto& item : j) l.append(json_to_python(item));
+      return std::move(l);
+    }
+    case value_t::string: return decoded(j.get_ref<const std::string&>());
+    case value_t::boolean: return py::bool_(j.get<bool>());
+    case value_t::number_integer: return py::int_(j.get<std::int64_t>());
+    case value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case value_t::number_float: return py::float_(j.get<double>());
+    default: return py::none();
+  }
+}
+
+namespace {
+
+/// `v`'s repr, at most 60 characters of it.
+std::string short_repr(const py::handle& v) {
+  std::string r = py::repr(v);
+  return r.size() > 60 ? r.substr(0, 57) + "..." : r;
+}
+
+std::string type_name(const py::handle& v) { return Py_TYPE(v.ptr())->tp_name; }
+
+nlohmann::json integer_to_json(const py::handle& v, const std::string& what) {
+  int overflow = 0;
+  const long long x = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+  if (overflow == 0) return x;
+  if (overflow > 0) {
+    const unsigned long long u = PyLong_AsUnsignedLongLong(v.ptr());
+    if (!PyErr_Occurred()) return u;
+    PyErr_Clear();
+  }
+  throw InvalidArgument(what + ": an integer beyond 64 bits cannot be written as JSON: " + short_repr(v));
+}
+
+std::string text_to_json(const py::handle& v, const std::string& what) {
+  Py_ssize_t n = 0;
+  const char* s = PyUnicode_AsUTF8AndSize(v.ptr(), &n);
+  if (s == nullptr) {
+    PyErr_Clear();
+    throw InvalidArgument(what + ": not valid UTF-8 text: " + short_repr(v));
+  }
+  return std::string(s, static_cast<std::size_t>(n));
+}
+
+}  // namespace
+
+nlohmann::json python_to_json(const py::handle& v, const std::string& what, int depth) {
+  const bool container = PyDict_Check(v.ptr()) || PyList_Check(v.ptr()) || PyTuple_Check(v.ptr());
+  if (container && depth >= io::kMaxJsonDepth)
+    throw InvalidArgument(what + ": nested deeper than " + std::to_string(io::kMaxJsonDepth) +
+                          " levels of arrays and objects (or it contains itself)");
+  if (v.is_none()) return nullptr;
+  if (PyBool_Check(v.ptr())) return v.ptr() == Py_True;
+  if (PyLong_Check(v.ptr())) return integer_to_json(v, what);
+  if (PyFloat_Check(v.ptr())) {
+    const double x = PyFloat_AsDouble(v.ptr());
+    if (!std::isfinite(x)) throw InvalidArgument(what + ": not finite: " + short_repr(v) + " (JSON has no such number)");
+    return x;
+  }
+  if (PyUnicode_Check(v.ptr())) return text_to_json(v, what);
+  if (PyDict_Check(v.ptr())) {
+    nlohmann::json o = nlohmann::json::object();
+    for (auto item : py::reinterpret_borrow<py::dict>(v)) {
+      if (!PyUnicode_Check(item.first.ptr()))
+        throw py::type_error(what + ": a key is " + type_name(item.first) + " " + short_repr(item.first) +
+                             "; JSON keys are str");
+      o[text_to_json(item.first, what)] = python_to_json(item.second, what, depth + 1);
+    }
+    return o;
+  }
+  if (container) {
+    nlohmann::json a = nlohmann::json::array();
+    for (auto item : py::reinterpret_borrow<py::sequence>(v)) a.push_back(python_to_json(item, what, depth + 1));
+    return a;
+  }
+  throw py::type_error(what + ": a " + type_name(v) + " cannot be written as JSON: " + short_repr(v));
+}
+
+py::str decoded(const std::string& bytes) {
+  PyObject* s = PyUnicode_DecodeUTF8(bytes.data(), static_cast<Py_ssize_t>(bytes.size()), "surrogateescape");
+  if (s == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(s);
+}
+
 void Watch::call(const py::object& fn, const std::function<py::object()>& make_arg) {
   check();
   py::gil_scoped_acquire gil;
@@ -138,6 +233,8 @@ bool Options::is_bool(const py::handle& v) {
          py::str(type.attr("__name__")).cast<std::string>() == "bool_";
 }
 
+bool Options::is_integer(const py::handle& v) { return !is_bool(v) && PyIndex_Check(v.ptr()); }
+
 void Options::finish() const {
   if (py::len(d_) == 0) return;
   std::string keys;
@@ -147,6 +244,11 @@ void Options::finish() const {
 
 void Options::fail(const char* key, const std::string& what) const {
   throw InvalidArgument(where_ + ": " + key + ": " + what);
+}
+
+void Options::wrong_type(const char* key, const char* expected, const py::handle& v) const {
+  throw py::type_error(where_ + ": " + key + ": expected " + expected + ", got " + short_repr(v) + " (" +
+                       type_name(v) + ")");
 }
 
 }  // namespace garrt::python

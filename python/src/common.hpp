@@ -2,11 +2,13 @@
 // Shared plumbing of the Python bindings: numpy conversions, option dictionaries, and running
 // long C++ work with the GIL released while the Python main thread watches for Ctrl-C.
 
+#include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -29,6 +31,23 @@ std::vector<geometry::Pose> poses_from_arrays(const Doubles& positions, const py
 
 /// An (n, 7) array x, y, z, qw, qx, qy, qz of poses.
 py::array_t<double> poses_to_array(const std::vector<geometry::Pose>& poses);
+
+/// A JSON value as Python objects (dict, list, str, int, float, bool, None), built here rather than by
+/// Python's json module, whose recursion limit (about 1000 frames, fewer below a deep call stack)
+/// raised a bare RecursionError on records the library reads (nested up to io::kMaxJsonDepth).
+py::object json_to_python(const nlohmann::json& j);
+
+/// A Python value (dict with str keys, list, tuple, str, int, float, bool, None) as JSON.
+/// @param what names the value in messages (`record_`)
+/// @param depth the value's nesting level in its document (the fit record is 1 in a density file):
+///        arrays and objects at io::kMaxJsonDepth or deeper are refused, as the readers refuse them
+/// @throws py::type_error for anything else, InvalidArgument for a number that is not finite, an
+///         integer beyond 64 bits, text that is not UTF-8, or nesting too deep (a value containing itself).
+nlohmann::json python_to_json(const py::handle& v, const std::string& what, int depth);
+
+/// A str from bytes that may not be UTF-8 (a file name in a message): "surrogateescape" decoding,
+/// as Python's own file names (os.fsdecode).
+py::str decoded(const std::string& bytes);
 
 /// Raised by work that saw the cancel flag: the Python main thread asked it to stop.
 struct Cancelled {};
@@ -62,9 +81,31 @@ template <class T>
 struct is_numbers : std::false_type {};
 template <class T, class A>
 struct is_numbers<std::vector<T, A>> : is_number<T> {};
+/// The type an option holds when given (T of std::optional<T>).
+template <class T>
+struct given {
+  using type = T;
+};
+template <class T>
+struct given<std::optional<T>> {
+  using type = T;
+};
+
+/// What an option of type T takes, for messages ("an integer").
+template <class T>
+const char* expected_type() {
+  using U = typename given<T>::type;
+  if constexpr (std::is_same_v<U, bool>) return "True or False";
+  else if constexpr (std::is_integral_v<U>) return "an integer";
+  else if constexpr (std::is_floating_point_v<U>) return "a number";
+  else if constexpr (std::is_same_v<U, std::string>) return "a string";
+  else if constexpr (is_numbers<U>::value) return "a list of numbers";
+  else return "a list of strings";
+}
 
 /// Reads keyword options into C++ settings: each key must be consumed, so a misspelt option is an
-/// error naming it.
+/// error naming it. A value of the wrong type is a TypeError naming the option and the type given
+/// (True is not a number, 1 not True); an integer beyond the option's range a ValueError.
 class Options {
  public:
   Options(py::dict d, std::string where) : d_(std::move(d)), where_(std::move(where)) {}
@@ -74,25 +115,40 @@ class Options {
     py::object v = d_[key];
     d_.attr("pop")(key);
     if (v.is_none()) return;
-    // True would be read as 1 (sampling_rate=True was 1 Hz, kappa_prior=(True, 1) a = 1).
+    using U = typename given<T>::type;
+    // True would be read as 1 (sampling_rate=True was 1 Hz, kappa_prior=(True, 1) a = 1), and 1 or
+    // "no" as True by pybind11.
     if constexpr (is_number<T>::value) {
-      if (is_bool(v)) fail(key, "expected a number, got " + std::string(py::repr(v)));
+      if (is_bool(v)) wrong_type(key, expected_type<T>(), v);
     } else if constexpr (is_numbers<T>::value) {
       if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v))
         for (auto item : py::reinterpret_borrow<py::sequence>(v))
-          if (is_bool(item)) fail(key, "expected numbers, got " + std::string(py::repr(v)));
+          if (is_bool(item)) wrong_type(key, expected_type<T>(), v);
+    } else if constexpr (std::is_same_v<U, bool>) {
+      if (!is_bool(v)) wrong_type(key, expected_type<T>(), v);
     }
     try {
       out = v.cast<T>();
     } catch (const py::cast_error&) {
-      fail(key, "cannot be converted (wrong type or out of range): " + std::string(py::repr(v)));
+      if constexpr (std::is_same_v<U, std::string>)
+        if (py::isinstance<py::str>(v)) fail(key, "not valid UTF-8 text: " + std::string(py::repr(v)));
+      if constexpr (std::is_integral_v<U> && !std::is_same_v<U, bool>)
+        if (is_integer(v))
+          fail(key, "must be an integer in [" + std::to_string(std::numeric_limits<U>::min()) + ", " +
+                        std::to_string(std::numeric_limits<U>::max()) + "], got " + std::string(py::repr(v)));
+      wrong_type(key, expected_type<T>(), v);
     }
   }
   /// Python's True/False or numpy's bool_ (which pybind11 would otherwise read as 1/0).
   static bool is_bool(const py::handle& v);
+  /// An int or a numpy integer (anything with __index__), not a bool.
+  static bool is_integer(const py::handle& v);
   /// @throws InvalidArgument naming every key that was not read.
   void finish() const;
+  /// @throws InvalidArgument (a ValueError) "WHERE: KEY: WHAT".
   [[noreturn]] void fail(const char* key, const std::string& what) const;
+  /// @throws py::type_error "WHERE: KEY: expected EXPECTED, got REPR (TYPE)".
+  [[noreturn]] void wrong_type(const char* key, const char* expected, const py::handle& v) const;
 
  private:
   py::dict d_;

@@ -131,12 +131,12 @@ py::tuple sample(const Mixture& m, std::size_t n, std::uint64_t seed, bool trunc
 
 py::tuple parse(const std::string& text, const std::string& source) {
   auto doc = density::parse_density(text, source);
-  return py::make_tuple(std::move(doc.mixture), doc.fit.dump());
+  return py::make_tuple(std::move(doc.mixture), json_to_python(doc.fit));
 }
 
 py::tuple read(const std::string& path) {
   auto doc = density::read_density(path);
-  return py::make_tuple(std::move(doc.mixture), doc.fit.dump());
+  return py::make_tuple(std::move(doc.mixture), json_to_python(doc.fit));
 }
 
 }  // namespace
@@ -161,13 +161,17 @@ void bind_density(py::module_& m) {
       .def("sample", &sample, py::arg("n"), py::arg("seed"), py::arg("truncate"), py::arg("sigma"),
            py::arg("orientation_mass"), py::arg("threads"))
       .def(
-          "to_json", [](const Mixture& x, const std::string& fit) { return density::to_json(x, nlohmann::json::parse(fit)).dump(2); },
-          py::arg("fit") = "{}")
-      .def(
-          "write", [](const Mixture& x, const std::string& path, const std::string& fit) {
-            density::write_density(path, x, nlohmann::json::parse(fit));
+          "to_json",
+          [](const Mixture& x, const py::object& fit) {
+            return density::to_json(x, python_to_json(fit, "record_", 1)).dump(2);
           },
-          py::arg("path"), py::arg("fit") = "{}");
+          py::arg("fit") = py::dict())
+      .def(
+          "write",
+          [](const Mixture& x, const std::string& path, const py::object& fit) {
+            density::write_density(path, x, python_to_json(fit, "record_", 1));
+          },
+          py::arg("path"), py::arg("fit") = py::dict());
   m.def("parse_density", &parse, py::arg("text"), py::arg("source"));
   m.def("read_density", &read, py::arg("path"));
   m.def(
@@ -175,6 +179,12 @@ void bind_density(py::module_& m) {
       py::arg("path"), py::arg("contents"),
       "Writes a file through io::AtomicFile, as the tools do: a symbolic link is followed and stays a link, a "
       "device or FIFO is written straight through, a regular file is replaced only when complete.");
+  m.def(
+      "write_json",
+      [](const std::string& path, const py::object& value) {
+        io::write_file_atomically(path, python_to_json(value, "results", 0).dump(2) + "\n");
+      },
+      py::arg("path"), py::arg("value"), "write_file of a value as JSON text, as garrt-plan writes its results.");
 }
 
 }  // namespace garrt::python

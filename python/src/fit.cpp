@@ -56,10 +56,11 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
     o.iterations = dpmm::parse_iterations(iterations.cast<std::string>(), "iterations");
   } else {
     // garrt-fit's limits: a count from 1 to INT_MAX (2^31 was clamped to 2^30 here, 2^70 failed to cast).
+    if (!Options::is_integer(iterations)) in.wrong_type("iterations", "\"auto\" or an integer", iterations);
     long long n = 0;
-    bool ok = !Options::is_bool(iterations);
+    bool ok = true;
     try {
-      if (ok) n = iterations.cast<long long>();
+      n = iterations.cast<long long>();
     } catch (const py::cast_error&) {
       ok = false;
     }
@@ -136,7 +137,7 @@ py::dict fit(const Doubles& positions, const py::object& quaternions, py::dict k
   for (std::size_t i = 0; i < result->summary.labels.size(); ++i) labels.mutable_at(i) = result->summary.labels[i];
   py::dict out;
   out["mixture"] = std::move(result->summary.mixture);
-  out["record"] = result->record.dump();
+  out["record"] = json_to_python(result->record);
   out["labels"] = labels;
   out["converged"] = result->converged;
   out["iterations"] = result->iterations;

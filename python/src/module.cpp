@@ -13,13 +13,13 @@ void translate_exceptions(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InvalidArgument& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetObject(PyExc_ValueError, decoded(e.what()).ptr());
     } catch (const ParseError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetObject(PyExc_ValueError, decoded(e.what()).ptr());
     } catch (const IoError& e) {
-      PyErr_SetString(PyExc_OSError, e.what());
+      PyErr_SetObject(PyExc_OSError, decoded(e.what()).ptr());
     } catch (const NumericalError& e) {
-      PyErr_SetString(numerical.ptr(), e.what());
+      PyErr_SetObject(numerical.ptr(), decoded(e.what()).ptr());
     }
   });
 }

@@ -2,9 +2,11 @@
 
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "common.hpp"
+#include "garrt/error.hpp"
 #include "garrt/motion/analysis.hpp"
 #include "garrt/motion/trials_csv.hpp"
 
@@ -34,6 +36,9 @@ py::dict analyse(const std::string& recordings, const std::string& targets, py::
   in.get("sampling_rate", rate);
   in.get("units", units);
   in.finish();
+  // Used only for a file whose header lacks a rate: a bad one was ignored for the others.
+  if (rate && !(std::isfinite(*rate) && *rate > 0.0))
+    in.fail("sampling_rate", detail::concat("must be a finite number > 0 (Hz), got ", *rate));
   read.sampling_rate_hz = rate;
   if (!units.empty()) {
     read.units = motion::parse_length_unit(units);

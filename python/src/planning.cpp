@@ -5,11 +5,13 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
 
 #include "common.hpp"
+#include "garrt/io/utf8.hpp"
 #include "garrt/planning/experiment.hpp"
 #include "garrt/planning/planning_context.hpp"
 #include "garrt/robot/inverse_kinematics.hpp"
@@ -126,7 +128,7 @@ planning::ExperimentOptions experiment_options(py::dict kwargs) {
 }
 
 /// Runs the experiment; returns the results JSON (text) and, per planner, the runs' paths (radians).
-py::tuple plan(PyScene& s, py::object mixture, const std::string& fit, const std::string& density_source,
+py::tuple plan(PyScene& s, py::object mixture, const py::object& fit, const std::string& density_source,
                const std::string& graspmap, bool grade_with_measure, py::dict kwargs, py::object progress) {
   // As garrt-plan: goals screened by the map grade when there is a map, unless the caller says.
   const bool screening_given = kwargs.contains("goal_min_map_grade") && !kwargs["goal_min_map_grade"].is_none();
@@ -138,12 +140,13 @@ py::tuple plan(PyScene& s, py::object mixture, const std::string& fit, const std
   planning::InputPaths paths{"", graspmap, grade_with_measure};
   // A map file that cannot be read is an OSError, as a density file is (resolve_inputs() reports it
   // as bad input, garrt-plan's exit 2).
+  if (!graspmap.empty() && std::filesystem::is_directory(graspmap)) throw IoError(graspmap + ": cannot open: Is a directory");
   if (!graspmap.empty() && !std::ifstream(graspmap)) throw IoError(graspmap + ": cannot be read");
   planning::ExperimentInputs in = planning::resolve_inputs(*s.scene, paths, needing_file);
   if (!screening_given) o.goal_min_map_grade = in.map ? planning::kDefaultGoalMinMapGrade : 0.0;
   if (!distance_given) o.goal_max_map_distance = planning::kDefaultGoalMaxMapDistance;
   if (!mixture.is_none()) {
-    in.density = density::DensityDocument{mixture.cast<density::Mixture>(), nlohmann::json::parse(fit)};
+    in.density = density::DensityDocument{mixture.cast<density::Mixture>(), python_to_json(fit, "record_", 1)};
     in.density_source = density_source;
     planning::check_density_for_scene(*in.density, *s.scene, density_source);
   }
@@ -155,6 +158,9 @@ py::tuple plan(PyScene& s, py::object mixture, const std::string& fit, const std
       if (!progress.is_none()) watch.call(progress, [&] { return py::object(py::make_tuple(done, total)); });
     });
   });
+  // File names are recorded as text, as garrt-plan records them: bytes that are not UTF-8 become U+FFFD.
+  for (std::string* name : {&result->scene_source, &result->density_source, &result->map_source, &result->scene_name})
+    *name = io::utf8_replaced(*name);
   py::list paths_out;
   for (const auto& pr : result->planners) {
     py::list runs;
@@ -166,7 +172,7 @@ py::tuple plan(PyScene& s, py::object mixture, const std::string& fit, const std
     }
     paths_out.append(runs);
   }
-  return py::make_tuple(planning::results_to_json(*result).dump(), paths_out);
+  return py::make_tuple(json_to_python(planning::results_to_json(*result)), paths_out);
 }
 
 void bind_robot(py::class_<PyScene>& c) {
@@ -199,13 +205,13 @@ void bind_planning(py::module_& m) {
      s->scene = std::make_shared<const scene::Scene>(scene::load_scene(path));
      return s;
    }, py::arg("path"))
-      .def_property_readonly("name", [](const PyScene& s) { return s.scene->name; })
-      .def_property_readonly("source", [](const PyScene& s) { return s.scene->source.string(); })
+      .def_property_readonly("name", [](const PyScene& s) { return decoded(s.scene->name); })
+      .def_property_readonly("source", [](const PyScene& s) { return decoded(s.scene->source.string()); })
       .def_property_readonly("start", [](const PyScene& s) { return s.scene->start; })
       .def_property_readonly("has_object", [](const PyScene& s) { return s.scene->object.has_value(); })
-      .def_property_readonly("object_name", [](const PyScene& s) { return s.scene->object ? s.scene->object->name : ""; })
+      .def_property_readonly("object_name", [](const PyScene& s) { return decoded(s.scene->object ? s.scene->object->name : ""); })
       .def_property_readonly("density_path", [](const PyScene& s) {
-        return s.scene->object ? s.scene->object->density_path.string() : std::string();
+        return decoded(s.scene->object ? s.scene->object->density_path.string() : std::string());
       })
       .def_property_readonly("world_T_base", [](const PyScene& s) -> Eigen::Matrix4d { return s.scene->world_T_base.matrix(); })
       .def("in_collision", [](PyScene& s, const Doubles& q) {

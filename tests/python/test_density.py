@@ -2,6 +2,7 @@
 
 import copy
 import json
+import os
 import pickle
 import warnings
 
@@ -140,7 +141,7 @@ def test_broad_peels_option_is_garrt_fits(validation_poses, tmp_path, run_tool):
     assert on.record_["settings"]["broad_peels"] is True
     assert "peel_splits_proposed" in on.record_["moves"]
     assert garrt.GraspDensity.from_json(py.to_json()).get_params()["broad_peels"] is False
-    with pytest.raises(ValueError, match="broad_peels"):
+    with pytest.raises(TypeError, match="broad_peels"):
         garrt.GraspDensity(broad_peels="yes", iterations=5, progress=False).fit(X)
 
 
@@ -157,13 +158,20 @@ def test_sample_matches_garrt_sample(fitted, tmp_path, run_tool):
 
 
 @pytest.mark.parametrize("kwargs, name", [({"n_samples": True}, "n_samples"), ({"n_samples": np.bool_(True)}, "n_samples"),
-                                          ({"n_samples": 2.0}, "n_samples"), ({"n_samples": 5, "seed": -1}, "seed"),
-                                          ({"n_samples": 5, "seed": True}, "seed"), ({"n_samples": 5, "threads": 0}, "threads"),
+                                          ({"n_samples": 2.0}, "n_samples"), ({"n_samples": 5, "seed": True}, "seed"),
+                                          ({"n_samples": 5, "threads": "2"}, "threads"),
                                           ({"n_samples": 5, "truncate": "no"}, "truncate"),
                                           ({"n_samples": 5, "sigma": True}, "sigma"),
                                           ({"n_samples": 5, "orientation_mass": "0.9"}, "orientation_mass")])
 def test_sample_refuses_bools_and_wrong_types(fitted, kwargs, name):
     # True is an int to Python: sample(True) drew one pose, truncate="no" truncated.
+    with pytest.raises(TypeError, match=rf"^GraspDensity.sample: {name}: expected .*, got .* \((bool|float|str|bool_)\)$"):
+        fitted.sample(**kwargs)
+
+
+@pytest.mark.parametrize("kwargs, name", [({"n_samples": -1}, "n_samples"), ({"n_samples": 5, "seed": -1}, "seed"),
+                                          ({"n_samples": 5, "threads": 0}, "threads")])
+def test_sample_refuses_values_out_of_range(fitted, kwargs, name):
     with pytest.raises(ValueError, match=f"GraspDensity.sample: {name} must be"):
         fitted.sample(**kwargs)
 
@@ -208,7 +216,7 @@ def test_bad_options_name_the_option(validation_poses):
         garrt.GraspDensity(min_weight="heavy", progress=False).fit(X)
     with pytest.raises(ValueError, match="min_weight"):
         garrt.GraspDensity(min_weight=1.5, progress=False).fit(X)
-    with pytest.raises(ValueError, match="chains"):
+    with pytest.raises(TypeError, match=r"^GraspDensity: chains: expected an integer, got 'four' \(str\)$"):
         garrt.GraspDensity(chains="four", progress=False).fit(X)
     with pytest.raises(OSError, match="missing.json"):
         garrt.GraspDensity.load("missing.json")
@@ -267,16 +275,32 @@ def test_a_pose_too_far_for_every_component_is_an_error_not_nan(fitted):
     assert fitted.score_samples(X)[1] == -np.inf  # a log density of -inf is the right answer there
 
 
-def test_parameters_of_the_wrong_type_are_value_errors_naming_them(validation_poses):
+def test_parameters_of_the_wrong_type_are_type_errors_naming_them(validation_poses):
     # iterations=2.5 raised RuntimeError "Unable to cast Python instance to C++ type", kappa_prior=5
-    # "'int' object is not iterable", and repr() of an array kappa_prior a ValueError.
+    # "'int' object is not iterable", and repr() of an array kappa_prior a ValueError; then all were
+    # ValueErrors. A wrong type is a TypeError naming the parameter and the type, a wrong value a ValueError.
     _, X, _ = validation_poses
-    for params, name in [({"iterations": 2.5}, "iterations"), ({"iterations": "many"}, "iterations"),
-                         ({"chains": 2.0}, "chains"), ({"seed": True}, "seed"), ({"kappa_prior": 5}, "kappa_prior"),
-                         ({"kappa_prior": (1, "b")}, "kappa_prior"), ({"units": 3}, "units"),
-                         ({"threads": 1.5}, "threads")]:
-        with pytest.raises(ValueError, match=f"GraspDensity: {name}: expected"):
+    for params, name, type_name in [({"iterations": 2.5}, "iterations", "float"), ({"chains": 2.0}, "chains", "float"),
+                                    ({"seed": True}, "seed", "bool"), ({"kappa_prior": 5}, "kappa_prior", "int"),
+                                    ({"kappa_prior": (1, "b")}, "kappa_prior", "tuple"), ({"units": 3}, "units", "int"),
+                                    ({"threads": 1.5}, "threads", "float"), ({"min_weight": [0.1]}, "min_weight", "list"),
+                                    ({"singletons": 1}, "singletons", "int"), ({"broad_peels": 0}, "broad_peels", "int"),
+                                    ({"moves": 3}, "moves", "int"), ({"mode": None}, "mode", "NoneType")]:
+        with pytest.raises(TypeError, match=rf"^GraspDensity: {name}: expected .*, got .* \({type_name}\)$"):
             garrt.GraspDensity(**params).fit(X)
+    for params, name in [({"iterations": "many"}, "iterations"), ({"singletons": "sometimes"}, "singletons"),
+                         ({"kappa_prior": (1, 2, 3)}, "kappa_prior"), ({"min_weight": "heavy"}, "min_weight")]:
+        with pytest.raises(ValueError, match=f"^GraspDensity: {name}: expected"):
+            garrt.GraspDensity(**params).fit(X)
+    # The module's own options: a wrong type is a TypeError, an integer out of range a ValueError.
+    with pytest.raises(TypeError, match=r"^GraspDensity: burn_in: expected an integer, got 2.5 \(float\)$"):
+        garrt._garrt.fit(X, None, {"burn_in": 2.5, "threads": 1}, "cm", None)
+    with pytest.raises(TypeError, match=r'^GraspDensity: iterations: expected "auto" or an integer, got 2.5'):
+        garrt._garrt.fit(X, None, {"iterations": 2.5, "threads": 1}, "cm", None)
+    with pytest.raises(TypeError, match=r"^GraspDensity: broad_peels: expected True or False, got 1 \(int\)$"):
+        garrt._garrt.fit(X, None, {"broad_peels": 1, "threads": 1}, "cm", None)
+    with pytest.raises(ValueError, match=r"^GraspDensity: chains: must be an integer in \[-2147483648, 2147483647\]"):
+        garrt._garrt.fit(X, None, {"chains": 2**40, "threads": 1}, "cm", None)
     d = garrt.GraspDensity(kappa_prior=np.array([5, 4.7]), seed=np.int64(3), iterations=np.int64(20), progress=False)
     assert "kappa_prior=array" in repr(d)
     with pytest.warns(garrt.ConvergenceWarning):  # 20 iterations: too few for the rule's ESS
@@ -393,7 +417,112 @@ def test_fit_errors_name_the_python_parameters(validation_poses):
 def test_bools_and_wrong_types_are_refused(validation_poses, params, name):
     # kappa_prior=(True, 1) was a = 1, progress="yes" a terminal line.
     _, X, _ = validation_poses
-    with pytest.raises(ValueError, match=f"^GraspDensity: {name}: expected"):
+    with pytest.raises(TypeError, match=f"^GraspDensity: {name}: expected"):
         garrt.GraspDensity(**params).fit(X)
-    with pytest.raises(ValueError, match="kappa_prior: expected numbers"):
+    with pytest.raises(TypeError, match=r"kappa_prior: expected a list of numbers, got \[True, 1\] \(list\)"):
         garrt._garrt.fit(X, None, {"kappa_prior": [True, 1], "threads": 1}, "cm", None)
+
+
+def _nested(levels):
+    """A JSON value of ``levels`` nested arrays: [[[...]]]."""
+    return "[" * levels + "]" * levels
+
+
+def _deep_list(levels):
+    """``levels`` nested lists, built without recursion."""
+    v = []
+    for _ in range(levels - 1):
+        v = [v]
+    return v
+
+
+def test_density_files_nested_too_deeply_are_refused_naming_the_file(tmp_path):
+    # garrt-sample refuses JSON nested deeper than 1000 levels; the package said so too, but a fit
+    # record nested less deeply than that (accepted by the tools) was a bare RecursionError of json.loads.
+    path = tmp_path / "deep.json"
+    path.write_text("[" * 100000)
+    with pytest.raises(ValueError, match=r"deep.json: JSON nested deeper than 1000 levels"):
+        garrt.GraspDensity.load(path)
+    with pytest.raises(ValueError, match=r"^<string>: JSON nested deeper than 1000 levels"):
+        garrt.GraspDensity.from_json("[" * 100000)
+    text = json.dumps(dict(_SPEC, fit={}))
+    path.write_text(text.replace('"fit": {}', '"fit": ' + _nested(1000)))
+    with pytest.raises(ValueError, match=r"deep.json: JSON nested deeper than 1000 levels"):
+        garrt.GraspDensity.load(path)
+
+
+def test_a_fit_record_as_deep_as_the_tools_read_loads_saves_and_pickles(tmp_path, run_tool):
+    # 999 levels in the fit record, 1000 in the file: garrt-sample reads it; load() and from_json()
+    # raised RecursionError (json.loads), save() and pickle would have too.
+    text = json.dumps(dict(_SPEC, fit={})).replace('"fit": {}', '"fit": ' + _nested(999))
+    (tmp_path / "d.json").write_text(text)
+    run_tool("garrt-sample", tmp_path / "d.json", "-n", 3, "-q", "-o", tmp_path / "s.csv")
+    for d in (garrt.GraspDensity.load(tmp_path / "d.json"), garrt.GraspDensity.from_json(text)):
+        assert d.n_components_ == 1 and isinstance(d.record_, list)
+        d.save(tmp_path / "again.json")
+        run_tool("garrt-sample", tmp_path / "again.json", "-n", 3, "-q", "-o", tmp_path / "s.csv")
+        copy_ = pickle.loads(pickle.dumps(d))
+        assert copy_.to_json() == d.to_json() and copy.deepcopy(d).to_json() == d.to_json()
+
+
+def test_a_fit_record_that_cannot_be_written_is_a_clear_error(fitted, tmp_path):
+    # One level more than a density file may hold, a record containing itself (a crash, or a
+    # RecursionError), NaN (written as NaN, which is not JSON: a RuntimeError from the C++ parser).
+    d = copy.deepcopy(fitted)
+    loop = {}
+    loop["self"] = loop
+    for record, error, message in [(_deep_list(999), None, None),
+                                   (_deep_list(1000), ValueError, r"^record_: nested deeper than 1000 levels"),
+                                   (loop, ValueError, r"^record_: nested deeper than 1000 levels .*contains itself"),
+                                   ({"x": float("nan")}, ValueError, r"^record_: not finite: nan"),
+                                   ({"x": 2**64}, ValueError, r"^record_: an integer beyond 64 bits"),
+                                   ({1: "x"}, TypeError, r"^record_: a key is int 1; JSON keys are str"),
+                                   ({"x": object()}, TypeError, r"^record_: a object cannot be written as JSON")]:
+        d.record_ = record
+        if error is None:
+            d.save(tmp_path / "ok.json")
+            continue
+        for write in (lambda: d.save(tmp_path / "bad.json"), d.to_json):
+            with pytest.raises(error, match=message):
+                write()
+    assert not (tmp_path / "bad.json").exists()
+
+
+def test_file_names_of_any_bytes_wrong_types_and_nul_bytes(fitted, tmp_path):
+    # A str name with bytes that are not UTF-8 (as os.listdir gives it) was pybind11's "incompatible
+    # function arguments" TypeError; a NUL byte opened the file named by the part before it.
+    name = os.fsdecode(os.fsencode(str(tmp_path)) + b"/\xff.json")
+    fitted.save(name)
+    assert os.path.exists(name) and garrt.GraspDensity.load(name).to_json() == fitted.to_json()
+    missing = os.fsdecode(os.fsencode(str(tmp_path)) + b"/\xfe.json")
+    with pytest.raises(OSError, match="cannot open") as e:
+        garrt.GraspDensity.load(missing)
+    assert missing in str(e.value)  # the name as given, not a UnicodeDecodeError
+    (tmp_path / "d.json").write_text("{}")
+    with pytest.raises(ValueError, match="NUL byte"):
+        garrt.GraspDensity.load(str(tmp_path / "d.json") + "\0.x")
+    for call in (garrt.GraspDensity.load, fitted.save):
+        with pytest.raises(TypeError, match=r"path: expected a file name .*, got \['a'\] \(list\)"):
+            call(["a"])
+    with pytest.raises(OSError, match="Is a directory"):
+        garrt.GraspDensity.load(tmp_path)
+    with pytest.raises(ValueError, match="units: not valid UTF-8 text"):  # pybind11's TypeError dump
+        garrt.GraspDensity(units="c\udcffm", progress=False).fit(np.zeros((3, 7)) + [0, 0, 0, 1, 0, 0, 0])
+
+
+def test_hostile_arrays_and_sampling_arguments(fitted):
+    with pytest.raises(ValueError, match=r"^GraspDensity.predict_proba: X: not an array of numbers"):  # named nothing
+        fitted.predict([["a"] * 7])
+    with pytest.raises(ValueError, match=r"^GraspDensity.predict_proba: X: not an array of numbers"):
+        fitted.predict([[1, 2], [3]])
+    with pytest.raises(TypeError, match=r"^GraspDensity.predict_proba: X: expected an array of real numbers"):
+        fitted.predict(np.ones((1, 7)) * 1j)  # the imaginary parts were dropped with a warning
+    with pytest.raises(ValueError, match="GraspDensity.score: no poses"):  # was NaN and a RuntimeWarning
+        fitted.score(np.zeros((0, 7)))
+    assert fitted.predict_proba(np.zeros((0, 7))).shape == (0, fitted.n_components_)
+    for kwargs, message in [({"sigma": float("nan")}, "sigma must be a finite number > 0, got nan"),
+                            ({"sigma": float("inf"), "truncate": True}, "sigma must be a finite number > 0"),
+                            ({"sigma": 0}, "sigma must be"), ({"orientation_mass": 1.0}, r"orientation_mass must be in \(0, 1\)"),
+                            ({"orientation_mass": float("nan")}, "orientation_mass must be in")]:
+        with pytest.raises(ValueError, match="^GraspDensity.sample: " + message):  # "TruncatedSampler: ..."
+            fitted.sample(5, **kwargs)

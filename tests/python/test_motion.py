@@ -69,5 +69,17 @@ def test_analyse_refuses_bools(data_dir):
     # sampling_rate=True was read as 1 Hz.
     rec, targets = data_dir / "recordings" / "recordings.csv", data_dir / "recordings" / "targets.csv"
     for name in ("sampling_rate", "cutoff_hz", "filter_order", "max_gap"):
-        with pytest.raises(ValueError, match=f"garrt.motion.analyse: {name}: expected a number, got True"):
+        with pytest.raises(TypeError, match=rf"garrt.motion.analyse: {name}: expected (a number|an integer), got True \(bool\)"):
             garrt.motion.analyse(rec, targets, **{name: True})
+
+
+def test_analyse_refuses_a_bad_sampling_rate_and_names_wrong_paths(data_dir, tmp_path):
+    # sampling_rate=nan (or -5) was silently ignored for files whose header gives the rate.
+    rec, targets = data_dir / "recordings" / "recordings.csv", data_dir / "recordings" / "targets.csv"
+    for rate in (float("nan"), -5.0, 0, float("inf")):
+        with pytest.raises(ValueError, match=r"garrt.motion.analyse: sampling_rate: must be a finite number > 0"):
+            garrt.motion.analyse(rec, targets, sampling_rate=rate)
+    with pytest.raises(TypeError, match=r"garrt.motion.analyse: recordings: expected a file name .*\(int\)"):
+        garrt.motion.analyse(3, targets)
+    with pytest.raises(OSError, match="Is a directory"):
+        garrt.motion.analyse(tmp_path, targets)

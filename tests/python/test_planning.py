@@ -1,6 +1,7 @@
 """garrt.Scene: kinematics and collisions of the scene's robot, and plans with a density fitted in Python."""
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -117,9 +118,9 @@ def test_plan_bad_input(env1, mug_density, data_dir):
         env1.plan(mug_density, runs=1, time_limt=1)
     with pytest.raises(ValueError):
         env1.plan(mug_density, planner="no-such-planner", runs=1)
-    with pytest.raises(ValueError, match="runs: expected a number, got True"):  # was one run
+    with pytest.raises(TypeError, match=r"runs: expected an integer, got True \(bool\)"):  # was one run
         env1.plan(mug_density, runs=True)
-    with pytest.raises(ValueError, match="time_limit: expected a number, got True"):
+    with pytest.raises(TypeError, match=r"time_limit: expected a number, got True \(bool\)"):
         env1.plan(mug_density, runs=1, time_limit=True)
     with pytest.raises(OSError):
         garrt.Scene.load("no/such/scene.yaml")
@@ -224,5 +225,42 @@ def test_kinematics_and_plan_refuse_wrong_shapes_and_types(env1, mug_density):
         env1.grasp_ik(T)
     with pytest.raises(TypeError, match="Scene.plan: density: expected a GraspDensity"):  # was an AttributeError
         env1.plan(density={}, runs=1)
-    with pytest.raises(ValueError, match="Scene.plan: progress: expected"):
+    with pytest.raises(TypeError, match=r"Scene.plan: progress: expected .*, got 'yes' \(str\)"):
         env1.plan(mug_density, runs=1, progress="yes")
+
+
+def test_plan_options_wrong_types_are_type_errors_and_bad_values_value_errors(env1, mug_density, tmp_path):
+    # shortcut="no" or 1 was read as True; runs=-1 said "incompatible"; a planner name that is not UTF-8
+    # "expected a string"; a directory as the map a ValueError (a density directory is an OSError).
+    for bad, error, match in [({"shortcut": "no"}, TypeError, r"shortcut: expected True or False, got 'no' \(str\)"),
+                              ({"try_roll_180": 1}, TypeError, r"try_roll_180: expected True or False, got 1 \(int\)"),
+                              ({"runs": 2.5}, TypeError, r"runs: expected an integer, got 2.5 \(float\)"),
+                              ({"time_limit": "1"}, TypeError, r"time_limit: expected a number, got '1' \(str\)"),
+                              ({"planner": 3}, TypeError, r"planner: expected a planner name or a list of them"),
+                              ({"planner": ["ga-rrt", 3]}, TypeError, r"planners: expected a list of strings"),
+                              ({"grade_with_measure": "no"}, TypeError, r"grade_with_measure: expected True or False"),
+                              ({"graspmap": 3}, TypeError, r"graspmap: expected a file name"),
+                              ({"seed": -1}, ValueError, r"seed: must be an integer in \[0, 18446744073709551615\]"),
+                              ({"planner": "ga-\udcffrrt"}, ValueError, r"planner: not valid UTF-8 text"),
+                              ({"graspmap": tmp_path}, OSError, "Is a directory"),
+                              ({"density": tmp_path}, OSError, "Is a directory")]:
+        kwargs = dict({"density": mug_density, "runs": 1, "progress": False}, **bad)
+        with pytest.raises(error, match=match):
+            env1.plan(**kwargs)
+    with pytest.raises(TypeError, match=r"Scene.load: path: expected a file name .*\(list\)"):
+        garrt.Scene.load(["env1.yaml"])
+    with pytest.raises(ValueError, match=r"^q: not an array of numbers"):  # numpy's message named nothing
+        env1.robot.fk(["a"] * 6)
+
+
+def test_plan_with_a_density_file_whose_name_is_not_utf8(env1, mug_density, tmp_path):
+    # A bytes name reached the library, whose results JSON could not be written (nlohmann's
+    # "invalid UTF-8 byte", a RuntimeError); a str one was pybind11's TypeError. As garrt-plan, the
+    # name is recorded with U+FFFD.
+    name = os.fsdecode(os.fsencode(str(tmp_path)) + b"/mug\xff.json")
+    mug_density.save(name)
+    for density in (name, os.fsencode(name)):
+        result = env1.plan(density, runs=1, seed=1, time_limit=2, progress=False)
+        assert result.results["settings"]["density"].endswith("mug\ufffd.json")
+    result.save(tmp_path / "r.json")
+    assert json.loads((tmp_path / "r.json").read_text())["settings"]["density"].endswith("mug\ufffd.json")

@@ -1,0 +1,40 @@
+"""Checks of the arguments the package passes to the library: a wrong type is a TypeError naming the
+argument and the type given, a wrong value a ValueError."""
+
+import os
+
+import numpy as np
+
+
+def wrong_type(where, expected, value):
+    """The TypeError of an argument of the wrong type: "WHERE: expected EXPECTED, got REPR (TYPE)"."""
+    text = repr(value)
+    text = text if len(text) <= 60 else text[:57] + "..."
+    return TypeError(f"{where}: expected {expected}, got {text} ({type(value).__name__})")
+
+
+def path(value, where):
+    """A file name as bytes for the library: any str (one with bytes that are not UTF-8 too, as
+    os.listdir gives them), bytes or os.PathLike; a name with a NUL byte is refused (the library
+    would have opened the file named by the part before it)."""
+    try:
+        name = os.fsencode(value)
+    except TypeError:
+        raise wrong_type(where, "a file name (str, bytes or os.PathLike)", value) from None
+    if b"\0" in name:
+        raise ValueError(f"{where}: a file name cannot contain a NUL byte: {value!r}")
+    return name
+
+
+def floats(a, where):
+    """``a`` as a float array; numpy's errors name the argument (its "could not convert string to
+    float" named nothing), and a complex array is a TypeError (it lost its imaginary parts silently)."""
+    try:
+        arr = np.asarray(a)
+        if np.iscomplexobj(arr):
+            raise wrong_type(where, "an array of real numbers", a)
+        return arr.astype(float, copy=False)
+    except (TypeError, ValueError) as e:
+        if str(e).startswith(where):
+            raise
+        raise type(e)(f"{where}: not an array of numbers: {e}") from None
