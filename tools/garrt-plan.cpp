@@ -66,16 +66,19 @@ int main(int argc, char** argv) {
   app.add_option("--p-sample", o.p_sample, "probability of adding goal configurations per iteration")
       ->check(garrt::tools::range(0.0, 1.0))->default_val(0.15);
   app.add_option("--range", o.range, "extension step, rad; 0: 0.2 x the joint space's maximum extent (OMPL's default)")
-      ->check(garrt::tools::kNonNegative)
+      ->check(garrt::tools::zero_or_range(garrt::planning::kMinRangeRad, garrt::planning::kMaxRangeRad))
       ->default_val(0.3);
   app.add_option("--motion-step", o.motion_step_m,
                  "motion check: largest displacement of any robot point between checked states, m; 0: a uniform "
                  "joint step of --resolution")
-      ->check(garrt::tools::range(0.0, 1.0))->default_val(0.01);
+      ->check(garrt::tools::zero_or_range(garrt::planning::kMinMotionStepM, garrt::planning::kMaxMotionStepM))
+      ->default_val(0.01);
   app.add_option("--padding", o.padding_m, "safety margin of the planner's collision checks, m (not in the re-check)")
-      ->check(garrt::tools::range(0.0, 0.1))->default_val(0.0);
+      ->check(garrt::tools::range(0.0, garrt::planning::kMaxPaddingM))
+      ->default_val(0.0);
   app.add_option("--resolution", o.resolution_deg, "joint step of the motion check with --motion-step 0, degrees")
-      ->check(garrt::tools::kPositive)->default_val(1.0);
+      ->check(garrt::tools::range(garrt::planning::kMinResolutionDeg, garrt::planning::kMaxResolutionDeg))
+      ->default_val(1.0);
   app.add_option("--truncation", o.truncation_sigma, "density draws: position region in sigma")
       ->check(garrt::tools::kPositive)->default_val(3.0);
   app.add_option("--orientation-mass", o.orientation_mass, "density draws: orientation mass kept")

@@ -75,6 +75,9 @@ inline CLI::Validator number_check(const char* description, bool (*accept)(doubl
 }
 }  // namespace detail
 
+/// "a,b" in the fewest digits that read back exactly: the --help default of a pair option.
+inline std::string pair_text(double a, double b) { return detail::shortest(a) + "," + detail::shortest(b); }
+
 /// Option checks that name the option and show the value as given (CLI::PositiveNumber prints its
 /// bound, the largest double, as a 309-digit number and lets "inf" through).
 inline const CLI::Validator kPositive = detail::number_check("a finite number > 0", [](double v) { return v > 0.0; });
@@ -94,6 +97,19 @@ CLI::Validator range(T lo, T hi, bool below_hi = false) {
         if (detail::finite_number(text, v) && v >= static_cast<double>(lo) &&
             (below_hi ? v < static_cast<double>(hi) : v <= static_cast<double>(hi)))
           return {};
+        return "must be a number " + d + ", got '" + text + "'";
+      },
+      d, "range");
+}
+
+/// 0, or a value in [lo, hi]: an option whose 0 selects another method (garrt-plan --motion-step 0,
+/// the joint step; --range 0, OMPL's default).
+inline CLI::Validator zero_or_range(double lo, double hi) {
+  const std::string d = "0 or in [" + detail::shortest(lo) + " - " + detail::shortest(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        if (detail::finite_number(text, v) && (v == 0.0 || (v >= lo && v <= hi))) return {};
         return "must be a number " + d + ", got '" + text + "'";
       },
       d, "range");

@@ -147,6 +147,22 @@ RunResult run_one(Worker& w, const planners::SharedModels& p, std::size_t planne
   return res;
 }
 
+// The ranges of the settings that reach OMPL and the motion check (experiment.hpp), as garrt-plan
+// checks its options: Python's Scene.plan accepted range -1, padding 5 m and motion steps of 5 m,
+// and both passed steps that failed inside OMPL or the broad phase.
+void check_motion_options(const ExperimentOptions& o) {
+  constexpr const char* kWhere = "garrt::planning::run_experiment";
+  check_arg(o.range == 0.0 || (o.range >= kMinRangeRad && o.range <= kMaxRangeRad), kWhere,
+            "range must be 0 (OMPL's default) or in [", kMinRangeRad, ", ", kMaxRangeRad, "] rad, got ", o.range);
+  check_arg(o.padding_m >= 0.0 && o.padding_m <= kMaxPaddingM, kWhere, "padding_m must be in [0, ", kMaxPaddingM,
+            "] m, got ", o.padding_m);
+  check_arg(o.motion_step_m == 0.0 || (o.motion_step_m >= kMinMotionStepM && o.motion_step_m <= kMaxMotionStepM), kWhere,
+            "motion_step_m must be 0 (the joint step) or in [", kMinMotionStepM, ", ", kMaxMotionStepM, "] m, got ",
+            o.motion_step_m);
+  check_arg(o.resolution_deg >= kMinResolutionDeg && o.resolution_deg <= kMaxResolutionDeg, kWhere,
+            "resolution_deg must be in [", kMinResolutionDeg, ", ", kMaxResolutionDeg, "] degrees, got ", o.resolution_deg);
+}
+
 void check_options(const ExperimentOptions& o) {
   constexpr const char* kWhere = "garrt::planning::run_experiment";
   check_arg(!o.planners.empty(), kWhere, "no planner given");
@@ -161,14 +177,7 @@ void check_options(const ExperimentOptions& o) {
   check_arg(o.threads >= 1, kWhere, "threads must be >= 1, got ", o.threads);
   check_arg(o.success_grade >= 0.0 && o.success_grade <= 1.0, kWhere, "success_grade must be in [0, 1], got ",
             o.success_grade);
-  // The ranges garrt-plan's options have, for every caller (Python's Scene.plan accepted range -1,
-  // a NaN grade, padding 5 m and motion steps of 5 m).
-  check_arg(o.range >= 0.0, kWhere, "range must be >= 0 (0: OMPL's default), got ", o.range);
-  check_arg(o.padding_m >= 0.0 && o.padding_m <= 0.1, kWhere, "padding_m must be in [0, 0.1] m, got ", o.padding_m);
-  check_arg(std::isfinite(o.motion_step_m) && o.motion_step_m <= 1.0, kWhere,
-            "motion_step_m must be at most 1 m (<= 0: the joint step), got ", o.motion_step_m);
-  check_arg(std::isfinite(o.resolution_deg) && o.resolution_deg > 0.0, kWhere, "resolution_deg must be > 0, got ",
-            o.resolution_deg);
+  check_motion_options(o);
   check_arg(std::isfinite(o.truncation_sigma) && o.truncation_sigma > 0.0, kWhere, "truncation_sigma must be > 0, got ",
             o.truncation_sigma);
   check_arg(o.orientation_mass >= 0.01 && o.orientation_mass <= 0.9999, kWhere,

@@ -180,7 +180,12 @@ PlanningContext::PlanningContext(const scene::Scene& scene, const ContextOptions
   } else {
     si_->setMotionValidator(std::make_shared<ompl::base::DiscreteMotionValidator>(si_));
   }
-  si_->setStateValidityCheckingResolution(options.resolution_deg * kPi / 180.0 / space->getMaximumExtent());
+  // OMPL takes the step as a fraction of the joint space's extent, in (0, 1).
+  const double fraction = options.resolution_deg * kPi / 180.0 / space->getMaximumExtent();
+  check_arg(fraction > 1e-15 && fraction < 1.0 - 1e-15, "garrt::planning::PlanningContext", "resolution_deg ",
+            options.resolution_deg, " is not below the joint space's extent, ", space->getMaximumExtent() * 180.0 / kPi,
+            " deg");
+  si_->setStateValidityCheckingResolution(fraction);
   si_->setup();
 }
 

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "garrt/density/density_json.hpp"
 #include "garrt/io/sha256.hpp"
@@ -148,10 +150,40 @@ TEST_F(GarrtPlan, BadUsage) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "x.json"));
 }
 
+// The motion check's steps and the extension step are checked before any work, naming the option
+// and its range: a motion step of 1e-21 m failed in the broad phase ("SphereChecker::classify:
+// half_widths must be >= 0", exit 2) and joint steps of 1e-13 or 1000 degrees inside OMPL ("The
+// fraction of the extent must be larger than 0 and less than 1", exit 1).
+TEST_F(GarrtPlan, MotionCheckAndExtensionStepsOutsideTheirRangesAreRefused) {
+  const std::string out = (dir_ / "x.json").string();
+  for (const auto& [bad, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--motion-step 1e-21", "--motion-step: must be a number 0 or in [1e-06 - 1], got '1e-21'"},
+           {"--motion-step 1e-7", "--motion-step: must be a number 0 or in [1e-06 - 1]"},
+           {"--motion-step -1", "--motion-step: must be a number 0 or in [1e-06 - 1]"},
+           {"--motion-step 0 --resolution 1e-13", "--resolution: must be a number in [1e-06 - 10], got '1e-13'"},
+           {"--motion-step 0 --resolution 1000", "--resolution: must be a number in [1e-06 - 10], got '1000'"},
+           {"--resolution 1000", "--resolution: must be a number in [1e-06 - 10]"},
+           {"--range 1e-300", "--range: must be a number 0 or in [0.001 - 1000], got '1e-300'"},
+           {"--range 1e300", "--range: must be a number 0 or in [0.001 - 1000]"},
+           {"--padding 0.2", "--padding: must be a number in [0 - 0.1]"}}) {
+    const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --runs 1 " + bad + " -o " + out);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << bad << ": " << r.err;
+    EXPECT_EQ(r.err.find("garrt::"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("fraction of the extent"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // The ends of the ranges plan.
+  for (const char* ok : {"--motion-step 1 --range 1000", "--motion-step 0 --resolution 10", "--range 0.001 --time-limit 0.2"}) {
+    const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --runs 1 -q " + ok + " -o " + out);
+    EXPECT_TRUE(r.code == 0 || r.code == 1) << ok << ": " << r.code << " " << r.err;
+  }
+}
+
 // Every loop of a run honours --time-limit: draws from a tightly truncated density, motion checks
 // of a million states each, and a fine motion-check resolution.
 TEST_F(GarrtPlan, TimeLimitHoldsInGoalSamplingAndMotionChecks) {
-  for (const char* opt : {"--truncation 0.001", "--motion-step 0 --resolution 1e-6", "--motion-step 1e-9",
+  for (const char* opt : {"--truncation 0.001", "--motion-step 0 --resolution 1e-6", "--motion-step 1e-6",
                           "--motion-step 0 --resolution 0.001"}) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = run_tool("timeout -s KILL 120 " + std::string(GARRT_PLAN_EXE),

@@ -57,6 +57,18 @@ inline constexpr double kDefaultGoalMinMapGrade = 0.7;
 /// rotation, under the look-up's distance (docs/planning.md, "Goal screening").
 inline constexpr double kDefaultGoalMaxMapDistance = 1.0;
 
+/// The ranges of the settings that reach OMPL and the motion check, for every caller (garrt-plan's
+/// options, Python's Scene.plan; docs/planning.md, "Option ranges"). Outside them OMPL or the
+/// broad phase failed with messages of their own (a motion step of 1e-21 m made interpolated
+/// states round onto each other, a joint step of 1000 deg is above the joint space's extent).
+inline constexpr double kMinMotionStepM = 1e-6;    ///< motion_step_m: 0 (the joint step) or [1e-6, 1] m
+inline constexpr double kMaxMotionStepM = 1.0;
+inline constexpr double kMinResolutionDeg = 1e-6;  ///< resolution_deg in [1e-6, 10] deg
+inline constexpr double kMaxResolutionDeg = 10.0;
+inline constexpr double kMinRangeRad = 1e-3;       ///< range: 0 (OMPL's default) or [0.001, 1000] rad
+inline constexpr double kMaxRangeRad = 1e3;
+inline constexpr double kMaxPaddingM = 0.1;        ///< padding_m in [0, 0.1] m
+
 /// Settings of run_experiment().
 struct ExperimentOptions {
   /// Names of registered planners (planner_registry.hpp), run in this order; the first is the
@@ -67,14 +79,14 @@ struct ExperimentOptions {
   std::size_t max_iterations = 20000;  ///< per run (thesis: 20,000)
   double time_limit_s = 10.0;          ///< per run
   double p_sample = 0.15;              ///< GA-RRT / GR-RRT goal probability (thesis: 0.15)
-  /// Extension step (rad, Euclidean over the joints); ≤ 0: OMPL's default, 0.2 × the joint space's
+  /// Extension step (rad, Euclidean over the joints), 0 or in [kMinRangeRad, kMaxRangeRad]; 0: OMPL's default, 0.2 × the joint space's
   /// maximum extent (≈ 3 rad for the UP6, whose long failed extensions cost most of the collision
   /// checks). 0.3 rad (≈ 17°) cut the median planning time 4–6× in the cluttered scenes
   /// (docs/planning.md, "Extension step").
   double range = 0.3;
   double padding_m = 0.0;              ///< planning safety margin (PlanningContext), not in the re-check
-  double motion_step_m = 0.01;         ///< in (0, 1] m: workspace-bounded motion check; ≤ 0: joint step
-  double resolution_deg = 1.0;         ///< motion check: joint-space step (deg)
+  double motion_step_m = 0.01;         ///< in [1e-6, 1] m: workspace-bounded motion check; 0: joint step
+  double resolution_deg = 1.0;         ///< motion check: joint-space step (deg), in [1e-6, 10]
   double recheck_resolution_deg = 0.1; ///< fine re-check of the returned path
   bool shortcut = false;               ///< shortcutting besides vertex removal
   bool try_roll_180 = true;            ///< both jaw orders of every grasp pose
