@@ -4,6 +4,7 @@
 #include <ompl/util/RandomNumbers.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -19,19 +20,45 @@
 
 namespace {
 
+// The comma-separated fields of `item`, empty ones included ("a," is "a" and "").
+std::vector<std::string> fields(const std::string& item) {
+  std::vector<std::string> out{std::string()};
+  for (const char c : item) {
+    if (c == ',')
+      out.emplace_back();
+    else
+      out.back().push_back(c);
+  }
+  return out;
+}
+
+// `name` as registered. @throws InvalidArgument "--planner: unknown planner ..." for another.
+std::string registered_name(const std::string& name) {
+  try {
+    return garrt::planning::planner_info(name).name;
+  } catch (const garrt::InvalidArgument& e) {
+    throw garrt::InvalidArgument(std::string("--planner: ") + e.what());
+  }
+}
+
 // Registered planner names from repeated or comma-separated --planner values; "all" = every
-// registered planner in registry order. @throws InvalidArgument for an unknown name.
+// registered planner in registry order; none given: ga-rrt. @throws InvalidArgument naming
+// --planner for an unknown name, an empty one ("", "a,", ",,") or a planner given twice.
 std::vector<std::string> parse_planners(const std::vector<std::string>& items) {
   std::vector<std::string> out;
+  const auto add = [&](const std::string& name) {
+    if (std::find(out.begin(), out.end(), name) != out.end())
+      throw garrt::InvalidArgument("--planner: " + name + " is given twice (each planner runs once)");
+    out.push_back(name);
+  };
   for (const auto& item : items) {
-    std::stringstream ss(item);
-    std::string name;
-    while (std::getline(ss, name, ',')) {
-      if (name == "all") {
-        for (const auto& p : garrt::planning::registered_planners()) out.push_back(p.name);
-      } else if (!name.empty()) {
-        out.push_back(garrt::planning::planner_info(name).name);
+    for (const std::string& name : fields(item)) {
+      if (name.empty()) throw garrt::InvalidArgument("--planner: an empty planner name in '" + item + "'");
+      if (name != "all") {
+        add(registered_name(name));
+        continue;
       }
+      for (const auto& p : garrt::planning::registered_planners()) add(p.name);
     }
   }
   if (out.empty()) out.push_back("ga-rrt");

@@ -166,6 +166,8 @@ void check_motion_options(const ExperimentOptions& o) {
 void check_options(const ExperimentOptions& o) {
   constexpr const char* kWhere = "garrt::planning::run_experiment";
   check_arg(!o.planners.empty(), kWhere, "no planner given");
+  for (auto it = o.planners.begin(); it != o.planners.end(); ++it)
+    check_arg(std::find(o.planners.begin(), it, *it) == it, kWhere, "planners: ", *it, " is given twice (each planner runs once)");
   check_arg(o.runs >= 1, kWhere, "runs must be >= 1, got ", o.runs);
   check_arg(o.max_iterations >= 1, kWhere, "max_iterations must be >= 1");
   check_arg(std::isfinite(o.time_limit_s) && o.time_limit_s > 0.0, kWhere, "time_limit_s must be > 0, got ",

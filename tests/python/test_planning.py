@@ -157,10 +157,11 @@ def test_plan_options_are_checked_as_garrt_plan_checks_them(env1, mug_density, d
     for bad, match in [({"range": -1}, "range must be >= 0"), ({"goal_min_measure_grade": float("nan")}, "goal_min_measure_grade"),
                        ({"padding": 5}, "padding_m must be in"), ({"motion_step": 5}, "motion_step_m must be 0"),
                        ({"success_grade": 5}, "success_grade must be in"),
-                       # As garrt-plan: steps that failed inside the broad phase or OMPL.
+                       # As garrt-plan: steps that failed inside the broad phase or OMPL, a planner twice.
                        ({"motion_step": 1e-21}, "motion_step_m must be 0"), ({"motion_step": -1}, "motion_step_m must be 0"),
                        ({"motion_step": 0, "resolution": 1e-13}, "resolution_deg must be in"),
-                       ({"resolution": 1000}, "resolution_deg must be in"), ({"range": 1e-300}, "range must be 0")]:
+                       ({"resolution": 1000}, "resolution_deg must be in"), ({"range": 1e-300}, "range must be 0"),
+                       ({"planner": ["ga-rrt", "ga-rrt"]}, "ga-rrt is given twice")]:
         with pytest.raises(ValueError, match=match):
             env1.plan(mug_density, runs=1, seed=1, progress=False, **bad)
     with pytest.raises(OSError, match="nothere.csv"):  # was a ValueError; a missing density file is an OSError

@@ -180,6 +180,28 @@ TEST_F(GarrtPlan, MotionCheckAndExtensionStepsOutsideTheirRangesAreRefused) {
   }
 }
 
+// --planner lists: a planner given twice ran twice, and empty names ("", ",,", "ga-rrt,") ran the
+// default without a word.
+TEST_F(GarrtPlan, PlannerListsRefuseDuplicatesAndEmptyNames) {
+  const std::string out = (dir_ / "x.json").string();
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--planner ga-rrt,ga-rrt", "--planner: ga-rrt is given twice"},
+           {"--planner ga-rrt --planner ga-rrt", "--planner: ga-rrt is given twice"},
+           {"--planner all,gr-rrt", "--planner: gr-rrt is given twice"},
+           {"--planner ''", "--planner: an empty planner name in ''"},
+           {"--planner ,,", "--planner: an empty planner name in ',,'"},
+           {"--planner ga-rrt,", "--planner: an empty planner name in 'ga-rrt,'"},
+           {"--planner rrt-star", "--planner: unknown planner 'rrt-star'"}}) {
+    const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --runs 1 " + args + " -o " + out);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --runs 1 -q --planner ga-rrt,rrtconnect-best -o " + out);
+  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.err;
+  EXPECT_EQ(json("x.json")["baselines"].size(), 1u);
+}
+
 // Every loop of a run honours --time-limit: draws from a tightly truncated density, motion checks
 // of a million states each, and a fine motion-check resolution.
 TEST_F(GarrtPlan, TimeLimitHoldsInGoalSamplingAndMotionChecks) {
