@@ -113,11 +113,14 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", opt.svg, "SVG file to write");
   app.add_option("--obj", opt.obj, "OBJ file to write (world frame, metres)");
   app.add_option("--html", opt.html, "3-D HTML page to write (docs/viewer.md; with --path: every run, animated)");
-  app.add_option("--path", opt.results,
-                 "garrt-plan results JSON: draw the robot at the end of a run's path and the TCP's trace along it");
+  auto* path = app.add_option("--path", opt.results,
+                               "garrt-plan results JSON: draw the robot at the end of a run's path and the TCP's trace "
+                               "along it (-o, --obj: a run with a path is needed; --html alone: every run, the robot at "
+                               "the start when none succeeded)");
   app.add_option("--run", opt.run, "which run of --path to draw (0-based; default: the first successful one)")
-      ->check(garrt::tools::kNonNegative);
-  app.add_option("--scale", opt.scale, "SVG pixels per metre")->check(garrt::tools::range(10.0, 5000.0));
+      ->check(garrt::tools::kNonNegative)
+      ->needs(path);
+  app.add_option("--scale", opt.scale, "SVG pixels per metre")->check(garrt::tools::range(10.0, 5000.0))->capture_default_str();
   app.add_flag("--allow-collision", opt.allow_collision,
                "accept a start configuration in collision (colliding bodies are drawn red)");
   app.add_flag("-q,--quiet", opt.quiet, "print nothing but errors");
@@ -141,7 +144,12 @@ int main(int argc, char** argv) {
     std::vector<Eigen::VectorXd> path;
     int run = -1;
     if (!opt.results.empty()) {
-      path = garrt::tools::read_input([&] { return garrt::scene::parse_plan_path(garrt::io::read_text_file(opt.results), opt.results, opt.run, scene, run); });
+      // The SVG and the OBJ draw the robot at the end of a run; the page shows every run (and the
+      // start when none succeeded).
+      const bool need_run = !opt.svg.empty() || !opt.obj.empty();
+      path = garrt::tools::read_input([&] {
+        return garrt::scene::parse_plan_path(garrt::io::read_text_file(opt.results), opt.results, opt.run, scene, run, need_run);
+      });
     }
     const Eigen::VectorXd q = !path.empty() ? path.back()
                               : opt.joints.empty() ? scene.start

@@ -32,16 +32,27 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("scene", o.scene, "scene YAML (docs/scenes.md); without it the data are drawn in their own frame");
   app.add_option("--object", o.object, "object model YAML drawn at the origin when there is no scene (e.g. the mug)");
   app.add_option("--joints", o.joints, "configuration to draw, comma separated, degrees; default: the scene's start");
-  app.add_option("--density", o.density, "density JSON (object frame): samples as gripper glyphs, component ellipsoids");
-  app.add_option("-n,--samples", o.samples, "density samples to draw")->check(garrt::tools::range(0, 100000));
+  auto* density =
+      app.add_option("--density", o.density, "density JSON (object frame): samples as gripper glyphs, component ellipsoids");
+  app.add_option("-n,--samples", o.samples, "with --density: density samples to draw")
+      ->check(garrt::tools::range(0, 100000))
+      ->capture_default_str()
+      ->needs(density);
   app.add_option("--graspmap", o.graspmap, "graspability map CSV (object frame): grasps coloured by grade");
-  app.add_option("--path", o.results, "garrt-plan results JSON of this scene: the runs of its first planner, animated (not its baselines)");
-  app.add_option("--poses", o.poses, "pose CSV (object frame, e.g. final wrist poses) coloured by --colour-by");
-  app.add_option("--colour-by", o.colour_by, "column of --poses giving the colour (default: its first extra column)");
-  app.add_option("--units", o.units, "length unit of --graspmap and --poses (mm, cm, m, in)");
-  app.add_option("--seed", o.seed, "seed of the density samples; the same seed gives the same page")->check(garrt::tools::kSeed);
-  app.add_option("--step", o.step, "largest joint motion between exported frames of a run, degrees")
-      ->check(garrt::tools::range(0.1, 30.0));
+  auto* path = app.add_option("--path", o.results,
+                               "garrt-plan results JSON of this scene: the runs of its first planner, animated (not its baselines)");
+  auto* poses = app.add_option("--poses", o.poses, "pose CSV (object frame, e.g. final wrist poses) coloured by --colour-by");
+  app.add_option("--colour-by", o.colour_by, "with --poses: the column giving the colour (default: its first extra column)")
+      ->needs(poses);
+  app.add_option("--units", o.units, "length unit of --graspmap and --poses (mm, cm, m, in)")->capture_default_str();
+  app.add_option("--seed", o.seed, "with --density: seed of the samples; the same seed gives the same page")
+      ->check(garrt::tools::kSeed)
+      ->capture_default_str()
+      ->needs(density);
+  app.add_option("--step", o.step, "with --path: largest joint motion between exported frames of a run, degrees")
+      ->check(garrt::tools::range(0.1, 30.0))
+      ->capture_default_str()
+      ->needs(path);
   app.add_option("--title", o.title, "page title (default: the scene's name and the files shown)");
   app.add_option("-o,--output", o.output, "HTML file to write")->required();
   app.add_flag("--allow-collision", o.allow_collision, "accept a start configuration in collision (drawn red)");

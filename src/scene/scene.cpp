@@ -306,7 +306,32 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
   return scene;
 }
 
+std::string limit_violation(const robot::RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const int bad = model.first_violated_limit(q, 1e-12);
+  if (bad < 0) return {};
+  const auto& j = model.active_joint(static_cast<std::size_t>(bad));
+  return j.name + " = " + joint_value_text(j, q[bad]) + " is outside its limits " + limit_text(j);
+}
+
+namespace {
+
+// Whether comma-separated `text` has an empty value ("0,0,", ",0", "0,,0", "0, ,0").
+bool has_empty_value(std::string_view text) {
+  if (text.find(',') == std::string_view::npos) return false;
+  std::size_t begin = 0;
+  for (std::size_t end = 0; end <= text.size(); ++end) {
+    if (end < text.size() && text[end] != ',') continue;
+    const std::string_view field = text.substr(begin, end - begin);
+    if (field.find_first_not_of(" \t") == std::string_view::npos) return true;
+    begin = end + 1;
+  }
+  return false;
+}
+
+}  // namespace
+
 Eigen::VectorXd parse_joint_values(std::string_view text, const robot::RobotModel& model, const std::string& what) {
+  check_arg(!has_empty_value(text), what.c_str(), "an empty value in '", text, "' (a comma too many?)");
   std::string s(text);
   for (char& c : s) {
     if (c == ',') c = ' ';
@@ -329,11 +354,8 @@ Eigen::VectorXd parse_joint_values(std::string_view text, const robot::RobotMode
   }
   check_arg(v.size() == model.dof(), what.c_str(), "expected ", model.dof(), " joint values, got ", v.size());
   const Eigen::VectorXd q = robot::from_file_units(model, Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-  const int bad = model.first_violated_limit(q, 1e-12);
-  if (bad >= 0) {
-    const auto& j = model.active_joint(static_cast<std::size_t>(bad));
-    throw InvalidArgument(what + ": " + j.name + " = " + joint_value_text(j, q[bad]) + " is outside its limits " + limit_text(j));
-  }
+  const std::string outside = limit_violation(model, q);
+  if (!outside.empty()) throw InvalidArgument(what + ": " + outside);
   return q;
 }
 

@@ -45,14 +45,22 @@ void check_results_scene(const nlohmann::json& doc, const Scene& scene, const st
 
 namespace {
 
-/// Index of the run to draw: `run`, or the first successful one when run < 0.
-std::size_t pick_run(const nlohmann::json& runs, const std::string& source, int run) {
+/// Index of the first successful run, or runs.size() when none succeeded.
+std::size_t first_success(const nlohmann::json& runs) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i];
+    if (r.is_object() && r.contains("success") && r["success"].is_boolean() && r["success"].get<bool>()) return i;
+  }
+  return runs.size();
+}
+
+/// Index of the run to draw: `run`, or the first successful one when run < 0 (runs.size() when
+/// none succeeded and `need_success` is false).
+std::size_t pick_run(const nlohmann::json& runs, const std::string& source, int run, bool need_success) {
   if (run < 0) {
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const auto& r = runs[i];
-      if (r.is_object() && r.contains("success") && r["success"].is_boolean() && r["success"].get<bool>()) return i;
-    }
-    throw ParseError(source + ": runs: no successful run to draw");
+    const std::size_t i = first_success(runs);
+    if (i == runs.size() && need_success) throw ParseError(source + ": runs: no successful run to draw");
+    return i;
   }
   if (static_cast<std::size_t>(run) >= runs.size()) {
     throw ParseError(source + ": --run " + std::to_string(run) + ": the file has " + std::to_string(runs.size()) + " runs");
@@ -65,34 +73,40 @@ std::vector<Eigen::VectorXd> waypoints(const nlohmann::json& run, const std::str
   const auto& path = run.is_object() && run.contains("path") ? run["path"] : empty;
   if (!path.is_array() || path.empty()) throw ParseError(where + ".path: empty (the run found no path)");
   std::vector<Eigen::VectorXd> out;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const std::string at = where + ".path[" + std::to_string(i) + "]";
-    if (!path[i].is_array() || path[i].size() != model.dof()) {
-      throw ParseError(at + ": expected " + std::to_string(model.dof()) + " joint values");
-    }
-    Eigen::VectorXd v(static_cast<Eigen::Index>(model.dof()));
-    for (std::size_t j = 0; j < model.dof(); ++j) {
-      if (!path[i][j].is_number()) throw ParseError(at + ": not a number");
-      v[static_cast<Eigen::Index>(j)] = path[i][j].get<double>();
-      if (!std::isfinite(v[static_cast<Eigen::Index>(j)])) throw ParseError(at + ": not a finite number");
-    }
-    out.push_back(robot::from_file_units(model, v));
-  }
+  for (std::size_t i = 0; i < path.size(); ++i)
+    out.push_back(plan_waypoint(path[i], where + ".path[" + std::to_string(i) + "]", model));
   return out;
 }
 
 }  // namespace
 
+Eigen::VectorXd plan_waypoint(const nlohmann::json& values, const std::string& at, const robot::RobotModel& model) {
+  if (!values.is_array() || values.size() != model.dof()) {
+    throw ParseError(at + ": expected " + std::to_string(model.dof()) + " joint values (a path for another robot?)");
+  }
+  Eigen::VectorXd v(static_cast<Eigen::Index>(model.dof()));
+  for (std::size_t j = 0; j < model.dof(); ++j) {
+    if (!values[j].is_number()) throw ParseError(at + ": not a number");
+    v[static_cast<Eigen::Index>(j)] = values[j].get<double>();
+    if (!std::isfinite(v[static_cast<Eigen::Index>(j)])) throw ParseError(at + ": not a finite number");
+  }
+  const Eigen::VectorXd q = robot::from_file_units(model, v);
+  const std::string outside = limit_violation(model, q);
+  if (!outside.empty()) throw ParseError(at + ": " + outside);
+  return q;
+}
+
 std::vector<Eigen::VectorXd> parse_plan_path(std::string_view text, const std::string& source, int run,
-                                             const Scene& scene, int& chosen) {
+                                             const Scene& scene, int& chosen, bool need_success) {
   nlohmann::json doc = io::parse_json(source, "not JSON", text.begin(), text.end());
   const bool ok = doc.is_object() && doc.contains("format") && doc["format"] == "garrt-plan-results";
   if (!ok || !doc.contains("runs") || !doc["runs"].is_array()) {
     throw ParseError(source + ": format: not a garrt-plan results file");
   }
   check_results_scene(doc, scene, source);
-  const std::size_t i = pick_run(doc["runs"], source, run);
-  chosen = static_cast<int>(i);
+  const std::size_t i = pick_run(doc["runs"], source, run, need_success);
+  chosen = i < doc["runs"].size() ? static_cast<int>(i) : -1;
+  if (chosen < 0) return {};
   return waypoints(doc["runs"][i], source + ": runs[" + std::to_string(i) + "]", scene.robot);
 }
 

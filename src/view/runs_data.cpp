@@ -24,22 +24,12 @@ void check_results(const nlohmann::json& doc, const std::string& source, const s
   scene::check_results_scene(doc, scene, source);
 }
 
-/// The run's waypoints in radians (metres for prismatic joints).
+/// The run's waypoints in radians (metres for prismatic joints), checked as garrt-scene checks them.
 std::vector<Eigen::VectorXd> waypoints(const nlohmann::json& path, const std::string& where, const robot::RobotModel& model) {
   if (!path.is_array()) throw ParseError(where + ": not an array");
   std::vector<Eigen::VectorXd> out;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const std::string at = where + "[" + std::to_string(i) + "]";
-    if (!path[i].is_array() || path[i].size() != model.dof()) {
-      throw ParseError(at + ": expected " + std::to_string(model.dof()) + " joint values (a path for another robot?)");
-    }
-    Eigen::VectorXd v(static_cast<Eigen::Index>(model.dof()));
-    for (std::size_t j = 0; j < model.dof(); ++j) {
-      if (!path[i][j].is_number()) throw ParseError(at + ": not a number");
-      v[static_cast<Eigen::Index>(j)] = path[i][j].get<double>();
-    }
-    out.push_back(robot::from_file_units(model, v));
-  }
+  for (std::size_t i = 0; i < path.size(); ++i)
+    out.push_back(scene::plan_waypoint(path[i], where + "[" + std::to_string(i) + "]", model));
   return out;
 }
 

@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "garrt/io/sha256.hpp"
 #include "robot/robot_test_util.hpp"
@@ -96,6 +99,70 @@ TEST_F(GarrtScene, DrawsAPlannedPathFromAResultsFile) {
   EXPECT_EQ(elsewhere.code, 2);
   EXPECT_NE(elsewhere.err.find("the runs were planned in"), std::string::npos) << elsewhere.err;
   EXPECT_FALSE(std::filesystem::exists(svg));
+}
+
+// A path's joint values are checked as --joints is: finite and within the robot's limits, the
+// message naming the file, the run and the waypoint (720 deg on the +-170 deg joint_s was drawn,
+// 1e300 printed as a 300-digit number).
+TEST_F(GarrtScene, PathJointValuesOutsideTheLimitsAreRefusedNamingRunAndWaypoint) {
+  const auto svg = dir_.path() / "plan.svg";
+  auto results = [&](const std::string& name, const std::string& last) {
+    return dir_.write(name, R"({"format": "garrt-plan-results", "version": 1, "scene": ")" + garrt::test::scene_file(1) +
+                                R"(", "runs": [{"success": false, "path": []}, {"success": true, "path": [[0, 0, 0, 0, -90, 0],
+                                [10, 20, 0, 0, -80, 0], )" + last + "]}]}");
+  };
+  for (const auto& [last, message] :
+       std::vector<std::pair<std::string, std::string>>{{"[720, 25, 0, 0, -70, 0]", "joint_s = 720 deg is outside its limits"},
+                                                        {"[20, 25, 0, 0, -70, 1e300]", "joint_t = 1e+300 deg is outside its limits"},
+                                                        {"[20, 25, 0, 0, -70, 1e999]", "not a finite number"}}) {
+    const std::string file = results("r.json", last);
+    for (const std::string& run_option : {std::string(), std::string(" --run 1")}) {
+      const RunResult r = run(garrt::test::scene_file(1) + " --path " + file + run_option + " -o " + svg.string());
+      EXPECT_EQ(r.code, 2) << last << run_option << ": " << r.err;
+      EXPECT_NE(r.err.find("r.json: runs[1].path[2]: " + message), std::string::npos) << last << ": " << r.err;
+      EXPECT_LT(r.err.size(), 300u) << r.err;
+      EXPECT_FALSE(std::filesystem::exists(svg));
+    }
+  }
+  const RunResult ok = run(garrt::test::scene_file(1) + " --path " + results("ok.json", "[170, 25, 0, 0, -70, 0]") + " -o " +
+                           svg.string());
+  EXPECT_EQ(ok.code, 0) << ok.err;  // a waypoint at the limit is within it
+}
+
+// With --html alone the page shows every run, so a file in which no run succeeded is drawn (the
+// robot at the start); the SVG and the OBJ draw the end of a run and still need one.
+TEST_F(GarrtScene, HtmlAloneDrawsAResultsFileWithoutASuccessfulRun) {
+  const std::string results = dir_.write(
+      "fail.json", R"({"format": "garrt-plan-results", "version": 1, "scene": ")" + garrt::test::scene_file(1) +
+                       R"(", "runs": [{"success": false, "status": "timeout", "path": []}, {"success": false, "path": []}]})");
+  const auto html = dir_.path() / "f.html", svg = dir_.path() / "f.svg";
+  const RunResult page = run(garrt::test::scene_file(1) + " --path " + results + " --html " + html.string());
+  if (page.err.find("built without the 3-D viewer") != std::string::npos) GTEST_SKIP() << page.err;
+  EXPECT_EQ(page.code, 0) << page.err;
+  EXPECT_TRUE(std::filesystem::exists(html));
+  EXPECT_NE(page.err.find("configuration [0.0, 0.0, 0.0, 0.0, -90.0, 0.0]"), std::string::npos) << page.err;
+  for (const std::string& output : {" -o " + svg.string(), " --html " + html.string() + " -o " + svg.string(),
+                                    " --obj " + (dir_.path() / "f.obj").string()}) {
+    const RunResult r = run(garrt::test::scene_file(1) + " --path " + results + output);
+    EXPECT_EQ(r.code, 2) << output << ": " << r.err;
+    EXPECT_NE(r.err.find("fail.json: runs: no successful run to draw"), std::string::npos) << output << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(svg));
+}
+
+// --run without --path was silently ignored; --joints with an empty value was read as 6 values.
+TEST_F(GarrtScene, RunNeedsPathAndJointsHaveNoEmptyValues) {
+  const auto svg = dir_.path() / "x.svg";
+  const RunResult r = run(garrt::test::scene_file(1) + " --run 0 -o " + svg.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--run requires --path"), std::string::npos) << r.err;
+  for (const char* joints : {"0,0,0,0,-90,0,", ",0,0,0,0,-90,0", "0,0,,0,0,-90,0", "0,0, ,0,0,-90,0"}) {
+    const RunResult j = run(garrt::test::scene_file(1) + " --joints \"" + joints + "\" -o " + svg.string());
+    EXPECT_EQ(j.code, 2) << joints << ": " << j.err;
+    EXPECT_NE(j.err.find("--joints: an empty value in '"), std::string::npos) << joints << ": " << j.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(svg));
+  EXPECT_EQ(run(garrt::test::scene_file(1) + " --joints \"0, 0, 0, 0, -90, 0\" -q").code, 0);
 }
 
 TEST_F(GarrtScene, ResultsAreMatchedToTheSceneBySha256) {

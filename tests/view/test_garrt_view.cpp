@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tool_test_util.hpp"
 
@@ -63,6 +65,42 @@ TEST_F(GarrtView, MissingFilesColumnsAndNothingToShowAreBadInput) {
   EXPECT_NE(r.err.find("p.csv: column cluster: not in the file (columns: group)"), std::string::npos) << r.err;
   EXPECT_EQ(run_tool(kView, "-o " + out()).code, 2);
   EXPECT_EQ(run_tool(kView, "--poses " + poses + " -o " + out()).code, 0);
+}
+
+// The options of a layer given without it were ignored (-n without --density, ...); an empty
+// value in --joints ("0,0,0,0,-90,0,") was read as the six others.
+TEST_F(GarrtView, LayerOptionsNeedTheirLayerAndJointsHaveNoEmptyValues) {
+  const std::string poses = write("p.csv", "x,y,z,qw,qx,qy,qz,group\n0,0,0,1,0,0,0,a\n");
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--poses " + poses + " -n 10", "--samples requires --density"},
+           {"--poses " + poses + " --seed 3", "--seed requires --density"},
+           {"--density " + kMugDensity + " --colour-by group", "--colour-by requires --poses"},
+           {kData + "/scenes/env1.yaml --step 5", "--step requires --path"}}) {
+    const auto r = run_tool(kView, args + " -o " + out());
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+  }
+  const auto comma = run_tool(kView, kData + "/scenes/env1.yaml --joints 0,0,0,0,-90,0, -o " + out());
+  EXPECT_EQ(comma.code, 2) << comma.err;
+  EXPECT_NE(comma.err.find("--joints: an empty value in '0,0,0,0,-90,0,'"), std::string::npos) << comma.err;
+  EXPECT_FALSE(std::filesystem::exists(out()));
+  EXPECT_EQ(run_tool(kView, "--poses " + poses + " --colour-by group -q -o " + out()).code, 0);
+}
+
+// The runs' joint values are checked as garrt-scene checks them: finite, within the limits, the
+// message naming the file, the run and the waypoint.
+TEST_F(GarrtView, PathJointValuesOutsideTheLimitsAreRefused) {
+  const std::string file = write("bad.json", "{\"format\": \"garrt-plan-results\", \"version\": 1, \"scene\": \"" + kData +
+                                                 "/scenes/env1.yaml\", \"runs\": [{\"success\": false, \"path\": []}, "
+                                                 "{\"success\": true, \"path\": [[0, 0, 0, 0, -90, 0], [720, 0, 0, 0, -80, 0]]}]}");
+  for (const char* tool : {GARRT_VIEW_EXE, GARRT_SCENE_EXE}) {
+    const std::string html = tool == kView ? " -o " + out() : " --html " + out();
+    const auto r = run_tool(tool, kData + "/scenes/env1.yaml --path " + file + html);
+    EXPECT_EQ(r.code, 2) << tool << ": " << r.err;
+    EXPECT_NE(r.err.find("bad.json: runs[1].path[1]: joint_s = 720 deg is outside its limits"), std::string::npos)
+        << tool << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out()));
 }
 
 TEST_F(GarrtView, AnUnwritableOutputIsAFailure) {

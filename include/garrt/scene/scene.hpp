@@ -98,10 +98,14 @@ Scene load_scene(const std::filesystem::path& path, const SceneLoadOptions& opti
 /// As load_scene() for YAML text; relative paths resolve against source's directory.
 Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, const SceneLoadOptions& options = {});
 
+/// "" when `q` (radians; metres for prismatic joints) is within the robot's joint limits (to 1e-12),
+/// else "<joint> = <value> is outside its limits [<lower>, <upper>]" in file units, for messages.
+std::string limit_violation(const robot::RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q);
+
 /// Joint values for `model` from comma- or space-separated numbers in file units (degrees for
 /// revolute joints, metres for prismatic ones), e.g. "0,0,0,0,-90,0".
-/// @throws InvalidArgument "<what>: ..." naming the joint for a wrong count, a non-number or a value
-///         outside the limits.
+/// @throws InvalidArgument "<what>: ..." naming the joint for a wrong count, a non-number, an
+///         empty value between commas ("0,0,0,0,0,0,") or a value outside the limits.
 Eigen::VectorXd parse_joint_values(std::string_view text, const robot::RobotModel& model, const std::string& what);
 
 }  // namespace garrt::scene

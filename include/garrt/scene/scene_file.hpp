@@ -24,12 +24,20 @@ bool is_scene_file(const std::string& named, const Scene& scene);
 /// `scene` is missing or either field is not a string.
 void check_results_scene(const nlohmann::json& doc, const Scene& scene, const std::string& source);
 
+/// One waypoint of a run's path in a results file, `values` in file units (degrees; metres for
+/// prismatic joints), in radians. @throws ParseError "<at>: ..." for another count of values than
+/// the robot's joints, a value that is not a finite number, or one outside its joint's limits
+/// ("joint_s = 720 deg is outside its limits [-170 deg, 170 deg]", limit_violation()).
+Eigen::VectorXd plan_waypoint(const nlohmann::json& values, const std::string& at, const robot::RobotModel& model);
+
 /// The joint waypoints (radians; metres for prismatic joints) of one run of a garrt-plan results
 /// file (docs/formats.md), given its text; run < 0 takes the first successful run, whose index is
-/// returned in `chosen`. The file must have been planned in `scene` (check_results_scene).
+/// returned in `chosen` (with `need_success` false and no successful run: no waypoints, chosen
+/// -1). The file must have been planned in `scene` (check_results_scene).
 /// @throws ParseError "<source>: <field>: <what>" for anything else: not JSON, another format, no
-/// such run, a run without a path, waypoints of another robot, non-numbers.
+/// such run, a run without a path, waypoints of another robot, non-numbers or values outside the
+/// joint limits (plan_waypoint()).
 std::vector<Eigen::VectorXd> parse_plan_path(std::string_view text, const std::string& source, int run,
-                                             const Scene& scene, int& chosen);
+                                             const Scene& scene, int& chosen, bool need_success = true);
 
 }  // namespace garrt::scene

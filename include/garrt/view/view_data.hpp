@@ -77,7 +77,8 @@ nlohmann::json poses_json(const io::PoseTable& poses, const std::string& source,
 /// trace `tcp` and the final TCP pose `goal` (null without a path).
 /// @param step_deg largest joint motion between exported frames.
 /// @throws ParseError "<source>: <field>: <what>": not a results file, a file for another scene
-///         (`scene`), waypoints that do not fit the robot.
+///         (`scene`), waypoints that do not fit the robot (another count of joints, values that are
+///         not finite or outside the joint limits: scene::plan_waypoint()).
 nlohmann::json runs_json(const nlohmann::json& results, const std::string& source, const scene::Scene& scene,
                          double step_deg = 2.0);
 
