@@ -93,6 +93,27 @@ std::string command_line(int argc, char** argv) {
   return one_line(out);
 }
 
+// Options of one way of making the map, refused when the map is made another way (they were
+// silently ignored: `--samples 5` on the mug still gave its 6120 lattice rows).
+void check_generator_options(const CLI::App& app, const Options& opt, bool mesh) {
+  const std::vector<const char*> lattice = {"--targets", "--approaches", "--handle-approaches", "--rim-approaches",
+                                            "--elevation", "--handle-cone", "--rim-cone", "--roll-span"};
+  const std::vector<const char*> mesh_only = {"--samples", "--closing-directions", "--cone-fraction"};
+  const std::vector<const char*> both = {"--rolls", "--standoffs"};
+  const auto refuse = [&](const std::vector<const char*>& names, const std::string& why) {
+    for (const char* name : names)
+      if (app.count(name) > 0) throw garrt::InvalidArgument(std::string(name) + ": " + why);
+  };
+  if (!opt.grade.empty() || !opt.around.empty()) {
+    const std::string why = std::string("applies to generated maps, not to ") + (opt.grade.empty() ? "--around" : "--grade");
+    for (const auto* names : {&lattice, &mesh_only, &both}) refuse(*names, why);
+  } else if (mesh) {
+    refuse(lattice, "applies to the mug's lattice (type: mug objects), not to the mesh object " + opt.object);
+  } else {
+    refuse(mesh_only, "applies to mesh objects (type: mesh), not to the mug's lattice (" + opt.object + ")");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,17 +125,19 @@ int main(int argc, char** argv) {
   app.add_option("--gripper", opt.gripper, "gripper YAML (garrt-gripper)")->capture_default_str();
   app.add_option("-o,--output", opt.output, "output pose CSV with quality and type columns")->required();
   auto* grade = app.add_option("--grade", opt.grade, "grade the poses of this pose CSV (cm, object frame) instead of generating");
-  app.add_option("--around", opt.around,
+  auto* around = app.add_option("--around", opt.around,
                  "demonstrations: jittered copies of the canonical grasps in this pose CSV (cm, object frame; "
                  "its other columns, e.g. name, are carried to every copy)")
       ->excludes(grade);
   app.add_option("--per-pose", opt.demo.per_pose, "with --around: candidates per canonical grasp (itself first)")
       ->check(garrt::tools::range(1, 10000000))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->needs(around);
   app.add_option("--jitter", opt.jitter, "with --around: POS_CM,ANGLE_DEG standard deviations per axis")
       ->delimiter(',')
       ->expected(2)
-      ->capture_default_str();
+      ->capture_default_str()
+      ->needs(around);
   app.add_option("--approaches", opt.map.approaches, "body: Fibonacci directions over the whole sphere, before the elevation band")
       ->check(garrt::tools::range(1, 1000000))
       ->capture_default_str();
@@ -181,6 +204,7 @@ int main(int argc, char** argv) {
     qo.friction = opt.friction;
     const garrt::grasp::GraspQuality quality(object, gripper, qo);
     const bool mesh = !object.is_mug();
+    check_generator_options(app, opt, mesh);
     if (mesh && !opt.quiet) {
       for (const auto& r : object.mesh_object().repairs) std::cerr << "garrt-graspmap: " << opt.object << ": repaired: " << r << '\n';
     }

@@ -79,14 +79,23 @@ int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"Draw wrist poses from a grasp-affordance density (garrt-density JSON).", "garrt-sample"};
   app.add_option("density", opt.density, "density JSON file (garrt-fit output or a spec)")->required();
-  app.add_option("-n,--count", opt.count, "number of poses")->check(garrt::tools::range(std::size_t{0}, std::size_t{1} << 40));
-  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same file, byte for byte")->check(garrt::tools::kSeed);
-  app.add_flag("--truncate", opt.truncate,
-               "keep only poses inside each component's 3-sigma position ellipsoid and 99.7 % orientation cone");
-  app.add_option("--sigma", opt.sigma, "truncation: position region radius in standard deviations")
-      ->check(garrt::tools::kPositive);
-  app.add_option("--orientation-mass", opt.orientation_mass, "truncation: orientation mass kept (below 1)")
-      ->check(garrt::tools::range(1e-9, 1.0, true));
+  app.add_option("-n,--count", opt.count, "number of poses")
+      ->check(garrt::tools::range(std::size_t{0}, std::size_t{1} << 40))
+      ->capture_default_str();
+  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same file, byte for byte")
+      ->check(garrt::tools::kSeed)
+      ->capture_default_str();
+  auto* truncate = app.add_flag("--truncate", opt.truncate,
+                                "keep only poses inside each component's 3-sigma position ellipsoid and 99.7 % "
+                                "orientation cone (--sigma, --orientation-mass)");
+  app.add_option("--sigma", opt.sigma, "with --truncate: position region radius in standard deviations")
+      ->check(garrt::tools::kPositive)
+      ->capture_default_str()
+      ->needs(truncate);
+  app.add_option("--orientation-mass", opt.orientation_mass, "with --truncate: orientation mass kept (below 1)")
+      ->check(garrt::tools::range(1e-9, 1.0, true))
+      ->capture_default_str()
+      ->needs(truncate);
   app.add_option("-o,--output", opt.output, "output CSV (x,y,z,qw,qx,qy,qz,component); standard output if omitted");
   app.add_option("--threads", opt.threads, "worker threads (the output does not depend on it)")
       ->check(garrt::tools::range(1, 1024));
