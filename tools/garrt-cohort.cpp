@@ -33,17 +33,23 @@ int main(int argc, char** argv) {
   CLI::App app{"Generate a SYNTHETIC reach-to-grasp cohort: patients after stroke and healthy controls reaching to "
                "four targets (NC, FC, FL, FR), five-sensor tracker recordings at 120 Hz (garrt long CSV format).",
                "garrt-cohort"};
-  app.add_option("-o,--output", opt.output, "recordings CSV to write");
-  app.add_option("--targets", opt.targets, "targets CSV to write (shared and per-subject target poses)");
+  app.add_option("-o,--output", opt.output, "recordings CSV to write (written also when not given)")->capture_default_str();
+  app.add_option("--targets", opt.targets, "targets CSV to write (shared and per-subject target poses; written also when "
+                                           "not given)")
+      ->capture_default_str();
   app.add_option("--truth", opt.truth, "truth CSV to write (cluster, defect, events, generated final pose per trial)");
-  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same files, byte for byte")->check(garrt::tools::kSeed);
-  app.add_option("--patients", opt.patients, "number of patients")->check(garrt::tools::range(0, 1000));
-  app.add_option("--controls", opt.controls, "number of controls")->check(garrt::tools::range(0, 1000));
+  app.add_option("--seed", opt.seed, "random seed; the same seed gives the same files, byte for byte")
+      ->check(garrt::tools::kSeed)
+      ->capture_default_str();
+  app.add_option("--patients", opt.patients, "number of patients")->check(garrt::tools::range(0, 1000))->capture_default_str();
+  app.add_option("--controls", opt.controls, "number of controls")->check(garrt::tools::range(0, 1000))->capture_default_str();
   app.add_option("--repetitions", opt.repetitions,
                  "repetitions per target and subject (1..20); fewer give an exact subset of the full cohort")
-      ->check(garrt::tools::range(1, 20));
+      ->check(garrt::tools::range(1, 20))
+      ->capture_default_str();
   app.add_option("--sensors", opt.sensors, "sensors to write, from M1..M5 (the analysis needs M1, M2, M5)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->default_str("M1,M2,M5");
   app.add_flag("--no-defects", opt.no_defects, "no defective trials (drop-outs, no wait, no movement, time glitch)");
   app.add_flag("--exact", opt.exact, "shortest exact numbers instead of 0.01 cm / 1e-4 / 0.1 ms (files twice as large)");
   app.add_option("--threads", opt.threads, "worker threads (the output does not depend on it)")

@@ -32,11 +32,14 @@ int main(int argc, char** argv) {
   app.add_option("--min-quality", min_quality, "fit only rows with quality >= Q (needs a quality column)")
       ->check(garrt::tools::kFinite);
   app.add_option("--mode", mode, "what decides assignments: joint, position or orientation")
-      ->check(CLI::IsMember({"joint", "position", "orientation"}));
+      ->check(CLI::IsMember({"joint", "position", "orientation"}))
+      ->capture_default_str();
   app.add_option("--combine", combine, "product (joint likelihood) or thesis (normalised, mixed 0.5/0.5)")
-      ->check(CLI::IsMember({"product", "thesis"}));
+      ->check(CLI::IsMember({"product", "thesis"}))
+      ->capture_default_str();
   app.add_option("--orientation-model", orientation, "antipodal-vmf (q = -q) or vmf (the thesis's)")
-      ->check(CLI::IsMember({"antipodal-vmf", "vmf"}));
+      ->check(CLI::IsMember({"antipodal-vmf", "vmf"}))
+      ->capture_default_str();
   app.add_option("--moves", moves,
                  "split-merge (default for --mode joint --combine product), split-merge-peel (a peel move after "
                  "each split-merge move: for maps of continuous grasp families, docs/fitting.md) or gibbs "
@@ -51,16 +54,23 @@ int main(int argc, char** argv) {
   app.add_flag("--no-broad-peels", no_broad_peels,
                "split-merge: no peel moves on broad components (kappa < 3; the defaults before 2026-12-24, "
                "docs/fitting.md)");
-  app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
-  app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")->check(garrt::tools::kPositive);
+  app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)")
+      ->capture_default_str();
+  app.add_option("--max-iterations", o.max_iterations, "auto: cap per chain")
+      ->check(garrt::tools::kPositive)
+      ->capture_default_str();
   app.add_option("--min-iterations", o.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs, at most --max-iterations)")->check(garrt::tools::kPositive);
   app.add_option("--burn-in", burn_in, "iterations discarded per chain (default: half)")->check(garrt::tools::kNonNegative);
-  app.add_option("--chains", o.chains, "independent chains")->check(garrt::tools::range(1, 64));
+  app.add_option("--chains", o.chains, "independent chains")->check(garrt::tools::range(1, 64))->capture_default_str();
   app.add_option("--threads", o.threads, "threads (the result does not depend on it)")->check(garrt::tools::range(1, 1024));
-  app.add_option("--seed", o.seed, "seed of every random stream")->check(garrt::tools::kSeed);
+  app.add_option("--seed", o.seed, "seed of every random stream")->check(garrt::tools::kSeed)->capture_default_str();
   app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
-      ->delimiter(',')->expected(2);
-  app.add_option("--auxiliary", o.auxiliary, "auxiliary components m (Neal's algorithm 8)")->check(garrt::tools::range(1, 50));
+      ->delimiter(',')
+      ->expected(2)
+      ->default_str(garrt::tools::pair_text(o.kappa_prior_a, o.kappa_prior_b));
+  app.add_option("--auxiliary", o.auxiliary, "auxiliary components m (Neal's algorithm 8)")
+      ->check(garrt::tools::range(1, 50))
+      ->capture_default_str();
   app.add_option("--initial-clusters", o.initial_clusters,
                  "components each chain starts from (k-means++ seeds); 1 = all points in one (default)")
       ->check(garrt::tools::range(1, 100000));
@@ -68,8 +78,9 @@ int main(int argc, char** argv) {
                  "drop components lighter than this, or auto (default): drop the lightest as long as together "
                  "they hold at most 5% of the poses, each under half the size-biased mean size");
   app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; up to 4000 poses, final above, with a warning when asked for) or final (best chain's last state)")
-      ->check(CLI::IsMember({"final", "binder"}));
-  app.add_option("--units", units, "length unit recorded in the density")->check(garrt::tools::kUtf8);
+      ->check(CLI::IsMember({"final", "binder"}))
+      ->capture_default_str();
+  app.add_option("--units", units, "length unit recorded in the density")->check(garrt::tools::kUtf8)->capture_default_str();
   app.add_option("--object", object,
                  "the object the poses grasp, recorded as fit.object: garrt-plan and garrt-view refuse the density "
                  "in a scene whose object has another name")

@@ -57,9 +57,11 @@ int main(int argc, char** argv) {
   app.add_option("--targets", targets, "targets CSV: subject,target,x,y,z,qw,qx,qy,qz")->required();
   app.add_option("-o,--output", output, "report directory (created if missing)")->required();
   app.add_option("--group-by", o.group_by, "trial label forming the groups")
-      ->check(CLI::IsMember({"group", "affected_side", "target", "subject"}));
-  app.add_option("--seed", o.fit.seed, "seed of every random stream")->check(garrt::tools::kSeed);
-  app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)");
+      ->check(CLI::IsMember({"group", "affected_side", "target", "subject"}))
+      ->capture_default_str();
+  app.add_option("--seed", o.fit.seed, "seed of every random stream")->check(garrt::tools::kSeed)->capture_default_str();
+  app.add_option("--iterations", iterations, "iterations per chain, or auto (stop at split-Rhat < 1.01)")
+      ->capture_default_str();
   app.add_option("--max-iterations", o.fit.max_iterations, "auto: cap per chain (default 20000)")->check(garrt::tools::kPositive);
   app.add_option("--min-iterations", o.fit.min_iterations, "auto: floor per chain (default 100 under split-merge, 400 under gibbs)")
       ->check(garrt::tools::kPositive);
@@ -68,10 +70,12 @@ int main(int argc, char** argv) {
   auto* on = app.add_flag("--singletons", singletons_on,
                           "singleton births and deaths in the split-merge sampler from the start (garrt-fit --singletons)");
   app.add_flag("--no-singletons", singletons_off, "never singleton moves (garrt-fit --no-singletons)")->excludes(on);
-  app.add_option("--chains", o.fit.chains, "independent chains")->check(garrt::tools::range(1, 64));
+  app.add_option("--chains", o.fit.chains, "independent chains")->check(garrt::tools::range(1, 64))->capture_default_str();
   app.add_option("--threads", o.fit.threads, "threads (the result does not depend on it)")->check(garrt::tools::range(1, 1024));
   app.add_option("--kappa-prior", kappa_prior, "a,b of the kappa prior C4(k)^a e^(bk), a > b > 0 (thesis: 5,4.7)")
-      ->delimiter(',')->expected(2);
+      ->delimiter(',')
+      ->expected(2)
+      ->default_str(garrt::tools::pair_text(o.fit.kappa_prior_a, o.fit.kappa_prior_b));
   garrt::motion::AnalysisOptions ao;
   app.add_option("--wrist-sensor", ao.wrist_sensor, "sensor on the distal forearm (speed, onset/offset, final pose)")
       ->capture_default_str();
