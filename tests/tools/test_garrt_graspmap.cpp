@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "garrt/io/pose_csv.hpp"
 #include "tool_test_util.hpp"
@@ -122,6 +124,27 @@ TEST_F(GarrtGraspmap, BadInputExitsTwoAndNamesTheProblem) {
   // No output file was left behind by any failed run.
   EXPECT_FALSE(std::filesystem::exists(dir_ / "m.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "g.csv"));
+}
+
+// The options of one way of making a map were ignored when the map was made another way:
+// `--samples 5` on the mug still gave its 6120 lattice rows.
+TEST_F(GarrtGraspmap, OptionsOfAnotherObjectTypeOrModeAreRefused) {
+  ASSERT_EQ(run_tool(GARRT_MESH_EXE, "--box 0.05,0.07,0.15 --units mm -o " + path("box.stl")).code, 0);
+  const std::string box = " --object " + write("box.yaml", "format: garrt-object\nversion: 1\ntype: mesh\nmesh: box.stl\nunits: mm\n");
+  const std::string poses = write("p.csv", "x,y,z,qw,qx,qy,qz\n0,0,5,1,0,0,0\n");
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {inputs() + " --samples 5", "--samples: applies to mesh objects (type: mesh), not to the mug's lattice"},
+           {inputs() + " --cone-fraction 0.2", "--cone-fraction: applies to mesh objects"},
+           {box + gripper() + " --targets 1,1,1", "--targets: applies to the mug's lattice (type: mug objects), not to the mesh object"},
+           {box + gripper() + " --roll-span 90", "--roll-span: applies to the mug's lattice"},
+           {inputs() + " --grade " + poses + " --rolls 3", "--rolls: applies to generated maps, not to --grade"},
+           {inputs() + " --per-pose 3", "--per-pose requires --around"}}) {
+    const auto r = run_tool(exe(), args + " -o " + path("m.csv"));
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(path("m.csv")));
+  EXPECT_EQ(run_tool(exe(), box + gripper() + " --samples 5 --rolls 2 -q -o " + path("m.csv")).code, 0);
 }
 
 TEST_F(GarrtGraspmap, AMeshObjectFromGarrtMesh) {

@@ -92,6 +92,23 @@ TEST_F(GarrtSample, AnExistingOutputSurvivesAFailedRun) {
   EXPECT_EQ(slurp(out), "precious\n");
 }
 
+// --sigma and --orientation-mass were ignored without --truncate; the help shows the defaults.
+TEST_F(GarrtSample, TruncationOptionsNeedTruncateAndTheHelpShowsDefaults) {
+  const fs::path out = dir_ / "t.csv";
+  for (const char* opt : {"--sigma 2", "--orientation-mass 0.9"}) {
+    const auto r = run(spec("validation") + " -n 10 " + opt + " -o " + out.string());
+    EXPECT_EQ(r.code, 2) << opt << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(opt).substr(0, std::string(opt).find(' ')) + " requires --truncate"), std::string::npos)
+        << opt << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run(spec("validation") + " -n 10 --truncate --sigma 2 --orientation-mass 0.9 -q -o " + out.string()).code, 0);
+  const fs::path help = dir_ / "help.txt";
+  ASSERT_EQ(std::system((std::string(GARRT_SAMPLE_EXE) + " --help > " + help.string()).c_str()), 0);
+  const std::string text = slurp(help);
+  for (const char* shown : {"[1000]", "[3]", "[0.997]", "[1]"}) EXPECT_NE(text.find(shown), std::string::npos) << shown << "\n" << text;
+}
+
 TEST_F(GarrtSample, HelpAndUnwritableOutput) {
   const auto help = run("--help");
   EXPECT_EQ(help.code, 0);

@@ -200,6 +200,23 @@ TEST_F(HostileInput, IntegerOptionsAreDecimal) {
   EXPECT_EQ(r.code, 2) << r.err;
 }
 
+// Every option's default is in the help, as the code has it (garrt-fit showed none of its 12).
+TEST_F(HostileInput, HelpShowsTheDefaults) {
+  const std::vector<std::pair<const char*, std::vector<std::string>>> tools = {
+      {GARRT_FIT_EXE, {"--chains INT:in [1 - 64] [4]", "[1,0.99]", "--auxiliary INT:in [1 - 50] [3]", "[joint]", "[product]",
+                       "[antipodal-vmf]", "[auto]", "[20000]", "[binder]", "[cm]"}},
+      {GARRT_COHORT_EXE, {"[recordings.csv]", "[targets.csv]", "[15]", "[13]", "[20]", "[M1,M2,M5]"}},
+      {GARRT_STROKE_EXE, {"[group]", "--chains INT:in [1 - 64] [4]", "[1,0.99]"}},
+      {GARRT_SAMPLE_EXE, {"[1000]", "[0.997]"}}};
+  for (const auto& [exe, shown] : tools) {
+    const std::string help = (dir_ / "help.txt").string();
+    ASSERT_EQ(std::system((std::string(exe) + " --help > " + help).c_str()), 0) << exe;
+    const std::string text = slurp(help);
+    for (const auto& s : shown) EXPECT_NE(text.find(s), std::string::npos) << exe << ": " << s << "\n" << text;
+    EXPECT_NE(text.find("--seed"), std::string::npos);
+  }
+}
+
 TEST_F(HostileInput, OrientationMassCheckAndHelpAgree) {
   const std::string out = " --truncate -n 200 -q -o " + (dir_ / "m.csv").string();
   for (const char* ok : {"0.999999999", "0.9999999999", "0.9999999999999999", "1e-9"}) {
