@@ -113,13 +113,13 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", opt.svg, "SVG file to write");
   app.add_option("--obj", opt.obj, "OBJ file to write (world frame, metres)");
   app.add_option("--html", opt.html, "3-D HTML page to write (docs/viewer.md; with --path: every run, animated)");
-  auto* path = app.add_option("--path", opt.results,
-                               "garrt-plan results JSON: draw the robot at the end of a run's path and the TCP's trace "
-                               "along it (-o, --obj: a run with a path is needed; --html alone: every run, the robot at "
-                               "the start when none succeeded)");
+  auto* path_option = app.add_option("--path", opt.results,
+                                      "garrt-plan results JSON: draw the robot at the end of a run's path and the "
+                                      "TCP's trace along it (-o, --obj: a run with a path is needed; --html alone: "
+                                      "every run, the robot at the start when none succeeded)");
   app.add_option("--run", opt.run, "which run of --path to draw (0-based; default: the first successful one)")
       ->check(garrt::tools::kNonNegative)
-      ->needs(path);
+      ->needs(path_option);
   app.add_option("--scale", opt.scale, "SVG pixels per metre")->check(garrt::tools::range(10.0, 5000.0))->capture_default_str();
   app.add_flag("--allow-collision", opt.allow_collision,
                "accept a start configuration in collision (colliding bodies are drawn red)");
