@@ -15,6 +15,8 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "garrt/density/density_json.hpp"
 #include "garrt/io/pose_csv.hpp"
@@ -106,7 +108,13 @@ TEST_F(GarrtSample, TruncationOptionsNeedTruncateAndTheHelpShowsDefaults) {
   const fs::path help = dir_ / "help.txt";
   ASSERT_EQ(std::system((std::string(GARRT_SAMPLE_EXE) + " --help > " + help.string()).c_str()), 0);
   const std::string text = slurp(help);
-  for (const char* shown : {"[1000]", "[3]", "[0.997]", "[1]"}) EXPECT_NE(text.find(shown), std::string::npos) << shown << "\n" << text;
+  for (const auto& [option, value] : std::vector<std::pair<std::string, std::string>>{
+           {"--count", "=1000"}, {"--seed", "=1"}, {"--sigma", "=3"}, {"--orientation-mass", "=0.997"}}) {
+    const std::size_t at = text.find(option + " ");
+    ASSERT_NE(at, std::string::npos) << option << "\n" << text;
+    const std::string line = text.substr(at, text.find('\n', at) - at);
+    EXPECT_NE(line.find(value), std::string::npos) << line;
+  }
 }
 
 TEST_F(GarrtSample, HelpAndUnwritableOutput) {

@@ -203,11 +203,12 @@ TEST_F(HostileInput, IntegerOptionsAreDecimal) {
 // Every option's default is in the help, as the code has it (garrt-fit showed none of its 12).
 TEST_F(HostileInput, HelpShowsTheDefaults) {
   const std::vector<std::pair<const char*, std::vector<std::string>>> tools = {
-      {GARRT_FIT_EXE, {"--chains INT:in [1 - 64] [4]", "[1,0.99]", "--auxiliary INT:in [1 - 50] [3]", "[joint]", "[product]",
-                       "[antipodal-vmf]", "[auto]", "[20000]", "[binder]", "[cm]"}},
-      {GARRT_COHORT_EXE, {"[recordings.csv]", "[targets.csv]", "[15]", "[13]", "[20]", "[M1,M2,M5]"}},
-      {GARRT_STROKE_EXE, {"[group]", "--chains INT:in [1 - 64] [4]", "[1,0.99]"}},
-      {GARRT_SAMPLE_EXE, {"[1000]", "[0.997]"}}};
+      {GARRT_FIT_EXE, {"--chains INT:in [1 - 64]=4", "--seed UINT=1", "--kappa-prior FLOAT=1,0.99", "--auxiliary INT:in [1 - 50]=3",
+                       "=joint", "=product", "=antipodal-vmf", "--iterations TEXT=auto", "--max-iterations INT=20000",
+                       "=binder", "--units TEXT=cm"}},
+      {GARRT_COHORT_EXE, {"=recordings.csv", "=targets.csv", "=15", "=13", "=20", "=M1,M2,M5", "--seed UINT=1"}},
+      {GARRT_STROKE_EXE, {"=group", "--chains INT:in [1 - 64]=4", "--seed UINT=1", "--kappa-prior FLOAT=1,0.99"}},
+      {GARRT_SAMPLE_EXE, {"=1000", "=0.997"}}};
   for (const auto& [exe, shown] : tools) {
     const std::string help = (dir_ / "help.txt").string();
     ASSERT_EQ(std::system((std::string(exe) + " --help > " + help).c_str()), 0) << exe;
