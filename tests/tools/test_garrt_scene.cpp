@@ -113,8 +113,7 @@ TEST_F(GarrtScene, PathJointValuesOutsideTheLimitsAreRefusedNamingRunAndWaypoint
   };
   for (const auto& [last, message] :
        std::vector<std::pair<std::string, std::string>>{{"[720, 25, 0, 0, -70, 0]", "joint_s = 720 deg is outside its limits"},
-                                                        {"[20, 25, 0, 0, -70, 1e300]", "joint_t = 1e+300 deg is outside its limits"},
-                                                        {"[20, 25, 0, 0, -70, 1e999]", "not a finite number"}}) {
+                                                        {"[20, 25, 0, 0, -70, 1e300]", "joint_t = 1e+300 deg is outside its limits"}}) {
     const std::string file = results("r.json", last);
     for (const std::string& run_option : {std::string(), std::string(" --run 1")}) {
       const RunResult r = run(garrt::test::scene_file(1) + " --path " + file + run_option + " -o " + svg.string());
@@ -124,6 +123,12 @@ TEST_F(GarrtScene, PathJointValuesOutsideTheLimitsAreRefusedNamingRunAndWaypoint
       EXPECT_FALSE(std::filesystem::exists(svg));
     }
   }
+  // A number beyond the doubles is refused by the JSON reader, naming the file and the text.
+  const RunResult huge = run(garrt::test::scene_file(1) + " --path " + results("h.json", "[20, 25, 0, 0, -70, 1e999]") +
+                             " -o " + svg.string());
+  EXPECT_EQ(huge.code, 2) << huge.err;
+  EXPECT_NE(huge.err.find("h.json: not JSON"), std::string::npos) << huge.err;
+  EXPECT_NE(huge.err.find("1e999"), std::string::npos) << huge.err;
   const RunResult ok = run(garrt::test::scene_file(1) + " --path " + results("ok.json", "[170, 25, 0, 0, -70, 0]") + " -o " +
                            svg.string());
   EXPECT_EQ(ok.code, 0) << ok.err;  // a waypoint at the limit is within it
