@@ -154,7 +154,7 @@ def test_progress_of_a_plan_batch(env1):
 
 def test_plan_options_are_checked_as_garrt_plan_checks_them(env1, mug_density, data_dir):
     # Scene.plan took range=-1, a NaN grade (written as null), padding 5 m and success_grade 5.
-    for bad, match in [({"range": -1}, "range must be >= 0"), ({"goal_min_measure_grade": float("nan")}, "goal_min_measure_grade"),
+    for bad, match in [({"range": -1}, "range must be 0"), ({"goal_min_measure_grade": float("nan")}, "goal_min_measure_grade"),
                        ({"padding": 5}, "padding_m must be in"), ({"motion_step": 5}, "motion_step_m must be 0"),
                        ({"success_grade": 5}, "success_grade must be in"),
                        # As garrt-plan: steps that failed inside the broad phase or OMPL, a planner twice.
