@@ -15,6 +15,8 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "garrt/density/density_json.hpp"
 #include "garrt/io/pose_csv.hpp"
@@ -90,6 +92,29 @@ TEST_F(GarrtSample, AnExistingOutputSurvivesAFailedRun) {
   std::ofstream(out) << "precious\n";
   EXPECT_EQ(run(write("bad.json", "{}") + " -n 10 -o " + out.string()).code, 2);
   EXPECT_EQ(slurp(out), "precious\n");
+}
+
+// --sigma and --orientation-mass were ignored without --truncate; the help shows the defaults.
+TEST_F(GarrtSample, TruncationOptionsNeedTruncateAndTheHelpShowsDefaults) {
+  const fs::path out = dir_ / "t.csv";
+  for (const char* opt : {"--sigma 2", "--orientation-mass 0.9"}) {
+    const auto r = run(spec("validation") + " -n 10 " + opt + " -o " + out.string());
+    EXPECT_EQ(r.code, 2) << opt << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(opt).substr(0, std::string(opt).find(' ')) + " requires --truncate"), std::string::npos)
+        << opt << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run(spec("validation") + " -n 10 --truncate --sigma 2 --orientation-mass 0.9 -q -o " + out.string()).code, 0);
+  const fs::path help = dir_ / "help.txt";
+  ASSERT_EQ(std::system((std::string(GARRT_SAMPLE_EXE) + " --help > " + help.string()).c_str()), 0);
+  const std::string text = slurp(help);
+  for (const auto& [option, value] : std::vector<std::pair<std::string, std::string>>{
+           {"--count", "=1000"}, {"--seed", "=1"}, {"--sigma", "=3"}, {"--orientation-mass", "=0.997"}}) {
+    const std::size_t at = text.find(option + " ");
+    ASSERT_NE(at, std::string::npos) << option << "\n" << text;
+    const std::string line = text.substr(at, text.find('\n', at) - at);
+    EXPECT_NE(line.find(value), std::string::npos) << line;
+  }
 }
 
 TEST_F(GarrtSample, HelpAndUnwritableOutput) {
