@@ -3,10 +3,12 @@
 #include <cstdint>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cohort/cohort.hpp"
+#include "garrt/io/atomic_file.hpp"
 #include "tool_common.hpp"
 
 namespace {
@@ -25,6 +27,40 @@ struct Options {
   int threads = garrt::tools::default_threads();
   bool quiet = false;
 };
+
+/// What write_cohort() wrote.
+struct Written {
+  std::size_t trials = 0;
+  std::map<std::string, int> defects;
+};
+
+/// Generates the cohort and writes it subject by subject: memory holds the subjects being generated
+/// (one per thread, about 10 MB each at 20 repetitions), not the cohort (the help's 2000 subjects
+/// would need 20 GB). Every output is created before the work, so one that cannot be fails at once.
+Written write_cohort(const garrt::motion::CohortSpec& spec, const Options& opt) {
+  const garrt::motion::SyntheticCohort frame = garrt::motion::cohort_frame(spec);
+  const garrt::motion::RecordingWriteOptions format =
+      opt.exact ? garrt::motion::RecordingWriteOptions{} : garrt::motion::cohort_write_options();
+  garrt::io::AtomicFile recordings(opt.output);
+  garrt::motion::write_targets(opt.targets, frame.targets);
+  std::optional<garrt::io::AtomicFile> truth;
+  if (!opt.truth.empty()) truth.emplace(opt.truth);
+  garrt::motion::write_recording_header(recordings.stream(), frame.recording, format);
+  if (truth) garrt::motion::write_truth_header(truth->stream());
+  Written w;
+  garrt::motion::generate_cohort_subjects(spec, [&](auto& trials, auto& truths) {
+    garrt::motion::write_recording_trials(recordings.stream(), trials, format);
+    if (truth) garrt::motion::write_truth_rows(truth->stream(), truths);
+    if (!recordings.stream()) recordings.commit();  // a write failed (disk full): stop, naming the reason
+    if (truth && !truth->stream()) truth->commit();
+    w.trials += trials.size();
+    for (const auto& t : truths)
+      if (!t.defect.empty()) ++w.defects[t.defect];
+  });
+  recordings.commit();
+  if (truth) truth->commit();
+  return w;
+}
 
 }  // namespace
 
@@ -71,23 +107,14 @@ int main(int argc, char** argv) {
     spec.sensors = opt.sensors;
     spec.defects = !opt.no_defects;
     spec.threads = opt.threads;
-    const garrt::motion::SyntheticCohort cohort = garrt::motion::generate_cohort(spec);
-    const garrt::motion::RecordingWriteOptions format =
-        opt.exact ? garrt::motion::RecordingWriteOptions{} : garrt::motion::cohort_write_options();
-    garrt::motion::write_recording(opt.output, cohort.recording, format);
-    garrt::motion::write_targets(opt.targets, cohort.targets);
-    if (!opt.truth.empty()) garrt::motion::write_truth_csv(opt.truth, cohort.truth);
+    const Written written = write_cohort(spec, opt);
     if (!opt.quiet) {
-      std::map<std::string, int> defects;
-      for (const auto& t : cohort.truth) {
-        if (!t.defect.empty()) ++defects[t.defect];
-      }
-      std::cerr << "garrt-cohort: " << cohort.recording.trials.size() << " trials (" << opt.patients << " patients, "
+      std::cerr << "garrt-cohort: " << written.trials << " trials (" << opt.patients << " patients, "
                 << opt.controls << " controls, 4 targets x " << opt.repetitions << ", seed " << opt.seed << ") -> "
                 << opt.output << ", " << opt.targets << (opt.truth.empty() ? "" : ", " + opt.truth) << '\n';
       std::cerr << "  defective trials:";
-      if (defects.empty()) std::cerr << " none";
-      for (const auto& [name, n] : defects) std::cerr << ' ' << name << ' ' << n;
+      if (written.defects.empty()) std::cerr << " none";
+      for (const auto& [name, n] : written.defects) std::cerr << ' ' << name << ' ' << n;
       std::cerr << '\n';
     }
     return garrt::tools::kExitOk;

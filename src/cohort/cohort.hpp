@@ -28,6 +28,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <ostream>
 #include <string>
@@ -84,8 +85,24 @@ struct SyntheticCohort {
 
 /// Generates the cohort described in the file comment.
 /// @throws InvalidArgument for non-positive counts, repetitions above session_repetitions, a
-///         non-positive sampling rate, or a sensor name other than M1..M5.
+///         non-positive sampling rate, or a sensor name other than M1..M5; whatever generating a
+///         subject throws (std::bad_alloc), in every thread, the first subject's in subject order.
 SyntheticCohort generate_cohort(const CohortSpec& spec);
+
+/// The cohort without its trials: the recording's header (no trials) and the targets, as
+/// generate_cohort() gives them. @throws InvalidArgument as generate_cohort().
+SyntheticCohort cohort_frame(const CohortSpec& spec);
+
+/// Receives one subject's trials and their truth (in recording order); may move from them.
+using SubjectSink = std::function<void(std::vector<TrialRecording>& trials, std::vector<TrialTruth>& truth)>;
+
+/// Generates the cohort's trials subject by subject and hands each subject's to `sink` in subject
+/// order, so that memory holds only the subjects being generated (one per thread, about 10 MB each
+/// at 20 repetitions) instead of the whole cohort (28 subjects: 280 MB). cohort_frame() plus these
+/// trials is generate_cohort(). A subject that throws in a worker thread (std::bad_alloc) ends the
+/// generation after the other workers' subjects: the first exception in subject order is rethrown.
+/// @throws InvalidArgument as generate_cohort(); what `sink` or generating a subject throws.
+void generate_cohort_subjects(const CohortSpec& spec, const SubjectSink& sink);
 
 /// Number formatting of the bundled cohort files: positions to 0.01 cm, quaternion components to
 /// 1e-4 and times to 0.1 ms, far below the tracker noise put in (2 mm, 0.5°), at half the size of
@@ -95,6 +112,11 @@ RecordingWriteOptions cohort_write_options();
 /// Writes the generator's truth table: labels, cluster, defect, sub-movements, truth events,
 /// peak speed, trunk displacement and the noiseless wrist pose at closure (target-centred).
 void write_truth_csv(std::ostream& os, const std::vector<TrialTruth>& truth);
+
+/// The comment lines and the header row of write_truth_csv(), and its rows, for writing the table
+/// subject by subject.
+void write_truth_header(std::ostream& os);
+void write_truth_rows(std::ostream& os, const std::vector<TrialTruth>& truth);
 
 /// Writes the truth table to a file through io::AtomicFile.
 /// @throws IoError if the file cannot be written.

@@ -282,11 +282,14 @@ class RecordingBuilder {
 };
 
 
-void check_writable(const Recording& rec) {
-  constexpr const char* kWhere = "garrt::motion::write_recording";
-  check_arg(rec.header.sampling_rate_hz > 0.0 && std::isfinite(rec.header.sampling_rate_hz), kWhere,
+void check_writable(const RecordingHeader& header) {
+  check_arg(header.sampling_rate_hz > 0.0 && std::isfinite(header.sampling_rate_hz), "garrt::motion::write_recording",
             "sampling rate must be positive");
-  for (const TrialRecording& t : rec.trials) {
+}
+
+void check_writable(const std::vector<TrialRecording>& trials) {
+  constexpr const char* kWhere = "garrt::motion::write_recording";
+  for (const TrialRecording& t : trials) {
     check_arg(!t.subject.empty() && !t.group.empty() && !t.trial.empty() && !t.target.empty(), kWhere, "trial '", t.trial,
               "' of subject '", t.subject, "' has an empty label");
     for (const SensorTrack& s : t.sensors) {
@@ -431,12 +434,17 @@ Recording read_recording(const std::filesystem::path& path, const RecordingReadO
   return parse_recording(text, path.string(), options);
 }
 
-void write_recording(std::ostream& os, const Recording& rec, const RecordingWriteOptions& options) {
-  check_writable(rec);
+void write_recording_header(std::ostream& os, const Recording& rec, const RecordingWriteOptions& options) {
+  check_writable(rec.header);
   const std::string preamble = recording_preamble(rec, options.orientation == OrientationFormat::az_el_ro);
   os.write(preamble.data(), static_cast<std::streamsize>(preamble.size()));
+}
+
+void write_recording_trials(std::ostream& os, const std::vector<TrialRecording>& trials,
+                            const RecordingWriteOptions& options) {
+  check_writable(trials);
   std::string line;
-  for (const TrialRecording& t : rec.trials) {
+  for (const TrialRecording& t : trials) {
     // Merge the sensors frame by frame: the next sample is the lowest frame among the tracks'
     // cursors (ties in sensor order), so rows come out as a tracker writes them.
     std::vector<std::size_t> cursor(t.sensors.size(), 0);
@@ -451,6 +459,12 @@ void write_recording(std::ostream& os, const Recording& rec, const RecordingWrit
       os.write(line.data(), static_cast<std::streamsize>(line.size()));
     }
   }
+}
+
+void write_recording(std::ostream& os, const Recording& rec, const RecordingWriteOptions& options) {
+  check_writable(rec.trials);  // every trial checked before a byte is written
+  write_recording_header(os, rec, options);
+  write_recording_trials(os, rec.trials, options);
 }
 
 void write_recording(const std::filesystem::path& path, const Recording& rec, const RecordingWriteOptions& options) {

@@ -267,4 +267,52 @@ TEST(Cohort, BadSpecsThrow) {
   EXPECT_THROW(generate_cohort(s), garrt::InvalidArgument);
 }
 
+// A subject that throws in a worker thread used to end the process (std::terminate: garrt-cohort
+// died of SIGABRT on std::bad_alloc); now every worker is joined and the exception rethrown, the
+// same one as with one thread. A rate of 1e18 Hz asks each trial for 3e18 samples: vectors longer
+// than max_size() throw before allocating, whatever the machine's memory.
+TEST(Cohort, WhatAWorkerThrowsIsRethrownAsWithOneThread) {
+  CohortSpec s = small_spec();
+  s.sampling_rate_hz = 1e18;
+  std::string one;
+  s.threads = 1;
+  try {
+    generate_cohort(s);
+    FAIL() << "no exception";
+  } catch (const std::exception& e) {
+    one = e.what();
+  }
+  for (const int threads : {2, 5}) {
+    s.threads = threads;
+    try {
+      generate_cohort(s);
+      ADD_FAILURE() << "no exception with " << threads << " threads";
+    } catch (const std::exception& e) {
+      EXPECT_EQ(e.what(), one) << threads << " threads";
+    }
+  }
+}
+
+// Subjects are handed over one at a time in subject order, whatever the threads; together with the
+// frame they are generate_cohort()'s cohort.
+TEST(Cohort, SubjectsAreHandedOverInOrderAndMakeTheCohort) {
+  CohortSpec s = small_spec();
+  const std::string whole = text_of(generate_cohort(s));
+  for (const int threads : {1, 2, 4}) {
+    s.threads = threads;
+    SyntheticCohort c = cohort_frame(s);
+    EXPECT_TRUE(c.recording.trials.empty());
+    std::vector<std::string> order;
+    generate_cohort_subjects(s, [&](std::vector<TrialRecording>& trials, std::vector<TrialTruth>& truth) {
+      ASSERT_FALSE(trials.empty());
+      ASSERT_EQ(trials.size(), truth.size());
+      for (const TrialRecording& t : trials) EXPECT_EQ(t.subject, trials.front().subject);
+      order.push_back(trials.front().subject);
+      for (TrialRecording& t : trials) c.recording.trials.push_back(std::move(t));
+    });
+    EXPECT_EQ(order, (std::vector<std::string>{"P01", "P02", "P03", "C01", "C02"})) << threads << " threads";
+    EXPECT_EQ(text_of(c), whole) << threads << " threads";
+  }
+}
+
 }  // namespace

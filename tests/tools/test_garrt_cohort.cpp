@@ -2,10 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "garrt/io/csv.hpp"
 #include "garrt/motion/recording.hpp"
 #include "tool_test_util.hpp"
 
@@ -102,6 +110,42 @@ TEST_F(GarrtCohort, UnwritableOutputExitsOneWithoutPartialFiles) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("-o and --targets name the same file"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(path("rec.csv")), "OLD\n");
+}
+
+/// Runs `exe` with `args` (standard output and error discarded); returns its exit status (-1 when
+/// a signal ended it) and its peak resident memory in MB.
+std::pair<int, double> run_measured(const std::string& exe, const std::vector<std::string>& args) {
+  std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  if (pid < 0 || ::wait4(pid, &status, 0, &usage) != pid) return {-2, 0.0};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, static_cast<double>(usage.ru_maxrss) / 1024.0};
+}
+
+// The cohort was held in memory until written (10 MB per subject at 20 repetitions: 50 patients
+// took 498 MB, the help's 2000 subjects 20 GB); subjects are now written as they are generated, so
+// memory holds one per thread. 10 patients with 2 threads took 105 MB, now 25 MB.
+TEST_F(GarrtCohort, SubjectsAreWrittenAsTheyAreGeneratedSoMemoryStaysSmall) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer keeps freed memory in quarantine";
+#endif
+  const auto [code, mb] = run_measured(GARRT_COHORT_EXE, {"--patients", "10", "--controls", "0", "--threads", "2",
+                                                          "-o", path("rec.csv"), "--targets", path("targets.csv"),
+                                                          "--truth", path("truth.csv")});
+  ASSERT_EQ(code, 0);
+  EXPECT_LT(mb, 60.0) << "peak resident memory in MB";
+  EXPECT_EQ(garrt::io::read_csv(path("truth.csv")).rows.size(), 10u * 4u * 20u);
+  EXPECT_GT(fs::file_size(path("rec.csv")), 60000000u);
 }
 
 }  // namespace

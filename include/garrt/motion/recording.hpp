@@ -155,6 +155,13 @@ void append_number(std::string& out, double value, int decimals);
 ///         length, or a label needed on every row (subject, group, trial, target, sensor) is empty.
 void write_recording(std::ostream& os, const Recording& rec, const RecordingWriteOptions& options = {});
 
+/// The two parts of write_recording(std::ostream&, ...), for writing a recording trial by trial
+/// (garrt-cohort): the header comment and header row of `rec` (its trials are not written), then
+/// the rows of `trials`. @throws InvalidArgument as write_recording().
+void write_recording_header(std::ostream& os, const Recording& rec, const RecordingWriteOptions& options = {});
+void write_recording_trials(std::ostream& os, const std::vector<TrialRecording>& trials,
+                            const RecordingWriteOptions& options = {});
+
 /// Writes a recording to a file through io::AtomicFile (the file appears only when complete).
 /// @throws InvalidArgument as write_recording(std::ostream&, ...); IoError if it cannot be written.
 void write_recording(const std::filesystem::path& path, const Recording& rec,
