@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "mug_yaml.hpp"
 #include "yaml/yaml_reader.hpp"
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
@@ -150,7 +151,10 @@ Eigen::AlignedBox3d Mug::bounds() const {
 
 Mug read_mug(const std::filesystem::path& path) {
   const garrt::detail::YamlReader r(path.string());
-  const YAML::Node root = r.load(io::read_text_file(path));
+  return internal::mug_from_yaml(r, r.load(io::read_text_file(path)));
+}
+
+Mug internal::mug_from_yaml(const garrt::detail::YamlReader& r, const YAML::Node& root) {
   r.check_keys(root, "", {"format", "version", "type", "name", "units", "body", "handle", "mesh"});
   r.check_format(root, "garrt-object");
   const YAML::Node type = r.require(root, "", "type");

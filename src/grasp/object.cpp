@@ -8,6 +8,7 @@
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
 #include "garrt/shape/mesh_file.hpp"
+#include "mug_yaml.hpp"
 #include "yaml/yaml_reader.hpp"
 
 namespace garrt::grasp {
@@ -188,7 +189,7 @@ ObjectModel read_object(const std::filesystem::path& path) {
   r.check_format(root, "garrt-object");
   const YAML::Node type = r.require(root, "", "type");
   const std::string t = r.string(type, "type");
-  if (t == "mug") return read_mug(path);
+  if (t == "mug") return internal::mug_from_yaml(r, root);
   if (t == "mesh") return read_mesh_object(r, root, path);
   r.fail(type, "type", "unsupported object type '" + t + "' (supported: mug, mesh)");
 }

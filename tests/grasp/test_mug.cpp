@@ -3,10 +3,16 @@
 
 #include "garrt/constants.hpp"
 #include "garrt/grasp/mug.hpp"
+#include "garrt/grasp/object.hpp"
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "garrt/error.hpp"
 #include "robot/robot_test_util.hpp"
@@ -123,6 +129,27 @@ TEST(Mug, BadFilesNameLineAndField) {
   EXPECT_NE(error_of(head + body + handle + "mesh: { body_segments: 2 }\n").find("mesh.body_segments: must be in [3, 1024]"),
             std::string::npos);
   EXPECT_THROW(read_mug(dir.path() / "absent.yaml"), IoError);
+}
+
+// read_object() read the file, then read_mug() opened it again: from a pipe the second read found
+// nothing ("/dev/stdin:1: document: empty file"), from a FIFO it waited forever. It reads once.
+TEST(Mug, AnObjectFileIsReadOnceSoAPipeWorks) {
+  std::ifstream in(test::mug_yaml(), std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(text.size(), 100u);
+  ASSERT_LT(text.size(), 60000u) << "must fit in a pipe's buffer";
+  int fd[2];
+  ASSERT_EQ(::pipe(fd), 0);
+  ASSERT_EQ(::write(fd[1], text.data(), text.size()), static_cast<ssize_t>(text.size()));
+  ::close(fd[1]);
+  try {
+    const ObjectModel o = read_object("/dev/fd/" + std::to_string(fd[0]));
+    EXPECT_TRUE(o.is_mug());
+    EXPECT_EQ(o.mug().dimensions().outer_radius, read_mug(test::mug_yaml()).dimensions().outer_radius);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << e.what();
+  }
+  ::close(fd[0]);
 }
 
 }  // namespace
