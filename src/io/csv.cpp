@@ -61,17 +61,34 @@ bool decimal_overflows(std::string_view text) {
   return magnitude + exponent > 0;
 }
 
+/// Appends `text` with its control bytes escaped (\0, \t, \n, \r, \x1f, \x7f) and '\' as "\\", so
+/// that a message shows them and no NUL ends it early (what() is a C string) or moves the cursor.
+void append_escaped(std::string& out, std::string_view text) {
+  constexpr char kHex[] = "0123456789abcdef";
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\\') {
+      out += "\\\\";
+    } else if (u >= 0x20 && u != 0x7f) {
+      out.push_back(c);
+    } else if (c == '\0' || c == '\t' || c == '\n' || c == '\r') {
+      out.push_back('\\');
+      out.push_back(c == '\0' ? '0' : c == '\t' ? 't' : c == '\n' ? 'n' : 'r');
+    } else {
+      out += "\\x";
+      out.push_back(kHex[u >> 4]);
+      out.push_back(kHex[u & 15]);
+    }
+  }
+}
+
 }  // namespace
 
 std::string quote_for_message(std::string_view text) {
   constexpr std::size_t kMax = 64;
   std::string out = "'";
-  if (text.size() <= kMax) {
-    out.append(text);
-  } else {
-    out.append(text.substr(0, kMax));
-    out.append("...");
-  }
+  append_escaped(out, text.substr(0, kMax));
+  if (text.size() > kMax) out.append("...");
   out.push_back('\'');
   return out;
 }

@@ -26,6 +26,7 @@ class YamlReader {
 
   /// Parses a document; syntax errors become "<file>:<line>: YAML: <what>".
   YAML::Node load(const std::string& text) const {
+    check_no_control_bytes(text);
     try {
       YAML::Node root = YAML::Load(text);
       if (!root.IsDefined() || root.IsNull()) throw ParseError(source_ + ":1: document: empty file");
@@ -34,6 +35,27 @@ class YamlReader {
       return root;
     } catch (const YAML::ParserException& e) {
       throw ParseError(garrt::detail::concat(source_, ":", e.mark.line + 1, ": YAML: ", e.msg));
+    }
+  }
+
+  /// Fails on a control byte other than tab, LF and CR, at its line and column, before yaml-cpp
+  /// sees it (YAML allows none; yaml-cpp took a NUL for the end of the text or quoted a raw byte
+  /// in its message, "unknown escape character: \x04").
+  void check_no_control_bytes(const std::string& text) const {
+    std::size_t line = 1, column = 1;
+    for (const char c : text) {
+      const auto u = static_cast<unsigned char>(c);
+      if ((u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f) {
+        constexpr char kHex[] = "0123456789abcdef";
+        const std::string byte = {'0', 'x', kHex[u >> 4], kHex[u & 15]};
+        throw ParseError(garrt::detail::concat(source_, ":", line, ": YAML: control byte ", byte, " at column ", column,
+                                               " (a YAML file has no control characters but tab, CR and LF)"));
+      }
+      ++column;
+      if (c == '\n') {
+        ++line;
+        column = 1;
+      }
     }
   }
 

@@ -392,3 +392,21 @@ TEST(CsvColumns, ColumnErrorNamesFileLineAndColumn) {
   EXPECT_EQ(garrt::io::quote_for_message("ab"), "'ab'");
   EXPECT_EQ(garrt::io::quote_for_message(std::string(70, 'z')), "'" + std::string(64, 'z') + "...'");
 }
+
+// A NUL in a field ended the message there (what() is a C string): "column qz: not a number: '0".
+// Control bytes are escaped, and '\' so that the escapes are not ambiguous.
+TEST(CsvColumns, ControlBytesInQuotedFieldsAreEscaped) {
+  using garrt::io::quote_for_message;
+  EXPECT_EQ(quote_for_message(std::string("0\0", 2)), "'0\\0'");
+  EXPECT_EQ(quote_for_message("a\tb\nc\rd\x04" "e\x7f\x1b"), "'a\\tb\\nc\\rd\\x04e\\x7f\\x1b'");
+  EXPECT_EQ(quote_for_message("C:\\x"), "'C:\\\\x'");
+  EXPECT_EQ(quote_for_message("caf\xc3\xa9"), "'caf\xc3\xa9'") << "UTF-8 is kept";
+  EXPECT_EQ(quote_for_message(std::string(70, '\0')), "'" + [] {
+    std::string s;
+    for (int i = 0; i < 64; ++i) s += "\\0";
+    return s;
+  }() + "...'");
+  const std::string what = columns_error([] { garrt::io::parse_double(std::string("0\0", 2), "n.csv", 2, "qz"); });
+  EXPECT_EQ(what, "n.csv:2: column qz: not a number: '0\\0'");
+  EXPECT_EQ(std::strlen(what.c_str()), what.size());
+}

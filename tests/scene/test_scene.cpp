@@ -158,6 +158,19 @@ TEST_F(BadScene, MalformedYaml) {
   EXPECT_NE(error_of("- a\n- b\n").find("expected a mapping"), std::string::npos);
 }
 
+// A NUL gave "YAML: unknown escape character: 1" (yaml-cpp reads the text up to it), a 0x04 in a
+// quoted string a message with the raw byte in it. Control bytes are refused at their line first.
+TEST_F(BadScene, ControlBytesAreRefusedAtTheirLine) {
+  for (const char c : {'\0', '\x04', '\x1b', '\x7f'}) {
+    const std::string e = error_of(robot() + "name: \"a" + std::string(1, c) + "b\"\n" + good_tail());
+    EXPECT_NE(e.find("bad.yaml:3: YAML: control byte 0x"), std::string::npos) << int(c) << ": " << e;
+    EXPECT_NE(e.find("at column 9"), std::string::npos) << e;
+    for (const char b : e) EXPECT_TRUE(static_cast<unsigned char>(b) >= 0x20 && b != 0x7f) << e;
+  }
+  // Tab, CR and LF are not refused.
+  EXPECT_EQ(error_of(robot() + "description: \"a\tb\"\r\nstart: [0, 0, 0, 0, -90, 0]\r\n"), "(no error)");
+}
+
 TEST_F(BadScene, MissingAndUnknownFields) {
   EXPECT_NE(error_of(good_tail()).find("bad.yaml:1: robot: missing"), std::string::npos) << error_of(good_tail());
   EXPECT_NE(error_of(robot()).find("start: missing"), std::string::npos);
