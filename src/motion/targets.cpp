@@ -56,15 +56,32 @@ TargetLayout map_header(const io::CsvColumns& columns) {
   return l;
 }
 
+/// A position coordinate, refused beyond 10 km from the origin as the recordings' coordinates are
+/// (analysis.cpp): in the file's units, or in millimetres, the smallest unit, when it gives none.
+double parse_coordinate(std::string_view field, const std::string& source, std::size_t line, int k,
+                        const std::optional<LengthUnit>& units) {
+  constexpr double kMaxCoordinateM = 1e4;
+  const double x = io::parse_double(field, source, line, kPositionNames[k]);
+  const double bound = kMaxCoordinateM / metres_per_unit(units.value_or(LengthUnit::mm));
+  if (!(std::abs(x) <= bound)) {
+    const std::string limit = io::format_double(bound) + (units ? std::string(" ") + unit_name(*units)
+                                                                : std::string(" with no '# units:', 10 km in mm"));
+    io::throw_column_error(source, line, kPositionNames[k],
+                           garrt::detail::concat(io::quote_for_message(field), " is beyond 10 km from the origin (at most ",
+                                                 limit, ")"));
+  }
+  return x;
+}
+
 TargetEntry parse_row(const std::vector<std::string>& row, std::size_t line, const TargetLayout& l,
-                      const std::string& source) {
+                      const std::string& source, const std::optional<LengthUnit>& units) {
   TargetEntry e;
   e.line = line;
   e.target = row[l.target];
   if (e.target.empty()) io::throw_column_error(source, line, "target", "empty");
   if (l.subject != kNone && row[l.subject] != "*") e.subject = row[l.subject];
   for (int k = 0; k < 3; ++k) {
-    e.world_T_target.position[k] = io::parse_double(row[l.position[k]], source, line, kPositionNames[k]);
+    e.world_T_target.position[k] = parse_coordinate(row[l.position[k]], source, line, k, units);
   }
   if (l.quaternion_found == 4) {
     geometry::Quaternion q;
@@ -121,7 +138,7 @@ TargetTable parse_targets(std::string_view text, const std::string& source) {
   if (csv.header.empty()) throw ParseError(garrt::detail::concat(source, ": empty file: no header row"));
   const TargetLayout layout = map_header(io::CsvColumns(csv));
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
-    TargetEntry e = parse_row(csv.rows[r], csv.row_lines[r], layout, source);
+    TargetEntry e = parse_row(csv.rows[r], csv.row_lines[r], layout, source, table.units);
     for (const TargetEntry& other : table.entries) {
       if (other.subject == e.subject && other.target == e.target) {
         throw ParseError(garrt::detail::concat(source, ":", e.line, ": duplicate target ", io::quote_for_message(e.target),

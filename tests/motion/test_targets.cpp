@@ -69,6 +69,21 @@ TEST(Targets, Errors) {
   EXPECT_EQ(error_of("target,x,y,z\nNC,1,2\n"), "targets.csv:2: expected 4 fields, found 3");
 }
 
+// A target at 1e300 was read and failed later, in the fit, without file, line or column
+// ("garrt::dpmm::make_fit_data: pose 0: a position coordinate is beyond +-1e+30"). Target
+// positions are refused beyond 10 km from the origin, as the recordings' coordinates are.
+TEST(Targets, PositionsBeyondTenKilometresAreRefusedNamingLineAndColumn) {
+  EXPECT_EQ(error_of("subject,target,x,y,z\n,FC,0,40,1e300\n"),
+            "targets.csv:2: column z: '1e300' is beyond 10 km from the origin (at most 1e+07 with no '# units:', "
+            "10 km in mm)");
+  EXPECT_EQ(error_of("# units: cm\ntarget,x,y,z\nNC,0,0,0\nFC,-1000001,40,0\n"),
+            "targets.csv:4: column x: '-1000001' is beyond 10 km from the origin (at most 1e+06 cm)");
+  EXPECT_EQ(error_of("# units: m\ntarget,x,y,z\nNC,0,10001,0\n"),
+            "targets.csv:3: column y: '10001' is beyond 10 km from the origin (at most 10000 m)");
+  EXPECT_EQ(error_of("# units: m\ntarget,x,y,z\nNC,0,-10000,0\n"), "<no error>");
+  EXPECT_EQ(error_of("target,x,y,z\nNC,1e7,0,-1e7\n"), "<no error>");
+}
+
 TEST(Targets, WriteReadRoundTrip) {
   TargetTable t;
   t.units = garrt::motion::LengthUnit::cm;
