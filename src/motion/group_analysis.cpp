@@ -43,6 +43,19 @@ std::string fmt(double v, int digits = 4) {
   return os.str();
 }
 
+// A label in summary.md: '|' and '\' escaped (a '|' split the table's row) and each line break
+// a space (one ended the row or the list item); trials.csv and the other CSV files quote instead.
+std::string md(const std::string& label) {
+  std::string out;
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    const char c = label[i];
+    if (c == '|' || c == '\\') out.push_back('\\');
+    if (c == '\r' && i + 1 < label.size() && label[i + 1] == '\n') continue;  // CR LF: one space
+    out.push_back(c == '\r' || c == '\n' ? ' ' : c);
+  }
+  return out;
+}
+
 // Decimals of a length and of a squared length in summary.md, the same relative precision for
 // every unit (in m, two decimals showed every covariance as 0.00).
 int length_digits(LengthUnit u) { return u == LengthUnit::m ? 4 : (u == LengthUnit::mm ? 1 : 2); }
@@ -66,7 +79,7 @@ std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysi
   for (const GroupFit& gf : g.groups) fitted[gf.group] = 1;
   for (const auto& [group, n] : all)
     if (!fitted.count(group))
-      notes.push_back(g.group_by + " **" + (group.empty() ? "(none)" : group) + "**: no accepted trial of " + std::to_string(n) +
+      notes.push_back(g.group_by + " **" + (group.empty() ? "(none)" : md(group)) + "**: no accepted trial of " + std::to_string(n) +
                       " (reasons in `trials.csv`), no density");
   std::map<std::string, std::set<std::string>> groups_of, sides_of;
   for (const TrialResult& t : a.trials) {
@@ -75,13 +88,13 @@ std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysi
   }
   auto list = [](const std::set<std::string>& v) {
     std::string out;
-    for (const auto& x : v) out += (out.empty() ? "" : ", ") + (x.empty() ? std::string("(none)") : x);
+    for (const auto& x : v) out += (out.empty() ? "" : ", ") + (x.empty() ? std::string("(none)") : md(x));
     return out;
   };
   for (const auto& [subject, v] : groups_of)
-    if (v.size() > 1) notes.push_back("subject " + subject + " has trials in more than one group: " + list(v));
+    if (v.size() > 1) notes.push_back("subject " + md(subject) + " has trials in more than one group: " + list(v));
   for (const auto& [subject, v] : sides_of)
-    if (v.size() > 1) notes.push_back("subject " + subject + " has trials with more than one affected side: " + list(v));
+    if (v.size() > 1) notes.push_back("subject " + md(subject) + " has trials with more than one affected side: " + list(v));
   return notes;
 }
 
@@ -312,7 +325,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
     os << " details in `trials.csv`.\n\n";
   }
   for (const GroupFit& gf : g.groups) {
-    os << "- " << g.group_by << " **" << (gf.group.empty() ? "(none)" : gf.group) << "**: " << gf.trials.size() << " poses, K = "
+    os << "- " << g.group_by << " **" << (gf.group.empty() ? "(none)" : md(gf.group)) << "**: " << gf.trials.size() << " poses, K = "
        << gf.fit.summary.mixture.size() << ", " << gf.fit.iterations << " iterations per chain"
        << (gf.fit.converged ? "" : " (did **not** converge: split R̂ ≥ target)") << "\n";
   }
@@ -323,7 +336,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
   std::size_t few = 0;
   for (const ClusterSummary& c : g.clusters) {
     few += c.count < kFewPoses;
-    os << "| " << c.group << " | " << c.cluster << " | " << fmt(c.weight, 3) << " | " << c.count << " | ["
+    os << "| " << md(c.group) << " | " << c.cluster << " | " << fmt(c.weight, 3) << " | " << c.count << " | ["
        << fmt(c.mean[0], ld) << ", " << fmt(c.mean[1], ld) << ", " << fmt(c.mean[2], ld) << "] | "
        << fmt(c.covariance(0, 0), ad) << ", " << fmt(c.covariance(1, 1), ad) << ", "
        << fmt(c.covariance(2, 2), ad) << " | " << fmt(c.position_variance, ad) << " | "
@@ -338,11 +351,11 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
   os << "\n## Distances between cluster means\n\n| " << g.group_by << " | clusters | position (" << u
      << ") | orientation (deg) |\n|---|---|---|---|\n";
   for (const ClusterDistance& d : g.distances)
-    os << "| " << d.group << " | " << d.a << "–" << d.b << " | " << fmt(d.position, ld) << " | "
+    os << "| " << md(d.group) << " | " << d.a << "–" << d.b << " | " << fmt(d.position, ld) << " | "
        << fmt(d.orientation_deg, 1) << " |\n";
   os << "\n## Composition by target\n\n| " << g.group_by << " | cluster | target | trials |\n|---|---|---|---|\n";
   for (const CompositionRow& r : g.composition)
-    os << "| " << r.group << " | " << (r.cluster > 0 ? std::to_string(r.cluster) : "unassigned") << " | " << r.target
+    os << "| " << md(r.group) << " | " << (r.cluster > 0 ? std::to_string(r.cluster) : "unassigned") << " | " << md(r.target)
        << " | " << r.count << " |\n";
   const int K = max_clusters(g);
   os << "\n## Subjects\n\n| subject | " << g.group_by << " | affected side | trials |";
@@ -351,7 +364,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
   for (int j = 0; j <= K + 1; ++j) os << "---|";
   os << "\n";
   for (const SubjectRow& s : g.subjects) {
-    os << "| " << s.subject << " | " << s.group << " | " << s.affected_side << " | " << s.trials << " |";
+    os << "| " << md(s.subject) << " | " << md(s.group) << " | " << md(s.affected_side) << " | " << s.trials << " |";
     for (int j = 0; j < K; ++j)
       os << " " << (j < static_cast<int>(s.counts.size()) ? std::to_string(s.counts[static_cast<std::size_t>(j)]) : "") << " |";
     os << " " << s.unassigned << " | " << dominant_text(s) << " |\n";

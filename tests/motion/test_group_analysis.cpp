@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <functional>
 #include <fstream>
@@ -206,6 +207,56 @@ TEST(GroupAnalysis, ReportDirectoryHasTheDocumentedColumns) {
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
   }
   EXPECT_EQ(files, 7);
+  fs::remove_all(dir);
+}
+
+/// Cells of a Markdown table row: the '|' not escaped by a '\' (a "\\" is an escaped backslash).
+int table_cells(const std::string& row) {
+  int bars = 0;
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    if (row[i] == '\\') ++i;
+    else bars += row[i] == '|';
+  }
+  return bars - 1;
+}
+
+// Legal labels with '|' or a line break (quoted CSV fields) split summary.md's table rows.
+TEST(GroupAnalysis, SummaryTablesKeepTheirShapeWithPipesAndLineBreaksInLabels) {
+  const Fixture& f = fixture();
+  TrialAnalysis a = f.trials;
+  GroupAnalysis g = f.groups;
+  auto odd = [](std::string& s) {
+    if (!s.empty()) s = s.substr(0, 1) + "|\\x\r\n" + s.substr(1) + "\n|";  // "control": "c|\x<CR LF>ontrol<LF>|"
+  };
+  for (TrialResult& t : a.trials) odd(t.group), odd(t.subject), odd(t.target), odd(t.affected_side);
+  for (GroupFit& x : g.groups) odd(x.group);
+  for (ClusterSummary& x : g.clusters) odd(x.group);
+  for (ClusterDistance& x : g.distances) odd(x.group);
+  for (CompositionRow& x : g.composition) odd(x.group), odd(x.target);
+  for (SubjectRow& x : g.subjects) odd(x.subject), odd(x.group), odd(x.affected_side);
+  const fs::path dir = fs::temp_directory_path() / ("garrt_group_md_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  write_group_report(dir, a, g, nullptr, nullptr);
+  std::ifstream md(dir / "summary.md");
+  std::string line;
+  int expected = -1, rows = 0;
+  while (std::getline(md, line)) {
+    if (line.empty() || line[0] != '|') {
+      expected = -1;  // a table ends
+      EXPECT_TRUE(line.rfind("- ", 0) == 0 || line.rfind("#", 0) == 0 || line.empty() || std::isdigit(line[0]) ||
+                  line.rfind("Recordings:", 0) == 0 || line.rfind("Rejected", 0) == 0)
+          << "a label's line break made a stray line: " << line;
+      continue;
+    }
+    ++rows;
+    if (expected < 0) expected = table_cells(line);
+    EXPECT_EQ(table_cells(line), expected) << line;
+  }
+  EXPECT_GT(rows, 10);
+  std::ifstream again(dir / "summary.md");
+  std::stringstream ss;
+  ss << again.rdbuf();
+  EXPECT_NE(ss.str().find("| c\\|\\\\x ontrol \\| |"), std::string::npos) << "escaped as documented:\n" << ss.str();
   fs::remove_all(dir);
 }
 
