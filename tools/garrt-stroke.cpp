@@ -41,6 +41,19 @@ int report_all_rejected(const garrt::motion::TrialAnalysis& trials, const std::s
   return garrt::tools::kExitFailure;
 }
 
+/// The sensor options: named, and one sensor for each role (the library refuses the same with
+/// AnalysisOptions' field names; here the options are named, before any file is read).
+void check_sensors(const garrt::motion::AnalysisOptions& ao) {
+  if (ao.wrist_sensor.empty() || ao.hand_sensor.empty()) throw garrt::InvalidArgument("--wrist-sensor and --hand-sensor must not be empty");
+  const std::pair<const char*, const std::string*> roles[] = {
+      {"--wrist-sensor", &ao.wrist_sensor}, {"--hand-sensor", &ao.hand_sensor}, {"--trunk-sensor", &ao.trunk_sensor}};
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (*roles[i].second == *roles[j].second)
+        throw garrt::InvalidArgument(std::string(roles[j].first) + " and " + roles[i].first + " both name sensor '" +
+                                     *roles[i].second + "' (each role needs its own sensor)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -89,6 +102,7 @@ int main(int argc, char** argv) {
 
   return garrt::tools::run("garrt-stroke", [&] {
     garrt::tools::check_outputs(app, {{"-o", output}});
+    check_sensors(ao);
     o.fit.iterations = garrt::dpmm::parse_iterations(iterations);
     if (!moves.empty()) o.fit.moves = garrt::dpmm::moves_from_string(moves);
     if (singletons_on) o.fit.singletons = garrt::dpmm::Singletons::kOn;
@@ -100,7 +114,6 @@ int main(int argc, char** argv) {
     const auto table = garrt::tools::read_input([&] { return garrt::motion::read_targets(targets); });
     const auto rec = garrt::tools::read_input([&] { return garrt::motion::read_recording(recordings); });
     if (rec.trials.empty()) throw garrt::ParseError(recordings + ": no trials (a header and no data rows)");
-    if (ao.wrist_sensor.empty() || ao.hand_sensor.empty()) throw garrt::InvalidArgument("--wrist-sensor and --hand-sensor must not be empty");
     const garrt::motion::TrialAnalysis trials = garrt::motion::analyse_recording(rec, table, ao);
     if (trials.accepted_count() == 0) return report_all_rejected(trials, output);
     const bool tty = !quiet && ::isatty(STDERR_FILENO);

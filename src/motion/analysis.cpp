@@ -176,6 +176,12 @@ GridTrack resample(const SensorTrack& s, std::int64_t first, std::size_t n) {
 void check_options(const AnalysisOptions& o) {
   constexpr const char* kWhere = "garrt::motion::analyse_trial";
   check_arg(!o.wrist_sensor.empty() && !o.hand_sensor.empty(), kWhere, "wrist and hand sensor names must be given");
+  // One sensor in two roles gives measures of nothing (the hand's rotation taken for the wrist's...).
+  check_arg(o.wrist_sensor != o.hand_sensor, kWhere, "wrist_sensor and hand_sensor both name sensor '", o.wrist_sensor,
+            "' (each role needs its own sensor)");
+  check_arg(o.trunk_sensor != o.wrist_sensor && o.trunk_sensor != o.hand_sensor, kWhere, "trunk_sensor and ",
+            o.trunk_sensor == o.wrist_sensor ? "wrist_sensor" : "hand_sensor", " both name sensor '", o.trunk_sensor,
+            "' (each role needs its own sensor)");
   // Higher orders are unstable in the transfer-function (b, a) form that scipy's filtfilt and this
   // filter use (order 20 at 120 Hz: "peak speed -nan"; scipy's own poles leave the unit circle).
   check_arg(o.filter_order >= 1 && o.filter_order <= 8, kWhere, "filter_order must lie in [1, 8], got ", o.filter_order);

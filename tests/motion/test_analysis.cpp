@@ -242,6 +242,31 @@ TEST(Analysis, InvalidOptionsThrow) {
   EXPECT_THROW(analyse(syn::make_trial({}), targets(), o), garrt::InvalidArgument);
 }
 
+// One sensor named for two roles was accepted and gave measures of nothing (the hand's rotation
+// as the wrist's, a trunk displacement that is the wrist's path).
+TEST(Analysis, OneSensorInTwoRolesIsRefusedNamingBoth) {
+  auto message = [](const AnalysisOptions& o) {
+    try {
+      analyse(syn::make_trial({}), targets(), o);
+    } catch (const garrt::InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  AnalysisOptions o;
+  o.hand_sensor = o.wrist_sensor;
+  EXPECT_THAT(message(o), HasSubstr("wrist_sensor and hand_sensor both name sensor 'M2'"));
+  o = {};
+  o.trunk_sensor = o.wrist_sensor;
+  EXPECT_THAT(message(o), HasSubstr("trunk_sensor and wrist_sensor both name sensor 'M2'"));
+  o = {};
+  o.trunk_sensor = o.hand_sensor;
+  EXPECT_THAT(message(o), HasSubstr("trunk_sensor and hand_sensor both name sensor 'M1'"));
+  o = {};
+  o.trunk_sensor.clear();
+  EXPECT_EQ(message(o), "(no error)");
+}
+
 TEST(Analysis, WholeRecordingFromFiles) {
   const std::filesystem::path dir = std::filesystem::path(GARRT_BINARY_DIR) / "motion_test_analysis";
   std::filesystem::create_directories(dir);

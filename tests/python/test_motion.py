@@ -43,6 +43,8 @@ def test_analyse_bad_input(tmp_path, data_dir):
     rec = data_dir / "recordings" / "recordings.csv"
     with pytest.raises(ValueError, match=r"filter_order must lie in \[1, 8\]"):  # order 20 gave "peak speed -nan"
         garrt.motion.analyse(rec, data_dir / "recordings" / "targets.csv", filter_order=20)
+    with pytest.raises(ValueError, match="wrist_sensor and hand_sensor both name sensor 'M1'"):
+        garrt.motion.analyse(rec, data_dir / "recordings" / "targets.csv", wrist_sensor="M1")
     with pytest.raises(OSError):
         garrt.motion.analyse(tmp_path / "missing.csv", data_dir / "recordings" / "targets.csv")
 

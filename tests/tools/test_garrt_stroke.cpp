@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cohort/cohort.hpp"
@@ -175,6 +176,22 @@ TEST_F(GarrtStroke, OtherSensorNamesNoTrunkAndARateTooLow) {
   EXPECT_EQ(slow.code, 2) << slow.err;
   EXPECT_NE(slow.err.find("slow.csv: the sampling rate, 11 Hz, is too low for the 6 Hz low-pass filter"), std::string::npos)
       << slow.err;
+}
+
+// One sensor for two roles gave meaningless measures (--wrist-sensor M1 --hand-sensor M1 ran to the
+// end); it is refused before any file is read, naming both options.
+TEST_F(GarrtStroke, OneSensorForTwoRolesIsRefusedNamingBothOptions) {
+  const std::string in = path("absent.csv") + " --targets " + path("absent-targets.csv") + " -o " + path("r");
+  const std::pair<const char*, const char*> cases[] = {
+      {"--wrist-sensor M1 --hand-sensor M1", "--wrist-sensor and --hand-sensor both name sensor 'M1'"},
+      {"--trunk-sensor M2", "--wrist-sensor and --trunk-sensor both name sensor 'M2'"},
+      {"--hand-sensor M5", "--hand-sensor and --trunk-sensor both name sensor 'M5'"}};
+  for (const auto& [args, message] : cases) {
+    const auto r = stroke(in + " " + args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
 
 // summary.md says what a reader would otherwise miss: a group with no accepted trial (it vanished),

@@ -153,7 +153,8 @@ struct TrialAnalysis {
 /// @return the result; rejected trials carry the events and measures computed before the step that
 ///         rejected them.
 /// @throws InvalidArgument only for invalid options (bad filter order or cut-off, negative
-///         durations, empty sensor names), never for the trial's data.
+///         durations, empty sensor names, one sensor named for two roles), never for the trial's
+///         data.
 TrialResult analyse_trial(const TrialRecording& trial, const RecordingHeader& header, const TargetTable& targets,
                           const AnalysisOptions& options = {}, TrialSignals* signals = nullptr);
 
