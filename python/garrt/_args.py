@@ -29,12 +29,15 @@ def path(value, where):
 def floats(a, where):
     """``a`` as a float array; numpy's errors name the argument (its "could not convert string to
     float" named nothing), and a complex array is a TypeError (it lost its imaginary parts silently)."""
+    if isinstance(a, (str, bytes)):
+        raise wrong_type(where, "an array of numbers", a)
     try:
         arr = np.asarray(a)
         if np.iscomplexobj(arr):
             raise wrong_type(where, "an array of real numbers", a)
         return arr.astype(float, copy=False)
-    except (TypeError, ValueError) as e:
+    except (TypeError, ValueError, OverflowError) as e:
         if str(e).startswith(where):
             raise
-        raise type(e)(f"{where}: not an array of numbers: {e}") from None
+        kind = ValueError if isinstance(e, OverflowError) else type(e)  # [10**400]: a value too large
+        raise kind(f"{where}: not an array of numbers: {e}") from None

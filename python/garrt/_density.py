@@ -43,6 +43,12 @@ def _real(v):
     return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
 
 
+def _number(v, digits):
+    """A diagnostic for a message: None (the record's null, an R-hat of +inf when the chains are each
+    constant but differ) as "not finite"."""
+    return "not finite" if v is None else f"{v:.{digits}f}"
+
+
 def _split(X, positions, quaternions, what):
     """(n, 3) positions and (n, 4) quaternions from X (n, 7) or the two arrays given separately."""
     if X is not None:
@@ -281,8 +287,8 @@ class GraspDensity:
             warnings.warn(f"GraspDensity.fit: not converged after {out['iterations']} iterations per chain "
                           f"(needs split R-hat < {settings.get('rhat_target')} and bulk ESS >= "
                           f"{settings.get('min_ess')} of each; R-hat: "
-                          f"{', '.join(f'{k} {v:.3f}' for k, v in rhat.items())}; ESS: "
-                          f"{', '.join(f'{k} {v:.0f}' for k, v in ess.items())}); raise max_iterations "
+                          f"{', '.join(f'{k} {_number(v, 3)}' for k, v in rhat.items())}; ESS: "
+                          f"{', '.join(f'{k} {_number(v, 0)}' for k, v in ess.items())}); raise max_iterations "
                           f"or check diagnostics_", ConvergenceWarning, stacklevel=2)
         return self
 

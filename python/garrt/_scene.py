@@ -1,5 +1,6 @@
 """Scene: a planning scene, its robot's kinematics and collisions, and GA-RRT plans."""
 
+from collections.abc import Iterable
 import os
 
 import numpy as np
@@ -147,10 +148,10 @@ class Scene:
         opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else (os.cpu_count() or 1))
         if isinstance(planner, str):
             opts["planner"] = planner
-        elif isinstance(planner, (list, tuple)):
+        elif isinstance(planner, bytes) or not isinstance(planner, Iterable):
+            raise wrong_type("Scene.plan: planner", "a planner name or an iterable of them", planner)
+        else:  # a list, tuple, dict keys, generator, numpy array of names ...
             opts["planners"] = list(planner)
-        else:
-            raise wrong_type("Scene.plan: planner", "a planner name or a list of them", planner)
         callback = plan_progress(progress)
         wrapped = None if callback is None else (lambda p: callback(*p)) if callable(progress) else callback
         try:

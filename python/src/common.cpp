@@ -93,7 +93,10 @@ py::object json_to_python(const nlohmann::json& j) {
     case value_t::boolean: return py::bool_(j.get<bool>());
     case value_t::number_integer: return py::int_(j.get<std::int64_t>());
     case value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
-    case value_t::number_float: return py::float_(j.get<double>());
+    // A non-finite number (a diagnostic's R-hat of chains that are each constant but differ: +inf)
+    // is None, as the record's JSON text has it (null), so the record can be written again.
+    case value_t::number_float:
+      return std::isfinite(j.get<double>()) ? py::object(py::float_(j.get<double>())) : py::object(py::none());
     default: return py::none();
   }
 }
@@ -230,7 +233,8 @@ bool Options::is_bool(const py::handle& v) {
   if (py::isinstance<py::bool_>(v)) return true;
   const py::handle type = reinterpret_cast<PyObject*>(Py_TYPE(v.ptr()));
   return py::hasattr(type, "__module__") && py::str(type.attr("__module__")).cast<std::string>() == "numpy" &&
-         py::str(type.attr("__name__")).cast<std::string>() == "bool_";
+         (py::str(type.attr("__name__")).cast<std::string>() == "bool_" ||  // NumPy 1
+          py::str(type.attr("__name__")).cast<std::string>() == "bool");    // NumPy 2's numpy.bool
 }
 
 bool Options::is_integer(const py::handle& v) { return !is_bool(v) && PyIndex_Check(v.ptr()); }

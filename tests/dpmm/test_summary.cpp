@@ -16,9 +16,10 @@ std::vector<char> keep(std::vector<int> counts, std::optional<double> w) {
 }
 
 TEST(KeptComponents, AutoDropsTheLightestUpToFivePercentOfThePoints) {
-  // 86 points: 1 + 2 = 3 ≤ 4.3 fit in the 5 %, but 2 is not under half the 3 that would be kept, and
-  // 1 not under half the 2: a cut between components of alike size is not made, so none is dropped.
-  EXPECT_EQ(keep({50, 3, 30, 1, 2}, std::nullopt), (std::vector<char>{1, 1, 1, 1, 1}));
+  // 86 points: 1 + 2 = 3 ≤ 4.3 are dropped; adding the 3 would make 6 > 4.3. 2 is not under half
+  // the 3 kept, but it is under a tenth of the size-biased mean (39.7): such micro-components go
+  // whatever their neighbours.
+  EXPECT_EQ(keep({50, 3, 30, 1, 2}, std::nullopt), (std::vector<char>{1, 1, 1, 0, 0}));
   // 90 points: 1 and 2 (3 ≤ 4.5) go: 2 is under half the lightest kept, 7.
   EXPECT_EQ(keep({50, 30, 1, 2, 7}, std::nullopt), (std::vector<char>{1, 1, 0, 0, 1}));
   // 27 equal families of 37 points (a rich grasp map; 30 equal clusters, bench/fit_hostile.py):
@@ -43,8 +44,14 @@ TEST(KeptComponents, AutoDropsTheLightestUpToFivePercentOfThePoints) {
   EXPECT_EQ(keep({37, 37, 37, 37, 37, 37, 37, 37, 37, 37, 10, 10, 10}, std::nullopt), std::vector<char>(13, 1));
   EXPECT_EQ(keep({37, 37, 37, 37, 37, 37, 37, 37, 37, 37, 10, 2, 2, 2}, std::nullopt),
             (std::vector<char>{1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0}));
-  // Alike among those that would go: all stay; well under the lightest kept: all go.
-  EXPECT_EQ(keep({100, 2, 2, 2}, std::nullopt), (std::vector<char>{1, 1, 1, 1}));
+  // Alike micro-components beyond the 5 %: as many as fit go (the later first): 3 of 2 in 106
+  // points, two; 51 of 2 beside 1,000 and 900 (5 % = 100.1), fifty — the gap alone kept all.
+  EXPECT_EQ(keep({100, 2, 2, 2}, std::nullopt), (std::vector<char>{1, 1, 0, 0}));
+  std::vector<int> micro = {1000, 900};
+  micro.resize(53, 2);
+  const std::vector<char> km = keep(micro, std::nullopt);
+  EXPECT_EQ(std::count(km.begin(), km.end(), 1), 3);
+  EXPECT_EQ(km[2], 1);  // of equal sizes the later go first
   EXPECT_EQ(keep({1000, 900, 2, 2, 2}, std::nullopt), (std::vector<char>{1, 1, 0, 0, 0}));
   // A fixed 0.05 drops every family under 5 %, keeping only the largest (the first of equals).
   const std::vector<char> f27 = keep(std::vector<int>(27, 37), 0.05);

@@ -264,6 +264,28 @@ def test_a_fit_that_does_not_converge_warns(validation_poses):
     assert d.diagnostics_["converged"] is False
 
 
+def test_a_record_with_an_infinite_r_hat_saves_loads_and_pickles(validation_poses, tmp_path):
+    # Chains each constant over both halves of their last draws but at different K have split-R-hat
+    # +inf; the record then held float("inf"), which save(), to_json(), pickle and Scene.plan refused
+    # ("record_: not finite: inf"). As in garrt-fit's JSON it is None.
+    _, X, _ = validation_poses
+    # (The warning's text formatted None with ".3f" and raised TypeError: it now says "not finite".)
+    infinite = 0
+    for seed in range(1, 21):
+        with pytest.warns(garrt.ConvergenceWarning, match="not converged after 10 iterations") as caught:
+            d = garrt.GraspDensity(iterations=10, chains=2, seed=seed, progress=False).fit(X[:60])
+        rhat = d.diagnostics_["rhat"]
+        if any(v is None for v in rhat.values()):
+            infinite += 1
+            assert "not finite" in str(caught[0].message)
+        assert all(v is None or np.isfinite(v) for v in rhat.values()), rhat
+        d.save(tmp_path / "d.json")
+        again = pickle.loads(pickle.dumps(d))
+        assert again.to_json() == d.to_json()
+        assert garrt.GraspDensity.load(tmp_path / "d.json").diagnostics_["rhat"] == rhat
+    assert infinite > 0  # some seed gave chains at different constant K
+
+
 def test_a_pose_too_far_for_every_component_is_an_error_not_nan(fitted):
     # At |x| ~ 1e155 every component's squared distance overflows: predict_proba gave a row of NaN.
     X = np.array([[1.0, 2.0, 3.0, 1, 0, 0, 0], [1e155, 0, 5, 1, 0, 0, 0]])

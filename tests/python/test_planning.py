@@ -241,7 +241,7 @@ def test_plan_options_wrong_types_are_type_errors_and_bad_values_value_errors(en
                               ({"try_roll_180": 1}, TypeError, r"try_roll_180: expected True or False, got 1 \(int\)"),
                               ({"runs": 2.5}, TypeError, r"runs: expected an integer, got 2.5 \(float\)"),
                               ({"time_limit": "1"}, TypeError, r"time_limit: expected a number, got '1' \(str\)"),
-                              ({"planner": 3}, TypeError, r"planner: expected a planner name or a list of them"),
+                              ({"planner": 3}, TypeError, r"planner: expected a planner name or an iterable of them"),
                               ({"planner": ["ga-rrt", 3]}, TypeError, r"planners: expected a list of strings"),
                               ({"grade_with_measure": "no"}, TypeError, r"grade_with_measure: expected True or False"),
                               ({"graspmap": 3}, TypeError, r"graspmap: expected a file name"),
@@ -256,6 +256,15 @@ def test_plan_options_wrong_types_are_type_errors_and_bad_values_value_errors(en
         garrt.Scene.load(["env1.yaml"])
     with pytest.raises(ValueError, match=r"^q: not an array of numbers"):  # numpy's message named nothing
         env1.robot.fk(["a"] * 6)
+    # A str is not an array (it was a ValueError from numpy), a number beyond the doubles a value error
+    # naming the argument (it was a bare OverflowError).
+    with pytest.raises(TypeError, match=r"^q: expected an array of numbers, got '000000' \(str\)"):
+        env1.robot.fk("000000")
+    with pytest.raises(ValueError, match=r"^q: not an array of numbers"):
+        env1.robot.fk([10**400] + [0] * 5)
+    # Any iterable of planner names, as list(planner) took before (dict keys, a generator).
+    planned = env1.plan(mug_density, runs=1, seed=1, progress=False, planner=(p for p in ["ga-rrt"]))
+    assert len(planned.runs) == 1
 
 
 def test_plan_with_a_density_file_whose_name_is_not_utf8(env1, mug_density, tmp_path):

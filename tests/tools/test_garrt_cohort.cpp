@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -123,6 +124,7 @@ std::pair<int, double> run_measured(const std::string& exe, const std::vector<st
     const int null = ::open("/dev/null", O_WRONLY);
     ::dup2(null, 1);
     ::dup2(null, 2);
+    ::setenv("ASAN_OPTIONS", "quarantine_size_mb=0", 1);  // under AddressSanitizer: freed memory is freed
     ::execv(exe.c_str(), argv.data());
     ::_exit(127);
   }
@@ -134,16 +136,21 @@ std::pair<int, double> run_measured(const std::string& exe, const std::vector<st
 
 // The cohort was held in memory until written (10 MB per subject at 20 repetitions: 50 patients
 // took 498 MB, the help's 2000 subjects 20 GB); subjects are now written as they are generated, so
-// memory holds one per thread. 10 patients with 2 threads took 105 MB, now 25 MB.
+// memory holds one per thread and does not grow with the cohort. 10 patients with 2 threads took
+// 105 MB, now 25 MB; 2 patients about as much.
 TEST_F(GarrtCohort, SubjectsAreWrittenAsTheyAreGeneratedSoMemoryStaysSmall) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "AddressSanitizer keeps freed memory in quarantine";
+  auto peak_mb = [&](const char* patients) {
+    const auto [code, mb] = run_measured(GARRT_COHORT_EXE, {"--patients", patients, "--controls", "0", "--threads", "2",
+                                                            "-o", path("rec.csv"), "--targets", path("targets.csv"),
+                                                            "--truth", path("truth.csv")});
+    EXPECT_EQ(code, 0) << patients << " patients";
+    return mb;
+  };
+  const double two = peak_mb("2"), ten = peak_mb("10");
+  EXPECT_LT(ten, 1.5 * two + 10.0) << "peak resident memory in MB of 10 patients against 2: " << ten << ", " << two;
+#if !defined(__SANITIZE_ADDRESS__)  // AddressSanitizer's shadow memory adds to the resident size
+  EXPECT_LT(ten, 60.0) << "peak resident memory in MB";
 #endif
-  const auto [code, mb] = run_measured(GARRT_COHORT_EXE, {"--patients", "10", "--controls", "0", "--threads", "2",
-                                                          "-o", path("rec.csv"), "--targets", path("targets.csv"),
-                                                          "--truth", path("truth.csv")});
-  ASSERT_EQ(code, 0);
-  EXPECT_LT(mb, 60.0) << "peak resident memory in MB";
   EXPECT_EQ(garrt::io::read_csv(path("truth.csv")).rows.size(), 10u * 4u * 20u);
   EXPECT_GT(fs::file_size(path("rec.csv")), 60000000u);
 }

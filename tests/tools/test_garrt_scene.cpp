@@ -142,7 +142,11 @@ TEST_F(GarrtScene, HtmlAloneDrawsAResultsFileWithoutASuccessfulRun) {
                        R"(", "runs": [{"success": false, "status": "timeout", "path": []}, {"success": false, "path": []}]})");
   const auto html = dir_.path() / "f.html", svg = dir_.path() / "f.svg";
   const RunResult page = run(garrt::test::scene_file(1) + " --path " + results + " --html " + html.string());
-  if (page.err.find("built without the 3-D viewer") != std::string::npos) GTEST_SKIP() << page.err;
+  if (page.err.find("built without the 3-D viewer") != std::string::npos) {  // GARRT_BUILD_VIEW=OFF: refused
+    EXPECT_NE(page.code, 0) << page.err;
+    EXPECT_FALSE(std::filesystem::exists(html));
+    return;
+  }
   EXPECT_EQ(page.code, 0) << page.err;
   EXPECT_TRUE(std::filesystem::exists(html));
   EXPECT_NE(page.err.find("configuration [0.0, 0.0, 0.0, 0.0, -90.0, 0.0]"), std::string::npos) << page.err;
