@@ -151,6 +151,24 @@ std::filesystem::path follow_links(const std::filesystem::path& target) {
   throw IoError(garrt::detail::concat(target.string(), ": cannot write: ", errno_message(ELOOP)));
 }
 
+/// Gives a new temporary the mode bits of the regular file `file` it is to replace, and that file's
+/// owner and group where the process may (as root, or as the owner for a group it is in: EPERM is
+/// ignored). Done before anything is written into it, so the contents of a 0600 file are never
+/// readable by others. Nothing to replace: the temporary keeps the default mode (0666 less the
+/// umask). Returns 0, or the errno of the failure.
+int keep_owner_and_mode(const std::filesystem::path& file, const std::filesystem::path& temporary) {
+  struct stat previous {};
+  if (::stat(file.c_str(), &previous) != 0 || !S_ISREG(previous.st_mode)) return 0;
+  const int fd = ::open(temporary.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return errno;
+  int error = 0;
+  if (::fchown(fd, previous.st_uid, previous.st_gid) != 0 && errno != EPERM) error = errno;
+  // After the owner: a change of owner clears the set-user-ID and set-group-ID bits.
+  if (error == 0 && ::fchmod(fd, previous.st_mode & 07777) != 0) error = errno;
+  ::close(fd);
+  return error;
+}
+
 /// The innermost open OutputTransaction of this thread.
 thread_local OutputTransaction* g_transaction = nullptr;
 
@@ -209,6 +227,10 @@ void AtomicFile::open_temporary(const std::filesystem::path& file) {
     unregister_temporary(signal_slot_);
     throw IoError(garrt::detail::concat(target_.string(), ": cannot create temporary file '", temporary_.string(),
                                         "': ", errno_message(error)));
+  }
+  if (const int error = keep_owner_and_mode(file, temporary_); error != 0) {
+    fail(garrt::detail::concat("cannot give temporary file '", temporary_.string(), "' the mode of the file it replaces"),
+         error);
   }
 }
 

@@ -349,6 +349,111 @@ TEST_F(AtomicFileTest, SignalsRemoveTemporariesAndStillEndTheProcess) {
 
 }  // namespace
 
+// ---- the mode, owner and group of a replaced file ----
+
+namespace {
+
+mode_t mode_of(const fs::path& p) {
+  struct stat st {};
+  EXPECT_EQ(::stat(p.c_str(), &st), 0) << p << ": " << std::strerror(errno);
+  return st.st_mode & 07777;
+}
+
+/// Sets the process's umask for the lifetime of the object.
+struct ScopedUmask {
+  explicit ScopedUmask(mode_t mask) : previous(::umask(mask)) {}
+  ~ScopedUmask() { ::umask(previous); }
+  mode_t previous;
+};
+
+// Defect of 2026-12-27: the temporary renamed onto a file had the default mode, so a 0600 private
+// file became 0644 (readable by everyone) and a 0664 group file lost its group's write bit.
+TEST_F(AtomicFileTest, AReplacedFileKeepsItsMode) {
+  const ScopedUmask umask(022);
+  const fs::path target = dir_ / "out.json";
+  for (mode_t mode : {0600, 0664, 0640, 0444, 0755}) {
+    put(target, "old");
+    ASSERT_EQ(::chmod(target.c_str(), mode), 0);
+    {
+      AtomicFile file(target);
+      EXPECT_EQ(mode_of(file.temporary()), mode) << std::oct << mode << ": before anything is written";
+      file.stream() << "new";
+      file.commit();
+    }
+    EXPECT_EQ(slurp(target), "new");
+    EXPECT_EQ(mode_of(target), mode) << std::oct << mode;
+    {  // the same when a transaction puts it in place
+      garrt::io::OutputTransaction tx;
+      garrt::io::write_file_atomically(target, "newer");
+      tx.commit();
+    }
+    EXPECT_EQ(mode_of(target), mode) << std::oct << mode << ", in a transaction";
+  }
+  EXPECT_EQ(entries(), std::vector<std::string>{"out.json"});
+}
+
+TEST_F(AtomicFileTest, ANewFileHasTheDefaultMode) {
+  for (mode_t mask : {022, 077, 002}) {
+    const ScopedUmask umask(mask);
+    const fs::path target = dir_ / ("new-" + std::to_string(mask));
+    garrt::io::write_file_atomically(target, "x");
+    EXPECT_EQ(mode_of(target), 0666 & ~mask) << "umask " << std::oct << mask;
+  }
+}
+
+TEST_F(AtomicFileTest, TheFileALinkNamesKeepsItsMode) {
+  const ScopedUmask umask(022);
+  put(dir_ / "real.txt", "old");
+  ASSERT_EQ(::chmod((dir_ / "real.txt").c_str(), 0600), 0);
+  fs::create_symlink("real.txt", dir_ / "link.txt");
+  garrt::io::write_file_atomically(dir_ / "link.txt", "new");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "link.txt")));
+  EXPECT_EQ(slurp(dir_ / "real.txt"), "new");
+  EXPECT_EQ(mode_of(dir_ / "real.txt"), 0600u);
+}
+
+// As root the owner and group are kept; a user who may not give a file away (EPERM) still replaces
+// it, as its new owner, with its mode.
+TEST_F(AtomicFileTest, TheOwnerAndGroupAreKeptWhereTheProcessMay) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to make files of another owner";
+  const fs::path target = dir_ / "theirs.csv";
+  put(target, "old");
+  ASSERT_EQ(::chown(target.c_str(), 12345, 23456), 0) << std::strerror(errno);
+  ASSERT_EQ(::chmod(target.c_str(), 0640), 0);
+  garrt::io::write_file_atomically(target, "new");
+  struct stat st {};
+  ASSERT_EQ(::stat(target.c_str(), &st), 0);
+  EXPECT_EQ(st.st_uid, 12345u);
+  EXPECT_EQ(st.st_gid, 23456u);
+  EXPECT_EQ(st.st_mode & 07777, 0640u);
+
+  // A user (nobody) replacing root's file in a directory it may write: EPERM from fchown is ignored.
+  ASSERT_EQ(::chown(target.c_str(), 0, 0), 0);
+  ASSERT_EQ(::chmod(target.c_str(), 0664), 0);
+  ASSERT_EQ(::chmod(dir_.c_str(), 0777), 0);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(3);
+    try {
+      garrt::io::write_file_atomically(target, "by nobody");
+    } catch (const std::exception&) {
+      ::_exit(1);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(slurp(target), "by nobody");
+  ASSERT_EQ(::stat(target.c_str(), &st), 0);
+  EXPECT_EQ(st.st_uid, 65534u);
+  EXPECT_EQ(st.st_mode & 07777, 0664u);
+  EXPECT_EQ(entries(), std::vector<std::string>{"theirs.csv"});
+}
+
+}  // namespace
+
 // ---- OutputTransaction: all the outputs of a run, or none ----
 
 namespace {

@@ -10,6 +10,10 @@
 ///
 /// - A symbolic link is followed: the file it names is replaced (the temporary goes beside that
 ///   file), and the link stays a link.
+/// - The file that replaces a regular file keeps its permission bits (a 0600 file stays private, a
+///   0664 one group-writable) and, where the process may (as root, or as the owner for a group it
+///   is in), its owner and group; the temporary gets them before anything is written into it. A
+///   new file has the default mode (0666 less the umask).
 /// - A target that exists and is not a regular file or a directory — a character device such as
 ///   the null device or a terminal, a FIFO, a socket — is written straight through: it has no
 ///   previous contents to keep, and replacing it would destroy it.
@@ -43,7 +47,8 @@ class AtomicFile {
   /// @param target the file to write; its directory must exist.
   /// @throws InvalidArgument if `target` is empty.
   /// @throws IoError "<target>: cannot create temporary file '<temp>': <reason>" (e.g. the
-  ///         directory does not exist or is not writable).
+  ///         directory does not exist or is not writable), or "<target>: cannot give temporary
+  ///         file '<temp>' the mode of the file it replaces: <reason>".
   explicit AtomicFile(std::filesystem::path target);
 
   AtomicFile(const AtomicFile&) = delete;
