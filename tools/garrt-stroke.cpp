@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-stroke", [&] {
-    garrt::tools::check_outputs(app, {{"-o", output}});
+    garrt::tools::check_output_directory(app, "-o", output);
     o.fit.iterations = garrt::dpmm::parse_iterations(iterations);
     if (!moves.empty()) o.fit.moves = garrt::dpmm::moves_from_string(moves);
     if (singletons_on) o.fit.singletons = garrt::dpmm::Singletons::kOn;

@@ -192,8 +192,20 @@ int run(const std::string& tool, Body&& body) {
   }
 }
 
+namespace detail {
+/// True when an output option names a file; an option given with an empty name is refused
+/// (InvalidArgument "<opt>: an empty file name"), one not given is false.
+inline bool output_given(const CLI::App& app, const char* option, const std::string& path) {
+  if (path.empty() && app.count(option) > 0) throw InvalidArgument(std::string(option) + ": an empty file name");
+  return !path.empty();
+}
+}  // namespace detail
+
 /// Checks a tool's output options before the work, so that nothing is computed for nothing:
 /// - an option given with an empty file name (`-o ""`): InvalidArgument "<opt>: an empty file name";
+/// - a name where no file can be put (io::output_file_problem): InvalidArgument "<opt>: '<path>' is
+///   a directory", "... is in a directory that does not exist ('<dir>')" or "... is in '<dir>',
+///   which is not a directory" (no directory is created);
 /// - two options naming one file (one output would silently replace the other), compared by
 ///   io::output_identity (links followed, absolute, weakly canonical: "n.json", "./n.json",
 ///   "$PWD/n.json" are one file, existing or not): InvalidArgument "<opt1> and <opt2> name the
@@ -202,16 +214,31 @@ int run(const std::string& tool, Body&& body) {
 inline void check_outputs(const CLI::App& app, std::initializer_list<std::pair<const char*, std::string>> outputs) {
   std::vector<std::pair<const char*, std::filesystem::path>> seen;
   for (const auto& [option, path] : outputs) {
-    if (path.empty()) {
-      if (app.count(option) > 0) throw InvalidArgument(std::string(option) + ": an empty file name");
-      continue;
-    }
+    if (!detail::output_given(app, option, path)) continue;
+    if (const std::string problem = io::output_file_problem(path); !problem.empty())
+      throw InvalidArgument(std::string(option) + ": '" + path + "' " + problem);
     const std::filesystem::path key = io::output_identity(path);
     for (const auto& [other, other_key] : seen)
       if (other_key == key)
         throw InvalidArgument(std::string(other) + " and " + option + " name the same file '" + path + "'");
     seen.emplace_back(option, key);
   }
+}
+
+/// Checks an output option naming a directory that the tool creates with its parents when missing
+/// (garrt-stroke -o, the report directory) before the work: an empty name as check_outputs; a path
+/// that exists and is not a directory, or one under a file: InvalidArgument "<opt>: '<path>' is not
+/// a directory" or "<opt>: '<path>': '<ancestor>' is not a directory".
+inline void check_output_directory(const CLI::App& app, const char* option, const std::string& path) {
+  if (!detail::output_given(app, option, path)) return;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = path;  // the path, or the nearest of its parents that exists
+  fs::file_status st = fs::status(p, ec);
+  while (st.type() == fs::file_type::not_found && p.has_relative_path()) st = fs::status(p = p.parent_path(), ec);
+  if (!fs::exists(st) || fs::is_directory(st)) return;
+  throw InvalidArgument(std::string(option) + ": '" + path + "'" +
+                        (p == fs::path(path) ? std::string() : ": '" + p.string() + "'") + " is not a directory");
 }
 
 /// Throws IoError "standard output: write failed: <reason>" for a failed write to std::cout. The

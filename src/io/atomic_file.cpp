@@ -416,6 +416,25 @@ std::filesystem::path output_identity(const std::filesystem::path& target) {
   return key;
 }
 
+std::string output_file_problem(const std::filesystem::path& target) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(target, ec);  // the kernel's view, as the constructor's first look
+  if (fs::is_directory(st)) return "is a directory";
+  if (fs::exists(st)) return {};  // a file to replace or a device to write through
+  fs::path file = target;
+  try {
+    file = follow_links(target);
+  } catch (const IoError&) {
+    return {};  // a loop of links: AtomicFile names it
+  }
+  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  const fs::file_status dir_status = fs::status(dir, ec);
+  if (dir_status.type() == fs::file_type::not_found) return "is in a directory that does not exist ('" + dir.string() + "')";
+  if (fs::exists(dir_status) && !fs::is_directory(dir_status)) return "is in '" + dir.string() + "', which is not a directory";
+  return {};
+}
+
 void remove_on_commit(const std::filesystem::path& target) {
   check_arg(!target.empty(), "garrt::io::remove_on_commit", "empty target path");
   // A symbolic link is removed itself, never the file it points to (which may lie anywhere).

@@ -79,19 +79,20 @@ TEST_F(GarrtCohort, BadOptionExitsTwoNamingIt) {
 }
 
 TEST_F(GarrtCohort, UnwritableOutputExitsOneWithoutPartialFiles) {
-  // The recordings cannot be written: nothing is.
-  auto r = cohort("-o " + path("missing/rec.csv") + " --targets " + path("targets.csv") + " --truth " +
-                  path("truth.csv") + " --patients 1 --controls 1 --repetitions 1 -q");
+  // The recordings cannot be written (the disk is full): nothing is. (A folder that does not exist
+  // is refused before the work, exit 2: HostileInput.OutputsWhereNoFileCanBePutAreRefusedBeforeTheWork.)
+  auto r = cohort("-o /dev/full --targets " + path("targets.csv") + " --truth " + path("truth.csv") +
+                  " --patients 1 --controls 1 --repetitions 1 -q");
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("missing/rec.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/dev/full: write failed"), std::string::npos) << r.err;
   EXPECT_EQ(files_in_dir(), 0u);
   // The truth, the last output, cannot be written: none of the three is (one transaction), the
   // previous files stay as they were and no temporary is left behind.
   std::ofstream(path("rec.csv")) << "OLD\n";
-  r = cohort("-o " + path("rec.csv") + " --targets " + path("targets.csv") + " --truth " + path("missing/truth.csv") +
+  r = cohort("-o " + path("rec.csv") + " --targets " + path("targets.csv") + " --truth /dev/full" +
              " --patients 1 --controls 1 --repetitions 1 -q");
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("missing/truth.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/dev/full: write failed"), std::string::npos) << r.err;
   EXPECT_EQ(files_in_dir(), 1u);
   for (const auto& e : fs::directory_iterator(dir_)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();

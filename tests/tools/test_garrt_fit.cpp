@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -142,9 +143,10 @@ TEST_F(GarrtFitOutputs, ASecondOutputThatFailsLeavesTheFirstAsItWas) {
   const std::string cmd = std::string(GARRT_SAMPLE_EXE) + " " + GARRT_DATA_DIR + "/synthetic/validation.json -n 60 -q -o " + poses;
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string density = write("d.json", "OLD\n");
-  auto r = run_tool(GARRT_FIT_EXE, poses + " -o " + density + " --iterations 20 --trace " + (dir_ / "nodir" / "t.csv").string());
+  // The trace fails when it is written (a folder that does not exist is refused before the fit).
+  auto r = run_tool(GARRT_FIT_EXE, poses + " -o " + density + " --iterations 20 --trace /dev/full");
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("nodir"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/dev/full: write failed"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(density), "OLD\n");
   // Two outputs on one file: refused before anything is fitted or written.
   const std::string same = write("same.csv", "OLD\n");
@@ -154,6 +156,42 @@ TEST_F(GarrtFitOutputs, ASecondOutputThatFailsLeavesTheFirstAsItWas) {
   EXPECT_EQ(slurp(same), "OLD\n");
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+// Defect of 2026-12-27: an output naming a directory, or a file in a folder that does not exist,
+// was found when the file was written, after the fit (minutes, then exit 1).
+TEST_F(GarrtFitOutputs, AnOutputWhereNoFileCanBePutIsRefusedBeforeTheFit) {
+  const std::string poses = (dir_ / "p.csv").string();
+  const std::string cmd = std::string(GARRT_SAMPLE_EXE) + " " + GARRT_DATA_DIR + "/synthetic/validation.json -n 200 -q -o " + poses;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  fs::create_directory(dir_ / "adir");
+  fs::create_symlink(dir_ / "gone" / "d.json", dir_ / "dangling");
+  const std::string adir = (dir_ / "adir").string(), nodir = (dir_ / "nodir" / "t.csv").string();
+  const std::string under_file = poses + "/a.csv", density = (dir_ / "d.json").string();
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"-o " + adir, "-o: '" + adir + "' is a directory"},
+      {"-o " + adir + "/", "-o: '" + adir + "/' is a directory"},
+      {"-o " + density + " --trace " + nodir,
+       "--trace: '" + nodir + "' is in a directory that does not exist ('" + (dir_ / "nodir").string() + "')"},
+      {"-o " + density + " --assignments " + under_file,
+       "--assignments: '" + under_file + "' is in '" + poses + "', which is not a directory"},
+      {"-o " + (dir_ / "dangling").string(),  // a dangling link: the folder of the file it points to
+       "-o: '" + (dir_ / "dangling").string() + "' is in a directory that does not exist ('" + (dir_ / "gone").string() + "')"},
+  };
+  for (const auto& c : cases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = run_tool(std::string("timeout -s KILL 60 ") + GARRT_FIT_EXE, poses + " --iterations 100000 -q " + c.args);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find("garrt-fit: error: " + c.message + "\n"), std::string::npos) << r.err;
+    EXPECT_LT(s, 5.0) << "refused before the fit: " << c.args;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "nodir")) << "no folder is created";
+  EXPECT_FALSE(fs::exists(dir_ / "gone"));
+  EXPECT_FALSE(fs::exists(density));
+  EXPECT_TRUE(fs::is_empty(dir_ / "adir"));
 }
 
 TEST_F(GarrtFit, CapBelowTheDefaultFloorRunsToTheCap) {

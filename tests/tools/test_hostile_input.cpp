@@ -286,6 +286,70 @@ TEST_F(HostileInput, EmptyOutputNamesAreRefusedNamingTheOption) {
   EXPECT_NE(r.err.find("--truth: an empty file name"), std::string::npos) << r.err;
 }
 
+// Defect of 2026-12-27: an output naming a directory, or a file in a folder that does not exist, was
+// found only when the file was written, after the work (exit 1). Every tool now refuses it before
+// reading its inputs (the inputs named here do not exist and are not blamed), exit 2 naming the option.
+TEST_F(HostileInput, OutputsWhereNoFileCanBePutAreRefusedBeforeTheWork) {
+  fs::create_directory(dir_ / "adir");
+  const std::string adir = (dir_ / "adir").string(), nodir = (dir_ / "nodir" / "x").string();
+  const std::string dir_message = "' is a directory", nodir_message = "' is in a directory that does not exist ('";
+  const std::string cohort = " -q --patients 1 --controls 0 --repetitions 1";
+  struct Case {
+    const char* exe;
+    std::string args, message;
+  };
+  std::vector<Case> cases = {
+      {GARRT_SAMPLE_EXE, "nosuch.json -n 3 -o " + adir, "-o: '" + adir + dir_message},
+      {GARRT_SAMPLE_EXE, "nosuch.json -n 3 -o " + nodir, "-o: '" + nodir + nodir_message},
+      {GARRT_PREDICT_EXE, "nosuch.json nosuch.csv -o " + adir, "-o: '" + adir + dir_message},
+      {GARRT_COHORT_EXE, "-o " + adir + cohort, "-o: '" + adir + dir_message},
+      {GARRT_COHORT_EXE, "-o c.csv --targets " + nodir + cohort, "--targets: '" + nodir + nodir_message},
+      {GARRT_COHORT_EXE, "-o c.csv --truth " + adir + cohort, "--truth: '" + adir + dir_message},
+#ifdef GARRT_PLAN_EXE
+      {GARRT_PLAN_EXE, "nosuch.yaml -o " + adir, "-o: '" + adir + dir_message},
+      {GARRT_PLAN_EXE, "nosuch.yaml -o r.json --benchmark-log " + nodir, "--benchmark-log: '" + nodir + nodir_message},
+      {GARRT_SCENE_EXE, "nosuch.yaml -o " + nodir, "-o: '" + nodir + nodir_message},
+      {GARRT_SCENE_EXE, "nosuch.yaml --obj " + adir, "--obj: '" + adir + dir_message},
+      {GARRT_SCENE_EXE, "nosuch.yaml --html " + adir, "--html: '" + adir + dir_message},
+      {GARRT_GRASPMAP_EXE, "--object nosuch.yaml -o " + adir, "-o: '" + adir + dir_message},
+      {GARRT_MESH_EXE, "--box 0.1,0.1,0.1 -o " + nodir, "-o: '" + nodir + nodir_message},
+#endif
+  };
+  for (const auto& c : cases) {
+    const auto r = run_tool(in_dir(dir_, c.exe), c.args);
+    EXPECT_EQ(r.code, 2) << c.exe << ' ' << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(": error: " + c.message), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find("nosuch"), std::string::npos) << "refused before the inputs are read: " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "nodir")) << "no folder is created";
+  EXPECT_TRUE(fs::is_empty(dir_ / "adir"));
+  EXPECT_EQ(files_in_dir(), 0u);
+}
+
+// garrt-stroke's -o is a report directory, created with its parents when missing (docs/stroke.md):
+// an existing directory is its output, and a file where the directory should be is refused before
+// the work.
+TEST_F(HostileInput, TheStrokeReportDirectoryMustNotBeAFile) {
+  const std::string file = write("f.txt", "x"), in = " --targets nosuch.csv -o ";
+  auto r = run_tool(GARRT_STROKE_EXE, "nosuch.csv" + in + file);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: '" + file + "' is not a directory"), std::string::npos) << r.err;
+  r = run_tool(GARRT_STROKE_EXE, "nosuch.csv" + in + file + "/report/deeper");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: '" + file + "/report/deeper': '" + file + "' is not a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("nosuch"), std::string::npos) << "refused before the inputs are read: " << r.err;
+  // A directory, existing or not (nor its parents): the inputs are read (and here missing).
+  fs::create_directory(dir_ / "report");
+  for (const fs::path& report : {dir_ / "report", dir_ / "new" / "report"}) {
+    r = run_tool(GARRT_STROKE_EXE, "nosuch.csv" + in + report.string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("nosuch.csv"), std::string::npos) << r.err;
+  }
+  r = run_tool(GARRT_STROKE_EXE, "nosuch.csv" + in + "''");
+  EXPECT_NE(r.err.find("-o: an empty file name"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(file), "x");
+}
+
 TEST_F(HostileInput, ASensorGivenTwiceIsRefused) {
   for (const char* sensors : {"M1 M2 M5 M2", "M1,M2,M5,M2", "M1,M1"}) {
     const auto r = run_tool(GARRT_COHORT_EXE, std::string("-q --patients 1 --controls 0 --repetitions 1 -o ") +

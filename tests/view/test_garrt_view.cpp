@@ -66,8 +66,24 @@ TEST_F(GarrtView, MissingFilesColumnsAndNothingToShowAreBadInput) {
 }
 
 TEST_F(GarrtView, AnUnwritableOutputIsAFailure) {
-  const auto r = run_tool(kView, "--density " + kMugDensity + " -o " + (dir_ / "no" / "dir" / "p.html").string());
+  const auto r = run_tool(kView, "--density " + kMugDensity + " -o /dev/full");
   EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("/dev/full: write failed"), std::string::npos) << r.err;
+}
+
+// Before 2026-12-27 these were found when the page was written, after the work (exit 1).
+TEST_F(GarrtView, AnOutputWhereNoPageCanBePutIsRefusedBeforeTheWork) {
+  const std::string nodir = (dir_ / "no" / "dir" / "p.html").string();
+  auto r = run_tool(kView, "--density " + (dir_ / "none.json").string() + " -o " + nodir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: '" + nodir + "' is in a directory that does not exist ('" + (dir_ / "no" / "dir").string() + "')"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("none.json"), std::string::npos) << "refused before the inputs are read: " << r.err;
+  r = run_tool(kView, "--density " + (dir_ / "none.json").string() + " -o " + dir_.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: '" + dir_.string() + "' is a directory"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "no"));
 }
 
 TEST_F(GarrtView, GarrtSceneWritesTheThreeDPictureBesideTheSvg) {

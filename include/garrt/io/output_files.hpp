@@ -4,6 +4,7 @@
 /// header: how two output paths are compared, and a file removed by the run's OutputTransaction.
 
 #include <filesystem>
+#include <string>
 
 namespace garrt::io {
 
@@ -13,6 +14,14 @@ namespace garrt::io {
 /// not the file exists yet. OutputTransaction refuses two outputs of one key; the tools check
 /// their output options with it before any work (tools/tool_common.hpp, check_outputs).
 std::filesystem::path output_identity(const std::filesystem::path& target);
+
+/// Why AtomicFile could not put a file at `target`, as far as can be seen before writing it: "is a
+/// directory", "is in a directory that does not exist ('<dir>')" or "is in '<dir>', which is not a
+/// directory" (symbolic links followed as AtomicFile follows them, so a dangling link names the
+/// directory of the file it points to); empty when the file may be written. An existing file or
+/// device is not examined further, nor are permissions: those show when the file is written. The
+/// tools check their output options with it before any work (tools/tool_common.hpp, check_outputs).
+std::string output_file_problem(const std::filesystem::path& target);
 
 /// Removes the regular file `target` names, or the symbolic link it is (never the file a link points
 /// to, which may lie anywhere), as part of the innermost open
