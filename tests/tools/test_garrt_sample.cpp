@@ -95,7 +95,9 @@ TEST_F(GarrtSample, AnExistingOutputSurvivesAFailedRun) {
 TEST_F(GarrtSample, HelpAndUnwritableOutput) {
   const auto help = run("--help");
   EXPECT_EQ(help.code, 0);
-  EXPECT_EQ(run(spec("validation") + " -n 10 -o /nonexistent-dir/x.csv").code, 1);
+  EXPECT_EQ(run(spec("validation") + " -n 10 -o /dev/full").code, 1);
+  // A folder that does not exist is refused before the work (docs/reliability.md).
+  EXPECT_EQ(run(spec("validation") + " -n 10 -o /nonexistent-dir/x.csv").code, 2);
 }
 
 // n = 100,000 from every shipped spec: per component, the drawn fraction, mean, covariance and

@@ -201,8 +201,13 @@ TEST_F(GarrtScene, ReportsWhichInverseKinematicsApplies) {
 }
 
 TEST_F(GarrtScene, UnwritableOutputExitsOneAndLeavesNoTemporary) {
-  const RunResult r = run(garrt::test::scene_file(1) + " -o " + (dir_.path() / "no_dir" / "x.svg").string());
+  RunResult r = run(garrt::test::scene_file(1) + " -o " + (dir_.path() / "x.svg").string() + " --obj /dev/full");
   EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(files(), 0u);
+  // A folder that does not exist is refused before the work (docs/reliability.md).
+  r = run(garrt::test::scene_file(1) + " -o " + (dir_.path() / "no_dir" / "x.svg").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("is in a directory that does not exist"), std::string::npos) << r.err;
   EXPECT_EQ(files(), 0u);
 }
 
