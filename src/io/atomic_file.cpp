@@ -12,8 +12,10 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
+#include <iostream>
 #include <mutex>
 #include <random>
 #include <system_error>
@@ -169,6 +171,44 @@ int keep_owner_and_mode(const std::filesystem::path& file, const std::filesystem
   return error;
 }
 
+/// "standard output", "standard error", "standard input" or "file descriptor N".
+std::string descriptor_name(int fd) {
+  switch (fd) {
+    case 0: return "standard input";
+    case 1: return "standard output";
+    case 2: return "standard error";
+    default: return "file descriptor " + std::to_string(fd);
+  }
+}
+
+/// Why descriptor `fd` cannot be written: "standard output is closed", "file descriptor 7 is not
+/// open", "... is open for reading only"; empty when it can.
+std::string descriptor_problem(int fd) {
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags < 0) return descriptor_name(fd) + (fd <= 2 ? " is closed" : " is not open");
+#ifdef O_PATH
+  if ((flags & O_PATH) != 0) return descriptor_name(fd) + " is open for reading only";
+#endif
+  if ((flags & O_ACCMODE) == O_RDONLY) return descriptor_name(fd) + " is open for reading only";
+  return {};
+}
+
+/// True when `dir` (canonical) is this process's descriptor directory: /proc/<pid>/fd, or
+/// /proc/<tid>/fd or /proc/<pid>/task/<tid>/fd for one of its threads (which share the table).
+bool own_descriptor_directory(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  if (dir.filename() != "fd") return false;
+  std::error_code ec;
+  const fs::path self = fs::canonical("/proc/self", ec);  // /proc/<pid>
+  if (ec) return false;
+  const fs::path owner = dir.parent_path();
+  if (owner == self) return true;
+  const std::string tid = owner.filename().string();
+  if (tid.empty() || !std::all_of(tid.begin(), tid.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
+  if (owner.parent_path() == self / "task") return true;
+  return owner.parent_path() == self.parent_path() && fs::is_directory(self / "task" / tid, ec);
+}
+
 /// The innermost open OutputTransaction of this thread.
 thread_local OutputTransaction* g_transaction = nullptr;
 
@@ -189,8 +229,78 @@ void forget_removals(const OutputTransaction* t) {
 
 }  // namespace
 
+/// The buffer of a target written through: 64 KiB, written out with write(2) to a descriptor it
+/// owns (a device opened by its name, or a duplicate of a descriptor of the process) when full and
+/// when the stream is flushed; the first error is kept (errno) and later writes fail.
+class AtomicFile::DirectBuffer : public std::streambuf {
+ public:
+  explicit DirectBuffer(int fd) : fd_(fd), buffer_(1 << 16) { reset(); }
+  ~DirectBuffer() override { close(false); }
+  DirectBuffer(const DirectBuffer&) = delete;
+  DirectBuffer& operator=(const DirectBuffer&) = delete;
+
+  /// Writes out what is buffered when `write_out` (else drops it) and closes the descriptor;
+  /// returns 0 or the errno of the first failure.
+  int close(bool write_out) {
+    if (fd_ < 0) return error_;
+    if (write_out) drain();
+    reset();
+    if (::close(fd_) != 0 && write_out && error_ == 0 && errno != EINTR) error_ = errno;
+    fd_ = -1;
+    return error_;
+  }
+  int error() const { return error_; }
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (!drain()) return traits_type::eof();
+    if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(ch);
+      pbump(1);
+    }
+    return traits_type::not_eof(ch);
+  }
+  int sync() override { return drain() ? 0 : -1; }
+
+ private:
+  void reset() { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+  bool drain() {
+    const char* p = pbase();
+    std::size_t left = static_cast<std::size_t>(pptr() - pbase());
+    reset();
+    if (error_ != 0 || fd_ < 0) return false;
+    if (left == 0) return true;
+    // What the program wrote to stdout before this goes out first (`-o /dev/stdout` and messages).
+    std::cout.flush();
+    std::fflush(stdout);
+    while (left > 0) {
+      const ssize_t written = ::write(fd_, p, left);
+      if (written < 0) {
+        if (errno == EINTR) continue;
+        error_ = errno;
+        return false;
+      }
+      p += written;
+      left -= static_cast<std::size_t>(written);
+    }
+    return true;
+  }
+
+  int fd_;
+  std::vector<char> buffer_;
+  int error_ = 0;
+};
+
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   check_arg(!target_.empty(), "garrt::io::AtomicFile", "empty target path");
+  // A descriptor of the process (/dev/stdout, /proc/self/fd/N) is written through to it, before
+  // anything else: followed, its magic link would name the file the shell opened, which must not
+  // be replaced (the shell's descriptor would keep the deleted file) nor opened anew (O_TRUNC).
+  if (const int fd = named_descriptor(target_); fd >= 0) {
+    file_ = target_;
+    open_descriptor(fd);
+    return;
+  }
   std::error_code ec;
   // The kernel's view first: /dev/stdout on a pipe leads to /proc/self/fd/1, a link to "pipe:[N]",
   // which names no file that follow_links() could find, but is a FIFO to write through.
@@ -235,20 +345,43 @@ void AtomicFile::open_temporary(const std::filesystem::path& file) {
 }
 
 void AtomicFile::open_direct() {
-  direct_ = true;
   temporary_ = target_;
-  errno = 0;
-  stream_.open(target_, std::ios::out | std::ios::binary);
-  if (!stream_.is_open()) {
+  int fd = -1;
+  do {
+    fd = ::open(target_.c_str(), O_WRONLY | O_CLOEXEC);  // a device or FIFO: nothing to create or truncate
+  } while (fd < 0 && errno == EINTR);
+  if (fd < 0) {
     const int error = errno;
     throw IoError(garrt::detail::concat(target_.string(), ": cannot open for writing: ", errno_message(error)));
   }
+  direct_buffer_ = std::make_unique<DirectBuffer>(fd);
+  direct_stream_.rdbuf(direct_buffer_.get());
+  direct_ = true;
+}
+
+void AtomicFile::open_descriptor(int fd) {
+  temporary_ = target_;
+  if (const std::string problem = descriptor_problem(fd); !problem.empty())
+    throw IoError(garrt::detail::concat(target_.string(), ": cannot write: ", problem));
+  const int copy = ::fcntl(fd, F_DUPFD_CLOEXEC, 3);  // shares the offset and O_APPEND of `fd`
+  if (copy < 0) {
+    const int error = errno;
+    throw IoError(garrt::detail::concat(target_.string(), ": cannot write to ", descriptor_name(fd), ": ",
+                                        errno_message(error)));
+  }
+  direct_buffer_ = std::make_unique<DirectBuffer>(copy);
+  direct_stream_.rdbuf(direct_buffer_.get());
+  direct_ = true;
+  descriptor_ = fd;
 }
 
 AtomicFile::~AtomicFile() {
   if (committed_) return;
+  if (direct_) {
+    direct_buffer_->close(false);  // a failed run: what is still buffered is dropped
+    return;
+  }
   if (stream_.is_open()) stream_.close();
-  if (direct_) return;
   std::error_code ec;
   std::filesystem::remove(temporary_, ec);
   unregister_temporary(signal_slot_);
@@ -256,12 +389,20 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::commit() {
   check_arg(!committed_, "garrt::io::AtomicFile::commit", "'", target_.string(), "' was already committed");
+  if (direct_) {
+    direct_stream_.flush();
+    const bool ok = static_cast<bool>(direct_stream_);
+    const int error = direct_buffer_->close(true);
+    if (!ok || error != 0) fail("write failed", error);
+    committed_ = true;
+    return;
+  }
   errno = 0;
   stream_.flush();
-  if (!stream_) fail("write failed", errno != 0 ? errno : probe_write_error(temporary_, !direct_));
+  if (!stream_) fail("write failed", errno != 0 ? errno : probe_write_error(temporary_, true));
   errno = 0;
   stream_.close();
-  if (stream_.fail()) fail("write failed on close", errno != 0 ? errno : probe_write_error(temporary_, !direct_));
+  if (stream_.fail()) fail("write failed on close", errno != 0 ? errno : probe_write_error(temporary_, true));
   if (!direct_ && g_transaction != nullptr) {
     g_transaction->stage({target_, output_identity(file_), temporary_, {}, signal_slot_, false});
     signal_slot_ = -1;  // the transaction owns the temporary now
@@ -278,6 +419,7 @@ void AtomicFile::commit() {
 }
 
 void AtomicFile::fail(const std::string& what, int error) {
+  if (direct_) direct_buffer_->close(false);
   if (stream_.is_open()) stream_.close();
   if (!direct_) {
     std::error_code ec;
@@ -400,8 +542,42 @@ void OutputTransaction::commit() {
   committed_ = true;
 }
 
+int named_descriptor(const std::filesystem::path& target) {
+  namespace fs = std::filesystem;
+  fs::path p = target;
+  for (int depth = 0; depth < 40; ++depth) {
+    const std::string name = p.filename().string();
+    std::error_code ec;
+    if (!name.empty() && name.size() <= 9 &&
+        std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      // The entry's directory resolved canonically: /dev/fd, /proc/self/fd, /proc/thread-self/fd
+      // all lead to /proc/<pid>/fd or /proc/<pid>/task/<tid>/fd. (The entry itself is not
+      // resolved: it is a link to the file the descriptor is open on.)
+      const fs::path dir = fs::canonical(p.has_parent_path() ? p.parent_path() : fs::path("."), ec);
+      if (!ec && own_descriptor_directory(dir)) return std::stoi(name);
+    }
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) return -1;
+    const fs::path next = fs::read_symlink(p, ec);
+    if (ec) return -1;
+    p = next.is_absolute() ? next : p.parent_path() / next;
+  }
+  return -1;  // a loop of links: AtomicFile names it
+}
+
 std::filesystem::path output_identity(const std::filesystem::path& target) {
   if (target.empty()) return target;
+  if (const int fd = named_descriptor(target); fd >= 0) {
+    // The file the descriptor is open on, as the kernel names it: a path ("/work/log.txt",
+    // "/dev/pts/0"), or "pipe:[N]", "socket:[N]" kept under /proc/<pid>/fd.
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::canonical("/proc/self", ec) / "fd";
+    const std::filesystem::path entry = self / std::to_string(fd);
+    const std::filesystem::path link = std::filesystem::read_symlink(entry, ec);
+    if (ec) return entry;  // closed: check_outputs and AtomicFile refuse it
+    if (!link.is_absolute()) return self / link;
+    const std::filesystem::path key = std::filesystem::weakly_canonical(link, ec);
+    return ec ? link : key;
+  }
   std::filesystem::path file = target;
   try {
     file = follow_links(target);
@@ -418,6 +594,12 @@ std::filesystem::path output_identity(const std::filesystem::path& target) {
 
 std::string output_file_problem(const std::filesystem::path& target) {
   namespace fs = std::filesystem;
+  if (const int fd = named_descriptor(target); fd >= 0) {
+    const std::string problem = descriptor_problem(fd);  // "standard output is closed"
+    if (problem.empty()) return {};
+    const std::size_t is = problem.rfind(" is ");
+    return "names " + problem.substr(0, is) + ", which" + problem.substr(is);
+  }
   std::error_code ec;
   const fs::file_status st = fs::status(target, ec);  // the kernel's view, as the constructor's first look
   if (fs::is_directory(st)) return "is a directory";

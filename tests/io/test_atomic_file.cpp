@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -287,6 +288,21 @@ TEST_F(AtomicFileTest, FifoIsWrittenThroughNotReplaced) {
   EXPECT_EQ(entries(), std::vector<std::string>{"pipe"});
 }
 
+// A failed run (no commit()) wrote what was still buffered into the FIFO when the stream was
+// closed: the reader got a truncated output. It is dropped, as for a descriptor.
+TEST_F(AtomicFileTest, AFifoGetsNothingBufferedWhenTheRunFails) {
+  const fs::path fifo = dir_ / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  std::string received = "not read";
+  std::thread reader([&] { received = slurp(fifo); });
+  {
+    AtomicFile file(fifo);
+    file.stream() << "half of a run";
+  }
+  reader.join();
+  EXPECT_EQ(received, "");
+}
+
 // `-o /dev/stdout | cat`: /dev/stdout leads to /proc/self/fd/1, a link to "pipe:[N]" that names no
 // file; it was followed there and the temporary "pipe:[N].tmp-..." could not be created.
 TEST_F(AtomicFileTest, AnAnonymousPipeReachedThroughProcFdIsWrittenThrough) {
@@ -305,6 +321,124 @@ TEST_F(AtomicFileTest, AnAnonymousPipeReachedThroughProcFdIsWrittenThrough) {
   for (ssize_t got; (got = ::read(fds[0], buffer, sizeof buffer)) > 0;) received.append(buffer, static_cast<std::size_t>(got));
   ::close(fds[0]);
   EXPECT_EQ(received, "down the pipe");
+}
+
+/// The whole contents of the file `fd` is open on, read from its start through a descriptor of its own.
+std::string contents_of_descriptor(int fd) {
+  const int reader = ::open(("/proc/self/fd/" + std::to_string(fd)).c_str(), O_RDONLY | O_CLOEXEC);
+  if (reader < 0) return "<cannot open: " + std::string(std::strerror(errno)) + ">";
+  std::string text;
+  char buffer[256];
+  for (ssize_t got; (got = ::read(reader, buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<std::size_t>(got));
+  ::close(reader);
+  return text;
+}
+
+// `tool -o /dev/stdout >> log.txt`: /dev/stdout leads to /proc/self/fd/1, a link to log.txt; the file
+// was followed there and replaced — its previous contents lost, the shell's descriptor left on the
+// deleted file. A descriptor of the process is written through to it, at its offset.
+TEST_F(AtomicFileTest, AFileOpenForAppendingThroughProcFdKeepsItsContents) {
+  const fs::path log = dir_ / "log.txt";
+  put(log, "keep\n");
+  const int fd = ::open(log.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  ASSERT_GE(fd, 0) << std::strerror(errno);
+  struct stat before {};
+  ASSERT_EQ(::stat(log.c_str(), &before), 0);
+  for (const std::string& through : {"/proc/self/fd/" + std::to_string(fd), "/dev/fd/" + std::to_string(fd),
+                                     "/proc/thread-self/fd/" + std::to_string(fd),
+                                     "/proc/" + std::to_string(::getpid()) + "/fd/" + std::to_string(fd)}) {
+    AtomicFile file(through);
+    EXPECT_TRUE(file.direct()) << through;
+    EXPECT_EQ(file.descriptor(), fd) << through;
+    file.stream() << "line\n";
+    file.commit();
+  }
+  // A symbolic link of our own to one of them is followed to the descriptor too.
+  fs::create_symlink("/dev/fd/" + std::to_string(fd), dir_ / "out");
+  garrt::io::write_file_atomically(dir_ / "out", "linked\n");
+  EXPECT_EQ(contents_of_descriptor(fd), "keep\nline\nline\nline\nline\nlinked\n");
+  EXPECT_EQ(slurp(log), "keep\nline\nline\nline\nline\nlinked\n");
+  struct stat st {};
+  ASSERT_EQ(::stat(log.c_str(), &st), 0);
+  EXPECT_EQ(st.st_ino, before.st_ino) << "the file was replaced";
+  EXPECT_EQ(entries().size(), 2u);  // log.txt and the link: no temporary
+  ::close(fd);
+}
+
+// `{ echo header; tool -o /dev/stdout; } > out.txt`: the data goes at the descriptor's offset, after
+// what was written through it before; nothing is truncated.
+TEST_F(AtomicFileTest, ADescriptorIsWrittenAtItsOffsetAndNothingWhenTheRunFails) {
+  const fs::path out = dir_ / "out.txt";
+  const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0) << std::strerror(errno);
+  ASSERT_EQ(::write(fd, "# header\n", 9), 9);
+  const std::string through = "/proc/self/fd/" + std::to_string(fd);
+  {
+    AtomicFile file(through);
+    file.stream() << "data\n";
+    file.commit();
+  }
+  {
+    AtomicFile failed(through);  // destroyed without commit(): what is buffered is dropped
+    failed.stream() << "half of a run\n";
+  }
+  ASSERT_EQ(::write(fd, "# footer\n", 9), 9);
+  EXPECT_EQ(slurp(out), "# header\ndata\n# footer\n");
+  ::close(fd);
+}
+
+// `tool -o /dev/stdout >&-`: the temporary "/proc/self/fd/1.tmp-..." could not be created. A closed
+// descriptor, or one open for reading only, is named.
+TEST_F(AtomicFileTest, AClosedDescriptorIsNamed) {
+  const int fd = ::dup(STDERR_FILENO);
+  ASSERT_GE(fd, 0);
+  ::close(fd);
+  const std::string through = "/proc/self/fd/" + std::to_string(fd);
+  try {
+    AtomicFile file(through);
+    FAIL() << "expected IoError";
+  } catch (const garrt::IoError& e) {
+    EXPECT_EQ(std::string(e.what()), through + ": cannot write: file descriptor " + std::to_string(fd) + " is not open");
+  }
+  EXPECT_EQ(garrt::io::output_file_problem(through), "names file descriptor " + std::to_string(fd) + ", which is not open");
+  EXPECT_EQ(garrt::io::output_file_problem("/dev/fd/" + std::to_string(fd)),
+            "names file descriptor " + std::to_string(fd) + ", which is not open");
+  const fs::path input = dir_ / "in.txt";
+  put(input, "input");
+  const int reader = ::open(input.c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(reader, 0);
+  EXPECT_THROW(AtomicFile("/dev/fd/" + std::to_string(reader)), garrt::IoError);
+  EXPECT_EQ(garrt::io::output_file_problem("/dev/fd/" + std::to_string(reader)),
+            "names file descriptor " + std::to_string(reader) + ", which is open for reading only");
+  ::close(reader);
+  EXPECT_EQ(slurp(input), "input");
+  EXPECT_EQ(entries(), std::vector<std::string>{"in.txt"});
+}
+
+TEST_F(AtomicFileTest, NamesOfOneDescriptorAreOneOutput) {
+  const fs::path log = dir_ / "log.txt";
+  put(log, "");
+  const int fd = ::open(log.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  const std::string n = std::to_string(fd);
+  EXPECT_EQ(garrt::io::named_descriptor("/dev/fd/" + n), fd);
+  EXPECT_EQ(garrt::io::named_descriptor("/proc/thread-self/fd/" + n), fd);
+  EXPECT_EQ(garrt::io::named_descriptor("/dev/stdout"), 1);
+  EXPECT_EQ(garrt::io::named_descriptor("/dev/stderr"), 2);
+  EXPECT_EQ(garrt::io::named_descriptor(log), -1);
+  EXPECT_EQ(garrt::io::named_descriptor(dir_ / "7"), -1);
+  const fs::path key = garrt::io::output_identity(log);
+  EXPECT_EQ(garrt::io::output_identity("/proc/self/fd/" + n), key);
+  EXPECT_EQ(garrt::io::output_identity("/dev/fd/" + n), key);
+  EXPECT_EQ(garrt::io::output_identity("/proc/thread-self/fd/" + n), key);
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const std::string w = std::to_string(fds[1]);
+  EXPECT_EQ(garrt::io::output_identity("/dev/fd/" + w), garrt::io::output_identity("/proc/thread-self/fd/" + w));
+  EXPECT_NE(garrt::io::output_identity("/dev/fd/" + w), key);
+  ::close(fds[0]);
+  ::close(fds[1]);
+  ::close(fd);
 }
 
 TEST_F(AtomicFileTest, NullDeviceStaysADevice) {

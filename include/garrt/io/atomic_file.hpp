@@ -17,6 +17,17 @@
 /// - A target that exists and is not a regular file or a directory — a character device such as
 ///   the null device or a terminal, a FIFO, a socket — is written straight through: it has no
 ///   previous contents to keep, and replacing it would destroy it.
+/// - A target that names one of the process's open descriptors — /dev/stdout, /dev/stderr,
+///   /dev/fd/N, /proc/self/fd/N, /proc/thread-self/fd/N, /proc/<own pid>/fd/N, or a symbolic link
+///   leading to one — is written straight through to that descriptor (a duplicate of it: its
+///   offset and O_APPEND are respected, nothing is truncated), whatever it is open on: a file the
+///   shell opened for `>` or `>>` is written at the descriptor's position, never replaced (which
+///   would leave the shell's descriptor on the deleted file and lose its contents). A closed
+///   descriptor, or one open for reading only, is an error naming it ("standard output is closed").
+/// - Written straight through, the data goes out as a 64 KiB buffer fills and at commit(); what is
+///   still buffered when the file is destroyed without commit() (a failed run) is dropped, what
+///   went out already cannot be taken back. Before each write C's and C++'s standard output is
+///   flushed, so a program's own writes to stdout and the file's data keep their order.
 /// - SIGINT, SIGTERM, SIGHUP and SIGPIPE (a reader of stdout or stderr gone, `tool | head`) remove
 ///   every temporary file still open in the process, then end it
 ///   as the signal would have (the handlers are installed by the first AtomicFile, for the signals
@@ -25,6 +36,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -40,7 +52,8 @@ namespace garrt::io {
 /// what its symbolic links lead to); commit() flushes, checks the stream, closes it and renames the
 /// temporary onto that file (replacing an existing one). If commit() is not called (an exception,
 /// an early return) the destructor removes the temporary and an existing file is left untouched.
-/// A target that is not a regular file (see the file comment) is opened and written directly.
+/// A target that is not a regular file, or that names an open descriptor of the process (see the
+/// file comment), is written directly.
 class AtomicFile {
  public:
   /// Creates the temporary file beside `target`.
@@ -48,7 +61,8 @@ class AtomicFile {
   /// @throws InvalidArgument if `target` is empty.
   /// @throws IoError "<target>: cannot create temporary file '<temp>': <reason>" (e.g. the
   ///         directory does not exist or is not writable), or "<target>: cannot give temporary
-  ///         file '<temp>' the mode of the file it replaces: <reason>".
+  ///         file '<temp>' the mode of the file it replaces: <reason>"), or "<target>: cannot
+  ///         write: standard output is closed" (a descriptor that is not open, or not for writing).
   explicit AtomicFile(std::filesystem::path target);
 
   AtomicFile(const AtomicFile&) = delete;
@@ -58,7 +72,7 @@ class AtomicFile {
   ~AtomicFile();
 
   /// The stream writing the temporary file (binary mode: "\n" is written as is).
-  std::ostream& stream() { return stream_; }
+  std::ostream& stream() { return direct_ ? direct_stream_ : static_cast<std::ostream&>(stream_); }
 
   /// Flushes, checks for write errors, closes and renames the temporary onto the target — or, inside
   /// an OutputTransaction, hands the finished temporary to it for its commit().
@@ -74,20 +88,31 @@ class AtomicFile {
   /// it is written straight through.
   const std::filesystem::path& temporary() const { return temporary_; }
 
-  /// True when the target is not a regular file and is written directly (no temporary, no rename).
+  /// True when the target is not a regular file, or names a descriptor, and is written directly
+  /// (no temporary, no rename).
   bool direct() const { return direct_; }
+
+  /// The process's descriptor the target names (1 for /dev/stdout), written through a duplicate of
+  /// it; −1 when the target names none.
+  int descriptor() const { return descriptor_; }
 
  private:
   [[noreturn]] void fail(const std::string& what, int error);
   void open_temporary(const std::filesystem::path& file);
   void open_direct();
+  void open_descriptor(int fd);
+  void close_direct(bool write_out);
 
+  class DirectBuffer;
   std::filesystem::path target_;
   std::filesystem::path file_;       ///< the regular file that commit() replaces (target_, links followed)
   std::filesystem::path temporary_;
-  std::ofstream stream_;
+  std::ofstream stream_;                  ///< the temporary
+  std::unique_ptr<DirectBuffer> direct_buffer_;  ///< a descriptor written through (devices, FIFOs, /dev/stdout)
+  std::ostream direct_stream_{nullptr};
   bool committed_ = false;
   bool direct_ = false;
+  int descriptor_ = -1;
   int signal_slot_ = -1;  ///< the temporary's entry in the signal handlers' list, or −1
 };
 

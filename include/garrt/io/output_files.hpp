@@ -8,17 +8,29 @@
 
 namespace garrt::io {
 
+/// The descriptor N of this process that `target` names, or −1: the path, its symbolic links
+/// followed one at a time, reaches an entry N of the process's own descriptor directory —
+/// /proc/self/fd, /proc/thread-self/fd, /proc/<pid>/fd or /proc/<pid>/task/<tid>/fd, recognised
+/// by resolving the entry's directory canonically (so /dev/stdout, /dev/fd/1 through the link
+/// /dev/fd → /proc/self/fd, and links to these are found too). Whether N is open is not checked.
+int named_descriptor(const std::filesystem::path& target);
+
 /// The file an output path names, as two outputs are compared: symbolic links followed, then
 /// absolute and std::filesystem::weakly_canonical (lexically normal, links of the existing parents
 /// resolved), so "n.json", "./n.json", "$PWD/n.json" and "dir/../n.json" give one key whether or
 /// not the file exists yet. OutputTransaction refuses two outputs of one key; the tools check
-/// their output options with it before any work (tools/tool_common.hpp, check_outputs).
+/// their output options with it before any work (tools/tool_common.hpp, check_outputs). A path
+/// naming an open descriptor (named_descriptor) gives the file the descriptor is open on, as the
+/// kernel names it (so `-o /dev/stdout --trace log.txt` with stdout on log.txt is one file, and
+/// /dev/stdout and /dev/fd/1 are one output); on a pipe or socket, "/proc/<pid>/fd/pipe:[N]".
 std::filesystem::path output_identity(const std::filesystem::path& target);
 
 /// Why AtomicFile could not put a file at `target`, as far as can be seen before writing it: "is a
 /// directory", "is in a directory that does not exist ('<dir>')" or "is in '<dir>', which is not a
 /// directory" (symbolic links followed as AtomicFile follows them, so a dangling link names the
-/// directory of the file it points to); empty when the file may be written. An existing file or
+/// directory of the file it points to), or for a path naming a descriptor of the process
+/// (named_descriptor) "names standard output, which is closed", "names file descriptor 7, which
+/// is not open" or "..., which is open for reading only"; empty when the file may be written. An existing file or
 /// device is not examined further, nor are permissions: those show when the file is written. The
 /// tools check their output options with it before any work (tools/tool_common.hpp, check_outputs).
 std::string output_file_problem(const std::filesystem::path& target);
