@@ -243,6 +243,66 @@ TEST_F(HostileInput, AFailedWriteToStandardOutputNamesTheReason) {
   EXPECT_NE(slurp(err).find("standard output: write failed: No space left on device"), std::string::npos) << slurp(err);
 }
 
+// `garrt-sample ... -o /dev/stdout >> log.txt` replaced log.txt: /dev/stdout was followed through
+// /proc/self/fd/1 to log.txt, a new file renamed over it (its contents lost, exit 0) and the
+// shell's descriptor left on the deleted file. An output naming a descriptor is written to it.
+TEST_F(HostileInput, AnOutputNamingStandardOutputIsWrittenToItNeverReplacingItsFile) {
+  const fs::path log = dir_ / "log.txt";
+  const fs::path err = dir_ / "err.txt";
+  write("log.txt", "keep\n");
+  const std::string sample = std::string(GARRT_SAMPLE_EXE) + " " + spec("validation") + " -n 2 -q";
+  int status = std::system((sample + " -o /dev/stdout >> " + log.string() + " 2> " + err.string()).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(err);
+  std::string text = slurp(log);
+  EXPECT_EQ(text.rfind("keep\nx,y,z,qw,qx,qy,qz,component\n", 0), 0u) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4) << text;
+  // Written at the descriptor's offset, between what the shell wrote before and after (/dev/fd/1).
+  const fs::path out = dir_ / "out.txt";
+  status = std::system(("{ echo '# header'; " + sample + " -o /dev/fd/1; echo '# footer'; } > " + out.string() +
+                        " 2> " + err.string()).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(err);
+  text = slurp(out);
+  EXPECT_EQ(text.rfind("# header\nx,y,z,", 0), 0u) << text;
+  EXPECT_EQ(text.substr(text.size() - 9), "# footer\n") << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 5) << text;
+  EXPECT_EQ(files_in_dir(), 3u);  // log.txt, out.txt, err.txt: no temporary
+}
+
+// `-o /dev/stdout >&-` failed after the work with "cannot create temporary file '/proc/self/fd/1.tmp-…'".
+TEST_F(HostileInput, AnOutputNamingAClosedDescriptorIsRefusedBeforeTheWork) {
+  const fs::path err = dir_ / "err.txt";
+  for (const char* name : {"/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"}) {
+    const int status = std::system((std::string(GARRT_SAMPLE_EXE) + " " + spec("validation") + " -n 2 -q -o " + name +
+                                    " >&- 2> " + err.string()).c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2) << name << ": " << slurp(err);
+    EXPECT_NE(slurp(err).find(std::string("-o: '") + name + "' names standard output, which is closed"), std::string::npos)
+        << slurp(err);
+  }
+}
+
+// Two names of one descriptor, or a descriptor and the file it is open on, are one output.
+TEST_F(HostileInput, AnOutputNamingStandardOutputAndItsFileAreOneOutput) {
+  const fs::path log = dir_ / "log.txt";
+  const fs::path err = dir_ / "err.txt";
+  write("log.txt", "keep\n");
+  for (const std::string& other : {std::string("/dev/fd/1"), std::string("/proc/thread-self/fd/1"), log.string()}) {
+    const int status = std::system((std::string(GARRT_FIT_EXE) + " nosuch.csv -q -o /dev/stdout --trace " + other +
+                                    " >> " + log.string() + " 2> " + err.string()).c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2) << other << ": " << slurp(err);
+    EXPECT_NE(slurp(err).find("-o and --trace name the same file"), std::string::npos) << other << ": " << slurp(err);
+  }
+  EXPECT_EQ(slurp(log), "keep\n");
+  // On a pipe: /proc/thread-self/fd/1 leads to /proc/<pid>/task/<tid>/fd, and its "pipe:[N]" was
+  // compared there, not as the pipe /dev/stdout names: the two outputs were not refused.
+  std::system((std::string(GARRT_FIT_EXE) + " nosuch.csv -q -o /dev/stdout --trace /proc/thread-self/fd/1 2> " +
+               err.string() + " | cat > /dev/null").c_str());
+  EXPECT_NE(slurp(err).find("-o and --trace name the same file"), std::string::npos) << slurp(err);
+}
+
 TEST_F(HostileInput, TextOfTheRecordMustBeUtf8AndAnyFileNameCanBeFitted) {
   const std::string poses = (dir_ / "v.csv").string();
   ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + poses).code, 0);
