@@ -261,6 +261,66 @@ TEST_F(HostileInput, AFailedWriteToStandardOutputNamesTheReason) {
   EXPECT_NE(slurp(err).find("standard output: write failed: No space left on device"), std::string::npos) << slurp(err);
 }
 
+// `garrt-sample ... -o /dev/stdout >> log.txt` replaced log.txt: /dev/stdout was followed through
+// /proc/self/fd/1 to log.txt, a new file renamed over it (its contents lost, exit 0) and the
+// shell's descriptor left on the deleted file. An output naming a descriptor is written to it.
+TEST_F(HostileInput, AnOutputNamingStandardOutputIsWrittenToItNeverReplacingItsFile) {
+  const fs::path log = dir_ / "log.txt";
+  const fs::path err = dir_ / "err.txt";
+  write("log.txt", "keep\n");
+  const std::string sample = std::string(GARRT_SAMPLE_EXE) + " " + spec("validation") + " -n 2 -q";
+  int status = std::system((sample + " -o /dev/stdout >> " + log.string() + " 2> " + err.string()).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(err);
+  std::string text = slurp(log);
+  EXPECT_EQ(text.rfind("keep\nx,y,z,qw,qx,qy,qz,component\n", 0), 0u) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4) << text;
+  // Written at the descriptor's offset, between what the shell wrote before and after (/dev/fd/1).
+  const fs::path out = dir_ / "out.txt";
+  status = std::system(("{ echo '# header'; " + sample + " -o /dev/fd/1; echo '# footer'; } > " + out.string() +
+                        " 2> " + err.string()).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(err);
+  text = slurp(out);
+  EXPECT_EQ(text.rfind("# header\nx,y,z,", 0), 0u) << text;
+  EXPECT_EQ(text.substr(text.size() - 9), "# footer\n") << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 5) << text;
+  EXPECT_EQ(files_in_dir(), 3u);  // log.txt, out.txt, err.txt: no temporary
+}
+
+// `-o /dev/stdout >&-` failed after the work with "cannot create temporary file '/proc/self/fd/1.tmp-…'".
+TEST_F(HostileInput, AnOutputNamingAClosedDescriptorIsRefusedBeforeTheWork) {
+  const fs::path err = dir_ / "err.txt";
+  for (const char* name : {"/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"}) {
+    const int status = std::system((std::string(GARRT_SAMPLE_EXE) + " " + spec("validation") + " -n 2 -q -o " + name +
+                                    " >&- 2> " + err.string()).c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2) << name << ": " << slurp(err);
+    EXPECT_NE(slurp(err).find(std::string("-o: '") + name + "' names standard output, which is closed"), std::string::npos)
+        << slurp(err);
+  }
+}
+
+// Two names of one descriptor, or a descriptor and the file it is open on, are one output.
+TEST_F(HostileInput, AnOutputNamingStandardOutputAndItsFileAreOneOutput) {
+  const fs::path log = dir_ / "log.txt";
+  const fs::path err = dir_ / "err.txt";
+  write("log.txt", "keep\n");
+  for (const std::string& other : {std::string("/dev/fd/1"), std::string("/proc/thread-self/fd/1"), log.string()}) {
+    const int status = std::system((std::string(GARRT_FIT_EXE) + " nosuch.csv -q -o /dev/stdout --trace " + other +
+                                    " >> " + log.string() + " 2> " + err.string()).c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2) << other << ": " << slurp(err);
+    EXPECT_NE(slurp(err).find("-o and --trace name the same file"), std::string::npos) << other << ": " << slurp(err);
+  }
+  EXPECT_EQ(slurp(log), "keep\n");
+  // On a pipe: /proc/thread-self/fd/1 leads to /proc/<pid>/task/<tid>/fd, and its "pipe:[N]" was
+  // compared there, not as the pipe /dev/stdout names: the two outputs were not refused.
+  std::system((std::string(GARRT_FIT_EXE) + " nosuch.csv -q -o /dev/stdout --trace /proc/thread-self/fd/1 2> " +
+               err.string() + " | cat > /dev/null").c_str());
+  EXPECT_NE(slurp(err).find("-o and --trace name the same file"), std::string::npos) << slurp(err);
+}
+
 TEST_F(HostileInput, TextOfTheRecordMustBeUtf8AndAnyFileNameCanBeFitted) {
   const std::string poses = (dir_ / "v.csv").string();
   ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + poses).code, 0);
@@ -302,6 +362,70 @@ TEST_F(HostileInput, EmptyOutputNamesAreRefusedNamingTheOption) {
   r = run_tool(GARRT_COHORT_EXE, "--truth '' --patients 1 --controls 0 --repetitions 1 -q -o " + (dir_ / "c.csv").string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--truth: an empty file name"), std::string::npos) << r.err;
+}
+
+// Defect of 2026-12-27: an output naming a directory, or a file in a folder that does not exist, was
+// found only when the file was written, after the work (exit 1). Every tool now refuses it before
+// reading its inputs (the inputs named here do not exist and are not blamed), exit 2 naming the option.
+TEST_F(HostileInput, OutputsWhereNoFileCanBePutAreRefusedBeforeTheWork) {
+  fs::create_directory(dir_ / "adir");
+  const std::string adir = (dir_ / "adir").string(), nodir = (dir_ / "nodir" / "x").string();
+  const std::string dir_message = "' is a directory", nodir_message = "' is in a directory that does not exist ('";
+  const std::string cohort = " -q --patients 1 --controls 0 --repetitions 1";
+  struct Case {
+    const char* exe;
+    std::string args, message;
+  };
+  std::vector<Case> cases = {
+      {GARRT_SAMPLE_EXE, "nosuch.json -n 3 -o " + adir, "-o: '" + adir + dir_message},
+      {GARRT_SAMPLE_EXE, "nosuch.json -n 3 -o " + nodir, "-o: '" + nodir + nodir_message},
+      {GARRT_PREDICT_EXE, "nosuch.json nosuch.csv -o " + adir, "-o: '" + adir + dir_message},
+      {GARRT_COHORT_EXE, "-o " + adir + cohort, "-o: '" + adir + dir_message},
+      {GARRT_COHORT_EXE, "-o c.csv --targets " + nodir + cohort, "--targets: '" + nodir + nodir_message},
+      {GARRT_COHORT_EXE, "-o c.csv --truth " + adir + cohort, "--truth: '" + adir + dir_message},
+#ifdef GARRT_PLAN_EXE
+      {GARRT_PLAN_EXE, "nosuch.yaml -o " + adir, "-o: '" + adir + dir_message},
+      {GARRT_PLAN_EXE, "nosuch.yaml -o r.json --benchmark-log " + nodir, "--benchmark-log: '" + nodir + nodir_message},
+      {GARRT_SCENE_EXE, "nosuch.yaml -o " + nodir, "-o: '" + nodir + nodir_message},
+      {GARRT_SCENE_EXE, "nosuch.yaml --obj " + adir, "--obj: '" + adir + dir_message},
+      {GARRT_SCENE_EXE, "nosuch.yaml --html " + adir, "--html: '" + adir + dir_message},
+      {GARRT_GRASPMAP_EXE, "--object nosuch.yaml -o " + adir, "-o: '" + adir + dir_message},
+      {GARRT_MESH_EXE, "--box 0.1,0.1,0.1 -o " + nodir, "-o: '" + nodir + nodir_message},
+#endif
+  };
+  for (const auto& c : cases) {
+    const auto r = run_tool(in_dir(dir_, c.exe), c.args);
+    EXPECT_EQ(r.code, 2) << c.exe << ' ' << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(": error: " + c.message), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find("nosuch"), std::string::npos) << "refused before the inputs are read: " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "nodir")) << "no folder is created";
+  EXPECT_TRUE(fs::is_empty(dir_ / "adir"));
+  EXPECT_EQ(files_in_dir(), 0u);
+}
+
+// garrt-stroke's -o is a report directory, created with its parents when missing (docs/stroke.md):
+// an existing directory is its output, and a file where the directory should be is refused before
+// the work.
+TEST_F(HostileInput, TheStrokeReportDirectoryMustNotBeAFile) {
+  const std::string file = write("f.txt", "x"), in = " --targets nosuch.csv -o ";
+  auto r = run_tool(GARRT_STROKE_EXE, "nosuch.csv" + in + file);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: '" + file + "' is not a directory"), std::string::npos) << r.err;
+  r = run_tool(GARRT_STROKE_EXE, "nosuch.csv" + in + file + "/report/deeper");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: '" + file + "/report/deeper': '" + file + "' is not a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("nosuch"), std::string::npos) << "refused before the inputs are read: " << r.err;
+  // A directory, existing or not (nor its parents): the inputs are read (and here missing).
+  fs::create_directory(dir_ / "report");
+  for (const fs::path& report : {dir_ / "report", dir_ / "new" / "report"}) {
+    r = run_tool(GARRT_STROKE_EXE, "nosuch.csv" + in + report.string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("nosuch.csv"), std::string::npos) << r.err;
+  }
+  r = run_tool(GARRT_STROKE_EXE, "nosuch.csv" + in + "''");
+  EXPECT_NE(r.err.find("-o: an empty file name"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(file), "x");
 }
 
 TEST_F(HostileInput, ASensorGivenTwiceIsRefused) {
