@@ -76,7 +76,8 @@ class PlanResult:
     def save(self, path):
         """Writes the results JSON through the library's AtomicFile, as garrt-plan writes its files: a
         symbolic link is followed (its target replaced, the link kept), a device or FIFO is written
-        straight through, and a regular file is replaced only when complete (docs/reliability.md)."""
+        straight through, a name of one of the process's descriptors (``/dev/stdout``) to that
+        descriptor, and a regular file is replaced only when complete (docs/reliability.md)."""
         _garrt.write_json(_path(path, "PlanResult.save: path"), self.results)
 
     def __repr__(self):

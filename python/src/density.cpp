@@ -178,7 +178,8 @@ void bind_density(py::module_& m) {
       "write_file", [](const std::string& path, const std::string& contents) { io::write_file_atomically(path, contents); },
       py::arg("path"), py::arg("contents"),
       "Writes a file through io::AtomicFile, as the tools do: a symbolic link is followed and stays a link, a "
-      "device or FIFO is written straight through, a regular file is replaced only when complete.");
+      "device or FIFO is written straight through, a name of an open descriptor (/dev/stdout) to that descriptor, "
+      "a regular file is replaced only when complete.");
   m.def(
       "write_json",
       [](const std::string& path, const py::object& value) {

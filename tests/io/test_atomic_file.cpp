@@ -549,9 +549,18 @@ TEST_F(AtomicFileTest, TheFileALinkNamesKeepsItsMode) {
 // As root the owner and group are kept; a user who may not give a file away (EPERM) still replaces
 // it, as its new owner, with its mode.
 TEST_F(AtomicFileTest, TheOwnerAndGroupAreKeptWhereTheProcessMay) {
-  if (::geteuid() != 0) GTEST_SKIP() << "needs root to make files of another owner";
   const fs::path target = dir_ / "theirs.csv";
   put(target, "old");
+  if (::geteuid() != 0) {  // not root: no file of another owner can be made; one's own keeps owner and mode
+    ASSERT_EQ(::chmod(target.c_str(), 0640), 0);
+    garrt::io::write_file_atomically(target, "new");
+    struct stat own {};
+    ASSERT_EQ(::stat(target.c_str(), &own), 0);
+    EXPECT_EQ(own.st_uid, ::geteuid());
+    EXPECT_EQ(own.st_mode & 07777, 0640u);
+    EXPECT_EQ(slurp(target), "new");
+    return;
+  }
   ASSERT_EQ(::chown(target.c_str(), 12345, 23456), 0) << std::strerror(errno);
   ASSERT_EQ(::chmod(target.c_str(), 0640), 0);
   garrt::io::write_file_atomically(target, "new");
