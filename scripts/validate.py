@@ -231,7 +231,7 @@ def write_report(results, sk, mstudy):
              "below comes from that one run. Data: %d poses drawn by `garrt-sample` from each synthetic spec of "
              "`data/synthetic/` (thesis Appendix 1; seeds %s). Fits: `garrt-fit` with default settings — "
              "`--iterations auto` (4 chains, stop at split-R̂ < 1.01 and bulk ESS ≥ 100 for K, log-posterior and α), "
-             "antipodal vMF, κ prior (a, b) = (1, 0.99), summary `binder`, min-weight auto (the lightest components dropped while together they hold at most 5 %% of the poses, each under half the size-biased mean size and, unless under a tenth of it, under half the lightest kept) — in the mode and with the "
+             "antipodal vMF, κ prior (a, b) = (1, 0.99), summary `binder`, min-weight auto (the lightest components dropped while together they hold at most 5 %% of the poses, each under half the size-biased mean size and, unless of fewer than 13 points, under half the lightest kept) — in the mode and with the "
              "combination rule stated. The sampler is the default for each: split–merge for mode joint, combine product; "
              "the single-site Gibbs sampler (m = 3 auxiliary components) for the thesis's variants (docs/fitting.md). Errors are per true cluster after matching fitted to true clusters by label overlap; "
              "the orientation error is sign-insensitive (q ≡ −q).\n" % (N, ", ".join("%s %d" % kv for kv in SEEDS.items())))

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       ->check(garrt::tools::range(1, 100000));
   app.add_option("--min-weight", min_weight,
                  "drop components lighter than this, or auto (default): drop the lightest as long as together "
-                 "they hold at most 5% of the poses, each under half the size-biased mean size and, unless under a tenth of it, under half the lightest kept");
+                 "they hold at most 5% of the poses, each under half the size-biased mean size and, unless of fewer than 13 points, under half the lightest kept");
   app.add_option("--summary", summary, "binder (least Binder loss partition, refitted; up to 4000 poses, final above, with a warning when asked for) or final (best chain's last state)")
       ->check(CLI::IsMember({"final", "binder"}))
       ->capture_default_str();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <exception>
+#include <system_error>
 #include <thread>
 #include <utility>
 
@@ -605,8 +606,13 @@ void generate_batch(const CohortSpec& spec, const std::vector<SubjectModel>& sub
     generate_into(spec, subjects, first, batch[0]);
   } else {
     std::vector<std::thread> pool;
-    for (std::size_t k = 0; k < batch.size(); ++k) {
-      pool.emplace_back([&, k] { generate_into(spec, subjects, first + static_cast<int>(k), batch[k]); });
+    pool.reserve(batch.size());
+    std::size_t k = 0;
+    try {  // a thread that cannot be started (the process's limit): its subjects on this thread
+      for (; k < batch.size(); ++k)
+        pool.emplace_back([&, k] { generate_into(spec, subjects, first + static_cast<int>(k), batch[k]); });
+    } catch (const std::system_error&) {
+      for (; k < batch.size(); ++k) generate_into(spec, subjects, first + static_cast<int>(k), batch[k]);
     }
     for (std::thread& t : pool) t.join();
   }

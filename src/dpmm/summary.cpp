@@ -28,8 +28,8 @@ Eigen::Matrix3d ensure_spd(Eigen::Matrix3d c, const FitData& data) {
 // --min-weight auto (kept_components), on the components in `order` (largest first): drop from the
 // lightest while the dropped hold at most kAutoDropMass · n and each holds under kAutoDropRelative of
 // the size-biased mean size Σ n_j² / n; then keep again, heaviest first, each dropped one that is not
-// under kAutoDropGap of the lightest kept (of equal rim families none is dropped), unless it is under
-// kAutoDropTiny of the size-biased mean (fifty-one components of 2 points: fifty are dropped).
+// under kAutoDropGap of the lightest kept (of equal rim families none is dropped), unless it has
+// fewer than kAutoDropTinyPoints (fifty-one components of 2 points: fifty are dropped).
 void drop_lightest(const std::vector<int>& counts, const std::vector<std::size_t>& order, std::vector<char>& keep) {
   double n = 0.0, sum_sq = 0.0;
   for (int c : counts) {
@@ -44,8 +44,8 @@ void drop_lightest(const std::vector<int>& counts, const std::vector<std::size_t
   std::size_t gone = 0;  // light[0 .. gone) are dropped
   while (gone + 1 < light.size() && dropped + counts[light[gone]] <= kAutoDropMass * n && counts[light[gone]] < small)
     dropped += counts[light[gone++]];
-  const double tiny = n > 0.0 ? kAutoDropTiny * sum_sq / n : 0.0;  // never kept again by the gap
-  while (gone > 0 && !(counts[light[gone - 1]] < tiny) && !(counts[light[gone - 1]] < kAutoDropGap * counts[light[gone]]))
+  while (gone > 0 && counts[light[gone - 1]] >= kAutoDropTinyPoints &&
+         !(counts[light[gone - 1]] < kAutoDropGap * counts[light[gone]]))
     --gone;
   for (std::size_t i = 0; i < gone; ++i) keep[light[i]] = 0;
 }

@@ -2,6 +2,7 @@
 #include "garrt/io/output_files.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -153,20 +154,41 @@ std::filesystem::path follow_links(const std::filesystem::path& target) {
   throw IoError(garrt::detail::concat(target.string(), ": cannot write: ", errno_message(ELOOP)));
 }
 
-/// Gives a new temporary the mode bits of the regular file `file` it is to replace, and that file's
-/// owner and group where the process may (as root, or as the owner for a group it is in: EPERM is
-/// ignored). Done before anything is written into it, so the contents of a 0600 file are never
-/// readable by others. Nothing to replace: the temporary keeps the default mode (0666 less the
-/// umask). Returns 0, or the errno of the failure.
-int keep_owner_and_mode(const std::filesystem::path& file, const std::filesystem::path& temporary) {
-  struct stat previous {};
-  if (::stat(file.c_str(), &previous) != 0 || !S_ISREG(previous.st_mode)) return 0;
-  const int fd = ::open(temporary.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) return errno;
-  int error = 0;
-  if (::fchown(fd, previous.st_uid, previous.st_gid) != 0 && errno != EPERM) error = errno;
+/// True for the errors of a file system or a user namespace that cannot give a file that owner or
+/// mode (EPERM: not root; EINVAL: an owner the namespace does not map; ENOTSUP: CIFS, some FUSE).
+bool cannot_change_owner_or_mode(int error) {
+  return error == EPERM || error == EINVAL || error == ENOTSUP || error == EOPNOTSUPP;
+}
+
+/// Gives the new temporary `fd` the mode bits of the regular file `previous` it is to replace, and
+/// that file's owner and group where the process may (as root; else the group alone where the
+/// process is in it). The temporary was created 0600, so its contents are never readable by
+/// others before this; where the file system refuses the change it stays 0600. Returns 0, or the
+/// errno of another failure.
+int keep_owner_and_mode(const struct stat& previous, int fd) {
+  struct stat now {};
+  if (::fstat(fd, &now) != 0) return errno;
+  if ((now.st_uid != previous.st_uid || now.st_gid != previous.st_gid) &&
+      ::fchown(fd, previous.st_uid, previous.st_gid) != 0) {
+    if (!cannot_change_owner_or_mode(errno)) return errno;
+    if (now.st_gid != previous.st_gid && ::fchown(fd, static_cast<uid_t>(-1), previous.st_gid) != 0 &&
+        !cannot_change_owner_or_mode(errno))
+      return errno;
+  }
   // After the owner: a change of owner clears the set-user-ID and set-group-ID bits.
-  if (error == 0 && ::fchmod(fd, previous.st_mode & 07777) != 0) error = errno;
+  if (::fchmod(fd, previous.st_mode & 07777) != 0 && !cannot_change_owner_or_mode(errno)) return errno;
+  return 0;
+}
+
+/// Creates the temporary (never an existing file): 0600 when it replaces the regular file `file`,
+/// then that file's owner and mode (keep_owner_and_mode); else 0666 less the umask, as a new file.
+/// Returns 0, or the errno of the failure (EEXIST: the name is taken).
+int create_temporary(const std::filesystem::path& file, const std::filesystem::path& temporary) {
+  struct stat previous {};
+  const bool replacing = ::stat(file.c_str(), &previous) == 0 && S_ISREG(previous.st_mode);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, replacing ? 0600 : 0666);
+  if (fd < 0) return errno;
+  const int error = replacing ? keep_owner_and_mode(previous, fd) : 0;
   ::close(fd);
   return error;
 }
@@ -275,9 +297,14 @@ class AtomicFile::DirectBuffer : public std::streambuf {
     std::fflush(stdout);
     while (left > 0) {
       const ssize_t written = ::write(fd_, p, left);
-      if (written < 0) {
-        if (errno == EINTR) continue;
-        error_ = errno;
+      if (written < 0 && errno == EINTR) continue;
+      if (written < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {  // a descriptor left non-blocking
+        struct pollfd ready = {fd_, POLLOUT, 0};
+        ::poll(&ready, 1, -1);
+        continue;
+      }
+      if (written <= 0) {  // 0 for a non-empty write: nothing will go out
+        error_ = written < 0 ? errno : EIO;
         return false;
       }
       p += written;
@@ -324,23 +351,23 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
 void AtomicFile::open_temporary(const std::filesystem::path& file) {
   // A name collision needs two identical 64-bit tokens; retry a few times anyway rather than
   // truncate someone else's temporary.
-  for (int attempt = 0; attempt < 8; ++attempt) {
+  int error = EEXIST;
+  for (int attempt = 0; attempt < 8 && error == EEXIST; ++attempt) {
     temporary_ = temporary_path_for(file);
-    std::error_code ec;
-    if (!std::filesystem::exists(temporary_, ec)) break;
+    error = create_temporary(file, temporary_);
   }
-  signal_slot_ = register_temporary(temporary_);
+  if (error == 0) signal_slot_ = register_temporary(temporary_);
   errno = 0;
-  stream_.open(temporary_, std::ios::out | std::ios::binary | std::ios::trunc);
-  if (!stream_.is_open()) {
-    const int error = errno;
+  if (error == 0) stream_.open(temporary_, std::ios::out | std::ios::binary | std::ios::trunc);
+  if (error == 0 && !stream_.is_open()) {
+    error = errno;
     unregister_temporary(signal_slot_);
+  }
+  if (error != 0) {
+    std::error_code ec;
+    if (error != EEXIST) std::filesystem::remove(temporary_, ec);
     throw IoError(garrt::detail::concat(target_.string(), ": cannot create temporary file '", temporary_.string(),
                                         "': ", errno_message(error)));
-  }
-  if (const int error = keep_owner_and_mode(file, temporary_); error != 0) {
-    fail(garrt::detail::concat("cannot give temporary file '", temporary_.string(), "' the mode of the file it replaces"),
-         error);
   }
 }
 

@@ -42,6 +42,8 @@ class YamlReader {
   /// sees it (YAML allows none; yaml-cpp took a NUL for the end of the text or quoted a raw byte
   /// in its message, "unknown escape character: \x04").
   void check_no_control_bytes(const std::string& text) const {
+    if (text.rfind("\xff\xfe", 0) == 0 || text.rfind("\xfe\xff", 0) == 0 || text.rfind(std::string("\0\0\xfe\xff", 4), 0) == 0)
+      throw ParseError(source_ + ":1: YAML: the file is UTF-16 or UTF-32 (it starts with a byte-order mark): save it as UTF-8");
     std::size_t line = 1, column = 1;
     for (const char c : text) {
       const auto u = static_cast<unsigned char>(c);
@@ -83,10 +85,25 @@ class YamlReader {
   }
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& what) const {
-    throw ParseError(garrt::detail::concat(source_, ":", line(at), ": ", field, ": ", what));
+    fail_line(line(at), field, what);
   }
+  /// The field and what is wrong with control bytes escaped (\xhh): a value's escapes ("\0",
+  /// "\e[31m" in a quoted scalar) reach the message otherwise, cutting it short or driving a terminal.
   [[noreturn]] void fail_line(int line_number, const std::string& field, const std::string& what) const {
-    throw ParseError(garrt::detail::concat(source_, ":", line_number, ": ", field, ": ", what));
+    throw ParseError(garrt::detail::concat(source_, ":", line_number, ": ", escaped(field), ": ", escaped(what)));
+  }
+  static std::string escaped(const std::string& text) {
+    std::string out;
+    for (const char c : text) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u >= 0x20 && u != 0x7f) {
+        out += c;
+        continue;
+      }
+      constexpr char kHex[] = "0123456789abcdef";
+      out += {'\\', 'x', kHex[u >> 4], kHex[u & 15]};
+    }
+    return out;
   }
 
   void expect_map(const YAML::Node& node, const std::string& field) const {

@@ -17,8 +17,7 @@ std::vector<char> keep(std::vector<int> counts, std::optional<double> w) {
 
 TEST(KeptComponents, AutoDropsTheLightestUpToFivePercentOfThePoints) {
   // 86 points: 1 + 2 = 3 ≤ 4.3 are dropped; adding the 3 would make 6 > 4.3. 2 is not under half
-  // the 3 kept, but it is under a tenth of the size-biased mean (39.7): such micro-components go
-  // whatever their neighbours.
+  // the 3 kept, but it has fewer than 13 points: such micro-components go whatever their neighbours.
   EXPECT_EQ(keep({50, 3, 30, 1, 2}, std::nullopt), (std::vector<char>{1, 1, 1, 0, 0}));
   // 90 points: 1 and 2 (3 ≤ 4.5) go: 2 is under half the lightest kept, 7.
   EXPECT_EQ(keep({50, 30, 1, 2, 7}, std::nullopt), (std::vector<char>{1, 1, 0, 0, 1}));
@@ -38,10 +37,14 @@ TEST(KeptComponents, AutoDropsTheLightestUpToFivePercentOfThePoints) {
   // grasps and three rim families of 86, 91 and 95. The rim families are under half the size-biased
   // mean (129.7) and the 86 fits in the 5 % (86.25): the rules before the gap dropped one rim family of three.
   EXPECT_EQ(keep({299, 297, 295, 288, 274, 95, 91, 86}, std::nullopt), std::vector<char>(8, 1));
-  // Within the 5 %: 10 families of 37 and 3 of 10 (400 points, 5 % is 20): two 10s would fit, but
-  // they are as large as the third, kept: none is dropped. With three of 2 and one of 10 (386 points,
-  // 5 % is 19.3, half the mean 17.9) all four go: 10 is under half the lightest kept, 37.
-  EXPECT_EQ(keep({37, 37, 37, 37, 37, 37, 37, 37, 37, 37, 10, 10, 10}, std::nullopt), std::vector<char>(13, 1));
+  // Also beside one dominant component (the size-biased mean near n, 1,279: a rule relative to it
+  // took the 86 for a micro-component), and three alike of 33–34 beside three of 100.
+  EXPECT_EQ(keep({1500, 95, 91, 86}, std::nullopt), std::vector<char>(4, 1));
+  EXPECT_EQ(keep({600, 100, 100, 100, 33, 34, 33}, std::nullopt), std::vector<char>(7, 1));
+  // Within the 5 %: 10 families of 37 and 3 of 16 (418 points, 5 % is 20.9): one 16 would fit, but
+  // it is as large as the others, kept: none is dropped. With three of 2 and one of 10 (386 points,
+  // 5 % is 19.3, half the mean 17.9) all four go: each has fewer than 13 points.
+  EXPECT_EQ(keep({37, 37, 37, 37, 37, 37, 37, 37, 37, 37, 16, 16, 16}, std::nullopt), std::vector<char>(13, 1));
   EXPECT_EQ(keep({37, 37, 37, 37, 37, 37, 37, 37, 37, 37, 10, 2, 2, 2}, std::nullopt),
             (std::vector<char>{1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0}));
   // Alike micro-components beyond the 5 %: as many as fit go (the later first): 3 of 2 in 106

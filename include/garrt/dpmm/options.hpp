@@ -121,7 +121,7 @@ struct FitOptions {
   int initial_clusters = 1;
   /// Summary: components lighter than this are dropped; std::nullopt ("auto", the default): the
   /// lightest are dropped as long as together they hold at most 5 % of the points, each under
-  /// half the size-biased mean size and, unless under a tenth of it, under half the lightest kept (kept_components, summary.hpp).
+  /// half the size-biased mean size and, unless of fewer than 13 points, under half the lightest kept (kept_components, summary.hpp).
   std::optional<double> min_weight;
   /// Binder by default: its components are refitted by maximum likelihood to the consensus
   /// partition, so they carry no single-draw noise (docs/validation.md). Above max_binder_points

@@ -27,15 +27,16 @@ inline constexpr double kAutoDropRelative = 0.5;
 /// when it is much lighter than every one kept (of three rim families of 4.98 %, 5.3 % and 5.5 % of a
 /// map none is dropped, where the rules above alone dropped one of the three).
 inline constexpr double kAutoDropGap = 0.5;
-/// ... where the component is not under this share of the size-biased mean: components that small
-/// are dropped within the 5 % whatever their neighbours' sizes (many alike micro-components).
-inline constexpr double kAutoDropTiny = 0.1;
+/// ... where the component has at least this many points, as many as a component has parameters
+/// (mean 3, covariance 6, direction 3, κ 1): smaller ones, which estimate nothing, are dropped
+/// within the 5 % whatever their neighbours' sizes (many alike micro-components).
+inline constexpr int kAutoDropTinyPoints = 13;
 
 /// Which components of sizes `counts` a density keeps (1) or drops (0). With a min_weight, those of
 /// n_j ≥ min_weight · n (n = Σ counts); without (auto), every one but the lightest whose sizes sum to
 /// at most kAutoDropMass · n, each under kAutoDropRelative of the size-biased mean size (ties: the
-/// later one first) and, unless under kAutoDropTiny of that mean, under kAutoDropGap of the lightest
-/// one kept. Empty ones are dropped; the largest is always kept.
+/// later one first) and, unless it has fewer than kAutoDropTinyPoints, under kAutoDropGap of the
+/// lightest one kept. Empty ones are dropped; the largest is always kept.
 std::vector<char> kept_components(const std::vector<int>& counts, std::optional<double> min_weight);
 
 /// A density plus, for every data point, the index of its component in that density (−1 when
