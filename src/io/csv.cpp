@@ -84,6 +84,12 @@ void append_escaped(std::string& out, std::string_view text) {
 
 }  // namespace
 
+std::string escape_control_bytes(std::string_view text) {
+  std::string out;
+  append_escaped(out, text);
+  return out;
+}
+
 std::string quote_for_message(std::string_view text) {
   constexpr std::size_t kMax = 64;
   std::string out = "'";

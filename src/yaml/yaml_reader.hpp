@@ -15,6 +15,7 @@
 
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
+#include "garrt/io/csv.hpp"
 
 namespace garrt::detail {
 
@@ -87,23 +88,12 @@ class YamlReader {
   [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& what) const {
     fail_line(line(at), field, what);
   }
-  /// The field and what is wrong with control bytes escaped (\xhh): a value's escapes ("\0",
-  /// "\e[31m" in a quoted scalar) reach the message otherwise, cutting it short or driving a terminal.
+  /// The field and what is wrong with control bytes escaped (io::escape_control_bytes): a value's
+  /// escapes ("\0", "\e[31m" in a quoted scalar) reach the message otherwise, cutting it short or
+  /// driving a terminal.
   [[noreturn]] void fail_line(int line_number, const std::string& field, const std::string& what) const {
-    throw ParseError(garrt::detail::concat(source_, ":", line_number, ": ", escaped(field), ": ", escaped(what)));
-  }
-  static std::string escaped(const std::string& text) {
-    std::string out;
-    for (const char c : text) {
-      const auto u = static_cast<unsigned char>(c);
-      if (u >= 0x20 && u != 0x7f) {
-        out += c;
-        continue;
-      }
-      constexpr char kHex[] = "0123456789abcdef";
-      out += {'\\', 'x', kHex[u >> 4], kHex[u & 15]};
-    }
-    return out;
+    throw ParseError(garrt::detail::concat(source_, ":", line_number, ": ", io::escape_control_bytes(field), ": ",
+                                           io::escape_control_bytes(what)));
   }
 
   void expect_map(const YAML::Node& node, const std::string& field) const {

@@ -42,6 +42,9 @@ struct CsvTable {
 /// and DEL as \xhh) and '\' as \\, so that a NUL does not end the message early.
 std::string quote_for_message(std::string_view text);
 
+/// `text` with its control bytes escaped as quote_for_message() escapes them, unquoted and whole.
+std::string escape_control_bytes(std::string_view text);
+
 /// Throws ParseError "<source>:<line>: column <column>: <what>".
 [[noreturn]] void throw_column_error(const std::string& source, std::size_t line, std::string_view column,
                                      std::string_view what);
