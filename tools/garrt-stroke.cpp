@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "garrt/dpmm/fit_io.hpp"
+#include "garrt/io/csv.hpp"
 #include "garrt/motion/analysis.hpp"
 #include "garrt/motion/group_analysis.hpp"
 #include "garrt/motion/trials_csv.hpp"
@@ -139,7 +140,7 @@ int main(int argc, char** argv) {
     if (!converged && !o.fit.iterations) {
       for (const auto& g : groups.groups) {
         if (g.fit.converged) continue;
-        std::cerr << "garrt-stroke: group '" << g.group << "' did not converge after " << g.fit.iterations
+        std::cerr << "garrt-stroke: group " << garrt::io::quote_for_message(g.group) << " did not converge after " << g.fit.iterations
                   << " iterations per chain: "
                   << garrt::dpmm::unmet_checks(g.fit.record["diagnostics"], o.fit.rhat_target, o.fit.min_ess)
                   << "; raise --max-iterations (the report is written)\n";

@@ -44,7 +44,7 @@ void add_options(CLI::App& app, Options& o) {
   auto* poses = app.add_option("--poses", o.poses, "pose CSV (object frame, e.g. final wrist poses) coloured by --colour-by");
   app.add_option("--colour-by", o.colour_by, "with --poses: the column giving the colour (default: its first extra column)")
       ->needs(poses);
-  app.add_option("--units", o.units, "length unit of --graspmap and --poses (mm, cm, m, in)")->capture_default_str();
+  app.add_option("--units", o.units, "with --graspmap or --poses: their length unit (mm, cm, m, in)")->capture_default_str();
   app.add_option("--seed", o.seed, "with --density: seed of the samples; the same seed gives the same page")
       ->check(garrt::tools::kSeed)
       ->capture_default_str()
@@ -163,6 +163,8 @@ int main(int argc, char** argv) {
   add_options(app, opt);
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
   return garrt::tools::run("garrt-view", [&] {
+    if (app.count("--units") > 0 && opt.graspmap.empty() && opt.poses.empty())
+      throw garrt::InvalidArgument("--units requires --graspmap or --poses (a density or scene carries its own units)");
     garrt::tools::check_outputs(app, {{"-o", opt.output}});
     const nlohmann::json data = page_data(opt);
     garrt::tools::write_view_page(opt.output, data);

@@ -2,6 +2,7 @@
 // Shared plumbing of the command-line tools: exit codes (docs/design.md, "The command-line contract") and error reporting.
 //   0 success · 2 bad usage or bad input (the message names file, line and field) · 1 the work failed.
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -221,7 +222,8 @@ inline bool output_given(const CLI::App& app, const char* option, const std::str
 /// - an option given with an empty file name (`-o ""`): InvalidArgument "<opt>: an empty file name";
 /// - a name where no file can be put (io::output_file_problem): InvalidArgument "<opt>: '<path>' is
 ///   a directory", "... is in a directory that does not exist ('<dir>')" or "... is in '<dir>',
-///   which is not a directory" (no directory is created);
+///   which is not a directory" (no directory is created), "... is in '<dir>', where no file can be created
+///   (Permission denied)", "... cannot be written (...)" for a device;
 /// - two options naming one file (one output would silently replace the other), compared by
 ///   io::output_identity (links followed, absolute, weakly canonical: "n.json", "./n.json",
 ///   "$PWD/n.json" are one file, existing or not): InvalidArgument "<opt1> and <opt2> name the
@@ -244,7 +246,9 @@ inline void check_outputs(const CLI::App& app, std::initializer_list<std::pair<c
 /// Checks an output option naming a directory that the tool creates with its parents when missing
 /// (garrt-stroke -o, the report directory) before the work: an empty name as check_outputs; a path
 /// that exists and is not a directory, or one under a file: InvalidArgument "<opt>: '<path>' is not
-/// a directory" or "<opt>: '<path>': '<ancestor>' is not a directory".
+/// a directory" or "<opt>: '<path>': '<ancestor>' is not a directory"; a directory, or the nearest
+/// existing parent of a missing one, the process may not write: "<opt>: '<path>'[: '<ancestor>']
+/// cannot be written (<reason>)".
 inline void check_output_directory(const CLI::App& app, const char* option, const std::string& path) {
   if (!detail::output_given(app, option, path)) return;
   namespace fs = std::filesystem;
@@ -252,7 +256,14 @@ inline void check_output_directory(const CLI::App& app, const char* option, cons
   fs::path p = path;  // the path, or the nearest of its parents that exists
   fs::file_status st = fs::status(p, ec);
   while (st.type() == fs::file_type::not_found && p.has_relative_path()) st = fs::status(p = p.parent_path(), ec);
-  if (!fs::exists(st) || fs::is_directory(st)) return;
+  if (!fs::exists(st)) return;
+  if (fs::is_directory(st)) {  // the report's files are created in it, or it in its nearest parent
+    const int error = ::faccessat(AT_FDCWD, p.c_str(), W_OK | X_OK, AT_EACCESS) == 0 ? 0 : errno;
+    if (error == 0 || error == ENOENT) return;
+    throw InvalidArgument(std::string(option) + ": '" + path + "'" +
+                          (p == fs::path(path) ? std::string() : ": '" + p.string() + "'") + " cannot be written (" +
+                          std::strerror(error) + ")");
+  }
   throw InvalidArgument(std::string(option) + ": '" + path + "'" +
                         (p == fs::path(path) ? std::string() : ": '" + p.string() + "'") + " is not a directory");
 }

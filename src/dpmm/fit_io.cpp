@@ -24,12 +24,17 @@ std::string unmet_checks(const nlohmann::json& diagnostics, double rhat_target, 
     if (k == diagnostics.end() || !k->contains(key) || !(*k)[key].is_number()) return std::optional<double>();
     return std::optional<double>((*k)[key].get<double>());
   };
+  bool any = false;
   for (const auto& [key, label] : names) {
     const auto r = value("rhat", key), e = value("ess", key);
+    any = any || r || e;
     if (r && !(*r < rhat_target)) rhat << (rhat.tellp() > 0 ? ", of " : "split R-hat of ") << label << ' ' << *r;
     if (e && !(*e >= min_ess)) ess << (ess.tellp() > 0 ? ", of " : "bulk ESS of ") << label << ' ' << *e;
   }
-  if (rhat.tellp() == 0 && ess.tellp() == 0) return "too few draws to check";
+  if (rhat.tellp() == 0 && ess.tellp() == 0)
+    return any ? "the final diagnostics (over the draws after the burn-in) pass, but no check of the rule during "
+                 "the run (over the second half of the draws) did"
+               : "too few draws to check";
   std::ostringstream out;
   if (rhat.tellp() > 0) out << rhat.str() << " (need < " << rhat_target << ')';
   if (rhat.tellp() > 0 && ess.tellp() > 0) out << "; ";

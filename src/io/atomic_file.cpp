@@ -619,6 +619,18 @@ std::filesystem::path output_identity(const std::filesystem::path& target) {
   return key;
 }
 
+namespace {
+/// Why the process cannot write `path` (a device, a FIFO) or create and rename files in it (a
+/// directory: write and search permission), by the effective IDs; empty when it can.
+std::string access_problem(const std::filesystem::path& path, bool directory) {
+  const int mode = directory ? (W_OK | X_OK) : W_OK;
+  if (::faccessat(AT_FDCWD, path.c_str(), mode, AT_EACCESS) == 0) return {};
+  const int error = errno;
+  if (error == ENOENT || error == ENOTDIR || error == ELOOP) return {};  // the caller names these
+  return errno_message(error);
+}
+}  // namespace
+
 std::string output_file_problem(const std::filesystem::path& target) {
   namespace fs = std::filesystem;
   if (const int fd = named_descriptor(target); fd >= 0) {
@@ -630,7 +642,10 @@ std::string output_file_problem(const std::filesystem::path& target) {
   std::error_code ec;
   const fs::file_status st = fs::status(target, ec);  // the kernel's view, as the constructor's first look
   if (fs::is_directory(st)) return "is a directory";
-  if (fs::exists(st)) return {};  // a file to replace or a device to write through
+  if (fs::exists(st) && !fs::is_regular_file(st)) {  // a device or FIFO to write through
+    const std::string denied = access_problem(target, false);
+    return denied.empty() ? std::string() : "cannot be written (" + denied + ")";
+  }
   fs::path file = target;
   try {
     file = follow_links(target);
@@ -641,6 +656,10 @@ std::string output_file_problem(const std::filesystem::path& target) {
   const fs::file_status dir_status = fs::status(dir, ec);
   if (dir_status.type() == fs::file_type::not_found) return "is in a directory that does not exist ('" + dir.string() + "')";
   if (fs::exists(dir_status) && !fs::is_directory(dir_status)) return "is in '" + dir.string() + "', which is not a directory";
+  // A file is written as a temporary beside it, renamed over the old one: the directory must let
+  // this process create and rename entries (a read-only file in a writable directory is replaced).
+  if (const std::string denied = access_problem(dir, true); !denied.empty())
+    return "is in '" + dir.string() + "', where no file can be created (" + denied + ")";
   return {};
 }
 

@@ -1,5 +1,6 @@
 #include "garrt/io/csv.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -93,8 +94,10 @@ std::string escape_control_bytes(std::string_view text) {
 std::string quote_for_message(std::string_view text) {
   constexpr std::size_t kMax = 64;
   std::string out = "'";
-  append_escaped(out, text.substr(0, kMax));
-  if (text.size() > kMax) out.append("...");
+  std::size_t cut = std::min(kMax, text.size());  // not inside a UTF-8 character: back to its lead byte
+  while (cut < text.size() && cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80 && kMax - cut < 3) --cut;
+  append_escaped(out, text.substr(0, cut));
+  if (text.size() > cut) out.append("...");
   out.push_back('\'');
   return out;
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <utility>
 
 #include "csv_fields.hpp"
@@ -43,17 +44,32 @@ std::string fmt(double v, int digits = 4) {
   return os.str();
 }
 
-// A label in summary.md: '|' and '\' escaped (a '|' split the table's row) and each line break
-// a space (one ended the row or the list item); trials.csv and the other CSV files quote instead.
+// A label in summary.md: the characters Markdown would read as markup — '|' (it split the table's
+// row), '\\', '`', '*', '_', '[', ']', '<', '>', '&', '~', '#' — backslash-escaped (CommonMark escapes
+// any ASCII punctuation so), each line break a space (one ended the row or the list item), other
+// control bytes as io::escape_control_bytes writes them; the CSV files quote instead.
 std::string md(const std::string& label) {
   std::string out;
   for (std::size_t i = 0; i < label.size(); ++i) {
     const char c = label[i];
-    if (c == '|' || c == '\\') out.push_back('\\');
     if (c == '\r' && i + 1 < label.size() && label[i + 1] == '\n') continue;  // CR LF: one space
-    out.push_back(c == '\r' || c == '\n' ? ' ' : c);
+    if (std::string_view("|\\`*_[]<>&~#").find(c) != std::string_view::npos)
+      out.append({'\\', c});
+    else
+      out += c == '\r' || c == '\n' ? std::string(" ") : io::escape_control_bytes(std::string_view(&c, 1));
   }
   return out;
+}
+
+// A file name in summary.md as a code span (its text shown as it is): control bytes escaped, and
+// fenced by one backtick more than its longest run of them, spaced when it starts or ends with one.
+std::string md_code(const std::string& path) {
+  const std::string text = io::escape_control_bytes(path);
+  std::size_t longest = 0, run = 0;
+  for (const char c : text) longest = std::max(longest, run = c == '`' ? run + 1 : 0);
+  const std::string fence(longest + 1, '`');
+  const bool pad = !text.empty() && (text.front() == '`' || text.back() == '`');
+  return fence + (pad ? " " : "") + text + (pad ? " " : "") + fence;
 }
 
 // Decimals of a length and of a squared length in summary.md, the same relative precision for
@@ -311,7 +327,7 @@ void write_distances_csv(std::ostream& os, const GroupAnalysis& g, const std::st
 void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnalysis& g) {
   const std::string u = unit_name(a.units);
   os << "# Stroke report\n\n";
-  os << "Recordings: `" << a.recordings_source << "`, targets: `" << a.targets_source << "`. " << a.trials.size()
+  os << "Recordings: " << md_code(a.recordings_source) << ", targets: " << md_code(a.targets_source) << ". " << a.trials.size()
      << " trials, " << a.accepted_count() << " accepted (" << fmt(100.0 * static_cast<double>(a.accepted_count()) /
                                                                                static_cast<double>(std::max<std::size_t>(a.trials.size(), 1)), 1)
      << " %). One DP Gaussian × vMF density per " << g.group_by << " of the final wrist poses (target-centred, " << u

@@ -48,3 +48,18 @@ TEST(Sha256, KnownDigests) {
 }
 
 }  // namespace
+
+// The unmet checks of a record's diagnostics, with their values; a record whose checks all pass
+// (the final window differs from the rule's under --burn-in) said "too few draws to check".
+TEST(FitIo, UnmetChecksNameTheFailingChecksOrWhyNoneFails) {
+  using garrt::dpmm::unmet_checks;
+  nlohmann::json d = {{"rhat", {{"k", 1.5}, {"log_posterior", 1.001}, {"alpha", 1.02}}},
+                      {"ess", {{"k", 40.0}, {"log_posterior", 300.0}, {"alpha", 120.0}}}};
+  EXPECT_EQ(unmet_checks(d, 1.01, 100), "split R-hat of K 1.500, of alpha 1.020 (need < 1.01); bulk ESS of K 40 (need >= 100)");
+  d["rhat"] = {{"k", 1.0}, {"log_posterior", 1.0}, {"alpha", 1.0}};
+  d["ess"] = {{"k", 400.0}, {"log_posterior", 400.0}, {"alpha", 400.0}};
+  EXPECT_NE(unmet_checks(d, 1.01, 100).find("the final diagnostics (over the draws after the burn-in) pass"),
+            std::string::npos);
+  EXPECT_EQ(unmet_checks(nlohmann::json{{"rhat", nlohmann::json::object()}, {"ess", nlohmann::json::object()}}, 1.01, 100),
+            "too few draws to check");
+}

@@ -415,6 +415,52 @@ TEST_F(AtomicFileTest, AClosedDescriptorIsNamed) {
   EXPECT_EQ(entries(), std::vector<std::string>{"in.txt"});
 }
 
+/// output_file_problem as a process of user `nobody` sees it when the test runs as root (whose
+/// permissions nothing denies), as the test's own user otherwise; "|"-joined, one per path.
+std::string problems_without_privileges(const std::vector<fs::path>& paths) {
+  int channel[2];
+  if (::pipe(channel) != 0) return "pipe failed";
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::close(channel[0]);
+    if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(3);
+    std::string joined;
+    for (const auto& p : paths) joined += garrt::io::output_file_problem(p) + "|";
+    const bool ok = ::write(channel[1], joined.data(), joined.size()) == static_cast<ssize_t>(joined.size());
+    ::_exit(ok ? 0 : 4);
+  }
+  ::close(channel[1]);
+  std::string got;
+  char buffer[512];
+  for (ssize_t n; (n = ::read(channel[0], buffer, sizeof buffer)) > 0;) got.append(buffer, static_cast<std::size_t>(n));
+  ::close(channel[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? got : "child failed: " + std::to_string(status);
+}
+
+TEST_F(AtomicFileTest, AFolderOrDeviceThatCannotBeWrittenIsNamedBeforeTheWork) {
+  fs::permissions(dir_, fs::perms::all);  // others may search it (the child may run as nobody)
+  const fs::path locked = dir_ / "locked";
+  const fs::path open = dir_ / "open";
+  fs::create_directory(locked);
+  fs::create_directory(open);
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                              fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  fs::permissions(open, fs::perms::all);
+  put(open / "read-only.json", "{}");  // replaced by a rename: the folder's permission is what counts
+  fs::permissions(open / "read-only.json", fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  const fs::path fifo = dir_ / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0444), 0);
+  ::chmod(fifo.c_str(), 0444);
+  const std::string got = problems_without_privileges(
+      {locked / "fit.json", locked / "old.json", open / "fit.json", open / "read-only.json", fifo});
+  EXPECT_EQ(got, "is in '" + locked.string() + "', where no file can be created (Permission denied)|" +
+                     "is in '" + locked.string() + "', where no file can be created (Permission denied)|||" +
+                     "cannot be written (Permission denied)|");
+  EXPECT_EQ(garrt::io::output_file_problem(open / "fit.json"), "");  // this process: root or the owner
+}
+
 TEST_F(AtomicFileTest, NamesOfOneDescriptorAreOneOutput) {
   const fs::path log = dir_ / "log.txt";
   put(log, "");

@@ -393,6 +393,18 @@ TEST(CsvColumns, ColumnErrorNamesFileLineAndColumn) {
   EXPECT_EQ(garrt::io::quote_for_message(std::string(70, 'z')), "'" + std::string(64, 'z') + "...'");
 }
 
+// The cut at 64 bytes split a UTF-8 character ("é" is two bytes), leaving an invalid byte in the
+// message; it is made before the character.
+TEST(CsvColumns, AQuotedFieldIsNotCutInsideAUtf8Character) {
+  using garrt::io::quote_for_message;
+  const std::string e = "\xC3\xA9", euro = "\xE2\x82\xAC";
+  EXPECT_EQ(quote_for_message(std::string(63, 'a') + e + "z"), "'" + std::string(63, 'a') + "...'");
+  EXPECT_EQ(quote_for_message(std::string(62, 'a') + euro + "z"), "'" + std::string(62, 'a') + "...'");
+  EXPECT_EQ(quote_for_message(std::string(62, 'a') + e + "z"), "'" + std::string(62, 'a') + e + "...'");
+  EXPECT_EQ(quote_for_message(std::string(62, 'a') + e), "'" + std::string(62, 'a') + e + "'");  // 64 bytes, whole
+  EXPECT_EQ(quote_for_message(std::string(64, 'a') + e), "'" + std::string(64, 'a') + "...'");
+}
+
 // A NUL in a field ended the message there (what() is a C string): "column qz: not a number: '0".
 // Control bytes are escaped, and '\' so that the escapes are not ambiguous.
 TEST(CsvColumns, ControlBytesInQuotedFieldsAreEscaped) {

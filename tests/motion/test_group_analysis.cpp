@@ -260,6 +260,28 @@ TEST(GroupAnalysis, SummaryTablesKeepTheirShapeWithPipesAndLineBreaksInLabels) {
   fs::remove_all(dir);
 }
 
+// Labels with Markdown's markup ('*', '_', '`', '<') were written as they are: "**a*b**" rendered
+// in bold-italic, "<img ...>" as HTML; a file name with a backtick ended its code span early.
+TEST(GroupAnalysis, SummaryEscapesMarkupInLabelsAndFencesFileNames) {
+  const Fixture& f = fixture();
+  TrialAnalysis a = f.trials;
+  GroupAnalysis g = f.groups;
+  for (GroupFit& x : g.groups) x.group = "*" + x.group + "_<b>`&";
+  a.recordings_source = "rec`s``.csv";
+  a.targets_source = "`t.csv";
+  const fs::path dir = fs::temp_directory_path() / ("garrt_group_markup_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  write_group_report(dir, a, g, nullptr, nullptr);
+  std::ifstream in(dir / "summary.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string md = ss.str();
+  EXPECT_NE(md.find("Recordings: ```rec`s``.csv```, targets: `` `t.csv ``."), std::string::npos) << md;
+  const std::string label = "**\\*" + f.groups.groups.front().group + "\\_\\<b\\>\\`\\&**";
+  EXPECT_NE(md.find("- group " + label + ":"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
 TEST(GroupAnalysis, BadOptionsAndNoAcceptedTrialThrow) {
   GroupAnalysisOptions o;
   o.group_by = "colour";

@@ -404,6 +404,34 @@ TEST_F(HostileInput, OutputsWhereNoFileCanBePutAreRefusedBeforeTheWork) {
   EXPECT_EQ(files_in_dir(), 0u);
 }
 
+// A folder the user may not write is refused before the work, as a missing one is (it was found
+// when the file was written: garrt-fit fitted for minutes, then exit 1). As root, whose permissions
+// nothing denies, the tools run as user nobody (setpriv), as the owner otherwise.
+TEST_F(HostileInput, OutputsInAFolderThatCannotBeWrittenAreRefusedBeforeTheWork) {
+  const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  fs::permissions(dir_, fs::perms::all);
+  const fs::path locked = dir_ / "locked";
+  fs::create_directory(locked);
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                              fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  const std::string denied = "', where no file can be created (Permission denied)";
+  auto r = run_tool(as_user + GARRT_SAMPLE_EXE, "nosuch.json -n 3 -o " + (locked / "s.csv").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o: '" + (locked / "s.csv").string() + "' is in '" + locked.string() + denied), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("nosuch"), std::string::npos) << "refused before the inputs are read: " << r.err;
+  for (const fs::path& report : {locked, locked / "new" / "report"}) {
+    r = run_tool(as_user + GARRT_STROKE_EXE, "nosuch.csv --targets nosuch.csv -o " + report.string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    const std::string tail = report == locked ? "" : ": '" + locked.string() + "'";
+    EXPECT_NE(r.err.find("-o: '" + report.string() + "'" + tail + " cannot be written (Permission denied)"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("nosuch"), std::string::npos) << "refused before the inputs are read: " << r.err;
+  }
+  EXPECT_TRUE(fs::is_empty(locked));
+}
+
 // garrt-stroke's -o is a report directory, created with its parents when missing (docs/stroke.md):
 // an existing directory is its output, and a file where the directory should be is refused before
 // the work.

@@ -75,7 +75,8 @@ TEST_F(GarrtView, LayerOptionsNeedTheirLayerAndJointsHaveNoEmptyValues) {
            {"--poses " + poses + " -n 10", "--samples requires --density"},
            {"--poses " + poses + " --seed 3", "--seed requires --density"},
            {"--density " + kMugDensity + " --colour-by group", "--colour-by requires --poses"},
-           {kData + "/scenes/env1.yaml --step 5", "--step requires --path"}}) {
+           {kData + "/scenes/env1.yaml --step 5", "--step requires --path"},
+           {"--density " + kMugDensity + " --units mm", "--units requires --graspmap or --poses"}}) {
     const auto r = run_tool(kView, args + " -o " + out());
     EXPECT_EQ(r.code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;

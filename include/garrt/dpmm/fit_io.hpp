@@ -28,7 +28,9 @@ void write_trace_csv(const std::filesystem::path& path, const std::vector<TraceR
 
 /// The checks of the stopping rule (docs/fitting.md) that a fit record's `diagnostics` fail, with
 /// their values: "split R-hat of K 2.110, of the log-posterior 2.392 (need < 1.01); bulk ESS of K 5
-/// (need >= 100)"; "too few draws to check" when no check has a value.
+/// (need >= 100)"; "too few draws to check" when no check has a value; when every check with a
+/// value passes (a --burn-in other than the rule's window), that the final diagnostics pass but no
+/// check of the rule during the run did.
 std::string unmet_checks(const nlohmann::json& diagnostics, double rhat_target, double min_ess);
 
 /// p(component j | pose) under the mixture, for every component.

@@ -37,8 +37,8 @@ struct CsvTable {
   std::vector<std::size_t> row_lines;          ///< line where each record starts
 };
 
-/// Field text for a message: quoted ('text'), cut after 64 bytes so that a runaway field does not
-/// produce a megabyte of message, control bytes escaped (NUL as \0, tab \t, LF \n, CR \r, others
+/// Field text for a message: quoted ('text'), cut after 64 bytes (or before the UTF-8 character
+/// those would split) so that a runaway field does not produce a megabyte of message, control bytes escaped (NUL as \0, tab \t, LF \n, CR \r, others
 /// and DEL as \xhh) and '\' as \\, so that a NUL does not end the message early.
 std::string quote_for_message(std::string_view text);
 

@@ -28,11 +28,15 @@ std::filesystem::path output_identity(const std::filesystem::path& target);
 /// Why AtomicFile could not put a file at `target`, as far as can be seen before writing it: "is a
 /// directory", "is in a directory that does not exist ('<dir>')" or "is in '<dir>', which is not a
 /// directory" (symbolic links followed as AtomicFile follows them, so a dangling link names the
-/// directory of the file it points to), or for a path naming a descriptor of the process
-/// (named_descriptor) "names standard output, which is closed", "names file descriptor 7, which
-/// is not open" or "..., which is open for reading only"; empty when the file may be written. An existing file or
-/// device is not examined further, nor are permissions: those show when the file is written. The
-/// tools check their output options with it before any work (tools/tool_common.hpp, check_outputs).
+/// directory of the file it points to), "is in '<dir>', where no file can be created (<reason>)"
+/// (the process may not create or rename entries there: permission, a read-only file system; a
+/// file, even a read-only one, is replaced by a rename, so only its directory counts), "cannot be
+/// written (<reason>)" for a device or FIFO the process may not open for writing, or for a path
+/// naming a descriptor of the process (named_descriptor) "names standard output, which is closed",
+/// "names file descriptor 7, which is not open" or "..., which is open for reading only"; empty
+/// when the file may be written. Permissions are those of the effective user (root passes them).
+/// A full disk or quota shows only when the file is written. The tools check their output options
+/// with it before any work (tools/tool_common.hpp, check_outputs).
 std::string output_file_problem(const std::filesystem::path& target);
 
 /// Removes the regular file `target` names, or the symbolic link it is (never the file a link points
