@@ -28,13 +28,16 @@ def path(value, where):
 
 def floats(a, where):
     """``a`` as a float array; numpy's errors name the argument (its "could not convert string to
-    float" named nothing), and a complex array is a TypeError (it lost its imaginary parts silently)."""
+    float" named nothing), and a complex or bool array is a TypeError (a complex one lost its imaginary
+    parts silently, a bool one was read as zeros and ones)."""
     if isinstance(a, (str, bytes)):
         raise wrong_type(where, "an array of numbers", a)
     try:
         arr = np.asarray(a)
         if np.iscomplexobj(arr):
             raise wrong_type(where, "an array of real numbers", a)
+        if arr.dtype.kind == "b":  # a bool is not a number: np.zeros(6, bool) was read as 0, 0, ...
+            raise wrong_type(where, "an array of numbers, not of bools", a)
         return arr.astype(float, copy=False)
     except (TypeError, ValueError, OverflowError) as e:
         if str(e).startswith(where):

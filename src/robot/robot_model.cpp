@@ -63,6 +63,25 @@ void reject_percent(const TiXmlElement* e, const std::string& source) {
   }
 }
 
+/// A xacro file (macros, `${...}` properties, `$(...)` arguments) is not a URDF: urdfdom would
+/// complain about '-${pi}' as a number. It is named as such, at its first xacro element or value.
+void reject_xacro(const TiXmlElement* e, const std::string& source) {
+  for (; e != nullptr; e = e->NextSiblingElement()) {
+    bool xacro = std::string(e->Value()).rfind("xacro:", 0) == 0;
+    for (const TiXmlAttribute* a = e->FirstAttribute(); a != nullptr && !xacro; a = a->Next()) {
+      const std::string value = a->Value();
+      xacro = std::string(a->Name()).rfind("xmlns:xacro", 0) == 0 || value.find("${") != std::string::npos ||
+              value.find("$(") != std::string::npos;
+    }
+    if (xacro) {
+      throw ParseError(detail::concat(source, ":", e->Row(), ": ", e->Value(),
+                                      ": an unexpanded xacro file (xacro macros, ${...} and $(...) are not URDF): "
+                                      "expand it first, e.g. `xacro robot.urdf.xacro > robot.urdf`"));
+    }
+    reject_xacro(e->FirstChildElement(), source);
+  }
+}
+
 /// The numeric attributes of the elements that define the arm's kinematics and collision shapes,
 /// each a list of numbers separated by spaces.
 bool numeric_attribute(const std::string& tag, const std::string& attribute) {
@@ -148,6 +167,7 @@ XmlLines index_xml(const std::string& xml, const std::string& source) {
   XmlLines lines;
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) throw ParseError(source + ":1: robot: no <robot> element (not a URDF file)");
+  reject_xacro(robot, source);
   reject_percent(robot, source);
   check_numbers(robot->FirstChildElement(), "", source);
   check_no_cycle(robot, source);
@@ -217,6 +237,11 @@ void read_limits(const urdf::Joint& uj, const std::string& at, const std::string
     j.upper = uj.limits->upper;
     if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.lower <= j.upper)) {
       throw ParseError(detail::concat(at_limit, ": limit: need finite lower <= upper, got lower ", j.lower, ", upper ", j.upper));
+    }
+    if (j.lower == j.upper && !uj.mimic) {  // URDF's default for a <limit> without lower and upper
+      throw ParseError(detail::concat(at_limit, ": limit: lower = upper = ", j.lower,
+                                      " locks the joint (a <limit> without lower and upper gives 0 and 0): give "
+                                      "its range, or make the joint fixed", j.type == JointType::kRevolute ? " or continuous" : ""));
     }
     if (j.type == JointType::kRevolute && std::max(-j.lower, j.upper) > kMaxRevoluteLimit) {
       std::ostringstream os;

@@ -395,6 +395,7 @@ CollisionWorld::CollisionWorld(robot::RobotModel model, const Eigen::Isometry3d&
 CollisionWorld::CollisionWorld(const Scene& scene) : CollisionWorld(scene.robot, scene.world_T_base, scene.collision) {
   for (const auto& o : scene.obstacles) add_environment(o.name, {o.shape});
   if (scene.object) add_environment(scene.object->name, scene.object_world_shapes());
+  for (const auto& [a, b] : scene.allowed_contacts) allow(a, b);
 }
 
 CollisionWorld::~CollisionWorld() = default;

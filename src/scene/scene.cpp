@@ -161,9 +161,46 @@ void read_robot(const detail::YamlReader& r, const YAML::Node& root, const std::
                                           scene.gripper_path.string() + "): the planner puts the tip on the grasp's TCP; "
                                           "set robot.tip to '" + tcp + "' or leave it out");
   }
+  bool geometry = false;
+  for (const auto& link : scene.robot.links()) geometry = geometry || !link.collision.empty();
+  if (!geometry) {  // nothing would be checked: every plan "collision free", the pictures empty
+    r.fail(urdf, "robot.urdf", scene.urdf_path.string() +
+                                   ": no link has <collision> geometry (a URDF with <visual> elements only?): the planner "
+                                   "checks collisions with the links' <collision> boxes, cylinders and spheres");
+  }
   const std::string not_an_arm = robot::why_not_six_revolute(scene.robot);
   if (options.require_arm && !not_an_arm.empty()) r.fail(urdf, "robot.urdf", scene.urdf_path.string() + ": " + not_an_arm);
   if (r.has(robot, "base")) scene.world_T_base = r.pose(robot["base"], "robot.base");
+}
+
+/// `collision.allow`: pairs of bodies whose contact is not a collision — two links, or a link and
+/// an obstacle or the object (a base standing on a floor obstacle). Each name must exist; two
+/// environment bodies never collide with each other, so such a pair is refused as a mistake.
+std::vector<std::pair<std::string, std::string>> read_allowed_contacts(const detail::YamlReader& r, const YAML::Node& list,
+                                                                       const Scene& scene) {
+  if (!list.IsSequence()) r.fail(list, "collision.allow", "expected a sequence of pairs [[a, b], ...]");
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string field = "collision.allow[" + std::to_string(i) + "]";
+    const YAML::Node p = list[i];
+    if (!p.IsSequence() || p.size() != 2) r.fail(p, field, "expected a pair [a, b] of link, obstacle or object names");
+    const std::string a = r.string(p[0], field + "[0]"), b = r.string(p[1], field + "[1]");
+    bool link[2] = {false, false};
+    for (int k = 0; k < 2; ++k) {
+      const std::string& name = k == 0 ? a : b;
+      link[k] = scene.robot.find_link(name) >= 0;
+      bool env = scene.object && scene.object->name == name;
+      for (const Obstacle& o : scene.obstacles) env = env || o.name == name;
+      if (!link[k] && !env) {
+        r.fail(p[k], field + "[" + std::to_string(k) + "]",
+               "'" + name + "' is not a link of " + scene.urdf_path.filename().string() + ", an obstacle or the object");
+      }
+    }
+    if (a == b) r.fail(p, field, "a pair of two names, got '" + a + "' twice");
+    if (!link[0] && !link[1]) r.fail(p, field, "'" + a + "' and '" + b + "' are both obstacles or the object, which never collide with each other");
+    pairs.emplace_back(a, b);
+  }
+  return pairs;
 }
 
 /// The gripper against the URDF, its opening, and the model's fingers set to it.
@@ -289,13 +326,14 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
 
   if (r.has(root, "collision")) {
     const YAML::Node c = root["collision"];
-    r.check_keys(c, "collision", {"padding"});
+    r.check_keys(c, "collision", {"padding", "allow"});
     if (r.has(c, "padding")) {
       scene.collision.padding = r.number(c["padding"], "collision.padding");
       if (scene.collision.padding < 0.0 || scene.collision.padding > 0.5) {
         r.fail(c["padding"], "collision.padding", "must be in [0, 0.5] m");
       }
     }
+    if (r.has(c, "allow")) scene.allowed_contacts = read_allowed_contacts(r, c["allow"], scene);
   }
 
   if (options.check_start) {

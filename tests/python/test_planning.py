@@ -222,6 +222,8 @@ def test_kinematics_and_plan_refuse_wrong_shapes_and_types(env1, mug_density):
     for f in (env1.robot.fk, env1.in_collision, env1.contacts, env1.grasp_fk):  # were pybind11's TypeError dumps
         with pytest.raises(ValueError, match=r"q: expected an array of shape \(6,\) .*got shape \(1, 6\)"):
             f(q[None])
+        with pytest.raises(TypeError, match=r"q: expected an array of numbers, not of bools"):  # fk gave a pose
+            f(np.zeros(6, dtype=bool))
     T = env1.robot.fk(q)
     T[0, 3] = np.nan  # was "the 3 x 3 block is not a rotation matrix"
     with pytest.raises(ValueError, match="pose: not finite: row 0, column 3"):

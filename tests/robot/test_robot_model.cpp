@@ -305,6 +305,36 @@ TEST(RobotModelLoad, UnsupportedGeometryAndLimitsAreRejected) {
   const std::string e2 = parse_error(inverted);
   EXPECT_NE(e2.find("bad.urdf:6: joint 'j': limit: need finite lower <= upper"), std::string::npos) << e2;
 
+  // A <limit> without lower and upper is URDF's 0, 0: the joint was locked and the planner later
+  // said "object unreachable".
+  for (const char* type : {"revolute", "prismatic"}) {
+    const std::string locked = std::string(R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type=")") + type + R"(">
+    <parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit velocity="1" effort="1"/>
+  </joint>
+</robot>)";
+    const std::string e3 = parse_error(locked);
+    EXPECT_NE(e3.find("bad.urdf:6: joint 'j': limit: lower = upper = 0 locks the joint"), std::string::npos) << e3;
+  }
+  const std::string xacro = R"(<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:property name="pi" value="3.14159265358979"/>
+  <link name="a"/>
+</robot>)";
+  EXPECT_NE(parse_error(xacro).find("bad.urdf:1: robot: an unexpanded xacro file"), std::string::npos) << parse_error(xacro);
+  const std::string property = R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="revolute">
+    <parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-${pi}" upper="1" velocity="1" effort="1"/>
+  </joint>
+</robot>)";
+  EXPECT_NE(parse_error(property).find("bad.urdf:6: limit: an unexpanded xacro file"), std::string::npos)
+      << parse_error(property);
+
   const std::string planar = R"(<robot name="r">
   <link name="a"/>
   <link name="b"/>

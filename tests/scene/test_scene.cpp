@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 
 #include "garrt/error.hpp"
@@ -300,6 +302,50 @@ TEST_F(BadScene, GripperOpeningAndPadding) {
   EXPECT_NE(pad.find("bad.yaml:4: collision.padding"), std::string::npos) << pad;
   const std::string fmt = error_of("format: garrt-density\nversion: 1\n" + robot() + good_tail());
   EXPECT_NE(fmt.find("bad.yaml:1: format: expected 'garrt-scene'"), std::string::npos) << fmt;
+}
+
+// A robot standing on a floor obstacle (the floor's top at z = 0, where the base sits) was in
+// collision with no way to say the contact is meant: `collision.allow` names such pairs.
+TEST_F(BadScene, AllowedContactsLetTheBaseStandOnTheFloor) {
+  const std::string floor = "obstacles:\n  - { name: floor, box: [3, 3, 0.02], pose: { xyz: [0, 0, -0.01] } }\n";
+  const std::string touching = error_of(robot() + good_tail() + floor);
+  EXPECT_NE(touching.find("the start configuration is in collision: base_link with floor"), std::string::npos) << touching;
+  EXPECT_EQ(error_of(robot() + good_tail() + floor + "collision: { allow: [[base_link, floor]] }\n"), "(no error)");
+  const Scene s = load_scene((dir_.path() / "bad.yaml").string());
+  ASSERT_EQ(s.allowed_contacts.size(), 1u);
+  CollisionWorld world(s);
+  EXPECT_TRUE(world.is_allowed("floor", "base_link"));
+  EXPECT_FALSE(world.is_allowed("link_s", "floor"));
+  EXPECT_FALSE(world.in_collision(s.start));
+  // A link swept into the floor still collides: only the named pair is allowed.
+  Eigen::VectorXd down = s.start;
+  down[1] = deg(90.0);
+  down[2] = deg(-60.0);
+  EXPECT_TRUE(world.in_collision(down));
+
+  const std::string unknown = error_of(robot() + good_tail() + floor + "collision:\n  allow: [[base_link, flor]]\n");
+  EXPECT_NE(unknown.find("bad.yaml:7: collision.allow[0][1]: 'flor' is not a link of up6.urdf, an obstacle or the object"),
+            std::string::npos)
+      << unknown;
+  const std::string two_env = error_of(robot() + good_tail() + floor +
+                                       "  - { name: wall, box: [0.1, 1, 1], pose: { xyz: [2, 0, 0.5] } }\n"
+                                       "collision: { allow: [[floor, wall]] }\n");
+  EXPECT_NE(two_env.find("collision.allow[0]: 'floor' and 'wall' are both obstacles or the object"), std::string::npos)
+      << two_env;
+  const std::string single = error_of(robot() + good_tail() + floor + "collision: { allow: [base_link, floor] }\n");
+  EXPECT_NE(single.find("collision.allow[0]: expected a pair [a, b]"), std::string::npos) << single;
+}
+
+// A URDF with <visual> elements only loaded, and garrt-scene failed with "write_svg: nothing to
+// draw" (the planner would have checked nothing).
+TEST_F(BadScene, ARobotWithoutCollisionGeometryIsRefused) {
+  std::ifstream in(test::up6_urdf());
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (std::size_t at; (at = urdf.find("<collision>")) != std::string::npos;)
+    urdf.erase(at, urdf.find("</collision>", at) + 12 - at);
+  const std::string path = dir_.write("visual.urdf", urdf);
+  const std::string e = error_of("robot: { urdf: " + path + " }\n" + good_tail());
+  EXPECT_NE(e.find("bad.yaml:1: robot.urdf: " + path + ": no link has <collision> geometry"), std::string::npos) << e;
 }
 
 TEST(ParseJointValues, CountsUnitsAndLimits) {

@@ -28,6 +28,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <optional>
+#include <utility>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -75,6 +76,8 @@ struct Scene {
   std::optional<SceneObject> object;
   std::vector<Obstacle> obstacles;
   CollisionOptions collision;
+  /// `collision.allow`: pairs of bodies (links, obstacles, the object) whose contact is allowed.
+  std::vector<std::pair<std::string, std::string>> allowed_contacts;
 
   /// The object's collision shapes in the world frame (empty without an object).
   std::vector<shape::Shape> object_world_shapes() const;
