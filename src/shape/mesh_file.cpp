@@ -8,6 +8,7 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -98,11 +99,8 @@ struct Collector {
 // before reading a single element: the 309 bytes of assimp-testmodels' invalid/OutOfMemory.off
 // declare 3.5e11 vertices and took 16 GB and 25 s. Every element takes at least a byte, so a count
 // above the file's size is refused before assimp sees the file.
-void check_declared_counts(const std::filesystem::path& path, std::uintmax_t size) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head(4096, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
+// `head`: the file's first 4096 bytes (or all of them), `size` its length.
+void check_declared_counts(const std::filesystem::path& path, const std::string& head, std::uintmax_t size) {
   auto too_many = [&](const std::string& count, const std::string& what) {
     char* end = nullptr;
     const double n = std::strtod(count.c_str(), &end);
@@ -169,28 +167,95 @@ void check_meshes(const std::filesystem::path& path, const aiScene& scene) {
   }
 }
 
-std::vector<MeshPart> import_parts(const std::filesystem::path& path) {
+constexpr std::size_t kHeadBytes = 4096;  // what check_declared_counts() reads of a file
+
+// assimp's error, with the name it gives a file read from memory ("$$$___magic___$$$.stl",
+// AI_MEMORYIO_MAGIC_FILENAME and the hint) replaced by the file's.
+std::string assimp_error(const Assimp::Importer& importer, const std::filesystem::path& path) {
+  std::string e = importer.GetErrorString();
+  const std::string magic = "$$$___magic___$$$";
+  for (auto at = e.find(magic); at != std::string::npos; at = e.find(magic, at + path.string().size())) {
+    const auto end = e.find_first_of("\" ", at);
+    e.replace(at, (end == std::string::npos ? e.size() : end) - at, path.string());
+  }
+  return e;
+}
+
+[[noreturn]] void fail_unreadable(const std::filesystem::path& path, const Assimp::Importer& importer, const std::string& advice = "") {
+  fail(path, "not a readable mesh file (assimp: " + assimp_error(importer, path) + ")" + advice);
+}
+
+// A regular file is read by assimp itself: it may name other files beside it (an OBJ's .mtl).
+const aiScene* read_regular(Assimp::Importer& importer, const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (size == 0 && !ec) fail(path, "empty file (no triangles)");
+  if (!ec) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(kHeadBytes, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    check_declared_counts(path, head, size);
+  }
+  // Read without post-processing, checked (check_scene, check_meshes), then triangulated.
+  const aiScene* scene = importer.ReadFile(path.string(), 0);
+  if (scene == nullptr || scene->mRootNode == nullptr) fail_unreadable(path, importer);
+  return scene;
+}
+
+// The bytes of a file that can be read only once (a pipe, a FIFO, /dev/stdin), at most `max_bytes`.
+std::string read_once(const std::filesystem::path& path, std::size_t max_bytes) {
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in.is_open()) throw IoError(path.string() + ": cannot open: " + std::strerror(errno));
+  std::string bytes;
+  std::vector<char> buffer(1 << 16);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    bytes.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
+    if (bytes.size() > max_bytes) {
+      fail(path, "more than " + std::to_string(max_bytes) +
+                     " bytes from a file that is not a regular file (a pipe, FIFO or device): a mesh that large must be "
+                     "a regular file");
+    }
+  }
+  if (in.bad()) throw IoError(path.string() + ": read error: " + std::strerror(errno));
+  return bytes;
+}
+
+// A pipe, FIFO or device (`<(cat mug.stl)`, /dev/stdin) gives its bytes once, but assimp's ReadFile
+// opens a file twice (to detect the format, then to read it): it hung or read nothing. Such a file
+// is read into memory once, its extension the format's hint (none: assimp detects the format).
+const aiScene* read_streamed(Assimp::Importer& importer, const std::filesystem::path& path, std::size_t max_bytes) {
+  const std::string bytes = read_once(path, max_bytes);
+  if (bytes.empty()) fail(path, "empty file (no triangles)");
+  check_declared_counts(path, bytes.substr(0, kHeadBytes), bytes.size());
+  std::string hint = path.extension().string();
+  if (!hint.empty()) hint.erase(0, 1);  // "stl", as assimp takes it
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, hint.c_str());
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    fail_unreadable(path, importer, hint.empty() ? "; its format was guessed from its content, as it is not a regular file "
+                                                   "and its name has no extension: give it a name with the format's "
+                                                   "extension (.stl, .obj, .ply, ...) or read it from a regular file"
+                                                 : "");
+  }
+  return scene;
+}
+
+std::vector<MeshPart> import_parts(const std::filesystem::path& path, const MeshReadOptions& o) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError(path.string() + ": mesh file does not exist");
   if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a directory, not a mesh file");
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (size == 0 && !ec) fail(path, "empty file (no triangles)");
-  if (!ec) check_declared_counts(path, size);
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  // Read without post-processing, checked (check_scene, check_meshes), then triangulated.
-  const aiScene* scene = importer.ReadFile(path.string(), 0);
-  if (scene == nullptr || scene->mRootNode == nullptr) {
-    fail(path, std::string("not a readable mesh file (assimp: ") + importer.GetErrorString() + ")");
-  }
+  const aiScene* scene = std::filesystem::is_regular_file(path, ec) ? read_regular(importer, path)
+                                                                    : read_streamed(importer, path, o.max_stream_bytes);
   check_scene(path, *scene, scene->mRootNode);
   check_meshes(path, *scene);
   // Not SortByPType: it refuses an empty mesh ("Mesh with invalid primitive type": an STL's empty
   // solid), and Collector::add() keeps the triangles alone anyway (points and lines dropped).
   scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
-  if (scene == nullptr || scene->mRootNode == nullptr) {
-    fail(path, std::string("not a readable mesh file (assimp: ") + importer.GetErrorString() + ")");
-  }
+  if (scene == nullptr || scene->mRootNode == nullptr) fail_unreadable(path, importer);
   Collector c;
   c.scene = scene;
   c.path = path;
@@ -319,7 +384,7 @@ std::size_t open_edge_count(const TriangleMesh& mesh) {
 LoadedMesh read_mesh_file(const std::filesystem::path& path, const MeshReadOptions& o) {
   check_arg(std::isfinite(o.scale) && o.scale > 0.0, "garrt::shape::read_mesh_file", "scale: must be > 0");
   LoadedMesh out;
-  std::vector<MeshPart> parts = import_parts(path);
+  std::vector<MeshPart> parts = import_parts(path, o);
   std::size_t dropped = 0, total = 0;
   for (auto& p : parts) {
     total += p.mesh.triangles.size();

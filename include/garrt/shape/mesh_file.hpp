@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -41,6 +42,9 @@ struct MeshReadOptions {
   double max_extent = 10.0;     ///< m: largest allowed largest side of the bounding box
   std::string units = "m";      ///< the unit's name, for messages
   double factor = 1.0;          ///< the caller's extra scale factor (already in `scale`), for messages
+  /// Bytes read at most from a path that is not a regular file (a pipe, FIFO or device), which is
+  /// read into memory once (see read_mesh_file()).
+  std::size_t max_stream_bytes = std::size_t{1} << 30;
 };
 
 /// A mesh read from a file: its parts and the repairs made ("dropped 3 degenerate triangles").
@@ -54,11 +58,16 @@ struct LoadedMesh {
 /// Metres per unit for "m", "cm", "mm"; 0 for anything else.
 double length_unit_scale(const std::string& units);
 
-/// Reads a mesh file (see the file comment).
+/// Reads a mesh file (see the file comment). A path that is not a regular file once its links are
+/// followed (a FIFO, a pipe such as bash's `<(cat mug.stl)`, /dev/stdin) is read once into memory,
+/// at most `max_stream_bytes`, and its format is taken from its extension, else from its content; a
+/// regular file is read by name (an OBJ's .mtl beside it is found).
 /// @throws IoError "<file>: does not exist" / cannot be read; ParseError "<file>: <what>" for a file
 ///         that is not a mesh, has no triangles, only degenerate ones, an absurd size for the units
 ///         ("<file>: mesh is 120 m across in units 'm' (allowed 0.001 to 10 m): are its units mm?
-///         set units: mm"), or (require_closed) a part that is not closed.
+///         set units: mm"), (require_closed) a part that is not closed, or a pipe longer than
+///         `max_stream_bytes` or of a format its content does not give away (the message says to
+///         name it with the format's extension).
 LoadedMesh read_mesh_file(const std::filesystem::path& path, const MeshReadOptions& options = {});
 
 /// Welds vertices at identical positions, then drops triangles with a repeated vertex or an area
