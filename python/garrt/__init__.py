@@ -14,12 +14,11 @@ garrt.NumericalError when a computation fails in floating point.
 """
 
 from . import _garrt
-from ._density import ConvergenceWarning, GraspDensity, not_fitted_error as _not_fitted_error
+from ._density import ConvergenceWarning, GraspDensity, Mixture, not_fitted_error as _not_fitted_error
 from ._scene import PlanResult, Robot, Run, Scene
 from . import motion
 
 NumericalError = _garrt.NumericalError
-Mixture = _garrt.Mixture
 
 __all__ = ["GraspDensity", "ConvergenceWarning", "NotFittedError", "Scene", "Robot", "PlanResult", "Run", "Mixture", "NumericalError", "motion"]
 

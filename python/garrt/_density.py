@@ -149,6 +149,96 @@ def _kappa_prior_error(value):
     return None
 
 
+def _checked_sample(native, where, count_name, n, seed, truncate, sigma, orientation_mass, threads):
+    """native.sample(...) after the checks of garrt-sample's limits (tools/garrt-sample.cpp): -n up to
+    2^40, --seed up to 2^64 - 1, --threads up to 1024, None for every core (seed=2**64 was pybind11's
+    TypeError, n=2**63 "vector::reserve"). Messages start with "WHERE: NAME"."""
+    threads = threads if threads is not None else min(os.cpu_count() or 1, 1024)
+    for name, value, lo, hi in ((count_name, n, 0, _MAX_SAMPLES), ("seed", seed, 0, _SEED_MAX),
+                                ("threads", threads, 1, 1024)):
+        expected = "None or an integer" if name == "threads" else "an integer"
+        if not _integer(value):
+            raise wrong_type(f"{where}: {name}", expected, value)
+        if not lo <= value <= hi:
+            raise ValueError(f"{where}: {name} must be {expected} in [{lo}, {hi}], got {value!r}")
+    if not isinstance(truncate, (bool, np.bool_)):
+        raise wrong_type(f"{where}: truncate", "True or False", truncate)
+    for name, value in (("sigma", sigma), ("orientation_mass", orientation_mass)):
+        if not _real(value):
+            raise wrong_type(f"{where}: {name}", "a number", value)
+    # The truncation's domain, checked here: it was the library's "TruncatedSampler: sigma must be > 0", untruncated too.
+    if not (np.isfinite(sigma) and sigma > 0):
+        raise ValueError(f"{where}: sigma must be a finite number > 0, got {sigma!r}")
+    if not 0 < orientation_mass < 1:
+        raise ValueError(f"{where}: orientation_mass must be in (0, 1), got {orientation_mass!r}")
+    return native.sample(int(n), int(seed), bool(truncate), float(sigma), float(orientation_mass), int(threads))
+
+
+def _poses(positions, quaternions, where):
+    """The pose arrays of Mixture.log_pdf and membership: positions (n, 7), or (n, 3) with quaternions (n, 4)."""
+    p = _floats(positions, f"{where}: positions")
+    return p, None if quaternions is None else _floats(quaternions, f"{where}: quaternions")
+
+
+class Mixture:
+    """A Gaussian x vMF mixture over wrist poses (garrt::density::Mixture): a fitted GraspDensity's
+    ``mixture_``, or one made from its parameters — ``weights`` (K,), ``means`` (K, 3),
+    ``covariances`` (K, 3, 3), ``orientation_means`` (K, 4) [w, x, y, z], ``kappas`` (K,), and the
+    strings ``orientation_model`` ("antipodal-vmf" or "vmf"), ``units`` and ``frame``. An argument of
+    the wrong type is a TypeError naming it, a wrong value a ValueError (the library's message)."""
+
+    def __init__(self, weights, means, covariances, orientation_means, kappas, orientation_model="antipodal-vmf",
+                 units="cm", frame="object"):
+        arrays = [_floats(v, f"Mixture: {name}") for name, v in (
+            ("weights", weights), ("means", means), ("covariances", covariances),
+            ("orientation_means", orientation_means), ("kappas", kappas))]
+        for name, value in (("orientation_model", orientation_model), ("units", units), ("frame", frame)):
+            if not isinstance(value, str):
+                raise wrong_type(f"Mixture: {name}", "a string", value)
+        self._native = _garrt.Mixture(*arrays, orientation_model, units, frame)
+
+    @classmethod
+    def _of(cls, native):
+        """The Mixture of a garrt._garrt.Mixture the library made (a fit, a density file)."""
+        m = cls.__new__(cls)
+        m._native = native
+        return m
+
+    size = property(lambda self: self._native.size)
+    weights = property(lambda self: self._native.weights)
+    means = property(lambda self: self._native.means)
+    covariances = property(lambda self: self._native.covariances)
+    orientation_means = property(lambda self: self._native.orientation_means)
+    kappas = property(lambda self: self._native.kappas)
+    orientation_model = property(lambda self: self._native.orientation_model)
+    units = property(lambda self: self._native.units)
+    frame = property(lambda self: self._native.frame)
+
+    def log_pdf(self, positions, quaternions=None):
+        """log f(pose) of each pose: positions (n, 7) = x, y, z, qw, qx, qy, qz, or positions (n, 3)
+        and quaternions (n, 4)."""
+        return self._native.log_pdf(*_poses(positions, quaternions, "Mixture.log_pdf"))
+
+    def membership(self, positions, quaternions=None):
+        """(n, K) probabilities p(component j | pose), the poses as for log_pdf."""
+        return self._native.membership(*_poses(positions, quaternions, "Mixture.membership"))
+
+    def sample(self, n, seed=1, truncate=False, sigma=3.0, orientation_mass=0.997, threads=None):
+        """n poses drawn as garrt-sample draws them: (X (n, 7), components (n,), proposals)."""
+        return _checked_sample(self._native, "Mixture.sample", "n", n, seed, truncate, sigma, orientation_mass, threads)
+
+    def to_json(self, fit=None):
+        """The density JSON text (docs/formats.md), with ``fit`` (any JSON value) as its fit record."""
+        return self._native.to_json({} if fit is None else fit, "Mixture.to_json: fit")
+
+    def write(self, path, fit=None):
+        """Writes the density JSON (atomically), as garrt-fit does."""
+        self._native.write(_path(path, "Mixture.write: path"), {} if fit is None else fit, "Mixture.write: fit")
+
+    def __repr__(self):
+        return f"Mixture({self.size} components, {self.orientation_model}, units={self.units!r}, frame={self.frame!r})"
+
+
 class _LocalNotFittedError(ValueError, AttributeError):
     """A GraspDensity used before fit() or load(), where scikit-learn is not installed."""
 
@@ -297,7 +387,7 @@ class GraspDensity:
         return self.fit(X, y, **kwargs).labels_
 
     def _set_fitted(self, mixture, record):
-        self.mixture_ = mixture
+        self.mixture_ = mixture if isinstance(mixture, Mixture) else Mixture._of(mixture)
         self.record_ = record
         self.weights_ = mixture.weights
         self.means_ = mixture.means
@@ -347,28 +437,8 @@ class GraspDensity:
         same poses as garrt-sample, whatever ``threads``."""
         self._check_fitted("sample")
         seed = self.seed if seed is None else seed
-        threads = threads if threads is not None else min(os.cpu_count() or 1, 1024)
-        # garrt-sample's limits (tools/garrt-sample.cpp): -n up to 2^40, --seed up to 2^64 - 1,
-        # --threads up to 1024 (seed=2**64 was pybind11's TypeError, n_samples=2**63 "vector::reserve").
-        for name, value, lo, hi in (("n_samples", n_samples, 0, _MAX_SAMPLES), ("seed", seed, 0, _SEED_MAX),
-                                    ("threads", threads, 1, 1024)):
-            expected = "None or an integer" if name == "threads" else "an integer"
-            if not _integer(value):
-                raise wrong_type(f"GraspDensity.sample: {name}", expected, value)
-            if not lo <= value <= hi:
-                raise ValueError(f"GraspDensity.sample: {name} must be {expected} in [{lo}, {hi}], got {value!r}")
-        if not isinstance(truncate, (bool, np.bool_)):
-            raise wrong_type("GraspDensity.sample: truncate", "True or False", truncate)
-        for name, value in (("sigma", sigma), ("orientation_mass", orientation_mass)):
-            if not _real(value):
-                raise wrong_type(f"GraspDensity.sample: {name}", "a number", value)
-        # The truncation's domain, checked here: it was the library's "TruncatedSampler: sigma must be > 0", untruncated too.
-        if not (np.isfinite(sigma) and sigma > 0):
-            raise ValueError(f"GraspDensity.sample: sigma must be a finite number > 0, got {sigma!r}")
-        if not 0 < orientation_mass < 1:
-            raise ValueError(f"GraspDensity.sample: orientation_mass must be in (0, 1), got {orientation_mass!r}")
-        X, comp, _ = self.mixture_.sample(int(n_samples), int(seed), bool(truncate), float(sigma),
-                                          float(orientation_mass), int(threads))
+        X, comp, _ = _checked_sample(self.mixture_._native, "GraspDensity.sample", "n_samples", n_samples, seed,
+                                     truncate, sigma, orientation_mass, threads)
         return X, comp
 
     # ---- pickling (joblib, copy.deepcopy): the mixture travels as its density JSON, exactly ----
@@ -393,12 +463,12 @@ class GraspDensity:
     def to_json(self):
         """The density JSON text (docs/formats.md), as garrt-fit writes it."""
         self._check_fitted("to_json")
-        return self.mixture_.to_json(self.record_)
+        return self.mixture_._native.to_json(self.record_, "record_")
 
     def save(self, path):
         """Writes the density JSON (atomically), readable by garrt-sample, garrt-plan and load()."""
         self._check_fitted("save")
-        self.mixture_.write(_path(path, "GraspDensity.save: path"), self.record_)
+        self.mixture_._native.write(_path(path, "GraspDensity.save: path"), self.record_, "record_")
         return self
 
     @classmethod

@@ -140,7 +140,7 @@ class Scene:
                 raise wrong_type("Scene.plan: density", "a GraspDensity, a density file (str or path) or None", density)
             else:
                 density._check_fitted("plan")
-                mixture, record, source = density.mixture_, density.record_, "<GraspDensity>"
+                mixture, record, source = density.mixture_._native, density.record_, "<GraspDensity>"
         graspmap = _path(graspmap, "Scene.plan: graspmap")
         if not isinstance(grade_with_measure, (bool, np.bool_)):
             raise wrong_type("Scene.plan: grade_with_measure", "True or False", grade_with_measure)

@@ -142,6 +142,7 @@ py::tuple read(const std::string& path) {
 }  // namespace
 
 void bind_density(py::module_& m) {
+  // garrt.Mixture (python/garrt/_density.py) holds one and checks the arguments before they get here.
   py::class_<Mixture>(m, "Mixture", "A fitted Gaussian x vMF mixture over wrist poses (garrt::density::Mixture).")
       .def(py::init(&make_mixture), py::arg("weights"), py::arg("means"), py::arg("covariances"),
            py::arg("orientation_means"), py::arg("kappas"), py::arg("orientation_model") = "antipodal-vmf",
@@ -162,16 +163,16 @@ void bind_density(py::module_& m) {
            py::arg("orientation_mass"), py::arg("threads"))
       .def(
           "to_json",
-          [](const Mixture& x, const py::object& fit) {
-            return density::to_json(x, python_to_json(fit, "record_", 1)).dump(2);
+          [](const Mixture& x, const py::object& fit, const std::string& what) {
+            return density::to_json(x, python_to_json(fit, what, 1)).dump(2);
           },
-          py::arg("fit") = py::dict())
+          py::arg("fit"), py::arg("what"))
       .def(
           "write",
-          [](const Mixture& x, const std::string& path, const py::object& fit) {
-            density::write_density(path, x, python_to_json(fit, "record_", 1));
+          [](const Mixture& x, const std::string& path, const py::object& fit, const std::string& what) {
+            density::write_density(path, x, python_to_json(fit, what, 1));
           },
-          py::arg("path"), py::arg("fit") = py::dict());
+          py::arg("path"), py::arg("fit"), py::arg("what"));
   m.def("parse_density", &parse, py::arg("text"), py::arg("source"));
   m.def("read_density", &read, py::arg("path"));
   m.def(
