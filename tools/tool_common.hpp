@@ -216,6 +216,22 @@ inline bool output_given(const CLI::App& app, const char* option, const std::str
   if (path.empty() && app.count(option) > 0) throw InvalidArgument(std::string(option) + ": an empty file name");
   return !path.empty();
 }
+/// An output option as check_outputs compares it.
+struct Output {
+  const char* option;
+  std::filesystem::path file;  ///< io::output_identity
+  bool through;                ///< io::written_through: nothing is replaced
+  int descriptor;              ///< io::named_descriptor, or -1
+};
+
+/// Two outputs that would lose one another's bytes: one file that one of them replaces, or two
+/// names of one descriptor of the process (`/dev/stdout`, `/dev/fd/1`: a slip). Two streams —
+/// different descriptors on one pipe or terminal (`-o /dev/stdout --trace /dev/stderr` with
+/// `2>&1`), a device named twice — are written in turn and lose nothing.
+inline bool one_output(const Output& a, const Output& b) {
+  if (a.through && b.through) return a.descriptor >= 0 && a.descriptor == b.descriptor;
+  return a.file == b.file;
+}
 }  // namespace detail
 
 /// Checks a tool's output options before the work, so that nothing is computed for nothing:
@@ -226,20 +242,22 @@ inline bool output_given(const CLI::App& app, const char* option, const std::str
 ///   (Permission denied)", "... cannot be written (...)" for a device;
 /// - two options naming one file (one output would silently replace the other), compared by
 ///   io::output_identity (links followed, absolute, weakly canonical: "n.json", "./n.json",
-///   "$PWD/n.json" are one file, existing or not): InvalidArgument "<opt1> and <opt2> name the
+///   "$PWD/n.json" are one file, existing or not; two streams written through are not one output
+///   unless they name one descriptor, detail::one_output): InvalidArgument "<opt1> and <opt2> name the
 ///   same file '<path>'". Options not given (empty, not on the command line) are skipped.
 /// The OutputTransaction refuses such a pair in any case, but only after the work.
 inline void check_outputs(const CLI::App& app, std::initializer_list<std::pair<const char*, std::string>> outputs) {
-  std::vector<std::pair<const char*, std::filesystem::path>> seen;
+  using detail::Output;
+  std::vector<Output> seen;
   for (const auto& [option, path] : outputs) {
     if (!detail::output_given(app, option, path)) continue;
     if (const std::string problem = io::output_file_problem(path); !problem.empty())
       throw InvalidArgument(std::string(option) + ": '" + path + "' " + problem);
-    const std::filesystem::path key = io::output_identity(path);
-    for (const auto& [other, other_key] : seen)
-      if (other_key == key)
-        throw InvalidArgument(std::string(other) + " and " + option + " name the same file '" + path + "'");
-    seen.emplace_back(option, key);
+    const Output out{option, io::output_identity(path), io::written_through(path), io::named_descriptor(path)};
+    for (const Output& other : seen)
+      if (detail::one_output(out, other))
+        throw InvalidArgument(std::string(other.option) + " and " + option + " name the same file '" + path + "'");
+    seen.push_back(out);
   }
 }
 

@@ -631,6 +631,14 @@ std::string access_problem(const std::filesystem::path& path, bool directory) {
 }
 }  // namespace
 
+bool written_through(const std::filesystem::path& target) {
+  if (named_descriptor(target) >= 0) return true;
+  std::error_code ec;
+  const auto st = std::filesystem::status(target, ec);  // links followed, as AtomicFile's first look
+  return !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) &&
+         !std::filesystem::is_directory(st);
+}
+
 std::string output_file_problem(const std::filesystem::path& target) {
   namespace fs = std::filesystem;
   if (const int fd = named_descriptor(target); fd >= 0) {

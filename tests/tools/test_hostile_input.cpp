@@ -321,6 +321,20 @@ TEST_F(HostileInput, AnOutputNamingStandardOutputAndItsFileAreOneOutput) {
   EXPECT_NE(slurp(err).find("-o and --trace name the same file"), std::string::npos) << slurp(err);
 }
 
+// Standard output and standard error on one pipe or terminal (`2>&1`) are two streams written in
+// turn, as is the null device named twice: they were refused as "the same file".
+TEST_F(HostileInput, TwoStreamsOnOnePipeAreTwoOutputs) {
+  const std::string poses = (dir_ / "v.csv").string(), both = (dir_ / "both.txt").string();
+  ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 40 -q -o " + poses).code, 0);
+  const std::string fit = std::string(GARRT_FIT_EXE) + " " + poses + " -q --iterations 10 --chains 1 ";
+  const int status = std::system((fit + "-o /dev/stdout --trace /dev/stderr 2>&1 | cat > " + both).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(both);
+  EXPECT_NE(slurp(both).find("\"format\": \"garrt-density\""), std::string::npos) << slurp(both);
+  EXPECT_NE(slurp(both).find("iteration,chain,k,"), std::string::npos) << slurp(both);
+  EXPECT_EQ(run_tool(fit, "-o /dev/null --trace /dev/null").code, 0);
+}
+
 TEST_F(HostileInput, TextOfTheRecordMustBeUtf8AndAnyFileNameCanBeFitted) {
   const std::string poses = (dir_ / "v.csv").string();
   ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + poses).code, 0);

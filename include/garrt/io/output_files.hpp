@@ -25,6 +25,12 @@ int named_descriptor(const std::filesystem::path& target);
 /// /dev/stdout and /dev/fd/1 are one output); on a pipe or socket, "/proc/<pid>/fd/pipe:[N]".
 std::filesystem::path output_identity(const std::filesystem::path& target);
 
+/// Whether AtomicFile writes `target` straight through rather than replacing a file: a descriptor
+/// of the process (named_descriptor), or an existing device, FIFO or socket (links followed). Two
+/// such outputs of one run, even on one pipe or terminal (`-o /dev/stdout --trace /dev/stderr`
+/// with `2>&1`), are written one after the other and lose nothing.
+bool written_through(const std::filesystem::path& target);
+
 /// Why AtomicFile could not put a file at `target`, as far as can be seen before writing it: "is a
 /// directory", "is in a directory that does not exist ('<dir>')" or "is in '<dir>', which is not a
 /// directory" (symbolic links followed as AtomicFile follows them, so a dangling link names the
