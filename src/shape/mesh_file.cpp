@@ -15,9 +15,12 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <ostream>
 #include <sstream>
+#include <unordered_map>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 
 namespace garrt::shape {
@@ -232,6 +235,137 @@ void check_size(const std::filesystem::path& path, const Eigen::AlignedBox3d& b,
                  " to " + number(o.max_extent) + " m)" + hint);
 }
 
+// The shells of a closed part: its triangles grouped by connection through shared edges, each a
+// list of triangle indices, in order of their first triangle. A part may hold several (a CAD
+// export's solid of separate bodies, a hollow body's outer and cavity surfaces), and each has its
+// own orientation. In a closed part every directed edge has its one reverse in the neighbouring
+// triangle; shells that touch at a vertex alone share no edge and stay apart.
+std::vector<std::vector<std::uint32_t>> shells_of(const TriangleMesh& mesh) {
+  const auto n = static_cast<std::uint32_t>(mesh.triangles.size());
+  auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
+  std::unordered_map<std::uint64_t, std::uint32_t> owner;  // directed edge -> its triangle
+  owner.reserve(3 * static_cast<std::size_t>(n));
+  for (std::uint32_t t = 0; t < n; ++t) {
+    for (int k = 0; k < 3; ++k) owner[key(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])] = t;
+  }
+  std::vector<std::uint32_t> root(n);  // union-find over the triangles
+  std::iota(root.begin(), root.end(), 0u);
+  auto find = [&](std::uint32_t t) {
+    while (root[t] != t) t = root[t] = root[root[t]];
+    return t;
+  };
+  for (std::uint32_t t = 0; t < n; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const auto it = owner.find(key(mesh.triangles[t][(k + 1) % 3], mesh.triangles[t][k]));
+      if (it != owner.end()) root[find(t)] = find(it->second);
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> shells;
+  std::unordered_map<std::uint32_t, std::size_t> shell_of_root;
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const auto [it, added] = shell_of_root.emplace(find(t), shells.size());
+    if (added) shells.emplace_back();
+    shells[it->second].push_back(t);
+  }
+  return shells;
+}
+
+// A shell's signed volume (positive with outward normals), about one of its own vertices rather
+// than the origin, so a shell far from the origin keeps its digits.
+double signed_volume(const TriangleMesh& m, const std::vector<std::uint32_t>& shell) {
+  const Eigen::Vector3d r = m.vertices[m.triangles[shell[0]][0]];
+  double six = 0.0;
+  for (auto t : shell) {
+    const auto& f = m.triangles[t];
+    six += (m.vertices[f[0]] - r).dot((m.vertices[f[1]] - r).cross(m.vertices[f[2]] - r));
+  }
+  return six / 6.0;
+}
+
+// The winding number of a closed shell about p: ±1 inside (the sign is the shell's orientation), 0
+// outside; the sum of its triangles' solid angles (Van Oosterom and Strackee) over 4π.
+double winding_number(const TriangleMesh& m, const std::vector<std::uint32_t>& shell, const Eigen::Vector3d& p) {
+  double sum = 0.0;
+  for (auto t : shell) {
+    const auto& f = m.triangles[t];
+    const Eigen::Vector3d a = m.vertices[f[0]] - p, b = m.vertices[f[1]] - p, c = m.vertices[f[2]] - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    sum += 2.0 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+  }
+  return sum / (4.0 * kPi);
+}
+
+// For each shell, one of its vertices that no other shell uses (its first if it has none), so
+// that a shell touching another at a vertex is not judged on the other's surface.
+std::vector<Eigen::Vector3d> probes(const TriangleMesh& m, const std::vector<std::vector<std::uint32_t>>& shells) {
+  constexpr std::int64_t kUnused = -1, kShared = -2;
+  std::vector<std::int64_t> user(m.vertices.size(), kUnused);  // the shell using a vertex
+  for (std::size_t s = 0; s < shells.size(); ++s) {
+    for (auto t : shells[s]) {
+      for (auto v : m.triangles[t]) {
+        const auto shell = static_cast<std::int64_t>(s);
+        user[v] = user[v] == kUnused || user[v] == shell ? shell : kShared;
+      }
+    }
+  }
+  auto probe = [&](std::size_t s) {
+    for (auto t : shells[s]) {
+      for (auto v : m.triangles[t]) {
+        if (user[v] == static_cast<std::int64_t>(s)) return v;
+      }
+    }
+    return m.triangles[shells[s][0]][0];
+  };
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t s = 0; s < shells.size(); ++s) out.push_back(m.vertices[probe(s)]);
+  return out;
+}
+
+// How many other shells of the part enclose each shell: 0 for a body, 1 for a cavity in it, 2 for
+// a body inside that cavity. Shells are taken not to cross each other (crossing shells bound no
+// solid), so one vertex of a shell (probes()) tells. The enclosing shell's own orientation does not
+// matter (|winding number|).
+std::vector<int> nesting_depths(const TriangleMesh& m, const std::vector<std::vector<std::uint32_t>>& shells) {
+  std::vector<Eigen::AlignedBox3d> bounds(shells.size());
+  for (std::size_t s = 0; s < shells.size(); ++s) {
+    for (auto t : shells[s]) {
+      for (auto v : m.triangles[t]) bounds[s].extend(m.vertices[v]);
+    }
+  }
+  const std::vector<Eigen::Vector3d> p = probes(m, shells);
+  std::vector<int> depth(shells.size(), 0);
+  for (std::size_t s = 0; s < shells.size(); ++s) {
+    for (std::size_t o = 0; o < shells.size(); ++o) {
+      // The bounds first: most shells of a many-body part are far from each other.
+      if (o != s && bounds[o].contains(p[s]) && std::abs(winding_number(m, shells[o], p[s])) > 0.5) ++depth[s];
+    }
+  }
+  return depth;
+}
+
+// Turns inside out each shell whose normals point into the material: a shell at an even nesting
+// depth (a body) must enclose a positive volume, one at an odd depth (a cavity) a negative one.
+// Judging the whole part by its volume's sign left a small inverted body beside a larger good one
+// inverted, and turned a good one with a larger inverted one.
+void orient_shells(MeshPart& part, std::vector<std::string>& repairs) {
+  const auto shells = shells_of(part.mesh);
+  const std::vector<int> depth = shells.size() > 1 ? nesting_depths(part.mesh, shells) : std::vector<int>{0};
+  std::size_t turned = 0;
+  for (std::size_t s = 0; s < shells.size(); ++s) {
+    const double v = signed_volume(part.mesh, shells[s]);
+    if (!(depth[s] % 2 == 0 ? v < 0.0 : v > 0.0)) continue;
+    for (auto t : shells[s]) std::swap(part.mesh.triangles[t][1], part.mesh.triangles[t][2]);
+    ++turned;
+  }
+  if (turned == 0) return;
+  if (shells.size() == 1) {
+    repairs.push_back("part '" + part.name + "' had inward normals: turned inside out");
+  } else {
+    repairs.push_back("part '" + part.name + "': " + std::to_string(turned) + " of " + std::to_string(shells.size()) +
+                      " shells had inward normals: turned inside out");
+  }
+}
+
 // `dropped`: the degenerate triangles dropped from this part, which can open a surface that only a
 // zero-area triangle closed (a T-junction's sliver): the message says so.
 void check_closed(const std::filesystem::path& path, MeshPart& part, std::size_t dropped, std::vector<std::string>& repairs) {
@@ -244,10 +378,7 @@ void check_closed(const std::filesystem::path& path, MeshPart& part, std::size_t
                    " edges are not shared by exactly two triangles in opposite directions (a grasp needs a closed, "
                    "consistently oriented surface)");
   }
-  if (part.mesh.volume() < 0.0) {
-    for (auto& t : part.mesh.triangles) std::swap(t[1], t[2]);
-    repairs.push_back("part '" + part.name + "' had inward normals: turned inside out");
-  }
+  orient_shells(part, repairs);
 }
 
 }  // namespace

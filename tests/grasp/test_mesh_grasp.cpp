@@ -181,6 +181,21 @@ TEST(MeshGrasp, BoxAnalyticGraspsGradeHighAndTheLongSideZero) {
   EXPECT_EQ(q.grade(tcp(tilted, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::Zero())).quality, 0.0);
 }
 
+// One STL solid of two bodies, the smaller (40 mm cube, 150 mm along x) written inside out: the
+// whole solid's volume is positive, so it was left inside out and every grasp on it graded 0.
+TEST(MeshGrasp, AnInvertedBodyBesideAGoodOneInOneSolidIsGraspable) {
+  test::MeshDir dir;
+  shape::TriangleMesh cube = shape::tessellate(shape::Box{Eigen::Vector3d(40, 40, 40)});
+  for (auto& t : cube.triangles) std::swap(t[1], t[2]);
+  shape::TriangleMesh solid = shape::tessellate(shape::Box{Eigen::Vector3d(50, 70, 150)});
+  solid.append(cube, Eigen::Isometry3d(Eigen::Translation3d(150, 0, 0)));
+  dir.write("two.stl", {{"box", solid}}, shape::MeshFormat::kStlAscii);
+  const GraspQuality q(read_object(dir.text("two.yaml", object_yaml("two.stl", "units: mm\n"))).mesh_object(), gripper());
+  const GraspGrade top = q.grade(tcp(Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0.15, 0, 0)));
+  EXPECT_GE(top.quality, 0.9) << top.reason;
+  EXPECT_NEAR(top.closed_opening, 0.04, 1e-6);
+}
+
 int closing_axis_count(const std::vector<GraspMapEntry>& map, const Eigen::Vector3d& axis, double min_quality) {
   int n = 0;
   for (const auto& e : map) {

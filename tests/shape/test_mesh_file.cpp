@@ -282,6 +282,118 @@ TEST(MeshFile, NotClosedAfterDroppingDegenerateTrianglesSaysSo) {
               HasSubstr("is not closed after dropping its 1 degenerate triangles"));
 }
 
+// One part of several closed shells (a CAD export's solid): each box given by its centre, its
+// sides and whether its triangles are reversed (inward normals).
+struct ShellSpec {
+  Eigen::Vector3d centre;
+  double side;
+  bool reversed;
+};
+
+TriangleMesh shells(const std::vector<ShellSpec>& specs) {
+  TriangleMesh part;
+  for (const auto& s : specs) {
+    TriangleMesh box = tessellate(Box{Eigen::Vector3d::Constant(s.side)});
+    if (s.reversed) {
+      for (auto& t : box.triangles) std::swap(t[1], t[2]);
+    }
+    part.append(box, Eigen::Isometry3d(Eigen::Translation3d(s.centre)));
+  }
+  return part;
+}
+
+// The signed volume of triangles [12 k, 12 k + 12): shell k of shells(), whose triangles reading
+// keeps in order.
+double shell_volume(const TriangleMesh& m, std::size_t k) {
+  TriangleMesh one;
+  one.vertices = m.vertices;
+  one.triangles.assign(m.triangles.begin() + static_cast<std::ptrdiff_t>(12 * k),
+                       m.triangles.begin() + static_cast<std::ptrdiff_t>(12 * k + 12));
+  return one.volume();
+}
+
+// Reads `part` as the one solid 'box' of an ASCII STL, closedness required.
+LoadedMesh read_part(const test::MeshDir& dir, const TriangleMesh& part) {
+  MeshReadOptions o;
+  o.require_closed = true;
+  return read_mesh_file(dir.write("shells.stl", {{"box", part}}, MeshFormat::kStlAscii), o);
+}
+
+// The sign of the whole part's volume decided its orientation: a small inverted box beside a
+// larger good one was left inverted, silently (garrt-graspmap found no grasps on it).
+TEST(MeshFile, ASmallerInvertedShellBesideAGoodOneIsTurned) {
+  test::MeshDir dir;
+  const LoadedMesh m = read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0.2, 0, 0}, 0.05, true}}));
+  ASSERT_EQ(m.parts.size(), 1u);
+  EXPECT_NEAR(shell_volume(m.parts[0].mesh, 0), 1e-3, 1e-9);
+  EXPECT_NEAR(shell_volume(m.parts[0].mesh, 1), 1.25e-4, 1e-9);
+  ASSERT_EQ(m.repairs.size(), 1u);
+  EXPECT_EQ(m.repairs[0], "part 'box': 1 of 2 shells had inward normals: turned inside out");
+}
+
+// And the larger inverted box turned the whole part, the good small box with it.
+TEST(MeshFile, ALargerInvertedShellIsTurnedAlone) {
+  test::MeshDir dir;
+  const LoadedMesh m = read_part(dir, shells({{{0, 0, 0}, 0.1, true}, {{0.2, 0, 0}, 0.05, false}}));
+  EXPECT_NEAR(shell_volume(m.parts[0].mesh, 0), 1e-3, 1e-9);
+  EXPECT_NEAR(shell_volume(m.parts[0].mesh, 1), 1.25e-4, 1e-9);
+  ASSERT_EQ(m.repairs.size(), 1u);
+  EXPECT_EQ(m.repairs[0], "part 'box': 1 of 2 shells had inward normals: turned inside out");
+}
+
+TEST(MeshFile, GoodShellsAreLeftAlone) {
+  test::MeshDir dir;
+  const LoadedMesh m = read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0.2, 0, 0}, 0.05, false}}));
+  EXPECT_NEAR(shell_volume(m.parts[0].mesh, 0), 1e-3, 1e-9);
+  EXPECT_NEAR(shell_volume(m.parts[0].mesh, 1), 1.25e-4, 1e-9);
+  EXPECT_TRUE(m.repairs.empty());
+  // Every shell inverted: each is turned, and the message counts them.
+  const LoadedMesh all = read_part(dir, shells({{{0, 0, 0}, 0.1, true}, {{0.2, 0, 0}, 0.05, true}}));
+  EXPECT_NEAR(all.parts[0].mesh.volume(), 1.125e-3, 1e-9);
+  ASSERT_EQ(all.repairs.size(), 1u);
+  EXPECT_EQ(all.repairs[0], "part 'box': 2 of 2 shells had inward normals: turned inside out");
+}
+
+// A hollow box: the cavity's shell lies inside the outer one, and its normals point into the
+// cavity (out of the material), so its own volume is negative by design.
+TEST(MeshFile, AHollowBoxsCavityIsOrientedTheOtherWay) {
+  test::MeshDir dir;
+  const LoadedMesh good = read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0.01, 0, 0}, 0.05, true}}));
+  EXPECT_NEAR(shell_volume(good.parts[0].mesh, 0), 1e-3, 1e-9);
+  EXPECT_NEAR(shell_volume(good.parts[0].mesh, 1), -1.25e-4, 1e-9);
+  EXPECT_TRUE(good.repairs.empty());
+
+  const LoadedMesh cavity = read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0.01, 0, 0}, 0.05, false}}));
+  EXPECT_NEAR(shell_volume(cavity.parts[0].mesh, 0), 1e-3, 1e-9);
+  EXPECT_NEAR(shell_volume(cavity.parts[0].mesh, 1), -1.25e-4, 1e-9);
+  ASSERT_EQ(cavity.repairs.size(), 1u);
+  EXPECT_EQ(cavity.repairs[0], "part 'box': 1 of 2 shells had inward normals: turned inside out");
+
+  // The whole hollow box inside out: both shells turned, the enclosed volume positive again.
+  const LoadedMesh inverted = read_part(dir, shells({{{0, 0, 0}, 0.1, true}, {{0.01, 0, 0}, 0.05, false}}));
+  EXPECT_NEAR(inverted.parts[0].mesh.volume(), 1e-3 - 1.25e-4, 1e-9);
+  ASSERT_EQ(inverted.repairs.size(), 1u);
+  EXPECT_EQ(inverted.repairs[0], "part 'box': 2 of 2 shells had inward normals: turned inside out");
+}
+
+// A solid inside a cavity (a die in a hollow box, nesting depth 2) points outwards again, and
+// shells sharing only a corner vertex (welded into one) are still separate shells.
+TEST(MeshFile, ASolidInACavityAndShellsTouchingAtACornerAreJudgedEachByItsOwn) {
+  test::MeshDir dir;
+  const LoadedMesh nested =
+      read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0, 0, 0}, 0.06, true}, {{0, 0, 0}, 0.02, true}}));
+  EXPECT_NEAR(shell_volume(nested.parts[0].mesh, 1), -2.16e-4, 1e-9);
+  EXPECT_NEAR(shell_volume(nested.parts[0].mesh, 2), 8e-6, 1e-9);
+  ASSERT_EQ(nested.repairs.size(), 1u);
+  EXPECT_EQ(nested.repairs[0], "part 'box': 1 of 3 shells had inward normals: turned inside out");
+
+  const LoadedMesh corner = read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0.1, 0.1, 0.1}, 0.1, true}}));
+  EXPECT_NEAR(shell_volume(corner.parts[0].mesh, 0), 1e-3, 1e-9);
+  EXPECT_NEAR(shell_volume(corner.parts[0].mesh, 1), 1e-3, 1e-9);
+  ASSERT_EQ(corner.repairs.size(), 1u);
+  EXPECT_EQ(corner.repairs[0], "part 'box': 1 of 2 shells had inward normals: turned inside out");
+}
+
 TEST(MeshFile, FormatFromTheFileName) {
   EXPECT_EQ(mesh_format_for("a.STL"), MeshFormat::kStlAscii);
   EXPECT_EQ(mesh_format_for("a.stl", true), MeshFormat::kStlBinary);

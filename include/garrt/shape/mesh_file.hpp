@@ -11,8 +11,10 @@
 /// repeated vertex or an area below 1e-12 of the squared extent are dropped (a stated repair);
 /// the size is checked against [min_extent, max_extent] after the unit scale, naming the units;
 /// with `require_closed`, every part must be closed and consistently oriented (each edge shared by
-/// two triangles in opposite directions), and a part enclosing a negative volume is turned
-/// inside out (a stated repair). assimp stays in the .cpp file.
+/// two triangles in opposite directions), and each shell of a part (its triangles connected
+/// through shared edges) with inward normals is turned inside out (a stated repair): a shell must
+/// enclose a positive volume, or a negative one when it lies inside an odd number of the part's
+/// other shells (a cavity). assimp stays in the .cpp file.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
