@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <unordered_map>
@@ -283,48 +284,45 @@ double signed_volume(const TriangleMesh& m, const std::vector<std::uint32_t>& sh
 }
 
 // The winding number of a closed shell about p: ±1 inside (the sign is the shell's orientation), 0
-// outside; the sum of its triangles' solid angles (Van Oosterom and Strackee) over 4π.
-double winding_number(const TriangleMesh& m, const std::vector<std::uint32_t>& shell, const Eigen::Vector3d& p) {
+// outside; the sum of its triangles' solid angles (Van Oosterom and Strackee) over 4π. None when p
+// lies on the shell's surface (in the plane of a triangle, within it or on its edges: a vertex of a
+// body standing on another or welded to it), where the sum is 0, ±1 or between as the rounding falls.
+std::optional<double> winding_number(const TriangleMesh& m, const std::vector<std::uint32_t>& shell, const Eigen::Vector3d& p) {
   double sum = 0.0;
   for (auto t : shell) {
     const auto& f = m.triangles[t];
     const Eigen::Vector3d a = m.vertices[f[0]] - p, b = m.vertices[f[1]] - p, c = m.vertices[f[2]] - p;
     const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    sum += 2.0 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+    const double triple = a.dot(b.cross(c));
+    const double cosines = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    // In the triangle's plane, cosines > 0 outside it and < 0 within; near 0 on its edges.
+    if (std::abs(triple) <= 1e-9 * la * lb * lc && cosines <= 1e-9 * la * lb * lc) return std::nullopt;
+    sum += 2.0 * std::atan2(triple, cosines);
   }
   return sum / (4.0 * kPi);
 }
 
-// For each shell, one of its vertices that no other shell uses (its first if it has none), so
-// that a shell touching another at a vertex is not judged on the other's surface.
-std::vector<Eigen::Vector3d> probes(const TriangleMesh& m, const std::vector<std::vector<std::uint32_t>>& shells) {
-  constexpr std::int64_t kUnused = -1, kShared = -2;
-  std::vector<std::int64_t> user(m.vertices.size(), kUnused);  // the shell using a vertex
-  for (std::size_t s = 0; s < shells.size(); ++s) {
-    for (auto t : shells[s]) {
-      for (auto v : m.triangles[t]) {
-        const auto shell = static_cast<std::int64_t>(s);
-        user[v] = user[v] == kUnused || user[v] == shell ? shell : kShared;
-      }
+// Whether shell `inner` lies inside shell `outer`, whatever the orientation of either. Shells are
+// taken not to cross each other (crossing shells bound no solid), so any vertex of `inner` off
+// `outer`'s surface tells; a shell whose first 64 vertices (of its triangles, in order) all lie on
+// the other's is taken to be beside it, not in it, and the cost stays bounded.
+bool is_inside(const TriangleMesh& m, const std::vector<std::uint32_t>& inner, const std::vector<std::uint32_t>& outer,
+               const Eigen::AlignedBox3d& inner_bounds, const Eigen::AlignedBox3d& outer_bounds) {
+  // The bounds first: most shells of a many-body part are far from each other.
+  if (!outer_bounds.contains(inner_bounds)) return false;
+  constexpr int kTries = 64;
+  int tries = 0;
+  for (auto t : inner) {
+    for (auto v : m.triangles[t]) {
+      if (const auto w = winding_number(m, outer, m.vertices[v])) return std::abs(*w) > 0.5;
+      if (++tries == kTries) return false;
     }
   }
-  auto probe = [&](std::size_t s) {
-    for (auto t : shells[s]) {
-      for (auto v : m.triangles[t]) {
-        if (user[v] == static_cast<std::int64_t>(s)) return v;
-      }
-    }
-    return m.triangles[shells[s][0]][0];
-  };
-  std::vector<Eigen::Vector3d> out;
-  for (std::size_t s = 0; s < shells.size(); ++s) out.push_back(m.vertices[probe(s)]);
-  return out;
+  return false;
 }
 
 // How many other shells of the part enclose each shell: 0 for a body, 1 for a cavity in it, 2 for
-// a body inside that cavity. Shells are taken not to cross each other (crossing shells bound no
-// solid), so one vertex of a shell (probes()) tells. The enclosing shell's own orientation does not
-// matter (|winding number|).
+// a body inside that cavity.
 std::vector<int> nesting_depths(const TriangleMesh& m, const std::vector<std::vector<std::uint32_t>>& shells) {
   std::vector<Eigen::AlignedBox3d> bounds(shells.size());
   for (std::size_t s = 0; s < shells.size(); ++s) {
@@ -332,12 +330,10 @@ std::vector<int> nesting_depths(const TriangleMesh& m, const std::vector<std::ve
       for (auto v : m.triangles[t]) bounds[s].extend(m.vertices[v]);
     }
   }
-  const std::vector<Eigen::Vector3d> p = probes(m, shells);
   std::vector<int> depth(shells.size(), 0);
   for (std::size_t s = 0; s < shells.size(); ++s) {
     for (std::size_t o = 0; o < shells.size(); ++o) {
-      // The bounds first: most shells of a many-body part are far from each other.
-      if (o != s && bounds[o].contains(p[s]) && std::abs(winding_number(m, shells[o], p[s])) > 0.5) ++depth[s];
+      if (o != s && is_inside(m, shells[s], shells[o], bounds[s], bounds[o])) ++depth[s];
     }
   }
   return depth;

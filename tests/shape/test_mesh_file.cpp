@@ -394,6 +394,32 @@ TEST(MeshFile, ASolidInACavityAndShellsTouchingAtACornerAreJudgedEachByItsOwn) {
   EXPECT_EQ(corner.repairs[0], "part 'box': 1 of 2 shells had inward normals: turned inside out");
 }
 
+// A body standing on another (a CAD assembly's stacked bodies): the upper box's bottom corners lie
+// on the lower box's top face, where a winding number is 0 or 1 by the rounding, so they do not
+// decide whether it is inside.
+TEST(MeshFile, ABodyStandingOnAnotherIsNotACavity) {
+  test::MeshDir dir;
+  const LoadedMesh good = read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0.01, 0.01, 0.07}, 0.04, false}}));
+  EXPECT_NEAR(shell_volume(good.parts[0].mesh, 1), 6.4e-5, 1e-9);
+  EXPECT_TRUE(good.repairs.empty());
+  const LoadedMesh inverted = read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0.01, 0.01, 0.07}, 0.04, true}}));
+  EXPECT_NEAR(shell_volume(inverted.parts[0].mesh, 0), 1e-3, 1e-9);
+  EXPECT_NEAR(shell_volume(inverted.parts[0].mesh, 1), 6.4e-5, 1e-9);
+  ASSERT_EQ(inverted.repairs.size(), 1u);
+  EXPECT_EQ(inverted.repairs[0], "part 'box': 1 of 2 shells had inward normals: turned inside out");
+  // And the lower one on the upper: the lower box's top face holds none of the upper box's vertices.
+  const LoadedMesh under = read_part(dir, shells({{{0.01, 0.01, 0.07}, 0.04, false}, {{0, 0, 0}, 0.1, true}}));
+  EXPECT_NEAR(shell_volume(under.parts[0].mesh, 1), 1e-3, 1e-9);
+  ASSERT_EQ(under.repairs.size(), 1u);
+  // A die resting on a cavity's floor is inside the cavity all the same (nesting depth 2).
+  const LoadedMesh die =
+      read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0, 0, 0}, 0.06, true}, {{0, 0, -0.02}, 0.02, true}}));
+  EXPECT_NEAR(shell_volume(die.parts[0].mesh, 1), -2.16e-4, 1e-9);
+  EXPECT_NEAR(shell_volume(die.parts[0].mesh, 2), 8e-6, 1e-9);
+  ASSERT_EQ(die.repairs.size(), 1u);
+  EXPECT_EQ(die.repairs[0], "part 'box': 1 of 3 shells had inward normals: turned inside out");
+}
+
 TEST(MeshFile, FormatFromTheFileName) {
   EXPECT_EQ(mesh_format_for("a.STL"), MeshFormat::kStlAscii);
   EXPECT_EQ(mesh_format_for("a.stl", true), MeshFormat::kStlBinary);
