@@ -167,6 +167,41 @@ TEST_F(GarrtGraspmap, AMeshObjectFromGarrtMesh) {
   EXPECT_NE(slurp(dir_ / "map.csv").find("type: the contacts' surface region"), std::string::npos);
 }
 
+// One OBJ object of two cubes (mm), the one at x = 150 mm written inside out: it was left so,
+// silently, and the map had no grasp on it.
+TEST_F(GarrtGraspmap, AnInvertedBodyInAPartIsRepairedAndGraspable) {
+  std::string obj = "o box\n";
+  const std::vector<std::pair<double, double>> cubes = {{0.0, 50.0}, {150.0, 40.0}};  // centre x, side
+  for (const auto& [x, side] : cubes) {
+    for (int i = 0; i < 8; ++i) {
+      obj += "v " + std::to_string(x + (i & 1 ? 0.5 : -0.5) * side) + " " + std::to_string((i & 2 ? 0.5 : -0.5) * side) + " " +
+             std::to_string((i & 4 ? 0.5 : -0.5) * side) + "\n";
+    }
+  }
+  // Outward faces of the cube at vertices b+1..b+8 (vertex i at bit 0: x, bit 1: y, bit 2: z).
+  const std::vector<std::vector<int>> quads = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int b : {0, 8}) {
+    for (const auto& q : quads) {
+      auto f = [&](int i, int j, int k) {
+        const bool inverted = b == 8;
+        obj += "f " + std::to_string(b + q[i] + 1) + " " + std::to_string(b + q[inverted ? k : j] + 1) + " " +
+               std::to_string(b + q[inverted ? j : k] + 1) + "\n";
+      };
+      f(0, 1, 2);
+      f(0, 2, 3);
+    }
+  }
+  write("two.obj", obj);
+  const std::string object = write("two.yaml", "format: garrt-object\nversion: 1\ntype: mesh\nmesh: two.obj\nunits: mm\n");
+  const auto r = run_tool(exe(), "--object " + object + gripper() + " --samples 200 --rolls 4 --threads 2 -o " + path("map.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("repaired: part 'box': 1 of 2 shells had inward normals: turned inside out"), std::string::npos) << r.err;
+  const io::PoseTable table = io::read_pose_csv(dir_ / "map.csv");
+  std::size_t on_small = 0;  // good grasps about the small cube (x in cm)
+  for (std::size_t i = 0; i < table.size(); ++i) on_small += table.poses[i].position.x() > 10.0 && table.quality[i] >= 0.9;
+  EXPECT_GT(on_small, 100u) << on_small << " of " << table.size();
+}
+
 TEST_F(GarrtGraspmap, GarrtMeshFormatByOptionOrExtension) {
   // A name without an extension (or the null device) needs --format; --binary is STL's only.
   const auto none = run_tool(GARRT_MESH_EXE, "--box 0.05,0.07,0.15 -o " + path("box"));
