@@ -16,9 +16,13 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numeric>
+#include <optional>
 #include <ostream>
 #include <sstream>
+#include <unordered_map>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 
 namespace garrt::shape {
@@ -297,6 +301,132 @@ void check_size(const std::filesystem::path& path, const Eigen::AlignedBox3d& b,
                  " to " + number(o.max_extent) + " m)" + hint);
 }
 
+// The shells of a closed part: its triangles grouped by connection through shared edges, each a
+// list of triangle indices, in order of their first triangle. A part may hold several (a CAD
+// export's solid of separate bodies, a hollow body's outer and cavity surfaces), and each has its
+// own orientation. In a closed part every directed edge has its one reverse in the neighbouring
+// triangle; shells that touch at a vertex alone share no edge and stay apart.
+std::vector<std::vector<std::uint32_t>> shells_of(const TriangleMesh& mesh) {
+  const auto n = static_cast<std::uint32_t>(mesh.triangles.size());
+  auto key = [](std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; };
+  std::unordered_map<std::uint64_t, std::uint32_t> owner;  // directed edge -> its triangle
+  owner.reserve(3 * static_cast<std::size_t>(n));
+  for (std::uint32_t t = 0; t < n; ++t) {
+    for (int k = 0; k < 3; ++k) owner[key(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])] = t;
+  }
+  std::vector<std::uint32_t> root(n);  // union-find over the triangles
+  std::iota(root.begin(), root.end(), 0u);
+  auto find = [&](std::uint32_t t) {
+    while (root[t] != t) t = root[t] = root[root[t]];
+    return t;
+  };
+  for (std::uint32_t t = 0; t < n; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const auto it = owner.find(key(mesh.triangles[t][(k + 1) % 3], mesh.triangles[t][k]));
+      if (it != owner.end()) root[find(t)] = find(it->second);
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> shells;
+  std::unordered_map<std::uint32_t, std::size_t> shell_of_root;
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const auto [it, added] = shell_of_root.emplace(find(t), shells.size());
+    if (added) shells.emplace_back();
+    shells[it->second].push_back(t);
+  }
+  return shells;
+}
+
+// A shell's signed volume (positive with outward normals), about one of its own vertices rather
+// than the origin, so a shell far from the origin keeps its digits.
+double signed_volume(const TriangleMesh& m, const std::vector<std::uint32_t>& shell) {
+  const Eigen::Vector3d r = m.vertices[m.triangles[shell[0]][0]];
+  double six = 0.0;
+  for (auto t : shell) {
+    const auto& f = m.triangles[t];
+    six += (m.vertices[f[0]] - r).dot((m.vertices[f[1]] - r).cross(m.vertices[f[2]] - r));
+  }
+  return six / 6.0;
+}
+
+// The winding number of a closed shell about p: ±1 inside (the sign is the shell's orientation), 0
+// outside; the sum of its triangles' solid angles (Van Oosterom and Strackee) over 4π. None when p
+// lies on the shell's surface (in the plane of a triangle, within it or on its edges: a vertex of a
+// body standing on another or welded to it), where the sum is 0, ±1 or between as the rounding falls.
+std::optional<double> winding_number(const TriangleMesh& m, const std::vector<std::uint32_t>& shell, const Eigen::Vector3d& p) {
+  double sum = 0.0;
+  for (auto t : shell) {
+    const auto& f = m.triangles[t];
+    const Eigen::Vector3d a = m.vertices[f[0]] - p, b = m.vertices[f[1]] - p, c = m.vertices[f[2]] - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double triple = a.dot(b.cross(c));
+    const double cosines = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    // In the triangle's plane, cosines > 0 outside it and < 0 within; near 0 on its edges.
+    if (std::abs(triple) <= 1e-9 * la * lb * lc && cosines <= 1e-9 * la * lb * lc) return std::nullopt;
+    sum += 2.0 * std::atan2(triple, cosines);
+  }
+  return sum / (4.0 * kPi);
+}
+
+// Whether shell `inner` lies inside shell `outer`, whatever the orientation of either. Shells are
+// taken not to cross each other (crossing shells bound no solid), so any vertex of `inner` off
+// `outer`'s surface tells; a shell whose first 64 vertices (of its triangles, in order) all lie on
+// the other's is taken to be beside it, not in it, and the cost stays bounded.
+bool is_inside(const TriangleMesh& m, const std::vector<std::uint32_t>& inner, const std::vector<std::uint32_t>& outer,
+               const Eigen::AlignedBox3d& inner_bounds, const Eigen::AlignedBox3d& outer_bounds) {
+  // The bounds first: most shells of a many-body part are far from each other.
+  if (!outer_bounds.contains(inner_bounds)) return false;
+  constexpr int kTries = 64;
+  int tries = 0;
+  for (auto t : inner) {
+    for (auto v : m.triangles[t]) {
+      if (const auto w = winding_number(m, outer, m.vertices[v])) return std::abs(*w) > 0.5;
+      if (++tries == kTries) return false;
+    }
+  }
+  return false;
+}
+
+// How many other shells of the part enclose each shell: 0 for a body, 1 for a cavity in it, 2 for
+// a body inside that cavity.
+std::vector<int> nesting_depths(const TriangleMesh& m, const std::vector<std::vector<std::uint32_t>>& shells) {
+  std::vector<Eigen::AlignedBox3d> bounds(shells.size());
+  for (std::size_t s = 0; s < shells.size(); ++s) {
+    for (auto t : shells[s]) {
+      for (auto v : m.triangles[t]) bounds[s].extend(m.vertices[v]);
+    }
+  }
+  std::vector<int> depth(shells.size(), 0);
+  for (std::size_t s = 0; s < shells.size(); ++s) {
+    for (std::size_t o = 0; o < shells.size(); ++o) {
+      if (o != s && is_inside(m, shells[s], shells[o], bounds[s], bounds[o])) ++depth[s];
+    }
+  }
+  return depth;
+}
+
+// Turns inside out each shell whose normals point into the material: a shell at an even nesting
+// depth (a body) must enclose a positive volume, one at an odd depth (a cavity) a negative one.
+// Judging the whole part by its volume's sign left a small inverted body beside a larger good one
+// inverted, and turned a good one with a larger inverted one.
+void orient_shells(MeshPart& part, std::vector<std::string>& repairs) {
+  const auto shells = shells_of(part.mesh);
+  const std::vector<int> depth = shells.size() > 1 ? nesting_depths(part.mesh, shells) : std::vector<int>{0};
+  std::size_t turned = 0;
+  for (std::size_t s = 0; s < shells.size(); ++s) {
+    const double v = signed_volume(part.mesh, shells[s]);
+    if (!(depth[s] % 2 == 0 ? v < 0.0 : v > 0.0)) continue;
+    for (auto t : shells[s]) std::swap(part.mesh.triangles[t][1], part.mesh.triangles[t][2]);
+    ++turned;
+  }
+  if (turned == 0) return;
+  if (shells.size() == 1) {
+    repairs.push_back("part '" + part.name + "' had inward normals: turned inside out");
+  } else {
+    repairs.push_back("part '" + part.name + "': " + std::to_string(turned) + " of " + std::to_string(shells.size()) +
+                      " shells had inward normals: turned inside out");
+  }
+}
+
 // `dropped`: the degenerate triangles dropped from this part, which can open a surface that only a
 // zero-area triangle closed (a T-junction's sliver): the message says so.
 void check_closed(const std::filesystem::path& path, MeshPart& part, std::size_t dropped, std::vector<std::string>& repairs) {
@@ -309,10 +439,7 @@ void check_closed(const std::filesystem::path& path, MeshPart& part, std::size_t
                    " edges are not shared by exactly two triangles in opposite directions (a grasp needs a closed, "
                    "consistently oriented surface)");
   }
-  if (part.mesh.volume() < 0.0) {
-    for (auto& t : part.mesh.triangles) std::swap(t[1], t[2]);
-    repairs.push_back("part '" + part.name + "' had inward normals: turned inside out");
-  }
+  orient_shells(part, repairs);
 }
 
 }  // namespace
