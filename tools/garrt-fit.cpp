@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -10,6 +11,7 @@
 #include "garrt/density/density_json.hpp"
 #include "garrt/dpmm/fit.hpp"
 #include "garrt/dpmm/fit_io.hpp"
+#include "garrt/io/csv.hpp"
 #include "garrt/io/pose_csv.hpp"
 #include "garrt/io/sha256.hpp"
 #include "tool_common.hpp"
@@ -155,6 +157,13 @@ int main(int argc, char** argv) {
                         ? "; singleton moves from iteration " + std::to_string(*result.singletons_from) + " on"
                         : "")
                 << " -> " << output << '\n';
+      if (result.summary.dropped > 0) {  // else only fit.summary.dropped_below_min_weight said so
+        const auto poses = std::count(result.summary.labels.begin(), result.summary.labels.end(), -1);
+        std::cerr << "garrt-fit: " << result.summary.dropped << (result.summary.dropped == 1 ? " component" : " components")
+                  << " of " << poses << (poses == 1 ? " pose" : " poses") << " dropped under --min-weight "
+                  << (o.min_weight ? garrt::io::format_double(*o.min_weight) : std::string("auto"))
+                  << " (cluster 0 in --assignments; --min-weight 0 keeps every component)\n";
+      }
       for (std::size_t j = 0; j < result.summary.mixture.size(); ++j) {
         const auto& c = result.summary.mixture.component(j);
         std::fprintf(stderr, "  %zu  weight %.3f  mean (%.3f, %.3f, %.3f)  kappa %.1f\n", j, c.weight(),

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -311,6 +312,31 @@ TEST_F(GarrtFit, MinWeightIsAutoOrANumber) {
     EXPECT_EQ(b.code, 2) << bad;
     EXPECT_NE(b.err.find("--min-weight"), std::string::npos) << b.err;
   }
+}
+
+// A small, distinct cluster dropped under --min-weight auto was stated only in the JSON
+// (fit.summary.dropped_below_min_weight): stderr said "K = 1" and its poses were cluster 0.
+TEST_F(GarrtFit, DroppedComponentsAreStatedOnStderr) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::string csv = "x,y,z,qw,qx,qy,qz\n";
+  for (int i = 0; i < 1010; ++i) {
+    const bool far = i % 100 == 99 && i < 1000;  // 10 far poses, turned 180 degrees
+    const double x = (far ? 100.0 : 0.0) + noise(rng), y = noise(rng), z = noise(rng);
+    csv += std::to_string(x) + "," + std::to_string(y) + "," + std::to_string(z) + (far ? ",0,1,0,0\n" : ",1,0,0,0\n");
+  }
+  const std::string data = write("bigsmall.csv", csv), out = (dir_ / "d.json").string();
+  const auto r = fit(data + " -o " + out + " --seed 1 --iterations 300 --chains 2");
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::ifstream f(out);
+  const auto j = nlohmann::json::parse(f);
+  const int dropped = j["fit"]["summary"]["dropped_below_min_weight"].get<int>();
+  ASSERT_GE(dropped, 1) << r.err;
+  EXPECT_NE(r.err.find(std::to_string(dropped) + (dropped == 1 ? " component of " : " components of ")), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(" dropped under --min-weight auto (cluster 0 in --assignments"), std::string::npos) << r.err;
+  const auto kept = fit(data + " -o " + out + " --seed 1 --iterations 300 --chains 2 --min-weight 0");
+  EXPECT_EQ(kept.err.find("dropped under"), std::string::npos) << kept.err;
 }
 
 TEST_F(GarrtFit, AnExplicitBinderSummaryAboveItsLimitWarnsOnStderr) {
