@@ -20,6 +20,14 @@ constexpr int kMaxAlternatives = 8;  // per joint and branch
 Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 Eigen::Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
+/// Rz(a)·Ry(b), written out: the arm's O_R_c (a = θ1, b = θ2 + θ3) and the wrist's first two turns.
+Eigen::Matrix3d rot_zy(double a, double b) {
+  const double sa = std::sin(a), ca = std::cos(a), sb = std::sin(b), cb = std::cos(b);
+  Eigen::Matrix3d r;
+  r << ca * cb, -sa, ca * sb, sa * cb, ca, sa * sb, -sb, 0.0, cb;
+  return r;
+}
+
 /// Closest points of the lines p + s·u and q + t·v (u, v unit, not parallel).
 void closest_points(const Eigen::Vector3d& p, const Eigen::Vector3d& u, const Eigen::Vector3d& q,
                     const Eigen::Vector3d& v, Eigen::Vector3d& on_first, Eigen::Vector3d& on_second) {
@@ -349,6 +357,42 @@ void push_combinations(const Alternatives& a, bool skip_nearest, IkSolutions& ou
   }
 }
 
+/// θ6 of c_R_e = Rz(θ4)·Ry(θ5)·Rz(θ6) for given θ4 and θ5: the angle of the upper 2 × 2 block of
+/// (Rz(θ4)·Ry(θ5))ᵀ·c_R_e. Its entries are of size 1, so θ6 absorbs an error of θ4 instead of adding
+/// to it: near θ5 = 0 or π, θ4 comes from entries of size sin θ5 and is only known to ~1e-16 / sin θ5
+/// rad, but the rotation it composes to is still exact (an error of θ4 moves axis 6 by sin θ5 times it).
+double wrist_theta6(const Eigen::Matrix3d& m, double theta4, double theta5) {
+  const Eigen::Matrix3d n = rot_zy(theta4, theta5).transpose() * m;
+  return std::atan2(n(1, 0) - n(0, 1), n(0, 0) + n(1, 1));
+}
+
+/// Below this sin θ5 the wrist counts as singular and θ4 is chosen (q4 = 0) rather than read off
+/// entries this small; the pose is then off by at most sin θ5 ≤ 1e-12 rad.
+constexpr double kSingularWrist = 1e-12;
+
+/// The wrist branches (θ4, θ5, θ6) of c_R_e = m, completing the arm angles in `th`, written to
+/// `out`: two (θ4, θ5, θ6 and θ4 + π, −θ5, θ6 + π), or one at a singular wrist. @returns how many.
+int wrist_branches(const Eigen::Matrix3d& m, double q4_zero, Joints6 th, Joints6* out) {
+  const double sb = std::hypot(m(0, 2), m(1, 2));
+  if (sb <= kSingularWrist) {
+    // Only θ4 ± θ6 is determined: θ4 such that q4 = 0, θ5 from axis 6's component in its plane.
+    th[3] = q4_zero;
+    th[4] = std::atan2(m(0, 2) * std::cos(th[3]) + m(1, 2) * std::sin(th[3]), m(2, 2));
+    th[5] = wrist_theta6(m, th[3], th[4]);
+    out[0] = th;
+    return 1;
+  }
+  th[3] = std::atan2(m(1, 2), m(0, 2));
+  th[4] = std::atan2(sb, m(2, 2));
+  th[5] = wrist_theta6(m, th[3], th[4]);
+  out[0] = th;
+  th[3] += kPi;
+  th[4] = -th[4];
+  th[5] += kPi;
+  out[1] = th;
+  return 2;
+}
+
 }  // namespace
 
 void OpwKinematics::emit(const std::array<Joints6, kMaxBranches>& branches, int n, IkSolutions& out) const {
@@ -415,36 +459,12 @@ std::size_t OpwKinematics::solve(const Eigen::Isometry3d& base_T_tip, IkSolution
       const double theta3 = e * gamma - psi3_;
       const double theta2 = alpha - e * beta;
       // Wrist: ZYZ angles of c_R_e = (O_R_c)ᵀ·O_R_e with O_R_c = Rz(θ1)·Ry(θ2 + θ3).
-      const double s1 = std::sin(theta1), co1 = std::cos(theta1);
-      const double s23 = std::sin(theta2 + theta3), c23 = std::cos(theta2 + theta3);
-      Eigen::Matrix3d r0c;
-      r0c << co1 * c23, -s1, co1 * s23, s1 * c23, co1, s1 * s23, -s23, 0.0, c23;
-      const Eigen::Matrix3d m = r0c.transpose() * r;
-      const double sb = std::hypot(m(0, 2), m(1, 2));
+      const Eigen::Matrix3d m = rot_zy(theta1, theta2 + theta3).transpose() * r;
       Joints6 th;
       th[0] = theta1;
       th[1] = theta2;
       th[2] = theta3;
-      if (sb > 1e-12) {
-        th[3] = std::atan2(m(1, 2), m(0, 2));
-        th[4] = std::atan2(sb, m(2, 2));
-        th[5] = std::atan2(m(2, 1), -m(2, 0));
-        branches[static_cast<std::size_t>(n++)] = th;
-        th[3] += kPi;
-        th[4] = -th[4];
-        th[5] += kPi;
-        branches[static_cast<std::size_t>(n++)] = th;
-      } else {
-        th[3] = p_.offsets[3];  // q4 = 0: only θ4 ± θ6 is determined here
-        if (m(2, 2) > 0.0) {
-          th[4] = 0.0;
-          th[5] = std::atan2(m(1, 0), m(0, 0)) - th[3];
-        } else {
-          th[4] = kPi;
-          th[5] = th[3] - std::atan2(-m(0, 1), m(1, 1));
-        }
-        branches[static_cast<std::size_t>(n++)] = th;
-      }
+      n += wrist_branches(m, p_.offsets[3], th, &branches[static_cast<std::size_t>(n)]);
     }
   }
   emit(branches, n, out);

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <iomanip>
 #include <random>
+#include <sstream>
 
 #include "garrt/error.hpp"
 #include "robot/robot_test_util.hpp"
@@ -215,6 +217,70 @@ TEST(OpwUp6, SingularWristStillSolves) {
   EXPECT_TRUE(combined);
 }
 
+/// `opw` with joint 5 free over [−π, π], so that wrist angles up to θ5 = π − 1e-12 are reachable.
+OpwKinematics wrist_free(const OpwKinematics& opw) {
+  Joints6 lo = opw.lower(), hi = opw.upper();
+  lo[4] = -kPi;
+  hi[4] = kPi;
+  return OpwKinematics(opw.parameters(), lo, hi);
+}
+
+/// Whether canonical wrist angles u are t up to what the pose determines: the same θ4, θ5, θ6
+/// (1e-6 rad) or, near a singular wrist (|sin θ5| ≤ 1e-6), the same θ5 and wrist rotation
+/// Rz(θ4)·Ry(θ5)·Rz(θ6) (1e-10 rad): there θ4 is read off entries of size sin θ5 that carry the arm
+/// angles' rounding (~1e-14), so it is known only to ~1e-14 / |sin θ5|, and θ6 makes up for it.
+bool same_wrist(const Joints6& u, const Joints6& t) {
+  const auto wrap = [](double a) { return std::abs(std::remainder(a, kTwoPi)); };
+  if (wrap(u[4] - t[4]) >= 1e-6) return false;
+  if (wrap(u[3] - t[3]) < 1e-6 && wrap(u[5] - t[5]) < 1e-6) return true;
+  const auto wrist = [](const Joints6& a) {
+    return Eigen::Matrix3d(Eigen::AngleAxisd(a[3], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a[4], Eigen::Vector3d::UnitY()) *
+                           Eigen::AngleAxisd(a[5], Eigen::Vector3d::UnitZ()));
+  };
+  return std::abs(std::sin(t[4])) <= 1e-6 && Eigen::AngleAxisd(wrist(u).transpose() * wrist(t)).angle() <= 1e-10;
+}
+
+/// FK poses of `model` with the canonical wrist angle θ5 = theta5 and the other joints random:
+/// every solution's URDF tip pose must equal the target to 1e-12 m and 1e-10 rad, and the original
+/// configuration must be among them (its wrist up to what the pose determines: same_wrist()).
+void near_singular_round_trip(const RobotModel& model, const OpwKinematics& opw, double theta5, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  IkSolutions sols;
+  double worst_p = 0, worst_r = 0;
+  int missing = 0;
+  const auto& p = opw.parameters();
+  for (int k = 0; k < 300; ++k) {
+    Eigen::VectorXd q = test::random_configuration(model, rng);
+    q[4] = std::remainder(p.signs[4] * (theta5 - p.offsets[4]), kTwoPi);
+    const Eigen::Isometry3d target = model.tip_pose(q);
+    opw.solve(target, sols);
+    ASSERT_FALSE(sols.empty()) << "theta5 " << theta5 << ", q = " << q.transpose();
+    bool found = false;
+    for (const auto& s : sols) {
+      worst_p = std::max(worst_p, test::position_error(model.tip_pose(s), target));
+      worst_r = std::max(worst_r, test::rotation_error(model.tip_pose(s), target));
+      const bool arm = (s.head<3>() - j6(q).head<3>()).cwiseAbs().maxCoeff() < 1e-6;
+      found = found || (arm && same_wrist(opw.to_canonical(s), opw.to_canonical(j6(q))));
+    }
+    if (!found && ++missing < 4) ADD_FAILURE() << "theta5 " << theta5 << ": original not among " << sols.size();
+  }
+  EXPECT_EQ(missing, 0) << "theta5 " << theta5;
+  EXPECT_LE(worst_p, 1e-12) << "theta5 " << theta5;
+  EXPECT_LE(worst_r, 1e-10) << "theta5 " << theta5;
+  std::ostringstream key, value;
+  key << "theta5_" << theta5;
+  value << std::setprecision(2) << worst_p << " m, " << worst_r << " rad";
+  ::testing::Test::RecordProperty(key.str(), value.str());
+}
+
+constexpr double kNearSingularWrists[] = {0.0, 1e-14, 1e-12, 1e-10, 1e-8, 1e-6, kPi - 1e-12};
+
+TEST(OpwUp6, NearSingularWristsReproduceThePose) {
+  const OpwKinematics opw = wrist_free(up6_opw());
+  std::uint64_t seed = 40;
+  for (const double theta5 : kNearSingularWrists) near_singular_round_trip(up6(), opw, theta5, ++seed);
+}
+
 TEST(OpwUp6, ConstructorChecksParameters) {
   OpwParameters p = up6_opw().parameters();
   p.c2 = 0.0;
@@ -257,6 +323,13 @@ TEST(OpwOddArm, ExtractsAndRoundTrips) {
   EXPECT_NEAR(k->parameters().c3, 0.55, 1e-12);
   EXPECT_NEAR(std::abs(k->parameters().a2), 0.03, 1e-12);
   round_trip(m, *k, 2000, 99);
+}
+
+TEST(OpwOddArm, NearSingularWristsReproduceThePose) {
+  const RobotModel m = RobotModel::parse(kOddArm, "odd.urdf");
+  const OpwKinematics opw = wrist_free(*OpwKinematics::from_model(m));
+  std::uint64_t seed = 50;
+  for (const double theta5 : kNearSingularWrists) near_singular_round_trip(m, opw, theta5, ++seed);
 }
 
 TEST(OpwOddArm, NonOpwChainsAreRecognised) {

@@ -24,7 +24,9 @@
 /// two wrist (θ4, θ5, θ6) branches — at most 8 — and each joint whose limits span more than 2π
 /// adds its q ± 2π alternatives. The arm part follows the paper's geometric derivation (law of
 /// cosines in the arm plane); the wrist angles are the ZYZ Euler angles of (O_R_c)ᵀ·O_R_e. At a wrist
-/// singularity (θ5 = 0 or π) only θ4 ± θ6 is defined: θ4 is set so that q4 = 0.
+/// singularity (θ5 = 0 or π) only θ4 ± θ6 is defined: θ4 is set so that q4 = 0. θ6 is computed from
+/// θ4 and θ5 (the rotation left for it), not read off independently, so the composed rotation stays
+/// exact however ill-determined θ4 is near a singularity.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
