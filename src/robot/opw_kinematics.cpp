@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
+#include <utility>
 
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
@@ -90,6 +92,21 @@ std::string check_joints(const RobotModel& model, const OpwExtractionOptions& op
   return "";
 }
 
+/// A deviation for a refusal's message, to two digits ("2.7e-08").
+std::string amount(double v) {
+  std::ostringstream os;
+  os << std::setprecision(2) << v;
+  return os.str();
+}
+
+/// "" when unit axes i and j (1-based) are perpendicular within tol, else how far they are from it.
+std::string perpendicular(const std::vector<Eigen::Vector3d>& k, int i, int j, double tol) {
+  const double c = std::abs(k[static_cast<std::size_t>(i - 1)].dot(k[static_cast<std::size_t>(j - 1)]));
+  if (c <= tol) return "";
+  return "axis " + std::to_string(i) + " is " + amount(std::asin(std::min(c, 1.0))) + " rad from perpendicular to axis " +
+         std::to_string(j);
+}
+
 /// The joint axes at the zero configuration and the OPW base frame (x, y, z at origin).
 struct Axes {
   std::vector<Eigen::Vector3d> pt, k;  // a point on each axis and its direction
@@ -107,20 +124,25 @@ std::string opw_axes(const RobotModel& model, double tol, Axes& a) {
   // Base frame O: z along axis 1, origin the foot of the model origin on axis 1.
   a.z = k[0];
   a.origin = a.pt[0] + (-a.pt[0]).dot(a.z) * a.z;
-  if (std::abs(a.z.dot(k[1])) > tol) return "axis 2 is not perpendicular to axis 1";
-  if (k[1].cross(k[2]).norm() > tol) return "axes 2 and 3 are not parallel";
+  std::string why = perpendicular(k, 2, 1, tol);
+  if (!why.empty()) return why;
+  const double s23 = k[1].cross(k[2]).norm();
+  if (s23 > tol) return "axes 2 and 3 are " + amount(std::asin(std::min(s23, 1.0))) + " rad from parallel";
   a.y = k[1];
   a.x = a.y.cross(a.z);
   // Wrist centre: intersection of axes 4, 5 and 6.
   if (k[3].cross(k[4]).norm() < 1e-6) return "axes 4 and 5 are parallel";
   Eigen::Vector3d c45, c54;
   closest_points(a.pt[3], k[3], a.pt[4], k[4], c45, c54);
-  if ((c45 - c54).norm() > tol) return "axes 4 and 5 do not intersect (no spherical wrist)";
+  const double gap45 = (c45 - c54).norm();
+  if (gap45 > tol) return "axes 4 and 5 do not intersect (no spherical wrist): they pass " + amount(gap45) + " m apart";
   a.wrist = 0.5 * (c45 + c54);
-  if (line_distance(a.wrist, a.pt[5], k[5]) > tol) return "axis 6 does not pass through the wrist centre";
-  if (std::abs(k[3].dot(k[2])) > tol) return "axis 4 is not perpendicular to axis 3";
-  if (std::abs(k[4].dot(k[3])) > tol) return "axis 5 is not perpendicular to axis 4";
-  if (std::abs(k[5].dot(k[4])) > tol) return "axis 6 is not perpendicular to axis 5";
+  const double miss6 = line_distance(a.wrist, a.pt[5], k[5]);
+  if (miss6 > tol) return "axis 6 does not pass through the wrist centre (" + amount(miss6) + " m from it)";
+  for (const auto& ij : {std::pair{4, 3}, std::pair{5, 4}, std::pair{6, 5}}) {
+    why = perpendicular(k, ij.first, ij.second, tol);
+    if (!why.empty()) return why;
+  }
   // a1 ≥ 0 by the choice of y's sign; with a1 = 0, put the wrist centre at x ≥ 0.
   const Eigen::Vector2d j2 = a.xz(a.pt[1]);
   if (j2.x() < -tol || (std::abs(j2.x()) <= tol && a.xz(a.wrist).x() < 0.0)) {
@@ -177,9 +199,12 @@ std::string wrist_parameters(const RobotModel& model, int flange, const Axes& a,
   Eigen::Vector3d u6 = a.k[5];
   if ((flange_point - a.wrist).dot(u6) < 0.0) u6 = -u6;
   p.c4 = (flange_point - a.wrist).dot(u6);
-  if (flange >= 0 && line_distance(flange_point, a.wrist, u6) > tol) return "the flange link's origin is not on axis 6";
+  const double off6 = flange >= 0 ? line_distance(flange_point, a.wrist, u6) : 0.0;
+  if (off6 > tol) return "the flange link's origin is " + amount(off6) + " m from axis 6";
   const Eigen::Vector3d w = (opw_R_c * rot_z(o4)).transpose() * (base_R_opw.transpose() * u6);
-  if (std::abs(w.y()) > tol) return "axis 6 is not in the plane normal to axis 5";
+  if (std::abs(w.y()) > tol) {
+    return "axis 6 is " + amount(std::asin(std::min(std::abs(w.y()), 1.0))) + " rad out of the plane normal to axis 5";
+  }
   p.offsets[4] = std::atan2(w.x(), w.z());
   p.signs[5] = a.k[5].dot(u6) > 0 ? 1 : -1;
   p.offsets[5] = 0.0;

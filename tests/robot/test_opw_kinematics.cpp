@@ -338,7 +338,12 @@ TEST(OpwOddArm, NonOpwChainsAreRecognised) {
   offset_wrist.replace(offset_wrist.find("<origin xyz=\"0 0 0.35\""), 22, "<origin xyz=\"0 0.02 0.35\"");
   const RobotModel m = RobotModel::parse(offset_wrist, "offset.urdf");
   EXPECT_FALSE(OpwKinematics::from_model(m).has_value());
-  EXPECT_NE(OpwKinematics::why_not_opw(m).find("do not intersect"), std::string::npos) << OpwKinematics::why_not_opw(m);
+  EXPECT_EQ(OpwKinematics::why_not_opw(m), "axes 4 and 5 do not intersect (no spherical wrist): they pass 0.02 m apart");
+  // Axis 2 rolled by 1 mrad: the refusal says by how much.
+  std::string tilted = kOddArm;
+  tilted.replace(tilted.find("<origin xyz=\"0.05 0 0.4\" rpy=\"0 0 0\""), 36, "<origin xyz=\"0.05 0 0.4\" rpy=\"0.001 0 0\"");
+  EXPECT_EQ(OpwKinematics::why_not_opw(RobotModel::parse(tilted, "tilted.urdf")),
+            "axis 2 is 0.001 rad from perpendicular to axis 1");
   RobotModelOptions five;
   five.tip = "l5";
   EXPECT_NE(OpwKinematics::why_not_opw(RobotModel::parse(kOddArm, "odd.urdf", five)).find("5 active joints"),

@@ -76,8 +76,8 @@ class OpwKinematics {
   /// @throws InvalidArgument if options.flange_link is not a link after joint 6 on the chain.
   static std::optional<OpwKinematics> from_model(const RobotModel& model, const OpwExtractionOptions& options = {});
 
-  /// Why from_model() returned nullopt for this model ("axes 2 and 3 are not parallel"), or "" if it
-  /// would not.
+  /// Why from_model() returned nullopt for this model, with the size of the deviation ("axis 2 is
+  /// 2.7e-08 rad from perpendicular to axis 1"), or "" if it would not.
   static std::string why_not_opw(const RobotModel& model, const OpwExtractionOptions& options = {});
 
   const OpwParameters& parameters() const { return p_; }
