@@ -382,13 +382,14 @@ void push_combinations(const Alternatives& a, bool skip_nearest, IkSolutions& ou
   }
 }
 
-/// θ6 of c_R_e = Rz(θ4)·Ry(θ5)·Rz(θ6) for given θ4 and θ5: the angle of the upper 2 × 2 block of
-/// (Rz(θ4)·Ry(θ5))ᵀ·c_R_e. Its entries are of size 1, so θ6 absorbs an error of θ4 instead of adding
-/// to it: near θ5 = 0 or π, θ4 comes from entries of size sin θ5 and is only known to ~1e-16 / sin θ5
-/// rad, but the rotation it composes to is still exact (an error of θ4 moves axis 6 by sin θ5 times it).
-double wrist_theta6(const Eigen::Matrix3d& m, double theta4, double theta5) {
-  const Eigen::Matrix3d n = rot_zy(theta4, theta5).transpose() * m;
-  return std::atan2(n(1, 0) - n(0, 1), n(0, 0) + n(1, 1));
+/// θ6 of c_R_e = Rz(θ4)·Ry(θ5)·Rz(θ6) for given θ4 and θ5 (their cosines and sines): the angle of
+/// the upper 2 × 2 block of (Rz(θ4)·Ry(θ5))ᵀ·c_R_e. Its entries are of size 1, so θ6 absorbs an
+/// error of θ4 instead of adding to it: near θ5 = 0 or π, θ4 comes from entries of size sin θ5 and
+/// is only known to ~1e-16 / sin θ5 rad, but the rotation it composes to is still exact (an error of
+/// θ4 moves axis 6 by sin θ5 times it).
+double wrist_theta6(const Eigen::Matrix3d& m, double c4, double s4, double c5, double s5) {
+  const Eigen::Vector3d x(c4 * c5, s4 * c5, -s5), y(-s4, c4, 0.0);  // columns 0, 1 of Rz(θ4)·Ry(θ5)
+  return std::atan2(y.dot(m.col(0)) - x.dot(m.col(1)), x.dot(m.col(0)) + y.dot(m.col(1)));
 }
 
 /// Below this sin θ5 the wrist counts as singular and θ4 is chosen (q4 = 0) rather than read off
@@ -402,14 +403,18 @@ int wrist_branches(const Eigen::Matrix3d& m, double q4_zero, Joints6 th, Joints6
   if (sb <= kSingularWrist) {
     // Only θ4 ± θ6 is determined: θ4 such that q4 = 0, θ5 from axis 6's component in its plane.
     th[3] = q4_zero;
-    th[4] = std::atan2(m(0, 2) * std::cos(th[3]) + m(1, 2) * std::sin(th[3]), m(2, 2));
-    th[5] = wrist_theta6(m, th[3], th[4]);
+    const double c4 = std::cos(th[3]), s4 = std::sin(th[3]);
+    const double along = m(0, 2) * c4 + m(1, 2) * s4, h = std::hypot(along, m(2, 2));
+    th[4] = std::atan2(along, m(2, 2));
+    th[5] = wrist_theta6(m, c4, s4, m(2, 2) / h, along / h);
     out[0] = th;
     return 1;
   }
+  // The cosines and sines of θ4 and θ5 are these ratios: no trigonometry needed for θ6.
+  const double h = std::hypot(sb, m(2, 2));
   th[3] = std::atan2(m(1, 2), m(0, 2));
   th[4] = std::atan2(sb, m(2, 2));
-  th[5] = wrist_theta6(m, th[3], th[4]);
+  th[5] = wrist_theta6(m, m(0, 2) / sb, m(1, 2) / sb, m(2, 2) / h, sb / h);
   out[0] = th;
   th[3] += kPi;
   th[4] = -th[4];
