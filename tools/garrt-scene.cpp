@@ -41,7 +41,8 @@ struct Options {
 };
 
 /// Which inverse kinematics the planner uses for this arm, and for an analytic one its OPW
-/// parameters, for a numerical one why the analytic solver does not apply.
+/// parameters (and, refined, why the arm is not exactly OPW), for a numerical one why the analytic
+/// solver does not apply.
 std::string ik_text(const garrt::robot::RobotModel& model) {
   const garrt::robot::InverseKinematics ik(model);
   std::ostringstream os;
@@ -52,6 +53,7 @@ std::string ik_text(const garrt::robot::RobotModel& model) {
     const auto um = [](double v) { return std::round(v * 1e6) / 1e6 + 0.0; };
     os << std::setprecision(6) << ": a1 " << um(p.a1) << ", a2 " << um(p.a2) << ", b " << um(p.b) << ", c1 " << um(p.c1)
        << ", c2 " << um(p.c2) << ", c3 " << um(p.c3) << ", c4 " << um(p.c4) << " m";
+    if (ik.refined()) os << " (not exactly OPW: " << ik.why_refined() << ")";
   } else {
     os << ": not OPW: " << ik.why_not_analytic();
   }

@@ -109,12 +109,14 @@ std::string perpendicular(const std::vector<Eigen::Vector3d>& k, int i, int j, d
 
 /// The joint axes at the zero configuration and the OPW base frame (x, y, z at origin).
 struct Axes {
+  bool ideal = false;  // idealised: the frame and axis 4 made exact where the model is only nearly OPW
   std::vector<Eigen::Vector3d> pt, k;  // a point on each axis and its direction
   Eigen::Vector3d origin, x, y, z, wrist;
   Eigen::Vector2d xz(const Eigen::Vector3d& v) const { return {(v - origin).dot(x), (v - origin).dot(z)}; }
 };
 
 /// The axes of an ortho-parallel arm with a spherical wrist, or why they are not; "" when they are.
+/// With a.ideal, y is axis 2 made perpendicular to axis 1, so that the base frame is orthonormal.
 std::string opw_axes(const RobotModel& model, double tol, Axes& a) {
   std::vector<Eigen::Isometry3d> frames;
   model.joint_frames(Eigen::VectorXd::Zero(6), frames, a.k);
@@ -128,7 +130,7 @@ std::string opw_axes(const RobotModel& model, double tol, Axes& a) {
   if (!why.empty()) return why;
   const double s23 = k[1].cross(k[2]).norm();
   if (s23 > tol) return "axes 2 and 3 are " + amount(std::asin(std::min(s23, 1.0))) + " rad from parallel";
-  a.y = k[1];
+  a.y = a.ideal ? (k[1] - k[1].dot(a.z) * a.z).normalized() : k[1];
   a.x = a.y.cross(a.z);
   // Wrist centre: intersection of axes 4, 5 and 6.
   if (k[3].cross(k[4]).norm() < 1e-6) return "axes 4 and 5 are parallel";
@@ -166,6 +168,7 @@ std::string arm_parameters(const Axes& a, double tol, OpwParameters& p, double& 
   const double o2 = std::atan2(v23.x(), v23.y());
   const Eigen::Vector2d v3c = a.xz(a.wrist) - a.xz(a.pt[2]);
   Eigen::Vector2d u4(k[3].dot(a.x), k[3].dot(a.z));
+  if (a.ideal) u4.normalize();  // axis 4 put into the arm plane
   if (u4.dot(v3c) < 0.0) u4 = -u4;
   p.c3 = u4.dot(v3c);
   phi = std::atan2(u4.x(), u4.y());
@@ -236,11 +239,13 @@ std::string verify(const OpwKinematics& opw, const RobotModel& model, const Join
   return "";
 }
 
-Extraction extract(const RobotModel& model, const OpwExtractionOptions& opt) {
+/// The OPW parameters of the model within `tol`; with `ideal`, those of the ideal OPW arm nearest
+/// to a model that is OPW only within `tol` (its base frame and axis 4 made exact).
+Extraction extract(const RobotModel& model, const OpwExtractionOptions& opt, double tol, bool ideal) {
   Extraction out;
-  const double tol = opt.tolerance;
   int flange = -1;
   Axes axes;
+  axes.ideal = ideal;
   OpwParameters p;
   double phi = 0.0;
   out.why = check_joints(model, opt, flange);
@@ -284,14 +289,26 @@ OpwKinematics::OpwKinematics(const OpwParameters& parameters, const Joints6& low
 }
 
 std::optional<OpwKinematics> OpwKinematics::from_model(const RobotModel& model, const OpwExtractionOptions& options) {
-  const Extraction e = extract(model, options);
+  const Extraction e = extract(model, options, options.tolerance, false);
   if (!e.parameters) return std::nullopt;
   const JointLimits l = joint_limits(model);
   return OpwKinematics(*e.parameters, l.lower, l.upper, l.wraps);
 }
 
 std::string OpwKinematics::why_not_opw(const RobotModel& model, const OpwExtractionOptions& options) {
-  return extract(model, options).why;
+  return extract(model, options, options.tolerance, false).why;
+}
+
+std::optional<OpwKinematics> OpwKinematics::idealised_from_model(const RobotModel& model,
+                                                                 const OpwExtractionOptions& options, std::string* why) {
+  check_arg(std::isfinite(options.near_tolerance) && options.near_tolerance > 0.0,
+            "garrt::robot::OpwKinematics::idealised_from_model", "near_tolerance must be finite and > 0, got ",
+            options.near_tolerance);
+  const Extraction e = extract(model, options, options.near_tolerance, true);
+  if (why != nullptr) *why = e.why;
+  if (!e.parameters) return std::nullopt;
+  const JointLimits l = joint_limits(model);
+  return OpwKinematics(*e.parameters, l.lower, l.upper, l.wraps);
 }
 
 Joints6 OpwKinematics::to_canonical(const Joints6& q) const {

@@ -1,4 +1,5 @@
-// The IK front end: analytic for OPW arms, damped least squares for the others.
+// The IK front end: analytic for OPW arms, analytic and refined for nearly OPW ones (rounded angles
+// in the URDF), damped least squares for the others.
 
 #include "garrt/robot/inverse_kinematics.hpp"
 
@@ -6,7 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
+#include <iomanip>
 #include <random>
+#include <regex>
+#include <sstream>
 
 #include "robot/robot_test_util.hpp"
 
@@ -62,6 +68,191 @@ TEST(InverseKinematics, FallsBackToDampedLeastSquares) {
     }
   }
   EXPECT_GE(solved, 27);
+}
+
+const RobotModel& up6() {
+  static const RobotModel m = RobotModel::load(test::up6_urdf());
+  return m;
+}
+
+/// The shipped UP6 written as URDFs often are: every joint axis along its frame's z (x for R and T),
+/// the frames turned by ±π/2 about x and the offsets after them re-expressed, π/2 spelt `half_pi`
+/// (in the flange's and the shapes' rpy too). With the full 1.5707963267948966 it is the same arm.
+RobotModel rotated_up6(const std::string& half_pi) {
+  const std::string exact = "1.5707963267948966";
+  std::string text = test::read_text(test::up6_urdf());
+  text = test::replaced(text, "<origin xyz=\"0.15 0 0.45\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>",
+                        "<origin xyz=\"0.15 0 0.45\" rpy=\"" + exact + " 0 0\"/>\n    <axis xyz=\"0 0 -1\"/>");
+  text = test::replaced(text, "<origin xyz=\"0 0 0.57\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 -1 0\"/>",
+                        "<origin xyz=\"0 0.57 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>");
+  text = test::replaced(text, "<origin xyz=\"0 0 0.13\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0.13 0\" rpy=\"-" + exact + " 0 0\"/>");
+  text = test::replaced(text, "<origin xyz=\"0.64 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 -1 0\"/>",
+                        "<origin xyz=\"0.64 0 0\" rpy=\"" + exact + " 0 0\"/>\n    <axis xyz=\"0 0 1\"/>");
+  text = test::replaced(text, "<origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"1 0 0\"/>",
+                        "<origin xyz=\"0 0 0\" rpy=\"-" + exact + " 0 0\"/>\n    <axis xyz=\"1 0 0\"/>");
+  if (half_pi != exact) text = test::replaced(text, exact, half_pi);
+  return RobotModel::parse(text, "up6_" + half_pi + ".urdf");
+}
+
+constexpr const char* kRoundings[] = {"1.5708", "1.570796", "1.5707963"};
+
+TEST(InverseKinematics, TheRotatedFramesUp6IsTheUp6AndExactlyOpw) {
+  const InverseKinematics ik(rotated_up6("1.5707963267948966"));
+  EXPECT_TRUE(ik.analytic());
+  EXPECT_FALSE(ik.refined());
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 100; ++k) {
+    const Eigen::VectorXd q = test::random_configuration(up6(), rng);
+    EXPECT_LE(test::position_error(ik.model().tip_pose(q), up6().tip_pose(q)), 1e-15);
+    EXPECT_LE(test::rotation_error(ik.model().tip_pose(q), up6().tip_pose(q)), 1e-15);
+  }
+}
+
+TEST(InverseKinematics, RoundedAnglesSayHowFarTheArmIsFromOpw) {
+  EXPECT_EQ(OpwKinematics::why_not_opw(rotated_up6("1.5707963")), "axis 2 is 2.7e-08 rad from perpendicular to axis 1");
+  EXPECT_EQ(OpwKinematics::why_not_opw(rotated_up6("1.5708")), "axis 2 is 3.7e-06 rad from perpendicular to axis 1");
+  // π/2 as 1.571 is 2e-4 rad off: beyond near_tolerance, so numerical, and the message says why.
+  const InverseKinematics coarse(rotated_up6("1.571"));
+  EXPECT_FALSE(coarse.analytic());
+  EXPECT_FALSE(coarse.refined());
+  EXPECT_EQ(coarse.why_not_analytic(), "axis 2 is 0.0002 rad from perpendicular to axis 1");
+  EXPECT_EQ(coarse.why_refined(), "");
+}
+
+/// Solutions closer than 1e-6 (infinity norm).
+bool close(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return (a - b).cwiseAbs().maxCoeff() < 1e-6; }
+
+TEST(InverseKinematics, RoundedAnglesAreSolvedAnalyticallyAndRefinedToExact) {
+  const InverseKinematics exact(up6());
+  for (const char* rounding : kRoundings) {
+    const InverseKinematics ik(rotated_up6(rounding));
+    ASSERT_TRUE(ik.analytic()) << rounding << ": " << ik.why_not_analytic();
+    ASSERT_TRUE(ik.refined()) << rounding;
+    EXPECT_EQ(ik.method(), "analytic (OPW, refined on the exact model)");
+    EXPECT_EQ(ik.why_not_analytic(), "");
+    EXPECT_NE(ik.why_refined().find("rad from perpendicular to axis 1"), std::string::npos) << ik.why_refined();
+    std::mt19937_64 rng(11);
+    IkSolutions sols, exact_sols;
+    double worst_p = 0, worst_r = 0;
+    std::size_t total = 0, exact_total = 0;
+    for (int k = 0; k < 300; ++k) {
+      const Eigen::VectorXd q = test::random_configuration(ik.model(), rng);
+      const Eigen::Isometry3d target = ik.model().tip_pose(q);
+      ik.solve(target, sols);
+      EXPECT_TRUE(std::any_of(sols.begin(), sols.end(), [&](const Joints6& s) { return close(s, q); })) << rounding << " " << k;
+      for (std::size_t a = 0; a < sols.size(); ++a) {
+        EXPECT_TRUE(ik.model().within_limits(sols[a]));
+        worst_p = std::max(worst_p, test::position_error(ik.model().tip_pose(sols[a]), target));
+        worst_r = std::max(worst_r, test::rotation_error(ik.model().tip_pose(sols[a]), target));
+        EXPECT_LE(test::position_error(ik.forward(sols[a]), target), 1e-12);  // forward() is the model's
+        for (std::size_t b = 0; b < a; ++b) EXPECT_FALSE(close(sols[a], sols[b])) << rounding << " " << k;
+      }
+      total += sols.size();
+      exact_total += exact.solve(up6().tip_pose(q), exact_sols);
+    }
+    EXPECT_LE(worst_p, 1e-12) << rounding;
+    EXPECT_LE(worst_r, 1e-12) << rounding;
+    // The exact UP6 at the same joint values: as many solutions, but for the rare one lost at a limit.
+    EXPECT_GE(static_cast<double>(total), 0.99 * static_cast<double>(exact_total)) << rounding;
+    std::ostringstream v;
+    v << std::setprecision(2) << worst_p << " m, " << worst_r << " rad, " << total << " solutions (exact UP6: " << exact_total
+      << ")";
+    ::testing::Test::RecordProperty(std::string("rounded_") + rounding, v.str());
+  }
+}
+
+TEST(InverseKinematics, RefinedSolutionsAtJointLimitsAreFound) {
+  // The ideal arm's counterpart of a solution at a limit may lie just beyond it: refined anyway.
+  const InverseKinematics ik(rotated_up6("1.5708"));
+  ASSERT_TRUE(ik.refined());
+  std::mt19937_64 rng(31);
+  int missing = 0;
+  for (std::size_t i = 0; i < 6; ++i) {
+    for (const bool upper : {false, true}) {
+      for (int k = 0; k < 20; ++k) {
+        Eigen::VectorXd q = test::random_configuration(ik.model(), rng);
+        q[static_cast<Eigen::Index>(i)] = upper ? ik.model().active_joint(i).upper : ik.model().active_joint(i).lower;
+        const auto sols = ik.solve(ik.model().tip_pose(q));
+        if (std::none_of(sols.begin(), sols.end(), [&](const Eigen::VectorXd& s) { return close(s, q); })) ++missing;
+        for (const auto& s : sols) EXPECT_TRUE(ik.model().within_limits(s));
+      }
+    }
+  }
+  EXPECT_EQ(missing, 0);
+}
+
+TEST(InverseKinematics, RefinedSolutionsKeepTheTruncatedMark) {
+  // Every joint ±2 turns: far more solutions than IkSolutions holds, on the refined path too.
+  std::string text = test::read_text(test::up6_urdf());
+  text = std::regex_replace(text, std::regex(R"(lower="-[0-9.]+" upper="[0-9.]+")"), R"(lower="-12.5" upper="12.5")");
+  text = test::replaced(text, "<origin xyz=\"0.15 0 0.45\" rpy=\"0 0 0\"/>", "<origin xyz=\"0.15 0 0.45\" rpy=\"0.000005 0 0\"/>");  // 5e-6 rad: nearly OPW
+  const InverseKinematics ik(RobotModel::parse(text, "wide.urdf"));
+  ASSERT_TRUE(ik.refined()) << ik.why_not_analytic();
+  std::mt19937_64 rng(37);
+  IkSolutions sols;
+  const Eigen::Isometry3d target = ik.model().tip_pose(test::random_configuration(ik.model(), rng));
+  ik.solve(target, sols);
+  EXPECT_TRUE(sols.truncated());
+  EXPECT_EQ(sols.size(), IkSolutions::kCapacity);
+  for (const auto& s : sols) EXPECT_LE(test::position_error(ik.model().tip_pose(s), target), 1e-12);
+}
+
+TEST(InverseKinematics, RefinedSolutionsAreTheNumericalSolversOnes) {
+  const InverseKinematics ik(rotated_up6("1.5708"));
+  ASSERT_TRUE(ik.refined());
+  MultiStartIkOptions all;  // enough starts to find (nearly) every solution
+  all.max_solutions = 64;
+  all.max_starts = 600;
+  all.give_up_after = 600;
+  all.distinct_tolerance = 1e-6;
+  std::mt19937_64 rng(29);
+  std::size_t numerical_total = 0, analytic_total = 0, found_by_both = 0;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Isometry3d target = ik.model().tip_pose(test::random_configuration(ik.model(), rng));
+    const IkSolutions analytic = [&] { IkSolutions s; ik.solve(target, s); return s; }();
+    std::vector<Eigen::VectorXd> numerical;
+    solve_multi_start_ik(ik.chain(), target, nullptr, all, numerical);
+    for (const auto& n : numerical) {
+      EXPECT_TRUE(std::any_of(analytic.begin(), analytic.end(), [&](const Joints6& a) { return close(a, n); }))
+          << "pose " << k << ": a numerical solution the refined analytic one lacks: " << n.transpose();
+    }
+    for (const auto& a : analytic) {
+      if (std::any_of(numerical.begin(), numerical.end(), [&](const Eigen::VectorXd& n) { return close(a, n); })) ++found_by_both;
+    }
+    numerical_total += numerical.size();
+    analytic_total += analytic.size();
+  }
+  // The numerical solver samples; with 600 starts it finds nearly all the analytic solutions.
+  EXPECT_GE(static_cast<double>(found_by_both), 0.9 * static_cast<double>(analytic_total));
+  ::testing::Test::RecordProperty("analytic_solutions", std::to_string(analytic_total));
+  ::testing::Test::RecordProperty("numerical_solutions", std::to_string(numerical_total));
+  ::testing::Test::RecordProperty("found_by_both", std::to_string(found_by_both));
+}
+
+TEST(InverseKinematics, AnExactOpwArmIsNotRefined) {
+  const InverseKinematics ik(up6());
+  ASSERT_TRUE(ik.analytic());
+  EXPECT_FALSE(ik.refined());
+  EXPECT_EQ(ik.why_refined(), "");
+  const OpwKinematics opw = *OpwKinematics::from_model(up6());
+  std::mt19937_64 rng(5);
+  IkSolutions a, b;
+  for (int k = 0; k < 1000; ++k) {
+    const Eigen::Isometry3d target = up6().tip_pose(test::random_configuration(up6(), rng));
+    ik.solve(target, a);
+    opw.solve(target, b);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(std::memcmp(a[i].data(), b[i].data(), sizeof(Joints6)), 0) << k;
+    const auto v = ik.solve(target);
+    ASSERT_EQ(v.size(), b.size());
+    for (std::size_t i = 0; i < v.size(); ++i) ASSERT_EQ(std::memcmp(v[i].data(), b[i].data(), sizeof(Joints6)), 0) << k;
+  }
+}
+
+TEST(InverseKinematics, AnArmFarFromOpwSaysHowFar) {
+  const InverseKinematics ik(RobotModel::parse(kOffsetWrist, "offset.urdf"));
+  EXPECT_FALSE(ik.refined());
+  EXPECT_EQ(ik.why_not_analytic(), "axis 6 does not pass through the wrist centre (0.04 m from it)");
 }
 
 }  // namespace

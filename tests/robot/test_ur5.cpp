@@ -52,6 +52,8 @@ TEST(Ur5, OpwDetectionTrueForTheUp6FalseForTheUr5) {
   const InverseKinematics ur5(RobotModel::load(ur5_urdf()));
   EXPECT_FALSE(ur5.analytic());
   EXPECT_EQ(ur5.why_not_analytic(), "axis 6 does not pass through the wrist centre (0.095 m from it)");
+  EXPECT_FALSE(up6.refined());
+  EXPECT_FALSE(ur5.refined());
   EXPECT_EQ(ur5.method(), "numerical (multi-start damped least squares)");
 }
 

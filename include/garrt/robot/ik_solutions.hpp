@@ -46,6 +46,8 @@ class IkSolutions {
       truncated_ = true;
     }
   }
+  /// Marks the list truncated (solutions were dropped before they reached it).
+  void mark_truncated() { truncated_ = true; }
   /// The solutions as a vector (allocates).
   std::vector<Joints6> to_vector() const { return std::vector<Joints6>(begin(), end()); }
 

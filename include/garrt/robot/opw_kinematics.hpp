@@ -57,6 +57,11 @@ struct OpwExtractionOptions {
   std::string flange_link;
   /// Geometric tolerance (m, rad) of the structure tests and of the forward-kinematics check.
   double tolerance = 1e-9;
+  /// The same tolerance for idealised_from_model(): a chain within it is *nearly* OPW. 1e-5 (m and
+  /// rad) admits the rounding of angles in URDFs — π/2 written 1.5708 is 3.7e-6 rad off, and tilts
+  /// what follows it by as little, which moves a 1.4 m arm's joints by under 5.2e-6 m — and refuses
+  /// the offsets of genuinely non-OPW designs (0.1 mm and more).
+  double near_tolerance = 1e-5;
 };
 
 /// The OPW solver bound to one model's joint limits. Copyable; solve() is const and allocation-free.
@@ -80,9 +85,23 @@ class OpwKinematics {
   /// 2.7e-08 rad from perpendicular to axis 1"), or "" if it would not.
   static std::string why_not_opw(const RobotModel& model, const OpwExtractionOptions& options = {});
 
+  /// For a chain that is OPW only within options.near_tolerance (its URDF's angles rounded, say):
+  /// the ideal OPW arm fitted to its geometry at q = 0 as from_model() does, with its base frame
+  /// made orthonormal (axis 2 projected perpendicular to axis 1) and axis 4 put into the arm plane,
+  /// verified by forward kinematics to 10 × near_tolerance. Its solutions are near the model's, not
+  /// at them: InverseKinematics refines them on the exact chain. Also works for an exact OPW chain.
+  /// @returns std::nullopt, with the reason ("axis 2 is 0.01 rad from perpendicular to axis 1") in
+  ///          *why when given, when the chain is not even nearly OPW.
+  /// @throws InvalidArgument if near_tolerance is not finite and > 0, or as from_model().
+  static std::optional<OpwKinematics> idealised_from_model(const RobotModel& model,
+                                                           const OpwExtractionOptions& options = {},
+                                                           std::string* why = nullptr);
+
   const OpwParameters& parameters() const { return p_; }
   const Joints6& lower() const { return lower_; }
   const Joints6& upper() const { return upper_; }
+  /// True for the joints reported in (−π, π] without limits (continuous joints).
+  const std::array<bool, 6>& wraps() const { return wraps_; }
 
   /// Tip pose in the model base frame at joint values q.
   Eigen::Isometry3d forward(const Joints6& q) const;
