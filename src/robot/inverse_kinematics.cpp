@@ -75,7 +75,11 @@ std::vector<Eigen::VectorXd> InverseKinematics::solve(const Eigen::Isometry3d& b
   std::vector<Eigen::VectorXd> out;
   if (opw_) {
     IkSolutions s;
-    refined_ ? solve_refined(base_T_tip, s) : opw_->solve(base_T_tip, s);
+    if (refined_) {
+      solve_refined(base_T_tip, s);
+    } else {
+      opw_->solve(base_T_tip, s);
+    }
     for (const auto& q : s) out.emplace_back(q);
     return out;
   }
@@ -96,7 +100,7 @@ std::size_t InverseKinematics::solve(const Eigen::Isometry3d& base_T_tip, IkSolu
 }
 
 Eigen::Isometry3d InverseKinematics::forward(const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  if (opw_ && !refined_ && q.size() == 6) return opw_->forward(q);  // refined: the ideal arm's poses are not the model's
+  if (opw_ && !refined_ && q.size() == 6) return opw_->forward(q);  // (the ideal arm's poses are not the model's)
   return chain_.tip_pose(q);
 }
 

@@ -103,8 +103,8 @@ std::string amount(double v) {
 std::string perpendicular(const std::vector<Eigen::Vector3d>& k, int i, int j, double tol) {
   const double c = std::abs(k[static_cast<std::size_t>(i - 1)].dot(k[static_cast<std::size_t>(j - 1)]));
   if (c <= tol) return "";
-  return "axis " + std::to_string(i) + " is " + amount(std::asin(std::min(c, 1.0))) + " rad from perpendicular to axis " +
-         std::to_string(j);
+  return "axis " + std::to_string(i) + " is " + amount(std::asin(std::min(c, 1.0))) +
+         " rad from perpendicular to axis " + std::to_string(j);
 }
 
 /// The joint axes at the zero configuration and the OPW base frame (x, y, z at origin).

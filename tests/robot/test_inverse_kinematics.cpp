@@ -85,7 +85,8 @@ RobotModel rotated_up6(const std::string& half_pi) {
                         "<origin xyz=\"0.15 0 0.45\" rpy=\"" + exact + " 0 0\"/>\n    <axis xyz=\"0 0 -1\"/>");
   text = test::replaced(text, "<origin xyz=\"0 0 0.57\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 -1 0\"/>",
                         "<origin xyz=\"0 0.57 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 0 1\"/>");
-  text = test::replaced(text, "<origin xyz=\"0 0 0.13\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0.13 0\" rpy=\"-" + exact + " 0 0\"/>");
+  text = test::replaced(text, "<origin xyz=\"0 0 0.13\" rpy=\"0 0 0\"/>",
+                        "<origin xyz=\"0 0.13 0\" rpy=\"-" + exact + " 0 0\"/>");
   text = test::replaced(text, "<origin xyz=\"0.64 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 -1 0\"/>",
                         "<origin xyz=\"0.64 0 0\" rpy=\"" + exact + " 0 0\"/>\n    <axis xyz=\"0 0 1\"/>");
   text = test::replaced(text, "<origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"1 0 0\"/>",
@@ -139,7 +140,8 @@ TEST(InverseKinematics, RoundedAnglesAreSolvedAnalyticallyAndRefinedToExact) {
       const Eigen::VectorXd q = test::random_configuration(ik.model(), rng);
       const Eigen::Isometry3d target = ik.model().tip_pose(q);
       ik.solve(target, sols);
-      EXPECT_TRUE(std::any_of(sols.begin(), sols.end(), [&](const Joints6& s) { return close(s, q); })) << rounding << " " << k;
+      EXPECT_TRUE(std::any_of(sols.begin(), sols.end(), [&](const Joints6& s) { return close(s, q); }))
+          << rounding << " " << k;
       for (std::size_t a = 0; a < sols.size(); ++a) {
         EXPECT_TRUE(ik.model().within_limits(sols[a]));
         worst_p = std::max(worst_p, test::position_error(ik.model().tip_pose(sols[a]), target));
@@ -155,8 +157,8 @@ TEST(InverseKinematics, RoundedAnglesAreSolvedAnalyticallyAndRefinedToExact) {
     // The exact UP6 at the same joint values: as many solutions, but for the rare one lost at a limit.
     EXPECT_GE(static_cast<double>(total), 0.99 * static_cast<double>(exact_total)) << rounding;
     std::ostringstream v;
-    v << std::setprecision(2) << worst_p << " m, " << worst_r << " rad, " << total << " solutions (exact UP6: " << exact_total
-      << ")";
+    v << std::setprecision(2) << worst_p << " m, " << worst_r << " rad, " << total
+      << " solutions (exact UP6: " << exact_total << ")";
     ::testing::Test::RecordProperty(std::string("rounded_") + rounding, v.str());
   }
 }
@@ -185,7 +187,8 @@ TEST(InverseKinematics, RefinedSolutionsKeepTheTruncatedMark) {
   // Every joint ±2 turns: far more solutions than IkSolutions holds, on the refined path too.
   std::string text = test::read_text(test::up6_urdf());
   text = std::regex_replace(text, std::regex(R"(lower="-[0-9.]+" upper="[0-9.]+")"), R"(lower="-12.5" upper="12.5")");
-  text = test::replaced(text, "<origin xyz=\"0.15 0 0.45\" rpy=\"0 0 0\"/>", "<origin xyz=\"0.15 0 0.45\" rpy=\"0.000005 0 0\"/>");  // 5e-6 rad: nearly OPW
+  text = test::replaced(text, "<origin xyz=\"0.15 0 0.45\" rpy=\"0 0 0\"/>",
+                        "<origin xyz=\"0.15 0 0.45\" rpy=\"0.000005 0 0\"/>");  // 5e-6 rad: nearly OPW
   const InverseKinematics ik(RobotModel::parse(text, "wide.urdf"));
   ASSERT_TRUE(ik.refined()) << ik.why_not_analytic();
   std::mt19937_64 rng(37);
@@ -217,7 +220,8 @@ TEST(InverseKinematics, RefinedSolutionsAreTheNumericalSolversOnes) {
           << "pose " << k << ": a numerical solution the refined analytic one lacks: " << n.transpose();
     }
     for (const auto& a : analytic) {
-      if (std::any_of(numerical.begin(), numerical.end(), [&](const Eigen::VectorXd& n) { return close(a, n); })) ++found_by_both;
+      const auto same = [&](const Eigen::VectorXd& n) { return close(a, n); };
+      if (std::any_of(numerical.begin(), numerical.end(), same)) ++found_by_both;
     }
     numerical_total += numerical.size();
     analytic_total += analytic.size();

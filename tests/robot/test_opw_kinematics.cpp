@@ -234,8 +234,9 @@ bool same_wrist(const Joints6& u, const Joints6& t) {
   if (wrap(u[4] - t[4]) >= 1e-6) return false;
   if (wrap(u[3] - t[3]) < 1e-6 && wrap(u[5] - t[5]) < 1e-6) return true;
   const auto wrist = [](const Joints6& a) {
-    return Eigen::Matrix3d(Eigen::AngleAxisd(a[3], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a[4], Eigen::Vector3d::UnitY()) *
-                           Eigen::AngleAxisd(a[5], Eigen::Vector3d::UnitZ()));
+    using Eigen::AngleAxisd;
+    return Eigen::Matrix3d(AngleAxisd(a[3], Eigen::Vector3d::UnitZ()) * AngleAxisd(a[4], Eigen::Vector3d::UnitY()) *
+                           AngleAxisd(a[5], Eigen::Vector3d::UnitZ()));
   };
   return std::abs(std::sin(t[4])) <= 1e-6 && Eigen::AngleAxisd(wrist(u).transpose() * wrist(t)).angle() <= 1e-10;
 }

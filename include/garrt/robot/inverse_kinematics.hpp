@@ -5,8 +5,9 @@
 /// OpwKinematics::from_model()); when it is one only nearly (OpwExtractionOptions::near_tolerance:
 /// rounded angles in the URDF), the ideal OPW arm's solutions refined on the exact chain by a few
 /// damped Gauss–Newton steps (solve_numerical_ik()); multi-start damped least squares
-/// (solve_multi_start_ik()) otherwise. Callers — the planner, the goal sampler, the tools, the Python bindings — use it the
-/// same way for both; which one applies is decided from the model alone.
+/// (solve_multi_start_ik()) otherwise. Callers — the planner, the goal sampler, the tools, the
+/// Python bindings — use it the same way for all three; which one applies is decided from the model
+/// alone.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -37,7 +38,8 @@ class InverseKinematics {
   /// (its limits opened by kRefineMargin) and each of its solutions is refined on the model's chain,
   /// kept only when it converges to 1e-12 m and 1e-12 rad within the limits.
   bool refined() const { return refined_; }
-  /// The analytic solver, when there is one (when refined(), the ideal arm's: its poses are not the model's).
+  /// The analytic solver, when there is one (when refined(), the ideal arm's, whose poses are not
+  /// quite the model's).
   const std::optional<OpwKinematics>& opw() const { return opw_; }
   /// Why the analytic solver does not apply, with the deviation ("axis 6 does not pass through the
   /// wrist centre (0.095 m from it)"), or "".
