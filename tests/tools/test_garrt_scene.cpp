@@ -274,6 +274,17 @@ TEST_F(GarrtScene, ReportsWhichInverseKinematicsApplies) {
             std::string::npos)
       << ur5.err;
   EXPECT_NE(ur5.err.find("collision-free"), std::string::npos) << ur5.err;
+  // The UP6 with its L axis tilted by 3.7e-6 rad (π/2 rounded to 1.5708 would do that): refined.
+  dir_.write("tilted.urdf", garrt::test::replaced(garrt::test::read_text(garrt::test::up6_urdf()),
+                                                  "<origin xyz=\"0.15 0 0.45\" rpy=\"0 0 0\"/>",
+                                                  "<origin xyz=\"0.15 0 0.45\" rpy=\"0.0000037 0 0\"/>"));
+  const RunResult tilted = run(dir_.write("tilted.yaml", "robot: { urdf: tilted.urdf }\nstart: [0, 0, 0, 0, -90, 0]\n"));
+  EXPECT_EQ(tilted.code, 0) << tilted.err;
+  EXPECT_NE(tilted.err.find("inverse kinematics: analytic (OPW, refined on the exact model): a1 0.15, a2 -0.13"),
+            std::string::npos)
+      << tilted.err;
+  EXPECT_NE(tilted.err.find("(not exactly OPW: axis 2 is 3.7e-06 rad from perpendicular to axis 1)"), std::string::npos)
+      << tilted.err;
 }
 
 TEST_F(GarrtScene, UnwritableOutputExitsOneAndLeavesNoTemporary) {
