@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
+#include <utility>
 
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
@@ -19,6 +21,14 @@ constexpr int kMaxAlternatives = 8;  // per joint and branch
 
 Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 Eigen::Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+/// Rz(a)·Ry(b), written out: the arm's O_R_c (a = θ1, b = θ2 + θ3) and the wrist's first two turns.
+Eigen::Matrix3d rot_zy(double a, double b) {
+  const double sa = std::sin(a), ca = std::cos(a), sb = std::sin(b), cb = std::cos(b);
+  Eigen::Matrix3d r;
+  r << ca * cb, -sa, ca * sb, sa * cb, ca, sa * sb, -sb, 0.0, cb;
+  return r;
+}
 
 /// Closest points of the lines p + s·u and q + t·v (u, v unit, not parallel).
 void closest_points(const Eigen::Vector3d& p, const Eigen::Vector3d& u, const Eigen::Vector3d& q,
@@ -82,14 +92,31 @@ std::string check_joints(const RobotModel& model, const OpwExtractionOptions& op
   return "";
 }
 
+/// A deviation for a refusal's message, to two digits ("2.7e-08").
+std::string amount(double v) {
+  std::ostringstream os;
+  os << std::setprecision(2) << v;
+  return os.str();
+}
+
+/// "" when unit axes i and j (1-based) are perpendicular within tol, else how far they are from it.
+std::string perpendicular(const std::vector<Eigen::Vector3d>& k, int i, int j, double tol) {
+  const double c = std::abs(k[static_cast<std::size_t>(i - 1)].dot(k[static_cast<std::size_t>(j - 1)]));
+  if (c <= tol) return "";
+  return "axis " + std::to_string(i) + " is " + amount(std::asin(std::min(c, 1.0))) +
+         " rad from perpendicular to axis " + std::to_string(j);
+}
+
 /// The joint axes at the zero configuration and the OPW base frame (x, y, z at origin).
 struct Axes {
+  bool ideal = false;  // idealised: the frame and axis 4 made exact where the model is only nearly OPW
   std::vector<Eigen::Vector3d> pt, k;  // a point on each axis and its direction
   Eigen::Vector3d origin, x, y, z, wrist;
   Eigen::Vector2d xz(const Eigen::Vector3d& v) const { return {(v - origin).dot(x), (v - origin).dot(z)}; }
 };
 
 /// The axes of an ortho-parallel arm with a spherical wrist, or why they are not; "" when they are.
+/// With a.ideal, y is axis 2 made perpendicular to axis 1, so that the base frame is orthonormal.
 std::string opw_axes(const RobotModel& model, double tol, Axes& a) {
   std::vector<Eigen::Isometry3d> frames;
   model.joint_frames(Eigen::VectorXd::Zero(6), frames, a.k);
@@ -99,20 +126,25 @@ std::string opw_axes(const RobotModel& model, double tol, Axes& a) {
   // Base frame O: z along axis 1, origin the foot of the model origin on axis 1.
   a.z = k[0];
   a.origin = a.pt[0] + (-a.pt[0]).dot(a.z) * a.z;
-  if (std::abs(a.z.dot(k[1])) > tol) return "axis 2 is not perpendicular to axis 1";
-  if (k[1].cross(k[2]).norm() > tol) return "axes 2 and 3 are not parallel";
-  a.y = k[1];
+  std::string why = perpendicular(k, 2, 1, tol);
+  if (!why.empty()) return why;
+  const double s23 = k[1].cross(k[2]).norm();
+  if (s23 > tol) return "axes 2 and 3 are " + amount(std::asin(std::min(s23, 1.0))) + " rad from parallel";
+  a.y = a.ideal ? (k[1] - k[1].dot(a.z) * a.z).normalized() : k[1];
   a.x = a.y.cross(a.z);
   // Wrist centre: intersection of axes 4, 5 and 6.
   if (k[3].cross(k[4]).norm() < 1e-6) return "axes 4 and 5 are parallel";
   Eigen::Vector3d c45, c54;
   closest_points(a.pt[3], k[3], a.pt[4], k[4], c45, c54);
-  if ((c45 - c54).norm() > tol) return "axes 4 and 5 do not intersect (no spherical wrist)";
+  const double gap45 = (c45 - c54).norm();
+  if (gap45 > tol) return "axes 4 and 5 do not intersect (no spherical wrist): they pass " + amount(gap45) + " m apart";
   a.wrist = 0.5 * (c45 + c54);
-  if (line_distance(a.wrist, a.pt[5], k[5]) > tol) return "axis 6 does not pass through the wrist centre";
-  if (std::abs(k[3].dot(k[2])) > tol) return "axis 4 is not perpendicular to axis 3";
-  if (std::abs(k[4].dot(k[3])) > tol) return "axis 5 is not perpendicular to axis 4";
-  if (std::abs(k[5].dot(k[4])) > tol) return "axis 6 is not perpendicular to axis 5";
+  const double miss6 = line_distance(a.wrist, a.pt[5], k[5]);
+  if (miss6 > tol) return "axis 6 does not pass through the wrist centre (" + amount(miss6) + " m from it)";
+  for (const auto& ij : {std::pair{4, 3}, std::pair{5, 4}, std::pair{6, 5}}) {
+    why = perpendicular(k, ij.first, ij.second, tol);
+    if (!why.empty()) return why;
+  }
   // a1 ≥ 0 by the choice of y's sign; with a1 = 0, put the wrist centre at x ≥ 0.
   const Eigen::Vector2d j2 = a.xz(a.pt[1]);
   if (j2.x() < -tol || (std::abs(j2.x()) <= tol && a.xz(a.wrist).x() < 0.0)) {
@@ -136,6 +168,7 @@ std::string arm_parameters(const Axes& a, double tol, OpwParameters& p, double& 
   const double o2 = std::atan2(v23.x(), v23.y());
   const Eigen::Vector2d v3c = a.xz(a.wrist) - a.xz(a.pt[2]);
   Eigen::Vector2d u4(k[3].dot(a.x), k[3].dot(a.z));
+  if (a.ideal) u4.normalize();  // axis 4 put into the arm plane
   if (u4.dot(v3c) < 0.0) u4 = -u4;
   p.c3 = u4.dot(v3c);
   phi = std::atan2(u4.x(), u4.y());
@@ -169,9 +202,12 @@ std::string wrist_parameters(const RobotModel& model, int flange, const Axes& a,
   Eigen::Vector3d u6 = a.k[5];
   if ((flange_point - a.wrist).dot(u6) < 0.0) u6 = -u6;
   p.c4 = (flange_point - a.wrist).dot(u6);
-  if (flange >= 0 && line_distance(flange_point, a.wrist, u6) > tol) return "the flange link's origin is not on axis 6";
+  const double off6 = flange >= 0 ? line_distance(flange_point, a.wrist, u6) : 0.0;
+  if (off6 > tol) return "the flange link's origin is " + amount(off6) + " m from axis 6";
   const Eigen::Vector3d w = (opw_R_c * rot_z(o4)).transpose() * (base_R_opw.transpose() * u6);
-  if (std::abs(w.y()) > tol) return "axis 6 is not in the plane normal to axis 5";
+  if (std::abs(w.y()) > tol) {
+    return "axis 6 is " + amount(std::asin(std::min(std::abs(w.y()), 1.0))) + " rad out of the plane normal to axis 5";
+  }
   p.offsets[4] = std::atan2(w.x(), w.z());
   p.signs[5] = a.k[5].dot(u6) > 0 ? 1 : -1;
   p.offsets[5] = 0.0;
@@ -203,11 +239,13 @@ std::string verify(const OpwKinematics& opw, const RobotModel& model, const Join
   return "";
 }
 
-Extraction extract(const RobotModel& model, const OpwExtractionOptions& opt) {
+/// The OPW parameters of the model within `tol`; with `ideal`, those of the ideal OPW arm nearest
+/// to a model that is OPW only within `tol` (its base frame and axis 4 made exact).
+Extraction extract(const RobotModel& model, const OpwExtractionOptions& opt, double tol, bool ideal) {
   Extraction out;
-  const double tol = opt.tolerance;
   int flange = -1;
   Axes axes;
+  axes.ideal = ideal;
   OpwParameters p;
   double phi = 0.0;
   out.why = check_joints(model, opt, flange);
@@ -251,14 +289,26 @@ OpwKinematics::OpwKinematics(const OpwParameters& parameters, const Joints6& low
 }
 
 std::optional<OpwKinematics> OpwKinematics::from_model(const RobotModel& model, const OpwExtractionOptions& options) {
-  const Extraction e = extract(model, options);
+  const Extraction e = extract(model, options, options.tolerance, false);
   if (!e.parameters) return std::nullopt;
   const JointLimits l = joint_limits(model);
   return OpwKinematics(*e.parameters, l.lower, l.upper, l.wraps);
 }
 
 std::string OpwKinematics::why_not_opw(const RobotModel& model, const OpwExtractionOptions& options) {
-  return extract(model, options).why;
+  return extract(model, options, options.tolerance, false).why;
+}
+
+std::optional<OpwKinematics> OpwKinematics::idealised_from_model(const RobotModel& model,
+                                                                 const OpwExtractionOptions& options, std::string* why) {
+  check_arg(std::isfinite(options.near_tolerance) && options.near_tolerance > 0.0,
+            "garrt::robot::OpwKinematics::idealised_from_model", "near_tolerance must be finite and > 0, got ",
+            options.near_tolerance);
+  const Extraction e = extract(model, options, options.near_tolerance, true);
+  if (why != nullptr) *why = e.why;
+  if (!e.parameters) return std::nullopt;
+  const JointLimits l = joint_limits(model);
+  return OpwKinematics(*e.parameters, l.lower, l.upper, l.wraps);
 }
 
 Joints6 OpwKinematics::to_canonical(const Joints6& q) const {
@@ -349,6 +399,47 @@ void push_combinations(const Alternatives& a, bool skip_nearest, IkSolutions& ou
   }
 }
 
+/// θ6 of c_R_e = Rz(θ4)·Ry(θ5)·Rz(θ6) for given θ4 and θ5 (their cosines and sines): the angle of
+/// the upper 2 × 2 block of (Rz(θ4)·Ry(θ5))ᵀ·c_R_e. Its entries are of size 1, so θ6 absorbs an
+/// error of θ4 instead of adding to it: near θ5 = 0 or π, θ4 comes from entries of size sin θ5 and
+/// is only known to ~1e-16 / sin θ5 rad, but the rotation it composes to is still exact (an error of
+/// θ4 moves axis 6 by sin θ5 times it).
+double wrist_theta6(const Eigen::Matrix3d& m, double c4, double s4, double c5, double s5) {
+  const Eigen::Vector3d x(c4 * c5, s4 * c5, -s5), y(-s4, c4, 0.0);  // columns 0, 1 of Rz(θ4)·Ry(θ5)
+  return std::atan2(y.dot(m.col(0)) - x.dot(m.col(1)), x.dot(m.col(0)) + y.dot(m.col(1)));
+}
+
+/// Below this sin θ5 the wrist counts as singular and θ4 is chosen (q4 = 0) rather than read off
+/// entries this small; the pose is then off by at most sin θ5 ≤ 1e-12 rad.
+constexpr double kSingularWrist = 1e-12;
+
+/// The wrist branches (θ4, θ5, θ6) of c_R_e = m, completing the arm angles in `th`, written to
+/// `out`: two (θ4, θ5, θ6 and θ4 + π, −θ5, θ6 + π), or one at a singular wrist. @returns how many.
+int wrist_branches(const Eigen::Matrix3d& m, double q4_zero, Joints6 th, Joints6* out) {
+  const double sb = std::hypot(m(0, 2), m(1, 2));
+  if (sb <= kSingularWrist) {
+    // Only θ4 ± θ6 is determined: θ4 such that q4 = 0, θ5 from axis 6's component in its plane.
+    th[3] = q4_zero;
+    const double c4 = std::cos(th[3]), s4 = std::sin(th[3]);
+    const double along = m(0, 2) * c4 + m(1, 2) * s4, h = std::hypot(along, m(2, 2));
+    th[4] = std::atan2(along, m(2, 2));
+    th[5] = wrist_theta6(m, c4, s4, m(2, 2) / h, along / h);
+    out[0] = th;
+    return 1;
+  }
+  // The cosines and sines of θ4 and θ5 are these ratios: no trigonometry needed for θ6.
+  const double h = std::hypot(sb, m(2, 2));
+  th[3] = std::atan2(m(1, 2), m(0, 2));
+  th[4] = std::atan2(sb, m(2, 2));
+  th[5] = wrist_theta6(m, m(0, 2) / sb, m(1, 2) / sb, m(2, 2) / h, sb / h);
+  out[0] = th;
+  th[3] += kPi;
+  th[4] = -th[4];
+  th[5] += kPi;
+  out[1] = th;
+  return 2;
+}
+
 }  // namespace
 
 void OpwKinematics::emit(const std::array<Joints6, kMaxBranches>& branches, int n, IkSolutions& out) const {
@@ -415,36 +506,12 @@ std::size_t OpwKinematics::solve(const Eigen::Isometry3d& base_T_tip, IkSolution
       const double theta3 = e * gamma - psi3_;
       const double theta2 = alpha - e * beta;
       // Wrist: ZYZ angles of c_R_e = (O_R_c)ᵀ·O_R_e with O_R_c = Rz(θ1)·Ry(θ2 + θ3).
-      const double s1 = std::sin(theta1), co1 = std::cos(theta1);
-      const double s23 = std::sin(theta2 + theta3), c23 = std::cos(theta2 + theta3);
-      Eigen::Matrix3d r0c;
-      r0c << co1 * c23, -s1, co1 * s23, s1 * c23, co1, s1 * s23, -s23, 0.0, c23;
-      const Eigen::Matrix3d m = r0c.transpose() * r;
-      const double sb = std::hypot(m(0, 2), m(1, 2));
+      const Eigen::Matrix3d m = rot_zy(theta1, theta2 + theta3).transpose() * r;
       Joints6 th;
       th[0] = theta1;
       th[1] = theta2;
       th[2] = theta3;
-      if (sb > 1e-12) {
-        th[3] = std::atan2(m(1, 2), m(0, 2));
-        th[4] = std::atan2(sb, m(2, 2));
-        th[5] = std::atan2(m(2, 1), -m(2, 0));
-        branches[static_cast<std::size_t>(n++)] = th;
-        th[3] += kPi;
-        th[4] = -th[4];
-        th[5] += kPi;
-        branches[static_cast<std::size_t>(n++)] = th;
-      } else {
-        th[3] = p_.offsets[3];  // q4 = 0: only θ4 ± θ6 is determined here
-        if (m(2, 2) > 0.0) {
-          th[4] = 0.0;
-          th[5] = std::atan2(m(1, 0), m(0, 0)) - th[3];
-        } else {
-          th[4] = kPi;
-          th[5] = th[3] - std::atan2(-m(0, 1), m(1, 1));
-        }
-        branches[static_cast<std::size_t>(n++)] = th;
-      }
+      n += wrist_branches(m, p_.offsets[3], th, &branches[static_cast<std::size_t>(n)]);
     }
   }
   emit(branches, n, out);

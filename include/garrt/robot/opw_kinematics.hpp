@@ -24,7 +24,9 @@
 /// two wrist (θ4, θ5, θ6) branches — at most 8 — and each joint whose limits span more than 2π
 /// adds its q ± 2π alternatives. The arm part follows the paper's geometric derivation (law of
 /// cosines in the arm plane); the wrist angles are the ZYZ Euler angles of (O_R_c)ᵀ·O_R_e. At a wrist
-/// singularity (θ5 = 0 or π) only θ4 ± θ6 is defined: θ4 is set so that q4 = 0.
+/// singularity (θ5 = 0 or π) only θ4 ± θ6 is defined: θ4 is set so that q4 = 0. θ6 is computed from
+/// θ4 and θ5 (the rotation left for it), not read off independently, so the composed rotation stays
+/// exact however ill-determined θ4 is near a singularity.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -55,6 +57,11 @@ struct OpwExtractionOptions {
   std::string flange_link;
   /// Geometric tolerance (m, rad) of the structure tests and of the forward-kinematics check.
   double tolerance = 1e-9;
+  /// The same tolerance for idealised_from_model(): a chain within it is *nearly* OPW. 1e-5 (m and
+  /// rad) admits the rounding of angles in URDFs — π/2 written 1.5708 is 3.7e-6 rad off, and tilts
+  /// what follows it by as little, which moves a 1.4 m arm's joints by under 5.2e-6 m — and refuses
+  /// the offsets of genuinely non-OPW designs (0.1 mm and more).
+  double near_tolerance = 1e-5;
 };
 
 /// The OPW solver bound to one model's joint limits. Copyable; solve() is const and allocation-free.
@@ -74,13 +81,27 @@ class OpwKinematics {
   /// @throws InvalidArgument if options.flange_link is not a link after joint 6 on the chain.
   static std::optional<OpwKinematics> from_model(const RobotModel& model, const OpwExtractionOptions& options = {});
 
-  /// Why from_model() returned nullopt for this model ("axes 2 and 3 are not parallel"), or "" if it
-  /// would not.
+  /// Why from_model() returned nullopt for this model, with the size of the deviation ("axis 2 is
+  /// 2.7e-08 rad from perpendicular to axis 1"), or "" if it would not.
   static std::string why_not_opw(const RobotModel& model, const OpwExtractionOptions& options = {});
+
+  /// For a chain that is OPW only within options.near_tolerance (its URDF's angles rounded, say):
+  /// the ideal OPW arm fitted to its geometry at q = 0 as from_model() does, with its base frame
+  /// made orthonormal (axis 2 projected perpendicular to axis 1) and axis 4 put into the arm plane,
+  /// verified by forward kinematics to 10 × near_tolerance. Its solutions are near the model's, not
+  /// at them: InverseKinematics refines them on the exact chain. Also works for an exact OPW chain.
+  /// @returns std::nullopt, with the reason ("axis 2 is 0.01 rad from perpendicular to axis 1") in
+  ///          *why when given, when the chain is not even nearly OPW.
+  /// @throws InvalidArgument if near_tolerance is not finite and > 0, or as from_model().
+  static std::optional<OpwKinematics> idealised_from_model(const RobotModel& model,
+                                                           const OpwExtractionOptions& options = {},
+                                                           std::string* why = nullptr);
 
   const OpwParameters& parameters() const { return p_; }
   const Joints6& lower() const { return lower_; }
   const Joints6& upper() const { return upper_; }
+  /// True for the joints reported in (−π, π] without limits (continuous joints).
+  const std::array<bool, 6>& wraps() const { return wraps_; }
 
   /// Tip pose in the model base frame at joint values q.
   Eigen::Isometry3d forward(const Joints6& q) const;
