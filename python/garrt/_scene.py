@@ -14,7 +14,8 @@ from ._progress import end_line, plan_progress
 class Robot:
     """The scene's arm (its URDF): ``fk(q)`` the tip link's pose in the robot base frame (4 x 4,
     metres), ``ik(pose)`` all joint solutions (k, dof) for such a pose (4 x 4 or x, y, z, qw, qx,
-    qy, qz; analytic OPW solver where the arm fits it, else numerical)."""
+    qy, qz; analytic OPW solver where the arm fits it, else numerical); ``ik_method`` names the
+    solver as garrt-scene does (an arm within 1e-5 of OPW: analytic, refined on the exact model)."""
 
     def __init__(self, scene):
         self._s = scene
@@ -25,6 +26,7 @@ class Robot:
     upper_limits = property(lambda self: self._s.upper_limits)
     tip_link = property(lambda self: self._s.tip_link)
     analytic_ik = property(lambda self: self._s.ik_analytic())
+    ik_method = property(lambda self: self._s.ik_method())  # e.g. "analytic (OPW, refined on the exact model)"
 
     def fk(self, q):
         return self._s.fk(_floats(q, "q"))

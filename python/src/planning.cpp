@@ -192,6 +192,10 @@ void bind_robot(py::class_<PyScene>& c) {
       .def("ik_analytic", [](PyScene& s) {
         std::lock_guard<std::mutex> lock(s.mutex);
         return s.kinematics().analytic();
+      })
+      .def("ik_method", [](PyScene& s) {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        return s.kinematics().method();
       });
 }
 

@@ -27,6 +27,7 @@ def test_fk_and_ik_agree(env1):
     rng = np.random.default_rng(4)
     lo, hi = env1.robot.lower_limits, env1.robot.upper_limits
     assert env1.robot.dof == 6 and len(env1.robot.joint_names) == 6 and env1.robot.analytic_ik
+    assert env1.robot.ik_method == "analytic (OPW)", env1.robot.ik_method
     for _ in range(20):
         q = lo + (hi - lo) * rng.uniform(0.1, 0.9, size=6)
         T = env1.robot.fk(q)
@@ -43,6 +44,7 @@ def test_numerical_ik_for_an_arm_without_opw(data_dir):
     """The UR5-like arm has no spherical wrist: Scene.robot.ik and grasp_ik go numerical, untold."""
     ur5 = garrt.Scene.load(data_dir / "scenes" / "ur5_env1.yaml")
     assert not ur5.robot.analytic_ik
+    assert ur5.robot.ik_method.startswith("numerical"), ur5.robot.ik_method
     rng = np.random.default_rng(8)
     lo, hi = ur5.robot.lower_limits, ur5.robot.upper_limits
     for _ in range(10):
