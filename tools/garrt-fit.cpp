@@ -162,7 +162,8 @@ int main(int argc, char** argv) {
         std::cerr << "garrt-fit: " << result.summary.dropped << (result.summary.dropped == 1 ? " component" : " components")
                   << " of " << poses << (poses == 1 ? " pose" : " poses") << " dropped under --min-weight "
                   << (o.min_weight ? garrt::io::format_double(*o.min_weight) : std::string("auto"))
-                  << " (cluster 0 in --assignments; --min-weight 0 keeps every component)\n";
+                  << " (--assignments gives their poses the most probable component kept; --min-weight 0 keeps every "
+                     "component)\n";
       }
       for (std::size_t j = 0; j < result.summary.mixture.size(); ++j) {
         const auto& c = result.summary.mixture.component(j);

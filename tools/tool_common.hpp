@@ -224,13 +224,16 @@ struct Output {
   int descriptor;              ///< io::named_descriptor, or -1
 };
 
-/// Two outputs that would lose one another's bytes: one file that one of them replaces, or two
-/// names of one descriptor of the process (`/dev/stdout`, `/dev/fd/1`: a slip). Two streams —
-/// different descriptors on one pipe or terminal (`-o /dev/stdout --trace /dev/stderr` with
-/// `2>&1`), a device named twice — are written in turn and lose nothing.
+/// Two outputs that would lose one another's bytes: one file that one of them replaces, two
+/// names of one descriptor of the process (`/dev/stdout`, `/dev/fd/1`: a slip), or two descriptors
+/// on one regular file (`>log 2>log`: each has its own offset and overwrites the other). Two
+/// streams — different descriptors on one pipe or terminal (`-o /dev/stdout --trace /dev/stderr`
+/// with `2>&1`), a device named twice — are written in turn and lose nothing.
 inline bool one_output(const Output& a, const Output& b) {
-  if (a.through && b.through) return a.descriptor >= 0 && a.descriptor == b.descriptor;
-  return a.file == b.file;
+  if (!a.through || !b.through) return a.file == b.file;
+  if (a.descriptor >= 0 && a.descriptor == b.descriptor) return true;
+  std::error_code ec;
+  return a.file == b.file && std::filesystem::is_regular_file(a.file, ec);
 }
 }  // namespace detail
 
@@ -273,7 +276,13 @@ inline void check_output_directory(const CLI::App& app, const char* option, cons
   std::error_code ec;
   fs::path p = path;  // the path, or the nearest of its parents that exists
   fs::file_status st = fs::status(p, ec);
-  while (st.type() == fs::file_type::not_found && p.has_relative_path()) st = fs::status(p = p.parent_path(), ec);
+  while (st.type() == fs::file_type::not_found && p.has_relative_path()) {
+    p = p.parent_path();
+    const bool here = p.empty();  // "newrep", "sub/newrep": created in the working directory
+    if (here) p = ".";
+    st = fs::status(p, ec);
+    if (here) break;
+  }
   if (!fs::exists(st)) return;
   if (fs::is_directory(st)) {  // the report's files are created in it, or it in its nearest parent
     const int error = ::faccessat(AT_FDCWD, p.c_str(), W_OK | X_OK, AT_EACCESS) == 0 ? 0 : errno;

@@ -177,7 +177,13 @@ def _checked_sample(native, where, count_name, n, seed, truncate, sigma, orienta
 def _poses(positions, quaternions, where):
     """The pose arrays of Mixture.log_pdf and membership: positions (n, 7), or (n, 3) with quaternions (n, 4)."""
     p = _floats(positions, f"{where}: positions")
-    return p, None if quaternions is None else _floats(quaternions, f"{where}: quaternions")
+    q = None if quaternions is None else _floats(quaternions, f"{where}: quaternions")
+    want = 7 if q is None else 3  # the library's own message named an "X" the caller never passed
+    if p.ndim != 2 or p.shape[1] != want:
+        raise ValueError(f"{where}: positions: expected an array of shape (n, {want}), got shape {p.shape}")
+    if q is not None and (q.ndim != 2 or q.shape != (p.shape[0], 4)):
+        raise ValueError(f"{where}: quaternions: expected an array of shape ({p.shape[0]}, 4), got shape {q.shape}")
+    return p, q
 
 
 class Mixture:

@@ -665,9 +665,13 @@ std::string output_file_problem(const std::filesystem::path& target) {
   if (dir_status.type() == fs::file_type::not_found) return "is in a directory that does not exist ('" + dir.string() + "')";
   if (fs::exists(dir_status) && !fs::is_directory(dir_status)) return "is in '" + dir.string() + "', which is not a directory";
   // A file is written as a temporary beside it, renamed over the old one: the directory must let
-  // this process create and rename entries (a read-only file in a writable directory is replaced).
+  // this process create and rename entries; the temporary takes an existing file's mode, so a file
+  // the process may not write (0444) is refused, as the shell's `>` refuses it.
   if (const std::string denied = access_problem(dir, true); !denied.empty())
     return "is in '" + dir.string() + "', where no file can be created (" + denied + ")";
+  if (fs::is_regular_file(fs::status(file, ec))) {
+    if (const std::string denied = access_problem(file, false); !denied.empty()) return "cannot be written (" + denied + ")";
+  }
   return {};
 }
 

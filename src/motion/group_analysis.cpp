@@ -61,10 +61,16 @@ std::string md(const std::string& label) {
   return out;
 }
 
-// A file name in summary.md as a code span (its text shown as it is): control bytes escaped, and
-// fenced by one backtick more than its longest run of them, spaced when it starts or ends with one.
+// A file name in summary.md as a code span (its text shown as it is, '\' too): control bytes
+// escaped, fenced by one backtick more than its longest run of them, spaced when it starts or ends
+// with one; an empty name is "(none)".
 std::string md_code(const std::string& path) {
-  const std::string text = io::escape_control_bytes(path);
+  if (path.empty()) return "(none)";
+  std::string text;
+  for (const char c : path) {
+    const bool control = static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+    text += control ? io::escape_control_bytes(std::string_view(&c, 1)) : std::string(1, c);
+  }
   std::size_t longest = 0, run = 0;
   for (const char c : text) longest = std::max(longest, run = c == '`' ? run + 1 : 0);
   const std::string fence(longest + 1, '`');

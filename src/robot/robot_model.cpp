@@ -70,8 +70,7 @@ void reject_xacro(const TiXmlElement* e, const std::string& source) {
     bool xacro = std::string(e->Value()).rfind("xacro:", 0) == 0;
     for (const TiXmlAttribute* a = e->FirstAttribute(); a != nullptr && !xacro; a = a->Next()) {
       const std::string value = a->Value();
-      xacro = std::string(a->Name()).rfind("xmlns:xacro", 0) == 0 || value.find("${") != std::string::npos ||
-              value.find("$(") != std::string::npos;
+      xacro = value.find("${") != std::string::npos || value.find("$(") != std::string::npos;  // xmlns:xacro alone is harmless
     }
     if (xacro) {
       throw ParseError(detail::concat(source, ":", e->Row(), ": ", e->Value(),
@@ -238,11 +237,6 @@ void read_limits(const urdf::Joint& uj, const std::string& at, const std::string
     if (!std::isfinite(j.lower) || !std::isfinite(j.upper) || !(j.lower <= j.upper)) {
       throw ParseError(detail::concat(at_limit, ": limit: need finite lower <= upper, got lower ", j.lower, ", upper ", j.upper));
     }
-    if (j.lower == j.upper && !uj.mimic) {  // URDF's default for a <limit> without lower and upper
-      throw ParseError(detail::concat(at_limit, ": limit: lower = upper = ", j.lower,
-                                      " locks the joint (a <limit> without lower and upper gives 0 and 0): give "
-                                      "its range, or make the joint fixed", j.type == JointType::kRevolute ? " or continuous" : ""));
-    }
     if (j.type == JointType::kRevolute && std::max(-j.lower, j.upper) > kMaxRevoluteLimit) {
       std::ostringstream os;
       os.precision(6);
@@ -257,6 +251,25 @@ void read_limits(const urdf::Joint& uj, const std::string& at, const std::string
   }
 }
 
+}  // namespace
+
+/// A joint of the chain whose limits are equal is locked — URDF's default for a <limit> without
+/// lower and upper is 0 and 0 — and every pose off its slice of the workspace was "unreachable" in
+/// the planner, with the joint unnamed. Joints off the chain (sensors, Gazebo's lumping trick) and
+/// mimic joints are left alone.
+namespace {
+void reject_locked_chain_joints(const RobotModel& m, const XmlLines& lines, const std::string& source) {
+  for (std::size_t i = 0; i < m.dof(); ++i) {
+    const Joint& j = m.active_joint(i);
+    if (j.lower != j.upper || !j.mimic.empty()) continue;
+    const auto at = lines.joint_limit.find(j.name);
+    const int line = at != lines.joint_limit.end() ? at->second : 0;
+    throw ParseError(detail::concat(source, ":", line, ": joint '", j.name, "': limit: lower = upper = ", j.lower,
+                                    " locks this joint of the chain (a <limit> without lower and upper gives 0 and 0): "
+                                    "give its range, or make the joint fixed",
+                                    j.type == JointType::kRevolute ? " or continuous" : ""));
+  }
+}
 }  // namespace
 
 RobotModel RobotModel::load(const std::filesystem::path& urdf, const RobotModelOptions& options) {
@@ -398,6 +411,7 @@ RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& sourc
   const auto root_it = link_index.find(parsed->getRoot()->name);
   m.root_ = root_it->second;
   m.finalize(options);
+  reject_locked_chain_joints(m, lines, source);
   return m;
 }
 

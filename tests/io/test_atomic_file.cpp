@@ -448,7 +448,7 @@ TEST_F(AtomicFileTest, AFolderOrDeviceThatCannotBeWrittenIsNamedBeforeTheWork) {
   fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
                               fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
   fs::permissions(open, fs::perms::all);
-  put(open / "read-only.json", "{}");  // replaced by a rename: the folder's permission is what counts
+  put(open / "read-only.json", "{}");  // its mode goes to the temporary, which could not be written
   fs::permissions(open / "read-only.json", fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
   const fs::path fifo = dir_ / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0444), 0);
@@ -456,8 +456,8 @@ TEST_F(AtomicFileTest, AFolderOrDeviceThatCannotBeWrittenIsNamedBeforeTheWork) {
   const std::string got = problems_without_privileges(
       {locked / "fit.json", locked / "old.json", open / "fit.json", open / "read-only.json", fifo});
   EXPECT_EQ(got, "is in '" + locked.string() + "', where no file can be created (Permission denied)|" +
-                     "is in '" + locked.string() + "', where no file can be created (Permission denied)|||" +
-                     "cannot be written (Permission denied)|");
+                     "is in '" + locked.string() + "', where no file can be created (Permission denied)||" +
+                     "cannot be written (Permission denied)|cannot be written (Permission denied)|");
   EXPECT_EQ(garrt::io::output_file_problem(open / "fit.json"), "");  // this process: root or the owner
 }
 

@@ -267,7 +267,7 @@ TEST(GroupAnalysis, SummaryEscapesMarkupInLabelsAndFencesFileNames) {
   TrialAnalysis a = f.trials;
   GroupAnalysis g = f.groups;
   for (GroupFit& x : g.groups) x.group = "*" + x.group + "_<b>`&";
-  a.recordings_source = "rec`s``.csv";
+  a.recordings_source = "b\\s/rec`s``.csv";
   a.targets_source = "`t.csv";
   const fs::path dir = fs::temp_directory_path() / ("garrt_group_markup_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -276,7 +276,7 @@ TEST(GroupAnalysis, SummaryEscapesMarkupInLabelsAndFencesFileNames) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string md = ss.str();
-  EXPECT_NE(md.find("Recordings: ```rec`s``.csv```, targets: `` `t.csv ``."), std::string::npos) << md;
+  EXPECT_NE(md.find("Recordings: ```b\\s/rec`s``.csv```, targets: `` `t.csv ``."), std::string::npos) << md;  // '\' as it is
   const std::string label = "**\\*" + f.groups.groups.front().group + "\\_\\<b\\>\\`\\&**";
   EXPECT_NE(md.find("- group " + label + ":"), std::string::npos) << md;
   fs::remove_all(dir);

@@ -76,7 +76,7 @@ def test_pose_methods_refuse_wrong_values(mixture, method):
     bad[1, 2] = np.nan
     with pytest.raises(ValueError, match="row 1: column z: not finite: nan"):
         getattr(mixture, method)(bad)
-    with pytest.raises(ValueError, match=r"X: expected an array of shape \(n, 7\)"):
+    with pytest.raises(ValueError, match=r"Mixture.{}: positions: expected an array of shape \(n, 7\), got shape \(2, 6\)".format(method)):
         getattr(mixture, method)(POSES[:, :6])
     with pytest.raises(ValueError, match="Mixture.{}: positions: not an array of numbers".format(method)):
         getattr(mixture, method)([[0, 0, "zero", 1, 0, 0, 0]])
@@ -118,3 +118,14 @@ def test_files_and_json_refuse_wrong_values(mixture, tmp_path):
     with pytest.raises(ValueError, match="^Mixture.to_json: fit: not finite: nan"):
         mixture.to_json({"x": float("nan")})
     assert not (tmp_path / "m.json").exists()
+
+
+def test_log_pdf_and_membership_name_the_wrong_shape(mixture):
+    X = np.zeros((5, 7))
+    X[:, 3] = 1.0
+    for f in (mixture.log_pdf, mixture.membership):
+        with pytest.raises(ValueError, match=r"positions: expected an array of shape \(n, 7\), got shape \(5, 3\)"):
+            f(X[:, :3])
+        with pytest.raises(ValueError, match=r"quaternions: expected an array of shape \(5, 4\), got shape \(4, 4\)"):
+            f(X[:, :3], X[:4, 3:])
+        assert f(X[:, :3], X[:, 3:]).shape[0] == 5

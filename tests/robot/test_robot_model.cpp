@@ -317,13 +317,33 @@ TEST(RobotModelLoad, UnsupportedGeometryAndLimitsAreRejected) {
   </joint>
 </robot>)";
     const std::string e3 = parse_error(locked);
-    EXPECT_NE(e3.find("bad.urdf:6: joint 'j': limit: lower = upper = 0 locks the joint"), std::string::npos) << e3;
+    EXPECT_NE(e3.find("bad.urdf:6: joint 'j': limit: lower = upper = 0 locks this joint of the chain"), std::string::npos)
+        << e3;
   }
+  // Off the chain (a sensor's joint, Gazebo's trick against lumping) a locked joint is allowed, and
+  // so is a plain URDF that declares xmlns:xacro.
+  const std::string off_chain = R"(<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <link name="a"/>
+  <link name="b"/>
+  <link name="camera"/>
+  <joint name="j" type="revolute">
+    <parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/>
+  </joint>
+  <joint name="camera_joint" type="revolute">
+    <parent link="a"/><child link="camera"/><axis xyz="0 0 1"/>
+    <limit lower="0" upper="0" velocity="1" effort="1"/>
+  </joint>
+</robot>)";
+  RobotModelOptions to_b;
+  to_b.tip = "b";
+  EXPECT_NO_THROW(RobotModel::parse(off_chain, "ok.urdf", to_b));
   const std::string xacro = R"(<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">
   <xacro:property name="pi" value="3.14159265358979"/>
   <link name="a"/>
 </robot>)";
-  EXPECT_NE(parse_error(xacro).find("bad.urdf:1: robot: an unexpanded xacro file"), std::string::npos) << parse_error(xacro);
+  EXPECT_NE(parse_error(xacro).find("bad.urdf:2: xacro:property: an unexpanded xacro file"), std::string::npos)
+      << parse_error(xacro);
   const std::string property = R"(<robot name="r">
   <link name="a"/>
   <link name="b"/>

@@ -315,7 +315,7 @@ TEST_F(GarrtFit, MinWeightIsAutoOrANumber) {
 }
 
 // A small, distinct cluster dropped under --min-weight auto was stated only in the JSON
-// (fit.summary.dropped_below_min_weight): stderr said "K = 1" and its poses were cluster 0.
+// (fit.summary.dropped_below_min_weight): stderr said "K = 1".
 TEST_F(GarrtFit, DroppedComponentsAreStatedOnStderr) {
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, 1.0);
@@ -334,7 +334,9 @@ TEST_F(GarrtFit, DroppedComponentsAreStatedOnStderr) {
   ASSERT_GE(dropped, 1) << r.err;
   EXPECT_NE(r.err.find(std::to_string(dropped) + (dropped == 1 ? " component of " : " components of ")), std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find(" dropped under --min-weight auto (cluster 0 in --assignments"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" dropped under --min-weight auto (--assignments gives their poses the most probable component kept"),
+            std::string::npos)
+      << r.err;
   const auto kept = fit(data + " -o " + out + " --seed 1 --iterations 300 --chains 2 --min-weight 0");
   EXPECT_EQ(kept.err.find("dropped under"), std::string::npos) << kept.err;
 }

@@ -333,6 +333,12 @@ TEST_F(HostileInput, TwoStreamsOnOnePipeAreTwoOutputs) {
   EXPECT_NE(slurp(both).find("\"format\": \"garrt-density\""), std::string::npos) << slurp(both);
   EXPECT_NE(slurp(both).find("iteration,chain,k,"), std::string::npos) << slurp(both);
   EXPECT_EQ(run_tool(fit, "-o /dev/null --trace /dev/null").code, 0);
+  // Two descriptors opened on one file each have their own offset: the trace overwrote the JSON.
+  const std::string log = (dir_ / "log.txt").string();
+  const int same = std::system((fit + "-o /dev/stdout --trace /dev/stderr >" + log + " 2>" + log).c_str());
+  ASSERT_TRUE(WIFEXITED(same));
+  EXPECT_EQ(WEXITSTATUS(same), 2) << slurp(log);
+  EXPECT_NE(slurp(log).find("-o and --trace name the same file"), std::string::npos) << slurp(log);
 }
 
 TEST_F(HostileInput, TextOfTheRecordMustBeUtf8AndAnyFileNameCanBeFitted) {
@@ -442,6 +448,14 @@ TEST_F(HostileInput, OutputsInAFolderThatCannotBeWrittenAreRefusedBeforeTheWork)
               std::string::npos)
         << r.err;
     EXPECT_EQ(r.err.find("nosuch"), std::string::npos) << "refused before the inputs are read: " << r.err;
+  }
+  // A relative report path without an existing parent is made in the working directory.
+  for (const char* report : {"newrep", "sub/newrep"}) {
+    r = run_tool("cd " + locked.string() + " && " + as_user + GARRT_STROKE_EXE,
+                 std::string("nosuch.csv --targets nosuch.csv -o ") + report);
+    EXPECT_EQ(r.code, 2) << report << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string("-o: '") + report + "': '.' cannot be written (Permission denied)"), std::string::npos)
+        << r.err;
   }
   EXPECT_TRUE(fs::is_empty(locked));
 }

@@ -35,9 +35,9 @@ bool written_through(const std::filesystem::path& target);
 /// directory", "is in a directory that does not exist ('<dir>')" or "is in '<dir>', which is not a
 /// directory" (symbolic links followed as AtomicFile follows them, so a dangling link names the
 /// directory of the file it points to), "is in '<dir>', where no file can be created (<reason>)"
-/// (the process may not create or rename entries there: permission, a read-only file system; a
-/// file, even a read-only one, is replaced by a rename, so only its directory counts), "cannot be
-/// written (<reason>)" for a device or FIFO the process may not open for writing, or for a path
+/// (the process may not create or rename entries there: permission, a read-only file system),
+/// "cannot be written (<reason>)" for an existing file, device or FIFO the process may not open
+/// for writing (a 0444 file as its owner: the shell's `>` refuses it too), or for a path
 /// naming a descriptor of the process (named_descriptor) "names standard output, which is closed",
 /// "names file descriptor 7, which is not open" or "..., which is open for reading only"; empty
 /// when the file may be written. Permissions are those of the effective user (root passes them).
