@@ -36,7 +36,8 @@ class InverseKinematics {
   bool analytic() const { return opw_.has_value(); }
   /// True when the model is OPW only within near_tolerance: the analytic solver is the ideal arm's
   /// (its limits opened by kRefineMargin) and each of its solutions is refined on the model's chain,
-  /// kept only when it converges to 1e-12 m and 1e-12 rad within the limits.
+  /// kept only when it converges to 1e-12 m and 1e-12 rad within the limits (near a singular
+  /// wrist some of the arm's solutions can be missed: docs/robot.md).
   bool refined() const { return refined_; }
   /// The analytic solver, when there is one (when refined(), the ideal arm's, whose poses are not
   /// quite the model's).

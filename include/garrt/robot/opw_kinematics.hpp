@@ -60,7 +60,8 @@ struct OpwExtractionOptions {
   /// The same tolerance for idealised_from_model(): a chain within it is *nearly* OPW. 1e-5 (m and
   /// rad) admits the rounding of angles in URDFs — π/2 written 1.5708 is 3.7e-6 rad off, and tilts
   /// what follows it by as little, which moves a 1.4 m arm's joints by under 5.2e-6 m — and refuses
-  /// the offsets of genuinely non-OPW designs (0.1 mm and more).
+  /// the offsets of genuinely non-OPW designs (0.1 mm and more). InverseKinematics refines only
+  /// when it exceeds `tolerance`: 0 turns the refined path off (such arms are solved numerically).
   double near_tolerance = 1e-5;
 };
 
