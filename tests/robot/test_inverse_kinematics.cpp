@@ -183,6 +183,29 @@ TEST(InverseKinematics, RefinedSolutionsAtJointLimitsAreFound) {
   EXPECT_EQ(missing, 0);
 }
 
+// Near a singular wrist the ideal arm's q4 is set by the model's deviation: refined from it alone,
+// 207 of 500 poses at q5 = 1e-6 got none of the configuration's own solutions (its arm joints and
+// either wrist) back. Retried from seeds turned along q4 ∓ q6, nearly all do.
+TEST(InverseKinematics, RefinedSolutionsNearASingularWristAreFound) {
+  const InverseKinematics ik(rotated_up6("1.5708"));
+  ASSERT_TRUE(ik.refined());
+  std::mt19937_64 rng(41);
+  int none = 0;
+  const int poses = 200;
+  for (int k = 0; k < poses; ++k) {
+    Eigen::VectorXd q = test::random_configuration(ik.model(), rng);
+    q[4] = 1e-6;
+    const Eigen::Isometry3d target = ik.model().tip_pose(q);
+    const auto sols = ik.solve(target);
+    const bool found = std::any_of(sols.begin(), sols.end(), [&](const Eigen::VectorXd& s) {
+      return (s.head<3>() - q.head<3>()).cwiseAbs().maxCoeff() < 1e-6;  // its arm branch, either wrist
+    });
+    none += !found;
+    for (const auto& s : sols) EXPECT_LE(test::position_error(ik.model().tip_pose(s), target), 1e-12);
+  }
+  EXPECT_LE(none, poses / 20) << none << " of " << poses << " poses got none of their own solutions";
+}
+
 TEST(InverseKinematics, RefinedSolutionsKeepTheTruncatedMark) {
   // Every joint ±2 turns: far more solutions than IkSolutions holds, on the refined path too.
   std::string text = test::read_text(test::up6_urdf());
