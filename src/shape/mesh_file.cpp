@@ -8,6 +8,7 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -348,6 +349,125 @@ double signed_volume(const TriangleMesh& m, const std::vector<std::uint32_t>& sh
   return six / 6.0;
 }
 
+// Point-in-shell tests by ray parity along the three coordinate axes. A winding number over every
+// triangle of the outer shell made a part of many cavities quadratic (2,000 cavities in a
+// 388,800-triangle cube took 20 s); here each shell's triangles are binned once per axis in a
+// uniform grid over the two other coordinates, so a ray visits only the triangles near its line.
+class ShellRays {
+ public:
+  // `on_surface`: how near a point may lie to the shell along a ray and count as on it.
+  ShellRays(const TriangleMesh& m, const std::vector<std::uint32_t>& shell, double on_surface)
+      : m_(m), shell_(shell), on_surface_(on_surface) {
+    for (int axis = 0; axis < 3; ++axis) grids_[axis] = build(axis);
+  }
+
+  // What the three axis lines through p tell: the votes of the axes whose rays crossed no edge or
+  // vertex and did not start on the surface, and the nearest crossing along any of them (a stand-in
+  // for the distance to the surface, within a factor √3 near a face).
+  struct Probe {
+    int inside = 0, outside = 0;
+    double clearance = std::numeric_limits<double>::infinity();
+  };
+  Probe probe(const Eigen::Vector3d& p) const {
+    Probe out;
+    for (int axis = 0; axis < 3; ++axis) {
+      bool ambiguous = false;
+      int crossings = 0;
+      line(axis, p, ambiguous, crossings, out.clearance);
+      if (!ambiguous) ++(crossings % 2 == 1 ? out.inside : out.outside);
+    }
+    return out;
+  }
+
+ private:
+  // The shell's triangles binned by the bounds of their projection along `axis`.
+  struct Grid {
+    Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero();
+    double cell = 1.0;
+    int n[2] = {1, 1};
+    std::vector<std::uint32_t> start, items;  // cell c holds items[start[c], start[c + 1])
+    int index(int k, double x) const { return std::min(n[k] - 1, static_cast<int>((x - lo[k]) / cell)); }
+  };
+
+  static Eigen::Vector2d project(const Eigen::Vector3d& p, int axis) { return {p[(axis + 1) % 3], p[(axis + 2) % 3]}; }
+
+  Grid build(int axis) const {
+    Grid g;
+    Eigen::AlignedBox2d box;
+    for (auto t : shell_) {
+      for (auto v : m_.triangles[t]) box.extend(project(m_.vertices[v], axis));
+    }
+    g.lo = box.min();
+    g.hi = box.max();
+    // About one cell per triangle: a shell's triangles are of a size with its cells.
+    const int res = std::clamp(static_cast<int>(std::ceil(std::sqrt(static_cast<double>(shell_.size())))), 1, 2048);
+    g.cell = std::max(box.sizes().maxCoeff() / res, std::numeric_limits<double>::min());
+    for (int k = 0; k < 2; ++k) g.n[k] = std::max(1, g.index(k, g.hi[k]) + 1);
+    g.start.assign(static_cast<std::size_t>(g.n[0]) * g.n[1] + 1, 0);
+    for (int pass = 0; pass < 2; ++pass) {  // count, then fill
+      std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
+      if (pass == 1) g.items.resize(g.start.back());
+      for (std::size_t i = 0; i < shell_.size(); ++i) {
+        Eigen::AlignedBox2d tb;
+        for (auto v : m_.triangles[shell_[i]]) tb.extend(project(m_.vertices[v], axis));
+        for (int a = g.index(0, tb.min()[0]); a <= g.index(0, tb.max()[0]); ++a) {
+          for (int b = g.index(1, tb.min()[1]); b <= g.index(1, tb.max()[1]); ++b) {
+            const std::size_t c = static_cast<std::size_t>(a) * g.n[1] + b;
+            if (pass == 0) ++g.start[c + 1];
+            else g.items[fill[c]++] = static_cast<std::uint32_t>(i);
+          }
+        }
+      }
+      if (pass == 0) std::partial_sum(g.start.begin(), g.start.end(), g.start.begin());
+    }
+    return g;
+  }
+
+  enum class Cross { kMiss, kHit, kEdge };
+
+  // Whether the line through p along `axis` crosses triangle abc, and where (t along the axis).
+  // A line through an edge or a vertex (within rounding) is kEdge: which of the neighbouring
+  // triangles it crosses is the rounding's choice, so such a line does not vote.
+  static Cross cross(const std::array<Eigen::Vector3d, 3>& tri, const Eigen::Vector3d& p, int axis, double& t) {
+    std::array<Eigen::Vector2d, 3> q;
+    for (int k = 0; k < 3; ++k) q[k] = project(tri[k] - p, axis);
+    double w[3];
+    for (int k = 0; k < 3; ++k) w[k] = q[k].x() * q[(k + 1) % 3].y() - q[k].y() * q[(k + 1) % 3].x();
+    const double area2 = w[0] + w[1] + w[2];
+    if (area2 == 0.0) return Cross::kMiss;  // parallel to the line: its neighbours' edges tell
+    bool near = false;
+    for (int k = 0; k < 3; ++k) {
+      const double eps = 1e-10 * q[k].norm() * q[(k + 1) % 3].norm();
+      if (std::abs(w[k]) <= eps) near = true;
+      else if ((w[k] < 0.0) != (area2 < 0.0)) return Cross::kMiss;
+    }
+    const Eigen::Vector3d n = (tri[1] - tri[0]).cross(tri[2] - tri[0]);
+    t = n.dot(tri[0] - p) / n[axis];
+    return near ? Cross::kEdge : Cross::kHit;
+  }
+
+  void line(int axis, const Eigen::Vector3d& p, bool& ambiguous, int& crossings, double& clearance) const {
+    const Grid& g = grids_[axis];
+    const Eigen::Vector2d x = project(p, axis);
+    if ((x.array() < g.lo.array()).any() || (x.array() > g.hi.array()).any()) return;  // misses the shell
+    const std::size_t c = static_cast<std::size_t>(g.index(0, x[0])) * g.n[1] + g.index(1, x[1]);
+    for (std::uint32_t i = g.start[c]; i < g.start[c + 1]; ++i) {
+      const auto& f = m_.triangles[shell_[g.items[i]]];
+      double t = 0.0;
+      const Cross k = cross({m_.vertices[f[0]], m_.vertices[f[1]], m_.vertices[f[2]]}, p, axis, t);
+      if (k == Cross::kMiss) continue;
+      clearance = std::min(clearance, std::abs(t));
+      if (k == Cross::kEdge || std::abs(t) <= on_surface_) ambiguous = true;
+      else if (t > 0.0) ++crossings;
+    }
+  }
+
+  const TriangleMesh& m_;
+  const std::vector<std::uint32_t>& shell_;
+  double on_surface_;
+  Grid grids_[3];
+};
+
 // The winding number of a closed shell about p: ±1 inside (the sign is the shell's orientation), 0
 // outside; the sum of its triangles' solid angles (Van Oosterom and Strackee) over 4π. None when p
 // lies on the shell's surface (in the plane of a triangle, within it or on its edges: a vertex of a
@@ -367,38 +487,67 @@ std::optional<double> winding_number(const TriangleMesh& m, const std::vector<st
   return sum / (4.0 * kPi);
 }
 
-// Whether shell `inner` lies inside shell `outer`, whatever the orientation of either. Shells are
-// taken not to cross each other (crossing shells bound no solid), so any vertex of `inner` off
-// `outer`'s surface tells; a shell whose first 64 vertices (of its triangles, in order) all lie on
-// the other's is taken to be beside it, not in it, and the cost stays bounded.
-bool is_inside(const TriangleMesh& m, const std::vector<std::uint32_t>& inner, const std::vector<std::uint32_t>& outer,
-               const Eigen::AlignedBox3d& inner_bounds, const Eigen::AlignedBox3d& outer_bounds) {
-  // The bounds first: most shells of a many-body part are far from each other.
-  if (!outer_bounds.contains(inner_bounds)) return false;
+// The first 64 vertices of `inner` (of its triangles, in order), bounding the cost of a test.
+template <typename F>
+void for_samples(const TriangleMesh& m, const std::vector<std::uint32_t>& inner, F&& f) {
   constexpr int kTries = 64;
   int tries = 0;
   for (auto t : inner) {
     for (auto v : m.triangles[t]) {
-      if (const auto w = winding_number(m, outer, m.vertices[v])) return std::abs(*w) > 0.5;
-      if (++tries == kTries) return false;
+      if (!f(m.vertices[v]) || ++tries == kTries) return;
     }
   }
-  return false;
+}
+
+// Whether shell `inner` lies inside shell `outer`, whatever the orientation of either. Shells
+// meant to nest may still touch or cross by float noise (a die resting on a cavity floor, written
+// as float32): the vertices near `outer`'s surface are the ones noise can put on the wrong side, so
+// the sample farthest from it decides. Where every sample's rays graze edges (a shell aligned with
+// the other's tessellation), the first sample off the surface decides by its winding number, the
+// slow way. A shell whose samples all lie on the other's is taken to be beside it, not in it.
+bool is_inside(const TriangleMesh& m, const std::vector<std::uint32_t>& inner, const std::vector<std::uint32_t>& outer,
+               const ShellRays& rays) {
+  double best = -1.0;
+  bool inside = false;
+  for_samples(m, inner, [&](const Eigen::Vector3d& p) {
+    const ShellRays::Probe probe = rays.probe(p);
+    if (probe.inside != probe.outside && probe.clearance > best) {
+      best = probe.clearance;
+      inside = probe.inside > probe.outside;
+    }
+    return true;
+  });
+  if (best >= 0.0) return inside;
+  for_samples(m, inner, [&](const Eigen::Vector3d& p) {
+    const auto w = winding_number(m, outer, p);
+    if (w) inside = std::abs(*w) > 0.5;
+    return !w;
+  });
+  return inside;
 }
 
 // How many other shells of the part enclose each shell: 0 for a body, 1 for a cavity in it, 2 for
 // a body inside that cavity.
 std::vector<int> nesting_depths(const TriangleMesh& m, const std::vector<std::vector<std::uint32_t>>& shells) {
   std::vector<Eigen::AlignedBox3d> bounds(shells.size());
+  Eigen::AlignedBox3d all;
   for (std::size_t s = 0; s < shells.size(); ++s) {
     for (auto t : shells[s]) {
       for (auto v : m.triangles[t]) bounds[s].extend(m.vertices[v]);
     }
+    all.extend(bounds[s]);
   }
+  // The bounds first (most shells of a many-body part are far from each other), with a margin for
+  // the float noise that lets a body resting on a cavity's floor poke through it.
+  const double margin = 1e-4 * extent_of(all);
   std::vector<int> depth(shells.size(), 0);
-  for (std::size_t s = 0; s < shells.size(); ++s) {
-    for (std::size_t o = 0; o < shells.size(); ++o) {
-      if (o != s && is_inside(m, shells[s], shells[o], bounds[s], bounds[o])) ++depth[s];
+  for (std::size_t o = 0; o < shells.size(); ++o) {
+    const Eigen::AlignedBox3d grown(bounds[o].min().array() - margin, bounds[o].max().array() + margin);
+    std::optional<ShellRays> rays;  // built only for a shell that may hold another
+    for (std::size_t s = 0; s < shells.size(); ++s) {
+      if (s == o || !grown.contains(bounds[s])) continue;
+      if (!rays) rays.emplace(m, shells[o], 1e-9 * extent_of(all));
+      if (is_inside(m, shells[s], shells[o], *rays)) ++depth[s];
     }
   }
   return depth;

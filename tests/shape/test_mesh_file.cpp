@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -418,6 +419,94 @@ TEST(MeshFile, ABodyStandingOnAnotherIsNotACavity) {
   EXPECT_NEAR(shell_volume(die.parts[0].mesh, 2), 8e-6, 1e-9);
   ASSERT_EQ(die.repairs.size(), 1u);
   EXPECT_EQ(die.repairs[0], "part 'box': 1 of 3 shells had inward normals: turned inside out");
+}
+
+// A die resting on a cavity's floor, a hair below or above it as a float32 STL's noise leaves it:
+// still a body inside the cavity. Judged at its first vertex off the cavity's surface (a bottom
+// corner, just outside the cavity) after an exact bounds test, it was turned inside out.
+TEST(MeshFile, ADieOnACavityFloorWithFloatNoiseStaysABodyInTheCavity) {
+  test::MeshDir dir;
+  for (const double offset_mm : {-1e-3, -1e-6, 0.0, 1e-6, 1e-3}) {
+    for (const Eigen::Vector2d& xy : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.011, -0.007)}) {
+      for (const bool reversed : {false, true}) {
+        SCOPED_TRACE(testing::Message() << "offset " << offset_mm << " mm at " << xy.transpose() << (reversed ? " reversed" : ""));
+        // Outer half-size 50 mm, cavity 30 mm, a 5 mm die whose bottom is offset from the floor.
+        const Eigen::Vector3d die(xy.x(), xy.y(), -0.03 + 0.0025 + offset_mm * 1e-3);
+        const LoadedMesh m =
+            read_part(dir, shells({{{0, 0, 0}, 0.1, false}, {{0, 0, 0}, 0.06, true}, {die, 0.005, reversed}}));
+        EXPECT_NEAR(shell_volume(m.parts[0].mesh, 0), 1e-3, 1e-9);
+        EXPECT_NEAR(shell_volume(m.parts[0].mesh, 1), -2.16e-4, 1e-9);
+        EXPECT_NEAR(shell_volume(m.parts[0].mesh, 2), 1.25e-7, 1e-10);
+        EXPECT_EQ(m.repairs.size(), reversed ? 1u : 0u);
+      }
+    }
+  }
+}
+
+// A cube of side `side` about the origin, each face split into n x n squares of two triangles,
+// outward normals: an outer shell of many triangles, whose edges rays from a lattice can graze.
+TriangleMesh split_cube(double side, int n) {
+  TriangleMesh m;
+  const double h = side / 2, step = side / n;
+  for (int a = 0; a < 3; ++a) {
+    for (const double s : {1.0, -1.0}) {
+      const auto base = static_cast<std::uint32_t>(m.vertices.size());
+      for (int i = 0; i <= n; ++i) {
+        for (int j = 0; j <= n; ++j) {
+          Eigen::Vector3d p;
+          p[a] = s * h;
+          p[(a + 1) % 3] = -h + i * step;
+          p[(a + 2) % 3] = -h + j * step;
+          m.vertices.push_back(p);
+        }
+      }
+      auto at = [&](int i, int j) { return base + static_cast<std::uint32_t>(i * (n + 1) + j); };
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          std::array<std::array<std::uint32_t, 3>, 2> t{{{at(i, j), at(i + 1, j), at(i + 1, j + 1)},
+                                                        {at(i, j), at(i + 1, j + 1), at(i, j + 1)}}};
+          for (auto& f : t) {
+            if (s < 0) std::swap(f[1], f[2]);
+            m.triangles.push_back(f);
+          }
+        }
+      }
+    }
+  }
+  return m;
+}
+
+// The signed volume of `count` triangles from `first`.
+double range_volume(const TriangleMesh& m, std::size_t first, std::size_t count) {
+  TriangleMesh one;
+  one.vertices = m.vertices;
+  one.triangles.assign(m.triangles.begin() + static_cast<std::ptrdiff_t>(first),
+                       m.triangles.begin() + static_cast<std::ptrdiff_t>(first + count));
+  return one.volume();
+}
+
+// Many cavities in one finely split body, a few of them inverted: exactly those are turned. The
+// last cavity's corners lie on the outer faces' lattice, so every axis ray from them grazes an edge.
+TEST(MeshFile, ManyCavitiesAreJudgedEachAndOnlyTheInvertedOnesTurned) {
+  test::MeshDir dir;
+  TriangleMesh part = split_cube(0.1, 20);
+  const std::size_t outer = part.triangles.size();
+  std::vector<ShellSpec> cavities;
+  const double xs[] = {-0.03, -0.015, 0.0, 0.015, 0.03};
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d c(xs[k % 5], xs[(k / 5) % 5], -0.035 + 0.01 * (k / 25));
+    cavities.push_back({c, 0.004, !(k == 0 || k == 77 || k == 199)});
+  }
+  cavities.push_back({{0.04, 0.04, 0.04}, 0.01, true});
+  part.append(shells(cavities));
+  const LoadedMesh m = read_part(dir, part);
+  EXPECT_NEAR(range_volume(m.parts[0].mesh, 0, outer), 1e-3, 1e-9);
+  for (std::size_t k = 0; k < cavities.size(); ++k) {
+    const double side = cavities[k].side;
+    EXPECT_NEAR(range_volume(m.parts[0].mesh, outer + 12 * k, 12), -side * side * side, 1e-12) << "cavity " << k;
+  }
+  ASSERT_EQ(m.repairs.size(), 1u);
+  EXPECT_EQ(m.repairs[0], "part 'box': 3 of 202 shells had inward normals: turned inside out");
 }
 
 TEST(MeshFile, FormatFromTheFileName) {
