@@ -402,7 +402,7 @@ class ShellRays {
     // About one cell per triangle: a shell's triangles are of a size with its cells.
     const int res = std::clamp(static_cast<int>(std::ceil(std::sqrt(static_cast<double>(shell_.size())))), 1, 2048);
     g.cell = std::max(box.sizes().maxCoeff() / res, std::numeric_limits<double>::min());
-    for (int k = 0; k < 2; ++k) g.n[k] = std::max(1, g.index(k, g.hi[k]) + 1);
+    for (int k = 0; k < 2; ++k) g.n[k] = std::max(1, static_cast<int>((g.hi[k] - g.lo[k]) / g.cell) + 1);
     g.start.assign(static_cast<std::size_t>(g.n[0]) * g.n[1] + 1, 0);
     for (int pass = 0; pass < 2; ++pass) {  // count, then fill
       std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
