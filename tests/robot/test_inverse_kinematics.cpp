@@ -11,7 +11,6 @@
 #include <cstring>
 #include <iomanip>
 #include <random>
-#include <regex>
 #include <sstream>
 
 #include "robot/robot_test_util.hpp"
@@ -206,10 +205,23 @@ TEST(InverseKinematics, RefinedSolutionsNearASingularWristAreFound) {
   EXPECT_LE(none, poses / 20) << none << " of " << poses << " poses got none of their own solutions";
 }
 
+/// `text` with every `lower="-a" upper="b"` pair replaced by ±12.5 rad (std::regex is avoided: GCC
+/// 12's <regex> trips -Wmaybe-uninitialized under the sanitizer build's -O1).
+std::string with_wide_limits(std::string text) {
+  const std::string key = "lower=\"-";
+  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    const std::size_t upper = text.find("upper=\"", at);
+    const std::size_t end = upper == std::string::npos ? upper : text.find('"', upper + 7);
+    if (end == std::string::npos) break;
+    text.replace(at, end + 1 - at, "lower=\"-12.5\" upper=\"12.5\"");
+  }
+  return text;
+}
+
 TEST(InverseKinematics, RefinedSolutionsKeepTheTruncatedMark) {
   // Every joint ±2 turns: far more solutions than IkSolutions holds, on the refined path too.
   std::string text = test::read_text(test::up6_urdf());
-  text = std::regex_replace(text, std::regex(R"(lower="-[0-9.]+" upper="[0-9.]+")"), R"(lower="-12.5" upper="12.5")");
+  text = with_wide_limits(text);
   text = test::replaced(text, "<origin xyz=\"0.15 0 0.45\" rpy=\"0 0 0\"/>",
                         "<origin xyz=\"0.15 0 0.45\" rpy=\"0.000005 0 0\"/>");  // 5e-6 rad: nearly OPW
   const InverseKinematics ik(RobotModel::parse(text, "wide.urdf"));
