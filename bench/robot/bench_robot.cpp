@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iterator>
 #include <variant>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <random>
@@ -95,6 +96,42 @@ void BM_OpwSolve(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_OpwSolve);
+
+/// The UP6 with one joint frame turned by 5e-6 rad (as π/2 rounded in a URDF turns it): nearly OPW,
+/// so InverseKinematics solves the ideal arm and refines each solution on the exact chain.
+const garrt::robot::InverseKinematics& nearly_opw_up6() {
+  static const garrt::robot::InverseKinematics ik = [] {
+    std::ifstream in(std::string(GARRT_DATA_DIR) + "/robots/up6/up6.urdf");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string joint = "<origin xyz=\"0.15 0 0.45\" rpy=\"0 0 0\"/>";
+    const std::size_t at = text.find(joint);
+    if (at == std::string::npos) std::abort();
+    text.replace(at, joint.size(), "<origin xyz=\"0.15 0 0.45\" rpy=\"0.000005 0 0\"/>");
+    return garrt::robot::InverseKinematics(garrt::robot::RobotModel::parse(text, "up6_nearly_opw.urdf"));
+  }();
+  return ik;
+}
+
+/// Refined IK of the nearly OPW UP6: all solutions of a pose; arg 0: random configurations, arg k > 0:
+/// their wrists set to q5 = 10^-k (nearly singular: the wrist is seeded on the exact chain).
+void BM_RefinedIk(benchmark::State& state) {
+  const auto& ik = nearly_opw_up6();
+  if (!ik.refined()) std::abort();
+  std::vector<Eigen::Isometry3d> targets;
+  for (auto q : random_configurations(5)) {
+    if (state.range(0) > 0) q[4] = std::pow(10.0, -static_cast<double>(state.range(0)));
+    targets.push_back(ik.model().tip_pose(q));
+  }
+  garrt::robot::IkSolutions sols;
+  std::size_t i = 0, found = 0;
+  for (auto _ : state) {
+    found += ik.solve(targets[i++ % kInputs], sols);
+    benchmark::DoNotOptimize(sols);
+  }
+  state.counters["solutions"] = benchmark::Counter(static_cast<double>(found), benchmark::Counter::kAvgIterations);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RefinedIk)->ArgName("minus_log10_q5")->Arg(0)->Arg(2)->Arg(3)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 void BM_ForwardKinematicsAllLinks(benchmark::State& state) {
   const auto qs = random_configurations(2);

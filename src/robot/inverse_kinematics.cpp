@@ -36,25 +36,94 @@ NumericalIkOptions refinement() {
 /// stopped within 1e-12 of the pose but up to ~1e-7 rad apart along a flat direction).
 constexpr double kSameSolution = 1e-6;
 
-/// The ideal arm's solution q refined on the chain. Near a singular wrist (|sin q5| < 1e-2) the
-/// ideal q4 and q6 are set by the model's deviation more than by the pose, and can be far from the
-/// model's along the flat direction of q4 ± q6, where the capped steps do not reach: there seeds
-/// with q4 turned by kπ/4 and q6 turned back (keeping q4 + q6, or q4 − q6) are tried as well.
-std::optional<Eigen::VectorXd> refine(const KinematicChain& chain, const Eigen::Isometry3d& target, const Joints6& q) {
-  const NumericalIkOptions o = refinement();
-  NumericalIkResult r = solve_numerical_ik(chain, target, q, o);
-  if (r) return std::move(r.q);
-  if (std::abs(std::sin(q[4])) >= 1e-2) return std::nullopt;
-  for (int k = 1; k < 8; ++k) {
-    for (const double sense : {1.0, -1.0}) {
-      Eigen::VectorXd seed = q;
-      seed[3] += k * kPi / 4.0;
-      seed[5] -= sense * k * kPi / 4.0;
-      r = solve_numerical_ik(chain, target, seed, o);
-      if (r) return std::move(r.q);
+/// The angle about unit axis w that turns u's component across w onto v's (Paden–Kahan subproblem 1).
+double turn_about(const Eigen::Vector3d& w, const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+  const Eigen::Vector3d a = u - w * w.dot(u), b = v - w * w.dot(v);
+  return std::atan2(w.dot(a.cross(b)), a.dot(b));
+}
+
+/// The wrist joints that give the tip the target's orientation for the arm joints of q, on the exact
+/// chain, both branches (Paden–Kahan subproblem 2, then 1, on the axes' product of exponentials:
+/// R(q) = e^[ω4]q4 e^[ω5]q5 e^[ω6]q6 R(q1, q2, q3, 0, 0, 0)). Exact for any three wrist axes, and
+/// well conditioned where Newton steps are not: at a nearly singular wrist the tilt's direction,
+/// which sets q4, is read off the orientation directly. Each branch's q4 and q6 are taken nearest q's.
+std::vector<Eigen::VectorXd> wrist_branches(const KinematicChain& chain, const Eigen::Matrix3d& target,
+                                            const Eigen::VectorXd& q) {
+  Eigen::VectorXd zero = q;
+  zero.tail<3>().setZero();
+  Eigen::Isometry3d pose;
+  ChainJacobian jac;
+  chain.tip_pose_and_jacobian(zero, pose, jac);
+  const Eigen::Vector3d w4 = jac.block<3, 1>(3, 3), w5 = jac.block<3, 1>(3, 4), w6 = jac.block<3, 1>(3, 5);
+  const Eigen::Matrix3d m = target * pose.linear().transpose();
+  const Eigen::Vector3d v = m * w6;  // e^[ω4]q4 e^[ω5]q5 ω6 = v: the point c = e^[ω5]q5 ω6 = e^-[ω4]q4 v
+  const double c45 = w4.dot(w5), d = c45 * c45 - 1.0;
+  const Eigen::Vector3d n = w4.cross(w5);
+  if (std::abs(d) < 1e-12) return {};  // axes 4 and 5 parallel: not a wrist
+  const double a = w4.dot(v), b = w5.dot(w6), alpha = (c45 * b - a) / d, beta = (c45 * a - b) / d;
+  // γ² |n|⁴ = (1 − a²)(1 − c45²) − (b − a c45)², with 1 − a² as |ω4 × v|²: no cancellation where
+  // v is nearly ω4 (a nearly singular wrist), which leaves γ, and so q5 and q4, to the last digits.
+  const double g2 = (w4.cross(v).squaredNorm() * n.squaredNorm() - (b - a * c45) * (b - a * c45)) /
+                    (n.squaredNorm() * n.squaredNorm());
+  std::vector<Eigen::VectorXd> out;
+  for (const double sign : {1.0, -1.0}) {
+    const Eigen::Vector3d c = alpha * w4 + beta * w5 + sign * std::sqrt(std::max(g2, 0.0)) * n;
+    Eigen::VectorXd b = q;
+    b[4] = turn_about(w5, w6, c);
+    b[3] = -turn_about(w4, v, c);
+    const Eigen::Matrix3d rest = Eigen::AngleAxisd(b[4], w5).toRotationMatrix().transpose() *
+                                 Eigen::AngleAxisd(b[3], w4).toRotationMatrix().transpose() * m;
+    const Eigen::Vector3d u = w6.unitOrthogonal();
+    b[5] = turn_about(w6, u, rest * u);
+    for (const int i : {3, 5}) b[i] = q[i] + std::remainder(b[i] - q[i], 2.0 * kPi);
+    out.push_back(std::move(b));
+    if (g2 <= 0.0) break;
+  }
+  return out;
+}
+
+/// The wrist branch of q's arm joints nearest q's own wrist (its q5 nearest), or nullopt.
+std::optional<Eigen::VectorXd> same_branch(const KinematicChain& chain, const Eigen::Matrix3d& target,
+                                           const Eigen::VectorXd& q) {
+  std::vector<Eigen::VectorXd> b = wrist_branches(chain, target, q);
+  if (b.empty()) return std::nullopt;
+  return std::abs(b.front()[4] - q[4]) <= std::abs(b.back()[4] - q[4]) ? b.front() : b.back();
+}
+
+/// Newton steps on the arm joints q1–q3 toward the target's tip position, the wrist re-solved
+/// exactly for the orientation at every evaluation (Jacobian by forward differences): the seed of a
+/// nearly singular wrist's solution, its q4 no longer left to the ideal arm's. One seed per branch.
+std::vector<Eigen::VectorXd> wrist_seeds(const KinematicChain& chain, const Eigen::Isometry3d& target,
+                                         const Eigen::VectorXd& q) {
+  const Eigen::Matrix3d& r = target.linear();
+  std::vector<Eigen::VectorXd> seeds = wrist_branches(chain, r, q);
+  constexpr double kStep = 1e-7;  // rad: the differences' step
+  for (auto& s : seeds) {
+    for (int round = 0; round < 6; ++round) {
+      const Eigen::Vector3d e = target.translation() - chain.tip_pose(s).translation();
+      if (e.norm() < 1e-13) break;
+      Eigen::Matrix3d j;
+      bool ok = true;
+      for (int i = 0; i < 3 && ok; ++i) {
+        Eigen::VectorXd t = s;
+        t[i] += kStep;
+        const std::optional<Eigen::VectorXd> w = same_branch(chain, r, t);
+        ok = w.has_value();
+        if (ok) j.col(i) = (chain.tip_pose(*w).translation() - chain.tip_pose(s).translation()) / kStep;
+      }
+      if (!ok) break;
+      Eigen::VectorXd next = s;
+      next.head<3>() += j.fullPivLu().solve(e);
+      const std::optional<Eigen::VectorXd> w = same_branch(chain, r, next);
+      if (!w || !w->allFinite()) break;
+      s = *w;
+    }
+    for (const int i : {3, 5}) {  // a branch's turn beyond a limit, brought back by 2π if that fits
+      if (s[i] > chain.upper()[i]) s[i] -= 2.0 * kPi;
+      if (s[i] < chain.lower()[i]) s[i] += 2.0 * kPi;
     }
   }
-  return std::nullopt;
+  return seeds;
 }
 
 /// q with every joint wrapped into [−π, π] (the ideal arm lists a solution and its 2π copies).
@@ -70,9 +139,98 @@ struct Refined {
   Eigen::VectorXd q;
 };
 
-bool listed(const IkSolutions& out, const Eigen::VectorXd& q) {
-  return std::any_of(out.begin(), out.end(),
-                     [&](const Joints6& s) { return (s - q).cwiseAbs().maxCoeff() <= kSameSolution; });
+/// True near a singular wrist, where refine() retries from seeds turned along q4 ∓ q6.
+bool nearly_singular_wrist(double q5) { return std::abs(std::sin(q5)) < 1e-2; }
+
+/// True nearer still, where refine() seeds the wrist on the exact chain first: from 1e-3 down the
+/// ideal arm's wrist alone missed solutions (7 of 784 at q5 = 1e-4, none at 1e-3 and 1e-2, where it
+/// is half the cost: 22 against 45 µs a pose at q5 = 1e-2).
+bool seeded_wrist(double q5) { return std::abs(std::sin(q5)) < 1e-3; }
+
+/// The solutions of one pose found so far, and when another is one of them.
+struct Listing {
+  const KinematicChain& chain;
+  const Eigen::Isometry3d& target;
+  IkSolutions& out;
+
+  /// Within kSameSolution; or, near a singular wrist, within 1e-2 and the midpoint reaching the pose
+  /// to 1e-10: two ends of the flat direction (a pose to 1e-12 leaves the joints free by 1e-12 / |q5|
+  /// along q4 ∓ q6) — where two distinct solutions would have a midpoint off the pose.
+  bool same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    const double d = (a - b).cwiseAbs().maxCoeff();
+    if (d <= kSameSolution) return true;
+    if (d > 1e-2 || !nearly_singular_wrist(a[4])) return false;
+    const Eigen::Isometry3d mid = chain.tip_pose(0.5 * (a + b));
+    const Eigen::AngleAxisd turn(mid.linear().transpose() * target.linear());
+    return (mid.translation() - target.translation()).norm() <= 1e-10 && std::abs(turn.angle()) <= 1e-10;
+  }
+  bool listed(const Eigen::VectorXd& q) const {
+    return std::any_of(out.begin(), out.end(), [&](const Joints6& s) { return same(s, q); });
+  }
+  /// True if q is one of `found` or of `out`.
+  bool known(const std::vector<Eigen::VectorXd>& found, const Eigen::VectorXd& q) const {
+    return listed(q) || std::any_of(found.begin(), found.end(), [&](const Eigen::VectorXd& f) { return same(f, q); });
+  }
+  void add(const Eigen::VectorXd& q) {
+    if (!listed(q)) out.push_back(Joints6(q));
+  }
+};
+
+/// The ideal arm's solution q refined on the chain: the solutions (at most two: a nearly singular
+/// wrist's two branches) not listed yet (none if the wrist seeds converge only to listed ones). Near
+/// a singular wrist the ideal q4 and q6 are set by the model's deviation more than by the pose, and
+/// the capped steps along the flat direction of q4 ∓ q6 do not reach the model's: there
+/// (seeded_wrist) each wrist branch is refined from its exact wrist seed (wrist_seeds), and, failing
+/// that, from the ideal solution and then (nearly_singular_wrist) from seeds with q4 turned by kπ/4
+/// and q6 turned back (keeping q4 + q6, or q4 − q6).
+std::vector<Eigen::VectorXd> refine(const Listing& listing, const Joints6& q) {
+  const KinematicChain& chain = listing.chain;
+  const Eigen::Isometry3d& target = listing.target;
+  const NumericalIkOptions o = refinement();
+  std::vector<Eigen::VectorXd> found;
+  NumericalIkResult r;
+  int converged = 0;  // known solutions included
+  if (seeded_wrist(q[4])) {
+    for (const Eigen::VectorXd& seed : wrist_seeds(chain, target, q)) {
+      r = solve_numerical_ik(chain, target, seed, o);
+      if (r && !listing.known(found, r.q)) found.push_back(std::move(r.q));
+      converged += r.converged;
+    }
+    if (converged > 0) return found;
+  }
+  r = solve_numerical_ik(chain, target, q, o);
+  if (r) found.push_back(std::move(r.q));
+  if (!nearly_singular_wrist(q[4])) return found;
+  for (int k = 1; k < 8 && found.empty(); ++k) {
+    for (const double sense : {1.0, -1.0}) {
+      Eigen::VectorXd seed = q;
+      seed[3] += k * kPi / 4.0;
+      seed[5] -= sense * k * kPi / 4.0;
+      r = solve_numerical_ik(chain, target, seed, o);
+      if (r) {
+        found.push_back(std::move(r.q));
+        break;
+      }
+    }
+  }
+  return found;
+}
+
+/// q and each of its copies turned by multiples of 2π within the limits, added to `out` if new.
+void add_with_copies(Listing& listing, const Eigen::VectorXd& q, const Eigen::VectorXd& lower,
+                     const Eigen::VectorXd& upper) {
+  std::vector<Eigen::VectorXd> copies{q};
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const std::size_t n = copies.size();
+    for (std::size_t c = 0; c < n; ++c) {
+      for (const double turn : {-2.0 * kTwoPi, -kTwoPi, kTwoPi, 2.0 * kTwoPi}) {
+        Eigen::VectorXd t = copies[c];
+        t[i] += turn;
+        if (t[i] >= lower[i] && t[i] <= upper[i]) copies.push_back(std::move(t));
+      }
+    }
+  }
+  for (const auto& c : copies) listing.add(c);
 }
 
 }  // namespace
@@ -107,8 +265,13 @@ std::size_t InverseKinematics::solve_refined(const Eigen::Isometry3d& base_T_tip
   out.clear();
   const Eigen::VectorXd lower = model_.lower_limits(), upper = model_.upper_limits();
   std::vector<Refined> done;
+  std::vector<Joints6> seeded;  // nearly singular wrists: the arms whose two wrist branches are listed
+  Listing listing{chain_, base_T_tip, out};
   for (const auto& q : ideal) {
     const Joints6 base = wrapped(q), shift = q - base;
+    // Near a singular wrist each arm (q1–q3) is seeded once, for both branches and all their copies.
+    const auto arm_seeded = [&](const Joints6& a) { return (a.head<3>() - base.head<3>()).cwiseAbs().maxCoeff() <= 1e-9; };
+    if (seeded_wrist(q[4]) && std::any_of(seeded.begin(), seeded.end(), arm_seeded)) continue;
     // A 2π copy of a solution refined already is that solution's copy: exact, no refinement —
     // unless it falls a rounding beyond a limit (a solution at the limit): then it is refined.
     const auto same = std::find_if(done.begin(), done.end(),
@@ -116,15 +279,24 @@ std::size_t InverseKinematics::solve_refined(const Eigen::Isometry3d& base_T_tip
     if (same != done.end()) {
       const Eigen::VectorXd copy = same->q + (shift - same->shift);
       if ((copy.array() >= lower.array()).all() && (copy.array() <= upper.array()).all()) {
-        if (!listed(out, copy)) out.push_back(Joints6(copy));
+        listing.add(copy);
         continue;
       }
     }
     // solve_numerical_ik keeps q within the limits (clamped), so a kept solution is within them.
-    std::optional<Eigen::VectorXd> r = refine(chain_, base_T_tip, q);
-    if (!r) continue;  // a copy of it within the limits may still converge: not remembered
-    if (!listed(out, *r)) out.push_back(Joints6(*r));
-    done.push_back({base, shift, std::move(*r)});
+    std::vector<Eigen::VectorXd> r = refine(listing, q);
+    for (const auto& s : r) {
+      if (seeded_wrist(q[4])) {
+        add_with_copies(listing, s, lower, upper);  // each branch's copies (the ideal's need not match)
+      } else {
+        listing.add(s);
+      }
+    }
+    if (seeded_wrist(q[4])) {
+      if (r.size() == 2) seeded.push_back(base);
+    } else if (!r.empty()) {
+      done.push_back({base, shift, std::move(r.front())});
+    }
   }
   if (ideal.truncated()) out.mark_truncated();  // the ideal arm's dropped copies are the model's too
   return out.size();

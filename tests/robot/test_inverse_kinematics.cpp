@@ -10,9 +10,11 @@
 #include <algorithm>
 #include <cstring>
 #include <iomanip>
+#include <optional>
 #include <random>
 #include <sstream>
 
+#include "garrt/constants.hpp"
 #include "robot/robot_test_util.hpp"
 
 namespace garrt::robot {
@@ -292,6 +294,85 @@ TEST(InverseKinematics, AnArmFarFromOpwSaysHowFar) {
   const InverseKinematics ik(RobotModel::parse(kOffsetWrist, "offset.urdf"));
   EXPECT_FALSE(ik.refined());
   EXPECT_EQ(ik.why_not_analytic(), "axis 6 does not pass through the wrist centre (0.04 m from it)");
+}
+
+/// q with its wrist flipped (q4 + π, −q5, q6 + π), each of q4 and q6 brought back into the limits if a
+/// turn of ±2π does it; nullopt when it cannot be.
+std::optional<Eigen::VectorXd> flipped(const RobotModel& m, Eigen::VectorXd q) {
+  q[3] += kPi;
+  q[4] = -q[4];
+  q[5] += kPi;
+  for (const Eigen::Index i : {Eigen::Index{3}, Eigen::Index{5}}) {
+    if (q[i] > m.upper_limits()[i]) q[i] -= 2 * kPi;
+  }
+  if (!m.within_limits(q)) return std::nullopt;
+  return q;
+}
+
+/// Every copy of q with q4 and q6 turned by a multiple of 2π that stays within the limits.
+std::vector<Eigen::VectorXd> turned_copies(const RobotModel& m, const Eigen::VectorXd& q) {
+  std::vector<Eigen::VectorXd> out;
+  for (int a = -2; a <= 2; ++a) {
+    for (int b = -2; b <= 2; ++b) {
+      Eigen::VectorXd c = q;
+      c[3] += 2 * kPi * a;
+      c[5] += 2 * kPi * b;
+      if (m.within_limits(c)) out.push_back(c);
+    }
+  }
+  return out;
+}
+
+/// True if a and b are one solution of a pose with a nearly singular wrist: within 1e-6 but along the
+/// flat direction (q4 − q6 with q4 + q6 kept, axes 4 and 6 parallel alike at q5 = 0), where a
+/// pose to 1e-12 leaves the joints free by 1e-12 / |q5|.
+bool same_near_singular(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::VectorXd d = a - b;
+  const double flat = 1e-6 + 1e-11 / std::max(std::abs(b[4]), 1e-300);
+  return d.head<3>().cwiseAbs().maxCoeff() < 1e-6 && std::abs(d[4]) < 1e-6 && std::abs(d[3] + d[5]) < 1e-6 &&
+         std::abs(d[3] - d[5]) < flat;
+}
+
+// Every solution near a singular wrist: the configuration, its wrist flip (refined on the chain
+// from the flip) and their 2π copies within the limits, 200 configurations for each q5.
+TEST(InverseKinematics, RefinedSolutionsNearASingularWristAreAllFound) {
+  const InverseKinematics ik(rotated_up6("1.5708"));
+  ASSERT_TRUE(ik.refined());
+  NumericalIkOptions exact;
+  exact.position_tolerance = exact.orientation_tolerance = 1e-13;
+  exact.max_iterations = 200;
+  for (const double q5 : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, -1e-6, -1e-8, 1.0}) {
+    std::mt19937_64 rng(43);
+    int reference = 0, missed = 0, duplicates = 0;
+    for (int k = 0; k < 200; ++k) {
+      Eigen::VectorXd q = test::random_configuration(ik.model(), rng);
+      q[4] = q5;
+      const Eigen::Isometry3d target = ik.model().tip_pose(q);
+      std::vector<Eigen::VectorXd> want = turned_copies(ik.model(), q);
+      if (const auto f = flipped(ik.model(), q)) {
+        const NumericalIkResult r = solve_numerical_ik(ik.chain(), target, *f, exact);
+        if (r && (r.q - q).cwiseAbs().maxCoeff() > 1e-6) {
+          for (const auto& c : turned_copies(ik.model(), r.q)) want.push_back(c);
+        }
+      }
+      const auto sols = ik.solve(target);
+      for (const auto& w : want) {
+        ++reference;
+        missed += std::none_of(sols.begin(), sols.end(), [&](const Eigen::VectorXd& s) { return same_near_singular(s, w); });
+      }
+      for (std::size_t a = 0; a < sols.size(); ++a) {
+        EXPECT_LE(test::position_error(ik.model().tip_pose(sols[a]), target), 1e-12);
+        EXPECT_LE(test::rotation_error(ik.model().tip_pose(sols[a]), target), 1e-12);
+        EXPECT_TRUE(ik.model().within_limits(sols[a]));
+        for (std::size_t b = 0; b < a; ++b) duplicates += same_near_singular(sols[a], sols[b]);
+      }
+    }
+    // Before the wrist was seeded on the exact chain: 7 / 46 / 129 / 141 / 169 / 502 / 780 missed at
+    // q5 = 1e-4 / 1e-5 / 1e-6 / 3e-7 / 1e-7 / 3e-8 / 1e-8 (none now).
+    EXPECT_LE(missed, reference / 200) << "q5 = " << q5 << ": " << missed << " of " << reference << " missed";
+    EXPECT_LE(duplicates, reference / 200) << "q5 = " << q5 << ": " << duplicates << " listed twice";
+    ::testing::Test::RecordProperty("missed_at_" + std::to_string(q5), std::to_string(missed) + " of " + std::to_string(reference));
+  }
 }
 
 }  // namespace
