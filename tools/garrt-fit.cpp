@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "garrt/density/density_json.hpp"
@@ -15,6 +17,19 @@
 #include "garrt/io/pose_csv.hpp"
 #include "garrt/io/sha256.hpp"
 #include "tool_common.hpp"
+
+namespace {
+
+/// An R̂ as the messages print it: three decimals, "inf" where the chains disagree outright (the
+/// JSON writes that as null).
+std::string rhat_text(const nlohmann::json& r) {
+  if (!r.is_number()) return "n/a";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3) << r.get<double>();
+  return out.str();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   garrt::dpmm::FitOptions o;
@@ -151,8 +166,8 @@ int main(int argc, char** argv) {
     if (!quiet) {
       std::cerr << "garrt-fit: " << rows.size() << " poses, " << o.chains << " chains x " << result.iterations
                 << " iterations in " << result.seconds << " s; K = " << result.summary.mixture.size()
-                << " (R-hat K " << record["diagnostics"]["rhat"]["k"] << ", log-posterior "
-                << record["diagnostics"]["rhat"]["log_posterior"] << ")"
+                << " (R-hat K " << rhat_text(record["diagnostics"]["rhat"]["k"]) << ", log-posterior "
+                << rhat_text(record["diagnostics"]["rhat"]["log_posterior"]) << ")"
                 << (result.singletons_from && *result.singletons_from > 0
                         ? "; singleton moves from iteration " + std::to_string(*result.singletons_from) + " on"
                         : "")

@@ -149,9 +149,7 @@ int main(int argc, char** argv) {
     o.try_roll_180 = !no_roll;
     const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(scene_path); });
     garrt::planning::InputPaths paths{density_path, map_path, !no_measure};
-    const auto in = garrt::planning::resolve_inputs(scene, paths, o.planners, [&](const std::string& message) {
-      if (!quiet) std::cerr << "garrt-plan: warning: " << message << '\n';
-    });
+    const auto in = garrt::planning::resolve_inputs(scene, paths, o.planners);
     o.broad_phase = !exact_check;
     if (!in.map && app.count("--goal-min-grade") == 0) o.goal_min_map_grade = 0.0;  // the default needs a map
     const bool tty = !quiet && ::isatty(STDERR_FILENO);

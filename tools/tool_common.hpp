@@ -37,11 +37,13 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 
 namespace detail {
-/// The whole of `text` as a finite double ("nan", "inf", "1e999", "3x" are not). A value below the
+/// The whole of `text` as a finite double ("nan", "inf", "1e999", "3x" are not, nor hexadecimal
+/// "0x0.1", which the CSV reader and the integer options refuse too). A value below the
 /// smallest normal double is a number: strtod sets ERANGE for it too, but returns the subnormal
 /// ("1e-310", "4.9406564584124654e-324") or 0 ("1e-400") it rounds to; an overflow returns ±inf.
 inline bool finite_number(const std::string& text, double& value) {
   if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return false;
+  if (text.find_first_of("xX") != std::string::npos) return false;
   char* end = nullptr;
   value = std::strtod(text.c_str(), &end);
   return *end == '\0' && std::isfinite(value);
@@ -119,19 +121,34 @@ inline CLI::Validator zero_or_range(double lo, double hi) {
 /// Integer options are decimal: CLI11 reads them with strtoll(…, 0), so "010" was 8 (octal),
 /// "0x10" 16 and "08" an error. Every integer option of a tool gets this transform from parse():
 /// an optional sign and decimal digits, leading zeros read as decimal ("010" is 10); anything else
-/// ("0x10", "1e3", "0b1") is refused naming the option.
-inline const CLI::Validator kDecimalInteger = CLI::Validator(
-    [](std::string& text) -> std::string {
-      const std::size_t sign = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
-      const bool digits = text.size() > sign && std::all_of(text.begin() + static_cast<std::ptrdiff_t>(sign), text.end(),
-                                                            [](char c) { return c >= '0' && c <= '9'; });
-      if (!digits) return "must be a whole number in decimal digits, got '" + text + "'";
-      std::size_t first = text.find_first_not_of('0', sign);
-      if (first == std::string::npos) first = text.size() - 1;  // all zeros: keep one
-      text = (sign == 1 && text[0] == '-' ? "-" : "") + text.substr(first);
-      return {};
-    },
-    "", "decimal");
+/// ("0x10", "1e3", "0b1") is refused naming the option. So is a value beyond the 64-bit type
+/// (CLI11 saturated "99999999999999999999" to 2^64 − 1) and a negative one for an unsigned option
+/// (CLI11 read "-1" as 2^64 − 1); narrower types are range-checked by CLI11 itself.
+inline CLI::Validator decimal_integer(bool is_unsigned) {
+  return CLI::Validator(
+      [is_unsigned](std::string& text) -> std::string {
+        const std::size_t sign = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
+        const bool digits = text.size() > sign && std::all_of(text.begin() + static_cast<std::ptrdiff_t>(sign),
+                                                              text.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (!digits) return "must be a whole number in decimal digits, got '" + text + "'";
+        const bool negative = sign == 1 && text[0] == '-';
+        std::size_t first = text.find_first_not_of('0', sign);
+        if (first == std::string::npos) first = text.size() - 1;  // all zeros: keep one
+        const std::string magnitude = text.substr(first);
+        const std::string bound = is_unsigned ? "18446744073709551615" : negative ? "9223372036854775808"
+                                                                                  : "9223372036854775807";
+        const bool fits = magnitude.size() < bound.size() || (magnitude.size() == bound.size() && magnitude <= bound);
+        if ((is_unsigned && negative && magnitude != "0") || !fits) {
+          return "must be a whole number from " + std::string(is_unsigned ? "0" : "-9223372036854775808") + " to " +
+                 (is_unsigned ? "18446744073709551615" : "9223372036854775807") + ", got '" + text + "'";
+        }
+        text = (negative && magnitude != "0" ? "-" : "") + magnitude;
+        return {};
+      },
+      "", "decimal");
+}
+inline const CLI::Validator kDecimalInteger = decimal_integer(false);
+inline const CLI::Validator kDecimalUnsigned = decimal_integer(true);
 
 /// Text recorded in a JSON output (a density's units, its object name) must be valid UTF-8
 /// (nlohmann::json refuses to write other strings): such a value is refused when the options are
@@ -157,14 +174,25 @@ inline const CLI::Validator kSeed = CLI::Validator(
     },
     "", "seed");
 
+/// strtod, and so CLI11, reads "0x0.1" as 0.0625: a number option is decimal, as the CSV reader's
+/// numbers and the integer options are. parse() gives every floating-point option this check.
+inline const CLI::Validator kNotHexadecimal = CLI::Validator(
+    [](std::string& text) -> std::string {
+      if (text.find_first_of("xX") == std::string::npos) return {};
+      return "must be a number in decimal digits, got '" + text + "'";
+    },
+    "", "decimal");
+
 /// Parses the command line; returns an exit code to stop with, or -1 to go on. Every integer
 /// option (CLI11's type INT or UINT, a vector's elements included) is read in decimal
-/// (kDecimalInteger).
+/// (kDecimalInteger, kDecimalUnsigned), and so is every floating-point one (kNotHexadecimal).
 inline int parse(CLI::App& app, int argc, char** argv) {
   for (CLI::Option* option : app.get_options()) {
     const std::string type = option->get_type_name();
     const std::string base = type.substr(0, type.find(':'));
-    if (base == "INT" || base == "UINT") option->transform(kDecimalInteger);
+    if (base == "INT") option->transform(kDecimalInteger);
+    if (base == "UINT") option->transform(kDecimalUnsigned);
+    if (base == "FLOAT") option->check(kNotHexadecimal);
   }
   try {
     app.parse(argc, argv);

@@ -52,7 +52,11 @@ Chains rank_normalise(const Chains& chains) {
 
 double mean(const std::vector<double>& x) { return std::accumulate(x.begin(), x.end(), 0.0) / x.size(); }
 
+/// The sample variance; exactly 0 for a constant chain (the mean of equal values can differ from
+/// them in the last digit, and a W of 1e-33 made R̂ 7e14 instead of ∞ for chains that each stayed at
+/// their own value).
 double variance(const std::vector<double>& x) {
+  if (std::all_of(x.begin(), x.end(), [&](double v) { return v == x[0]; })) return 0.0;
   const double m = mean(x);
   double s = 0.0;
   for (double v : x) s += (v - m) * (v - m);

@@ -267,7 +267,7 @@ void check_density_for_scene(const density::DensityDocument& density, const scen
 }
 
 ExperimentInputs resolve_inputs(const scene::Scene& scene, const InputPaths& paths,
-                                const std::vector<std::string>& planners, const InputWarning& warn) {
+                                const std::vector<std::string>& planners) {
   const std::string scene_path = scene.source.string();
   if (!scene.object) throw ParseError(scene_path + ": the scene has no object to grasp");
   bool want_density = false, want_map = false;
@@ -286,12 +286,16 @@ ExperimentInputs resolve_inputs(const scene::Scene& scene, const InputPaths& pat
   }
   const bool map_explicit = !paths.graspmap.empty();
   const std::string map_path = map_explicit ? paths.graspmap : scene.object->graspmap_path.string();
-  if (want_map || map_explicit || (!map_path.empty() && std::filesystem::exists(map_path))) {
+  // A map the scene names is read like the density it names: a wrong path is an input error, not a
+  // silent switch to grading by the measure (which only a scene without a map gets).
+  if (want_map || !map_path.empty()) {
     if (map_path.empty()) throw ParseError(scene_path + ": object.graspmap: no graspability map given (use --graspmap)");
+    if (!map_explicit && !std::filesystem::exists(map_path)) {
+      throw ParseError(scene_path + ": object.graspmap: " + map_path +
+                       " does not exist (drop the line to grade by the quality measure)");
+    }
     in.map = read_input([&] { return io::read_pose_csv(map_path); });
     in.map_source = map_path;
-  } else if (warn && !map_path.empty()) {
-    warn(map_path + " not found: no grade by map projection");
   }
   return in;
 }

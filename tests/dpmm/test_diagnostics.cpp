@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "garrt/stats/random.hpp"
 
 namespace {
@@ -40,6 +42,12 @@ TEST(Diagnostics, ConstantAndDiscreteQuantities) {
   auto stuck = k3;
   for (double& v : stuck[0]) v = 2.0;
   EXPECT_GT(garrt::dpmm::split_rhat(stuck), 1.5);
+  // Each chain constant, not all at one value: the chains disagree outright (it was 7e14, from a
+  // within-chain variance left at 1e-33 by rounding).
+  EXPECT_EQ(garrt::dpmm::split_rhat(stuck), std::numeric_limits<double>::infinity());
+  auto tenth = std::vector<std::vector<double>>(3, std::vector<double>(101, 0.1));
+  for (double& v : tenth[2]) v = 0.3;
+  EXPECT_EQ(garrt::dpmm::split_rhat(tenth), std::numeric_limits<double>::infinity());
   EXPECT_THROW(garrt::dpmm::split_rhat({{1.0, 2.0}}), garrt::InvalidArgument);
 }
 

@@ -73,6 +73,22 @@ TEST_F(GarrtPlan, MissingDensityIsBadInput) {
   EXPECT_EQ(files_in_dir(), 0u);  // no results file
 }
 
+// A map the scene names but that is not there is bad input, as a missing density is: it used to be a
+// warning, and the run graded by the measure with map screening off (exit 0).
+TEST_F(GarrtPlan, MissingSceneMapIsBadInput) {
+  std::string text = planning::testing::scene_text("env1");
+  const std::size_t at = text.find("graspmap: ");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "graspmap: nothere.csv");
+  const std::string s = scene("typo.yaml", text);
+  const std::string d = density("d.json", planning::testing::handle_density());
+  const auto r = run_tool(GARRT_PLAN_EXE, s + " --density " + d + " --runs 1 -o " + (dir_ / "r.json").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("typo.yaml: object.graspmap: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nothere.csv does not exist"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "r.json"));
+}
+
 TEST_F(GarrtPlan, DensityInAnotherFrameOrUnitOrObjectIsBadInput) {
   const auto m = planning::testing::handle_density();
   const density::Mixture world(m.components(), m.orientation_model(), "cm", "world");
@@ -141,7 +157,10 @@ TEST_F(GarrtPlan, BadUsage) {
   EXPECT_EQ(run_tool(GARRT_PLAN_EXE, "--help").code, 0);
   // Values the planner cannot use are refused naming the option (--range -1 used to act as 0,
   // --range nan to name a C++ function).
-  for (const char* bad : {"--range -1", "--range nan", "--time-limit inf", "--seed -1", "--p-sample nan"}) {
+  // --max-iterations beyond 2^64 − 1 was saturated there by CLI11 and recorded (exit 0), -1 read as it.
+  for (const char* bad : {"--range -1", "--range nan", "--time-limit inf", "--seed -1", "--p-sample nan",
+                          "--max-iterations 99999999999999999999", "--max-iterations 18446744073709551616",
+                          "--max-iterations -1", "--runs 99999999999999999999"}) {
     const auto r = run_tool(GARRT_PLAN_EXE, env1() + " " + bad + " -o " + (dir_ / "x.json").string());
     EXPECT_EQ(r.code, 2) << bad;
     EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos) << bad << ": " << r.err;

@@ -196,6 +196,24 @@ TEST_F(HostileInput, IntegerOptionsAreDecimal) {
   r = run_tool(GARRT_FIT_EXE, csv + " -o " + d + " --max-iterations 0x20 -q");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--max-iterations"), std::string::npos) << r.err;
+  // Hexadecimal numbers are refused in every number option (strtod read 0x0.1 as 0.0625); a
+  // subnormal is a number (std::stod threw for it: "--min-weight 1e-310 ... not in [0, 1)").
+  for (const char* bad : {"--min-weight 0x0.1", "--kappa-prior 0x5,0x4", "--kappa-prior 5,0X4"}) {
+    r = run_tool(GARRT_FIT_EXE, csv + " -o " + d + " -q " + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos) << r.err;
+  }
+  r = run_tool(GARRT_FIT_EXE, csv + " -o " + d + " -q --iterations 20 --min-weight 1e-310");
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 3 -q --truncate --sigma 0x2 -o " + csv);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--sigma"), std::string::npos) << r.err;
+  // Beyond the 64-bit type, or negative for an unsigned one: refused (CLI11 saturated or wrapped them).
+  for (const char* bad : {"99999999999999999999", "18446744073709551616", "-1"}) {
+    r = run_tool(GARRT_FIT_EXE, csv + " -o " + d + " --max-iterations " + bad + " -q");
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--max-iterations"), std::string::npos) << r.err;
+  }
   r = run_tool(GARRT_FIT_EXE, csv + " -o " + d + " --chains 0x2 -q");
   EXPECT_EQ(r.code, 2) << r.err;
 }

@@ -183,20 +183,16 @@ struct InputPaths {
   bool grade_with_measure = true;
 };
 
-/// Receives a warning, e.g. "<map> not found: no grade by map projection".
-using InputWarning = std::function<void(const std::string& message)>;
-
 /// Resolves and reads the inputs of `planners` (registered names) on a scene: the density (the
 /// given path, else the scene's object.density) is read when a planner needs one; the map (the
-/// given path, else the scene's object.graspmap) when a planner needs one, when it was given, or
-/// when the scene's file exists (for grades by map projection) — otherwise `warn` is told that the
-/// scene's map was not found.
+/// given path, else the scene's object.graspmap) when a planner needs one or when one is named (for
+/// grades by map projection; a scene without a map grades by the quality measure).
 /// @throws ParseError "<scene>: the scene has no object to grasp", "<scene>: object.density: no
 ///         density given (use --density)", "<scene>: object.graspmap: no graspability map given
-///         (use --graspmap)", or a read error of a file (an IoError becomes a ParseError);
-///         InvalidArgument for an unknown planner.
+///         (use --graspmap)", "<scene>: object.graspmap: <map> does not exist (...)", or a read error
+///         of a file (an IoError becomes a ParseError); InvalidArgument for an unknown planner.
 ExperimentInputs resolve_inputs(const scene::Scene& scene, const InputPaths& paths,
-                                const std::vector<std::string>& planners, const InputWarning& warn = {});
+                                const std::vector<std::string>& planners);
 
 /// Checks that a density fits the scene: frame "object", a known length unit, and (when its fit
 /// record names one in fit.object) the scene's object name.
