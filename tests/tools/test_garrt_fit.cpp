@@ -275,13 +275,15 @@ TEST_F(GarrtFit, AFitShortOfTheRuleNamesTheChecksItFails) {
   std::ifstream f(out);
   const auto d = nlohmann::json::parse(f)["fit"]["diagnostics"];
   ASSERT_FALSE(d["converged"].get<bool>());
-  const std::size_t rhat_end = r.err.find("(need < 1.01)"), ess_at = r.err.find("bulk ESS of ");
+  // Within the warning (the summary line before it prints R-hat of K and the log-posterior too).
+  const std::size_t from = r.err.find("warning: not converged");
+  const std::size_t rhat_end = r.err.find("(need < 1.01)", from), ess_at = r.err.find("bulk ESS of ", from);
   const std::pair<const char*, const char*> names[] = {{"k", "K"}, {"log_posterior", "the log-posterior"}, {"alpha", "alpha"}};
   for (const auto& [key, label] : names) {
     char rhat[64], ess[64];
     std::snprintf(rhat, sizeof rhat, "%s %.3f", label, d["rhat"][key].get<double>());
     std::snprintf(ess, sizeof ess, "%s %.0f", label, d["ess"][key].get<double>());
-    const std::size_t at_r = r.err.find(rhat), at_e = r.err.rfind(ess);
+    const std::size_t at_r = r.err.find(rhat, from), at_e = r.err.rfind(ess);
     if (d["rhat"][key].get<double>() >= 1.01) {
       EXPECT_TRUE(at_r != std::string::npos && at_r < rhat_end) << key << ": " << r.err;
     } else {
