@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--standoffs", opt.map.standoffs, "TCP back-offs along the approach axis, m (comma separated)")
       ->delimiter(',')
-      ->check(garrt::tools::kFinite)
+      ->check(garrt::tools::range(-1.0, 1.0))
       ->capture_default_str();
   app.add_option("--targets", opt.targets, "BODY,HANDLE,RIM: targets on the body axis, handle, rim")
       ->delimiter(',')

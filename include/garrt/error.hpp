@@ -11,9 +11,11 @@
 
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace garrt {
@@ -45,11 +47,31 @@ class NumericalError : public std::runtime_error {
 };
 
 namespace detail {
+/// A value as messages print it; a floating-point one in the fewest significant digits (6 to 17)
+/// that read back as it: 0.7 is "0.7", not the "0.69999999999999996" of 17 digits.
+template <class T>
+void put(std::ostringstream& os, T&& v) {
+  if constexpr (std::is_floating_point_v<std::decay_t<T>>) {
+    const double d = static_cast<double>(v);
+    for (int digits = 6; digits <= 17; ++digits) {
+      std::ostringstream t;
+      t.precision(digits);
+      t << d;
+      if (digits == 17 || std::strtod(t.str().c_str(), nullptr) == d) {
+        os << t.str();
+        return;
+      }
+    }
+  } else {
+    os << std::forward<T>(v);
+  }
+}
+
 template <class... Args>
 std::string concat(Args&&... args) {
   std::ostringstream os;
-  os.precision(17);
-  (os << ... << std::forward<Args>(args));
+  os.precision(17);  // for what is not a floating-point number (an Eigen vector, say)
+  (put(os, std::forward<Args>(args)), ...);
   return os.str();
 }
 }  // namespace detail

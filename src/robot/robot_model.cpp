@@ -83,6 +83,9 @@ void reject_xacro(const TiXmlElement* e, const std::string& source) {
 
 /// The numeric attributes of the elements that define the arm's kinematics and collision shapes,
 /// each a list of numbers separated by spaces.
+/// The largest |value| of a URDF length or angle (m or rad) that is taken as one.
+constexpr double kMaxUrdfMagnitude = 1e6;
+
 bool numeric_attribute(const std::string& tag, const std::string& attribute) {
   static const std::map<std::string, std::vector<std::string>> kNumeric = {
       {"origin", {"xyz", "rpy"}}, {"axis", {"xyz"}},     {"limit", {"lower", "upper", "effort", "velocity"}},
@@ -101,17 +104,28 @@ void check_numbers(const TiXmlElement* e, const std::string& owner, const std::s
     if ((tag == "joint" || tag == "link") && e->Attribute("name") != nullptr) here = tag + " '" + e->Attribute("name") + "'";
     for (const TiXmlAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
       if (!numeric_attribute(tag, a->Name())) continue;
+      const std::string at = detail::concat(source, ":", e->Row(), ": ", here.empty() ? "" : here + ": ", "<", tag,
+                                            "> ", a->Name());
       std::istringstream words(a->Value());
-      for (std::string w; words >> w;) {
+      std::size_t count = 0;
+      for (std::string w; words >> w; ++count) {
         // from_chars: no locale (strtod would refuse "0.5" under a host's de_DE); an underflow is fine.
         const char* first = w.c_str() + (w[0] == '+' ? 1 : 0);
         const char* last = w.c_str() + w.size();
         double v = 0.0;
         const auto r = std::from_chars(first, last, v, std::chars_format::general);
         const bool underflow = r.ec == std::errc::result_out_of_range && !std::isinf(std::strtod(first, nullptr));
-        if (first != last && r.ptr == last && (r.ec == std::errc() || underflow) && std::isfinite(v)) continue;
-        throw ParseError(detail::concat(source, ":", e->Row(), ": ", here.empty() ? "" : here + ": ", "<", tag, "> ",
-                                        a->Name(), ": not a finite number: '", w, "'"));
+        if (!(first != last && r.ptr == last && (r.ec == std::errc() || underflow) && std::isfinite(v))) {
+          throw ParseError(at + ": not a finite number: '" + w + "'");
+        }
+        // A length or angle beyond 10⁶ (m or rad) is no robot's: 1e300 surfaced as a TCP "not at the
+        // gripper's offset", or as positions of inf. (A <limit>'s are read_limits' to check: an
+        // effort or velocity of 1e9 may stand for "none".)
+        if (tag != "limit" && std::abs(v) > kMaxUrdfMagnitude) throw ParseError(at + ": " + w + " is beyond ±1e6 (m or rad)");
+      }
+      const bool vector = std::string(a->Name()) == "xyz" || std::string(a->Name()) == "rpy" || tag == "box";
+      if (vector && count != 3) {
+        throw ParseError(detail::concat(at, ": needs 3 numbers, got ", count, ": '", a->Value(), "'"));
       }
     }
     check_numbers(e->FirstChildElement(), here, source);
@@ -161,7 +175,12 @@ XmlLines index_xml(const std::string& xml, const std::string& source) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error()) {
-    throw ParseError(detail::concat(source, ":", doc.ErrorRow(), ": XML: ", trim_message(doc.ErrorDesc())));
+    // TinyXML gives no row for an error it meets at the end of the text (a truncated file): then the
+    // last line is named, where the text stops.
+    const int last_line = 1 + static_cast<int>(std::count(xml.begin(), xml.end(), '\n')) - (!xml.empty() && xml.back() == '\n');
+    const int row = doc.ErrorRow() > 0 ? doc.ErrorRow() : std::max(last_line, 1);
+    throw ParseError(detail::concat(source, ":", row, ": XML: ", trim_message(doc.ErrorDesc()),
+                                    doc.ErrorRow() > 0 ? "" : " (at the end of the file)"));
   }
   XmlLines lines;
   const TiXmlElement* robot = doc.FirstChildElement("robot");

@@ -203,13 +203,27 @@ class YamlReader {
     return v;
   }
 
-  /// { xyz: [x, y, z] (m), rpy: [roll, pitch, yaw] (degrees, URDF order R = Rz·Ry·Rx) }, both optional.
+  /// A vector3 whose entries are at most 10⁶ in magnitude (a scene's xyz of 1e300 m gave a TCP
+  /// "inf to inf m from the robot base", an rpy of 1e300 degrees any rotation at all).
+  Eigen::Vector3d bounded3(const YAML::Node& node, const std::string& field, const char* unit) const {
+    constexpr double bound = 1e6;
+    const Eigen::Vector3d v = vector3(node, field);
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (std::abs(v[static_cast<Eigen::Index>(i)]) > bound) {
+        fail(node[i], index(field, i), std::string("beyond ±1e6 ") + unit);
+      }
+    }
+    return v;
+  }
+
+  /// { xyz: [x, y, z] (m, |x| ≤ 10⁶), rpy: [roll, pitch, yaw] (degrees, |r| ≤ 10⁶, URDF order
+  /// R = Rz·Ry·Rx) }, both optional.
   Eigen::Isometry3d pose(const YAML::Node& node, const std::string& field) const {
     check_keys(node, field, {"xyz", "rpy"});
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    if (has(node, "xyz")) t.translation() = vector3(node["xyz"], join(field, "xyz"));
+    if (has(node, "xyz")) t.translation() = bounded3(node["xyz"], join(field, "xyz"), "m");
     if (has(node, "rpy")) {
-      const Eigen::Vector3d rpy = vector3(node["rpy"], join(field, "rpy")) * (kPi / 180.0);
+      const Eigen::Vector3d rpy = bounded3(node["rpy"], join(field, "rpy"), "degrees") * (kPi / 180.0);
       t.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
                     Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
                     Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))

@@ -281,6 +281,24 @@ TEST(RobotModelLoad, ANumberThatIsNotFiniteNamesItsLineAndJoint) {
   origin.replace(origin.find("<axis xyz=\"0 0 1\"/>"), 19, "<origin xyz=\"0 inf 0\"/>");
   origin.replace(origin.find("nan"), 3, "-1");
   EXPECT_EQ(parse_error(origin), "bad.urdf:5: joint 'j2': <origin> xyz: not a finite number: 'inf'");
+  // Two numbers for three were reported at the <robot> line by urdfdom's "Parser found 2 elements".
+  std::string two = origin;
+  two.replace(two.find("0 inf 0"), 7, "0.455 0");
+  EXPECT_EQ(parse_error(two), "bad.urdf:5: joint 'j2': <origin> xyz: needs 3 numbers, got 2: '0.455 0'");
+  // 1e300 m surfaced as a gripper "not at the TCP offset"; 1e7 rad is no angle either.
+  std::string huge = origin;
+  huge.replace(huge.find("0 inf 0"), 7, "1e300 0 0");
+  EXPECT_EQ(parse_error(huge), "bad.urdf:5: joint 'j2': <origin> xyz: 1e300 is beyond ±1e6 (m or rad)");
+  huge.replace(huge.find("xyz=\"1e300 0 0\""), 15, "rpy=\"0 1e7 0\"");
+  EXPECT_EQ(parse_error(huge), "bad.urdf:5: joint 'j2': <origin> rpy: 1e7 is beyond ±1e6 (m or rad)");
+}
+
+TEST(RobotModelLoad, ATruncatedFileNamesItsLastLine) {
+  // TinyXML gives no row for an error at the end of the text: it was reported as line 0.
+  const std::string xml = "<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint name=\"j\" type=\"fixed\"><limit lower=\"-3\" upper=";
+  EXPECT_EQ(parse_error(xml).rfind("bad.urdf:3: XML: ", 0), 0u) << parse_error(xml);
+  EXPECT_NE(parse_error(xml).find("(at the end of the file)"), std::string::npos) << parse_error(xml);
+  EXPECT_EQ(parse_error(xml + "\n").rfind("bad.urdf:0:", 0), std::string::npos) << parse_error(xml + "\n");
 }
 
 TEST(RobotModelLoad, UnsupportedGeometryAndLimitsAreRejected) {

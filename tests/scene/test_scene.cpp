@@ -285,6 +285,11 @@ TEST_F(BadScene, Obstacles) {
   EXPECT_NE(with("{ name: link_s, box: [1, 1, 1], pose: { xyz: [5, 5, 5] } }").find("already used"), std::string::npos);
   EXPECT_NE(with("{ name: b, box: [1, 1, 1], pose: { xyz: [5, 5, 5], rpy: [0, 0] } }").find("obstacles[0].pose.rpy"),
             std::string::npos);
+  // Beyond 10⁶ m or degrees: no scene's (1e300 gave a TCP "inf to inf m from the robot base").
+  EXPECT_NE(with("{ name: b, box: [1, 1, 1], pose: { xyz: [5, 1e300, 5] } }").find("obstacles[0].pose.xyz[1]: beyond ±1e6 m"),
+            std::string::npos) << with("{ name: b, box: [1, 1, 1], pose: { xyz: [5, 1e300, 5] } }");
+  EXPECT_NE(with("{ name: b, box: [1, 1, 1], pose: { rpy: [0, 1e300, 90] } }").find("obstacles[0].pose.rpy[1]: beyond ±1e6 degrees"),
+            std::string::npos);
   EXPECT_NE(with("{ name: b, box: [1, 1, 1], pose: { xyz: [5, 5, 5] }, colour: red }").find("obstacles[0].colour"),
             std::string::npos);
   EXPECT_NE(with("{ name: b, sphere: { radius: 1e400 } }").find("not"), std::string::npos) << with("{ name: b, sphere: { radius: 1e400 } }");

@@ -115,6 +115,12 @@ TEST_F(GarrtGraspmap, BadInputExitsTwoAndNamesTheProblem) {
   EXPECT_EQ(r.code, 2);
   r = run_tool(exe(), inputs() + " --targets 1,2 -o " + path("m.csv"));
   EXPECT_EQ(r.code, 2);
+  // Standoffs beyond 1 m are refused with the options, naming --standoffs (a C++ function's name
+  // and "standoffs:" came from inside the work).
+  r = run_tool(exe(), inputs() + " --standoffs 0,5 -o " + path("m.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--standoffs"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("garrt::"), std::string::npos) << r.err;
   const std::string bad = write("bad.csv", "x,y,z,qw,qx,qy,qz\n1,2,3,abc,0,0,0\n");
   r = run_tool(exe(), inputs() + " --grade " + bad + " -o " + path("g.csv"));
   EXPECT_EQ(r.code, 2);

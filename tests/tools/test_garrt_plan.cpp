@@ -89,6 +89,22 @@ TEST_F(GarrtPlan, MissingSceneMapIsBadInput) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "r.json"));
 }
 
+// GR-RRT on a map without two successful grasps: bad input naming the map and the grade as given
+// (it was "garrt::planning::fit_gr_rrt_goals: ... quality >= 0.69999999999999996").
+TEST_F(GarrtPlan, GrRrtOnAMapWithoutSuccessfulGraspsNamesTheMap) {
+  const std::string map = write("weak.csv",
+                                "# units: cm\nx,y,z,qw,qx,qy,qz,quality\n6.9,0,5,1,0,0,0,0.5\n7,0,5,1,0,0,0,0.69\n");
+  const std::string d = density("d.json", planning::testing::handle_density());
+  const auto r = run_tool(GARRT_PLAN_EXE, env1() + " --density " + d + " --graspmap " + map +
+                                              " --planner gr-rrt --goal-min-grade 0 --runs 1 -o " + (dir_ / "r.json").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("weak.csv: gr-rrt fits its goals to the map's grasps of quality >= 0.7: it needs at least 2, "
+                       "the map has 0"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "r.json"));
+}
+
 TEST_F(GarrtPlan, DensityInAnotherFrameOrUnitOrObjectIsBadInput) {
   const auto m = planning::testing::handle_density();
   const density::Mixture world(m.components(), m.orientation_model(), "cm", "world");
