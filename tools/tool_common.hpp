@@ -265,6 +265,35 @@ inline bool one_output(const Output& a, const Output& b) {
 }
 }  // namespace detail
 
+/// Output or input files as check_not_inputs takes them: (option, path) or (what it is, path).
+using NamedFiles = std::vector<std::pair<std::string, std::string>>;
+
+namespace detail {
+/// The status of the regular file `path` names, links followed (a descriptor's name such as
+/// /dev/stdout: the file it is open on); false for a missing file or one that is not regular (a
+/// pipe, a terminal, /dev/null: nothing there that an output would replace).
+inline bool regular_file(const std::string& path, struct stat& st) {
+  return !path.empty() && ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+}  // namespace detail
+
+/// Refuses, before the work, an output that is one of the tool's input files (compared by device
+/// and inode: through symbolic links, relative paths, /dev/fd/N, hard links): InvalidArgument
+/// "<opt>: '<output>' is the <what>[ '<input>'] (an output would replace it)". Names not given,
+/// and inputs or outputs that are not regular files (standard input on a pipe, /dev/null), pass.
+inline void check_not_inputs(const NamedFiles& outputs, const NamedFiles& inputs) {
+  for (const auto& [option, output] : outputs) {
+    struct stat out {};
+    if (!detail::regular_file(output, out)) continue;
+    for (const auto& [what, input] : inputs) {
+      struct stat in {};
+      if (!detail::regular_file(input, in) || in.st_dev != out.st_dev || in.st_ino != out.st_ino) continue;
+      throw InvalidArgument(option + ": '" + output + "' is the " + what + (input == output ? "" : " '" + input + "'") +
+                            " (an output would replace it)");
+    }
+  }
+}
+
 /// Checks a tool's output options before the work, so that nothing is computed for nothing:
 /// - an option given with an empty file name (`-o ""`): InvalidArgument "<opt>: an empty file name";
 /// - a name where no file can be put (io::output_file_problem): InvalidArgument "<opt>: '<path>' is
@@ -275,9 +304,11 @@ inline bool one_output(const Output& a, const Output& b) {
 ///   io::output_identity (links followed, absolute, weakly canonical: "n.json", "./n.json",
 ///   "$PWD/n.json" are one file, existing or not; two streams written through are not one output
 ///   unless they name one descriptor, detail::one_output): InvalidArgument "<opt1> and <opt2> name the
-///   same file '<path>'". Options not given (empty, not on the command line) are skipped.
+///   same file '<path>'". Options not given (empty, not on the command line) are skipped;
+/// - an output that is one of the tool's `inputs` (what it is, its path): check_not_inputs.
 /// The OutputTransaction refuses such a pair in any case, but only after the work.
-inline void check_outputs(const CLI::App& app, std::initializer_list<std::pair<const char*, std::string>> outputs) {
+inline void check_outputs(const CLI::App& app, std::initializer_list<std::pair<const char*, std::string>> outputs,
+                          std::initializer_list<std::pair<const char*, std::string>> inputs = {}) {
   using detail::Output;
   std::vector<Output> seen;
   for (const auto& [option, path] : outputs) {
@@ -290,6 +321,7 @@ inline void check_outputs(const CLI::App& app, std::initializer_list<std::pair<c
         throw InvalidArgument(std::string(other.option) + " and " + option + " name the same file '" + path + "'");
     seen.push_back(out);
   }
+  check_not_inputs(NamedFiles(outputs.begin(), outputs.end()), NamedFiles(inputs.begin(), inputs.end()));
 }
 
 /// Checks an output option naming a directory that the tool creates with its parents when missing
