@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-fit", [&] {
-    garrt::tools::check_outputs(app, {{"-o", output}, {"--assignments", assignments}, {"--trace", trace}});
+    garrt::tools::check_outputs(app, {{"-o", output}, {"--assignments", assignments}, {"--trace", trace}},
+                                {{"input poses file", input}});
     o.mode = garrt::dpmm::mode_from_string(mode);
     o.combine = garrt::dpmm::combine_from_string(combine);
     o.summary = garrt::dpmm::summary_from_string(summary);

@@ -197,7 +197,9 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-graspmap", [&] {
-    garrt::tools::check_outputs(app, {{"-o", opt.output}});
+    garrt::tools::check_outputs(app, {{"-o", opt.output}},
+                                {{"--object file", opt.object}, {"--gripper file", opt.gripper},
+                                 {"--grade file", opt.grade}, {"--around file", opt.around}});
     const auto object = garrt::tools::read_input([&] { return garrt::grasp::read_object(opt.object); });
     const auto gripper = garrt::tools::read_input([&] { return garrt::grasp::read_gripper(opt.gripper); });
     garrt::grasp::QualityOptions qo;

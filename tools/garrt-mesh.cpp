@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
       "Exit status: 0 success, 2 bad usage or bad input, 1 failure (e.g. the output cannot be written).");
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
   return garrt::tools::run("garrt-mesh", [&] {
-    garrt::tools::check_outputs(app, {{"-o", opt.output}});
+    garrt::tools::check_outputs(app, {{"-o", opt.output}}, {{"--object file", opt.object}});
     if (opt.object.empty() && opt.box.empty() && opt.cylinder.empty()) {
       throw garrt::InvalidArgument("one of --object, --box, --cylinder is required");
     }

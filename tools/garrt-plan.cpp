@@ -144,12 +144,15 @@ int main(int argc, char** argv) {
   return garrt::tools::run("garrt-plan", [&] {
     ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
     ompl::RNG::setSeed(static_cast<std::uint_fast32_t>((o.seed ^ (o.seed >> 32)) & 0xffffffffULL) | 1U);
-    garrt::tools::check_outputs(app, {{"-o", output}, {"--benchmark-log", log_path}});
+    garrt::tools::check_outputs(app, {{"-o", output}, {"--benchmark-log", log_path}},
+                                {{"input scene file", scene_path}, {"--density file", density_path}, {"--graspmap file", map_path}});
     o.planners = parse_planners(planners);
     o.try_roll_180 = !no_roll;
     const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(scene_path); });
     garrt::planning::InputPaths paths{density_path, map_path, !no_measure};
     const auto in = garrt::planning::resolve_inputs(scene, paths, o.planners);
+    garrt::tools::check_not_inputs({{"-o", output}, {"--benchmark-log", log_path}},
+                                   {{"density file", in.density_source}, {"graspability map file", in.map_source}});
     o.broad_phase = !exact_check;
     if (!in.map && app.count("--goal-min-grade") == 0) o.goal_min_map_grade = 0.0;  // the default needs a map
     const bool tty = !quiet && ::isatty(STDERR_FILENO);

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-predict", [&] {
-    garrt::tools::check_outputs(app, {{"-o", output}});
+    garrt::tools::check_outputs(app, {{"-o", output}}, {{"input density file", density}, {"input poses file", poses}});
     const auto doc = garrt::tools::read_input([&] { return garrt::density::read_density(density); });
     const auto table = garrt::tools::read_input([&] { return garrt::io::read_pose_csv(poses); });
     for (const std::string& name : table.extra_names) {

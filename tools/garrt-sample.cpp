@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-sample", [&] {
-    garrt::tools::check_outputs(app, {{"-o", opt.output}});
+    garrt::tools::check_outputs(app, {{"-o", opt.output}}, {{"input density file", opt.density}});
     const auto doc = garrt::tools::read_input([&] { return garrt::density::read_density(opt.density); });
     garrt::density::SampleOptions so;
     so.count = opt.count;

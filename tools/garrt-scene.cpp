@@ -138,7 +138,8 @@ int main(int argc, char** argv) {
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;
 
   return garrt::tools::run("garrt-scene", [&] {
-    garrt::tools::check_outputs(app, {{"-o", opt.svg}, {"--obj", opt.obj}, {"--html", opt.html}});
+    garrt::tools::check_outputs(app, {{"-o", opt.svg}, {"--obj", opt.obj}, {"--html", opt.html}},
+                                {{"input scene file", opt.scene}, {"--path file", opt.results}});
     garrt::scene::SceneLoadOptions load;
     load.check_start = !opt.allow_collision;
     const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(opt.scene, load); });

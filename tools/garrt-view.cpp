@@ -165,7 +165,9 @@ int main(int argc, char** argv) {
   return garrt::tools::run("garrt-view", [&] {
     if (app.count("--units") > 0 && opt.graspmap.empty() && opt.poses.empty())
       throw garrt::InvalidArgument("--units requires --graspmap or --poses (a density or scene carries its own units)");
-    garrt::tools::check_outputs(app, {{"-o", opt.output}});
+    garrt::tools::check_outputs(app, {{"-o", opt.output}},
+                                {{"input scene file", opt.scene}, {"--object file", opt.object}, {"--density file", opt.density},
+                                 {"--graspmap file", opt.graspmap}, {"--path file", opt.results}, {"--poses file", opt.poses}});
     const nlohmann::json data = page_data(opt);
     garrt::tools::write_view_page(opt.output, data);
     if (!opt.quiet) std::cerr << "garrt-view: page -> " << opt.output << " (" << data["title"].get<std::string>() << ")\n";
