@@ -18,6 +18,18 @@
 
 namespace {
 
+/// The files of a report directory (garrt::motion::write_group_report), trials.csv first.
+constexpr const char* kReportFiles[] = {"trials.csv",   "clusters.csv", "composition.csv", "subjects.csv",
+                                        "distances.csv", "profiles.csv", "summary.md"};
+
+/// Refuses a report directory holding one of the inputs under a report file's name (the report
+/// would replace it): check_not_inputs, for each file of the report.
+void check_report_not_inputs(const std::string& output, const std::string& recordings, const std::string& targets) {
+  garrt::tools::NamedFiles files;
+  for (const char* name : kReportFiles) files.emplace_back("-o", (std::filesystem::path(output) / name).string());
+  garrt::tools::check_not_inputs(files, {{"input recordings file", recordings}, {"--targets file", targets}});
+}
+
 /// Every trial rejected: nothing to fit, but trials.csv (one row per trial, with its reason) is
 /// written so that the user sees why; the reasons are counted on stderr. Exit 1. The other files of
 /// a previous report in the directory are removed with the same commit (the directory is then this
@@ -28,8 +40,8 @@ int report_all_rejected(const garrt::motion::TrialAnalysis& trials, const std::s
   if (ec) throw garrt::IoError(output + ": cannot create directory: " + ec.message());
   garrt::motion::write_trials_csv(std::filesystem::path(output) / "trials.csv", trials);
   // The other files of a report (garrt::motion::write_group_report), removed by the run's commit.
-  for (const char* name : {"clusters.csv", "composition.csv", "subjects.csv", "distances.csv", "profiles.csv", "summary.md"})
-    garrt::io::remove_on_commit(std::filesystem::path(output) / name);
+  for (const char* name : kReportFiles)
+    if (name != kReportFiles[0]) garrt::io::remove_on_commit(std::filesystem::path(output) / name);
   std::map<std::string, std::size_t> reasons;
   for (const auto& t : trials.trials) ++reasons[garrt::motion::status_code(t.status)];
   std::cerr << "garrt-stroke: error: all " << trials.trials.size() << " trials were rejected, nothing to fit (";
@@ -107,6 +119,7 @@ int main(int argc, char** argv) {
 
   return garrt::tools::run("garrt-stroke", [&] {
     garrt::tools::check_output_directory(app, "-o", output);
+    check_report_not_inputs(output, recordings, targets);
     check_sensors(ao);
     o.fit.iterations = garrt::dpmm::parse_iterations(iterations);
     if (!moves.empty()) o.fit.moves = garrt::dpmm::moves_from_string(moves);
