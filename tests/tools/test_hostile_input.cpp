@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -37,6 +38,21 @@ class HostileInput : public garrt::testing::ToolTest {
     nlohmann::json d = nlohmann::json::parse(slurp(spec("validation")));
     edit(d);
     return write(name, d.dump());
+  }
+  /// `cd dir_ && exe args`: for relative file names.
+  garrt::testing::CommandResult run_here(const std::string& exe, const std::string& args) const {
+    return run_tool("cd '" + dir_.string() + "' && " + exe, args);
+  }
+  /// Runs `exe args` in dir_; expects exit 2 with `message` on standard error and each file of
+  /// `kept` (relative to dir_) byte-identical afterwards.
+  void expect_input_kept(const char* exe, const std::string& args, const std::string& message,
+                         const std::vector<std::string>& kept) const {
+    std::vector<std::string> before;
+    for (const std::string& name : kept) before.push_back(slurp(dir_ / name));
+    const auto r = run_here(exe, args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    for (std::size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(slurp(dir_ / kept[i]), before[i]) << args << ": " << kept[i];
   }
   /// Counts of the component column of a garrt-sample CSV.
   static std::vector<int> component_counts(const std::string& csv, int k) {
@@ -513,5 +529,76 @@ TEST_F(HostileInput, ASensorGivenTwiceIsRefused) {
   }
   EXPECT_EQ(files_in_dir(), 0u);
 }
+
+// ---- the defect of 2026-12-25: an output naming one of the tool's inputs replaced it, exit 0 ----
+
+TEST_F(HostileInput, AnOutputNamingAnInputOfTheFitIsRefused) {
+  ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 60 -q -o " + (dir_ / "v.csv").string()).code, 0);
+  fs::create_symlink("v.csv", dir_ / "link.csv");
+  const std::string fit = " --iterations 20 --chains 1 -q";
+  const std::pair<std::string, std::string> cases[] = {
+      {"v.csv -o v.csv", "-o: 'v.csv' is the input poses file (an output would replace it)"},
+      {"v.csv -o ./v.csv", "-o: './v.csv' is the input poses file 'v.csv'"},
+      {"v.csv -o link.csv", "-o: 'link.csv' is the input poses file 'v.csv'"},
+      {"link.csv -o " + (dir_ / "v.csv").string(), "is the input poses file 'link.csv'"},
+      {"v.csv -o n.json --trace v.csv", "--trace: 'v.csv' is the input poses file"},
+      {"v.csv -o n.json --assignments ./link.csv", "--assignments: './link.csv' is the input poses file 'v.csv'"},
+      {"/dev/stdin -o v.csv < v.csv", "-o: 'v.csv' is the input poses file '/dev/stdin'"}};
+  for (const auto& [args, message] : cases) expect_input_kept(GARRT_FIT_EXE, args + fit, message, {"v.csv"});
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "n.json"));
+  // Standard input on a pipe and outputs written through are no input file: they keep working.
+  EXPECT_EQ(run_here("cat v.csv | " + std::string(GARRT_FIT_EXE), "/dev/stdin -o /dev/stdout" + fit).code, 0);
+  EXPECT_EQ(run_here(GARRT_FIT_EXE, "v.csv -o /dev/null --trace /dev/null" + fit).code, 0);
+}
+
+TEST_F(HostileInput, AnOutputNamingADensityOrPosesInputIsRefused) {
+  write("d.json", slurp(spec("validation")));
+  ASSERT_EQ(run_tool(GARRT_SAMPLE_EXE, spec("validation") + " -n 20 -q -o " + (dir_ / "v.csv").string()).code, 0);
+  fs::create_symlink("d.json", dir_ / "link.json");
+  const std::vector<std::string> kept{"d.json", "v.csv"};
+  expect_input_kept(GARRT_PREDICT_EXE, "d.json v.csv -o d.json", "-o: 'd.json' is the input density file", kept);
+  expect_input_kept(GARRT_PREDICT_EXE, "d.json v.csv -o ./v.csv", "-o: './v.csv' is the input poses file 'v.csv'", kept);
+  expect_input_kept(GARRT_PREDICT_EXE, "link.json v.csv -o d.json", "is the input density file 'link.json'", kept);
+  expect_input_kept(GARRT_SAMPLE_EXE, "d.json -n 5 -q -o d.json", "-o: 'd.json' is the input density file", kept);
+  expect_input_kept(GARRT_SAMPLE_EXE, "d.json -n 5 -q -o link.json", "-o: 'link.json' is the input density file 'd.json'", kept);
+  EXPECT_EQ(run_here(GARRT_PREDICT_EXE, "d.json v.csv -o p.csv").code, 0);
+  EXPECT_EQ(run_here(GARRT_SAMPLE_EXE, "d.json -n 5 -q -o /dev/stdout").code, 0);
+}
+
+TEST_F(HostileInput, AnInputInTheStrokeReportDirectoryIsRefused) {
+  fs::create_directory(dir_ / "rep");
+  ASSERT_EQ(run_here(GARRT_COHORT_EXE, "-q --patients 1 --controls 1 --repetitions 2 -o rep/trials.csv --targets rep/summary.md").code, 0);
+  const std::vector<std::string> kept{"rep/trials.csv", "rep/summary.md"};
+  const std::string fit = " --iterations 20 --chains 1 -q";
+  expect_input_kept(GARRT_STROKE_EXE, "rep/trials.csv --targets rep/summary.md -o rep" + fit,
+                    "-o: 'rep/trials.csv' is the input recordings file (an output would replace it)", kept);
+  expect_input_kept(GARRT_STROKE_EXE, "rep/trials.csv --targets rep/summary.md -o ./rep/" + fit,
+                    "-o: './rep/trials.csv' is the input recordings file 'rep/trials.csv'", kept);
+  fs::rename(dir_ / "rep" / "trials.csv", dir_ / "rec.csv");
+  expect_input_kept(GARRT_STROKE_EXE, "rec.csv --targets rep/summary.md -o rep" + fit,
+                    "-o: 'rep/summary.md' is the --targets file", {"rec.csv", "rep/summary.md"});
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "rep"), fs::directory_iterator()), 1);  // nothing written
+}
+
+#ifdef GARRT_PLAN_EXE
+TEST_F(HostileInput, AnOutputNamingAnInputOfThePlannerOrViewerIsRefused) {
+  write("d.json", slurp(std::string(GARRT_DATA_DIR) + "/objects/mug/density.json"));
+  std::string scene = slurp(std::string(GARRT_DATA_DIR) + "/scenes/env1.yaml");
+  for (std::size_t p = scene.find("../"); p != std::string::npos; p = scene.find("../", p))
+    scene.replace(p, 3, std::string(GARRT_DATA_DIR) + "/");
+  const std::string density_line = "density: " + std::string(GARRT_DATA_DIR) + "/objects/mug/density.json";
+  scene.replace(scene.find(density_line), density_line.size(), "density: d.json");
+  write("s.yaml", scene);
+  const std::vector<std::string> kept{"d.json", "s.yaml"};
+  const std::string plan = " --runs 1 --max-iterations 200 -q";
+  expect_input_kept(GARRT_PLAN_EXE, "s.yaml --density d.json -o d.json" + plan, "-o: 'd.json' is the --density file", kept);
+  expect_input_kept(GARRT_PLAN_EXE, "s.yaml -o r.json --benchmark-log ./s.yaml" + plan,
+                    "--benchmark-log: './s.yaml' is the input scene file 's.yaml'", kept);
+  expect_input_kept(GARRT_PLAN_EXE, "s.yaml -o d.json" + plan, "-o: 'd.json' is the density file", kept);
+  expect_input_kept(GARRT_SCENE_EXE, "s.yaml -o s.yaml", "-o: 's.yaml' is the input scene file", kept);
+  EXPECT_FALSE(fs::exists(dir_ / "r.json"));
+}
+#endif
 
 }  // namespace
