@@ -3,6 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#ifdef __GLIBCXX__
+#include <cxxabi.h>
+#endif
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -173,13 +176,72 @@ py::str decoded(const std::string& bytes) {
   return py::reinterpret_steal<py::str>(s);
 }
 
+namespace {
+
+bool finalizing() {
+#if PY_VERSION_HEX >= 0x030D0000
+  return Py_IsFinalizing() != 0;
+#else
+  return _Py_IsFinalizing() != 0;
+#endif
+}
+
+/// Blocks this thread until the process exits.
+[[noreturn]] void block_forever() {
+  for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
+}
+
+/// PyEval_RestoreThread(state), or never returns when the interpreter is finalising. Python < 3.14
+/// ends a thread that takes the GIL then with pthread_exit, a forced unwinding: caught here, where
+/// the thread blocks instead (leaving the handler without rethrowing would abort too).
+void restore_thread(PyThreadState* state) {
+  if (finalizing()) block_forever();
+#ifdef __GLIBCXX__
+  try {
+    PyEval_RestoreThread(state);
+  } catch (abi::__forced_unwind&) {
+    block_forever();
+  }
+#else
+  PyEval_RestoreThread(state);
+#endif
+}
+
+/// The GIL of a thread Python did not start (the worker), as PyGILState_Ensure takes it, with
+/// restore_thread's care at finalisation; released on destruction.
+class WorkerGil {
+ public:
+  WorkerGil() {
+    if (finalizing()) block_forever();
+#ifdef __GLIBCXX__
+    try {
+      state_ = PyGILState_Ensure();
+    } catch (abi::__forced_unwind&) {
+      block_forever();
+    }
+#else
+    state_ = PyGILState_Ensure();
+#endif
+  }
+  ~WorkerGil() { PyGILState_Release(state_); }
+  WorkerGil(const WorkerGil&) = delete;
+  WorkerGil& operator=(const WorkerGil&) = delete;
+
+ private:
+  PyGILState_STATE state_;
+};
+
+}  // namespace
+
+GilReleased::~GilReleased() { restore_thread(state_); }
+
 void Watch::call(const py::object& fn, const std::function<py::object()>& make_arg) {
   check();
-  py::gil_scoped_acquire gil;
+  WorkerGil gil;
   try {
     fn(make_arg());
   } catch (py::error_already_set& e) {
-    callback_error = e.value();
+    callback_error = std::move(e);
     cancel = true;
     throw Cancelled{};
   }
@@ -203,7 +265,7 @@ void run_watched(Watch& watch, const std::function<void()>& work) {
   bool interrupted = false;
   for (;;) {
     {
-      py::gil_scoped_release release;
+      GilReleased release;
       std::unique_lock<std::mutex> lock(mutex);
       if (cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) break;
     }
@@ -215,8 +277,8 @@ void run_watched(Watch& watch, const std::function<void()>& work) {
   worker.join();
   if (interrupted) throw py::error_already_set();
   if (watch.callback_error) {
-    PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(watch.callback_error.ptr())), watch.callback_error.ptr());
-    watch.callback_error = py::object();
+    watch.callback_error->restore();  // type, value and traceback: the callback's frames stay
+    watch.callback_error.reset();
     throw py::error_already_set();
   }
   if (error) {
@@ -248,6 +310,10 @@ void Options::finish() const {
 
 void Options::fail(const char* key, const std::string& what) const {
   throw InvalidArgument(where_ + ": " + key + ": " + what);
+}
+
+void Options::too_large(const char* key, const py::handle& v) const {
+  fail(key, "must be a finite number, got an integer beyond the range of a float: " + short_repr(v));
 }
 
 void Options::wrong_type(const char* key, const char* expected, const py::handle& v) const {

@@ -55,8 +55,8 @@ struct Cancelled {};
 /// The state shared between the watching Python thread and the work.
 struct Watch {
   std::atomic<bool> cancel{false};
-  /// An exception raised by a Python callback on the worker side, kept to be re-raised.
-  py::object callback_error;
+  /// An exception raised by a Python callback on the worker side, kept (with its traceback) to be re-raised.
+  std::optional<py::error_already_set> callback_error;
   /// Throws Cancelled when the watcher asked to stop.
   void check() const {
     if (cancel.load()) throw Cancelled{};
@@ -66,10 +66,26 @@ struct Watch {
   void call(const py::object& fn, const std::function<py::object()>& make_arg);
 };
 
+/// py::gil_scoped_release, except that when the interpreter is finalising (the program ends while
+/// this runs on a daemon thread) the GIL is not taken back: the thread blocks until the process exits,
+/// as CPython 3.14 does with daemon threads. Taking it made Python < 3.14 end the thread with
+/// pthread_exit, whose unwinding hit the noexcept destructor: std::terminate, SIGABRT.
+class GilReleased {
+ public:
+  GilReleased() : state_(PyEval_SaveThread()) {}
+  ~GilReleased();
+  GilReleased(const GilReleased&) = delete;
+  GilReleased& operator=(const GilReleased&) = delete;
+
+ private:
+  PyThreadState* state_;
+};
+
 /// Runs `work` on a new thread with the GIL released; every 50 ms the calling thread takes the GIL
 /// and runs Python's signal handlers. A KeyboardInterrupt (or any exception from a handler) sets
 /// the cancel flag, waits for the work to stop and is re-raised. C++ exceptions of the work are
-/// rethrown (and translated by the module's exception translators).
+/// rethrown (and translated by the module's exception translators). When the interpreter is
+/// finalising, neither thread takes the GIL again (GilReleased): they block until the process exits.
 void run_watched(Watch& watch, const std::function<void()>& work);
 
 /// A number other than bool, or an optional one; a vector of such numbers.
@@ -136,6 +152,8 @@ class Options {
         if (is_integer(v))
           fail(key, "must be an integer in [" + std::to_string(std::numeric_limits<U>::min()) + ", " +
                         std::to_string(std::numeric_limits<U>::max()) + "], got " + std::string(py::repr(v)));
+      if constexpr (std::is_floating_point_v<U>)
+        if (is_integer(v)) too_large(key, v);  // time_limit=10**400 was "expected a number"
       wrong_type(key, expected_type<T>(), v);
     }
   }
@@ -147,6 +165,8 @@ class Options {
   void finish() const;
   /// @throws InvalidArgument (a ValueError) "WHERE: KEY: WHAT".
   [[noreturn]] void fail(const char* key, const std::string& what) const;
+  /// @throws InvalidArgument "WHERE: KEY: must be a finite number, ..." for an integer beyond a double.
+  [[noreturn]] void too_large(const char* key, const py::handle& v) const;
   /// @throws py::type_error "WHERE: KEY: expected EXPECTED, got REPR (TYPE)".
   [[noreturn]] void wrong_type(const char* key, const char* expected, const py::handle& v) const;
 

@@ -79,7 +79,7 @@ py::array_t<double> log_pdf(const Mixture& m, const Doubles& p, const py::object
   py::array_t<double> out(static_cast<py::ssize_t>(poses.size()));
   auto o = out.mutable_unchecked<1>();
   {
-    py::gil_scoped_release release;
+    GilReleased release;
     for (std::size_t i = 0; i < poses.size(); ++i)
       o(static_cast<py::ssize_t>(i)) = m.log_pdf(poses[i].position, poses[i].orientation);
   }
@@ -91,7 +91,7 @@ py::array_t<double> membership(const Mixture& m, const Doubles& p, const py::obj
   py::array_t<double> out({static_cast<py::ssize_t>(poses.size()), static_cast<py::ssize_t>(m.size())});
   auto o = out.mutable_unchecked<2>();
   {
-    py::gil_scoped_release release;
+    GilReleased release;
     for (std::size_t i = 0; i < poses.size(); ++i) {
       std::vector<double> pm;
       try {
@@ -116,7 +116,7 @@ py::tuple sample(const Mixture& m, std::size_t n, std::uint64_t seed, bool trunc
   o.threads = threads;
   density::SampleResult r;
   {
-    py::gil_scoped_release release;
+    GilReleased release;
     r = density::sample_poses(m, o);
   }
   std::vector<geometry::Pose> poses;

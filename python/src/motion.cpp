@@ -46,7 +46,7 @@ py::dict analyse(const std::string& recordings, const std::string& targets, py::
   }
   motion::TrialAnalysis a;
   {
-    py::gil_scoped_release release;
+    GilReleased release;
     a = motion::analyse_files(recordings, targets, o, read);
   }
   std::ostringstream csv;
