@@ -149,6 +149,17 @@ def _kappa_prior_error(value):
     return None
 
 
+def _float(value, where):
+    """A real number as a float: an int beyond one (10**400) is a ValueError (it was numpy's "ufunc
+    'isfinite' not supported"); 2**64 is 1.8e19, as garrt-sample reads it."""
+    if not _real(value):
+        raise wrong_type(where, "a number", value)
+    try:
+        return float(value)
+    except OverflowError:
+        raise ValueError(f"{where}: must be a finite number, got an integer beyond the range of a float") from None
+
+
 def _checked_sample(native, where, count_name, n, seed, truncate, sigma, orientation_mass, threads):
     """native.sample(...) after the checks of garrt-sample's limits (tools/garrt-sample.cpp): -n up to
     2^40, --seed up to 2^64 - 1, --threads up to 1024, None for every core (seed=2**64 was pybind11's
@@ -163,9 +174,8 @@ def _checked_sample(native, where, count_name, n, seed, truncate, sigma, orienta
             raise ValueError(f"{where}: {name} must be {expected} in [{lo}, {hi}], got {value!r}")
     if not isinstance(truncate, (bool, np.bool_)):
         raise wrong_type(f"{where}: truncate", "True or False", truncate)
-    for name, value in (("sigma", sigma), ("orientation_mass", orientation_mass)):
-        if not _real(value):
-            raise wrong_type(f"{where}: {name}", "a number", value)
+    sigma = _float(sigma, f"{where}: sigma")
+    orientation_mass = _float(orientation_mass, f"{where}: orientation_mass")
     # The truncation's domain, checked here: it was the library's "TruncatedSampler: sigma must be > 0", untruncated too.
     if not (np.isfinite(sigma) and sigma > 0):
         raise ValueError(f"{where}: sigma must be a finite number > 0, got {sigma!r}")
@@ -184,6 +194,12 @@ def _poses(positions, quaternions, where):
     if q is not None and (q.ndim != 2 or q.shape != (p.shape[0], 4)):
         raise ValueError(f"{where}: quaternions: expected an array of shape ({p.shape[0]}, 4), got shape {q.shape}")
     return p, q
+
+
+def _read_only(a):
+    """A copy of the mixture's parameters, read-only: edits to it changed nothing the density computes."""
+    a.flags.writeable = False
+    return a
 
 
 class Mixture:
@@ -211,11 +227,11 @@ class Mixture:
         return m
 
     size = property(lambda self: self._native.size)
-    weights = property(lambda self: self._native.weights)
-    means = property(lambda self: self._native.means)
-    covariances = property(lambda self: self._native.covariances)
-    orientation_means = property(lambda self: self._native.orientation_means)
-    kappas = property(lambda self: self._native.kappas)
+    weights = property(lambda self: _read_only(self._native.weights))
+    means = property(lambda self: _read_only(self._native.means))
+    covariances = property(lambda self: _read_only(self._native.covariances))
+    orientation_means = property(lambda self: _read_only(self._native.orientation_means))
+    kappas = property(lambda self: _read_only(self._native.kappas))
     orientation_model = property(lambda self: self._native.orientation_model)
     units = property(lambda self: self._native.units)
     frame = property(lambda self: self._native.frame)
@@ -395,6 +411,7 @@ class GraspDensity:
     def _set_fitted(self, mixture, record):
         self.mixture_ = mixture if isinstance(mixture, Mixture) else Mixture._of(mixture)
         self.record_ = record
+        mixture = self.mixture_  # its arrays are read-only copies
         self.weights_ = mixture.weights
         self.means_ = mixture.means
         self.covariances_ = mixture.covariances
@@ -417,12 +434,15 @@ class GraspDensity:
     # ---- using the fitted density ----
 
     def predict_proba(self, X=None, *, positions=None, quaternions=None):
-        """(n, K) membership probabilities p(component j | pose) of any poses under the fitted mixture."""
+        """(n, K) membership probabilities p(component j | pose) of any poses under the fitted mixture's
+        joint density (garrt-predict's), whatever the fit's mode and combine: labels_ is the fit's
+        summary partition, which can differ on the training poses (docs/python.md)."""
         self._check_fitted("predict_proba")
         return self.mixture_.membership(*_split(X, positions, quaternions, "GraspDensity.predict_proba"))
 
     def predict(self, X=None, *, positions=None, quaternions=None):
         """The most probable component of each pose (argmax of predict_proba)."""
+        self._check_fitted("predict")
         return np.argmax(self.predict_proba(X, positions=positions, quaternions=quaternions), axis=1)
 
     def score_samples(self, X=None, *, positions=None, quaternions=None):
@@ -432,6 +452,7 @@ class GraspDensity:
 
     def score(self, X=None, y=None, *, positions=None, quaternions=None):
         """Mean log-density of the poses (a ValueError for none: the mean of nothing was NaN)."""
+        self._check_fitted("score")
         scores = self.score_samples(X, positions=positions, quaternions=quaternions)
         if scores.size == 0:
             raise ValueError("GraspDensity.score: no poses (the mean log-density of none is undefined)")
@@ -494,7 +515,7 @@ class GraspDensity:
         # parameters (get_params) only where they are well-formed, the others keep their defaults.
         settings = record.get("settings") if isinstance(record, dict) else None
         settings = settings if isinstance(settings, dict) else {}
-        keys = ("mode", "combine", "moves", "orientation_model", "iterations", "max_iterations", "chains",
+        keys = ("mode", "combine", "moves", "iterations", "max_iterations", "min_iterations", "chains",
                 "min_weight", "summary", "initial_clusters", "kappa_prior", "singletons", "broad_peels")
         known = {}
         for k in keys:
@@ -506,6 +527,8 @@ class GraspDensity:
         if isinstance(record, dict) and _parameter_error("seed", record.get("seed")) is None:
             known["seed"] = record["seed"]
         d = cls(**known)
+        # As the units: the mixture's own, also for a hand-written spec without settings.
         d.units = mixture.units
+        d.orientation_model = mixture.orientation_model
         d._set_fitted(mixture, record)
         return d

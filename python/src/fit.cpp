@@ -78,13 +78,15 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
   return o;
 }
 
-/// A message of FitOptions::validate() with GraspDensity's parameter names in place of garrt-fit's
+/// A message of FitOptions::validate() (or of the words' parsers) with GraspDensity's parameter names in place of garrt-fit's
 /// options (`--max-iterations: must be >= 1` is `GraspDensity: max_iterations: must be >= 1`).
 std::string python_names(std::string message) {
+  const std::string ours = "GraspDensity: ";  // fit_options' own messages name the parameters already
+  if (message.compare(0, ours.size(), ours) == 0) return message;
   static const char* const kFlags[][2] = {
       {"--max-iterations", "max_iterations"}, {"--min-iterations", "min_iterations"}, {"--kappa-prior", "kappa_prior"},
       {"--min-weight", "min_weight"}, {"--moves", "moves"}, {"--mode", "mode"}, {"--combine", "combine"},
-      {"--singletons", "singletons"}, {"--iterations", "iterations"}, {"--burn-in", "burn_in"}, {"--chains", "chains"},
+      {"--singletons", "singletons"}, {"--summary", "summary"}, {"--iterations", "iterations"}, {"--burn-in", "burn_in"}, {"--chains", "chains"},
       {"--threads", "threads"}, {"--seed", "seed"}};
   for (const auto& f : kFlags) {
     const std::string flag = f[0];
@@ -119,8 +121,9 @@ py::dict progress_dict(const dpmm::Progress& p) {
 py::dict fit(const Doubles& positions, const py::object& quaternions, py::dict kwargs, const std::string& units,
              py::object progress) {
   const auto poses = poses_from_arrays(positions, quaternions);
-  const dpmm::FitOptions o = fit_options(std::move(kwargs));
+  dpmm::FitOptions o;
   try {
+    o = fit_options(std::move(kwargs));  // the words of mode, combine, summary, moves: the library's messages too
     o.validate();
   } catch (const InvalidArgument& e) {
     throw InvalidArgument(python_names(e.what()));
