@@ -148,6 +148,8 @@ class Scene:
             raise wrong_type("Scene.plan: grade_with_measure", "True or False", grade_with_measure)
         if not (progress is None or isinstance(progress, (bool, np.bool_)) or callable(progress)):
             raise wrong_type("Scene.plan: progress", "None, True, False or a callable", progress)
+        if "planners" in options:  # the library's own key for a list: given here it was overridden by planner
+            raise ValueError("Scene.plan: unknown option(s): planners (planner takes a name or a list of names)")
         opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else (os.cpu_count() or 1))
         if isinstance(planner, str):
             opts["planner"] = planner
