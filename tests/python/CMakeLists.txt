@@ -4,7 +4,7 @@
 # sanitizer run, whose build has no Python module.
 set(env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "GARRT_BIN_DIR=$<TARGET_FILE_DIR:garrt-fit>"
         "PYTHONDONTWRITEBYTECODE=1" "MPLBACKEND=Agg")
-foreach(name density mixture planning motion example)
+foreach(name density mixture planning motion example api_edges)
   add_test(NAME python.${name}
            COMMAND ${GARRT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py

@@ -1,0 +1,126 @@
+"""garrt at its edges: the program ending during a fit or plan, load's parameters, plan's keywords,
+callback tracebacks, read-only fitted arrays, messages that name the Python parameter."""
+
+import json
+import subprocess
+import sys
+import textwrap
+import traceback
+import warnings
+
+import numpy as np
+import pytest
+
+import garrt
+
+
+@pytest.fixture(scope="module")
+def poses(data_dir):
+    """300 poses of the validation density (three components), drawn as garrt-sample draws them."""
+    return garrt.GraspDensity.load(data_dir / "synthetic" / "validation.json").sample(300, seed=11)[0]
+
+
+@pytest.fixture(scope="module")
+def env1(data_dir):
+    return garrt.Scene.load(data_dir / "scenes" / "env1.yaml")
+
+
+@pytest.fixture(scope="module")
+def fitted(poses):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return garrt.GraspDensity(seed=2, iterations=100, progress=False).fit(poses)
+
+
+@pytest.mark.parametrize("what", ["fit", "plan"])
+def test_the_program_ends_normally_while_a_daemon_thread_fits_or_plans(what, tmp_path, poses, data_dir):
+    # It aborted (SIGABRT, "terminate called without an active exception"): the thread took the GIL
+    # back during finalisation and Python ended it by an unwinding through a noexcept destructor.
+    np.save(tmp_path / "X.npy", poses)
+    script = tmp_path / "daemon.py"
+    script.write_text(textwrap.dedent(f"""
+        import threading, time, warnings
+        import numpy as np, garrt
+        warnings.simplefilter("ignore")
+        def work():
+            if {what!r} == "fit":
+                garrt.GraspDensity(seed=1, iterations=200000, progress=False).fit(np.load({str(tmp_path / "X.npy")!r}))
+            else:
+                garrt.Scene.load({str(data_dir / "scenes" / "env4.yaml")!r}).plan(runs=500, threads=1, progress=False)
+        threading.Thread(target=work, daemon=True).start()
+        time.sleep(1.5)
+        print("done")
+    """))
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "done"
+
+
+def test_load_takes_min_iterations_and_the_mixtures_orientation_model(poses):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        d = garrt.GraspDensity(seed=5, iterations=60, min_iterations=1000, orientation_model="vmf",
+                               progress=False).fit(poses[:100])
+    loaded = garrt.GraspDensity.from_json(d.to_json())
+    assert loaded.get_params()["min_iterations"] == 1000
+    assert loaded.get_params()["orientation_model"] == "vmf"
+    # A hand-written spec without settings: the model is the mixture's, as the units are.
+    spec = {"format": "garrt-density", "version": 1, "units": "mm", "orientation_model": "vmf",
+            "components": [{"weight": 1, "position": {"mean": [0, 0, 0], "covariance": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]},
+                            "orientation": {"mean": [1, 0, 0, 0], "kappa": 50}}]}
+    params = garrt.GraspDensity.from_json(json.dumps(spec)).get_params()
+    assert (params["orientation_model"], params["units"]) == ("vmf", "mm")
+
+
+def test_plan_refuses_planners_rather_than_ignoring_it(env1):
+    with pytest.raises(ValueError, match="planners"):
+        env1.plan(runs=1, planners=["gr-rrt", "rrtconnect-best"], progress=False)
+    with pytest.raises(ValueError, match="planners"):
+        env1.plan(runs=1, planner="gr-rrt", planners=["rrtconnect-best"], progress=False)
+    r = env1.plan(runs=1, planner=["gr-rrt", "rrtconnect-best"], progress=False)
+    assert r.planner == "gr-rrt" and list(r.baselines) == ["rrtconnect-best"]
+
+
+def test_an_exception_of_a_progress_callback_keeps_its_traceback(poses):
+    def my_callback(p):
+        helper(p)
+
+    def helper(p):
+        raise RuntimeError("bug at iteration %d" % p["iteration"])
+
+    with pytest.raises(RuntimeError, match="bug at iteration") as info:
+        garrt.GraspDensity(iterations=500, progress=my_callback).fit(poses[:100])
+    names = [f.name for f in traceback.extract_tb(info.value.__traceback__)]
+    assert "my_callback" in names and "helper" in names
+
+
+def test_fitted_arrays_are_read_only(fitted):
+    for name in ("weights_", "means_", "covariances_", "orientation_means_", "kappas_"):
+        a = getattr(fitted, name)
+        assert not a.flags.writeable, name
+        with pytest.raises(ValueError):
+            a[...] = 0
+    with pytest.raises(ValueError):
+        fitted.mixture_.weights[0] = 1.0
+    loaded = garrt.GraspDensity.from_json(fitted.to_json())
+    with pytest.raises(ValueError):
+        loaded.means_ += 100.0
+
+
+@pytest.mark.parametrize("name", ["mode", "moves", "combine", "summary"])
+def test_a_bad_word_names_the_python_parameter(name, poses):
+    with pytest.raises(ValueError, match=f"^GraspDensity: {name}\\b") as info:
+        garrt.GraspDensity(**{name: "bogus"}, iterations=50, progress=False).fit(poses[:50])
+    assert "--" not in str(info.value)
+
+
+def test_messages_name_the_argument(fitted, poses, env1):
+    with pytest.raises(ValueError, match="sigma"):
+        fitted.sample(5, truncate=True, sigma=10**400)
+    X, _ = fitted.sample(5, truncate=True, sigma=2**64)  # 1.8e19, as garrt-sample --sigma reads it
+    assert X.shape == (5, 7)
+    for what in ("predict", "score"):
+        with pytest.raises(garrt.NotFittedError, match=f"GraspDensity.{what}:"):
+            getattr(garrt.GraspDensity(), what)(poses)
+    with pytest.raises(ValueError, match="Scene.plan: time_limit: must be a finite number"):
+        env1.plan(runs=1, time_limit=10**400, progress=False)
