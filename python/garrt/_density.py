@@ -217,6 +217,8 @@ class Mixture:
         for name, value in (("orientation_model", orientation_model), ("units", units), ("frame", frame)):
             if not isinstance(value, str):
                 raise wrong_type(f"Mixture: {name}", "a string", value)
+            if not _utf8(value):  # was pybind11's "incompatible constructor arguments"
+                raise ValueError(f"Mixture: {name}: not valid UTF-8 text: {value!r}")
         self._native = _garrt.Mixture(*arrays, orientation_model, units, frame)
 
     @classmethod

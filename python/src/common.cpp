@@ -145,7 +145,13 @@ nlohmann::json python_to_json(const py::handle& v, const std::string& what, int 
                           " levels of arrays and objects (or it contains itself)");
   if (v.is_none()) return nullptr;
   if (PyBool_Check(v.ptr())) return v.ptr() == Py_True;
+  if (Options::is_bool(v)) return PyObject_IsTrue(v.ptr()) == 1;  // numpy.bool_
   if (PyLong_Check(v.ptr())) return integer_to_json(v, what);
+  if (Options::is_integer(v)) {  // a numpy integer (numpy.float64 is a float already)
+    const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
+    if (!index) throw py::error_already_set();
+    return integer_to_json(index, what);
+  }
   if (PyFloat_Check(v.ptr())) {
     const double x = PyFloat_AsDouble(v.ptr());
     if (!std::isfinite(x)) throw InvalidArgument(what + ": not finite: " + short_repr(v) + " (JSON has no such number)");

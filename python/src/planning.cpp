@@ -85,7 +85,11 @@ Eigen::Isometry3d isometry(const Doubles& a, const char* name) {
   }
   if (a.ndim() == 1 && a.shape(0) == 7) {
     Doubles x(std::vector<py::ssize_t>{1, 7});
-    for (int c = 0; c < 7; ++c) x.mutable_at(0, c) = a.at(c);
+    for (int c = 0; c < 7; ++c) {
+      if (!std::isfinite(a.at(c)))  // poses_from_arrays named a "row 0: column x" of an (n, 7) array
+        throw InvalidArgument(detail::concat(name, ": not finite: element ", c, " is ", a.at(c)));
+      x.mutable_at(0, c) = a.at(c);
+    }
     return poses_from_arrays(x, py::none())[0].to_isometry();
   }
   throw InvalidArgument(std::string(name) + ": expected a 4 x 4 matrix or a 7-vector x, y, z, qw, qx, qy, qz");

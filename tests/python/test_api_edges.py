@@ -124,3 +124,16 @@ def test_messages_name_the_argument(fitted, poses, env1):
             getattr(garrt.GraspDensity(), what)(poses)
     with pytest.raises(ValueError, match="Scene.plan: time_limit: must be a finite number"):
         env1.plan(runs=1, time_limit=10**400, progress=False)
+
+
+def test_more_messages_name_the_argument(fitted, env1):
+    m = fitted.mixture_
+    with pytest.raises(ValueError, match="Mixture: units: not valid UTF-8"):
+        garrt.Mixture(m.weights, m.means, m.covariances, m.orientation_means, m.kappas, units="a\udcff")
+    with pytest.raises(ValueError, match="^pose: not finite: element 0 is nan"):
+        env1.robot.ik(np.array([np.nan, 0, 0, 1, 0, 0, 0]))
+    # numpy scalars in a record are numbers and booleans, as the floats were already.
+    g = garrt.GraspDensity.from_json(fitted.to_json())
+    g.record_ = dict(g.record_, n_good=np.int64(5), flag=np.bool_(True), x=np.float64(0.5))
+    record = json.loads(g.to_json())["fit"]
+    assert (record["n_good"], record["flag"], record["x"]) == (5, True, 0.5)
