@@ -16,10 +16,16 @@ namespace garrt::dpmm {
 
 namespace {
 
+// c symmetrised, its eigenvalues floored at 1e-9 × its largest: the component's own scale, so that
+// neither the units nor a far outlier elsewhere in the data change it. A component without a scale
+// of its own (one point, identical points: a largest eigenvalue of 0 or of rounding) is floored at
+// 1e-9 × the data's robust scale instead.
 Eigen::Matrix3d ensure_spd(Eigen::Matrix3d c, const FitData& data) {
   c = 0.5 * (c + c.transpose());
-  const double floor = 1e-9 * std::max(data.cov.trace() / 3.0, 1e-300);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c);
+  const double fallback = 1e-9 * std::max(data.robust_scale, 1e-300);
+  const double top = es.eigenvalues().maxCoeff();
+  const double floor = top > fallback ? 1e-9 * top : fallback;
   if (es.eigenvalues().minCoeff() > floor) return c;
   const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(floor);
   return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();

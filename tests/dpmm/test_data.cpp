@@ -50,6 +50,17 @@ TEST(FitData, RegularisesDegenerateGeometry) {
     EXPECT_DOUBLE_EQ(d.t, garrt::dpmm::kMaxKappa);  // identical orientations: r̄ = 1, capped
   }
   EXPECT_THROW(garrt::dpmm::make_fit_data({}, OrientationModel::kAntipodalVmf), garrt::InvalidArgument);
+  // δ = 1e-6 tr Σ_y / 3, relative to the data's own scale in any units (it was 1e-6 · max(tr Σ_y / 3, 1));
+  // 1e-6 data units² only when every position is the same.
+  for (double scale : {1.0, 1e-5, 1e-12, 1e5}) {
+    std::vector<Pose> line;
+    for (int i = 0; i < 5; ++i) line.push_back({scale * Eigen::Vector3d(i, 2 * i, 0.5 * i), p.orientation});
+    const auto d = garrt::dpmm::make_fit_data(line, OrientationModel::kAntipodalVmf);
+    const double tr = 2.0 * (1 + 4 + 0.25) * scale * scale;  // variance of 0..4 is 2
+    EXPECT_NEAR(d.regularisation, 1e-6 * tr / 3.0, 1e-12 * tr) << scale;
+    EXPECT_NEAR(d.robust_scale, std::pow(1.4826 * 2 * scale, 2), 1e-12 * tr) << scale;  // MAD of 2·(0..4) is 2
+  }
+  EXPECT_EQ(garrt::dpmm::make_fit_data({p, p, p}, OrientationModel::kAntipodalVmf).regularisation, 1e-6);
 }
 
 }  // namespace

@@ -108,6 +108,34 @@ TEST(Fit, BinderSummaryRefitsThePartition) {
   EXPECT_EQ(r.record["summary"]["kind"], "binder");
 }
 
+// Positions in other units give the same fit in those units: the regularisation of a nearly singular
+// Σ_y and the covariance floor are relative to the data's own scale (they were absolute below a
+// variance of 1: at ×1e-5 δ was ~10⁴ times the variance across the validation set's line of clusters).
+TEST(Fit, ScaledPositionsGiveTheScaledFit) {
+  const auto poses = sample("validation", 240, 6);
+  FitOptions o = quick();
+  o.summary = garrt::dpmm::Summary::kBinder;
+  o.iterations = 200;
+  const auto ref = garrt::dpmm::fit(poses, o);
+  for (double scale : {1e-5, 1e-12, 1e5}) {
+    auto scaled = poses;
+    for (auto& p : scaled) p.position *= scale;
+    const auto r = garrt::dpmm::fit(scaled, o);
+    ASSERT_EQ(r.summary.mixture.size(), ref.summary.mixture.size()) << scale;
+    EXPECT_EQ(r.summary.labels, ref.summary.labels) << scale;
+    EXPECT_EQ(r.record["data_regularisation"].get<double>(), 0.0) << scale;
+    for (std::size_t j = 0; j < r.summary.mixture.size(); ++j) {
+      const auto& a = ref.summary.mixture.component(j);
+      const auto& b = r.summary.mixture.component(j);
+      EXPECT_EQ(a.weight(), b.weight());
+      EXPECT_LT((b.position().mean() - scale * a.position().mean()).norm(), 1e-9 * scale * a.position().mean().norm());
+      const Eigen::Matrix3d ca = scale * scale * a.position().covariance();
+      EXPECT_LT((b.position().covariance() - ca).norm(), 1e-9 * ca.norm()) << scale;
+      EXPECT_NEAR(b.kappa(), a.kappa(), 1e-12 * a.kappa());
+    }
+  }
+}
+
 TEST(Fit, AutoStopsOnRhat) {
   const auto poses = sample("validation", 300, 7);
   FitOptions o;

@@ -4,7 +4,9 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 #include <optional>
+#include <random>
 #include <vector>
 
 namespace {
@@ -108,6 +110,39 @@ TEST(Refit, GivesMaximumLikelihoodComponents) {
   EXPECT_EQ(t.mixture.size(), 1u);
   EXPECT_EQ(t.dropped, 1);
   EXPECT_EQ(t.labels[35], -1);
+}
+
+TEST(Refit, AFarOutlierLeavesTheOtherComponentsCovariancesAlone) {
+  // Three anisotropic clusters of 100 (standard deviations 0.65–2) and, in the second set, one pose at
+  // 999999 in every coordinate, its own component: it inflates tr Σ_y by 10⁹, which used to floor
+  // every covariance's eigenvalues at 3.3 (1e-9 tr Σ_y / 3).
+  std::mt19937 g(7);
+  std::normal_distribution<double> z;
+  const Eigen::Vector3d sd[3] = {{0.65, 1.2, 2.0}, {1.5, 0.8, 0.7}, {2.0, 2.0, 0.9}};
+  std::vector<garrt::geometry::Pose> p;
+  std::vector<int> labels;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 100; ++i) {
+      const Eigen::Vector3d y = Eigen::Vector3d(20.0 * j, 0, 0) + Eigen::Vector3d(z(g), z(g), z(g)).cwiseProduct(sd[j]);
+      p.push_back({y, Eigen::Vector4d(1, 0, 0, 0)});
+      labels.push_back(j);
+    }
+  const auto clean_data = garrt::dpmm::make_fit_data(p, OrientationModel::kAntipodalVmf);
+  const auto clean = garrt::dpmm::refit_partition(labels, clean_data, OrientationModel::kAntipodalVmf, 0.0, "cm");
+  p.push_back({Eigen::Vector3d::Constant(999999.0), Eigen::Vector4d(1, 0, 0, 0)});
+  labels.push_back(3);
+  const auto d = garrt::dpmm::make_fit_data(p, OrientationModel::kAntipodalVmf);
+  EXPECT_NEAR(d.robust_scale, clean_data.robust_scale, 0.05 * clean_data.robust_scale);  // the MAD ignores it
+  const auto out = garrt::dpmm::refit_partition(labels, d, OrientationModel::kAntipodalVmf, 0.0, "cm");
+  ASSERT_EQ(out.mixture.size(), 4u);
+  for (std::size_t j = 0; j < 3; ++j) {
+    const Eigen::Matrix3d a = clean.mixture.component(j).position().covariance();
+    const Eigen::Matrix3d b = out.mixture.component(j).position().covariance();
+    EXPECT_LT((a - b).norm(), 1e-9 * a.norm()) << j;
+  }
+  // The outlier's own component (one point, no scatter) gets the robust data-scale floor.
+  const Eigen::Matrix3d single = out.mixture.component(3).position().covariance();
+  EXPECT_NEAR(single(0, 0), 1e-9 * d.robust_scale, 1e-12 * d.robust_scale);
 }
 
 }  // namespace

@@ -31,6 +31,9 @@ struct FitData {
   Eigen::Matrix3d cov = Eigen::Matrix3d::Identity();  ///< Σ_y, regularised
   Eigen::Matrix3d cov_inv = Eigen::Matrix3d::Identity();
   double regularisation = 0.0;  ///< δ added to the diagonal of Σ_y (0 unless singular)
+  /// A scale of the positions (data units²) that one far outlier cannot inflate: the largest over
+  /// the coordinates of (1.4826 MAD)², or tr Σ_y / 3 (regularised) where every MAD is 0.
+  double robust_scale = 1.0;
   Eigen::Vector4d m0 = Eigen::Vector4d(1, 0, 0, 0);  ///< ML mean direction of all quaternions
   double t = 0.0;  ///< ML concentration of all quaternions
   std::size_t size() const { return y.size(); }
@@ -39,8 +42,9 @@ struct FitData {
 /// Builds FitData from poses.
 ///
 /// Σ_y is the ML covariance of the positions. When it is singular or nearly so (one pose, identical
-/// or collinear or coplanar positions), δ I is added with δ = 1e-6 · max(tr Σ_y / 3, 1) in data units²,
-/// so that every prior and posterior stays proper; the fit then places components of (near) zero
+/// or collinear or coplanar positions: smallest eigenvalue ≤ 1e-9 s, s = tr Σ_y / 3), δ I is added
+/// with δ = 1e-6 s — relative to the data's own scale, so the fit does not depend on the units; s = 1
+/// data unit² only when every position is the same — so that every prior and posterior stays proper; the fit then places components of (near) zero
 /// extent along the missing directions. m₀ is the principal eigenvector of Σ q qᵀ under the
 /// antipodal model (so q and −q count alike) and the normalised resultant Σ q under the plain vMF;
 /// t is the ML concentration for the mean resultant length of the sign-aligned quaternions.
