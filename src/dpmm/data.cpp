@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "garrt/geometry/quaternion.hpp"
 #include "garrt/stats/bessel.hpp"
@@ -14,6 +15,70 @@ double ml_kappa(double rbar) {
   if (!(rbar > 0.0)) return 0.0;
   const double k = stats::inverse_mean_resultant_length(4, std::min(rbar, 1.0));
   return std::min(k, kMaxKappa);
+}
+
+namespace {
+
+// The antipodal score per point, (1/n) ∂/∂κ log L = mean(t tanh(κt)) − A₄(κ), and its derivative
+// mean(t² sech²(κt)) − A₄'(κ), A₄' = 1 − A₄² − 3 A₄/κ.
+std::pair<double, double> antipodal_score(const std::vector<double>& t, double k) {
+  double s = 0.0, ds = 0.0;
+  for (double ti : t) {
+    const double th = std::tanh(k * ti);
+    s += ti * th;
+    ds += ti * ti * (1.0 - th * th);
+  }
+  const double n = static_cast<double>(t.size()), a = stats::mean_resultant_length(4, k);
+  return {s / n - a, ds / n - (1.0 - a * a - 3.0 * a / k)};
+}
+
+// (1/n) (log L(κ) − log L(0)) of the antipodal density: log C₄(κ) − log C₄(0) + mean log cosh(κt).
+double antipodal_log_lik(const std::vector<double>& t, double k) {
+  double s = 0.0;
+  for (double ti : t) s += k * ti + std::log1p(std::exp(-2.0 * k * ti)) - std::log(2.0);
+  return stats::log_vmf_normalizer(4, k) - stats::log_vmf_normalizer(4, 0.0) + s / static_cast<double>(t.size());
+}
+
+// The root in (lo, hi] of a score positive above lo and not above at hi: Newton steps, bisection
+// where one would leave the bracket.
+double score_root(const std::vector<double>& t, double lo, double hi) {
+  double k = 0.5 * (lo + hi);
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+    const auto [s, ds] = antipodal_score(t, k);
+    (s > 0.0 ? lo : hi) = k;
+    double next = ds < 0.0 ? k - s / ds : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::fabs(next - k) <= 1e-15 * k) return next;
+    k = next;
+  }
+  return k;
+}
+
+}  // namespace
+
+double antipodal_ml_kappa(const std::vector<double>& t, double rbar) {
+  if (t.empty() || !(rbar > 0.0)) return 0.0;
+  // Local maxima: where the score turns from positive to not, on a doubling grid from 1e-3; just
+  // above 0 the score has the sign of its slope there, mean(t²) − 1/4.
+  double lo = 0.0, s_lo = 0.0, best = 0.0, best_ll = 0.0;
+  for (double ti : t) s_lo += ti * ti;
+  s_lo = s_lo / static_cast<double>(t.size()) - 0.25;
+  for (double hi = 1e-3;; hi = std::min(2.0 * hi, kMaxKappa)) {
+    const double s_hi = antipodal_score(t, hi).first;
+    double k = -1.0;
+    if (s_lo > 0.0 && !(s_hi > 0.0)) k = score_root(t, lo, hi);
+    if (hi == kMaxKappa && s_hi > 0.0) k = kMaxKappa;
+    if (k > 0.0 && antipodal_log_lik(t, k) > best_ll) {
+      best = k;
+      best_ll = antipodal_log_lik(t, k);
+    }
+    if (hi == kMaxKappa) break;
+    lo = hi;
+    s_lo = s_hi;
+  }
+  for (double ti : t)
+    if (std::tanh(best * ti) != 1.0) return best;
+  return ml_kappa(rbar);  // saturated: the plain equation, solved as the plain estimator does
 }
 
 namespace {

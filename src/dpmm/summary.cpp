@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -29,6 +30,22 @@ Eigen::Matrix3d ensure_spd(Eigen::Matrix3d c, const FitData& data) {
   if (es.eigenvalues().minCoeff() > floor) return c;
   const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(floor);
   return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+}
+
+// ML κ of the points labelled j about m: the antipodal equation A₄(κ) = mean(t tanh(κt)), t = |mᵀq|,
+// under the antipodal model (antipodal_ml_kappa), A₄⁻¹(r̄) of the resultant along m under the plain vMF.
+double refit_kappa(const std::vector<int>& labels, int j, const FitData& data, density::OrientationModel model,
+                   const Eigen::Vector4d& m) {
+  const bool antipodal = model == density::OrientationModel::kAntipodalVmf;
+  Eigen::Vector4d aligned = Eigen::Vector4d::Zero();
+  std::vector<double> t;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (labels[i] != j) continue;
+    aligned += (antipodal && m.dot(data.q[i]) < 0) ? Eigen::Vector4d(-data.q[i]) : data.q[i];
+    t.push_back(std::fabs(m.dot(data.q[i])));
+  }
+  const double rbar = m.dot(aligned) / static_cast<double>(t.size());
+  return antipodal ? antipodal_ml_kappa(t, rbar) : ml_kappa(rbar);
 }
 
 // --min-weight auto (kept_components), on the components in `order` (largest first): drop from the
@@ -144,10 +161,7 @@ Summarised refit_partition(const std::vector<int>& labels, const FitData& data, 
     } else {
       m = qs.norm() > 0 ? Eigen::Vector4d(qs.normalized()) : Eigen::Vector4d(1, 0, 0, 0);
     }
-    Eigen::Vector4d aligned = Eigen::Vector4d::Zero();
-    for (std::size_t i = 0; i < data.size(); ++i)
-      if (labels[i] == j) aligned += (model == density::OrientationModel::kAntipodalVmf && m.dot(data.q[i]) < 0) ? Eigen::Vector4d(-data.q[i]) : data.q[i];
-    const double kappa = ml_kappa(m.dot(aligned) / count[j]);
+    const double kappa = refit_kappa(labels, j, data, model, m);
     remap[j] = static_cast<int>(comps.size());
     comps.emplace_back(static_cast<double>(count[j]), mean + data.mean, ensure_spd(cov, data), m, kappa);
   }

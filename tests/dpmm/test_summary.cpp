@@ -112,6 +112,53 @@ TEST(Refit, GivesMaximumLikelihoodComponents) {
   EXPECT_EQ(t.labels[35], -1);
 }
 
+// Samples of the antipodal vMF and their ML κ and m by scipy.optimize on the log-likelihood of
+// C₄(κ) cosh(κ mᵀq) (tests/oracle/make_antipodal_kappa_oracle.py).
+struct AntipodalOracle {
+  double true_kappa, kappa;
+  double m[4];
+  std::vector<double> q;
+};
+const AntipodalOracle kAntipodalOracle[] = {
+#include "antipodal_kappa_oracle.inc"
+};
+
+garrt::dpmm::Summarised refit_one(const std::vector<Eigen::Vector4d>& q) {
+  std::vector<garrt::geometry::Pose> p;
+  for (std::size_t i = 0; i < q.size(); ++i) p.push_back({Eigen::Vector3d(0.1 * i, std::sin(i), std::cos(3.0 * i)), q[i]});
+  const auto d = garrt::dpmm::make_fit_data(p, OrientationModel::kAntipodalVmf);
+  return garrt::dpmm::refit_partition(std::vector<int>(q.size(), 0), d, OrientationModel::kAntipodalVmf, 0.0, "cm");
+}
+
+TEST(Refit, KappaIsTheAntipodalMaximumLikelihood) {
+  for (const auto& o : kAntipodalOracle) {
+    std::vector<Eigen::Vector4d> q;
+    for (std::size_t i = 0; i + 3 < o.q.size(); i += 4) q.emplace_back(o.q[i], o.q[i + 1], o.q[i + 2], o.q[i + 3]);
+    const auto s = refit_one(q);
+    ASSERT_EQ(s.mixture.size(), 1u);
+    const auto& c = s.mixture.component(0);
+    EXPECT_NEAR(c.kappa(), o.kappa, 1e-9 * o.kappa) << "true kappa " << o.true_kappa;
+    const Eigen::Vector4d m(o.m[0], o.m[1], o.m[2], o.m[3]);
+    EXPECT_NEAR(std::fabs(c.orientation().mean().dot(m)), 1.0, 1e-12) << "true kappa " << o.true_kappa;
+    // Concentrated (every tanh(κ tᵢ) = 1 in double): exactly the plain estimator A₄⁻¹(r̄).
+    if (o.true_kappa >= 200.0) {
+      std::vector<double> t;
+      double rbar = 0.0;
+      for (const auto& x : q) t.push_back(std::fabs(m.dot(x)));
+      for (double ti : t) rbar += ti / static_cast<double>(t.size());
+      EXPECT_EQ(garrt::dpmm::antipodal_ml_kappa(t, rbar), garrt::dpmm::ml_kappa(rbar));
+    }
+  }
+  // ±e₁ … ±e₄: Σ qqᵀ ∝ I, mean t² = 1/4 and the likelihood falls from κ = 0 on: κ = 0 exactly.
+  std::vector<Eigen::Vector4d> axes;
+  for (int a = 0; a < 4; ++a)
+    for (double sign : {1.0, -1.0}) axes.push_back(sign * Eigen::Vector4d::Unit(a));
+  EXPECT_EQ(refit_one(axes).mixture.component(0).kappa(), 0.0);
+  // Identical orientations: r̄ = 1, capped as before.
+  EXPECT_EQ(refit_one(std::vector<Eigen::Vector4d>(5, Eigen::Vector4d(0, 1, 0, 0))).mixture.component(0).kappa(),
+            garrt::dpmm::kMaxKappa);
+}
+
 TEST(Refit, AFarOutlierLeavesTheOtherComponentsCovariancesAlone) {
   // Three anisotropic clusters of 100 (standard deviations 0.65–2) and, in the second set, one pose at
   // 999999 in every coordinate, its own component: it inflates tr Σ_y by 10⁹, which used to floor

@@ -22,6 +22,13 @@ inline constexpr double kMaxPositionCoordinate = 1e30;
 /// Maximum-likelihood κ on S³ for mean resultant length r̄, capped at kMaxKappa.
 double ml_kappa(double rbar);
 
+/// Maximum-likelihood κ of the antipodal density C₄(κ) cosh(κ mᵀq) for tᵢ = |mᵀqᵢ|: the root of
+/// A₄(κ) = (1/n) Σ tᵢ tanh(κ tᵢ) of largest likelihood in [0, kMaxKappa] (0 when the likelihood is
+/// largest there, kMaxKappa when it still grows). Where every tanh(κ tᵢ) is 1 in double precision
+/// (κ ≳ 30 for concentrated data) the equation is the plain one and ml_kappa(rbar) is returned, rbar
+/// being the caller's mean of the tᵢ.
+double antipodal_ml_kappa(const std::vector<double>& t, double rbar);
+
 /// Data ready for sampling. Positions are stored centred (y − μ_y): the sufficient statistics
 /// Σ y yᵀ then keep their digits even for data far from the origin.
 struct FitData {
