@@ -22,6 +22,13 @@ inline constexpr double kMaxPositionCoordinate = 1e30;
 /// Maximum-likelihood κ on S³ for mean resultant length r̄, capped at kMaxKappa.
 double ml_kappa(double rbar);
 
+/// Maximum-likelihood κ of the antipodal density C₄(κ) cosh(κ mᵀq) for tᵢ = |mᵀqᵢ|: the root of
+/// A₄(κ) = (1/n) Σ tᵢ tanh(κ tᵢ) of largest likelihood in [0, kMaxKappa] (0 when the likelihood is
+/// largest there, kMaxKappa when it still grows). Where every tanh(κ tᵢ) is 1 in double precision
+/// (κ ≳ 30 for concentrated data) the equation is the plain one and ml_kappa(rbar) is returned, rbar
+/// being the caller's mean of the tᵢ.
+double antipodal_ml_kappa(const std::vector<double>& t, double rbar);
+
 /// Data ready for sampling. Positions are stored centred (y − μ_y): the sufficient statistics
 /// Σ y yᵀ then keep their digits even for data far from the origin.
 struct FitData {
@@ -31,6 +38,9 @@ struct FitData {
   Eigen::Matrix3d cov = Eigen::Matrix3d::Identity();  ///< Σ_y, regularised
   Eigen::Matrix3d cov_inv = Eigen::Matrix3d::Identity();
   double regularisation = 0.0;  ///< δ added to the diagonal of Σ_y (0 unless singular)
+  /// A scale of the positions (data units²) that one far outlier cannot inflate: the largest over
+  /// the coordinates of (1.4826 MAD)², or tr Σ_y / 3 (regularised) where every MAD is 0.
+  double robust_scale = 1.0;
   Eigen::Vector4d m0 = Eigen::Vector4d(1, 0, 0, 0);  ///< ML mean direction of all quaternions
   double t = 0.0;  ///< ML concentration of all quaternions
   std::size_t size() const { return y.size(); }
@@ -39,8 +49,9 @@ struct FitData {
 /// Builds FitData from poses.
 ///
 /// Σ_y is the ML covariance of the positions. When it is singular or nearly so (one pose, identical
-/// or collinear or coplanar positions), δ I is added with δ = 1e-6 · max(tr Σ_y / 3, 1) in data units²,
-/// so that every prior and posterior stays proper; the fit then places components of (near) zero
+/// or collinear or coplanar positions: smallest eigenvalue ≤ 1e-9 s, s = tr Σ_y / 3), δ I is added
+/// with δ = 1e-6 s — relative to the data's own scale, so the fit does not depend on the units; s = 1
+/// data unit² only when every position is the same — so that every prior and posterior stays proper; the fit then places components of (near) zero
 /// extent along the missing directions. m₀ is the principal eigenvector of Σ q qᵀ under the
 /// antipodal model (so q and −q count alike) and the normalised resultant Σ q under the plain vMF;
 /// t is the ML concentration for the mean resultant length of the sign-aligned quaternions.
