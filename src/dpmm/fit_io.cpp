@@ -62,8 +62,9 @@ std::vector<std::size_t> select_rows(const io::PoseTable& table, std::optional<d
     const Eigen::Vector3d& y = table.poses[r].position;
     for (int c = 0; c < 3; ++c) {
       if (std::fabs(y[c]) <= kMaxPositionCoordinate) continue;
-      const std::string where = table.lines.empty() ? "row " + std::to_string(r + 1) : "line " + std::to_string(table.lines[r]);
-      throw ParseError(source + ": " + where + ": column " + "xyz"[c] + ": " + io::format_double(y[c]) +
+      // file:line: column, as the CSV reader's messages (a table without line numbers: row N)
+      const std::string where = table.lines.empty() ? ": row " + std::to_string(r + 1) : ":" + std::to_string(table.lines[r]);
+      throw ParseError(source + where + ": column " + "xyz"[c] + ": " + io::format_double(y[c]) +
                        " is beyond the fit's range of positions, |x|, |y|, |z| <= " +
                        io::format_double(kMaxPositionCoordinate) + " (rescale the data or drop the row)");
     }

@@ -47,7 +47,7 @@ TEST_F(GarrtFit, BadInputExitsTwoNamingTheProblem) {
       {"noq.csv", std::string(kHeader) + "1,2,3,1,0,0,0\n", "--min-quality 0.7", "no 'quality' column"},
       {"lowq.csv", "x,y,z,qw,qx,qy,qz,quality\n1,2,3,1,0,0,0,0.2\n", "--min-quality 0.7", "no pose has quality >= 0.7"},
       // Issue 15: was "garrt::stats::MultivariateNormal: covariance is not finite".
-      {"huge.csv", std::string(kHeader) + "1,2,3,1,0,0,0\n1e200,2,3,1,0,0,0\n", "", "line 3: column x: 1e+200 is beyond"},
+      {"huge.csv", std::string(kHeader) + "1,2,3,1,0,0,0\n1e200,2,3,1,0,0,0\n", "", "huge.csv:3: column x: 1e+200 is beyond"},
   };
   for (const auto& c : cases) {
     const auto r = fit(write(c.file, c.text) + " -o " + out.string() + " --iterations 10 --chains 1 " + c.args);
