@@ -23,6 +23,7 @@ namespace {
 /// An R̂ as the messages print it: three decimals, "inf" where the chains disagree outright (the
 /// JSON writes that as null).
 std::string rhat_text(const nlohmann::json& r) {
+  if (r.is_null()) return "inf";  // the record holds an infinite R̂ as null
   if (!r.is_number()) return "n/a";
   std::ostringstream out;
   out << std::fixed << std::setprecision(3) << r.get<double>();

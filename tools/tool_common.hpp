@@ -277,19 +277,24 @@ inline bool regular_file(const std::string& path, struct stat& st) {
 }
 }  // namespace detail
 
-/// Refuses, before the work, an output that is one of the tool's input files (compared by device
-/// and inode: through symbolic links, relative paths, /dev/fd/N, hard links): InvalidArgument
-/// "<opt>: '<output>' is the <what>[ '<input>'] (an output would replace it)". Names not given,
+/// Refuses, before the work, an output that is one of the tool's input files (through symbolic
+/// links, relative paths, /dev/fd/N; a hard link to an input is another name, which the output's
+/// rename replaces without touching the input): InvalidArgument "<opt>: '<output>' is the
+/// <what>[ '<input>'] (an output would replace it)" (or "write into it", for a descriptor). Names not given,
 /// and inputs or outputs that are not regular files (standard input on a pipe, /dev/null), pass.
 inline void check_not_inputs(const NamedFiles& outputs, const NamedFiles& inputs) {
   for (const auto& [option, output] : outputs) {
     struct stat out {};
     if (!detail::regular_file(output, out)) continue;
+    // A name is replaced by a rename, which leaves another hard link to the input alone: names are
+    // compared as paths (links followed); a descriptor is written into, whatever names its file.
+    const bool descriptor = io::written_through(output);
     for (const auto& [what, input] : inputs) {
       struct stat in {};
       if (!detail::regular_file(input, in) || in.st_dev != out.st_dev || in.st_ino != out.st_ino) continue;
+      if (!descriptor && io::output_identity(output) != io::output_identity(input)) continue;
       throw InvalidArgument(option + ": '" + output + "' is the " + what + (input == output ? "" : " '" + input + "'") +
-                            " (an output would replace it)");
+                            (descriptor ? " (an output would write into it)" : " (an output would replace it)"));
     }
   }
 }

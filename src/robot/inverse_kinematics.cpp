@@ -91,33 +91,47 @@ std::optional<Eigen::VectorXd> same_branch(const KinematicChain& chain, const Ei
 }
 
 /// Newton steps on the arm joints q1–q3 toward the target's tip position, the wrist re-solved
-/// exactly for the orientation at every evaluation (Jacobian by forward differences): the seed of a
-/// nearly singular wrist's solution, its q4 no longer left to the ideal arm's. One seed per branch.
+/// exactly for the orientation at every evaluation (Jacobian by forward differences), from s in
+/// place; a step that does not bring the tip nearer ends them.
+void arm_rounds(const KinematicChain& chain, const Eigen::Isometry3d& target, Eigen::VectorXd& s) {
+  const Eigen::Matrix3d& r = target.linear();
+  constexpr double kStep = 1e-7;  // rad: the differences' step
+  double error = (target.translation() - chain.tip_pose(s).translation()).norm();
+  for (int round = 0; round < 6 && error >= 1e-13; ++round) {
+    const Eigen::Vector3d at = chain.tip_pose(s).translation(), e = target.translation() - at;
+    Eigen::Matrix3d j;
+    for (int i = 0; i < 3; ++i) {
+      Eigen::VectorXd t = s;
+      t[i] += kStep;
+      const std::optional<Eigen::VectorXd> w = same_branch(chain, r, t);
+      if (!w) return;
+      j.col(i) = (chain.tip_pose(*w).translation() - at) / kStep;
+    }
+    Eigen::VectorXd next = s;
+    next.head<3>() += j.fullPivLu().solve(e);
+    const std::optional<Eigen::VectorXd> w = same_branch(chain, r, next);
+    if (!w || !w->allFinite()) return;
+    const double next_error = (target.translation() - chain.tip_pose(*w).translation()).norm();
+    if (!(next_error < error)) return;
+    s = *w;
+    error = next_error;
+  }
+}
+
+/// The seeds of a nearly singular wrist's solutions, one per wrist branch, their q4 no longer left
+/// to the ideal arm's: arm_rounds from each branch of q's arm joints. Where q's arm joints admit
+/// one branch only (the tilt the pose needs is below their error), the branches are taken again
+/// at the arm joints that one reached.
 std::vector<Eigen::VectorXd> wrist_seeds(const KinematicChain& chain, const Eigen::Isometry3d& target,
                                          const Eigen::VectorXd& q) {
-  const Eigen::Matrix3d& r = target.linear();
-  std::vector<Eigen::VectorXd> seeds = wrist_branches(chain, r, q);
-  constexpr double kStep = 1e-7;  // rad: the differences' step
+  std::vector<Eigen::VectorXd> seeds = wrist_branches(chain, target.linear(), q);
+  if (seeds.size() == 1) {
+    arm_rounds(chain, target, seeds.front());
+    std::vector<Eigen::VectorXd> again = wrist_branches(chain, target.linear(), seeds.front());
+    if (!again.empty()) seeds = std::move(again);
+  }
   for (auto& s : seeds) {
-    for (int round = 0; round < 6; ++round) {
-      const Eigen::Vector3d e = target.translation() - chain.tip_pose(s).translation();
-      if (e.norm() < 1e-13) break;
-      Eigen::Matrix3d j;
-      bool ok = true;
-      for (int i = 0; i < 3 && ok; ++i) {
-        Eigen::VectorXd t = s;
-        t[i] += kStep;
-        const std::optional<Eigen::VectorXd> w = same_branch(chain, r, t);
-        ok = w.has_value();
-        if (ok) j.col(i) = (chain.tip_pose(*w).translation() - chain.tip_pose(s).translation()) / kStep;
-      }
-      if (!ok) break;
-      Eigen::VectorXd next = s;
-      next.head<3>() += j.fullPivLu().solve(e);
-      const std::optional<Eigen::VectorXd> w = same_branch(chain, r, next);
-      if (!w || !w->allFinite()) break;
-      s = *w;
-    }
+    arm_rounds(chain, target, s);
     for (const int i : {3, 5}) {  // a branch's turn beyond a limit, brought back by 2π if that fits
       if (s[i] > chain.upper()[i]) s[i] -= 2.0 * kPi;
       if (s[i] < chain.lower()[i]) s[i] += 2.0 * kPi;
@@ -126,6 +140,13 @@ std::vector<Eigen::VectorXd> wrist_seeds(const KinematicChain& chain, const Eige
   return seeds;
 }
 
+/// The ideal arm's solution q refined on the chain: the solutions (at most two: a nearly singular
+/// wrist's two branches) not listed yet (none if the wrist seeds converge only to listed ones). Near
+/// a singular wrist the ideal q4 and q6 are set by the model's deviation more than by the pose, and
+/// the capped steps along the flat direction of q4 ∓ q6 do not reach the model's: there
+/// (seeded_wrist) each wrist branch is refined from its exact wrist seed (wrist_seeds), and, failing
+/// that, from the ideal solution and then (nearly_singular_wrist) from seeds with q4 turned by kπ/4
+/// and q6 turned back (keeping q4 + q6, or q4 − q6).
 /// q with every joint wrapped into [−π, π] (the ideal arm lists a solution and its 2π copies).
 Joints6 wrapped(const Joints6& q) {
   Joints6 w;
@@ -196,11 +217,12 @@ std::vector<Eigen::VectorXd> refine(const Listing& listing, const Joints6& q) {
       if (r && !listing.known(found, r.q)) found.push_back(std::move(r.q));
       converged += r.converged;
     }
-    if (converged > 0) return found;
+    if (converged >= 2) return found;  // both branches; else the ideal solution too (one may be lost)
   }
   r = solve_numerical_ik(chain, target, q, o);
-  if (r) found.push_back(std::move(r.q));
-  if (!nearly_singular_wrist(q[4])) return found;
+  if (r && !(seeded_wrist(q[4]) && listing.known(found, r.q))) found.push_back(std::move(r.q));
+  converged += r.converged;
+  if (!nearly_singular_wrist(q[4]) || converged > 0) return found;
   for (int k = 1; k < 8 && found.empty(); ++k) {
     for (const double sense : {1.0, -1.0}) {
       Eigen::VectorXd seed = q;
@@ -216,16 +238,19 @@ std::vector<Eigen::VectorXd> refine(const Listing& listing, const Joints6& q) {
   return found;
 }
 
-/// q and each of its copies turned by multiples of 2π within the limits, added to `out` if new.
+/// q and each of its copies turned by multiples of 2π within the limits (all of them, as the ideal
+/// arm lists them; no more than a full list's worth), added to the listing if new.
 void add_with_copies(Listing& listing, const Eigen::VectorXd& q, const Eigen::VectorXd& lower,
                      const Eigen::VectorXd& upper) {
   std::vector<Eigen::VectorXd> copies{q};
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     const std::size_t n = copies.size();
+    const double first = std::ceil((lower[i] - q[i]) / kTwoPi), last = std::floor((upper[i] - q[i]) / kTwoPi);
     for (std::size_t c = 0; c < n; ++c) {
-      for (const double turn : {-2.0 * kTwoPi, -kTwoPi, kTwoPi, 2.0 * kTwoPi}) {
+      for (double turns = first; turns <= last && copies.size() <= IkSolutions::kCapacity; ++turns) {
+        if (turns == 0.0) continue;
         Eigen::VectorXd t = copies[c];
-        t[i] += turn;
+        t[i] += turns * kTwoPi;
         if (t[i] >= lower[i] && t[i] <= upper[i]) copies.push_back(std::move(t));
       }
     }
@@ -266,6 +291,7 @@ std::size_t InverseKinematics::solve_refined(const Eigen::Isometry3d& base_T_tip
   const Eigen::VectorXd lower = model_.lower_limits(), upper = model_.upper_limits();
   std::vector<Refined> done;
   std::vector<Joints6> seeded;  // nearly singular wrists: the arms whose two wrist branches are listed
+  std::vector<Eigen::VectorXd> copies;  // their solutions, whose 2π copies are listed last
   Listing listing{chain_, base_T_tip, out};
   for (const auto& q : ideal) {
     const Joints6 base = wrapped(q), shift = q - base;
@@ -286,11 +312,10 @@ std::size_t InverseKinematics::solve_refined(const Eigen::Isometry3d& base_T_tip
     // solve_numerical_ik keeps q within the limits (clamped), so a kept solution is within them.
     std::vector<Eigen::VectorXd> r = refine(listing, q);
     for (const auto& s : r) {
-      if (seeded_wrist(q[4])) {
-        add_with_copies(listing, s, lower, upper);  // each branch's copies (the ideal's need not match)
-      } else {
-        listing.add(s);
-      }
+      listing.add(s);
+      // each branch's copies (the ideal's need not match), after every arm's own solutions: a full
+      // list drops copies, never a branch
+      if (seeded_wrist(q[4])) copies.push_back(s);
     }
     if (seeded_wrist(q[4])) {
       if (r.size() == 2) seeded.push_back(base);
@@ -298,6 +323,7 @@ std::size_t InverseKinematics::solve_refined(const Eigen::Isometry3d& base_T_tip
       done.push_back({base, shift, std::move(r.front())});
     }
   }
+  for (const auto& c : copies) add_with_copies(listing, c, lower, upper);
   if (ideal.truncated()) out.mark_truncated();  // the ideal arm's dropped copies are the model's too
   return out.size();
 }

@@ -81,11 +81,11 @@ void reject_xacro(const TiXmlElement* e, const std::string& source) {
   }
 }
 
-/// The numeric attributes of the elements that define the arm's kinematics and collision shapes,
-/// each a list of numbers separated by spaces.
 /// The largest |value| of a URDF length or angle (m or rad) that is taken as one.
 constexpr double kMaxUrdfMagnitude = 1e6;
 
+/// The numeric attributes of the elements that define the arm's kinematics and collision shapes,
+/// each a list of numbers separated by spaces.
 bool numeric_attribute(const std::string& tag, const std::string& attribute) {
   static const std::map<std::string, std::vector<std::string>> kNumeric = {
       {"origin", {"xyz", "rpy"}}, {"axis", {"xyz"}},     {"limit", {"lower", "upper", "effort", "velocity"}},

@@ -324,24 +324,36 @@ std::vector<Eigen::VectorXd> turned_copies(const RobotModel& m, const Eigen::Vec
 }
 
 /// True if a and b are one solution of a pose with a nearly singular wrist: within 1e-6 but along the
-/// flat direction (q4 − q6 with q4 + q6 kept, axes 4 and 6 parallel alike at q5 = 0), where a
-/// pose to 1e-12 leaves the joints free by 1e-12 / |q5|.
+/// flat direction (q4 − q6 with q4 + q6 kept near q5 = 0, axes 4 and 6 parallel alike; the other
+/// way round near π), where a pose to 1e-12 leaves the joints free by 1e-12 / |sin q5|.
 bool same_near_singular(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const Eigen::VectorXd d = a - b;
-  const double flat = 1e-6 + 1e-11 / std::max(std::abs(b[4]), 1e-300);
-  return d.head<3>().cwiseAbs().maxCoeff() < 1e-6 && std::abs(d[4]) < 1e-6 && std::abs(d[3] + d[5]) < 1e-6 &&
-         std::abs(d[3] - d[5]) < flat;
+  const double flat = 1e-6 + 1e-11 / std::max(std::abs(std::sin(b[4])), 1e-300);
+  const double sum = std::abs(d[3] + d[5]), difference = std::abs(d[3] - d[5]);  // q5 near 0: sum kept; near π: difference
+  return d.head<3>().cwiseAbs().maxCoeff() < 1e-6 && std::abs(d[4]) < 1e-6 &&
+         ((sum < 1e-6 && difference < flat) || (difference < 1e-6 && sum < flat));
+}
+
+/// The UP6 with the frames of joint_b and joint_t turned by 4e-6 and 3e-6 rad (a review's case): its
+/// wrist axes are not quite perpendicular, so the wrist alone may admit one branch at the ideal
+/// arm's joints where the exact ones admit two.
+RobotModel tilted_wrist_up6() {
+  std::string text = test::read_text(test::up6_urdf());
+  text = test::replaced(text, "<origin xyz=\"0.64 0 0\" rpy=\"0 0 0\"/>", "<origin xyz=\"0.64 0 0\" rpy=\"0 0 0.000004\"/>");
+  text = test::replaced(text, "<child link=\"link_t\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>",
+                        "<child link=\"link_t\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0.000003\"/>");
+  return RobotModel::parse(text, "up6_tilted_wrist.urdf");
 }
 
 // Every solution near a singular wrist: the configuration, its wrist flip (refined on the chain
 // from the flip) and their 2π copies within the limits, 200 configurations for each q5.
-TEST(InverseKinematics, RefinedSolutionsNearASingularWristAreAllFound) {
-  const InverseKinematics ik(rotated_up6("1.5708"));
-  ASSERT_TRUE(ik.refined());
+void expect_all_solutions_near_singular_wrists(const InverseKinematics& ik, double smallest_q5) {
+  ASSERT_TRUE(ik.refined()) << ik.model().source() << ": " << ik.why_not_analytic() << ik.method();
   NumericalIkOptions exact;
   exact.position_tolerance = exact.orientation_tolerance = 1e-13;
   exact.max_iterations = 200;
   for (const double q5 : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, -1e-6, -1e-8, 1.0}) {
+    if (std::abs(q5) < smallest_q5) continue;
     std::mt19937_64 rng(43);
     int reference = 0, missed = 0, duplicates = 0;
     for (int k = 0; k < 200; ++k) {
@@ -358,6 +370,7 @@ TEST(InverseKinematics, RefinedSolutionsNearASingularWristAreAllFound) {
       const auto sols = ik.solve(target);
       for (const auto& w : want) {
         ++reference;
+
         missed += std::none_of(sols.begin(), sols.end(), [&](const Eigen::VectorXd& s) { return same_near_singular(s, w); });
       }
       for (std::size_t a = 0; a < sols.size(); ++a) {
@@ -371,7 +384,42 @@ TEST(InverseKinematics, RefinedSolutionsNearASingularWristAreAllFound) {
     // q5 = 1e-4 / 1e-5 / 1e-6 / 3e-7 / 1e-7 / 3e-8 / 1e-8 (none now).
     EXPECT_LE(missed, reference / 200) << "q5 = " << q5 << ": " << missed << " of " << reference << " missed";
     EXPECT_LE(duplicates, reference / 200) << "q5 = " << q5 << ": " << duplicates << " listed twice";
-    ::testing::Test::RecordProperty("missed_at_" + std::to_string(q5), std::to_string(missed) + " of " + std::to_string(reference));
+    ::testing::Test::RecordProperty(ik.model().source() + "_missed_at_" + std::to_string(q5),
+                                    std::to_string(missed) + " of " + std::to_string(reference));
+  }
+}
+
+TEST(InverseKinematics, RefinedSolutionsNearASingularWristAreAllFound) {
+  expect_all_solutions_near_singular_wrists(InverseKinematics(rotated_up6("1.5708")), 0.0);
+  // Not built: within ~1e-7 rad of q5 = 0 a wrist a few µrad from perpendicular still loses one
+  // branch of the configuration's arm (q5 = 3e-8: 441 of 497 missed; docs/robot.md).
+  expect_all_solutions_near_singular_wrists(InverseKinematics(tilted_wrist_up6()), 1e-7);
+}
+
+// Near a singular wrist the 2π copies of each branch come after every arm's own solutions: with
+// every joint ±6.27 rad the list overflows, and it dropped whole arms (at q5 = π − 1e-5 the
+// configuration itself in every pose).
+TEST(InverseKinematics, AFullListDropsCopiesNotBranchesNearASingularWrist) {
+  std::string text = with_wide_limits(test::read_text(test::up6_urdf()));
+  text = test::replaced(text, "<origin xyz=\"0.64 0 0\" rpy=\"0 0 0\"/>", "<origin xyz=\"0.64 0 0\" rpy=\"0 0 0.000004\"/>");
+  const InverseKinematics near(RobotModel::parse(text, "wide_nearly_opw.urdf"));
+  ASSERT_TRUE(near.refined());
+  std::mt19937_64 rng(47);
+  for (const double q5 : {1e-3, 1e-6, kPi - 1e-5}) {
+    int missing = 0;
+    for (int k = 0; k < 20; ++k) {
+      Eigen::VectorXd q = test::random_configuration(near.model(), rng);
+      q[4] = q5;
+      const auto sols = near.solve(near.model().tip_pose(q));
+      // q's branch, any of its 2π copies (a full list keeps some copies of every branch)
+      const auto wrapped = [](Eigen::VectorXd v) {
+        for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = std::remainder(v[i], 2.0 * kPi);
+        return v;
+      };
+      missing += std::none_of(sols.begin(), sols.end(),
+                              [&](const Eigen::VectorXd& s) { return same_near_singular(wrapped(s), wrapped(q)); });
+    }
+    EXPECT_EQ(missing, 0) << "q5 = " << q5;
   }
 }
 
