@@ -3,8 +3,6 @@
 #include "garrt/dpmm/priors.hpp"
 
 #include <algorithm>
-#include <cctype>
-#include <cstdlib>
 #include <exception>
 
 #include "garrt/error.hpp"
@@ -76,14 +74,14 @@ std::optional<int> parse_iterations(const std::string& text, const char* option)
 
 std::optional<double> parse_min_weight(const std::string& text, const char* option) {
   if (text == "auto") return std::nullopt;
-  // strtod, not std::stod (which throws for a subnormal such as 1e-310, a number here as in every
-  // option); hexadecimal is not a number here.
-  char* end = nullptr;
-  const double w = text.empty() || std::isspace(static_cast<unsigned char>(text[0])) ||
-                           text.find_first_of("xX") != std::string::npos
-                       ? -1.0
-                       : std::strtod(text.c_str(), &end);
-  const bool whole = end != nullptr && *end == '\0';
+  // The CSV reader's strict number (std::stod threw for a subnormal such as 1e-310; no hexadecimal).
+  double w = -1.0;
+  bool whole = true;
+  try {
+    w = io::parse_double(text, option, 0, "");
+  } catch (const ParseError&) {
+    whole = false;
+  }
   check_arg(whole && w >= 0.0 && w < 1.0, option, "expected auto or a number in [0, 1), got '", text, "'");
   return w;
 }
