@@ -35,7 +35,7 @@ std::string rhat_text(const nlohmann::json& r) {
 int main(int argc, char** argv) {
   garrt::dpmm::FitOptions o;
   std::string input, output, assignments, trace, mode = "joint", combine = "product", summary = "binder";
-  std::string orientation = "antipodal-vmf", iterations = "auto", units = "cm", moves, min_weight = "auto", object;
+  std::string orientation = "antipodal-vmf", mean_prior = "uniform", iterations = "auto", units = "cm", moves, min_weight = "auto", object;
   std::optional<double> min_quality;
   std::vector<double> kappa_prior;
   int burn_in = -1;
@@ -86,6 +86,11 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(2)
       ->default_str(garrt::tools::pair_text(o.kappa_prior_a, o.kappa_prior_b));
+  app.add_option("--mean-prior", mean_prior,
+                 "prior of each component's mean orientation: uniform, or data (the thesis's: vMF at the ML "
+                 "direction and concentration of all quaternions; shatters small single-family data sets, docs/fitting.md)")
+      ->check(CLI::IsMember({"uniform", "data"}))
+      ->capture_default_str();
   app.add_option("--auxiliary", o.auxiliary, "auxiliary components m (Neal's algorithm 8)")
       ->check(garrt::tools::range(1, 50))
       ->capture_default_str();
@@ -121,6 +126,7 @@ int main(int argc, char** argv) {
     o.combine = garrt::dpmm::combine_from_string(combine);
     o.summary = garrt::dpmm::summary_from_string(summary);
     o.orientation_model = garrt::density::orientation_model_from_string(orientation);
+    o.mean_prior = garrt::dpmm::mean_prior_from_string(mean_prior, "--mean-prior");
     o.iterations = garrt::dpmm::parse_iterations(iterations);
     o.min_weight = garrt::dpmm::parse_min_weight(min_weight);
     if (!moves.empty()) o.moves = garrt::dpmm::moves_from_string(moves);

@@ -102,6 +102,10 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(2)
       ->default_str(garrt::tools::pair_text(o.fit.kappa_prior_a, o.fit.kappa_prior_b));
+  std::string mean_prior = "uniform";
+  app.add_option("--mean-prior", mean_prior, "prior of each component's mean orientation: uniform or data (garrt-fit --mean-prior)")
+      ->check(CLI::IsMember({"uniform", "data"}))
+      ->capture_default_str();
   garrt::motion::AnalysisOptions ao;
   app.add_option("--wrist-sensor", ao.wrist_sensor, "sensor on the distal forearm (speed, onset/offset, final pose)")
       ->capture_default_str();
@@ -125,6 +129,7 @@ int main(int argc, char** argv) {
     if (!moves.empty()) o.fit.moves = garrt::dpmm::moves_from_string(moves);
     if (singletons_on) o.fit.singletons = garrt::dpmm::Singletons::kOn;
     if (singletons_off) o.fit.singletons = garrt::dpmm::Singletons::kOff;
+    o.fit.mean_prior = garrt::dpmm::mean_prior_from_string(mean_prior, "--mean-prior");
     if (!kappa_prior.empty()) {
       o.fit.kappa_prior_a = kappa_prior[0];
       o.fit.kappa_prior_b = kappa_prior[1];

@@ -73,15 +73,17 @@ _MAX_SAMPLES = 2**40  # garrt-sample -n
 _INTEGER_LIMITS = {"iterations": (1, _INT_MAX, False), "max_iterations": (1, _INT_MAX, False),
                    "min_iterations": (1, _INT_MAX, True), "chains": (1, 64, False), "seed": (0, _SEED_MAX, False),
                    "initial_clusters": (1, 100000, False), "threads": (1, 1024, True)}
-_STRING_PARAMETERS = ("mode", "combine", "orientation_model", "summary", "units")
+_STRING_PARAMETERS = ("mode", "combine", "orientation_model", "mean_prior", "summary", "units")
 _PARAMETER_NAMES = ("iterations", "max_iterations", "min_iterations", "chains", "seed", "initial_clusters",
-                    "threads", "mode", "combine", "orientation_model", "summary", "units", "moves", "kappa_prior",
+                    "threads", "mode", "combine", "orientation_model", "mean_prior", "summary", "units", "moves",
+                    "kappa_prior",
                     "min_weight", "singletons", "broad_peels", "progress")
 
 
 # The values the library takes for the string parameters a density file's settings can give.
 _CHOICES = {"mode": ("joint", "position", "orientation"), "combine": ("product", "thesis"),
             "summary": ("binder", "final"), "orientation_model": ("antipodal-vmf", "vmf"),
+            "mean_prior": ("uniform", "data"),
             "moves": ("split-merge", "split-merge-peel", "gibbs")}
 
 
@@ -308,7 +310,7 @@ class GraspDensity:
     def __init__(self, mode="joint", combine="product", moves=None, orientation_model="antipodal-vmf",
                  iterations="auto", max_iterations=20000, min_iterations=None, chains=4, seed=1,
                  kappa_prior=None, min_weight="auto", summary="binder", initial_clusters=1, units="cm",
-                 threads=None, progress=None, singletons="auto", broad_peels=True):
+                 threads=None, progress=None, singletons="auto", broad_peels=True, mean_prior="uniform"):
         self.mode = mode
         self.combine = combine
         self.moves = moves
@@ -327,6 +329,7 @@ class GraspDensity:
         self.progress = progress
         self.singletons = singletons
         self.broad_peels = broad_peels
+        self.mean_prior = mean_prior
 
     # ---- scikit-learn's estimator protocol (without depending on scikit-learn) ----
 
@@ -377,7 +380,7 @@ class GraspDensity:
                 "min_weight": None if self.min_weight in (None, "auto") else self.min_weight,
                 "summary": self.summary, "initial_clusters": self.initial_clusters,
                 "singletons": _singletons_name(self.singletons),
-                "broad_peels": self.broad_peels,
+                "broad_peels": self.broad_peels, "mean_prior": self.mean_prior,
                 "threads": self.threads if self.threads is not None else (os.cpu_count() or 1)}
         if self.kappa_prior is not None:
             opts["kappa_prior"] = list(self.kappa_prior)
@@ -518,8 +521,13 @@ class GraspDensity:
         settings = record.get("settings") if isinstance(record, dict) else None
         settings = settings if isinstance(settings, dict) else {}
         keys = ("mode", "combine", "moves", "iterations", "max_iterations", "min_iterations", "chains",
-                "min_weight", "summary", "initial_clusters", "kappa_prior", "singletons", "broad_peels")
-        known = {}
+                "min_weight", "summary", "initial_clusters", "kappa_prior", "singletons", "broad_peels",
+                "mean_prior")
+        # garrt-fit's record (a well-formed kappa_prior) without mean_prior is of a fit before
+        # 2026-12-25, under the thesis's prior of the mean orientations.
+        kp = settings.get("kappa_prior")
+        old_fit = isinstance(kp, list) and _kappa_prior_error(tuple(kp)) is None and "mean_prior" not in settings
+        known = {"mean_prior": "data"} if old_fit else {}
         for k in keys:
             if k not in settings:
                 continue

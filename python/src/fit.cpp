@@ -35,7 +35,8 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
   in.get("threads", o.threads);
   in.get("seed", o.seed);
   in.get("auxiliary", o.auxiliary);
-  std::string singletons = "auto";
+  std::string singletons = "auto", mean_prior = "uniform";
+  in.get("mean_prior", mean_prior);
   in.get("singletons", singletons);
   in.get("broad_peels", o.broad_peels);
   in.get("initial_clusters", o.initial_clusters);
@@ -52,6 +53,7 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
   o.orientation_model = density::orientation_model_from_string(orientation);
   if (!moves.empty()) o.moves = dpmm::moves_from_string(moves);
   o.singletons = dpmm::singletons_from_string(singletons, "singletons");
+  o.mean_prior = dpmm::mean_prior_from_string(mean_prior, "mean_prior");
   if (py::isinstance<py::str>(iterations)) {
     o.iterations = dpmm::parse_iterations(iterations.cast<std::string>(), "iterations");
   } else {
@@ -84,7 +86,7 @@ std::string python_names(std::string message) {
   const std::string ours = "GraspDensity: ";  // fit_options' own messages name the parameters already
   if (message.compare(0, ours.size(), ours) == 0) return message;
   static const char* const kFlags[][2] = {
-      {"--max-iterations", "max_iterations"}, {"--min-iterations", "min_iterations"}, {"--kappa-prior", "kappa_prior"},
+      {"--max-iterations", "max_iterations"}, {"--min-iterations", "min_iterations"}, {"--kappa-prior", "kappa_prior"}, {"--mean-prior", "mean_prior"},
       {"--min-weight", "min_weight"}, {"--moves", "moves"}, {"--mode", "mode"}, {"--combine", "combine"},
       {"--singletons", "singletons"}, {"--summary", "summary"}, {"--iterations", "iterations"}, {"--burn-in", "burn_in"}, {"--chains", "chains"},
       {"--threads", "threads"}, {"--seed", "seed"}};

@@ -81,8 +81,9 @@ void Chain::flip_directions(stats::Engine& g) {
   bool any = false;
   for (std::int32_t slot : st.active) {
     Cluster& c = st.cluster(slot);
-    // (m, s) → (−m, −s) keeps the likelihood; the prior vMF(m₀, t) of m changes by e^{−2t m₀ᵀm}.
-    const double log_ratio = -2.0 * data_->t * data_->m0.dot(c.params.m);
+    // (m, s) → (−m, −s) keeps the likelihood; the prior vMF(m₀, t) of m changes by e^{−2t m₀ᵀm}
+    // (by nothing under the uniform prior, t = 0: the flip is then always accepted).
+    const double log_ratio = -2.0 * data_->prior_t * data_->m0.dot(c.params.m);
     if (!(std::log(stats::uniform_open01(g)) < log_ratio)) continue;
     c.params.m = -c.params.m;
     c.params.refresh();

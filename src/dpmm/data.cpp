@@ -118,7 +118,14 @@ double robust_scale(const FitData& d) {
 
 }  // namespace
 
-FitData make_fit_data(const std::vector<geometry::Pose>& poses, density::OrientationModel model) {
+MeanPrior mean_prior_from_string(const std::string& s, const char* option) {
+  if (s == "uniform") return MeanPrior::kUniform;
+  if (s == "data") return MeanPrior::kData;
+  throw InvalidArgument(detail::concat(option, " must be uniform or data, got '", s, "'"));
+}
+
+FitData make_fit_data(const std::vector<geometry::Pose>& poses, density::OrientationModel model,
+                      MeanPrior mean_prior) {
   check_arg(!poses.empty(), "garrt::dpmm::make_fit_data", "no poses to fit");
   FitData d;
   const double n = static_cast<double>(poses.size());
@@ -160,6 +167,7 @@ FitData make_fit_data(const std::vector<geometry::Pose>& poses, density::Orienta
     d.m0 = r > 0.0 ? Eigen::Vector4d(qsum / r) : Eigen::Vector4d(1, 0, 0, 0);
     d.t = ml_kappa(r / n);
   }
+  d.prior_t = mean_prior == MeanPrior::kData ? d.t : 0.0;
   return d;
 }
 

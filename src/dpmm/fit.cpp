@@ -320,6 +320,7 @@ nlohmann::json settings_record(const FitOptions& opt) {
           {"broad_peels", opt.broad_peels_on()},
           {"initial_clusters", opt.initial_clusters},
           {"kappa_prior", {opt.kappa_prior_a, opt.kappa_prior_b}},
+          {"mean_prior", to_string(opt.mean_prior)},
           {"min_weight", opt.min_weight ? nlohmann::json(*opt.min_weight) : nlohmann::json("auto")},
           {"summary", std::string(to_string(opt.summary))}};
 }
@@ -400,7 +401,7 @@ FitResult fit(const std::vector<geometry::Pose>& poses, const FitOptions& opt, c
               const ProgressCallback& progress) {
   opt.validate();
   const auto t0 = Clock::now();
-  const FitData data = make_fit_data(poses, opt.orientation_model);
+  const FitData data = make_fit_data(poses, opt.orientation_model, opt.mean_prior);
   const KappaPrior kprior(opt.kappa_prior_a, opt.kappa_prior_b);
   // The Binder summary needs an n × n similarity matrix: past max_binder_points, use `final`.
   const bool binder_fallback = opt.summary == Summary::kBinder && static_cast<int>(data.size()) > opt.max_binder_points;

@@ -70,12 +70,12 @@ double GibbsSampler::log_posterior(double log_lik) const {
   double lp = log_lik;
   const stats::MultivariateNormal<3> mean_prior = stats::MultivariateNormal<3>::from_precision(h.lambda, h.r);
   const stats::Wishart<3> prec_prior(h.beta, inverse_spd(h.beta * h.w));
-  const double log_c_t = stats::log_vmf_normalizer(4, data_->t);
+  const double log_c_t = stats::log_vmf_normalizer(4, data_->prior_t);
   std::vector<int> sizes;
   for (std::int32_t s : state_.active) {
     const Cluster& c = state_.cluster(s);
     lp += mean_prior.log_pdf(c.params.mu) + prec_prior.log_pdf(c.params.precision) + log_c_t +
-          data_->t * data_->m0.dot(c.params.m) + kprior_->log_pdf(c.params.kappa);
+          data_->prior_t * data_->m0.dot(c.params.m) + kprior_->log_pdf(c.params.kappa);
     sizes.push_back(c.stats.n);
   }
   lp += stats::MultivariateNormal<3>(Eigen::Vector3d::Zero(), d.cov).log_pdf(h.lambda);
@@ -90,7 +90,8 @@ double GibbsSampler::log_prior_component(const ClusterParams& p) const {
   const Hyper& h = state_.hyper;
   return stats::MultivariateNormal<3>::from_precision(h.lambda, h.r).log_pdf(p.mu) +
          stats::Wishart<3>(h.beta, inverse_spd(h.beta * h.w)).log_pdf(p.precision) +
-         stats::log_vmf_normalizer(4, data_->t) + data_->t * data_->m0.dot(p.m) + kprior_->log_pdf(p.kappa);
+         stats::log_vmf_normalizer(4, data_->prior_t) + data_->prior_t * data_->m0.dot(p.m) +
+         kprior_->log_pdf(p.kappa);
 }
 
 int GibbsSampler::k_above(std::optional<double> min_weight) const {

@@ -146,7 +146,7 @@ void kappa_laplace(int n, const Eigen::Vector4d& r, const Eigen::Vector4d& m0t, 
 
 ComponentProposal::ComponentProposal(const SetStats& s, const Eigen::Vector4d& resultant, const Hyper& h,
                                      const FitData& d, const KappaPrior& kprior, bool antipodal)
-    : n_(s.n), sum_y_(s.sum_y), lambda_(h.lambda), r_(h.r), dof_(h.beta + s.n), m0t_(d.m0 * d.t),
+    : n_(s.n), sum_y_(s.sum_y), lambda_(h.lambda), r_(h.r), dof_(h.beta + s.n), m0t_(d.m0 * d.prior_t),
       resultant_(resultant), antipodal_(antipodal) {
   Eigen::Matrix3d m = h.beta * h.w + s.scatter();
   // The same floor as GibbsSampler::sample_precision, for points on a line or a plane.

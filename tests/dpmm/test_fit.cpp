@@ -453,3 +453,45 @@ TEST(FitData, PositionsTooLargeToFitAreRefusedNamingThePose) {
 }
 
 }  // namespace
+
+namespace {
+
+/// n poses of one grasp family: a Gaussian (σ = 1 cm, correlated) × vMF at κ.
+std::vector<garrt::geometry::Pose> one_family(std::size_t n, double kappa, std::uint64_t seed) {
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Constant(0.1);
+  cov.diagonal().setOnes();
+  const garrt::density::Mixture m({garrt::density::Component(1.0, Eigen::Vector3d(200, 200, 200), cov,
+                                                             Eigen::Vector4d(0, 0.707, 0.707, 0).normalized(), kappa)});
+  garrt::density::SampleOptions so;
+  so.count = n;
+  so.seed = seed;
+  std::vector<garrt::geometry::Pose> p;
+  for (const auto& s : garrt::density::sample_poses(m, so).samples) p.push_back(s.pose);
+  return p;
+}
+
+}  // namespace
+
+TEST(Fit, OneGraspFamilyIsOneComponentWithTheDefaults) {
+  // Under the thesis's prior of the mean orientations, vMF(m₀, t) at the data's own ML direction and
+  // concentration, a component of one pose imitates the whole family's orientation distribution:
+  // 12 or 30 poses at κ = 100 came out as 12 or 30 one-pose components (κ = 1e6 each) and 100 did
+  // not converge within 20,000 iterations (R̂ of K 1.07). The uniform prior (the default) tells them apart.
+  for (const auto& [n, seed] : {std::pair{std::size_t{12}, 5u}, std::pair{std::size_t{30}, 5u}, std::pair{std::size_t{100}, 6u}}) {
+    const auto poses = one_family(n, 100.0, seed);
+    const auto r = garrt::dpmm::fit(poses, FitOptions{});
+    EXPECT_TRUE(r.converged) << n << " poses";
+    EXPECT_LT(r.iterations, 2000) << n << " poses";
+    ASSERT_EQ(r.summary.mixture.size(), 1u) << n << " poses";
+    // κ's ML estimate from n points: relative standard error about 1/sqrt(1.5 n) (≤ 24 % at n = 12); 3.5 of them.
+    const double kappa = r.summary.mixture.component(0).kappa();
+    EXPECT_NEAR(std::log(kappa / 100.0), 0.0, 3.5 / std::sqrt(1.5 * n)) << n << " poses, kappa " << kappa;
+  }
+  // The thesis's prior, same 30 poses, a fixed 1,000 iterations: the partition of least Binder loss
+  // is many one-pose components (the reason for the change; docs/fitting.md).
+  FitOptions o;
+  o.mean_prior = garrt::dpmm::MeanPrior::kData;
+  o.iterations = 1000;
+  const auto r = garrt::dpmm::fit(one_family(30, 100.0, 5), o);
+  EXPECT_GE(r.summary.mixture.size(), 10u);
+}

@@ -96,7 +96,7 @@ TEST(GibbsStep, DirectionIsTheConjugateVmf) {
   s.initialize();
   const ClusterStats st = some_stats(f.data, 5);
   const double kappa = 30.0;
-  const Eigen::Vector4d v = f.data.m0 * f.data.t + kappa * st.sum_q;
+  const Eigen::Vector4d v = f.data.m0 * f.data.prior_t + kappa * st.sum_q;
   garrt::stats::Engine g(3);
   std::vector<double> t;
   for (int i = 0; i < 50000; ++i) t.push_back(v.normalized().dot(s.sample_direction(st, kappa, g)));
@@ -181,8 +181,12 @@ TEST(GibbsInit, OverSegmentedStartIsAValidStateAndSplitsTightGroups) {
     const double a = (grp % 2 ? 0.7853981633974483 : 0.0) + 0.01 * garrt::stats::standard_normal(noise);
     poses.push_back({p, Eigen::Vector4d(std::cos(a), 0, 0, std::sin(a))});
   }
+  // The single-site sampler under the thesis's prior of the mean orientations: under the uniform
+  // prior this chain (seed 9) merges groups 1 and 3 (same turn, 4 units apart) early and, by single
+  // points, cannot split them again within 300 iterations — what split–merge moves are for.
   FitOptions opt;
-  const auto data = garrt::dpmm::make_fit_data(poses, opt.orientation_model);
+  opt.mean_prior = garrt::dpmm::MeanPrior::kData;
+  const auto data = garrt::dpmm::make_fit_data(poses, opt.orientation_model, opt.mean_prior);
   KappaPrior prior{1.0, 0.99};
   GibbsSampler s(data, opt, prior);
   garrt::stats::Engine g(9);

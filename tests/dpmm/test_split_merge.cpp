@@ -75,10 +75,15 @@ std::vector<double> partition_counts(int replicates, int iterations, std::uint64
   return out;
 }
 
+/// The tiny data set under the thesis's prior of the mean orientations, vMF(m₀, t), whose terms
+/// every ratio must then carry (and under which the single-site reference mixes within
+/// kIterations), or under the uniform prior (the default; TinyUniform).
 struct Tiny {
-  explicit Tiny(garrt::density::OrientationModel model = garrt::density::OrientationModel::kAntipodalVmf)
-      : data(garrt::dpmm::make_fit_data(tiny(), model)) {
+  explicit Tiny(garrt::density::OrientationModel model = garrt::density::OrientationModel::kAntipodalVmf,
+                garrt::dpmm::MeanPrior mean_prior = garrt::dpmm::MeanPrior::kData)
+      : data(garrt::dpmm::make_fit_data(tiny(), model, mean_prior)) {
     opt.orientation_model = model;
+    opt.mean_prior = mean_prior;
   }
   FitData data;
   FitOptions opt;
@@ -130,6 +135,19 @@ TEST(SplitMerge, MovesAloneKeepThePartitionPosterior) {
   // changes, so a wrong ratio shows in the partition frequencies.
   const Tiny t;
   const auto reference = gibbs_reference(t, kReplicates, kIterations);
+  const auto moves = chain_counts(t, 12, [](Chain&, garrt::stats::Engine&) {});
+  EXPECT_TRUE(garrt::testing::same_distribution(reference, moves));
+}
+
+TEST(SplitMerge, MovesAloneKeepThePartitionPosteriorUnderTheUniformMeanPrior) {
+  // The default prior (t = 0). From the one-component start, the single-site reference opens a
+  // component only when an auxiliary draw, a uniform orientation at a prior κ, fits a point: it has
+  // not mixed by kIterations (the all-in-one partition 301 times in 2,500 against 9 for the moves;
+  // also with m = 40), it has by 300 (checked at 2,500 replicates); 1,000 replicates keep it short.
+  const Tiny t(garrt::density::OrientationModel::kAntipodalVmf, garrt::dpmm::MeanPrior::kUniform);
+  ASSERT_EQ(t.data.prior_t, 0.0);
+  ASSERT_GT(t.data.t, 1.0);
+  const auto reference = gibbs_reference(t, 1000, 300);
   const auto moves = chain_counts(t, 12, [](Chain&, garrt::stats::Engine&) {});
   EXPECT_TRUE(garrt::testing::same_distribution(reference, moves));
 }
@@ -456,7 +474,7 @@ TEST_P(SplitMergeMoves, SameChainForAnyThreadCount) {
   garrt::stats::Engine g1 = garrt::stats::make_engine(1, 2), g2 = garrt::stats::make_engine(1, 2);
   one.initialize(g1, 1);
   two.initialize(g2, 1);
-  for (int it = 0; it < 6; ++it) {
+  for (int it = 0; it < 12; ++it) {
     one.iterate(g1);
     two.iterate(g2);
     ASSERT_EQ(one.state().assign, two.state().assign) << it;

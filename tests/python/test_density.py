@@ -273,7 +273,8 @@ def test_a_record_with_an_infinite_r_hat_saves_loads_and_pickles(validation_pose
     infinite = 0
     for seed in range(1, 21):
         with pytest.warns(garrt.ConvergenceWarning, match="not converged after 10 iterations") as caught:
-            d = garrt.GraspDensity(iterations=10, chains=2, seed=seed, progress=False).fit(X[:60])
+            # (the thesis's prior of the mean orientations: its 10-iteration chains stop at different K)
+            d = garrt.GraspDensity(iterations=10, chains=2, seed=seed, progress=False, mean_prior="data").fit(X[:60])
         rhat = d.diagnostics_["rhat"]
         if any(v is None for v in rhat.values()):
             infinite += 1
@@ -548,3 +549,28 @@ def test_hostile_arrays_and_sampling_arguments(fitted):
                             ({"orientation_mass": float("nan")}, "orientation_mass must be in")]:
         with pytest.raises(ValueError, match="^GraspDensity.sample: " + message):  # "TruncatedSampler: ..."
             fitted.sample(5, **kwargs)
+
+
+def test_mean_prior_is_a_parameter_recorded_and_read_back(tmp_path):
+    # 30 poses of one grasp family (kappa = 100): one component under the uniform prior of the
+    # mean orientations (the default), many one-pose components under the thesis's ("data").
+    rng = np.random.default_rng(4)
+    p = rng.normal([20.0, 0.0, 5.0], 0.5, size=(30, 3))
+    q = np.array([0.0, 0.707, 0.707, 0.0]) + rng.normal(0.0, 0.07, size=(30, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    d = garrt.GraspDensity(progress=False).fit(positions=p, quaternions=q)
+    assert d.n_components_ == 1 and d.diagnostics_["converged"]
+    assert d.record_["settings"]["mean_prior"] == "uniform"
+    thesis = garrt.GraspDensity(mean_prior="data", iterations=600, progress=False)
+    with warnings.catch_warnings():  # whether its chains agree by then is not the point here
+        warnings.simplefilter("ignore", garrt.ConvergenceWarning)
+        thesis.fit(positions=p, quaternions=q)
+    assert thesis.n_components_ > 5
+    thesis.save(tmp_path / "t.json")
+    assert garrt.GraspDensity.load(tmp_path / "t.json").mean_prior == "data"
+    # A record of a fit before the parameter existed was fitted under the thesis's prior.
+    record = json.loads(d.to_json())
+    del record["fit"]["settings"]["mean_prior"]
+    assert garrt.GraspDensity.from_json(json.dumps(record)).mean_prior == "data"
+    with pytest.raises(ValueError, match="mean_prior"):
+        garrt.GraspDensity(mean_prior="vmf", progress=False).fit(positions=p, quaternions=q)

@@ -4,6 +4,7 @@
 /// quaternions, μ_y, Σ_y (regularised when singular), and the orientation hyperparameters m₀, t.
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "garrt/density/mixture.hpp"
@@ -29,6 +30,17 @@ double ml_kappa(double rbar);
 /// being the caller's mean of the tᵢ.
 double antipodal_ml_kappa(const std::vector<double>& t, double rbar);
 
+/// The prior G₀ of each component's mean orientation m_j (docs/design.md, "The model").
+enum class MeanPrior {
+  kUniform,  ///< uniform on the unit quaternions (the default since 2026-12-25)
+  kData,     ///< vMF(m₀, t) at the ML direction and concentration of all quaternions (the thesis's §3.2)
+};
+
+inline const char* to_string(MeanPrior p) { return p == MeanPrior::kUniform ? "uniform" : "data"; }
+/// "uniform" or "data".
+/// @throws InvalidArgument naming `option`.
+MeanPrior mean_prior_from_string(const std::string& s, const char* option = "mean_prior");
+
 /// Data ready for sampling. Positions are stored centred (y − μ_y): the sufficient statistics
 /// Σ y yᵀ then keep their digits even for data far from the origin.
 struct FitData {
@@ -42,7 +54,10 @@ struct FitData {
   /// the coordinates of (1.4826 MAD)², or tr Σ_y / 3 (regularised) where every MAD is 0.
   double robust_scale = 1.0;
   Eigen::Vector4d m0 = Eigen::Vector4d(1, 0, 0, 0);  ///< ML mean direction of all quaternions
-  double t = 0.0;  ///< ML concentration of all quaternions
+  double t = 0.0;  ///< ML concentration of all quaternions (the chains' starting κ)
+  /// Concentration of the prior vMF(m₀, prior_t) of every m_j: t under MeanPrior::kData, 0 (uniform)
+  /// under MeanPrior::kUniform.
+  double prior_t = 0.0;
   std::size_t size() const { return y.size(); }
 };
 
@@ -54,9 +69,14 @@ struct FitData {
 /// data unit² only when every position is the same — so that every prior and posterior stays proper; the fit then places components of (near) zero
 /// extent along the missing directions. m₀ is the principal eigenvector of Σ q qᵀ under the
 /// antipodal model (so q and −q count alike) and the normalised resultant Σ q under the plain vMF;
-/// t is the ML concentration for the mean resultant length of the sign-aligned quaternions.
+/// t is the ML concentration for the mean resultant length of the sign-aligned quaternions; the
+/// prior of the components' mean orientations is vMF(m₀, t) under MeanPrior::kData and uniform
+/// (prior_t = 0) under kUniform. A uniform prior keeps a component of one pose from imitating the
+/// data's own orientation distribution: under vMF(m₀, t) a single family of poses is explained as
+/// well by one-pose components as by one component, and small data sets shatter (docs/fitting.md).
 /// @throws InvalidArgument for no poses, a non-unit quaternion or a position coordinate beyond
 ///         ±kMaxPositionCoordinate (naming the pose's index).
-FitData make_fit_data(const std::vector<geometry::Pose>& poses, density::OrientationModel model);
+FitData make_fit_data(const std::vector<geometry::Pose>& poses, density::OrientationModel model,
+                      MeanPrior mean_prior = MeanPrior::kUniform);
 
 }  // namespace garrt::dpmm

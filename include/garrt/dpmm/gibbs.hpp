@@ -327,10 +327,11 @@ class GibbsSampler {
     if (!(es.eigenvalues()[0] >= floor)) m += floor * Eigen::Matrix3d::Identity();
     return stats::Wishart<3>(h.beta + st.n, inverse_spd(m)).sample(g);
   }
-  /// m_j | κ_j, points ~ vMF(v/|v|, |v|), v = m₀ t + κ_j Σ s_i q_i (conjugate; exact draw).
+  /// m_j | κ_j, points ~ vMF(v/|v|, |v|), v = m₀ t + κ_j Σ s_i q_i (conjugate; exact draw; t is
+  /// FitData::prior_t, 0 under the uniform prior).
   template <class URBG>
   Eigen::Vector4d sample_direction(const ClusterStats& st, double kappa, URBG& g) const {
-    const Eigen::Vector4d v = data_->m0 * data_->t + kappa * st.sum_q;
+    const Eigen::Vector4d v = data_->m0 * data_->prior_t + kappa * st.sum_q;
     const double len = v.norm();
     if (!(len > 0.0)) return stats::VonMisesFisher<4>(Eigen::Vector4d(1, 0, 0, 0), 0.0).sample(g);
     return stats::VonMisesFisher<4>(v, std::min(len, 1e12)).sample(g);
@@ -352,7 +353,8 @@ class GibbsSampler {
     const double w0 = std::clamp(std::log(std::max(kappa, 1e-12)), so.lower + 1e-9, so.upper - 1e-9);
     return std::exp(stats::slice_sample(logf, w0, g, so));
   }
-  /// A component drawn from the prior G₀: μ ~ N(λ, R⁻¹), S ~ W(β, (βW)⁻¹), m ~ vMF(m₀, t), κ ~ g(κ).
+  /// A component drawn from the prior G₀: μ ~ N(λ, R⁻¹), S ~ W(β, (βW)⁻¹), m ~ vMF(m₀, t) (uniform:
+  /// t = 0), κ ~ g(κ).
   template <class URBG>
   ClusterParams draw_from_prior(URBG& g) const {
     const Hyper& h = state_.hyper;
@@ -360,7 +362,7 @@ class GibbsSampler {
     for (int attempt = 0;; ++attempt) {
       p.mu = stats::MultivariateNormal<3>::from_precision(h.lambda, h.r).sample(g);
       p.precision = stats::Wishart<3>(h.beta, inverse_spd(h.beta * h.w)).sample(g);
-      p.m = stats::VonMisesFisher<4>(data_->m0, data_->t).sample(g);
+      p.m = stats::VonMisesFisher<4>(data_->m0, data_->prior_t).sample(g);
       p.kappa = kprior_->sample(g);
       if (p.refresh() || attempt > 10) break;
     }

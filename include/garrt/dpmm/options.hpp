@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "garrt/density/mixture.hpp"
+#include "garrt/dpmm/data.hpp"
 #include "garrt/error.hpp"
 
 namespace garrt::dpmm {
@@ -100,6 +101,9 @@ struct FitOptions {
   static constexpr double kMaxKappaPriorA = 1e6;
   double kappa_prior_a = 1.0;   ///< κ prior ∝ C₄(κ)^a e^{bκ}, a > b > 0, a <= kMaxKappaPriorA
   double kappa_prior_b = 0.99;
+  /// Prior of every component's mean orientation (--mean-prior): uniform, or the thesis's vMF at
+  /// the ML direction and concentration of all quaternions.
+  MeanPrior mean_prior = MeanPrior::kUniform;
   int auxiliary = 3;            ///< m of Neal's algorithm 8
   /// Split–merge moves only: n singleton births and deaths per iteration after the single-point
   /// updates (Chain::singleton_moves, --singletons; docs/fitting.md). Under kAuto (the default)
