@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.footer("Examples:\n"
              "  garrt-fit grasps.csv -o density.json --min-quality 0.7\n"
-             "  garrt-fit poses.csv -o d.json --iterations 15000 --kappa-prior 5,4.7 --combine thesis --trace t.csv\n"
+             "  garrt-fit poses.csv -o d.json --iterations 15000 --kappa-prior 5,4.7 --mean-prior data --combine thesis --trace t.csv\n"
              "Exit status: 0 success, 2 bad usage or bad input, 1 no convergence under --iterations auto\n"
              "(the density is still written, with fit.diagnostics.converged = false) or another failure.");
   if (const int code = garrt::tools::parse(app, argc, argv); code >= 0) return code;

@@ -39,7 +39,7 @@ shot "$work/env4-plan.html" --time 1 --zoom --orbit -128 --hide samples,robot --
 # Stroke groups (docs/stroke.md): the report's accepted final wrist poses per group, refitted by
 # garrt-fit with the report's settings, its assignments coloured by cluster, and the density.
 "$tools/garrt-stroke" data/recordings/recordings.csv --targets data/recordings/targets.csv -o "$work/report" \
-    --seed 1 --iterations 2000 --chains 4 --kappa-prior 5,4.7 --moves gibbs -q
+    --seed 1 --iterations 2000 --chains 4 --kappa-prior 5,4.7 --mean-prior data --moves gibbs -q
 python3 - "$work" > "$work/groups.txt" <<'PY'
 import csv, sys
 work = sys.argv[1]
@@ -54,7 +54,7 @@ for group in sorted({r["group"] for r in rows}):
 PY
 for group in $(cat "$work/groups.txt"); do
   "$tools/garrt-fit" "$work/$group.csv" -o "$work/$group.json" --assignments "$work/$group-assign.csv" \
-      --seed 1 --iterations 2000 --chains 4 --kappa-prior 5,4.7 --moves gibbs -q
+      --seed 1 --iterations 2000 --chains 4 --kappa-prior 5,4.7 --mean-prior data --moves gibbs -q
   view --poses "$work/$group-assign.csv" --colour-by cluster --density "$work/$group.json" -n 0 \
        --title "stroke cohort (synthetic): $group, final wrist poses by cluster" -o "$work/stroke-$group.html"
   shot "$work/stroke-$group.html" --png "$out/stroke-$group-clusters.png"
