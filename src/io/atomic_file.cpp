@@ -318,6 +318,15 @@ class AtomicFile::DirectBuffer : public std::streambuf {
   int error_ = 0;
 };
 
+namespace {
+/// Why `target` cannot be a file's name because it is, or ends as, a directory's; empty otherwise.
+std::string directory_problem(const std::filesystem::path& target, const std::filesystem::file_status& st) {
+  if (std::filesystem::is_directory(st)) return "is a directory, not a file";
+  if (target.filename().empty()) return "names a directory (the path ends in '/'), not a file";
+  return {};
+}
+}  // namespace
+
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   check_arg(!target_.empty(), "garrt::io::AtomicFile", "empty target path");
   // A descriptor of the process (/dev/stdout, /proc/self/fd/N) is written through to it, before
@@ -332,6 +341,10 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
   // The kernel's view first: /dev/stdout on a pipe leads to /proc/self/fd/1, a link to "pipe:[N]",
   // which names no file that follow_links() could find, but is a FIFO to write through.
   const auto through = std::filesystem::status(target_, ec);
+  // A directory is refused before a temporary is made (the rename failed after the whole write,
+  // "cannot rename '/tmp.tmp-…' onto it: Is a directory", for Python's save("/tmp")).
+  if (const std::string problem = directory_problem(target_, through); !problem.empty())
+    throw IoError(garrt::detail::concat(target_.string(), ": ", problem));
   if (!ec && std::filesystem::exists(through) && !std::filesystem::is_regular_file(through) &&
       !std::filesystem::is_directory(through)) {
     file_ = target_;
@@ -650,6 +663,7 @@ std::string output_file_problem(const std::filesystem::path& target) {
   std::error_code ec;
   const fs::file_status st = fs::status(target, ec);  // the kernel's view, as the constructor's first look
   if (fs::is_directory(st)) return "is a directory";
+  if (target.filename().empty()) return directory_problem(target, st);
   if (fs::exists(st) && !fs::is_regular_file(st)) {  // a device or FIFO to write through
     const std::string denied = access_problem(target, false);
     return denied.empty() ? std::string() : "cannot be written (" + denied + ")";

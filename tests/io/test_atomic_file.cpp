@@ -170,11 +170,11 @@ TEST_F(AtomicFileTest, CommitReportsStreamFailureAndLeavesNothing) {
 }
 
 TEST_F(AtomicFileTest, CommitReportsRenameFailure) {
-  // A non-empty directory in the way: rename(2) cannot replace it.
+  // A non-empty directory put in the way during the work: rename(2) cannot replace it.
   const fs::path target = dir_ / "taken";
+  AtomicFile file(target);
   fs::create_directory(target);
   put(target / "inside", "x");
-  AtomicFile file(target);
   file.stream() << "data";
   try {
     file.commit();
@@ -184,6 +184,27 @@ TEST_F(AtomicFileTest, CommitReportsRenameFailure) {
   }
   EXPECT_EQ(entries(), std::vector<std::string>{"taken"});
   EXPECT_TRUE(fs::is_directory(target));
+}
+
+TEST_F(AtomicFileTest, ADirectoryIsRefusedBeforeTheWork) {
+  // Python's save("/tmp") wrote the whole file, then failed "cannot rename '/tmp.tmp-…' onto it:
+  // Is a directory"; a path ending in '/' failed the same way with "Not a directory".
+  const fs::path taken = dir_ / "taken";
+  fs::create_directory(taken);
+  for (const auto& [target, why] : {std::pair{taken, std::string("is a directory, not a file")},
+                                    std::pair{fs::path(taken.string() + "/"), std::string("is a directory, not a file")},
+                                    std::pair{fs::path((dir_ / "new").string() + "/"),
+                                              std::string("names a directory (the path ends in '/'), not a file")}}) {
+    try {
+      AtomicFile file(target);
+      FAIL() << "expected IoError for " << target;
+    } catch (const garrt::IoError& e) {
+      EXPECT_EQ(std::string(e.what()), target.string() + ": " + why);
+    }
+    EXPECT_EQ(garrt::io::output_file_problem(target), why.substr(0, why.find(", not")) == "is a directory"
+                                                          ? std::string("is a directory") : why);
+  }
+  EXPECT_EQ(entries(), std::vector<std::string>{"taken"});
 }
 
 TEST_F(AtomicFileTest, CommitTwiceIsMisuse) {
@@ -680,13 +701,15 @@ TEST_F(AtomicFileTest, TransactionAbandonedLeavesEveryFileAsItWas) {
 
 TEST_F(AtomicFileTest, TransactionRollsBackWhenOneFileCannotBePutInPlace) {
   put(dir_ / "a.txt", "old a");
-  const fs::path blocked = dir_ / "blocked";  // a non-empty directory: rename(2) cannot replace it
-  fs::create_directory(blocked);
-  put(blocked / "inside", "x");
+  // A non-empty directory put in the way before the commit: rename(2) cannot replace it (one there
+  // from the start is refused at once, ADirectoryIsRefusedBeforeTheWork).
+  const fs::path blocked = dir_ / "blocked";
   OutputTransaction tx;
   garrt::io::write_file_atomically(dir_ / "a.txt", "new a");
   garrt::io::write_file_atomically(dir_ / "new.txt", "new");
   garrt::io::write_file_atomically(blocked, "cannot go there");
+  fs::create_directory(blocked);
+  put(blocked / "inside", "x");
   try {
     tx.commit();
     FAIL() << "expected IoError";
@@ -770,13 +793,13 @@ TEST_F(AtomicFileTest, TransactionRemovesFilesAtCommitAndPutsThemBackOnRollback)
   // A failed commit puts the removed file back.
   put(dir_ / "old.md", "old report");
   const fs::path blocked = dir_ / "blocked";
-  fs::create_directory(blocked);
-  put(blocked / "inside", "x");
   {
     OutputTransaction tx;
     garrt::io::remove_on_commit(dir_ / "old.md");
     garrt::io::write_file_atomically(dir_ / "a.txt", "newer a");
     garrt::io::write_file_atomically(blocked, "cannot go there");
+    fs::create_directory(blocked);  // in the way of the rename
+    put(blocked / "inside", "x");
     EXPECT_THROW(tx.commit(), garrt::IoError);
   }
   EXPECT_EQ(slurp(dir_ / "old.md"), "old report");

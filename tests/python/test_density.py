@@ -529,6 +529,8 @@ def test_file_names_of_any_bytes_wrong_types_and_nul_bytes(fitted, tmp_path):
             call(["a"])
     with pytest.raises(OSError, match="Is a directory"):
         garrt.GraspDensity.load(tmp_path)
+    with pytest.raises(OSError, match=r"is a directory, not a file"):  # was: the whole write, then "cannot rename"
+        fitted.save(tmp_path)
     with pytest.raises(ValueError, match="units: not valid UTF-8 text"):  # pybind11's TypeError dump
         garrt.GraspDensity(units="c\udcffm", progress=False).fit(np.zeros((3, 7)) + [0, 0, 0, 1, 0, 0, 0])
 
