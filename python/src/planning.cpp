@@ -5,6 +5,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -131,6 +132,27 @@ planning::ExperimentOptions experiment_options(py::dict kwargs) {
   return o;
 }
 
+/// A message of run_experiment()'s option checks with Scene.plan's names: "garrt::planning::
+/// run_experiment: time_limit_s must be > 0, got 0" is "Scene.plan: time_limit must be > 0, got 0".
+std::string plan_names(std::string message) {
+  const std::string where = "garrt::planning::run_experiment: ";
+  if (message.compare(0, where.size(), where) != 0) return message;
+  message = "Scene.plan: " + message.substr(where.size());
+  static const char* const kFields[][2] = {{"time_limit_s", "time_limit"}, {"padding_m", "padding"},
+                                           {"motion_step_m", "motion_step"}, {"resolution_deg", "resolution"},
+                                           {"truncation_sigma", "truncation"}};
+  auto word = [&](std::size_t i) { return std::isalnum(static_cast<unsigned char>(message[i])) || message[i] == '_'; };
+  for (const auto& f : kFields) {
+    const std::string field = f[0];
+    for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at + 1)) {
+      const std::size_t end = at + field.size();
+      if ((at > 0 && word(at - 1)) || (end < message.size() && word(end))) continue;  // whole names only
+      message.replace(at, field.size(), f[1]);
+    }
+  }
+  return message;
+}
+
 /// Runs the experiment; returns the results JSON (text) and, per planner, the runs' paths (radians).
 py::tuple plan(PyScene& s, py::object mixture, const py::object& fit, const std::string& density_source,
                const std::string& graspmap, bool grade_with_measure, py::dict kwargs, py::object progress) {
@@ -156,12 +178,16 @@ py::tuple plan(PyScene& s, py::object mixture, const py::object& fit, const std:
   }
   Watch watch;
   std::optional<planning::ExperimentResult> result;
-  run_watched(watch, [&] {
-    result = planning::run_experiment(*s.scene, in, o, [&](std::size_t done, std::size_t total) {
-      watch.check();
-      if (!progress.is_none()) watch.call(progress, [&] { return py::object(py::make_tuple(done, total)); });
+  try {
+    run_watched(watch, [&] {
+      result = planning::run_experiment(*s.scene, in, o, [&](std::size_t done, std::size_t total) {
+        watch.check();
+        if (!progress.is_none()) watch.call(progress, [&] { return py::object(py::make_tuple(done, total)); });
+      });
     });
-  });
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(plan_names(e.what()));
+  }
   // File names are recorded as text, as garrt-plan records them: bytes that are not UTF-8 become U+FFFD.
   for (std::string* name : {&result->scene_source, &result->density_source, &result->map_source, &result->scene_name})
     *name = io::utf8_replaced(*name);

@@ -156,14 +156,16 @@ def test_progress_of_a_plan_batch(env1):
 
 
 def test_plan_options_are_checked_as_garrt_plan_checks_them(env1, mug_density, data_dir):
-    # Scene.plan took range=-1, a NaN grade (written as null), padding 5 m and success_grade 5.
+    # Scene.plan took range=-1, a NaN grade (written as null), padding 5 m and success_grade 5. The
+    # messages name Scene.plan's parameters (they said "garrt::planning::run_experiment: padding_m").
     for bad, match in [({"range": -1}, "range must be 0"), ({"goal_min_measure_grade": float("nan")}, "goal_min_measure_grade"),
-                       ({"padding": 5}, "padding_m must be in"), ({"motion_step": 5}, "motion_step_m must be 0"),
+                       ({"padding": 5}, r"^Scene\.plan: padding must be in"), ({"motion_step": 5}, r"^Scene\.plan: motion_step must be 0"),
                        ({"success_grade": 5}, "success_grade must be in"),
+                       ({"time_limit": 0}, r"^Scene\.plan: time_limit must be > 0, got 0$"),
                        # As garrt-plan: steps that failed inside the broad phase or OMPL, a planner twice.
-                       ({"motion_step": 1e-21}, "motion_step_m must be 0"), ({"motion_step": -1}, "motion_step_m must be 0"),
-                       ({"motion_step": 0, "resolution": 1e-13}, "resolution_deg must be in"),
-                       ({"resolution": 1000}, "resolution_deg must be in"), ({"range": 1e-300}, "range must be 0"),
+                       ({"motion_step": 1e-21}, "motion_step must be 0"), ({"motion_step": -1}, "motion_step must be 0"),
+                       ({"motion_step": 0, "resolution": 1e-13}, "resolution must be in"),
+                       ({"resolution": 1000}, r"^Scene\.plan: resolution must be in"), ({"range": 1e-300}, "range must be 0"),
                        ({"planner": ["ga-rrt", "ga-rrt"]}, "ga-rrt is given twice")]:
         with pytest.raises(ValueError, match=match):
             env1.plan(mug_density, runs=1, seed=1, progress=False, **bad)
