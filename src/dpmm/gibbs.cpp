@@ -13,6 +13,9 @@ namespace garrt::dpmm {
 GibbsSampler::GibbsSampler(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior)
     : data_(&data), opt_(options), kprior_(&kappa_prior),
       antipodal_(options.orientation_model == density::OrientationModel::kAntipodalVmf) {
+  // The prior of the mean orientations lives in the data (FitData::prior_t); the options must agree.
+  check_arg(data.prior_t == (options.mean_prior == MeanPrior::kData ? data.t : 0.0), "garrt::dpmm::GibbsSampler",
+            "the data were made under another mean_prior than the options' (", to_string(options.mean_prior), ")");
   const std::size_t n = data.size();
   log_int_.resize(n + 2);
   log_int_[0] = -std::numeric_limits<double>::infinity();

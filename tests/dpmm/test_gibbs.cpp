@@ -91,18 +91,24 @@ TEST(GibbsStep, PrecisionIsTheConjugateWishart) {
 }
 
 TEST(GibbsStep, DirectionIsTheConjugateVmf) {
-  Fixture f;
-  GibbsSampler s(f.data, f.opt, f.prior);
-  s.initialize();
-  const ClusterStats st = some_stats(f.data, 5);
-  const double kappa = 30.0;
-  const Eigen::Vector4d v = f.data.m0 * f.data.prior_t + kappa * st.sum_q;
-  garrt::stats::Engine g(3);
-  std::vector<double> t;
-  for (int i = 0; i < 50000; ++i) t.push_back(v.normalized().dot(s.sample_direction(st, kappa, g)));
-  const double a = garrt::stats::mean_resultant_length(4, v.norm());
-  const double var = 1.0 - 3.0 * a / v.norm() - a * a;
-  EXPECT_TRUE(garrt::testing::mean_matches(t, a, std::sqrt(var)));
+  // Under both priors of the mean orientations: the data's vMF(m₀, t) adds m₀t to the resultant.
+  for (const auto prior : {garrt::dpmm::MeanPrior::kUniform, garrt::dpmm::MeanPrior::kData}) {
+    Fixture f;
+    f.opt.mean_prior = prior;
+    f.data.prior_t = prior == garrt::dpmm::MeanPrior::kData ? f.data.t : 0.0;
+    ASSERT_EQ(f.data.prior_t > 1.0, prior == garrt::dpmm::MeanPrior::kData);
+    GibbsSampler s(f.data, f.opt, f.prior);
+    s.initialize();
+    const ClusterStats st = some_stats(f.data, 5);
+    const double kappa = 30.0;
+    const Eigen::Vector4d v = f.data.m0 * f.data.prior_t + kappa * st.sum_q;
+    garrt::stats::Engine g(3);
+    std::vector<double> t;
+    for (int i = 0; i < 50000; ++i) t.push_back(v.normalized().dot(s.sample_direction(st, kappa, g)));
+    const double a = garrt::stats::mean_resultant_length(4, v.norm());
+    const double var = 1.0 - 3.0 * a / v.norm() - a * a;
+    EXPECT_TRUE(garrt::testing::mean_matches(t, a, std::sqrt(var))) << garrt::dpmm::to_string(prior);
+  }
 }
 
 // κ | m ∝ C₄(κ)^{a+n} exp(κ(b + mᵀΣsq)). 4000 independent slice chains of 30 updates each against

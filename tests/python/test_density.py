@@ -563,6 +563,7 @@ def test_mean_prior_is_a_parameter_recorded_and_read_back(tmp_path):
     d = garrt.GraspDensity(progress=False).fit(positions=p, quaternions=q)
     assert d.n_components_ == 1 and d.diagnostics_["converged"]
     assert d.record_["settings"]["mean_prior"] == "uniform"
+    assert garrt.GraspDensity.from_json(d.to_json()).get_params()["mean_prior"] == "uniform"
     thesis = garrt.GraspDensity(mean_prior="data", iterations=600, progress=False)
     with warnings.catch_warnings():  # whether its chains agree by then is not the point here
         warnings.simplefilter("ignore", garrt.ConvergenceWarning)

@@ -86,6 +86,23 @@ TEST_F(GarrtFit, BadInputExitsTwoNamingTheProblem) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST_F(GarrtFit, TheMeanPriorIsAnOptionAndIsRecorded) {
+  const std::string poses = sample(40, 2);
+  const fs::path out = dir_ / "d.json";
+  for (const std::string prior : {"", "uniform", "data"}) {
+    const auto r = fit(poses + " -o " + out.string() + " --iterations 20 --chains 1 -q" +
+                       (prior.empty() ? "" : " --mean-prior " + prior));
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(out);
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["fit"]["settings"]["mean_prior"], prior.empty() ? "uniform" : prior);
+  }
+  const auto bad = fit(poses + " -o " + (dir_ / "e.json").string() + " --mean-prior UNIFORM");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--mean-prior"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "e.json"));
+}
+
 TEST_F(GarrtFit, DegenerateInputGivesAWellDefinedFitWithoutNaN) {
   const std::string p = "1,2,3,0,1,0,0\n";
   const struct {
