@@ -11,8 +11,8 @@ b="${1:-build}/tools"
 "$b/garrt-graspmap" --object data/objects/box/box.yaml --gripper data/robots/up6/gripper.yaml --samples 100 --seed 1 \
   -o data/objects/box/graspmap.csv
 # The default stopping rule (--iterations auto) does not converge on this map (it stops at the cap of
-# 20000 iterations per chain, split-R-hat of K 1.89, exit 1, minutes; the fixed fit below takes
+# 20000 iterations per chain, split-R-hat of K 1.81, exit 1, minutes; the fixed fit below takes
 # about 7 s): its grasp families are continuous (anywhere along a face, every roll), so the fit runs a fixed 600
-# iterations per chain and does not converge (split-R-hat of K 2.99, K = 35): docs/graspmap.md, "Any mesh".
+# iterations per chain and does not converge (split-R-hat of K 2.96, K = 32): docs/graspmap.md, "Any mesh".
 "$b/garrt-fit" data/objects/box/graspmap.csv --min-quality 0.7 --seed 1 --min-weight 0.01 --iterations 600 --object box \
   -o data/objects/box/density.json

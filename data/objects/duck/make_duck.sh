@@ -6,7 +6,7 @@
 # the mesh with garrt-graspmap's defaults (300 surface samples), seed 1. density.json: garrt-fit's
 # defaults on the grasps of quality >= 0.7, seed 1, --min-weight 0.01 as for the mug
 # (make_density.sh), but at most 2000 iterations per chain: the default stopping rule does not
-# stop on this map's continuous grasp families (R-hat of K still 1.72 at 2000 iterations, singleton
+# stop on this map's continuous grasp families (R-hat of K still 1.93 at 2000 iterations, singleton
 # moves from iteration 1000 on; the default cap of 20000 would take minutes and not converge
 # either), so the density is NOT converged and garrt-fit exits 1.
 # docs/graspmap.md, "Any mesh", reports both.
