@@ -231,7 +231,7 @@ def write_report(results, sk, mstudy):
              "below comes from that one run. Data: %d poses drawn by `garrt-sample` from each synthetic spec of "
              "`data/synthetic/` (thesis Appendix 1; seeds %s). Fits: `garrt-fit` with default settings — "
              "`--iterations auto` (4 chains, stop at split-R̂ < 1.01 and bulk ESS ≥ 100 for K, log-posterior and α), "
-             "antipodal vMF, κ prior (a, b) = (1, 0.99), summary `binder`, min-weight auto (the lightest components dropped while together they hold at most 5 %% of the poses, each under half the size-biased mean size and, unless of fewer than 13 points, under half the lightest kept) — in the mode and with the "
+             "antipodal vMF, κ prior (a, b) = (1, 0.99), uniform prior of the mean orientations (`--mean-prior uniform`), summary `binder`, min-weight auto (the lightest components dropped while together they hold at most 5 %% of the poses, each under half the size-biased mean size and, unless of fewer than 13 points, under half the lightest kept) — in the mode and with the "
              "combination rule stated. The sampler is the default for each: split–merge for mode joint, combine product; "
              "the single-site Gibbs sampler (m = 3 auxiliary components) for the thesis's variants (docs/fitting.md). Errors are per true cluster after matching fitted to true clusters by label overlap; "
              "the orientation error is sign-insensitive (q ≡ −q).\n" % (N, ", ".join("%s %d" % kv for kv in SEEDS.items())))
@@ -244,7 +244,8 @@ def write_report(results, sk, mstudy):
             name, mode, comb, len(r["comps"]), r["ari"], ms(ev["pos"], "%.3f"), ms(ev["ori"]), ms(ev["rot"]),
             ms(ev["w"], "%.3f"), ms(ev["kr"]), r["rec"]["iterations_per_chain"], "" if r["converged"] else " (not converged)", r["secs"]))
     L.append("\nThe thesis's own results for the same experiments (its text and Tables 2–7; 15,000 iterations, "
-             "κ prior a = 5, b = 4.7, plain vMF, its 0.5/0.5 combination rule):\n")
+             "κ prior a = 5, b = 4.7, the mean orientations' prior vMF(m₀, t) at the data's own mean and concentration "
+             "(`--mean-prior data`), plain vMF, its 0.5/0.5 combination rule):\n")
     L.append("| data set | mode | K | position-mean error (cm) | orientation error (deg) | weights | fitted κ (truth: 200, 200, 50, 50) |")
     L.append("|---|---|---|---|---|---|---|")
     for (name, mode), t in THESIS.items():
