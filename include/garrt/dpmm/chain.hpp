@@ -14,7 +14,8 @@
 ///     κ < kBroadKappa and at least kBroadMinPoints points, skipped when no component has κ < kBroadKappa);
 ///  3. the hyperparameters (GibbsSampler::update_hyper);
 ///  4. under the antipodal model, for every component the joint flip (m, s) → (−m, −s) of its mean
-///     direction and its points' signs, accepted with probability min(1, e^{−2t m₀ᵀm}) (the
+///     direction and its points' signs, accepted with probability min(1, e^{−2t m₀ᵀm}), t =
+///     FitData::prior_t (always accepted under the uniform prior of the mean orientations; the
 ///     likelihood is unchanged, the prior of m is not): m and the signs follow each other, so
 ///     without it a component stays on the side of ±m it started on (flip_directions);
 ///  5. kPointUpdates single-point Gibbs updates (Neal 2000 alg. 8) of points drawn uniformly: the

@@ -48,7 +48,8 @@ inline Eigen::Vector4d aligned(const Eigen::Vector4d& e, const Eigen::Vector4d& 
 /// N((nS + R)⁻¹(SΣy + Rλ), (nS + R)⁻¹); log κ ~ Student-t₄ centred on the mode of the marginal
 /// posterior of log κ given the aligned resultant r (C₄(κ)^{a+n} e^{bκ} / C₄(|t m₀ + κ r|)), scale
 /// from its curvature; m | κ ~ vMF(t m₀ + κ r) — under the antipodal model the even mixture of
-/// vMF(t m₀ + κ r) and vMF(t m₀ − κ r), since m and −m fit the points alike.
+/// vMF(t m₀ + κ r) and vMF(t m₀ − κ r), since m and −m fit the points alike. Here and below t is
+/// the prior's concentration, FitData::prior_t (0 under the uniform prior of the mean orientations).
 class ComponentProposal {
  public:
   ComponentProposal(const SetStats& s, const Eigen::Vector4d& resultant, const Hyper& h, const FitData& d,
