@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -174,6 +175,23 @@ nlohmann::json python_to_json(const py::handle& v, const std::string& what, int 
     return a;
   }
   throw py::type_error(what + ": a " + type_name(v) + " cannot be written as JSON: " + short_repr(v));
+}
+
+std::string python_names_in(std::string message, const std::vector<std::pair<std::string, std::string>>& names,
+                            char joiner) {
+  auto part = [&](std::size_t i) { return std::isalnum(static_cast<unsigned char>(message[i])) || message[i] == joiner; };
+  for (const auto& [library, python] : names) {
+    for (std::size_t at = message.find(library); at != std::string::npos; at = message.find(library, at)) {
+      const std::size_t end = at + library.size();
+      if ((at > 0 && part(at - 1)) || (end < message.size() && part(end))) {  // a longer name
+        at = end;
+        continue;
+      }
+      message.replace(at, library.size(), python);
+      at += python.size();
+    }
+  }
+  return message;
 }
 
 py::str decoded(const std::string& bytes) {

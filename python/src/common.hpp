@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "garrt/geometry/pose.hpp"
@@ -44,6 +45,12 @@ py::object json_to_python(const nlohmann::json& j);
 /// @throws py::type_error for anything else, InvalidArgument for a number that is not finite, an
 ///         integer beyond 64 bits, text that is not UTF-8, or nesting too deep (a value containing itself).
 nlohmann::json python_to_json(const py::handle& v, const std::string& what, int depth);
+
+/// `message` with every whole occurrence of a library name replaced by the Python name beside it
+/// (garrt-fit's `--max-iterations` by `max_iterations`, run_experiment's `time_limit_s` by
+/// `time_limit`): whole when neither neighbour is alphanumeric or `joiner` ('-' in options, '_' in fields).
+std::string python_names_in(std::string message, const std::vector<std::pair<std::string, std::string>>& names,
+                            char joiner);
 
 /// A str from bytes that may not be UTF-8 (a file name in a message): "surrogateescape" decoding,
 /// as Python's own file names (os.fsdecode).

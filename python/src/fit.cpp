@@ -2,7 +2,6 @@
 
 #include <pybind11/stl.h>
 
-#include <cctype>
 #include <limits>
 #include <string>
 
@@ -85,24 +84,12 @@ dpmm::FitOptions fit_options(py::dict kwargs) {
 std::string python_names(std::string message) {
   const std::string ours = "GraspDensity: ";  // fit_options' own messages name the parameters already
   if (message.compare(0, ours.size(), ours) == 0) return message;
-  static const char* const kFlags[][2] = {
+  static const std::vector<std::pair<std::string, std::string>> kFlags = {
       {"--max-iterations", "max_iterations"}, {"--min-iterations", "min_iterations"}, {"--kappa-prior", "kappa_prior"}, {"--mean-prior", "mean_prior"},
       {"--min-weight", "min_weight"}, {"--moves", "moves"}, {"--mode", "mode"}, {"--combine", "combine"},
       {"--singletons", "singletons"}, {"--summary", "summary"}, {"--iterations", "iterations"}, {"--burn-in", "burn_in"}, {"--chains", "chains"},
       {"--threads", "threads"}, {"--seed", "seed"}};
-  for (const auto& f : kFlags) {
-    const std::string flag = f[0];
-    for (std::size_t at = message.find(flag); at != std::string::npos; at = message.find(flag, at)) {
-      const std::size_t end = at + flag.size();
-      // Whole options only: --min-iterations is not --min-iterations-x.
-      if (end < message.size() && (std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '-')) {
-        at = end;
-        continue;
-      }
-      message.replace(at, flag.size(), f[1]);
-      at += std::char_traits<char>::length(f[1]);
-    }
-  }
+  message = python_names_in(std::move(message), kFlags, '-');
   const std::string library = "garrt::dpmm::FitOptions: ";
   if (message.compare(0, library.size(), library) == 0) message.erase(0, library.size());
   return "GraspDensity: " + message;

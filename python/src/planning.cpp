@@ -5,7 +5,6 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -137,20 +136,10 @@ planning::ExperimentOptions experiment_options(py::dict kwargs) {
 std::string plan_names(std::string message) {
   const std::string where = "garrt::planning::run_experiment: ";
   if (message.compare(0, where.size(), where) != 0) return message;
-  message = "Scene.plan: " + message.substr(where.size());
-  static const char* const kFields[][2] = {{"time_limit_s", "time_limit"}, {"padding_m", "padding"},
-                                           {"motion_step_m", "motion_step"}, {"resolution_deg", "resolution"},
-                                           {"truncation_sigma", "truncation"}};
-  auto word = [&](std::size_t i) { return std::isalnum(static_cast<unsigned char>(message[i])) || message[i] == '_'; };
-  for (const auto& f : kFields) {
-    const std::string field = f[0];
-    for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at + 1)) {
-      const std::size_t end = at + field.size();
-      if ((at > 0 && word(at - 1)) || (end < message.size() && word(end))) continue;  // whole names only
-      message.replace(at, field.size(), f[1]);
-    }
-  }
-  return message;
+  static const std::vector<std::pair<std::string, std::string>> kFields = {
+      {"time_limit_s", "time_limit"}, {"padding_m", "padding"}, {"motion_step_m", "motion_step"},
+      {"resolution_deg", "resolution"}, {"truncation_sigma", "truncation"}};
+  return python_names_in("Scene.plan: " + message.substr(where.size()), kFields, '_');
 }
 
 /// Runs the experiment; returns the results JSON (text) and, per planner, the runs' paths (radians).
