@@ -201,6 +201,7 @@ int main(int argc, char** argv) {
                                 {{"--object file", opt.object}, {"--gripper file", opt.gripper},
                                  {"--grade file", opt.grade}, {"--around file", opt.around}});
     const auto object = garrt::tools::read_input([&] { return garrt::grasp::read_object(opt.object); });
+    garrt::tools::check_not_inputs({{"-o", opt.output}}, garrt::grasp::object_files(object));
     const auto gripper = garrt::tools::read_input([&] { return garrt::grasp::read_gripper(opt.gripper); });
     garrt::grasp::QualityOptions qo;
     qo.friction = opt.friction;

@@ -26,6 +26,7 @@ std::vector<garrt::shape::MeshPart> parts_of(const Options& opt) {
   std::vector<shape::MeshPart> parts;
   if (!opt.object.empty()) {
     const grasp::ObjectModel object = tools::read_input([&] { return grasp::read_object(opt.object); });
+    tools::check_not_inputs({{"-o", opt.output}}, grasp::object_files(object));
     if (object.is_mug()) {
       parts.push_back({"body", object.mug().body_mesh()});
       parts.push_back({"handle", object.mug().handle_mesh()});

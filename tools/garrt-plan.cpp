@@ -151,8 +151,9 @@ int main(int argc, char** argv) {
     const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(scene_path); });
     garrt::planning::InputPaths paths{density_path, map_path, !no_measure};
     const auto in = garrt::planning::resolve_inputs(scene, paths, o.planners);
-    garrt::tools::check_not_inputs({{"-o", output}, {"--benchmark-log", log_path}},
-                                   {{"density file", in.density_source}, {"graspability map file", in.map_source}});
+    auto inputs = garrt::scene::scene_files(scene);
+    inputs.insert(inputs.end(), {{"density file", in.density_source}, {"graspability map file", in.map_source}});
+    garrt::tools::check_not_inputs({{"-o", output}, {"--benchmark-log", log_path}}, inputs);
     o.broad_phase = !exact_check;
     if (!in.map && app.count("--goal-min-grade") == 0) o.goal_min_map_grade = 0.0;  // the default needs a map
     const bool tty = !quiet && ::isatty(STDERR_FILENO);

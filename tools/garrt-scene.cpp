@@ -143,6 +143,7 @@ int main(int argc, char** argv) {
     garrt::scene::SceneLoadOptions load;
     load.check_start = !opt.allow_collision;
     const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(opt.scene, load); });
+    garrt::tools::check_not_inputs({{"-o", opt.svg}, {"--obj", opt.obj}, {"--html", opt.html}}, garrt::scene::scene_files(scene));
     if (!opt.results.empty() && !opt.joints.empty()) throw garrt::InvalidArgument("--path and --joints exclude each other");
     std::vector<Eigen::VectorXd> path;
     int run = -1;

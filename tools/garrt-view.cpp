@@ -131,6 +131,7 @@ nlohmann::json page_data(const Options& o) {
     garrt::scene::SceneLoadOptions load;
     load.check_start = !o.allow_collision;
     scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(o.scene, load); });
+    garrt::tools::check_not_inputs({{"-o", o.output}}, garrt::scene::scene_files(*scene));
   }
   const garrt::scene::Scene* s = scene ? &*scene : nullptr;
   if (!s && (!o.results.empty() || !o.joints.empty())) throw garrt::InvalidArgument("--path and --joints need a scene");
@@ -143,7 +144,9 @@ nlohmann::json page_data(const Options& o) {
   std::string subtitle = s ? "" : "no scene: the files' own frame, metres";
   if (s) add_scene(data, o, *s, subtitle);
   if (!o.object.empty()) {
-    data["scene"] = garrt::view::object_json(garrt::tools::read_input([&] { return garrt::grasp::read_object(o.object); }), o.object);
+    const auto object = garrt::tools::read_input([&] { return garrt::grasp::read_object(o.object); });
+    garrt::tools::check_not_inputs({{"-o", o.output}}, garrt::grasp::object_files(object));
+    data["scene"] = garrt::view::object_json(object, o.object);
   }
   if (!o.density.empty()) add_density(data, o, s);
   add_tables(data, o, s);

@@ -194,4 +194,9 @@ ObjectModel read_object(const std::filesystem::path& path) {
   r.fail(type, "type", "unsupported object type '" + t + "' (supported: mug, mesh)");
 }
 
+std::vector<std::pair<std::string, std::string>> object_files(const ObjectModel& object) {
+  if (object.is_mug()) return {};
+  return {{"mesh file of the object", object.mesh_object().source.string()}};
+}
+
 }  // namespace garrt::grasp

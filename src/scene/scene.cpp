@@ -233,6 +233,21 @@ std::vector<shape::Shape> Scene::object_world_shapes() const {
   return out;
 }
 
+std::vector<std::pair<std::string, std::string>> scene_files(const Scene& scene) {
+  std::vector<std::pair<std::string, std::string>> out{{"scene file", scene.source.string()},
+                                                       {"robot.urdf file", scene.urdf_path.string()}};
+  if (scene.gripper) out.emplace_back("gripper.model file", scene.gripper_path.string());
+  if (const auto& o = scene.object) {
+    out.emplace_back("object.model file", o->model_path.string());
+    if (!o->model.is_mug()) out.emplace_back("mesh file of object.model", o->model.mesh_object().source.string());
+    if (!o->density_path.empty()) out.emplace_back("object.density file", o->density_path.string());
+    if (!o->graspmap_path.empty()) out.emplace_back("object.graspmap file", o->graspmap_path.string());
+  }
+  for (const auto& ob : scene.obstacles)
+    if (!ob.mesh_path.empty()) out.emplace_back("mesh file of obstacle '" + ob.name + "'", ob.mesh_path.string());
+  return out;
+}
+
 Scene load_scene(const std::filesystem::path& path, const SceneLoadOptions& options) {
   return parse_scene(io::read_text_file(path), path, options);
 }
@@ -313,6 +328,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
         r.fail(o["name"], field + ".name", "'" + ob.name + "' is already used (by a link, the object or an obstacle)");
       }
       ob.shape = read_obstacle_shape(r, o, field);
+      if (r.has(o, "mesh")) ob.mesh_path = resolve(source, r.string(o["mesh"], field + ".mesh"));
       if (r.has(o, "colour")) {
         ob.colour = r.string(o["colour"], field + ".colour");
         const bool hex = ob.colour.size() == 7 && ob.colour[0] == '#' &&

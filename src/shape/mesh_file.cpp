@@ -247,7 +247,24 @@ const aiScene* read_streamed(Assimp::Importer& importer, const std::filesystem::
   return scene;
 }
 
-std::vector<MeshPart> import_parts(const std::filesystem::path& path, const MeshReadOptions& o) {
+// True for a scene of assimp's COLLADA importer, which applies the file's <unit> (metres per unit) to
+// the root node: its coordinates come out in metres, whatever the file's unit.
+bool read_in_metres(const aiScene& scene) {
+  aiString format;
+  return scene.mMetaData != nullptr && scene.mMetaData->Get("SourceAsset_Format", format) &&
+         std::string(format.C_Str()).find("Collada") != std::string::npos;
+}
+
+// A COLLADA file comes out in metres: a unit other than m would scale it twice (a 50 mm cube declared
+// in millimetres, `units: mm`, was 50 µm across).
+void check_units_of_metres(const std::filesystem::path& path, const MeshReadOptions& o) {
+  if (o.units == "m") return;
+  fail(path, "units '" + o.units + "': a COLLADA file is read in metres (its <unit> is applied), so units must be m "
+             "(leave units out; scale gives another size)");
+}
+
+// `metres`: set when the file's coordinates come out in metres whatever its unit (read_in_metres).
+std::vector<MeshPart> import_parts(const std::filesystem::path& path, const MeshReadOptions& o, bool& metres) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError(path.string() + ": mesh file does not exist");
   if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a directory, not a mesh file");
@@ -257,6 +274,8 @@ std::vector<MeshPart> import_parts(const std::filesystem::path& path, const Mesh
                                                                     : read_streamed(importer, path, o.max_stream_bytes);
   check_scene(path, *scene, scene->mRootNode);
   check_meshes(path, *scene);
+  metres = read_in_metres(*scene);
+  if (metres) check_units_of_metres(path, o);
   // Not SortByPType: it refuses an empty mesh ("Mesh with invalid primitive type": an STL's empty
   // solid), and Collector::add() keeps the triangles alone anyway (points and lines dropped).
   scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
@@ -282,7 +301,8 @@ Eigen::AlignedBox3d used_bounds(const std::vector<MeshPart>& parts) {
 
 double extent_of(const Eigen::AlignedBox3d& b) { return b.isEmpty() ? 0.0 : b.sizes().maxCoeff(); }
 
-void check_size(const std::filesystem::path& path, const Eigen::AlignedBox3d& b, const MeshReadOptions& o) {
+// `metres`: the file's coordinates are metres whatever its unit (read_in_metres): a scale is suggested.
+void check_size(const std::filesystem::path& path, const Eigen::AlignedBox3d& b, const MeshReadOptions& o, bool metres) {
   const double extent = extent_of(b);
   if (extent >= o.min_extent && extent <= o.max_extent) return;
   // Suggest the unit that brings the size nearest (on a log scale) to the middle of the range.
@@ -295,6 +315,7 @@ void check_size(const std::filesystem::path& path, const Eigen::AlignedBox3d& b,
     if (u != o.units && e >= o.min_extent && e <= o.max_extent && off < best) {
       best = off;
       hint = std::string(": are its units ") + u + "? (set units: " + u + ")";
+      if (metres) hint = std::string(": is it drawn in ") + u + "? (set scale: " + number(length_unit_scale(u) * o.factor) + ")";
     }
   }
   const std::string factor = o.factor == 1.0 ? "" : " and scale " + number(o.factor);
@@ -660,7 +681,8 @@ std::size_t open_edge_count(const TriangleMesh& mesh) {
 LoadedMesh read_mesh_file(const std::filesystem::path& path, const MeshReadOptions& o) {
   check_arg(std::isfinite(o.scale) && o.scale > 0.0, "garrt::shape::read_mesh_file", "scale: must be > 0");
   LoadedMesh out;
-  std::vector<MeshPart> parts = import_parts(path, o);
+  bool metres = false;
+  std::vector<MeshPart> parts = import_parts(path, o, metres);
   std::size_t dropped = 0, total = 0;
   for (auto& p : parts) {
     total += p.mesh.triangles.size();
@@ -672,7 +694,7 @@ LoadedMesh read_mesh_file(const std::filesystem::path& path, const MeshReadOptio
   // The size in the file's axes, before the frame moves it.
   const Eigen::AlignedBox3d scaled = used_bounds(parts);
   const double size = extent_of(scaled);
-  check_size(path, scaled, o);
+  check_size(path, scaled, o, metres);
   for (auto& p : parts) {
     for (auto& v : p.mesh.vertices) v = o.frame_T_file * v;
   }

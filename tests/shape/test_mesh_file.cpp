@@ -203,6 +203,39 @@ TEST(MeshFile, DebianColladaCube) {
   EXPECT_TRUE(t.bounds().sizes().isApprox(Eigen::Vector3d::Ones(), 1e-6));
 }
 
+// A COLLADA file is read in metres, its <unit> applied by assimp: a 50 mm cube declared in
+// millimetres is 0.05 m across with the default units, and `units: mm` (which scaled it twice, to
+// 50 µm, with a hint to set units: m) is refused for what it is. A size out of range suggests a scale.
+TEST(MeshFile, ColladaIsReadInMetresAndRefusesOtherUnits) {
+  garrt::test::MeshDir dir;
+  const auto dae = dir.text("cube_mm.dae", R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<asset><unit meter="0.001" name="millimeter"/><up_axis>Z_UP</up_axis></asset>
+<library_geometries><geometry id="g" name="cube"><mesh>
+<source id="p"><float_array id="pa" count="24">-25 -25 -25 25 -25 -25 25 25 -25 -25 25 -25 -25 -25 25 25 -25 25 25 25 25 -25 25 25</float_array>
+<technique_common><accessor source="#pa" count="8" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+<vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+<triangles count="12"><input semantic="VERTEX" source="#v" offset="0"/><p>0 3 2 0 2 1 4 5 6 4 6 7 0 1 5 0 5 4 1 2 6 1 6 5 2 3 7 2 7 6 3 0 4 3 4 7</p></triangles>
+</mesh></geometry></library_geometries>
+<library_visual_scenes><visual_scene id="s"><node id="n" name="cube"><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)");
+  MeshReadOptions o;
+  o.require_closed = true;
+  EXPECT_TRUE(read_mesh_file(dae, o).combined().bounds().sizes().isApprox(Eigen::Vector3d::Constant(0.05), 1e-6));
+  MeshReadOptions mm = o;
+  mm.units = "mm";
+  mm.scale = length_unit_scale("mm");
+  EXPECT_THAT(garrt::test::message_of([&] { read_mesh_file(dae, mm); }),
+              HasSubstr("units 'mm': a COLLADA file is read in metres (its <unit> is applied), so units must be m"));
+  // Debian's cube declares centimetres: 1 m across, over a 0.5 m limit; drawn in cm it is 1 cm.
+  MeshReadOptions small = o;
+  small.max_extent = 0.5;
+  EXPECT_THAT(garrt::test::message_of([&] { read_mesh_file("/usr/share/assimp/models/Collada/cube_triangulate.dae", small); }),
+              HasSubstr("mesh is 1 m across in units 'm' (allowed 0.001 to 0.5 m): is it drawn in cm? (set scale: 0.01)"));
+}
+
 // Files of Debian's assimp-testmodels that crashed the reader: RAW files (assimp hands back a null
 // child node: segmentation fault) and invalid/OutOfMemory.off (16 GB and 25 s for the 3.5e11
 // vertices its 309 bytes declare, then assimp's own assertion in its Triangulate step: abort).

@@ -595,9 +595,37 @@ TEST_F(HostileInput, AnOutputNamingAnInputOfThePlannerOrViewerIsRefused) {
   expect_input_kept(GARRT_PLAN_EXE, "s.yaml --density d.json -o d.json" + plan, "-o: 'd.json' is the --density file", kept);
   expect_input_kept(GARRT_PLAN_EXE, "s.yaml -o r.json --benchmark-log ./s.yaml" + plan,
                     "--benchmark-log: './s.yaml' is the input scene file 's.yaml'", kept);
-  expect_input_kept(GARRT_PLAN_EXE, "s.yaml -o d.json" + plan, "-o: 'd.json' is the density file", kept);
+  expect_input_kept(GARRT_PLAN_EXE, "s.yaml -o d.json" + plan, "-o: 'd.json' is the object.density file", kept);
   expect_input_kept(GARRT_SCENE_EXE, "s.yaml -o s.yaml", "-o: 's.yaml' is the input scene file", kept);
   EXPECT_FALSE(fs::exists(dir_ / "r.json"));
+}
+
+// Files that an input names (a mesh named by an object file, the gripper and object files of a
+// scene, a mesh obstacle) are inputs too: an output naming one is refused once it is read.
+TEST_F(HostileInput, AnOutputNamingAFileThatAnInputNamesIsRefused) {
+  const std::string data = GARRT_DATA_DIR;
+  write("box.stl", slurp(data + "/objects/box/box.stl"));
+  write("box.yaml", slurp(data + "/objects/box/box.yaml"));
+  write("gripper.yaml", slurp(data + "/robots/up6/gripper.yaml"));
+  std::string scene = slurp(data + "/scenes/env1.yaml");
+  for (std::size_t p = scene.find("../"); p != std::string::npos; p = scene.find("../", p)) scene.replace(p, 3, data + "/");
+  scene.replace(scene.find(data + "/robots/up6/gripper.yaml"), (data + "/robots/up6/gripper.yaml").size(), "gripper.yaml");
+  scene += "  - { name: crate, mesh: box.stl, units: mm, pose: { xyz: [0.6, -0.6, 0.1] } }\n";
+  ASSERT_NE(scene.find("obstacles:"), std::string::npos);
+  write("s.yaml", scene);
+  ASSERT_EQ(run_here(GARRT_SCENE_EXE, "s.yaml -o ok.svg").code, 0) << run_here(GARRT_SCENE_EXE, "s.yaml -o ok.svg").err;
+  const std::vector<std::string> kept{"box.stl", "box.yaml", "gripper.yaml", "s.yaml"};
+  const std::string map = " --gripper gripper.yaml --samples 20 -q";
+  expect_input_kept(GARRT_GRASPMAP_EXE, "--object box.yaml -o box.stl" + map,
+                    "-o: 'box.stl' is the mesh file of the object (an output would replace it)", kept);
+  expect_input_kept(GARRT_MESH_EXE, "--object box.yaml -o ./box.stl", "-o: './box.stl' is the mesh file of the object", kept);
+  expect_input_kept(GARRT_SCENE_EXE, "s.yaml -o gripper.yaml", "-o: 'gripper.yaml' is the gripper.model file", kept);
+  expect_input_kept(GARRT_SCENE_EXE, "s.yaml -o ok.svg --obj box.stl", "--obj: 'box.stl' is the mesh file of obstacle 'crate'", kept);
+#ifdef GARRT_VIEW_EXE
+  expect_input_kept(GARRT_VIEW_EXE, "s.yaml -o box.stl -q", "-o: 'box.stl' is the mesh file of obstacle 'crate'", kept);
+  expect_input_kept(GARRT_VIEW_EXE, "--object box.yaml -o box.stl -q", "-o: 'box.stl' is the mesh file of the object", kept);
+#endif
+  expect_input_kept(GARRT_PLAN_EXE, "s.yaml -o gripper.yaml --runs 1 --max-iterations 200 -q", "is the gripper.model file", kept);
 }
 #endif
 

@@ -22,6 +22,7 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -81,5 +82,9 @@ class ObjectModel {
 /// @throws ParseError "<file>:<line>: <field>: <what>" (a bad mesh file: "<yaml>:<line>: mesh:
 ///         <mesh file>: <what>"); IoError if the YAML file cannot be read.
 ObjectModel read_object(const std::filesystem::path& path);
+
+/// The file a mesh object's triangles were read from, as (what it is, path): what a tool's outputs
+/// must not replace (tools/tool_common.hpp, check_not_inputs); none for the mug.
+std::vector<std::pair<std::string, std::string>> object_files(const ObjectModel& object);
 
 }  // namespace garrt::grasp

@@ -48,6 +48,7 @@ struct Obstacle {
   shape::Shape shape;
   std::string colour;  ///< "#rrggbb" for pictures, or empty (the default wood colour)
   int line = 0;        ///< line of its entry in the scene file
+  std::filesystem::path mesh_path;  ///< the mesh file of a mesh obstacle (resolved), else empty
 };
 
 /// The object to grasp.
@@ -82,6 +83,12 @@ struct Scene {
   /// The object's collision shapes in the world frame (empty without an object).
   std::vector<shape::Shape> object_world_shapes() const;
 };
+
+/// Every file the scene names, as (what it is, path): the scene file, robot.urdf, gripper.model,
+/// object.model and the mesh it names, object.density and object.graspmap when given (named, read
+/// by the planner), each mesh obstacle's file — what a tool's outputs must not replace
+/// (tools/tool_common.hpp, check_not_inputs).
+std::vector<std::pair<std::string, std::string>> scene_files(const Scene& scene);
 
 /// Options of load_scene().
 struct SceneLoadOptions {
