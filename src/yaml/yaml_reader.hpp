@@ -3,6 +3,7 @@
 // read "<file>:<line>: <field>: <what>" with the line of the offending node (yaml-cpp Mark).
 // Not installed; yaml-cpp stays out of the public headers.
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -10,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,73 @@
 #include "garrt/io/csv.hpp"
 
 namespace garrt::detail {
+
+/// Parser events of a YAML text, checked for what yaml-cpp's node graph cannot survive: an alias
+/// inside the node it names (`a: &x [*x]`, a cycle that every walk over the nodes followed until
+/// the stack overflowed: a segmentation fault) and aliases that expand the document beyond
+/// kMaxNodes nodes (a "billion laughs" file of 400 bytes took 14 s to be refused, one level more
+/// never ended). Each node counts once per place it appears, an alias as its whole node.
+class YamlAliasCheck : public YAML::EventHandler {
+ public:
+  static constexpr std::size_t kMaxNodes = 100000;
+  explicit YamlAliasCheck(std::string source) : source_(std::move(source)) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor, 1); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+    leaf(mark, anchor, 1);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    for (const Open& o : open_)
+      if (o.anchor == anchor && anchor != YAML::NullAnchor)
+        fail(mark, "an alias inside the node it refers to (a cycle)");
+    const auto it = size_.find(anchor);
+    leaf(mark, YAML::NullAnchor, it == size_.end() ? 1 : it->second);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    start(mark, anchor);
+  }
+  void OnSequenceEnd() override { end(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    start(mark, anchor);
+  }
+  void OnMapEnd() override { end(); }
+
+ private:
+  struct Open {
+    YAML::anchor_t anchor;
+    std::size_t nodes;
+  };
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& what) const {
+    throw ParseError(garrt::detail::concat(source_, ":", mark.line + 1, ": YAML: ", what));
+  }
+  void count(const YAML::Mark& mark, std::size_t n) {
+    total_ += n;
+    if (total_ > kMaxNodes || n > kMaxNodes)
+      fail(mark, garrt::detail::concat("aliases expand the document to more than ", kMaxNodes, " nodes"));
+    if (!open_.empty()) open_.back().nodes += n;
+  }
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, std::size_t n) {
+    count(mark, n);
+    if (anchor != YAML::NullAnchor) size_[anchor] = n;
+  }
+  void start(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    count(mark, 1);
+    open_.push_back({anchor, 1});
+  }
+  void end() {
+    const Open o = open_.back();
+    open_.pop_back();
+    if (o.anchor != YAML::NullAnchor) size_[o.anchor] = o.nodes;
+    if (!open_.empty()) open_.back().nodes += o.nodes - 1;  // its own start was counted there already
+  }
+
+  std::string source_;
+  std::vector<Open> open_;
+  std::map<YAML::anchor_t, std::size_t> size_;
+  std::size_t total_ = 0;
+};
 
 class YamlReader {
  public:
@@ -29,6 +99,11 @@ class YamlReader {
   YAML::Node load(const std::string& text) const {
     check_no_control_bytes(text);
     try {
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      YamlAliasCheck aliases(source_);
+      while (parser.HandleNextDocument(aliases)) {
+      }
       YAML::Node root = YAML::Load(text);
       if (!root.IsDefined() || root.IsNull()) throw ParseError(source_ + ":1: document: empty file");
       if (!root.IsMap()) fail(root, "document", "expected a mapping of fields");

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -158,6 +160,31 @@ TEST_F(BadScene, MalformedYaml) {
   EXPECT_NE(e.find("YAML"), std::string::npos) << e;
   EXPECT_NE(error_of("").find("bad.yaml:1: document: empty file"), std::string::npos) << error_of("");
   EXPECT_NE(error_of("- a\n- b\n").find("expected a mapping"), std::string::npos);
+}
+
+// An alias inside the node it names made a cycle that the readers' walks followed until the stack
+// overflowed (segmentation fault); nested aliases expanding exponentially ("billion laughs", 7 levels
+// of 10 in 419 bytes: 14 s, 8 levels: no end). Both are refused at their line, at once; ordinary
+// aliases still work.
+TEST_F(BadScene, CyclicAndExplodingAliasesAreRefusedAtTheirLine) {
+  const std::string cycle = error_of(robot() + "description: &d [*d]\n" + good_tail());
+  EXPECT_NE(cycle.find("bad.yaml:3: YAML: an alias inside the node it refers to (a cycle)"), std::string::npos) << cycle;
+  EXPECT_NE(error_of("a: &a {b: [1, *a]}\n").find("bad.yaml:1: YAML: an alias inside the node it refers to"), std::string::npos);
+  std::string laughs = "x0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 9; ++i) {
+    laughs += "x" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) laughs += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    laughs += "]\n";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string big = error_of(laughs + robot() + good_tail());
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_NE(big.find("bad.yaml:5: YAML: aliases expand the document to more than 100000 nodes"), std::string::npos) << big;
+  // Aliases that expand to a few nodes are YAML as usual (a box's size given once).
+  const std::string shared = robot() + "start: [0, 0, 0, 0, -90, 0]\nobstacles:\n"
+                             "  - { name: a, box: &size [0.1, 0.1, 0.1], pose: { xyz: [1.5, 0, 0] } }\n"
+                             "  - { name: b, box: *size, pose: { xyz: [1.5, 0.5, 0] } }\n";
+  EXPECT_EQ(error_of(shared), "(no error)");
 }
 
 // A NUL gave "YAML: unknown escape character: 1" (yaml-cpp reads the text up to it), a 0x04 in a
