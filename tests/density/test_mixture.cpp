@@ -67,6 +67,27 @@ TEST(Mixture, AntipodalModelIgnoresTheQuaternionSign) {
   EXPECT_LT(v.component(2).orientation().mean()[1], 0.0);
 }
 
+// garrt-predict at a component's mean with κ from 1e12 to 1e300: the orientation term is
+// log C₄(κ) + log cosh(κ) ≈ 1.5 log κ − 1.5 log 2π − log 2, up 1.5 log 10 per decade. Until 2026-12-25
+// it was log C₄(κ) + κ·1 in doubles: 49.1 came out as 51.2 at κ = 1e16, and 0 from κ = 1e18 on.
+TEST(Mixture, LogPdfAtTheMeanKeepsItsDigitsAtAnyConcentration) {
+  const Eigen::Vector4d mean = Eigen::Vector4d(0.5, -0.5, 0.5, 0.5);
+  double previous = 0.0;
+  for (int e = 12; e <= 300; e += (e < 18 ? 1 : 94)) {
+    const double kappa = std::pow(10.0, e);
+    for (auto model : {OrientationModel::kVmf, OrientationModel::kAntipodalVmf}) {
+      const Mixture m({Component(1, Eigen::Vector3d(1, 2, 3), cov(1), mean, kappa)}, model);
+      const double orientation = m.log_pdf(Eigen::Vector3d(1, 2, 3), mean) - m.component(0).position().log_pdf(Eigen::Vector3d(1, 2, 3));
+      const double want = 1.5 * std::log(kappa) - 1.5 * std::log(2.0 * M_PI) - (model == OrientationModel::kVmf ? 0.0 : std::log(2.0));
+      EXPECT_NEAR(orientation, want, 1e-12 * want) << "kappa 1e" << e;
+      if (model == OrientationModel::kAntipodalVmf && e > 12 && e <= 18) {
+        EXPECT_NEAR(orientation - previous, 1.5 * std::log(10.0), 1e-12);
+      }
+      if (model == OrientationModel::kAntipodalVmf) previous = orientation;
+    }
+  }
+}
+
 TEST(Mixture, ComponentsAreDrawnByWeight) {
   const Mixture m = three(OrientationModel::kVmf);
   garrt::stats::Engine g(9);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -141,8 +142,38 @@ TEST(VonMisesFisher, LogPdfValues) {
   const Eigen::Vector4d mu(0.5, 0.5, 0.5, 0.5);
   const VonMisesFisher<4> vmf(2.0 * mu, 200.0);  // the mean is normalised
   EXPECT_NEAR(vmf.mean().norm(), 1.0, 1e-15);
-  EXPECT_DOUBLE_EQ(vmf.log_pdf(mu), garrt::stats::log_vmf_normalizer(4, 200.0) + 200.0);
+  EXPECT_NEAR(vmf.log_pdf(mu), garrt::stats::log_vmf_normalizer(4, 200.0) + 200.0, 1e-14);
   EXPECT_DOUBLE_EQ(vmf.log_kernel(Eigen::Vector4d(1, 0, 0, 0)), 100.0);
+}
+
+// Against mpmath (tests/oracle/make_vmf_density_oracle.py): log C_p(κ) + κ cos a and log C_p(κ) +
+// log cosh(κ cos a) for κ up to 1e300 and points from 1e-12 rad off the mean to its antipode. Until
+// 2026-12-25 log C_p(κ) + κ μᵀx lost every digit from κ ≈ 1e16 on (at κ = 1e18, at the mean: 0
+// instead of 62.2), and 1 − μᵀx every digit within ~1e-8 rad of the mean.
+TEST(VonMisesFisher, LogPdfMatchesMpmathAtAnyConcentration) {
+  struct Row {
+    int p;
+    double kappa, x0, x1, log_vmf, log_antipodal;
+  };
+  const std::vector<Row> rows = {
+#include "stats/vmf_density_oracle.inc"
+  };
+  ASSERT_GE(rows.size(), 200u);
+  for (const Row& r : rows) {
+    const double tol_vmf = 4e-15 * std::max(1.0, std::fabs(r.log_vmf));
+    const double tol_anti = 4e-15 * std::max(1.0, std::fabs(r.log_antipodal));
+    if (r.p == 3) {
+      const Eigen::Vector3d x(r.x0, r.x1, 0.0);
+      EXPECT_NEAR(VonMisesFisher<3>(Eigen::Vector3d::UnitX(), r.kappa).log_pdf(x), r.log_vmf, tol_vmf) << r.kappa << " " << r.x1;
+      EXPECT_NEAR(AntipodalVonMisesFisher<3>(Eigen::Vector3d::UnitX(), r.kappa).log_pdf(x), r.log_antipodal, tol_anti)
+          << r.kappa << " " << r.x1;
+    } else {
+      const Eigen::Vector4d x(r.x0, r.x1, 0.0, 0.0);
+      EXPECT_NEAR(VonMisesFisher<4>(Eigen::Vector4d::UnitX(), r.kappa).log_pdf(x), r.log_vmf, tol_vmf) << r.kappa << " " << r.x1;
+      EXPECT_NEAR(AntipodalVonMisesFisher<4>(Eigen::Vector4d::UnitX(), r.kappa).log_pdf(x), r.log_antipodal, tol_anti)
+          << r.kappa << " " << r.x1;
+    }
+  }
 }
 
 TEST(VonMisesFisher, RejectsBadParameters) {

@@ -84,11 +84,12 @@ class Mixture {
   const std::string& units() const { return units_; }
   const std::string& frame() const { return frame_; }
 
-  /// log f_j(q) of component j's orientation part under the mixture's orientation model.
+  /// log f_j(q) of component j's orientation part under the mixture's orientation model, accurate
+  /// for any κ (stats::VonMisesFisher::log_pdf; until 2026-12-25 log C₄(κ) + κ mᵀq, which lost
+  /// every digit at κ = 1e18).
   double orientation_log_pdf(std::size_t j, const geometry::Quaternion& q) const {
     const auto& v = components_[j].orientation_;
-    const double t = v.log_kernel(q);
-    return v.log_normalizer() + (model_ == OrientationModel::kVmf ? t : stats::log_cosh(t));
+    return model_ == OrientationModel::kVmf ? v.log_pdf(q) : v.log_pdf_antipodal(q);
   }
 
   /// log π_j + log N_j(p) + log f_j(q): the joint log density of component j, weight included.

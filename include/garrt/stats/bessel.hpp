@@ -71,6 +71,19 @@ inline double log_vmf_normalizer(int p, double kappa) {
          std::log1p(detail::bessel_i_asymptotic_tail(nu, kappa));
 }
 
+/// log C_p(κ) + κ, the vMF log density at its mean, computed without the −κ of log C_p(κ): the sum
+/// log C_p(κ) + κ μᵀx of two terms near ±κ kept no digit at κ = 1e18 (the density's log at its mean
+/// came out as the Gaussian term alone). Same domain and errors as log_vmf_normalizer.
+inline double log_vmf_normalizer_plus_kappa(int p, double kappa) {
+  check_arg(p >= 2 && p <= 52, "garrt::stats::log_vmf_normalizer_plus_kappa", "dimension p must be in [2, 52], got ", p);
+  check_arg(kappa >= 0.0 && std::isfinite(kappa), "garrt::stats::log_vmf_normalizer_plus_kappa",
+            "kappa must be finite and >= 0, got ", kappa);
+  const double nu = 0.5 * p - 1.0;
+  if (kappa < detail::bessel_asymptotic_threshold(nu)) return log_vmf_normalizer(p, kappa) + kappa;
+  return nu * std::log(kappa) - 0.5 * p * kLog2Pi + 0.5 * (kLog2Pi + std::log(kappa)) -
+         std::log1p(detail::bessel_i_asymptotic_tail(nu, kappa));
+}
+
 /// Mean resultant length A_p(κ) = E[μᵀx] = I_{p/2}(κ) / I_{p/2−1}(κ) of vMF(μ, κ) on S^{p−1}.
 /// @throws InvalidArgument for p outside [2, 50] or κ < 0.
 inline double mean_resultant_length(int p, double kappa) {

@@ -79,6 +79,7 @@ class VonMisesFisher {
       mean_ = scaled / scaled.norm();
     }
     log_c_ = log_vmf_normalizer(P, kappa_);
+    log_mode_ = log_vmf_normalizer_plus_kappa(P, kappa_);
     // Wood (1994) constants, b in the cancellation-free form (P−1)/(2κ + √(4κ² + (P−1)²)); above
     // κ = 1e150, where 4κ² would overflow and make b = 0 (a rejection loop that never accepts), as
     // r/(1 + √(1 + r²)) with r = (P−1)/(2κ), which keeps b > 0 up to the largest double.
@@ -106,7 +107,25 @@ class VonMisesFisher {
   double log_normalizer() const { return log_c_; }
   /// κ μᵀx: the log density less its normaliser.
   double log_kernel(const Vector& x) const { return kappa_ * mean_.dot(x); }
-  double log_pdf(const Vector& x) const { return log_c_ + log_kernel(x); }
+  /// log C_P(κ) + κ: the log density at the mean.
+  double log_mode() const { return log_mode_; }
+  /// 1 − cos∠(μ, x), x taken on the sphere (x/‖x‖; 1 for x = 0), without the cancellation of
+  /// 1 − μᵀx near the mean: ‖x − (μᵀx)μ‖² / (‖x‖(‖x‖ + μᵀx)) where μᵀx > 0.
+  double one_minus_cosine(const Vector& x) const {
+    const double n = x.norm(), d = mean_.dot(x);
+    if (!(n > 0.0)) return 1.0;
+    if (!(d > 0.0)) return 1.0 - d / n;
+    return (x - d * mean_).squaredNorm() / (n * (n + d));
+  }
+  /// log C_P(κ) + κ cos∠(μ, x), as log_mode() − κ(1 − cos): accurate for any κ, where log C_P(κ) +
+  /// κ μᵀx loses ~κ·1e-16 (every digit at κ = 1e18). x is taken on the sphere (x/‖x‖).
+  double log_pdf(const Vector& x) const { return log_mode_ - kappa_ * one_minus_cosine(x); }
+  /// log C_P(κ) cosh(κ cos∠(μ, x)), the antipodally symmetric density, as accurately:
+  /// κ|c| − log 2 + log1p(e^{−2κ|c|}) for log cosh(κc), with 1 − |c| from one_minus_cosine(±x).
+  double log_pdf_antipodal(const Vector& x) const {
+    const double d = mean_.dot(x) >= 0.0 ? one_minus_cosine(x) : one_minus_cosine(-x);
+    return log_mode_ - kappa_ * d - kLog2 + std::log1p(std::exp(-2.0 * kappa_ * (1.0 - d)));
+  }
   /// E[μᵀx] = A_P(κ).
   double mean_resultant_length() const { return stats::mean_resultant_length(P, kappa_); }
   /// The angle θ from the mean, acos(μᵀx), below which a fraction `prob` of the mass lies.
@@ -202,6 +221,7 @@ class VonMisesFisher {
   Vector mean_;
   double kappa_;
   double log_c_ = 0.0;
+  double log_mode_ = 0.0;
   double b_ = 1.0, x0_ = 0.0, one_minus_x0_ = 1.0, log_1mx0sq_ = 0.0;
   Vector house_;
   double house_scale_ = 1.0;
@@ -224,7 +244,8 @@ class AntipodalVonMisesFisher {
   double log_normalizer() const { return vmf_.log_normalizer(); }
   /// log cosh(κ μᵀx), stable for any κ.
   double log_kernel(const Vector& x) const { return log_cosh(vmf_.log_kernel(x)); }
-  double log_pdf(const Vector& x) const { return vmf_.log_normalizer() + log_kernel(x); }
+  /// log C_P(κ) cosh(κ cos∠(μ, x)), accurate for any κ (VonMisesFisher::log_pdf_antipodal).
+  double log_pdf(const Vector& x) const { return vmf_.log_pdf_antipodal(x); }
   /// The angle acos|μᵀx| below which a fraction `prob` of the mass lies.
   double angle_quantile(double prob) const {
     check_arg(prob > 0.0 && prob < 1.0, "garrt::stats::AntipodalVonMisesFisher::angle_quantile",
