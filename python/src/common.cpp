@@ -137,6 +137,25 @@ std::string text_to_json(const py::handle& v, const std::string& what) {
   return std::string(s, static_cast<std::size_t>(n));
 }
 
+/// numpy.float16, float32, longdouble (numpy.float64 is a Python float already).
+bool is_numpy_float(const py::handle& v) {
+  static const py::handle floating = py::object(py::module_::import("numpy").attr("floating")).release();
+  return PyObject_IsInstance(v.ptr(), floating.ptr()) == 1;
+}
+
+/// A numpy float as the double it converts to (float16 and float32 exactly, a longdouble rounded as
+/// the readers read its decimal text).
+nlohmann::json numpy_float_to_json(const py::handle& v, const std::string& what) {
+  const py::object f = py::reinterpret_steal<py::object>(PyNumber_Float(v.ptr()));
+  if (!f) throw py::error_already_set();
+  const double x = PyFloat_AsDouble(f.ptr());
+  if (std::isfinite(x)) return x;
+  const bool finite = py::module_::import("numpy").attr("isfinite")(v).cast<bool>();
+  if (finite)  // a longdouble beyond the doubles (1e5000)
+    throw InvalidArgument(what + ": beyond the range of a double, as JSON numbers are read: " + short_repr(v));
+  throw InvalidArgument(what + ": not finite: " + short_repr(v) + " (JSON has no such number)");
+}
+
 }  // namespace
 
 nlohmann::json python_to_json(const py::handle& v, const std::string& what, int depth) {
@@ -145,6 +164,9 @@ nlohmann::json python_to_json(const py::handle& v, const std::string& what, int 
     throw InvalidArgument(what + ": nested deeper than " + std::to_string(io::kMaxJsonDepth) +
                           " levels of arrays and objects (or it contains itself)");
   if (v.is_none()) return nullptr;
+  // A numpy array as (nested) lists, a 0-d one as its number: np.arange(3) is [0, 1, 2] (it has
+  // __index__, and was read as an integer: "only integer scalar arrays can be converted ...").
+  if (py::isinstance<py::array>(v)) return python_to_json(v.attr("tolist")(), what, depth);
   if (PyBool_Check(v.ptr())) return v.ptr() == Py_True;
   if (Options::is_bool(v)) return PyObject_IsTrue(v.ptr()) == 1;  // numpy.bool_
   if (PyLong_Check(v.ptr())) return integer_to_json(v, what);
@@ -158,6 +180,7 @@ nlohmann::json python_to_json(const py::handle& v, const std::string& what, int 
     if (!std::isfinite(x)) throw InvalidArgument(what + ": not finite: " + short_repr(v) + " (JSON has no such number)");
     return x;
   }
+  if (is_numpy_float(v)) return numpy_float_to_json(v, what);
   if (PyUnicode_Check(v.ptr())) return text_to_json(v, what);
   if (PyDict_Check(v.ptr())) {
     nlohmann::json o = nlohmann::json::object();

@@ -38,7 +38,8 @@ py::array_t<double> poses_to_array(const std::vector<geometry::Pose>& poses);
 /// raised a bare RecursionError on records the library reads (nested up to io::kMaxJsonDepth).
 py::object json_to_python(const nlohmann::json& j);
 
-/// A Python value (dict with str keys, list, tuple, str, int, float, bool, None) as JSON.
+/// A Python value (dict with str keys, list, tuple, str, int, float, bool, None; numpy's integers, floats
+/// and bools as numbers and true/false, its arrays as (nested) lists) as JSON.
 /// @param what names the value in messages (`record_`)
 /// @param depth the value's nesting level in its document (the fit record is 1 in a density file):
 ///        arrays and objects at io::kMaxJsonDepth or deeper are refused, as the readers refuse them

@@ -137,3 +137,25 @@ def test_more_messages_name_the_argument(fitted, env1):
     g.record_ = dict(g.record_, n_good=np.int64(5), flag=np.bool_(True), x=np.float64(0.5))
     record = json.loads(g.to_json())["fit"]
     assert (record["n_good"], record["flag"], record["x"]) == (5, True, 0.5)
+
+
+def test_numpy_floats_and_arrays_in_a_record_are_json(fitted):
+    # np.float32 and float16 were refused ("record_: a numpy.float32 cannot be written as JSON: 1.5"),
+    # an array was numpy's "only integer scalar arrays can be converted to a scalar index".
+    g = garrt.GraspDensity.from_json(fitted.to_json())
+    g.record_ = dict(g.record_, f32=np.float32(1.5), f16=np.float16(0.25), ld=np.longdouble(2.5),
+                     a=np.arange(3), z=np.array(3.0), m=np.eye(2, dtype=np.float32), b=np.array([True, False]))
+    record = json.loads(g.to_json())["fit"]
+    assert (record["f32"], record["f16"], record["ld"]) == (1.5, 0.25, 2.5)
+    assert record["a"] == [0, 1, 2] and record["z"] == 3.0 and record["m"] == [[1.0, 0.0], [0.0, 1.0]]
+    assert record["b"] == [True, False]
+    for value, error, message in [(np.float32("nan"), ValueError, r"^record_: not finite: nan"),
+                                  (np.array([1.0, np.inf]), ValueError, r"^record_: not finite: inf"),
+                                  (np.array([1j]), TypeError, r"^record_: a complex cannot be written as JSON")]:
+        g.record_ = {"x": value}
+        with pytest.raises(error, match=message):
+            g.to_json()
+    if np.finfo(np.longdouble).max > np.finfo(np.float64).max:  # x86-64's 80-bit long double
+        g.record_ = {"x": np.longdouble(10) ** 400}
+        with pytest.raises(ValueError, match=r"^record_: beyond the range of a double"):
+            g.to_json()
