@@ -7,7 +7,7 @@ import numpy as np
 
 from . import _garrt
 from ._args import floats as _floats, path as _path, wrong_type
-from ._density import GraspDensity
+from ._density import GraspDensity, _integer
 from ._progress import end_line, plan_progress
 
 
@@ -150,7 +150,15 @@ class Scene:
             raise wrong_type("Scene.plan: progress", "None, True, False or a callable", progress)
         if "planners" in options:  # the library's own key for a list: given here it was overridden by planner
             raise ValueError("Scene.plan: unknown option(s): planners (planner takes a name or a list of names)")
-        opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else (os.cpu_count() or 1))
+        # garrt-plan's limits (tools/garrt-plan.cpp); beyond them the messages named the C++ types' ranges
+        # (threads up to 2^31 - 1, max_iterations=-1 "[0, 18446744073709551615]" when 0 is refused too).
+        for name, value, lo, hi in (("runs", runs, 1, 100000), ("seed", seed, 0, 2**64 - 1),
+                                    ("threads", threads, 1, 256),
+                                    ("max_iterations", options.get("max_iterations"), 1, 2**64 - 1)):
+            if _integer(value) and not lo <= value <= hi:
+                alternative = "None or " if name == "threads" else ""
+                raise ValueError(f"Scene.plan: {name}: must be {alternative}an integer in [{lo}, {hi}], got {value!r}")
+        opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else min(os.cpu_count() or 1, 256))
         if isinstance(planner, str):
             opts["planner"] = planner
         elif isinstance(planner, bytes) or not isinstance(planner, Iterable):

@@ -284,3 +284,25 @@ def test_plan_with_a_density_file_whose_name_is_not_utf8(env1, mug_density, tmp_
         assert result.results["settings"]["density"].endswith("mug\ufffd.json")
     result.save(tmp_path / "r.json")
     assert json.loads((tmp_path / "r.json").read_text())["settings"]["density"].endswith("mug\ufffd.json")
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"threads": 257}, r"^Scene.plan: threads: must be None or an integer in \[1, 256\], got 257$"),
+    ({"threads": 2**31 - 1}, r"^Scene.plan: threads: must be None or an integer in \[1, 256\]"),
+    ({"threads": 0}, r"^Scene.plan: threads: must be None or an integer in \[1, 256\], got 0$"),
+    ({"runs": 100001}, r"^Scene.plan: runs: must be an integer in \[1, 100000\], got 100001$"),
+    ({"runs": 0}, r"^Scene.plan: runs: must be an integer in \[1, 100000\], got 0$"),
+    ({"max_iterations": -1}, r"^Scene.plan: max_iterations: must be an integer in \[1, 18446744073709551615\], got -1$"),
+    ({"max_iterations": 0}, r"^Scene.plan: max_iterations: must be an integer in \[1, ")])
+def test_plan_refuses_what_garrt_plan_refuses_stating_the_range(env1, kwargs, message):
+    # threads up to 2^31 - 1 were accepted (garrt-plan: 1 to 256); max_iterations=-1 said "[0, ...]",
+    # 0 being refused too.
+    with pytest.raises(ValueError, match=message):
+        env1.plan(progress=False, **kwargs)
+
+
+def test_plan_threads_256_is_accepted(env1, tmp_path, run_tool, data_dir):
+    r = run_tool("garrt-plan", data_dir / "scenes" / "env1.yaml", "--threads", 257, "--runs", 1, "-q",
+                 "-o", tmp_path / "r.json", check=False)
+    assert r.returncode == 2  # the limit is garrt-plan's
+    assert env1.plan(runs=1, threads=256, time_limit=2, progress=False).runs[0].status
