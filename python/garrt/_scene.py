@@ -160,11 +160,15 @@ class Scene:
                 raise ValueError(f"Scene.plan: {name}: must be {alternative}an integer in [{lo}, {hi}], got {value!r}")
         opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else min(os.cpu_count() or 1, 256))
         if isinstance(planner, str):
+            if not planner:  # the library read "" as "not given": the default planner ran
+                raise ValueError("Scene.plan: planner: an empty planner name")
             opts["planner"] = planner
         elif isinstance(planner, bytes) or not isinstance(planner, Iterable):
             raise wrong_type("Scene.plan: planner", "a planner name or an iterable of them", planner)
         else:  # a list, tuple, dict keys, generator, numpy array of names ...
             opts["planners"] = list(planner)
+            if "" in opts["planners"]:  # as garrt-plan refuses --planner "ga-rrt," (it was "unknown planner ''")
+                raise ValueError("Scene.plan: planner: an empty planner name")
         callback = plan_progress(progress)
         wrapped = None if callback is None else (lambda p: callback(*p)) if callable(progress) else callback
         try:

@@ -306,3 +306,10 @@ def test_plan_threads_256_is_accepted(env1, tmp_path, run_tool, data_dir):
                  "-o", tmp_path / "r.json", check=False)
     assert r.returncode == 2  # the limit is garrt-plan's
     assert env1.plan(runs=1, threads=256, time_limit=2, progress=False).runs[0].status
+
+
+@pytest.mark.parametrize("planner", ["", [""], ["ga-rrt", ""]])
+def test_an_empty_planner_name_is_refused(env1, planner):
+    # planner="" ran the default planner silently (garrt-plan --planner "" is refused); [""] was "unknown planner ''".
+    with pytest.raises(ValueError, match=r"^Scene.plan: planner: an empty planner name$"):
+        env1.plan(planner=planner, runs=1, progress=False)
