@@ -1,6 +1,7 @@
 """Checks of the arguments the package passes to the library: a wrong type is a TypeError naming the
 argument and the type given, a wrong value a ValueError."""
 
+import errno
 import os
 
 import numpy as np
@@ -24,6 +25,23 @@ def path(value, where):
     if b"\0" in name:
         raise ValueError(f"{where}: a file name cannot contain a NUL byte: {value!r}")
     return name
+
+
+def reading(call, *files):
+    """``call()``, which reads ``files`` (the names as given): an OSError of the library (a bare one,
+    without errno or filename) for a file that does not exist is a FileNotFoundError, errno ENOENT,
+    ``filename`` the first missing name, the library's message as its ``strerror``."""
+    try:
+        return call()
+    except OSError as error:
+        for value in files:
+            try:
+                os.stat(os.fsencode(value))
+            except FileNotFoundError:
+                raise FileNotFoundError(errno.ENOENT, str(error), os.fspath(value)) from None
+            except (OSError, ValueError):
+                pass
+        raise
 
 
 def floats(a, where):

@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 
 from . import _garrt
-from ._args import floats as _floats, path as _path, wrong_type
+from ._args import floats as _floats, path as _path, reading as _reading, wrong_type
 from ._progress import end_line, fit_progress
 
 
@@ -506,7 +506,8 @@ class GraspDensity:
     @classmethod
     def load(cls, path):
         """A fitted GraspDensity from a density JSON file (garrt-fit's or a hand-written spec)."""
-        return cls._from_parts(*_garrt.read_density(_path(path, "GraspDensity.load: path")))
+        name = _path(path, "GraspDensity.load: path")
+        return cls._from_parts(*_reading(lambda: _garrt.read_density(name), path))
 
     @classmethod
     def from_json(cls, text, source="<string>"):

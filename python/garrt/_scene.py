@@ -6,7 +6,7 @@ import os
 import numpy as np
 
 from . import _garrt
-from ._args import floats as _floats, path as _path, wrong_type
+from ._args import floats as _floats, path as _path, reading as _reading, wrong_type
 from ._density import GraspDensity, _integer
 from ._progress import end_line, plan_progress
 
@@ -96,7 +96,8 @@ class Scene:
 
     @classmethod
     def load(cls, path):
-        return cls(_garrt.Scene.load(_path(path, "Scene.load: path")))
+        name = _path(path, "Scene.load: path")
+        return cls(_reading(lambda: _garrt.Scene.load(name), path))
 
     name = property(lambda self: self._s.name)
     source = property(lambda self: self._s.source)
@@ -137,7 +138,7 @@ class Scene:
         if density is not None:
             if isinstance(density, (str, bytes, os.PathLike)):
                 source = _path(density, "Scene.plan: density")
-                mixture, record = _garrt.read_density(source)
+                mixture, record = _reading(lambda: _garrt.read_density(source), density)
             elif not isinstance(density, GraspDensity):
                 raise wrong_type("Scene.plan: density", "a GraspDensity, a density file (str or path) or None", density)
             else:

@@ -6,7 +6,7 @@ import io
 import numpy as np
 
 from . import _garrt
-from ._args import path as _path
+from ._args import reading as _reading, path as _path
 
 
 # trials.csv's labels and texts: lists of str whatever they hold (an all-numeric subject column, or
@@ -72,5 +72,5 @@ def analyse(recordings, targets, **options):
 
     Options: wrist_sensor, hand_sensor, trunk_sensor, filter_order, cutoff_hz, min_peak_speed (m/s),
     max_gap (s), and sampling_rate / units for files whose header lacks them."""
-    return TrialAnalysis(_garrt.analyse_motion(_path(recordings, "garrt.motion.analyse: recordings"),
-                                               _path(targets, "garrt.motion.analyse: targets"), options))
+    names = (_path(recordings, "garrt.motion.analyse: recordings"), _path(targets, "garrt.motion.analyse: targets"))
+    return TrialAnalysis(_reading(lambda: _garrt.analyse_motion(*names, options), recordings, targets))

@@ -159,3 +159,27 @@ def test_numpy_floats_and_arrays_in_a_record_are_json(fitted):
         g.record_ = {"x": np.longdouble(10) ** 400}
         with pytest.raises(ValueError, match=r"^record_: beyond the range of a double"):
             g.to_json()
+
+
+def test_a_missing_file_is_a_file_not_found_error_with_errno_and_filename(tmp_path, data_dir, env1):
+    # It was a bare OSError (errno and filename None): `except FileNotFoundError` missed it.
+    import errno
+    import os
+    import pathlib
+    missing = tmp_path / "none.json"
+    recordings = data_dir / "recordings" / "recordings.csv"
+    targets = data_dir / "recordings" / "targets.csv"
+    for call, name in [(lambda: garrt.GraspDensity.load(missing), missing),
+                       (lambda: garrt.GraspDensity.load(str(missing)), str(missing)),
+                       (lambda: garrt.Scene.load(tmp_path / "none.yaml"), tmp_path / "none.yaml"),
+                       (lambda: env1.plan(missing, runs=1, progress=False), missing),
+                       (lambda: garrt.motion.analyse(tmp_path / "r.csv", targets), tmp_path / "r.csv"),
+                       (lambda: garrt.motion.analyse(recordings, tmp_path / "t.csv"), tmp_path / "t.csv")]:
+        with pytest.raises(FileNotFoundError) as info:
+            call()
+        e = info.value
+        assert e.errno == errno.ENOENT and e.filename == os.fspath(name), (e.errno, e.filename)
+        assert e.strerror.startswith(str(pathlib.Path(name))) and "No such file" in e.strerror  # the library's message
+    with pytest.raises(OSError, match="Is a directory") as info:  # an existing file that cannot be read: as before
+        garrt.GraspDensity.load(tmp_path)
+    assert not isinstance(info.value, FileNotFoundError)
