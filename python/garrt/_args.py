@@ -27,6 +27,15 @@ def path(value, where):
     return name
 
 
+def output_path(value, where):
+    """path() of a file to write: an empty name is refused here (it was the library's "garrt::io::AtomicFile:
+    empty target path")."""
+    name = path(value, where)
+    if not name:
+        raise ValueError(f"{where}: an empty file name")
+    return name
+
+
 def reading(call, *files):
     """``call()``, which reads ``files`` (the names as given): an OSError of the library (a bare one,
     without errno or filename) for a file that does not exist is a FileNotFoundError, errno ENOENT,

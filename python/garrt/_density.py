@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 
 from . import _garrt
-from ._args import floats as _floats, path as _path, reading as _reading, wrong_type
+from ._args import floats as _floats, output_path as _output_path, path as _path, reading as _reading, wrong_type
 from ._progress import end_line, fit_progress
 
 
@@ -183,7 +183,11 @@ def _checked_sample(native, where, count_name, n, seed, truncate, sigma, orienta
         raise ValueError(f"{where}: sigma must be a finite number > 0, got {sigma!r}")
     if not 0 < orientation_mass < 1:
         raise ValueError(f"{where}: orientation_mass must be in (0, 1), got {orientation_mass!r}")
-    return native.sample(int(n), int(seed), bool(truncate), float(sigma), float(orientation_mass), int(threads))
+    try:
+        return native.sample(int(n), int(seed), bool(truncate), float(sigma), float(orientation_mass), int(threads))
+    except MemoryError:  # it said only "std::bad_alloc"
+        raise MemoryError(f"{where}: not enough memory for {count_name}={n} poses (their (n, 7) array alone is "
+                          f"{n * 56 / 2**30:.3g} GiB)") from None
 
 
 def _poses(positions, quaternions, where):
@@ -259,7 +263,7 @@ class Mixture:
 
     def write(self, path, fit=None):
         """Writes the density JSON (atomically), as garrt-fit does."""
-        self._native.write(_path(path, "Mixture.write: path"), {} if fit is None else fit, "Mixture.write: fit")
+        self._native.write(_output_path(path, "Mixture.write: path"), {} if fit is None else fit, "Mixture.write: fit")
 
     def __repr__(self):
         return f"Mixture({self.size} components, {self.orientation_model}, units={self.units!r}, frame={self.frame!r})"
@@ -432,9 +436,11 @@ class GraspDensity:
             diag["seconds"] = record.get("wall_time_s")
         self.diagnostics_ = diag
 
-    def _check_fitted(self, what):
+    def _check_fitted(self, what, where=None):
+        """NotFittedError "GraspDensity.WHAT: ..." (or "WHERE: ...", the argument of another function) before fit or load."""
         if not hasattr(self, "mixture_"):
-            raise not_fitted_error()(f"GraspDensity.{what}: this density is not fitted yet; call fit() or load() first")
+            raise not_fitted_error()(f"{where or 'GraspDensity.' + what}: this density is not fitted yet; "
+                                     f"call fit() or load() first")
 
     # ---- using the fitted density ----
 
@@ -443,7 +449,8 @@ class GraspDensity:
         joint density (garrt-predict's), whatever the fit's mode and combine: labels_ is the fit's
         summary partition, which can differ on the training poses (docs/python.md)."""
         self._check_fitted("predict_proba")
-        return self.mixture_.membership(*_split(X, positions, quaternions, "GraspDensity.predict_proba"))
+        where = "GraspDensity.predict_proba"  # not Mixture.membership's name in messages
+        return self.mixture_._native.membership(*_poses(*_split(X, positions, quaternions, where), where))
 
     def predict(self, X=None, *, positions=None, quaternions=None):
         """The most probable component of each pose (argmax of predict_proba)."""
@@ -453,7 +460,8 @@ class GraspDensity:
     def score_samples(self, X=None, *, positions=None, quaternions=None):
         """log f(pose) of each pose under the fitted mixture."""
         self._check_fitted("score_samples")
-        return self.mixture_.log_pdf(*_split(X, positions, quaternions, "GraspDensity.score_samples"))
+        where = "GraspDensity.score_samples"  # not Mixture.log_pdf's name in messages
+        return self.mixture_._native.log_pdf(*_poses(*_split(X, positions, quaternions, where), where))
 
     def score(self, X=None, y=None, *, positions=None, quaternions=None):
         """Mean log-density of the poses (a ValueError for none: the mean of nothing was NaN)."""
@@ -500,7 +508,7 @@ class GraspDensity:
     def save(self, path):
         """Writes the density JSON (atomically), readable by garrt-sample, garrt-plan and load()."""
         self._check_fitted("save")
-        self.mixture_._native.write(_path(path, "GraspDensity.save: path"), self.record_, "record_")
+        self.mixture_._native.write(_output_path(path, "GraspDensity.save: path"), self.record_, "record_")
         return self
 
     @classmethod

@@ -6,7 +6,7 @@ import os
 import numpy as np
 
 from . import _garrt
-from ._args import floats as _floats, path as _path, reading as _reading, wrong_type
+from ._args import floats as _floats, output_path as _output_path, path as _path, reading as _reading, wrong_type
 from ._density import GraspDensity, _integer
 from ._progress import end_line, plan_progress
 
@@ -80,7 +80,7 @@ class PlanResult:
         symbolic link is followed (its target replaced, the link kept), a device or FIFO is written
         straight through, a name of one of the process's descriptors (``/dev/stdout``) to that
         descriptor, and a regular file is replaced only when complete (docs/reliability.md)."""
-        _garrt.write_json(_path(path, "PlanResult.save: path"), self.results)
+        _garrt.write_json(_output_path(path, "PlanResult.save: path"), self.results)
 
     def __repr__(self):
         s = self.summary
@@ -142,7 +142,7 @@ class Scene:
             elif not isinstance(density, GraspDensity):
                 raise wrong_type("Scene.plan: density", "a GraspDensity, a density file (str or path) or None", density)
             else:
-                density._check_fitted("plan")
+                density._check_fitted("plan", "Scene.plan: density")
                 mixture, record, source = density.mixture_._native, density.record_, "<GraspDensity>"
         graspmap = _path(graspmap, "Scene.plan: graspmap")
         if not isinstance(grade_with_measure, (bool, np.bool_)):

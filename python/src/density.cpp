@@ -65,11 +65,28 @@ Mixture make_mixture(const Doubles& w, const Doubles& mu, const Doubles& cov, co
         "kappas (K,) with the same K >= 1");
   std::vector<density::Component> comps;
   for (py::ssize_t j = 0; j < k; ++j) {
+    // The library's checks name its classes (garrt::stats::MultivariateNormal: covariance ...): each
+    // part is made alone so that its message names the argument and the component.
+    auto named = [j](const char* argument, auto&& make) {
+      try {
+        return make();
+      } catch (const InvalidArgument& e) {
+        std::string what = e.what();
+        if (what.compare(0, 7, "garrt::") == 0 && what.find(": ") != std::string::npos) what.erase(0, what.find(": ") + 2);
+        throw InvalidArgument(detail::concat("Mixture: ", argument, "[", j, "]: ", what));
+      }
+    };
+    const Eigen::Vector3d mean(mu.at(j, 0), mu.at(j, 1), mu.at(j, 2));
+    if (!mean.allFinite()) throw InvalidArgument(detail::concat("Mixture: means[", j, "]: not finite"));
+    const geometry::Quaternion q(qm.at(j, 0), qm.at(j, 1), qm.at(j, 2), qm.at(j, 3));
+    if (!q.allFinite() || q.isZero(0.0))
+      throw InvalidArgument(detail::concat("Mixture: orientation_means[", j, "]: must be a finite non-zero quaternion"));
     Eigen::Matrix3d s;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) s(r, c) = cov.at(j, r, c);
-    comps.emplace_back(w.at(j), Eigen::Vector3d(mu.at(j, 0), mu.at(j, 1), mu.at(j, 2)), s,
-                       geometry::Quaternion(qm.at(j, 0), qm.at(j, 1), qm.at(j, 2), qm.at(j, 3)), kappa.at(j));
+    auto position = named("covariances", [&] { return density::Component::Gaussian(mean, s); });
+    auto orientation = named("kappas", [&] { return density::Component::Vmf(q, kappa.at(j)); });
+    comps.push_back(named("weights", [&] { return density::Component(w.at(j), std::move(position), std::move(orientation)); }));
   }
   return Mixture(std::move(comps), density::orientation_model_from_string(model), units, frame);
 }

@@ -110,6 +110,8 @@ py::dict progress_dict(const dpmm::Progress& p) {
 py::dict fit(const Doubles& positions, const py::object& quaternions, py::dict kwargs, const std::string& units,
              py::object progress) {
   const auto poses = poses_from_arrays(positions, quaternions);
+  // Checked here: it was garrt::dpmm::make_fit_data's "no poses to fit".
+  if (poses.empty()) throw InvalidArgument("GraspDensity.fit: no poses to fit (an array of 0 rows)");
   dpmm::FitOptions o;
   try {
     o = fit_options(std::move(kwargs));  // the words of mode, combine, summary, moves: the library's messages too

@@ -26,6 +26,16 @@ motion::AnalysisOptions analysis_options(Options& in) {
   return o;
 }
 
+/// A message of the analysis's option checks with analyse's names: "garrt::motion::analyse_trial:
+/// max_gap_s must lie in [0, 60] s" is "garrt.motion.analyse: max_gap must lie in [0, 60] s".
+std::string analyse_names(std::string message) {
+  const std::string where = "garrt::motion::analyse_trial: ";
+  if (message.compare(0, where.size(), where) != 0) return message;
+  static const std::vector<std::pair<std::string, std::string>> kFields = {
+      {"max_gap_s", "max_gap"}, {"min_peak_speed_m_s", "min_peak_speed"}};
+  return python_names_in("garrt.motion.analyse: " + message.substr(where.size()), kFields, '_');
+}
+
 /// The trials table (trials.csv text) and the accepted final poses with their extra columns.
 py::dict analyse(const std::string& recordings, const std::string& targets, py::dict kwargs) {
   Options in(std::move(kwargs), "garrt.motion.analyse");
@@ -45,9 +55,11 @@ py::dict analyse(const std::string& recordings, const std::string& targets, py::
     if (!read.units) in.fail("units", "unknown length unit '" + units + "' (m, cm or mm)");
   }
   motion::TrialAnalysis a;
-  {
+  try {
     GilReleased release;
     a = motion::analyse_files(recordings, targets, o, read);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(analyse_names(e.what()));
   }
   std::ostringstream csv;
   motion::write_trials_csv(csv, a);

@@ -183,3 +183,44 @@ def test_a_missing_file_is_a_file_not_found_error_with_errno_and_filename(tmp_pa
     with pytest.raises(OSError, match="Is a directory") as info:  # an existing file that cannot be read: as before
         garrt.GraspDensity.load(tmp_path)
     assert not isinstance(info.value, FileNotFoundError)
+
+
+def test_messages_name_the_python_function_and_argument_not_the_cpp_one(fitted, env1, data_dir, tmp_path):
+    P, Q = fitted.means_, np.tile([1.0, 0, 0, 0], (300, 1))
+    P = np.repeat(P, 100, axis=0)
+    m = fitted.mixture_
+    args = dict(weights=m.weights, means=m.means, covariances=m.covariances, orientation_means=m.orientation_means,
+                kappas=m.kappas)
+    bad_cov = m.covariances.copy()
+    bad_cov[1] = -np.eye(3)
+    checks = [
+        (lambda: garrt.GraspDensity().fit(np.zeros((0, 7))), ValueError, r"^GraspDensity.fit: no poses to fit"),
+        (lambda: garrt.Mixture(**dict(args, weights=[1, -1, 1][:m.size])), ValueError, r"^Mixture: weights\[1\]: .*> 0, got -1"),
+        (lambda: garrt.Mixture(**dict(args, covariances=bad_cov)), ValueError, r"^Mixture: covariances\[1\]: "),
+        (lambda: garrt.Mixture(**dict(args, kappas=np.r_[m.kappas[:-1], np.nan])), ValueError,
+         rf"^Mixture: kappas\[{m.size - 1}\]: "),
+        (lambda: garrt.Mixture(**dict(args, orientation_means=np.zeros((m.size, 4)))), ValueError,
+         r"^Mixture: orientation_means\[0\]: "),
+        (lambda: garrt.motion.analyse(data_dir / "recordings" / "recordings.csv", data_dir / "recordings" / "targets.csv",
+                                      max_gap=100.0), ValueError, r"^garrt.motion.analyse: max_gap must lie in \[0, 60\] s$"),
+        (lambda: fitted.save(""), ValueError, r"^GraspDensity.save: path: an empty file name$"),
+        (lambda: m.write(""), ValueError, r"^Mixture.write: path: an empty file name$"),
+        (lambda: fitted.score_samples(positions=P[:5, :3], quaternions=Q), ValueError,
+         r"^GraspDensity.score_samples: quaternions: expected an array of shape \(5, 4\)"),
+        (lambda: fitted.predict_proba(positions=P[:5, :3], quaternions=Q), ValueError,
+         r"^GraspDensity.predict_proba: quaternions: expected an array of shape \(5, 4\)"),
+        (lambda: env1.plan(garrt.GraspDensity(), runs=1, progress=False), ValueError,
+         r"^Scene.plan: density: this density is not fitted yet"),
+    ]
+    for call, error, message in checks:
+        with pytest.raises(error, match=message):
+            call()
+    assert "garrt::" not in str(pytest.raises(ValueError, garrt.Mixture, **dict(args, covariances=bad_cov)).value)
+
+
+def test_a_sample_too_large_for_memory_says_what_was_asked(fitted):
+    # It was "MemoryError: std::bad_alloc".
+    with pytest.raises(MemoryError, match=r"^GraspDensity.sample: not enough memory for n_samples=1099511627776 poses"):
+        fitted.sample(2**40)
+    with pytest.raises(MemoryError, match=r"^Mixture.sample: not enough memory for n=1099511627776 poses"):
+        fitted.mixture_.sample(2**40)
