@@ -104,6 +104,11 @@ class Scene:
     start = property(lambda self: self._s.start)
     world_T_base = property(lambda self: self._s.world_T_base)
 
+    def __reduce__(self):
+        # pickle and copy.deepcopy: the scene file's text as loaded and its name, parsed again (the files it
+        # names, URDF, gripper, object, meshes, are read again from beside that name).
+        return (_scene_from_text, (self._s.text, self._s.source_bytes))
+
     def in_collision(self, q):
         """Whether the robot at joint values q (radians) collides with itself, the obstacles or the object."""
         return self._s.in_collision(_floats(q, "q"))
@@ -180,3 +185,8 @@ class Scene:
 
     def __repr__(self):
         return f"Scene({self.name!r}, {self.source!r})"
+
+
+def _scene_from_text(text, source):
+    """The Scene of a pickle (Scene.__reduce__)."""
+    return Scene(_garrt.Scene.parse(text, source))

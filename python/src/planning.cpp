@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include "common.hpp"
+#include "garrt/io/atomic_file.hpp"
 #include "garrt/io/utf8.hpp"
 #include "garrt/planning/experiment.hpp"
 #include "garrt/planning/planning_context.hpp"
@@ -26,6 +27,7 @@ namespace {
 /// first use; neither is thread-safe, so queries take a lock).
 struct PyScene {
   std::shared_ptr<const scene::Scene> scene;
+  std::string text;  ///< the scene file's text as read (a pickle carries it with scene->source)
   std::unique_ptr<scene::CollisionWorld> world;
   std::unique_ptr<planning::PlanningContext> context;
   std::unique_ptr<robot::InverseKinematics> ik;
@@ -225,9 +227,18 @@ void bind_planning(py::module_& m) {
   py::class_<PyScene> c(m, "Scene", "A scene (garrt::scene::Scene) with its robot, collision world and planner.");
   c.def_static("load", [](const std::string& path) {
      auto s = std::make_unique<PyScene>();
-     s->scene = std::make_shared<const scene::Scene>(scene::load_scene(path));
+     s->text = io::read_text_file(path);  // load_scene() is this and parse_scene()
+     s->scene = std::make_shared<const scene::Scene>(scene::parse_scene(s->text, path));
      return s;
    }, py::arg("path"))
+      .def_static("parse", [](const py::bytes& text, const std::string& source) {
+     auto s = std::make_unique<PyScene>();
+     s->text = std::string(text);
+     s->scene = std::make_shared<const scene::Scene>(scene::parse_scene(s->text, source));
+     return s;
+   }, py::arg("text"), py::arg("source"), "A scene from its YAML text; relative paths resolve against source's folder.")
+      .def_property_readonly("text", [](const PyScene& s) { return py::bytes(s.text); })
+      .def_property_readonly("source_bytes", [](const PyScene& s) { return py::bytes(s.scene->source.string()); })
       .def_property_readonly("name", [](const PyScene& s) { return decoded(s.scene->name); })
       .def_property_readonly("source", [](const PyScene& s) { return decoded(s.scene->source.string()); })
       .def_property_readonly("start", [](const PyScene& s) { return s.scene->start; })

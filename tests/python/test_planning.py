@@ -313,3 +313,18 @@ def test_an_empty_planner_name_is_refused(env1, planner):
     # planner="" ran the default planner silently (garrt-plan --planner "" is refused); [""] was "unknown planner ''".
     with pytest.raises(ValueError, match=r"^Scene.plan: planner: an empty planner name$"):
         env1.plan(planner=planner, runs=1, progress=False)
+
+
+def test_a_scene_pickles_and_copies_by_its_file_text_and_name(env1, data_dir):
+    # It was "cannot pickle 'garrt._garrt.Scene' object". The copy parses the text it was loaded from
+    # (the URDF, gripper and object are read again from beside the scene's name).
+    import copy
+    import pickle
+    for other in (pickle.loads(pickle.dumps(env1)), copy.deepcopy(env1)):
+        assert (other.name, other.source) == (env1.name, env1.source)
+        assert np.array_equal(other.start, env1.start) and np.array_equal(other.world_T_base, env1.world_T_base)
+        assert np.array_equal(other.robot.fk(env1.start), env1.robot.fk(env1.start))
+        assert other.in_collision(env1.start) == env1.in_collision(env1.start)
+        a = env1.plan(runs=1, seed=3, time_limit=2, progress=False).results
+        b = other.plan(runs=1, seed=3, time_limit=2, progress=False).results
+        assert a["runs"][0]["path"] == b["runs"][0]["path"] and a["scene_sha256"] == b["scene_sha256"]
