@@ -59,7 +59,10 @@ foreach(src IN LISTS py_sources)
   list(APPEND py_outputs ${package_dir}/${name})
 endforeach()
 add_custom_target(garrt_python_files ALL DEPENDS ${py_outputs})
+# garrt.__version__: the project's version (the top-level project(VERSION ...)).
+file(CONFIGURE OUTPUT ${package_dir}/_version.py
+     CONTENT "__version__ = \"${PROJECT_VERSION}\"  # the project's version (CMakeLists.txt), written by CMake\n")
 add_dependencies(garrt_python garrt_python_files)
 
 install(TARGETS garrt_python LIBRARY DESTINATION ${GARRT_PYTHON_INSTALL_DIR}/garrt)
-install(FILES ${py_sources} DESTINATION ${GARRT_PYTHON_INSTALL_DIR}/garrt)
+install(FILES ${py_sources} ${package_dir}/_version.py DESTINATION ${GARRT_PYTHON_INSTALL_DIR}/garrt)

@@ -14,13 +14,14 @@ garrt.NumericalError when a computation fails in floating point.
 """
 
 from . import _garrt
+from ._version import __version__
 from ._density import ConvergenceWarning, GraspDensity, Mixture, not_fitted_error as _not_fitted_error
 from ._scene import PlanResult, Robot, Run, Scene
 from . import motion
 
 NumericalError = _garrt.NumericalError
 
-__all__ = ["GraspDensity", "ConvergenceWarning", "NotFittedError", "Scene", "Robot", "PlanResult", "Run", "Mixture", "NumericalError", "motion"]
+__all__ = ["__version__", "GraspDensity", "ConvergenceWarning", "NotFittedError", "Scene", "Robot", "PlanResult", "Run", "Mixture", "NumericalError", "motion"]
 
 
 def __getattr__(name):

@@ -234,15 +234,21 @@ class Mixture:
         m._native = native
         return m
 
-    size = property(lambda self: self._native.size)
-    weights = property(lambda self: _read_only(self._native.weights))
-    means = property(lambda self: _read_only(self._native.means))
-    covariances = property(lambda self: _read_only(self._native.covariances))
-    orientation_means = property(lambda self: _read_only(self._native.orientation_means))
-    kappas = property(lambda self: _read_only(self._native.kappas))
-    orientation_model = property(lambda self: self._native.orientation_model)
-    units = property(lambda self: self._native.units)
-    frame = property(lambda self: self._native.frame)
+    size = property(lambda self: self._native.size, doc="The number of components K.")
+    weights = property(lambda self: _read_only(self._native.weights),
+                       doc="(K,) component weights, summing to 1 (a read-only copy).")
+    means = property(lambda self: _read_only(self._native.means),
+                     doc="(K, 3) means of the position Gaussians, in ``units`` (a read-only copy).")
+    covariances = property(lambda self: _read_only(self._native.covariances),
+                           doc="(K, 3, 3) covariances of the position Gaussians (a read-only copy).")
+    orientation_means = property(lambda self: _read_only(self._native.orientation_means),
+                                 doc="(K, 4) mean orientations, unit quaternions [w, x, y, z] (a read-only copy).")
+    kappas = property(lambda self: _read_only(self._native.kappas),
+                      doc="(K,) concentrations of the orientation vMFs (a read-only copy).")
+    orientation_model = property(lambda self: self._native.orientation_model,
+                                 doc='"antipodal-vmf" (q and -q the same orientation) or "vmf".')
+    units = property(lambda self: self._native.units, doc='The length unit of the positions ("cm", "m", "mm").')
+    frame = property(lambda self: self._native.frame, doc='The frame of the poses ("object").')
 
     def log_pdf(self, positions, quaternions=None):
         """log f(pose) of each pose: positions (n, 7) = x, y, z, qw, qx, qy, qz, or positions (n, 3)
@@ -347,6 +353,8 @@ class GraspDensity:
         return {name: getattr(self, name) for name in self._get_param_names()}
 
     def set_params(self, **params):
+        """Sets parameters by name (scikit-learn's protocol): stored as given, checked by ``fit``; an
+        unknown name is a ValueError. Returns the estimator."""
         valid = self._get_param_names()
         for key, value in params.items():
             if key not in valid:
@@ -519,6 +527,8 @@ class GraspDensity:
 
     @classmethod
     def from_json(cls, text, source="<string>"):
+        """A fitted GraspDensity from density JSON text, as ``load`` reads a file; ``source`` names the
+        text in messages."""
         if not isinstance(text, (str, bytes)):
             raise wrong_type("GraspDensity.from_json: text", "a str", text)
         return cls._from_parts(*_garrt.parse_density(text, _path(source, "GraspDensity.from_json: source")))

@@ -20,19 +20,26 @@ class Robot:
     def __init__(self, scene):
         self._s = scene
 
-    dof = property(lambda self: self._s.dof)
-    joint_names = property(lambda self: self._s.joint_names)
-    lower_limits = property(lambda self: self._s.lower_limits)
-    upper_limits = property(lambda self: self._s.upper_limits)
-    tip_link = property(lambda self: self._s.tip_link)
-    analytic_ik = property(lambda self: self._s.ik_analytic())
-    ik_method = property(lambda self: self._s.ik_method())  # e.g. "analytic (OPW, refined on the exact model)"
+    dof = property(lambda self: self._s.dof, doc="The number of active joints.")
+    joint_names = property(lambda self: self._s.joint_names, doc="The active joints' names, base to tip.")
+    lower_limits = property(lambda self: self._s.lower_limits, doc="The joints' lower limits (radians).")
+    upper_limits = property(lambda self: self._s.upper_limits, doc="The joints' upper limits (radians).")
+    tip_link = property(lambda self: self._s.tip_link, doc="The link whose pose fk gives and ik solves for.")
+    analytic_ik = property(lambda self: self._s.ik_analytic(), doc="Whether ik is the analytic OPW solver.")
+    ik_method = property(lambda self: self._s.ik_method(),
+                         doc='The IK solver as garrt-scene names it, e.g. "analytic (OPW, refined on the exact model)".')
 
     def fk(self, q):
+        """The tip link's pose (4 x 4, metres) in the robot base frame at joint values q (dof,), radians."""
         return self._s.fk(_floats(q, "q"))
 
     def ik(self, pose):
+        """Every joint solution (k, dof), radians, within the limits that puts the tip link at ``pose``
+        (4 x 4, or x, y, z, qw, qx, qy, qz; metres, robot base frame); (0, dof) when there is none."""
         return self._s.ik(_floats(pose, "pose"))
+
+    def __repr__(self):
+        return f"Robot({self.dof} joints, tip {self.tip_link!r}, IK {self.ik_method})"
 
 
 class Run:
@@ -46,6 +53,7 @@ class Run:
 
     @property
     def solved(self):
+        """Whether the run found a path (``status`` is "exact_solution")."""
         return self.status == "exact_solution"
 
     def __repr__(self):
@@ -96,13 +104,15 @@ class Scene:
 
     @classmethod
     def load(cls, path):
+        """The scene of a scene YAML file (docs/scenes.md), with its robot, gripper, object and
+        obstacles; a missing file is a FileNotFoundError, a bad one a ValueError naming file and line."""
         name = _path(path, "Scene.load: path")
         return cls(_reading(lambda: _garrt.Scene.load(name), path))
 
-    name = property(lambda self: self._s.name)
-    source = property(lambda self: self._s.source)
-    start = property(lambda self: self._s.start)
-    world_T_base = property(lambda self: self._s.world_T_base)
+    name = property(lambda self: self._s.name, doc="The scene's name (its file's ``name``, else the file name's stem).")
+    source = property(lambda self: self._s.source, doc="The scene file's name, as given to load.")
+    start = property(lambda self: self._s.start, doc="The start configuration (dof,), radians.")
+    world_T_base = property(lambda self: self._s.world_T_base, doc="The robot base's pose in the world (4 x 4, metres).")
 
     def __reduce__(self):
         # pickle and copy.deepcopy: the scene file's text as loaded and its name, parsed again (the files it
@@ -185,6 +195,7 @@ class Scene:
 
     def __repr__(self):
         return f"Scene({self.name!r}, {self.source!r})"
+
 
 
 def _scene_from_text(text, source):

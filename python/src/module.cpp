@@ -9,6 +9,9 @@ namespace {
 
 void translate_exceptions(py::module_& m) {
   static py::exception<NumericalError> numerical(m, "NumericalError", PyExc_ArithmeticError);
+  numerical.attr("__doc__") =
+      "A computation that failed in floating point for valid input (garrt::NumericalError): a density that is not "
+      "log-concave where adaptive rejection needs it, a slice that does not shrink. An ArithmeticError.";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -2,6 +2,7 @@
 callback tracebacks, read-only fitted arrays, messages that name the Python parameter."""
 
 import json
+import pathlib
 import subprocess
 import sys
 import textwrap
@@ -165,7 +166,7 @@ def test_a_missing_file_is_a_file_not_found_error_with_errno_and_filename(tmp_pa
     # It was a bare OSError (errno and filename None): `except FileNotFoundError` missed it.
     import errno
     import os
-    import pathlib
+
     missing = tmp_path / "none.json"
     recordings = data_dir / "recordings" / "recordings.csv"
     targets = data_dir / "recordings" / "targets.csv"
@@ -224,3 +225,26 @@ def test_a_sample_too_large_for_memory_says_what_was_asked(fitted):
         fitted.sample(2**40)
     with pytest.raises(MemoryError, match=r"^Mixture.sample: not enough memory for n=1099511627776 poses"):
         fitted.mixture_.sample(2**40)
+
+
+def test_help_documents_the_api_robot_has_a_repr_and_the_package_a_version(env1, fitted):
+    # help() showed nothing for these.
+    import pydoc
+    import re
+    documented = [garrt.Robot.fk, garrt.Robot.ik, garrt.Scene.load, garrt.GraspDensity.set_params,
+                  garrt.GraspDensity.from_json, garrt.Run.solved, garrt.NumericalError]
+    documented += [getattr(garrt.Mixture, name) for name in ("size", "weights", "means", "covariances",
+                                                             "orientation_means", "kappas", "orientation_model",
+                                                             "units", "frame")]
+    documented += [getattr(garrt.Scene, name) for name in ("name", "source", "start", "world_T_base")]
+    documented += [getattr(garrt.Robot, name) for name in ("dof", "joint_names", "lower_limits", "upper_limits",
+                                                           "tip_link", "analytic_ik", "ik_method")]
+    for thing in documented:
+        assert thing.__doc__ and thing.__doc__.strip(), thing
+    assert "ArithmeticError" in garrt.NumericalError.__doc__
+    assert "The tip link's pose" in pydoc.render_doc(garrt.Robot)
+    text = repr(env1.robot)
+    assert text.startswith(f"Robot({env1.robot.dof} joints, tip {env1.robot.tip_link!r}, IK ") and "analytic" in text
+    cmake = (pathlib.Path(__file__).resolve().parents[2] / "CMakeLists.txt").read_text()
+    version = re.search(r"project\(garrt VERSION (\S+)", cmake).group(1)
+    assert garrt.__version__ == version and "__version__" in garrt.__all__
