@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 
 from . import _garrt
-from ._args import floats as _floats, path as _path, wrong_type
+from ._args import floats as _floats, output_path as _output_path, path as _path, reading as _reading, wrong_type
 from ._progress import end_line, fit_progress
 
 
@@ -183,7 +183,11 @@ def _checked_sample(native, where, count_name, n, seed, truncate, sigma, orienta
         raise ValueError(f"{where}: sigma must be a finite number > 0, got {sigma!r}")
     if not 0 < orientation_mass < 1:
         raise ValueError(f"{where}: orientation_mass must be in (0, 1), got {orientation_mass!r}")
-    return native.sample(int(n), int(seed), bool(truncate), float(sigma), float(orientation_mass), int(threads))
+    try:
+        return native.sample(int(n), int(seed), bool(truncate), float(sigma), float(orientation_mass), int(threads))
+    except MemoryError:  # it said only "std::bad_alloc"
+        raise MemoryError(f"{where}: not enough memory for {count_name}={n} poses (their (n, 7) array alone is "
+                          f"{n * 56 / 2**30:.3g} GiB)") from None
 
 
 def _poses(positions, quaternions, where):
@@ -230,15 +234,21 @@ class Mixture:
         m._native = native
         return m
 
-    size = property(lambda self: self._native.size)
-    weights = property(lambda self: _read_only(self._native.weights))
-    means = property(lambda self: _read_only(self._native.means))
-    covariances = property(lambda self: _read_only(self._native.covariances))
-    orientation_means = property(lambda self: _read_only(self._native.orientation_means))
-    kappas = property(lambda self: _read_only(self._native.kappas))
-    orientation_model = property(lambda self: self._native.orientation_model)
-    units = property(lambda self: self._native.units)
-    frame = property(lambda self: self._native.frame)
+    size = property(lambda self: self._native.size, doc="The number of components K.")
+    weights = property(lambda self: _read_only(self._native.weights),
+                       doc="(K,) component weights, summing to 1 (a read-only copy).")
+    means = property(lambda self: _read_only(self._native.means),
+                     doc="(K, 3) means of the position Gaussians, in ``units`` (a read-only copy).")
+    covariances = property(lambda self: _read_only(self._native.covariances),
+                           doc="(K, 3, 3) covariances of the position Gaussians (a read-only copy).")
+    orientation_means = property(lambda self: _read_only(self._native.orientation_means),
+                                 doc="(K, 4) mean orientations, unit quaternions [w, x, y, z] (a read-only copy).")
+    kappas = property(lambda self: _read_only(self._native.kappas),
+                      doc="(K,) concentrations of the orientation vMFs (a read-only copy).")
+    orientation_model = property(lambda self: self._native.orientation_model,
+                                 doc='"antipodal-vmf" (q and -q the same orientation) or "vmf".')
+    units = property(lambda self: self._native.units, doc='The length unit of the positions ("cm", "m", "mm").')
+    frame = property(lambda self: self._native.frame, doc='The frame of the poses ("object").')
 
     def log_pdf(self, positions, quaternions=None):
         """log f(pose) of each pose: positions (n, 7) = x, y, z, qw, qx, qy, qz, or positions (n, 3)
@@ -259,7 +269,7 @@ class Mixture:
 
     def write(self, path, fit=None):
         """Writes the density JSON (atomically), as garrt-fit does."""
-        self._native.write(_path(path, "Mixture.write: path"), {} if fit is None else fit, "Mixture.write: fit")
+        self._native.write(_output_path(path, "Mixture.write: path"), {} if fit is None else fit, "Mixture.write: fit")
 
     def __repr__(self):
         return f"Mixture({self.size} components, {self.orientation_model}, units={self.units!r}, frame={self.frame!r})"
@@ -343,6 +353,8 @@ class GraspDensity:
         return {name: getattr(self, name) for name in self._get_param_names()}
 
     def set_params(self, **params):
+        """Sets parameters by name (scikit-learn's protocol): stored as given, checked by ``fit``; an
+        unknown name is a ValueError. Returns the estimator."""
         valid = self._get_param_names()
         for key, value in params.items():
             if key not in valid:
@@ -432,9 +444,11 @@ class GraspDensity:
             diag["seconds"] = record.get("wall_time_s")
         self.diagnostics_ = diag
 
-    def _check_fitted(self, what):
+    def _check_fitted(self, what, where=None):
+        """NotFittedError "GraspDensity.WHAT: ..." (or "WHERE: ...", the argument of another function) before fit or load."""
         if not hasattr(self, "mixture_"):
-            raise not_fitted_error()(f"GraspDensity.{what}: this density is not fitted yet; call fit() or load() first")
+            raise not_fitted_error()(f"{where or 'GraspDensity.' + what}: this density is not fitted yet; "
+                                     f"call fit() or load() first")
 
     # ---- using the fitted density ----
 
@@ -443,7 +457,8 @@ class GraspDensity:
         joint density (garrt-predict's), whatever the fit's mode and combine: labels_ is the fit's
         summary partition, which can differ on the training poses (docs/python.md)."""
         self._check_fitted("predict_proba")
-        return self.mixture_.membership(*_split(X, positions, quaternions, "GraspDensity.predict_proba"))
+        where = "GraspDensity.predict_proba"  # not Mixture.membership's name in messages
+        return self.mixture_._native.membership(*_poses(*_split(X, positions, quaternions, where), where))
 
     def predict(self, X=None, *, positions=None, quaternions=None):
         """The most probable component of each pose (argmax of predict_proba)."""
@@ -453,7 +468,8 @@ class GraspDensity:
     def score_samples(self, X=None, *, positions=None, quaternions=None):
         """log f(pose) of each pose under the fitted mixture."""
         self._check_fitted("score_samples")
-        return self.mixture_.log_pdf(*_split(X, positions, quaternions, "GraspDensity.score_samples"))
+        where = "GraspDensity.score_samples"  # not Mixture.log_pdf's name in messages
+        return self.mixture_._native.log_pdf(*_poses(*_split(X, positions, quaternions, where), where))
 
     def score(self, X=None, y=None, *, positions=None, quaternions=None):
         """Mean log-density of the poses (a ValueError for none: the mean of nothing was NaN)."""
@@ -500,16 +516,19 @@ class GraspDensity:
     def save(self, path):
         """Writes the density JSON (atomically), readable by garrt-sample, garrt-plan and load()."""
         self._check_fitted("save")
-        self.mixture_._native.write(_path(path, "GraspDensity.save: path"), self.record_, "record_")
+        self.mixture_._native.write(_output_path(path, "GraspDensity.save: path"), self.record_, "record_")
         return self
 
     @classmethod
     def load(cls, path):
         """A fitted GraspDensity from a density JSON file (garrt-fit's or a hand-written spec)."""
-        return cls._from_parts(*_garrt.read_density(_path(path, "GraspDensity.load: path")))
+        name = _path(path, "GraspDensity.load: path")
+        return cls._from_parts(*_reading(lambda: _garrt.read_density(name), path))
 
     @classmethod
     def from_json(cls, text, source="<string>"):
+        """A fitted GraspDensity from density JSON text, as ``load`` reads a file; ``source`` names the
+        text in messages."""
         if not isinstance(text, (str, bytes)):
             raise wrong_type("GraspDensity.from_json: text", "a str", text)
         return cls._from_parts(*_garrt.parse_density(text, _path(source, "GraspDensity.from_json: source")))

@@ -6,8 +6,8 @@ import os
 import numpy as np
 
 from . import _garrt
-from ._args import floats as _floats, path as _path, wrong_type
-from ._density import GraspDensity
+from ._args import floats as _floats, output_path as _output_path, path as _path, reading as _reading, wrong_type
+from ._density import GraspDensity, _integer
 from ._progress import end_line, plan_progress
 
 
@@ -20,19 +20,26 @@ class Robot:
     def __init__(self, scene):
         self._s = scene
 
-    dof = property(lambda self: self._s.dof)
-    joint_names = property(lambda self: self._s.joint_names)
-    lower_limits = property(lambda self: self._s.lower_limits)
-    upper_limits = property(lambda self: self._s.upper_limits)
-    tip_link = property(lambda self: self._s.tip_link)
-    analytic_ik = property(lambda self: self._s.ik_analytic())
-    ik_method = property(lambda self: self._s.ik_method())  # e.g. "analytic (OPW, refined on the exact model)"
+    dof = property(lambda self: self._s.dof, doc="The number of active joints.")
+    joint_names = property(lambda self: self._s.joint_names, doc="The active joints' names, base to tip.")
+    lower_limits = property(lambda self: self._s.lower_limits, doc="The joints' lower limits (radians).")
+    upper_limits = property(lambda self: self._s.upper_limits, doc="The joints' upper limits (radians).")
+    tip_link = property(lambda self: self._s.tip_link, doc="The link whose pose fk gives and ik solves for.")
+    analytic_ik = property(lambda self: self._s.ik_analytic(), doc="Whether ik is the analytic OPW solver.")
+    ik_method = property(lambda self: self._s.ik_method(),
+                         doc='The IK solver as garrt-scene names it, e.g. "analytic (OPW, refined on the exact model)".')
 
     def fk(self, q):
+        """The tip link's pose (4 x 4, metres) in the robot base frame at joint values q (dof,), radians."""
         return self._s.fk(_floats(q, "q"))
 
     def ik(self, pose):
+        """Every joint solution (k, dof), radians, within the limits that puts the tip link at ``pose``
+        (4 x 4, or x, y, z, qw, qx, qy, qz; metres, robot base frame); (0, dof) when there is none."""
         return self._s.ik(_floats(pose, "pose"))
+
+    def __repr__(self):
+        return f"Robot({self.dof} joints, tip {self.tip_link!r}, IK {self.ik_method})"
 
 
 class Run:
@@ -46,6 +53,7 @@ class Run:
 
     @property
     def solved(self):
+        """Whether the run found a path (``status`` is "exact_solution")."""
         return self.status == "exact_solution"
 
     def __repr__(self):
@@ -80,7 +88,7 @@ class PlanResult:
         symbolic link is followed (its target replaced, the link kept), a device or FIFO is written
         straight through, a name of one of the process's descriptors (``/dev/stdout``) to that
         descriptor, and a regular file is replaced only when complete (docs/reliability.md)."""
-        _garrt.write_json(_path(path, "PlanResult.save: path"), self.results)
+        _garrt.write_json(_output_path(path, "PlanResult.save: path"), self.results)
 
     def __repr__(self):
         s = self.summary
@@ -96,12 +104,20 @@ class Scene:
 
     @classmethod
     def load(cls, path):
-        return cls(_garrt.Scene.load(_path(path, "Scene.load: path")))
+        """The scene of a scene YAML file (docs/scenes.md), with its robot, gripper, object and
+        obstacles; a missing file is a FileNotFoundError, a bad one a ValueError naming file and line."""
+        name = _path(path, "Scene.load: path")
+        return cls(_reading(lambda: _garrt.Scene.load(name), path))
 
-    name = property(lambda self: self._s.name)
-    source = property(lambda self: self._s.source)
-    start = property(lambda self: self._s.start)
-    world_T_base = property(lambda self: self._s.world_T_base)
+    name = property(lambda self: self._s.name, doc="The scene's name (its file's ``name``, else the file name's stem).")
+    source = property(lambda self: self._s.source, doc="The scene file's name, as given to load.")
+    start = property(lambda self: self._s.start, doc="The start configuration (dof,), radians.")
+    world_T_base = property(lambda self: self._s.world_T_base, doc="The robot base's pose in the world (4 x 4, metres).")
+
+    def __reduce__(self):
+        # pickle and copy.deepcopy: the scene file's text as loaded and its name, parsed again (the files it
+        # names, URDF, gripper, object, meshes, are read again from beside that name).
+        return (_scene_from_text, (self._s.text, self._s.source_bytes))
 
     def in_collision(self, q):
         """Whether the robot at joint values q (radians) collides with itself, the obstacles or the object."""
@@ -137,11 +153,11 @@ class Scene:
         if density is not None:
             if isinstance(density, (str, bytes, os.PathLike)):
                 source = _path(density, "Scene.plan: density")
-                mixture, record = _garrt.read_density(source)
+                mixture, record = _reading(lambda: _garrt.read_density(source), density)
             elif not isinstance(density, GraspDensity):
                 raise wrong_type("Scene.plan: density", "a GraspDensity, a density file (str or path) or None", density)
             else:
-                density._check_fitted("plan")
+                density._check_fitted("plan", "Scene.plan: density")
                 mixture, record, source = density.mixture_._native, density.record_, "<GraspDensity>"
         graspmap = _path(graspmap, "Scene.plan: graspmap")
         if not isinstance(grade_with_measure, (bool, np.bool_)):
@@ -150,13 +166,25 @@ class Scene:
             raise wrong_type("Scene.plan: progress", "None, True, False or a callable", progress)
         if "planners" in options:  # the library's own key for a list: given here it was overridden by planner
             raise ValueError("Scene.plan: unknown option(s): planners (planner takes a name or a list of names)")
-        opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else (os.cpu_count() or 1))
+        # garrt-plan's limits (tools/garrt-plan.cpp); beyond them the messages named the C++ types' ranges
+        # (threads up to 2^31 - 1, max_iterations=-1 "[0, 18446744073709551615]" when 0 is refused too).
+        for name, value, lo, hi in (("runs", runs, 1, 100000), ("seed", seed, 0, 2**64 - 1),
+                                    ("threads", threads, 1, 256),
+                                    ("max_iterations", options.get("max_iterations"), 1, 2**64 - 1)):
+            if _integer(value) and not lo <= value <= hi:
+                alternative = "None or " if name == "threads" else ""
+                raise ValueError(f"Scene.plan: {name}: must be {alternative}an integer in [{lo}, {hi}], got {value!r}")
+        opts = dict(options, runs=runs, seed=seed, threads=threads if threads is not None else min(os.cpu_count() or 1, 256))
         if isinstance(planner, str):
+            if not planner:  # the library read "" as "not given": the default planner ran
+                raise ValueError("Scene.plan: planner: an empty planner name")
             opts["planner"] = planner
         elif isinstance(planner, bytes) or not isinstance(planner, Iterable):
             raise wrong_type("Scene.plan: planner", "a planner name or an iterable of them", planner)
         else:  # a list, tuple, dict keys, generator, numpy array of names ...
             opts["planners"] = list(planner)
+            if "" in opts["planners"]:  # as garrt-plan refuses --planner "ga-rrt," (it was "unknown planner ''")
+                raise ValueError("Scene.plan: planner: an empty planner name")
         callback = plan_progress(progress)
         wrapped = None if callback is None else (lambda p: callback(*p)) if callable(progress) else callback
         try:
@@ -167,3 +195,9 @@ class Scene:
 
     def __repr__(self):
         return f"Scene({self.name!r}, {self.source!r})"
+
+
+
+def _scene_from_text(text, source):
+    """The Scene of a pickle (Scene.__reduce__)."""
+    return Scene(_garrt.Scene.parse(text, source))

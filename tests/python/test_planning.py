@@ -284,3 +284,47 @@ def test_plan_with_a_density_file_whose_name_is_not_utf8(env1, mug_density, tmp_
         assert result.results["settings"]["density"].endswith("mug\ufffd.json")
     result.save(tmp_path / "r.json")
     assert json.loads((tmp_path / "r.json").read_text())["settings"]["density"].endswith("mug\ufffd.json")
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"threads": 257}, r"^Scene.plan: threads: must be None or an integer in \[1, 256\], got 257$"),
+    ({"threads": 2**31 - 1}, r"^Scene.plan: threads: must be None or an integer in \[1, 256\]"),
+    ({"threads": 0}, r"^Scene.plan: threads: must be None or an integer in \[1, 256\], got 0$"),
+    ({"runs": 100001}, r"^Scene.plan: runs: must be an integer in \[1, 100000\], got 100001$"),
+    ({"runs": 0}, r"^Scene.plan: runs: must be an integer in \[1, 100000\], got 0$"),
+    ({"max_iterations": -1}, r"^Scene.plan: max_iterations: must be an integer in \[1, 18446744073709551615\], got -1$"),
+    ({"max_iterations": 0}, r"^Scene.plan: max_iterations: must be an integer in \[1, ")])
+def test_plan_refuses_what_garrt_plan_refuses_stating_the_range(env1, kwargs, message):
+    # threads up to 2^31 - 1 were accepted (garrt-plan: 1 to 256); max_iterations=-1 said "[0, ...]",
+    # 0 being refused too.
+    with pytest.raises(ValueError, match=message):
+        env1.plan(progress=False, **kwargs)
+
+
+def test_plan_threads_256_is_accepted(env1, tmp_path, run_tool, data_dir):
+    r = run_tool("garrt-plan", data_dir / "scenes" / "env1.yaml", "--threads", 257, "--runs", 1, "-q",
+                 "-o", tmp_path / "r.json", check=False)
+    assert r.returncode == 2  # the limit is garrt-plan's
+    assert env1.plan(runs=1, threads=256, time_limit=2, progress=False).runs[0].status
+
+
+@pytest.mark.parametrize("planner", ["", [""], ["ga-rrt", ""]])
+def test_an_empty_planner_name_is_refused(env1, planner):
+    # planner="" ran the default planner silently (garrt-plan --planner "" is refused); [""] was "unknown planner ''".
+    with pytest.raises(ValueError, match=r"^Scene.plan: planner: an empty planner name$"):
+        env1.plan(planner=planner, runs=1, progress=False)
+
+
+def test_a_scene_pickles_and_copies_by_its_file_text_and_name(env1, data_dir):
+    # It was "cannot pickle 'garrt._garrt.Scene' object". The copy parses the text it was loaded from
+    # (the URDF, gripper and object are read again from beside the scene's name).
+    import copy
+    import pickle
+    for other in (pickle.loads(pickle.dumps(env1)), copy.deepcopy(env1)):
+        assert (other.name, other.source) == (env1.name, env1.source)
+        assert np.array_equal(other.start, env1.start) and np.array_equal(other.world_T_base, env1.world_T_base)
+        assert np.array_equal(other.robot.fk(env1.start), env1.robot.fk(env1.start))
+        assert other.in_collision(env1.start) == env1.in_collision(env1.start)
+        a = env1.plan(runs=1, seed=3, time_limit=2, progress=False).results
+        b = other.plan(runs=1, seed=3, time_limit=2, progress=False).results
+        assert a["runs"][0]["path"] == b["runs"][0]["path"] and a["scene_sha256"] == b["scene_sha256"]
