@@ -114,6 +114,32 @@ void check_generator_options(const CLI::App& app, const Options& opt, bool mesh)
   }
 }
 
+// Runs f, renaming the library's option fields in its InvalidArgument to this tool's options
+// ("garrt::grasp::graspmap_candidates: handle_cone_deg: must be in (0, 180]" was printed as is).
+template <class F>
+auto with_option_names(F&& f) {
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"body_heights, handle_points, rim_points", "--targets"}, {"targets", "--targets"},
+      {"approaches, handle_approaches, rim_approaches", "--approaches, --handle-approaches, --rim-approaches"},
+      {"rolls", "--rolls"}, {"standoffs", "--standoffs"}, {"elevation", "--elevation"},
+      {"handle_cone_deg", "--handle-cone"}, {"rim_cone_deg", "--rim-cone"}, {"roll_span_deg", "--roll-span"},
+      {"surface_samples", "--samples"}, {"closing_directions", "--closing-directions"},
+      {"cone_fraction", "--cone-fraction"}, {"per_pose", "--per-pose"}, {"position_sigma", "--jitter"},
+      {"angle_sigma_deg", "--jitter"}};
+  try {
+    return f();
+  } catch (const garrt::InvalidArgument& e) {
+    const std::string what = e.what();
+    for (const auto& [field, option] : kNames) {
+      const std::string key = std::string(": ") + field + ": ";
+      const auto at = what.find(key);
+      if (what.rfind("garrt::grasp::", 0) == 0 && at != std::string::npos && what.find(": ") == at)
+        throw garrt::InvalidArgument(std::string(option) + ": " + what.substr(at + key.size()));
+    }
+    throw;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -205,7 +231,15 @@ int main(int argc, char** argv) {
     const auto gripper = garrt::tools::read_input([&] { return garrt::grasp::read_gripper(opt.gripper); });
     garrt::grasp::QualityOptions qo;
     qo.friction = opt.friction;
-    const garrt::grasp::GraspQuality quality(object, gripper, qo);
+    // The measure's checks of the gripper (its pads against the ray grid) name the gripper file.
+    const garrt::grasp::GraspQuality quality = [&] {
+      try {
+        return garrt::grasp::GraspQuality(object, gripper, qo);
+      } catch (const garrt::InvalidArgument& e) {
+        const std::string what = e.what(), prefix = "garrt::grasp::GraspQuality: ";
+        throw garrt::InvalidArgument("--gripper " + opt.gripper + ": " + (what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what));
+      }
+    }();
     const bool mesh = !object.is_mug();
     check_generator_options(app, opt, mesh);
     if (mesh && !opt.quiet) {
@@ -224,16 +258,17 @@ int main(int argc, char** argv) {
                     : "# units: cm; frame: the TCP pose in the mug's object frame (x,y,z; quaternion qw,qx,qy,qz); "
                       "quality in [0, 1]; type none|handle|body|rim (none for quality 0).\n")
            << "# friction " << opt.friction << "; made by: " << command_line(argc, argv) << " (output file and threads omitted)\n";
-    if (!opt.around.empty() && (opt.jitter[0] < 0.0 || opt.jitter[1] < 0.0 || !std::isfinite(opt.jitter[0]) ||
-                                !std::isfinite(opt.jitter[1]))) {
-      throw garrt::InvalidArgument("--jitter: standard deviations must be finite and >= 0");
+    if (!opt.around.empty() && !(opt.jitter[0] >= 0.0 && opt.jitter[0] <= 1e6 && opt.jitter[1] >= 0.0 && opt.jitter[1] <= 1e6)) {
+      // 1e300 cm gave "garrt::grasp::GraspQuality::grade: pose is not finite" after the work had begun
+      throw garrt::InvalidArgument("--jitter: standard deviations must be >= 0 and at most 1e6 (cm, deg), got " +
+                                   garrt::detail::concat(opt.jitter[0], ",", opt.jitter[1]));
     }
     if (opt.grade.empty() && opt.around.empty() && mesh) {
       opt.mesh.rolls = app.count("--rolls") > 0 ? opt.map.rolls : opt.mesh.rolls;
       if (app.count("--standoffs") > 0) opt.mesh.standoffs = opt.map.standoffs;
       opt.mesh.seed = opt.map.seed;
       opt.mesh.threads = opt.map.threads;
-      const auto entries = garrt::grasp::generate_mesh_graspmap(quality, opt.mesh);
+      const auto entries = with_option_names([&] { return garrt::grasp::generate_mesh_graspmap(quality, opt.mesh); });
       table = garrt::grasp::to_pose_table(entries);
       for (const auto& e : entries) grades.push_back(e.grade);
       if (entries.empty() && !opt.quiet) {  // written all the same (a header only), but said why
@@ -249,7 +284,7 @@ int main(int argc, char** argv) {
       opt.map.body_heights = opt.targets[0];
       opt.map.handle_points = opt.targets[1];
       opt.map.rim_points = opt.targets[2];
-      const auto entries = garrt::grasp::generate_graspmap(quality, opt.map);
+      const auto entries = with_option_names([&] { return garrt::grasp::generate_graspmap(quality, opt.map); });
       table = garrt::grasp::to_pose_table(entries);
       for (const auto& e : entries) grades.push_back(e.grade);
     } else {
@@ -259,7 +294,7 @@ int main(int argc, char** argv) {
         opt.demo.position_sigma = opt.jitter[0];
         opt.demo.angle_sigma_deg = opt.jitter[1];
         opt.demo.seed = opt.map.seed;
-        table = garrt::grasp::jittered_table(canonical, opt.demo);
+        table = with_option_names([&] { return garrt::grasp::jittered_table(canonical, opt.demo); });
       } else {
         table = garrt::tools::read_input([&] { return garrt::io::read_pose_csv(opt.grade); });
       }

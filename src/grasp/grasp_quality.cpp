@@ -123,6 +123,11 @@ void GraspQuality::setup() {
     }
     out.push_back(hi);
   };
+  // Counted before the grid is built (a pad of 1e6 m would fill the memory first).
+  const double rays = (pad.width / o.ray_spacing + 3.0) * (pad.length / o.ray_spacing + 3.0);
+  check_arg(rays <= kMaxPatchRays * 8.0, kWhere, "the gripper's ", pad.width, " x ", pad.length, " m finger pad needs about ",
+            rays, " rays at ray_spacing ", o.ray_spacing, " m, at most ", kMaxPatchRays * 8,
+            " (a pad this large needs a coarser ray_spacing)");
   std::vector<double> us, vs;
   grid(pad.centre.x(), pad.width, us);
   grid(pad.centre.z(), pad.length, vs);

@@ -71,6 +71,26 @@ void Gripper::apply_opening(robot::RobotModel& model, double opening) const {
   }
 }
 
+namespace {
+
+/// A gripper's sizes are at most this (m): a finger of 1e6 m made garrt-graspmap build a ray grid
+/// until memory ran out, one of 100 m failed with "ray_spacing: too fine" naming no file.
+constexpr double kMaxGripperSize = 2.0;
+
+void check_size(const garrt::detail::YamlReader& r, const YAML::Node& node, const std::string& field, double value) {
+  if (std::abs(value) > kMaxGripperSize)
+    r.fail(node, field, garrt::detail::concat(value, " m: a gripper's sizes are at most ", kMaxGripperSize, " m (units are m)"));
+}
+
+Eigen::Vector3d gripper_box(const garrt::detail::YamlReader& r, const YAML::Node& root, const char* field) {
+  const YAML::Node node = r.require(root, "", field);
+  const Eigen::Vector3d v = r.positive3(node, field);
+  for (int i = 0; i < 3; ++i) check_size(r, node[static_cast<std::size_t>(i)], std::string(field) + "[" + std::to_string(i) + "]", v[i]);
+  return v;
+}
+
+}  // namespace
+
 Gripper read_gripper(const std::filesystem::path& path) {
   const garrt::detail::YamlReader r(path.string());
   const YAML::Node root = r.load(io::read_text_file(path));
@@ -78,10 +98,12 @@ Gripper read_gripper(const std::filesystem::path& path) {
   r.check_format(root, "garrt-gripper");
   if (r.has(root, "units") && r.string(root["units"], "units") != "m") r.fail(root["units"], "units", "must be 'm'");
   const std::string name = r.has(root, "name") ? r.name(root["name"], "name") : std::string("gripper");
-  const Eigen::Vector3d palm = r.positive3(r.require(root, "", "palm"), "palm");
-  const Eigen::Vector3d finger = r.positive3(r.require(root, "", "finger"), "finger");
+  const Eigen::Vector3d palm = gripper_box(r, root, "palm");
+  const Eigen::Vector3d finger = gripper_box(r, root, "finger");
   const double stroke = r.positive(r.require(root, "", "stroke"), "stroke");
+  check_size(r, root["stroke"], "stroke", stroke);
   const double tcp = r.number(r.require(root, "", "tcp"), "tcp");
+  check_size(r, root["tcp"], "tcp", tcp);
   GripperUrdfBinding b;
   if (r.has(root, "urdf")) {
     const YAML::Node u = root["urdf"];

@@ -83,6 +83,18 @@ TEST(Gripper, BadFilesNameLineAndField) {
   EXPECT_NE(error_of("format: garrt-scene\nversion: 1\n").find("g.yaml:1: format: expected 'garrt-gripper'"),
             std::string::npos);
   EXPECT_THROW(Gripper("x", Eigen::Vector3d(0, 1, 1), Eigen::Vector3d::Ones(), 1, 1), InvalidArgument);
+  // Sizes beyond 2 m are refused at their field (a finger of 1e6 m filled the memory in garrt-graspmap).
+  EXPECT_NE(error_of(head + "palm: [0.05, 0.15, 0.07]\nfinger: [1e6, 0.012, 0.09]\nstroke: 0.06\ntcp: 0.14\n")
+                .find("g.yaml:4: finger[0]: 1e+06 m: a gripper's sizes are at most 2 m"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "palm: [0.05, 0.15, 1e300]\nfinger: [0.02, 0.012, 0.09]\nstroke: 0.06\ntcp: 0.14\n")
+                .find("g.yaml:3: palm[2]: 1e+300 m"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "palm: [0.05, 0.15, 0.07]\nfinger: [0.02, 0.012, 0.09]\nstroke: 3\ntcp: 0.14\n").find("g.yaml:5: stroke: 3 m"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "palm: [0.05, 0.15, 0.07]\nfinger: [0.02, 0.012, 0.09]\nstroke: 0.06\ntcp: -2.5\n").find("g.yaml:6: tcp: -2.5 m"),
+            std::string::npos);
+  EXPECT_EQ(error_of(head + "palm: [0.05, 0.15, 0.07]\nfinger: [0.02, 0.012, 2]\nstroke: 2\ntcp: 2\n"), "(no error)");
 }
 
 }  // namespace

@@ -121,6 +121,27 @@ TEST_F(GarrtGraspmap, BadInputExitsTwoAndNamesTheProblem) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--standoffs"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("garrt::"), std::string::npos) << r.err;
+  // The lattice's and the jitter's options are named as options (the library's field and function
+  // names were printed: "garrt::grasp::graspmap_candidates: handle_cone_deg: must be in (0, 180]").
+  const std::pair<std::string, std::string> named[] = {
+      {" --handle-cone -5", "--handle-cone: must be in (0, 180]"}, {" --rim-cone 0", "--rim-cone: must be in (0, 180]"},
+      {" --targets 0,0,0", "--targets: at least one target is needed"}, {" --targets -1,6,12", "--targets: must be >= 0"},
+      {" --elevation 45,-45", "--elevation: need -90 <= min <= max <= 90"},
+      {" --around " + std::string(GARRT_DATA_DIR) + "/objects/mug/canonical_grasps.csv --jitter 1e300,1",
+       "--jitter: standard deviations must be >= 0 and at most 1e6"}};
+  for (const auto& [args, message] : named) {
+    r = run_tool(exe(), inputs() + args + " -o " + path("m.csv"));
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find("garrt::"), std::string::npos) << r.err;
+  }
+  // A gripper whose finger pads the measure cannot cover is named (was a bare library message).
+  std::string big = slurp(std::string(GARRT_DATA_DIR) + "/robots/up6/gripper.yaml");
+  big.replace(big.find("finger: [0.02, 0.012, 0.09]"), 27, "finger: [0.5, 0.012, 1.9]");
+  const std::string big_gripper = write("big.yaml", big);
+  r = run_tool(exe(), "--gripper " + big_gripper + " --object " + std::string(GARRT_DATA_DIR) + "/objects/mug/mug.yaml -o " + path("m.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--gripper " + big_gripper + ": the gripper's 0.5 x 1.9 m finger pad needs about"), std::string::npos) << r.err;
   const std::string bad = write("bad.csv", "x,y,z,qw,qx,qy,qz\n1,2,3,abc,0,0,0\n");
   r = run_tool(exe(), inputs() + " --grade " + bad + " -o " + path("g.csv"));
   EXPECT_EQ(r.code, 2);
