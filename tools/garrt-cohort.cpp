@@ -101,6 +101,14 @@ int main(int argc, char** argv) {
 
   return garrt::tools::run("garrt-cohort", [&] {
     garrt::tools::check_outputs(app, {{"-o", opt.output}, {"--targets", opt.targets}, {"--truth", opt.truth}});
+    // Checked here, naming the options (the generator's "garrt::motion::generate_cohort: unknown
+    // sensor ''" named neither).
+    if (opt.patients + opt.controls == 0) throw garrt::InvalidArgument("--patients, --controls: at least one subject is needed");
+    for (const std::string& s : opt.sensors) {
+      if (s.empty()) throw garrt::InvalidArgument("--sensors: an empty sensor name (give names from M1..M5, e.g. M1,M2,M5)");
+      if (s.size() != 2 || s[0] != 'M' || s[1] < '1' || s[1] > '5')
+        throw garrt::InvalidArgument("--sensors: unknown sensor '" + s + "' (the sensors are M1..M5)");
+    }
     for (std::size_t i = 0; i < opt.sensors.size(); ++i)
       for (std::size_t j = 0; j < i; ++j)
         if (opt.sensors[i] == opt.sensors[j])

@@ -32,11 +32,11 @@ std::filesystem::path resolve(const std::filesystem::path& scene, const std::str
   return scene.parent_path() / p;
 }
 
-std::string joint_value_text(const robot::Joint& j, double v) {
+std::string joint_value_text(const robot::Joint& j, double v, int precision = 6) {
   std::ostringstream os;
-  os.precision(6);
+  os.precision(precision);
   if (j.is_revolute()) {
-    os << v * 180.0 / kPi << " deg";
+    os << v * (180.0 / kPi) << " deg";  // not v * 180 / π: 1.7e306 rad came out as inf deg
   } else {
     os << v << " m";
   }
@@ -50,8 +50,15 @@ std::string number_text(double v) {
   return os.str();
 }
 
-std::string limit_text(const robot::Joint& j) {
-  return "[" + joint_value_text(j, j.lower) + ", " + joint_value_text(j, j.upper) + "]";
+// "<joint> = <value> is outside its limits [<lower>, <upper>]", with as many digits as it takes for
+// the value to differ from the limit it passes (400.0000001 deg was "400 deg is outside its limits
+// [-400 deg, 400 deg]").
+std::string outside_limits_text(const robot::Joint& j, double v) {
+  const double limit = v > j.upper ? j.upper : j.lower;
+  int p = 6;
+  while (p < 17 && joint_value_text(j, v, p) == joint_value_text(j, limit, p)) ++p;
+  return j.name + " = " + joint_value_text(j, v, p) + " is outside its limits [" + joint_value_text(j, j.lower, p) + ", " +
+         joint_value_text(j, j.upper, p) + "]";
 }
 
 // A mesh obstacle: the file's triangles (all parts) scaled by `units` and `scale`, in the obstacle's frame.
@@ -284,7 +291,7 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
   if (bad >= 0) {
     const auto& j = model.active_joint(static_cast<std::size_t>(bad));
     r.fail(start[static_cast<std::size_t>(bad)], "start[" + std::to_string(bad) + "]",
-           j.name + " = " + joint_value_text(j, scene.start[bad]) + " is outside its limits " + limit_text(j));
+           outside_limits_text(j, scene.start[bad]));
   }
 
   // Names must be unique across links, obstacles and the object (they name pairs in messages).
@@ -364,7 +371,7 @@ std::string limit_violation(const robot::RobotModel& model, const Eigen::Ref<con
   const int bad = model.first_violated_limit(q, 1e-12);
   if (bad < 0) return {};
   const auto& j = model.active_joint(static_cast<std::size_t>(bad));
-  return j.name + " = " + joint_value_text(j, q[bad]) + " is outside its limits " + limit_text(j);
+  return outside_limits_text(j, q[bad]);
 }
 
 namespace {

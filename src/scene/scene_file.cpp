@@ -45,11 +45,15 @@ void check_results_scene(const nlohmann::json& doc, const Scene& scene, const st
 
 namespace {
 
-/// Index of the first successful run, or runs.size() when none succeeded.
-std::size_t first_success(const nlohmann::json& runs) {
+/// Index of the first successful run, or runs.size() when none succeeded; a `success` that is not
+/// true or false is refused (`"yes"` was read as a failed run).
+std::size_t first_success(const nlohmann::json& runs, const std::string& source) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
-    if (r.is_object() && r.contains("success") && r["success"].is_boolean() && r["success"].get<bool>()) return i;
+    if (!r.is_object() || !r.contains("success")) continue;
+    if (!r["success"].is_boolean())
+      throw ParseError(source + ": runs[" + std::to_string(i) + "].success: expected true or false, got " + r["success"].dump());
+    if (r["success"].get<bool>()) return i;
   }
   return runs.size();
 }
@@ -58,7 +62,7 @@ std::size_t first_success(const nlohmann::json& runs) {
 /// none succeeded and `need_success` is false).
 std::size_t pick_run(const nlohmann::json& runs, const std::string& source, int run, bool need_success) {
   if (run < 0) {
-    const std::size_t i = first_success(runs);
+    const std::size_t i = first_success(runs, source);
     if (i == runs.size() && need_success) throw ParseError(source + ": runs: no successful run to draw");
     return i;
   }
@@ -103,6 +107,9 @@ std::vector<Eigen::VectorXd> parse_plan_path(std::string_view text, const std::s
   if (!ok || !doc.contains("runs") || !doc["runs"].is_array()) {
     throw ParseError(source + ": format: not a garrt-plan results file");
   }
+  // As the density reader: version 2, 1.0 or "1" is not this format (they were drawn as version 1).
+  if (!doc.contains("version") || !doc["version"].is_number_integer() || doc["version"].get<long long>() != 1)
+    throw ParseError(source + ": version: unsupported version (expected 1), got " + (doc.contains("version") ? doc["version"].dump() : "none"));
   check_results_scene(doc, scene, source);
   const std::size_t i = pick_run(doc["runs"], source, run, need_success);
   chosen = i < doc["runs"].size() ? static_cast<int>(i) : -1;

@@ -94,6 +94,29 @@ TEST_F(GarrtScene, DrawsAPlannedPathFromAResultsFile) {
   const RunResult wrong = run(garrt::test::scene_file(1) + " --path " + other + " -o " + svg.string());
   EXPECT_EQ(wrong.code, 2);
   EXPECT_NE(wrong.err.find("not a garrt-plan results file"), std::string::npos) << wrong.err;
+  // Another version, a success that is not a boolean, a joint value beyond any limit: refused as
+  // such (version 2 and "success": "yes" were drawn or skipped silently; 1e308 became "inf deg").
+  const std::string original = slurp(results);
+  int edits = 0;
+  const auto edited = [&](const std::string& from, const std::string& to) {
+    std::string t = original;
+    t.replace(t.find(from), from.size(), to);
+    return dir_.write("edited" + std::to_string(++edits) + ".json", t);
+  };
+  const std::pair<std::string, std::string> bad[] = {
+      {edited("\"version\": 1", "\"version\": 2"), "edited1.json: version: unsupported version (expected 1), got 2"},
+      {edited("\"version\": 1", "\"version\": \"1\""), "version: unsupported version (expected 1), got \"1\""},
+      {edited("\"success\": false", "\"success\": \"yes\""), "edited3.json: runs[0].success: expected true or false, got \"yes\""},
+      {edited("[10, 20, 0, 0, -80, 0]", "[1e308, 20, 0, 0, -80, 0]"),
+       "runs[1].path[1]: joint_s = 1e+308 deg is outside its limits [-170 deg, 170 deg]"},
+      {edited("[10, 20, 0, 0, -80, 0]", "[170.0000001, 20, 0, 0, -80, 0]"),
+       "runs[1].path[1]: joint_s = 170.0000001 deg is outside its limits [-170 deg, 170 deg]"}};
+  for (const auto& [file, message] : bad) {
+    const RunResult r = run(garrt::test::scene_file(1) + " --path " + file + " -o " + svg.string());
+    EXPECT_EQ(r.code, 2) << message;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(svg));
   // The runs of env1 are not drawn on env4 without a word.
   const RunResult elsewhere = run(garrt::test::scene_file(4) + " --path " + results + " -o " + svg.string());
   EXPECT_EQ(elsewhere.code, 2);

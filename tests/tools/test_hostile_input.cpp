@@ -530,6 +530,21 @@ TEST_F(HostileInput, ASensorGivenTwiceIsRefused) {
   EXPECT_EQ(files_in_dir(), 0u);
 }
 
+// The generator's own messages named neither option: "garrt::motion::generate_cohort: unknown sensor ''".
+TEST_F(HostileInput, CohortOptionErrorsNameTheOption) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"--sensors ''", "--sensors: an empty sensor name"},
+      {"--sensors m1", "--sensors: unknown sensor 'm1' (the sensors are M1..M5)"},
+      {"--sensors M1,M6", "--sensors: unknown sensor 'M6'"},
+      {"--patients 0 --controls 0", "--patients, --controls: at least one subject is needed"}};
+  for (const auto& [args, message] : cases) {
+    const auto r = run_here(GARRT_COHORT_EXE, "-q --repetitions 1 -o c.csv --targets t.csv " + args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("garrt-cohort: error: " + message), std::string::npos) << args << ": " << r.err;
+  }
+  EXPECT_EQ(files_in_dir(), 0u);
+}
+
 // ---- the defect of 2026-12-25: an output naming one of the tool's inputs replaced it, exit 0 ----
 
 TEST_F(HostileInput, AnOutputNamingAnInputOfTheFitIsRefused) {
