@@ -107,7 +107,12 @@ int main(int argc, char** argv) {
   app.add_option("--object", object,
                  "the object the poses grasp, recorded as fit.object: garrt-plan and garrt-view refuse the density "
                  "in a scene whose object has another name")
-      ->check([](const std::string& v) { return v.empty() ? std::string("an empty object name") : std::string(); })
+      ->check([](const std::string& v) {
+        if (v.empty()) return std::string("an empty object name");
+        for (const char c : v)  // as a scene's object.name: one line, no control characters
+          if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return std::string("a name must be one line without control characters");
+        return std::string();
+      })
       ->check(garrt::tools::kUtf8);
   app.add_option("--assignments", assignments, "CSV: input columns + cluster + membership probabilities");
   app.add_option("--trace", trace, "CSV: iteration, chain, K, K above the min weight, alpha, beta, log-likelihood, log-posterior, seconds");

@@ -1,5 +1,6 @@
 #include "garrt/density/density_json.hpp"
 
+#include <algorithm>
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
@@ -129,6 +130,15 @@ DensityDocument parse_density(const std::string& text, const std::string& source
   }
   DensityDocument doc{Mixture(std::move(components), model, units, frame)};
   if (j.contains("fit")) doc.fit = j["fit"];
+  // fit.object names the object the density was fitted for (garrt-plan and garrt-view compare it
+  // with a scene's): a value that is not a name was ignored by them.
+  if (doc.fit.is_object() && doc.fit.contains("object")) {
+    const auto& o = doc.fit["object"];
+    if (!o.is_string()) r.fail("fit.object", "expected the object's name (a string), got " + o.dump());
+    const std::string name = o.get<std::string>();
+    if (name.empty() || std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+      r.fail("fit.object", "a name must be one line without control characters, not empty");
+  }
   return doc;
 }
 

@@ -159,4 +159,24 @@ TEST(DensityJson, DeepNestingIsRefusedWhileParsing) {
   }
 }
 
+// nlohmann keeps the last of two equal keys and drops the other without a word: a component with
+// "weight": 1, "weight": 2 was read as weight 2. Every JSON input (io::parse_json) refuses it.
+TEST(DensityJson, AKeyGivenTwiceInOneObjectIsRefused) {
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"\"weight\": 0.5", "\"weight\": 0.5, \"weight\": 2"},
+                                 {"\"format\": \"garrt-density\"", "\"format\": \"garrt-density\", \"format\": \"garrt-density\""}}) {
+    const std::string text = replace(kValid, from, to);
+    ASSERT_NE(text, kValid) << from;
+    try {
+      parse_density(text, "d.json");
+      ADD_FAILURE() << to;
+    } catch (const garrt::ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find("d.json: key \"" + std::string(from.substr(1, from.find('"', 1) - 1)) + "\" given twice in one object"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  // The same key in two objects is no repetition.
+  EXPECT_NO_THROW(parse_density(kValid, "d.json"));
+}
+
 }  // namespace

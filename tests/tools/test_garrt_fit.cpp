@@ -236,7 +236,20 @@ TEST_F(GarrtFit, ObjectNameIsRecordedAsFitObject) {
   const auto empty = fit(poses + " -o " + (dir_ / "e.json").string() + " --object '' --iterations 20 --chains 1 -q");
   EXPECT_EQ(empty.code, 2);
   EXPECT_NE(empty.err.find("--object"), std::string::npos) << empty.err;
+  // A name of two lines, as in a scene's object.name, is no name (it was recorded).
+  const auto lines = fit(poses + " -o " + (dir_ / "e.json").string() + " --object \"$(printf 'mug\\nx')\" --iterations 20 --chains 1 -q");
+  EXPECT_EQ(lines.code, 2);
+  EXPECT_NE(lines.err.find("--object: a name must be one line without control characters"), std::string::npos) << lines.err;
   EXPECT_FALSE(fs::exists(dir_ / "e.json"));
+  // Read back, fit.object must be such a name (5 or null were ignored by garrt-plan and garrt-view).
+  nlohmann::json d = nlohmann::json::parse(slurp(out));
+  for (const nlohmann::json& bad : {nlohmann::json(5), nlohmann::json(nullptr), nlohmann::json("a\nb")}) {
+    d["fit"]["object"] = bad;
+    std::ofstream(dir_ / "bad.json") << d.dump();
+    const auto s = run_tool(GARRT_SAMPLE_EXE, (dir_ / "bad.json").string() + " -n 1 -q -o " + (dir_ / "s.csv").string());
+    EXPECT_EQ(s.code, 2) << bad.dump();
+    EXPECT_NE(s.err.find("bad.json: fit.object: "), std::string::npos) << s.err;
+  }
 }
 
 TEST_F(GarrtFit, PeelMovesAreRecorded) {
