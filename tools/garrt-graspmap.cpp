@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
         return garrt::grasp::GraspQuality(object, gripper, qo);
       } catch (const garrt::InvalidArgument& e) {
         const std::string what = e.what(), prefix = "garrt::grasp::GraspQuality: ";
-        throw garrt::InvalidArgument("--gripper " + opt.gripper + ": " + (what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what));
+        throw garrt::InvalidArgument(opt.gripper + ": " + (what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what));
       }
     }();
     const bool mesh = !object.is_mug();

@@ -130,15 +130,8 @@ DensityDocument parse_density(const std::string& text, const std::string& source
   }
   DensityDocument doc{Mixture(std::move(components), model, units, frame)};
   if (j.contains("fit")) doc.fit = j["fit"];
-  // fit.object names the object the density was fitted for (garrt-plan and garrt-view compare it
-  // with a scene's): a value that is not a name was ignored by them.
-  if (doc.fit.is_object() && doc.fit.contains("object")) {
-    const auto& o = doc.fit["object"];
-    if (!o.is_string()) r.fail("fit.object", "expected the object's name (a string), got " + o.dump());
-    const std::string name = o.get<std::string>();
-    if (name.empty() || std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
-      r.fail("fit.object", "a name must be one line without control characters, not empty");
-  }
+  // A fit.object that is not a name was ignored by garrt-plan and garrt-view.
+  if (const std::string problem = fit_object_problem(doc.fit); !problem.empty()) r.fail("fit.object", problem);
   return doc;
 }
 
@@ -146,7 +139,18 @@ DensityDocument read_density(const std::filesystem::path& path) {
   return parse_density(io::read_text_file(path), path.string());
 }
 
+std::string fit_object_problem(const nlohmann::json& fit) {
+  if (!fit.is_object() || !fit.contains("object")) return {};
+  const auto& o = fit["object"];
+  if (!o.is_string()) return "expected the object's name (a string), got " + o.dump();
+  const std::string name = o.get<std::string>();
+  const bool control = std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+  if (name.empty() || control) return "a name must be one line without control characters, not empty";
+  return {};
+}
+
 nlohmann::json to_json(const Mixture& m, const nlohmann::json& fit) {
+  if (const std::string problem = fit_object_problem(fit); !problem.empty()) throw InvalidArgument("fit.object: " + problem);
   nlohmann::json j;
   j["format"] = "garrt-density";
   j["version"] = 1;

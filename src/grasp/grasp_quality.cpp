@@ -123,10 +123,15 @@ void GraspQuality::setup() {
     }
     out.push_back(hi);
   };
-  // Counted before the grid is built (a pad of 1e6 m would fill the memory first).
-  const double rays = (pad.width / o.ray_spacing + 3.0) * (pad.length / o.ray_spacing + 3.0);
-  check_arg(rays <= kMaxPatchRays * 8.0, kWhere, "the gripper's ", pad.width, " x ", pad.length, " m finger pad needs about ",
-            rays, " rays at ray_spacing ", o.ray_spacing, " m, at most ", kMaxPatchRays * 8,
+  // The grid's size, counted before it is built (a pad of 1e6 m filled the memory first): the two
+  // ends and the multiples of s strictly between them, as grid() takes them.
+  auto count = [&](double centre, double extent) {
+    const double lo = centre - 0.5 * extent + o.pad_margin, hi = centre + 0.5 * extent - o.pad_margin, s = o.ray_spacing;
+    return 2.0 + std::max(0.0, std::ceil((hi - 1e-3 * s) / s) - std::floor((lo + 1e-3 * s) / s) - 1.0);
+  };
+  const double rays = count(pad.centre.x(), pad.width) * count(pad.centre.z(), pad.length);
+  check_arg(rays <= kMaxPatchRays * 8.0, kWhere, "the ", pad.width, " x ", pad.length, " m finger pad needs ", rays,
+            " rays at ray_spacing ", o.ray_spacing, " m, at most ", kMaxPatchRays * 8,
             " (a pad this large needs a coarser ray_spacing)");
   std::vector<double> us, vs;
   grid(pad.centre.x(), pad.width, us);

@@ -45,15 +45,20 @@ void check_results_scene(const nlohmann::json& doc, const Scene& scene, const st
 
 namespace {
 
-/// Index of the first successful run, or runs.size() when none succeeded; a `success` that is not
-/// true or false is refused (`"yes"` was read as a failed run).
-std::size_t first_success(const nlohmann::json& runs, const std::string& source) {
+/// Refuses a run's `success` that is not true or false, in every run (`"yes"` was read as a failed run).
+void check_success_fields(const nlohmann::json& runs, const std::string& source) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
-    if (!r.is_object() || !r.contains("success")) continue;
-    if (!r["success"].is_boolean())
+    if (r.is_object() && r.contains("success") && !r["success"].is_boolean())
       throw ParseError(source + ": runs[" + std::to_string(i) + "].success: expected true or false, got " + r["success"].dump());
-    if (r["success"].get<bool>()) return i;
+  }
+}
+
+/// Index of the first successful run, or runs.size() when none succeeded.
+std::size_t first_success(const nlohmann::json& runs) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i];
+    if (r.is_object() && r.contains("success") && r["success"].get<bool>()) return i;
   }
   return runs.size();
 }
@@ -62,7 +67,7 @@ std::size_t first_success(const nlohmann::json& runs, const std::string& source)
 /// none succeeded and `need_success` is false).
 std::size_t pick_run(const nlohmann::json& runs, const std::string& source, int run, bool need_success) {
   if (run < 0) {
-    const std::size_t i = first_success(runs, source);
+    const std::size_t i = first_success(runs);
     if (i == runs.size() && need_success) throw ParseError(source + ": runs: no successful run to draw");
     return i;
   }
@@ -111,6 +116,7 @@ std::vector<Eigen::VectorXd> parse_plan_path(std::string_view text, const std::s
   if (!doc.contains("version") || !doc["version"].is_number_integer() || doc["version"].get<long long>() != 1)
     throw ParseError(source + ": version: unsupported version (expected 1), got " + (doc.contains("version") ? doc["version"].dump() : "none"));
   check_results_scene(doc, scene, source);
+  check_success_fields(doc["runs"], source);
   const std::size_t i = pick_run(doc["runs"], source, run, need_success);
   chosen = i < doc["runs"].size() ? static_cast<int>(i) : -1;
   if (chosen < 0) return {};

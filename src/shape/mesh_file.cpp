@@ -87,8 +87,9 @@ struct Collector {
       const Eigen::Vector4d p = t * Eigen::Vector4d(v.x, v.y, v.z, 1.0);
       const Eigen::Vector3d x = p.head<3>() / p.w();
       if (!x.allFinite()) {
-        fail(path, "part '" + part.name + "': vertex " + std::to_string(i + 1) + " is not finite (" + number(v.x) + ", " +
-                       number(v.y) + ", " + number(v.z) + ")");
+        // No index: assimp's vertex numbers are not the file's (an OBJ's 4th vertex was "vertex 6").
+        fail(path, "part '" + part.name + "': a vertex is not finite (" + number(v.x) + ", " + number(v.y) + ", " +
+                       number(v.z) + ")");
       }
       out.vertices.push_back(x);
     }

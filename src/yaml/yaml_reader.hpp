@@ -24,9 +24,9 @@ namespace garrt::detail {
 
 /// Parser events of a YAML text, checked for what yaml-cpp's node graph cannot survive: an alias
 /// inside the node it names (`a: &x [*x]`, a cycle that every walk over the nodes followed until
-/// the stack overflowed: a segmentation fault) and aliases that expand the document beyond
-/// kMaxNodes nodes (a "billion laughs" file of 400 bytes took 14 s to be refused, one level more
-/// never ended). Each node counts once per place it appears, an alias as its whole node.
+/// the stack overflowed: a segmentation fault) and a document of more than kMaxNodes nodes once its
+/// aliases are expanded (a "billion laughs" file of 400 bytes took 14 s to be refused, one level
+/// more never ended). Each node counts once per place it appears, an alias as its whole node.
 class YamlAliasCheck : public YAML::EventHandler {
  public:
   static constexpr std::size_t kMaxNodes = 100000;
@@ -65,7 +65,7 @@ class YamlAliasCheck : public YAML::EventHandler {
   void count(const YAML::Mark& mark, std::size_t n) {
     total_ += n;
     if (total_ > kMaxNodes || n > kMaxNodes)
-      fail(mark, garrt::detail::concat("aliases expand the document to more than ", kMaxNodes, " nodes"));
+      fail(mark, garrt::detail::concat("the document, its aliases expanded, has more than ", kMaxNodes, " nodes"));
     if (!open_.empty()) open_.back().nodes += n;
   }
   void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, std::size_t n) {

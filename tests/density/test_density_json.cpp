@@ -179,4 +179,22 @@ TEST(DensityJson, AKeyGivenTwiceInOneObjectIsRefused) {
   EXPECT_NO_THROW(parse_density(kValid, "d.json"));
 }
 
+// fit.object is a name (garrt-plan and garrt-view compare it with a scene's): refused otherwise on
+// read, and on write, so that no file is written that its reader refuses.
+TEST(DensityJson, FitObjectIsANameOnReadAndWrite) {
+  const auto doc = parse_density(kValid, "d.json");
+  for (const nlohmann::json& bad : {nlohmann::json(5), nlohmann::json(nullptr), nlohmann::json(""), nlohmann::json("a\nb")}) {
+    nlohmann::json fit = {{"object", bad}};
+    EXPECT_THROW(garrt::density::to_json(doc.mixture, fit), garrt::InvalidArgument) << bad.dump();
+    const std::string text = replace(kValid, "\"fit\": { \"seed\": 7 }", "\"fit\": { \"object\": " + bad.dump() + " }");
+    try {
+      parse_density(text, "d.json");
+      ADD_FAILURE() << bad.dump();
+    } catch (const garrt::ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find("d.json: fit.object: "), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(garrt::density::to_json(doc.mixture, {{"object", "mug"}})["fit"]["object"], "mug");
+}
+
 }  // namespace

@@ -179,7 +179,7 @@ TEST_F(BadScene, CyclicAndExplodingAliasesAreRefusedAtTheirLine) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string big = error_of(laughs + robot() + good_tail());
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
-  EXPECT_NE(big.find("bad.yaml:5: YAML: aliases expand the document to more than 100000 nodes"), std::string::npos) << big;
+  EXPECT_NE(big.find("bad.yaml:5: YAML: the document, its aliases expanded, has more than 100000 nodes"), std::string::npos) << big;
   // Aliases that expand to a few nodes are YAML as usual (a box's size given once).
   const std::string shared = robot() + "start: [0, 0, 0, 0, -90, 0]\nobstacles:\n"
                              "  - { name: a, box: &size [0.1, 0.1, 0.1], pose: { xyz: [1.5, 0, 0] } }\n"

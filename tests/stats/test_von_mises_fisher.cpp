@@ -176,6 +176,14 @@ TEST(VonMisesFisher, LogPdfMatchesMpmathAtAnyConcentration) {
   }
 }
 
+// x = 0 has the density of a point orthogonal to the mean (κ μᵀ0 = 0); NaN stays NaN.
+TEST(VonMisesFisher, LogPdfOfZeroAndNanVectors) {
+  const VonMisesFisher<4> v(Eigen::Vector4d::UnitX(), 50.0);
+  EXPECT_NEAR(v.log_pdf(Eigen::Vector4d::Zero()), garrt::stats::log_vmf_normalizer(4, 50.0), 1e-13);
+  EXPECT_TRUE(std::isnan(v.log_pdf(Eigen::Vector4d(std::nan(""), 0, 0, 0))));
+  EXPECT_TRUE(std::isnan(v.log_pdf_antipodal(Eigen::Vector4d(0, std::nan(""), 0, 0))));
+}
+
 TEST(VonMisesFisher, RejectsBadParameters) {
   EXPECT_THROW(VonMisesFisher<4>(Eigen::Vector4d::Zero(), 1.0), garrt::InvalidArgument);
   EXPECT_THROW(VonMisesFisher<4>(Eigen::Vector4d(1, 0, 0, 0), -1.0), garrt::InvalidArgument);

@@ -141,7 +141,12 @@ TEST_F(GarrtGraspmap, BadInputExitsTwoAndNamesTheProblem) {
   const std::string big_gripper = write("big.yaml", big);
   r = run_tool(exe(), "--gripper " + big_gripper + " --object " + std::string(GARRT_DATA_DIR) + "/objects/mug/mug.yaml -o " + path("m.csv"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--gripper " + big_gripper + ": the gripper's 0.5 x 1.9 m finger pad needs about"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(big_gripper + ": the 0.5 x 1.9 m finger pad needs "), std::string::npos) << r.err;
+  // The count is the grid's own: a 155 x 155 mm pad takes 63 x 63 = 3969 rays, within the 4096.
+  big.replace(big.find("finger: [0.5, 0.012, 1.9]"), 25, "finger: [0.155, 0.012, 0.155]");
+  r = run_tool(exe(), "--gripper " + write("g155.yaml", big) + " --object " + std::string(GARRT_DATA_DIR) +
+                          "/objects/mug/mug.yaml --approaches 2 --handle-approaches 2 --rim-approaches 2 --rolls 2 -q -o " + path("ok.csv"));
+  EXPECT_EQ(r.code, 0) << r.err;
   const std::string bad = write("bad.csv", "x,y,z,qw,qx,qy,qz\n1,2,3,abc,0,0,0\n");
   r = run_tool(exe(), inputs() + " --grade " + bad + " -o " + path("g.csv"));
   EXPECT_EQ(r.code, 2);

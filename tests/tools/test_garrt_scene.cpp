@@ -107,8 +107,11 @@ TEST_F(GarrtScene, DrawsAPlannedPathFromAResultsFile) {
       {edited("\"version\": 1", "\"version\": 2"), "edited1.json: version: unsupported version (expected 1), got 2"},
       {edited("\"version\": 1", "\"version\": \"1\""), "version: unsupported version (expected 1), got \"1\""},
       {edited("\"success\": false", "\"success\": \"yes\""), "edited3.json: runs[0].success: expected true or false, got \"yes\""},
+      {edited("\"success\": true", "\"success\": 1"), "runs[1].success: expected true or false, got 1"},
       {edited("[10, 20, 0, 0, -80, 0]", "[1e308, 20, 0, 0, -80, 0]"),
        "runs[1].path[1]: joint_s = 1e+308 deg is outside its limits [-170 deg, 170 deg]"},
+      {edited("{\"success\": false, \"path\": []}", "{\"success\": false, \"path\": []}, {\"success\": \"yes\"}"),
+       "runs[1].success: expected true or false, got \"yes\""},
       {edited("[10, 20, 0, 0, -80, 0]", "[170.0000001, 20, 0, 0, -80, 0]"),
        "runs[1].path[1]: joint_s = 170.0000001 deg is outside its limits [-170 deg, 170 deg]"}};
   for (const auto& [file, message] : bad) {

@@ -29,7 +29,13 @@ DensityDocument parse_density(const std::string& text, const std::string& source
 DensityDocument read_density(const std::filesystem::path& path);
 
 /// The JSON form of a mixture (and its fit record).
+/// @throws InvalidArgument "fit.object: <what>" for a fit.object that is not a name (fit_object_problem).
 nlohmann::json to_json(const Mixture& m, const nlohmann::json& fit = nlohmann::json::object());
+
+/// What is wrong with `fit`'s "object" (the name of the object the density was fitted for, which
+/// garrt-plan and garrt-view compare with a scene's: a string of one line, no control characters,
+/// not empty), or "" when it is absent or a name. Read and written alike.
+std::string fit_object_problem(const nlohmann::json& fit);
 
 /// Writes a density file atomically (temporary file, then rename), 2-space indented.
 /// @throws IoError if the file cannot be written.

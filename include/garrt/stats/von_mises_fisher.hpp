@@ -109,11 +109,12 @@ class VonMisesFisher {
   double log_kernel(const Vector& x) const { return kappa_ * mean_.dot(x); }
   /// log C_P(κ) + κ: the log density at the mean.
   double log_mode() const { return log_mode_; }
-  /// 1 − cos∠(μ, x), x taken on the sphere (x/‖x‖; 1 for x = 0), without the cancellation of
+  /// 1 − cos∠(μ, x), x taken on the sphere (x/‖x‖; 1 for x = 0, NaN for NaN), without the cancellation of
   /// 1 − μᵀx near the mean: ‖x − (μᵀx)μ‖² / (‖x‖(‖x‖ + μᵀx)) where μᵀx > 0.
   double one_minus_cosine(const Vector& x) const {
     const double n = x.norm(), d = mean_.dot(x);
-    if (!(n > 0.0)) return 1.0;
+    if (n == 0.0) return 1.0;
+    if (std::isnan(n)) return n;  // NaN stays NaN
     if (!(d > 0.0)) return 1.0 - d / n;
     return (x - d * mean_).squaredNorm() / (n * (n + d));
   }
