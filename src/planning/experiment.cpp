@@ -46,6 +46,7 @@ struct Worker {
   Worker(const scene::Scene& scene, const std::vector<std::shared_ptr<const planners::Prepared>>& prepared,
          const ExperimentOptions& o)
       : context(scene, ContextOptions{o.resolution_deg, o.motion_step_m, o.padding_m, o.broad_phase}) {
+    context.set_cancel_flag(o.cancel);
     for (const auto& p : prepared) instances.push_back(p->instance(context));
   }
   PlanningContext context;
@@ -101,6 +102,10 @@ void attempt_run(Worker& w, planners::Instance& instance, const scene::Scene& sc
   smooth_path(si, raw, so, seeds[2]);
   w.context.clear_deadline();
   res.smoothing_time_s += seconds_since(ts);
+  if (w.context.cancelled()) {  // cut short: not re-checked (run_experiment drops the run)
+    res.status = PlanStatus::kTimeout;
+    return;
+  }
   res.path = std::move(raw);
   res.smoothing_reverted = false;
   res.path_valid_fine = path_valid_at_resolution(w.context, res.path, o.recheck_resolution_deg);
@@ -376,6 +381,7 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
   result.scene_source = scene.source.string();
   result.scene_sha256 = scene.sha256;
   result.options = options;
+  result.options.cancel = nullptr;  // the caller's flag, which may not outlive the result
   result.density_source = inputs.density_source;
   result.map_source = inputs.map_source;
   result.grasp_success_by = p.lookup ? "map" : (p.quality ? "measure" : "none");
@@ -396,9 +402,10 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
   auto work = [&] {
     try {
       Worker w(scene, prepared, options);
-      for (std::size_t t = next++; t < total; t = next++) {
+      for (std::size_t t = next++; t < total && !w.context.cancelled(); t = next++) {
         const std::size_t pi = t / runs, r = t % runs;
         RunResult res = run_one(w, p, pi, static_cast<int>(r), scene, options, map_scale);
+        if (w.context.cancelled()) break;  // cut short: neither a result nor progress
         std::lock_guard<std::mutex> lock(mutex);
         result.planners[pi].runs[r] = std::move(res);
         ++done;
@@ -419,6 +426,7 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
     for (auto& th : pool) th.join();
   }
   if (error) std::rethrow_exception(error);
+  result.cancelled = options.cancel != nullptr && options.cancel->load();
   result.total_seconds = seconds_since(t_start);
   return result;
 }

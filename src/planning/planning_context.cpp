@@ -195,7 +195,7 @@ bool PlanningContext::past_deadline() {
   if (!has_deadline_) return false;
   if (deadline_hit_) return true;
   if ((deadline_tick_++ & 15u) != 0) return false;
-  deadline_hit_ = std::chrono::steady_clock::now() >= deadline_;
+  deadline_hit_ = std::chrono::steady_clock::now() >= deadline_ || cancelled();
   return deadline_hit_;
 }
 

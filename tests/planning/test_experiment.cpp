@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 #include <ompl/util/Console.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <unistd.h>
 
 #include "garrt/error.hpp"
@@ -250,6 +253,60 @@ TEST(Experiment, ResultsDoNotDependOnTheThreadCount) {
   }
   // Runs use distinct seeds.
   EXPECT_NE(a.planners[0].runs[0].seed, a.planners[0].runs[1].seed);
+}
+
+TEST(Experiment, AFlagThatStaysFalseChangesNothing) {
+  const auto scene = testing::load_test_scene("env4");
+  const auto a = run_experiment(scene, handle_inputs(), small_options(1));
+  std::atomic<bool> cancel{false};
+  ExperimentOptions o = small_options(1);
+  o.cancel = &cancel;
+  const auto b = run_experiment(scene, handle_inputs(), o);
+  EXPECT_FALSE(a.cancelled);
+  EXPECT_FALSE(b.cancelled);
+  EXPECT_EQ(b.options.cancel, nullptr);
+  for (std::size_t p = 0; p < a.planners.size(); ++p) {
+    for (std::size_t r = 0; r < a.planners[p].runs.size(); ++r) {
+      const auto& x = a.planners[p].runs[r];
+      const auto& y = b.planners[p].runs[r];
+      EXPECT_EQ(x.status, y.status);
+      EXPECT_EQ(x.iterations, y.iterations);
+      EXPECT_EQ(x.collision_checks, y.collision_checks);
+      ASSERT_EQ(x.path.size(), y.path.size());
+      for (std::size_t i = 0; i < x.path.size(); ++i) EXPECT_EQ(x.path[i], y.path[i]);
+    }
+  }
+}
+
+TEST(Experiment, CancelEndsTheRunInProgress) {
+  // As the reviewer's Scene.plan call: a motion step of 1e-6 m makes every motion check millions
+  // of states, so a run would plan for its minute and then smooth for up to another one. The flag,
+  // set after 0.5 s, ends it within a second, and no further run starts.
+  const auto scene = testing::load_test_scene("env5");
+  const ExperimentInputs in = resolve_inputs(scene, {}, {"ga-rrt"});
+  ExperimentOptions o = small_options(1);
+  o.planners = {"ga-rrt"};
+  o.runs = 3;
+  o.time_limit_s = 60.0;
+  o.motion_step_m = 1e-6;
+  o.max_iterations = 1000000000;
+  o.goal_min_map_grade = kDefaultGoalMinMapGrade;
+  o.goal_max_map_distance = kDefaultGoalMaxMapDistance;
+  std::atomic<bool> cancel{false};
+  o.cancel = &cancel;
+  std::size_t progress_calls = 0;
+  std::thread setter([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    cancel = true;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = run_experiment(scene, in, o, [&](std::size_t, std::size_t) { ++progress_calls; });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  setter.join();
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_LT(seconds, 2.0);
+  EXPECT_EQ(progress_calls, 0u);
+  EXPECT_EQ(r.options.cancel, nullptr);
 }
 
 TEST(Experiment, EnclosedObjectGivesNoGoalRuns) {

@@ -28,6 +28,7 @@
 /// grade) and by the quality measure (GraspQuality), and grasp success = grade ≥ success_grade (by the
 /// map when there is one, else by the measure; settings.grasp_success_by says which).
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -114,6 +115,11 @@ struct ExperimentOptions {
   /// (ContextOptions::broad_phase; the same answers as FCL alone, so the same plans); false: FCL
   /// for every state. The fine re-check of the returned path is FCL either way.
   bool broad_phase = true;
+  /// Cancellation (the Python binding's Ctrl-C): once *cancel is true, the runs in progress stop as
+  /// at their time limit (planning and smoothing; the flag is read where the clock is), no further
+  /// run starts, and run_experiment() returns with ExperimentResult::cancelled set, its runs
+  /// incomplete. Null (the default, garrt-plan): never. Not kept in ExperimentResult::options.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// The inputs besides the scene.
@@ -174,6 +180,8 @@ struct ExperimentResult {
   std::string grasp_success_by;  ///< "map", "measure" or "none"
   std::vector<PlannerResults> planners;
   double total_seconds = 0.0;
+  /// options.cancel turned true: runs were cut short or not started; the result is not one to use.
+  bool cancelled = false;
 };
 
 /// Where run_experiment()'s inputs come from (garrt-plan's --density, --graspmap, --no-measure).

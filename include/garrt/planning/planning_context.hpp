@@ -37,6 +37,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -144,6 +145,13 @@ class PlanningContext {
   void clear_deadline() { has_deadline_ = false; }
   /// Whether a check was cut short by the deadline since it was set.
   bool deadline_hit() const { return has_deadline_ && deadline_hit_; }
+  /// Cancellation (ExperimentOptions::cancel): while a deadline is set, it counts as passed once
+  /// *flag is true, so checks answer "invalid" as after the time limit. Null (the default): none.
+  /// The flag must outlive the context's use of it.
+  void set_cancel_flag(const std::atomic<bool>* flag) { cancel_ = flag; }
+  const std::atomic<bool>* cancel_flag() const { return cancel_; }
+  /// Whether the cancel flag is set and true.
+  bool cancelled() const { return cancel_ != nullptr && cancel_->load(std::memory_order_relaxed); }
 
   /// Inverse-kinematics solutions (within the limits, clamped onto them) for the TCP pose
   /// object_T_tcp (metres, object frame): all of them for an OPW arm, the distinct ones the
@@ -172,7 +180,7 @@ class PlanningContext {
   /// motion_valid() by spans of states cleared by one joint box each (a and b within the limits,
   /// n = motion_segments(a, b)).
   bool motion_valid_spans(const robot::Joints6& a, const robot::Joints6& b, std::size_t n);
-  /// True when the deadline is set and has passed (the clock is read every 16th call).
+  /// True when the deadline is set and has passed or the cancel flag is true (both read every 16th call).
   bool past_deadline();
 
   const scene::Scene* scene_;
@@ -186,6 +194,7 @@ class PlanningContext {
   std::chrono::steady_clock::time_point deadline_{};
   bool has_deadline_ = false, deadline_hit_ = false;
   unsigned deadline_tick_ = 0;
+  const std::atomic<bool>* cancel_ = nullptr;
   robot::InverseKinematics kinematics_;
   Eigen::Isometry3d base_T_object_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d object_T_base_ = Eigen::Isometry3d::Identity();

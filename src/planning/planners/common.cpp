@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
@@ -76,12 +77,15 @@ std::chrono::steady_clock::duration limit_duration(double seconds) {
 // Sets the context's deadline t0 + seconds and returns a termination condition of that same
 // deadline: state checks past it answer "invalid", so a condition counted from a later start
 // (OMPL's timed condition starts when solve() does, after setup) let a short limit's end pass
-// for an invalid start or for no goal.
+// for an invalid start or for no goal. The context's cancel flag ends both at once.
 ob::PlannerTerminationCondition until_deadline(PlanningContext& context, std::chrono::steady_clock::time_point t0,
                                                double seconds) {
   const auto deadline = t0 + limit_duration(seconds);
   context.set_deadline(deadline);
-  return ob::PlannerTerminationCondition([deadline] { return std::chrono::steady_clock::now() >= deadline; });
+  const std::atomic<bool>* cancel = context.cancel_flag();
+  return ob::PlannerTerminationCondition([deadline, cancel] {
+    return std::chrono::steady_clock::now() >= deadline || (cancel != nullptr && cancel->load(std::memory_order_relaxed));
+  });
 }
 
 // The common part of plan_with_ompl(): `goal` set on the problem, `region` (or null) counted.
