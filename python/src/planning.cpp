@@ -168,6 +168,7 @@ py::tuple plan(PyScene& s, py::object mixture, const py::object& fit, const std:
     planning::check_density_for_scene(*in.density, *s.scene, density_source);
   }
   Watch watch;
+  o.cancel = &watch.cancel;  // Ctrl-C ends the run in progress, not only the batch after it
   std::optional<planning::ExperimentResult> result;
   try {
     run_watched(watch, [&] {

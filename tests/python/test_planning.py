@@ -146,7 +146,28 @@ def test_ctrl_c_interrupts_a_plan_batch(tmp_path, data_dir):
     """, data_dir / "scenes" / "env4.yaml", "planning")
     assert code == 3, err
     assert "interrupted" in out
-    assert seconds < 20  # the runs in progress finish (each is bounded by time_limit, 10 s)
+    assert seconds < 5  # the run in progress ends at once (it finished first, up to time_limit, 10 s)
+
+
+def test_ctrl_c_ends_the_run_in_progress(tmp_path, data_dir):
+    # One run that would plan for its minute (a motion step of 1e-6 m checks millions of states per
+    # motion) and then smooth for up to another: it was interrupted only when it had finished (91 s).
+    code, out, err, seconds = interrupt_script(tmp_path, """
+        import sys, time, garrt
+        scene = garrt.Scene.load(sys.argv[1])
+        print("planning", flush=True)
+        t = time.time()
+        try:
+            result = scene.plan(None, runs=1, time_limit=60, motion_step=1e-6, max_iterations=10**9,
+                                progress=False, threads=1)
+            print("finished with", result.runs[0].status, flush=True)
+        except KeyboardInterrupt:
+            print("interrupted after %.1f s" % (time.time() - t), flush=True)
+            sys.exit(3)
+    """, data_dir / "scenes" / "env5.yaml", "planning")
+    assert code == 3, (out, err)
+    assert "interrupted" in out
+    assert seconds < 3  # measured: 0.02-0.03 s from the signal
 
 
 def test_progress_of_a_plan_batch(env1):
