@@ -131,19 +131,27 @@ py::tuple sample(const Mixture& m, std::size_t n, std::uint64_t seed, bool trunc
   o.sigma = sigma;
   o.orientation_mass = mass;
   o.threads = threads;
-  density::SampleResult r;
-  {
-    GilReleased release;
-    r = density::sample_poses(m, o);
-  }
-  std::vector<geometry::Pose> poses;
-  poses.reserve(r.samples.size());
-  py::array_t<std::int64_t> comp(static_cast<py::ssize_t>(r.samples.size()));
-  for (std::size_t i = 0; i < r.samples.size(); ++i) {
-    poses.push_back(r.samples[i].pose);
-    comp.mutable_at(i) = static_cast<std::int64_t>(r.samples[i].component);
-  }
-  return py::make_tuple(poses_to_array(poses), comp, r.proposals);
+  // The arrays are made with the GIL (numpy's MemoryError when too large) and filled without it,
+  // chunk by chunk as sample_poses_chunked() hands the poses on (the same poses as sample_poses()):
+  // Ctrl-C stops the drawing between chunks, and other Python threads run during the copy.
+  py::array_t<double> poses({static_cast<py::ssize_t>(n), py::ssize_t{7}});
+  py::array_t<std::int64_t> comp(static_cast<py::ssize_t>(n));
+  double* x = poses.mutable_data();
+  std::int64_t* c = comp.mutable_data();
+  std::size_t proposals = 0, done = 0;
+  Watch watch;
+  run_watched(watch, [&] {
+    proposals = density::sample_poses_chunked(m, o, [&](const std::vector<density::MixtureSample>& chunk) {
+      watch.check();
+      for (const density::MixtureSample& s : chunk) {
+        double* row = x + 7 * done;
+        for (int k = 0; k < 3; ++k) row[k] = s.pose.position[k];
+        for (int k = 0; k < 4; ++k) row[3 + k] = s.pose.orientation[k];
+        c[done++] = static_cast<std::int64_t>(s.component);
+      }
+    });
+  });
+  return py::make_tuple(std::move(poses), std::move(comp), proposals);
 }
 
 py::tuple parse(const std::string& text, const std::string& source) {

@@ -157,6 +157,77 @@ def test_sample_matches_garrt_sample(fitted, tmp_path, run_tool):
     assert np.array_equal(fitted.sample(100, seed=4, threads=1)[0], fitted.sample(100, seed=4, threads=2)[0])
 
 
+def test_a_sample_of_several_chunks_matches_garrt_sample(data_dir, tmp_path, run_tool):
+    # The binding fills its arrays chunk by chunk (2^18 poses each, without the GIL): 2^18 + 4097
+    # poses cross a chunk's end and a block's, on 2 threads, truncated and not.
+    n = 2**18 + 4097
+    d = garrt.GraspDensity.load(data_dir / "objects" / "mug" / "density.json")
+    for truncate in (False, True):
+        X, comp, proposals = d.mixture_.sample(n, seed=9, truncate=truncate, threads=2)
+        assert X.shape == (n, 7) and X.flags.c_contiguous and comp.dtype == np.int64
+        assert proposals >= n if truncate else proposals == n
+        out = tmp_path / "s.csv"
+        run_tool("garrt-sample", data_dir / "objects" / "mug" / "density.json", "-n", n, "--seed", 9, "-q", "-o", out,
+                 *(["--truncate"] if truncate else []))
+        _, table = read_pose_csv(out)
+        assert np.array_equal(X, table[:, :7]) and np.array_equal(comp, table[:, 7].astype(int))
+
+
+def test_sample_output_is_what_it_was_before_the_arrays_were_filled_chunk_by_chunk(data_dir):
+    # SHA-256 of X.tobytes() + components.tobytes() given by the binding before it filled its arrays
+    # chunk by chunk without the GIL (e79052d, x86-64 Linux, glibc): the same bytes after.
+    # (Another libm may round the draws otherwise; test_a_sample_of_several_chunks_matches_garrt_sample
+    # is the platform-independent check.)
+    import hashlib
+    d = garrt.GraspDensity.load(data_dir / "objects" / "mug" / "density.json")
+    expected = {(1000, False, 7, 1): "f255866dd6d31dabce8038ff27a863b19f09289b75a35bba7f6dc6025dd9d783",
+                (300000, True, 3, 2): "1277e3d0dd8270a9ec7995a2e5ed4f27bd54c51eccac66ad6e653921fa053c07",
+                (300000, False, 3, None): "c3ee1e5a1703581fea6976b2250679a10975d8c3d1f1f8c06559dd9f641d1c5b",
+                (4097, True, 11, 3): "6ab9cdf651a5e268335630ab7e82a3338671f9c65f8b3e44a80b96c0f41708aa"}
+    for (n, truncate, seed, threads), digest in expected.items():
+        X, comp = d.sample(n, truncate=truncate, seed=seed, threads=threads)
+        assert hashlib.sha256(X.tobytes() + comp.tobytes()).hexdigest() == digest, (n, truncate, seed, threads)
+    X, comp, proposals = d.mixture_.sample(50000, seed=5, truncate=True, threads=2)
+    assert proposals == 51669
+    assert hashlib.sha256(X.tobytes() + comp.tobytes()).hexdigest() == \
+        "6c43badd64d09dcd70d9364fc6852a408f198c36aced2e9c6bda3fb9b19a96cd"
+
+
+def test_ctrl_c_interrupts_a_sample(tmp_path, data_dir):
+    # 30 million poses on one thread (about 8 s here): KeyboardInterrupt came only when all were drawn.
+    code, out, err, seconds = interrupt_script(tmp_path, """
+        import sys, time, garrt
+        d = garrt.GraspDensity.load(sys.argv[1])
+        print("sampling", flush=True)
+        t = time.time()
+        try:
+            X, _ = d.sample(30_000_000, seed=1, threads=1)
+            print("finished with", len(X), flush=True)
+        except KeyboardInterrupt:
+            print("interrupted after %.1f s" % (time.time() - t), flush=True)
+            sys.exit(3)
+    """, data_dir / "objects" / "mug" / "density.json", "sampling")
+    assert code == 3, (out, err)
+    assert "interrupted" in out
+    assert seconds < 3  # one chunk of 2^18 poses at most; measured 0.07 s
+
+
+def test_sampling_on_a_thread_lets_the_main_thread_run(fitted):
+    # The conversion into numpy held the GIL: a thread drawing 3 million poses stalled the others
+    # for 0.5-1.2 s. The arrays are filled without it now.
+    import threading, time
+    done = threading.Event()
+    worker = threading.Thread(target=lambda: (fitted.sample(3_000_000, seed=1), done.set()))
+    worker.start()
+    stall, last = 0.0, time.perf_counter()
+    while not done.is_set():
+        time.sleep(0.001)
+        now = time.perf_counter()
+        stall, last = max(stall, now - last), now
+    worker.join()
+    assert stall < 0.25  # measured 0.005 s
+
+
 @pytest.mark.parametrize("kwargs, name", [({"n_samples": True}, "n_samples"), ({"n_samples": np.bool_(True)}, "n_samples"),
                                           ({"n_samples": 2.0}, "n_samples"), ({"n_samples": 5, "seed": True}, "seed"),
                                           ({"n_samples": 5, "threads": "2"}, "threads"),
