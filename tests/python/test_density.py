@@ -209,7 +209,7 @@ def test_ctrl_c_interrupts_a_sample(tmp_path, data_dir):
     """, data_dir / "objects" / "mug" / "density.json", "sampling")
     assert code == 3, (out, err)
     assert "interrupted" in out
-    assert seconds < 3  # one chunk of 2^18 poses at most; measured 0.07 s
+    assert seconds < 3  # one chunk of 2^18 poses at most; measured 0.03-0.07 s
 
 
 def test_sampling_on_a_thread_lets_the_main_thread_run(fitted):
