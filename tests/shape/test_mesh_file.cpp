@@ -280,7 +280,7 @@ TEST(MeshFile, EmptySolidsAndHeaderCommentsAreNoReasonToRefuse) {
 }
 
 // A NaN or infinite coordinate was reported as "all 12 triangles are degenerate" or "not closed".
-TEST(MeshFile, ANonFiniteVertexIsNamed) {
+TEST(MeshFile, ANonFiniteVertexIsRefusedWithItsCoordinates) {
   test::MeshDir dir;
   std::string box = "v -25 -35 0\nv 25 -35 0\nv 25 35 0\nv -25 35 0\nv -25 -35 150\nv 25 -35 150\nv 25 35 150\n"
                     "v -25 35 150\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\n"
@@ -295,8 +295,8 @@ TEST(MeshFile, ANonFiniteVertexIsNamed) {
     text.replace(text.find("25 35 150"), 9, bad);
     const auto path = dir.text("bad.obj", text);
     const std::string msg = message_of([&] { read_mesh_file(path, mm); });
-    EXPECT_THAT(msg, HasSubstr(path.string() + ": part 'bad': vertex ")) << bad;
-    EXPECT_THAT(msg, HasSubstr(" is not finite (")) << bad;
+    // No number: assimp's vertex index is not the file's (an OBJ's 4th vertex was "vertex 6").
+    EXPECT_THAT(msg, HasSubstr(path.string() + ": part 'bad': a vertex is not finite (")) << bad;
   }
 }
 
