@@ -364,12 +364,15 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
 void AtomicFile::open_temporary(const std::filesystem::path& file) {
   // A name collision needs two identical 64-bit tokens; retry a few times anyway rather than
   // truncate someone else's temporary.
+  // Registered with the signal handlers before it is created, so that a signal between the two
+  // cannot leave it behind (the handler's unlink of a name not yet made does nothing).
   int error = EEXIST;
   for (int attempt = 0; attempt < 8 && error == EEXIST; ++attempt) {
     temporary_ = temporary_path_for(file);
+    signal_slot_ = register_temporary(temporary_);
     error = create_temporary(file, temporary_);
+    if (error != 0) unregister_temporary(signal_slot_);
   }
-  if (error == 0) signal_slot_ = register_temporary(temporary_);
   errno = 0;
   if (error == 0) stream_.open(temporary_, std::ios::out | std::ios::binary | std::ios::trunc);
   if (error == 0 && !stream_.is_open()) {
@@ -498,14 +501,19 @@ void OutputTransaction::stage(Staged s) {
   staged_.push_back(std::move(s));
 }
 
-/// Keeps the previous contents of s.file under s.backup: a hard link (the file stays in place) or,
-/// where links are not possible, the file itself moved aside.
-void OutputTransaction::keep_previous(Staged& s) {
+/// Keeps the previous contents of s.file under s.backup: a hard link (the file stays in place),
+/// registered with the signal handler in `backup_slot` before it is made (a SIGTERM between the
+/// link and its registration left the link behind), or, where links are not possible, the file
+/// itself moved aside (not registered: it is then the only copy).
+void OutputTransaction::keep_previous(Staged& s, int& backup_slot) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(s.file, ec)) return;
   s.backup = temporary_path_for(s.file);
   s.backup += ".old";
+  backup_slot = register_temporary(s.backup);
   if (::link(s.file.c_str(), s.backup.c_str()) == 0) return;
+  unregister_temporary(backup_slot);
+  backup_slot = -1;
   std::filesystem::rename(s.file, s.backup, ec);
   if (ec) {
     s.backup.clear();
@@ -549,8 +557,7 @@ void OutputTransaction::commit() {
   };
   try {
     for (std::size_t i = 0; i < staged_.size(); ++i) {
-      keep_previous(staged_[i]);
-      if (!staged_[i].backup.empty() && !staged_[i].moved_aside) backup_slots[i] = register_temporary(staged_[i].backup);
+      keep_previous(staged_[i], backup_slots[i]);
     }
     for (; done < staged_.size(); ++done) {
       std::error_code ec;

@@ -151,7 +151,7 @@ class OutputTransaction {
   };
   /// Takes over a finished temporary. @throws InvalidArgument when `file` is staged already.
   void stage(Staged s);
-  void keep_previous(Staged& s);
+  void keep_previous(Staged& s, int& backup_slot);
   void roll_back(std::size_t done);
 
   std::vector<Staged> staged_;
