@@ -108,10 +108,8 @@ int main(int argc, char** argv) {
                  "the object the poses grasp, recorded as fit.object: garrt-plan and garrt-view refuse the density "
                  "in a scene whose object has another name")
       ->check([](const std::string& v) {
-        if (v.empty()) return std::string("an empty object name");
-        for (const char c : v)  // as a scene's object.name: one line, no control characters
-          if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return std::string("a name must be one line without control characters");
-        return std::string();
+        // the rule the density file's reader applies to fit.object (one line, no control characters)
+        return v.empty() ? std::string("an empty object name") : garrt::density::fit_object_problem({{"object", v}});
       })
       ->check(garrt::tools::kUtf8);
   app.add_option("--assignments", assignments, "CSV: input columns + cluster + membership probabilities");
