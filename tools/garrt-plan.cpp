@@ -149,6 +149,10 @@ int main(int argc, char** argv) {
     o.planners = parse_planners(planners);
     o.try_roll_180 = !no_roll;
     const auto scene = garrt::tools::read_input([&] { return garrt::scene::load_scene(scene_path); });
+    if (o.padding_m > 0.0 && !scene.robot.mesh_files().empty()) {
+      throw garrt::InvalidArgument("--padding: " + scene.urdf_path.string() + " has mesh collision geometry (" +
+                                   scene.robot.mesh_files().front().string() + "), which cannot be grown: leave --padding out");
+    }
     garrt::planning::InputPaths paths{density_path, map_path, !no_measure};
     const auto in = garrt::planning::resolve_inputs(scene, paths, o.planners);
     auto inputs = garrt::scene::scene_files(scene);

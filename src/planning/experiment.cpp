@@ -310,6 +310,9 @@ ExperimentResult run_experiment(const scene::Scene& scene, const ExperimentInput
   constexpr const char* kWhere = "garrt::planning::run_experiment";
   check_options(options);
   check_arg(scene.object.has_value(), kWhere, scene.source.string(), ": the scene has no object");
+  check_arg(options.padding_m == 0.0 || scene.robot.mesh_files().empty(), kWhere, "padding_m: ", scene.urdf_path.string(),
+            " has mesh collision geometry (", scene.robot.mesh_files().empty() ? "" : scene.robot.mesh_files().front().string(),
+            "), which cannot be grown: plan without a padding");
   const auto t_start = std::chrono::steady_clock::now();
   bool want_density = false, want_map = false;
   for (const std::string& name : options.planners) {

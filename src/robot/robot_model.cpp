@@ -18,6 +18,7 @@
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
+#include "urdf_mesh.hpp"
 
 namespace garrt::robot {
 
@@ -289,10 +290,44 @@ void reject_locked_chain_joints(const RobotModel& m, const XmlLines& lines, cons
                                     j.type == JointType::kRevolute ? " or continuous" : ""));
   }
 }
+/// The links' mesh files, each read once (per scale), and the list of the files found.
+class MeshCache {
+ public:
+  explicit MeshCache(const RobotModelOptions& o) : options_(o) {}
+
+  /// The mesh of a URDF <mesh>; `at` ("robot.urdf:12: link 'l': collision") prefixes every message.
+  shape::TriangleMesh get(const urdf::Mesh& m, const std::string& at) {
+    const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+    if (!scale.allFinite() || scale.cwiseAbs().minCoeff() < 1e-9 || scale.cwiseAbs().maxCoeff() > 1e6) {
+      throw ParseError(at + ": mesh: scale: each factor finite, non-zero and at most 1e6 in magnitude");
+    }
+    const internal::MeshLocation where = internal::locate_urdf_mesh(m.filename, options_.base_directory, options_.package_dirs);
+    if (!where.problem.empty()) throw ParseError(at + ": mesh: filename '" + m.filename + "': " + where.problem);
+    const std::string key = where.path.lexically_normal().string() + " " + std::to_string(scale.x()) + " " +
+                            std::to_string(scale.y()) + " " + std::to_string(scale.z());
+    if (const auto it = meshes_.find(key); it != meshes_.end()) return it->second;
+    try {
+      shape::TriangleMesh mesh = internal::read_urdf_mesh(where.path, scale);
+      if (std::find(files.begin(), files.end(), where.path) == files.end()) files.push_back(where.path);
+      return meshes_.emplace(key, std::move(mesh)).first->second;
+    } catch (const std::runtime_error& e) {  // ParseError, IoError
+      throw ParseError(at + ": mesh: " + e.what());
+    }
+  }
+
+  std::vector<std::filesystem::path> files;
+
+ private:
+  const RobotModelOptions& options_;
+  std::map<std::string, shape::TriangleMesh> meshes_;
+};
+
 }  // namespace
 
 RobotModel RobotModel::load(const std::filesystem::path& urdf, const RobotModelOptions& options) {
-  return parse(io::read_text_file(urdf), urdf.string(), options);
+  RobotModelOptions o = options;
+  if (o.base_directory.empty()) o.base_directory = urdf.parent_path().empty() ? std::filesystem::path(".") : urdf.parent_path();
+  return parse(io::read_text_file(urdf), urdf.string(), o);
 }
 
 RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& source, const RobotModelOptions& options) {
@@ -338,6 +373,7 @@ RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& sourc
   };
 
   // Links in a stable order (the order of the file), then joints.
+  MeshCache meshes(options);
   std::vector<std::pair<int, std::string>> link_order;
   for (const auto& [name, link] : parsed->links_) link_order.emplace_back(link_line(name), name);
   std::sort(link_order.begin(), link_order.end());
@@ -372,10 +408,11 @@ RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& sourc
           shape.geometry = shape::Sphere{s.radius};
           break;
         }
-        default:
-          fail_at(row, "link '" + name +
-                           "': collision: geometry: only box, cylinder and sphere are supported (mesh collision "
-                           "geometry is not; approximate it with primitives)");
+        case urdf::Geometry::MESH:
+          shape.geometry = meshes.get(static_cast<const urdf::Mesh&>(*c->geometry),
+                                      detail::concat(source, ":", row, ": link '", name, "': collision"));
+          break;
+        default: fail_at(row, "link '" + name + "': collision: geometry: not a box, cylinder, sphere or mesh");
       }
       const std::string why = shape::validate(shape.geometry);
       if (!why.empty()) fail_at(row, "link '" + name + "': collision: geometry: " + why);
@@ -431,6 +468,7 @@ RobotModel RobotModel::parse(std::string_view urdf_xml, const std::string& sourc
   m.root_ = root_it->second;
   m.finalize(options);
   reject_locked_chain_joints(m, lines, source);
+  m.mesh_files_ = std::move(meshes.files);
   return m;
 }
 

@@ -55,7 +55,7 @@ std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const shape::Geometry& g,
                    return std::make_shared<fcl::Sphered>(s.radius + padding);
                  },
                  [&](const shape::TriangleMesh& m) -> std::shared_ptr<fcl::CollisionGeometryd> {
-                   // Meshes are not grown: padding applies to robot primitives only.
+                   // Meshes are not grown (CollisionWorld refuses a padding with robot meshes).
                    return mesh_tree<fcl::OBBRSSd>(m);
                  }},
       g);
@@ -137,6 +137,8 @@ struct CollisionWorld::Impl {
     const auto& links = model.links();
     for (std::size_t l = 0; l < links.size(); ++l) {
       for (const auto& s : links[l].collision) {
+        check_arg(opt.padding == 0.0 || !std::holds_alternative<shape::TriangleMesh>(s.geometry), "garrt::scene::CollisionWorld",
+                  "padding ", opt.padding, " m: link '", links[l].name, "' has mesh collision geometry, which cannot be grown");
         RobotGeometry g;
         g.link = static_cast<int>(l);
         g.link_T_shape = s.pose;

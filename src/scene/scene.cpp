@@ -136,17 +136,32 @@ void read_gripper_file(const detail::YamlReader& r, const YAML::Node& g, const s
   }
 }
 
+/// `robot.packages`: folders (relative to the scene file) that hold the URDF's `package://` packages.
+std::vector<std::filesystem::path> read_package_dirs(const detail::YamlReader& r, const YAML::Node& list,
+                                                     const std::filesystem::path& source) {
+  if (!list.IsSequence()) r.fail(list, "robot.packages", "expected a sequence of folders [dir, ...]");
+  std::vector<std::filesystem::path> dirs;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string field = "robot.packages[" + std::to_string(i) + "]";
+    dirs.push_back(resolve(source, r.string(list[i], field)));
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dirs.back(), ec)) r.fail(list[i], field, dirs.back().string() + ": not a folder");
+  }
+  return dirs;
+}
+
 /// The robot: its chain ends at robot.tip, which must be the gripper's tcp_link (the planner puts
 /// the tip on the grasp's TCP pose), and by default at that link (without a gripper: the URDF's
 /// default tip, RobotModelOptions::tip).
 void read_robot(const detail::YamlReader& r, const YAML::Node& root, const std::filesystem::path& source,
                 const SceneLoadOptions& options, Scene& scene) {
   const YAML::Node robot = r.require(root, "", "robot");
-  r.check_keys(robot, "robot", {"urdf", "base", "tip"});
+  r.check_keys(robot, "robot", {"urdf", "base", "tip", "packages"});
   const YAML::Node urdf = r.require(robot, "robot", "urdf");
   scene.urdf_path = resolve(source, r.string(urdf, "robot.urdf"));
   const bool explicit_tip = r.has(robot, "tip");
   robot::RobotModelOptions model_options;
+  if (r.has(robot, "packages")) model_options.package_dirs = read_package_dirs(r, robot["packages"], source);
   if (explicit_tip) model_options.tip = r.string(robot["tip"], "robot.tip");
   const std::string tcp = scene.gripper ? scene.gripper->urdf().tcp_link : std::string();
   if (!explicit_tip) model_options.tip = tcp;
@@ -173,7 +188,7 @@ void read_robot(const detail::YamlReader& r, const YAML::Node& root, const std::
   if (!geometry) {  // nothing would be checked: every plan "collision free", the pictures empty
     r.fail(urdf, "robot.urdf", scene.urdf_path.string() +
                                    ": no link has <collision> geometry (a URDF with <visual> elements only?): the planner "
-                                   "checks collisions with the links' <collision> boxes, cylinders and spheres");
+                                   "checks collisions with the links' <collision> boxes, cylinders, spheres and meshes");
   }
   const std::string not_an_arm = robot::why_not_six_revolute(scene.robot);
   if (options.require_arm && !not_an_arm.empty()) r.fail(urdf, "robot.urdf", scene.urdf_path.string() + ": " + not_an_arm);
@@ -252,6 +267,7 @@ std::vector<std::pair<std::string, std::string>> scene_files(const Scene& scene)
   }
   for (const auto& ob : scene.obstacles)
     if (!ob.mesh_path.empty()) out.emplace_back("mesh file of obstacle '" + ob.name + "'", ob.mesh_path.string());
+  for (const auto& m : scene.robot.mesh_files()) out.emplace_back("mesh file of robot.urdf", m.string());
   return out;
 }
 
@@ -354,6 +370,12 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
       scene.collision.padding = r.number(c["padding"], "collision.padding");
       if (scene.collision.padding < 0.0 || scene.collision.padding > 0.5) {
         r.fail(c["padding"], "collision.padding", "must be in [0, 0.5] m");
+      }
+      if (scene.collision.padding > 0.0 && !scene.robot.mesh_files().empty()) {
+        r.fail(c["padding"], "collision.padding", "a padding needs primitive links, and " + scene.urdf_path.string() +
+                                                      " has mesh collision geometry (" +
+                                                      scene.robot.mesh_files().front().filename().string() +
+                                                      "): meshes cannot be grown; leave padding out");
       }
     }
     if (r.has(c, "allow")) scene.allowed_contacts = read_allowed_contacts(r, c["allow"], scene);

@@ -310,7 +310,10 @@ TEST(RobotModelLoad, UnsupportedGeometryAndLimitsAreRejected) {
   <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>
 </robot>)";
   const std::string e = parse_error(mesh);
-  EXPECT_NE(e.find("bad.urdf:4: link 'b': collision: geometry: only box, cylinder and sphere"), std::string::npos) << e;
+  // parse() has no folder to find a relative mesh name in (load() uses the URDF's; tests/robot/test_urdf_mesh.cpp).
+  EXPECT_NE(e.find("bad.urdf:4: link 'b': collision: mesh: filename 'b.stl': a relative mesh file name needs the URDF's folder"),
+            std::string::npos)
+      << e;
 
   const std::string inverted = R"(<robot name="r">
   <link name="a"/>

@@ -1,4 +1,4 @@
-garrt_add_test(scene test_collision_world.cpp test_sphere_checker.cpp test_scene.cpp test_render.cpp test_mesh_obstacle.cpp)
+garrt_add_test(scene test_collision_world.cpp test_sphere_checker.cpp test_scene.cpp test_render.cpp test_mesh_obstacle.cpp test_robot_meshes.cpp)
 
 # Fuzz driver of the scene, URDF, object and gripper parsers (a deterministic mutation loop).
 add_executable(fuzz_scene fuzz_scene.cpp)

@@ -85,7 +85,7 @@ struct ExperimentOptions {
   /// checks). 0.3 rad (≈ 17°) cut the median planning time 4–6× in the cluttered scenes
   /// (docs/planning.md, "Extension step").
   double range = 0.3;
-  double padding_m = 0.0;              ///< planning safety margin (PlanningContext), not in the re-check
+  double padding_m = 0.0;              ///< planning safety margin (PlanningContext), not in the re-check; 0 for a robot with mesh links
   double motion_step_m = 0.01;         ///< in [1e-6, 1] m: workspace-bounded motion check; 0: joint step
   double resolution_deg = 1.0;         ///< motion check: joint-space step (deg), in [1e-6, 10]
   double recheck_resolution_deg = 0.1; ///< fine re-check of the returned path

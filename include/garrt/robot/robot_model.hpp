@@ -57,7 +57,8 @@ struct Joint {
   bool is_revolute() const { return type == JointType::kRevolute || type == JointType::kContinuous; }
 };
 
-/// A link of the URDF tree and its collision geometry (URDF `<collision>`: box, cylinder, sphere).
+/// A link of the URDF tree and its collision geometry (URDF `<collision>`: box, cylinder, sphere,
+/// or a mesh file read as a shape::TriangleMesh, checked as a surface).
 struct Link {
   std::string name;
   int parent_joint = -1;                 ///< the joint whose child this link is; −1 for the root
@@ -70,6 +71,12 @@ struct RobotModelOptions {
   /// Link that ends the kinematic chain. Empty: a link named "tcp", else "tool0", else the only
   /// leaf of the tree; a ParseError asks for a name when none of these exists.
   std::string tip;
+  /// Folders searched first for `package://NAME/...` mesh files: each is the package NAME itself or
+  /// holds a folder NAME. Then the URDF's folder and its ancestors, then ROS_PACKAGE_PATH's folders.
+  std::vector<std::filesystem::path> package_dirs;
+  /// Folder that relative mesh file names (and the ancestors searched for packages) start from.
+  /// Empty: load() uses the URDF file's folder; parse() refuses a relative mesh file name.
+  std::filesystem::path base_directory;
 };
 
 /// A serial-chain robot from URDF, with forward kinematics. A value type: copies are independent.
@@ -77,7 +84,8 @@ class RobotModel {
  public:
   /// Loads a URDF file with urdfdom.
   /// @throws ParseError "<file>:<line>: <element or field>: <what>" for malformed XML, URDF errors
-  ///         reported by urdfdom, unsupported joints or geometry (meshes), invalid limits (a
+  ///         reported by urdfdom, unsupported joints, a mesh file that cannot be found or read
+  ///         (docs/robot.md, "Mesh collision geometry"), invalid limits (a
   ///         revolute limit beyond ±200π rad among them), an
   ///         unknown tip link, or a URDF that is not a tree (a link that is the child of two
   ///         joints, or a cycle of links cut off from the root: a kinematic loop); IoError if the
@@ -92,6 +100,8 @@ class RobotModel {
   const std::string& name() const { return name_; }
   /// The file (or source string) the model was read from.
   const std::string& source() const { return source_; }
+  /// The mesh files of the links' collision geometry, as found, each once, in the order of the file.
+  const std::vector<std::filesystem::path>& mesh_files() const { return mesh_files_; }
 
   /// Number of active joints, the size of q.
   std::size_t dof() const { return active_.size(); }
@@ -165,6 +175,7 @@ class RobotModel {
 
   std::string name_;
   std::string source_;
+  std::vector<std::filesystem::path> mesh_files_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<int> order_;   // link indices, parents before children

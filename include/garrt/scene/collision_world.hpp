@@ -73,7 +73,8 @@ struct Proximity {
 class CollisionWorld {
  public:
   /// @param model the robot (copied); @param world_T_base where its base sits in the world.
-  /// @throws InvalidArgument for a non-finite base pose or a negative padding.
+  /// @throws InvalidArgument for a non-finite base pose, a negative padding, or a padding with a
+  ///         robot link of mesh geometry (a mesh cannot be grown).
   CollisionWorld(robot::RobotModel model, const Eigen::Isometry3d& world_T_base, const CollisionOptions& options = {});
   /// The world of a scene: its robot (gripper opening applied), obstacles, and object.
   explicit CollisionWorld(const Scene& scene);

@@ -1,0 +1,33 @@
+#pragma once
+// URDF <mesh> collision geometry: where its file is, and the mesh in the link's collision frame.
+// Private to the robot module.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "garrt/shape/shape.hpp"
+
+namespace garrt::robot::internal {
+
+/// Where a URDF mesh file name points, or why it points nowhere.
+struct MeshLocation {
+  std::filesystem::path path;  ///< the file found (empty when `problem` is set)
+  std::string problem;         ///< "package 'ur_description' not found (looked in: …)", or empty
+};
+
+/// Resolves a `<mesh filename>`: `package://NAME/REST` in the first of `package_dirs`, the URDF's
+/// folder and its ancestors, and ROS_PACKAGE_PATH's folders that is the package NAME or holds a
+/// folder NAME with REST in it; `file:///abs` as that path; any other name relative to `base`
+/// (refused when `base` is empty). Other URI schemes are refused.
+MeshLocation locate_urdf_mesh(const std::string& filename, const std::filesystem::path& base,
+                              const std::vector<std::filesystem::path>& package_dirs);
+
+/// The mesh file's triangles scaled by the URDF's per-axis `scale` (a mirroring scale keeps the
+/// triangles outward), every part in one mesh.
+/// @throws ParseError "<file>: <what>" as shape::read_mesh_file(), and for a size outside
+///         [1e-4, 10] m after the scale (with the scale that would fit: `scale="0.001 0.001 0.001"`).
+shape::TriangleMesh read_urdf_mesh(const std::filesystem::path& file, const Eigen::Vector3d& scale);
+
+}  // namespace garrt::robot::internal
