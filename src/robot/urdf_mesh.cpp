@@ -90,6 +90,8 @@ MeshLocation locate_urdf_mesh(const std::string& filename, const fs::path& base,
     }
   }
   if (!is_file(path)) return {{}, path.string() + ": does not exist"};
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return {{}, path.string() + ": not a regular file (a device or a pipe)"};
   return {path, {}};
 }
 

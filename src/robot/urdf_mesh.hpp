@@ -20,7 +20,8 @@ struct MeshLocation {
 /// Resolves a `<mesh filename>`: `package://NAME/REST` in the first of `package_dirs`, the URDF's
 /// folder and its ancestors, and ROS_PACKAGE_PATH's folders that is the package NAME or holds a
 /// folder NAME with REST in it; `file:///abs` as that path; any other name relative to `base`
-/// (refused when `base` is empty). Other URI schemes are refused.
+/// (refused when `base` is empty). Other URI schemes, and files that are not regular files (a
+/// device such as /dev/zero, a pipe), are refused.
 MeshLocation locate_urdf_mesh(const std::string& filename, const std::filesystem::path& base,
                               const std::vector<std::filesystem::path>& package_dirs);
 

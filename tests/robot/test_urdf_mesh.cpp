@@ -130,6 +130,7 @@ TEST(UrdfMesh, AMeshThatCannotBeUsedIsRefusedAtItsLine) {
            "(give the <mesh> scale=\"0.001 0.001 0.001\")"},
       {R"(<mesh filename="mm.stl" scale="0.001 0 0.001"/>)", "collision: mesh: scale: each factor finite, non-zero"},
       {R"(<mesh filename="junk.stl"/>)", "collision: mesh: " + (dir.path() / "junk.stl").string() + ": "},
+      {R"(<mesh filename="/dev/zero"/>)", "filename '/dev/zero': /dev/zero: not a regular file"},
   };
   for (const auto& c : cases) {
     const std::string e = load_error(dir.write("r.urdf", two_links(c.geometry)));

@@ -50,6 +50,31 @@ TEST_F(GarrtPlan, PlansAndWritesResultsAndBenchmarkLog) {
   EXPECT_NE(r.err.find("ga-rrt"), std::string::npos);
 }
 
+// A URDF with a mesh link (the UP6's base box as an STL beside it): garrt-plan plans with it and
+// refuses --padding, which a mesh cannot take, before any work.
+TEST_F(GarrtPlan, ARobotWithMeshLinksPlansAndRefusesAPadding) {
+  const auto m = run_tool(GARRT_MESH_EXE, "--box 0.4,0.4,0.12 -q -o " + (dir_ / "base.stl").string());
+  ASSERT_EQ(m.code, 0) << m.err;
+  const std::string box = R"(<geometry><box size="0.4 0.4 0.12"/></geometry></collision>)";
+  std::string urdf = slurp(std::string(GARRT_DATA_DIR) + "/robots/up6/up6.urdf");
+  const auto at = urdf.find(box, urdf.find("<collision>"));
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, box.size(), R"(<geometry><mesh filename="base.stl"/></geometry></collision>)");
+  write("up6_mesh.urdf", urdf);
+  std::string text = slurp(env1());
+  text.replace(text.find("../robots/up6/up6.urdf"), 22, (dir_ / "up6_mesh.urdf").string());
+  const std::string s = scene("mesh.yaml", text);
+  const std::string d = density("d.json", planning::testing::handle_density());
+  const auto ok = run_tool(GARRT_PLAN_EXE, s + " --density " + d + " --runs 2 --seed 4 -q -o " + (dir_ / "r.json").string());
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(json("r.json")["summary"]["success_rate"].get<double>(), 1.0);
+  const auto padded = run_tool(GARRT_PLAN_EXE, s + " --density " + d + " --padding 0.01 -q -o " + (dir_ / "p.json").string());
+  EXPECT_EQ(padded.code, 2) << padded.err;
+  EXPECT_NE(padded.err.find("--padding: " + (dir_ / "up6_mesh.urdf").string() + " has mesh collision geometry"), std::string::npos)
+      << padded.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "p.json"));
+}
+
 TEST_F(GarrtPlan, SameSeedSameResultAcrossProcesses) {
   const std::string d = density("d.json", planning::testing::handle_density());
   const std::string s4 = std::string(GARRT_DATA_DIR) + "/scenes/env4.yaml";
