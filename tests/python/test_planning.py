@@ -349,3 +349,32 @@ def test_a_scene_pickles_and_copies_by_its_file_text_and_name(env1, data_dir):
         a = env1.plan(runs=1, seed=3, time_limit=2, progress=False).results
         b = other.plan(runs=1, seed=3, time_limit=2, progress=False).results
         assert a["runs"][0]["path"] == b["runs"][0]["path"] and a["scene_sha256"] == b["scene_sha256"]
+
+
+def test_a_robot_with_package_meshes_loads_and_collides_like_its_primitives(tmp_path, data_dir, run_tool, env1):
+    """The UP6 base box as package://up6_description/meshes/base.stl inside a ROS-style package."""
+    pkg = tmp_path / "ws" / "up6_description"
+    (pkg / "meshes").mkdir(parents=True)
+    (pkg / "urdf").mkdir()
+    run_tool("garrt-mesh", "--box", "0.4,0.4,0.12", "--units", "mm", "-q", "-o", pkg / "meshes" / "base.stl")
+    box = '<geometry><box size="0.4 0.4 0.12"/></geometry></collision>'
+    urdf = (data_dir / "robots" / "up6" / "up6.urdf").read_text()
+    at = urdf.index(box, urdf.index("<collision>"))
+    mesh = '<geometry><mesh filename="package://up6_description/meshes/base.stl" scale="0.001 0.001 0.001"/></geometry></collision>'
+    (pkg / "urdf" / "up6.urdf").write_text(urdf[:at] + mesh + urdf[at + len(box):])
+    text = (data_dir / "scenes" / "env1.yaml").read_text().replace("../robots/up6/up6.urdf", str(pkg / "urdf" / "up6.urdf"))
+    (tmp_path / "s.yaml").write_text(text.replace("../", str(data_dir) + "/"))
+    scene = garrt.Scene.load(tmp_path / "s.yaml")
+    rng = np.random.default_rng(7)
+    lo, hi = env1.robot.lower_limits, env1.robot.upper_limits
+    qs = rng.uniform(lo, hi, size=(300, 6))
+    prim = [env1.in_collision(q) for q in qs]
+    meshed = [scene.in_collision(q) for q in qs]
+    assert any(prim)
+    assert all(p or not m for p, m in zip(prim, meshed))  # the mesh box is the primitive's surface
+    assert sum(p and not m for p, m in zip(prim, meshed)) <= 3
+    # Outside the package (no folder above it holds up6_description) the package is not found.
+    (tmp_path / "up6.urdf").write_text(urdf[:at] + mesh + urdf[at + len(box):])
+    (tmp_path / "t.yaml").write_text(text.replace(str(pkg / "urdf" / "up6.urdf"), str(tmp_path / "up6.urdf")).replace("../", str(data_dir) + "/"))
+    with pytest.raises(ValueError, match="package 'up6_description' with meshes/base.stl not found"):
+        garrt.Scene.load(tmp_path / "t.yaml")
