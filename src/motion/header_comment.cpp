@@ -1,6 +1,10 @@
 #include "header_comment.hpp"
 
+#include <optional>
 #include <utility>
+
+#include "garrt/error.hpp"
+#include "garrt/io/csv.hpp"
 
 namespace garrt::motion::detail {
 
@@ -57,6 +61,34 @@ std::vector<CommentEntry> leading_comments(std::string_view text) {
     ++line;
   }
   return out;
+}
+
+void once(std::size_t& first, const CommentEntry& e, const std::string& source, const char* what) {
+  if (first != 0) {
+    throw ParseError(garrt::detail::concat(source, ":", e.line, ": ", what, " given a second time (first on line ", first,
+                                           ")"));
+  }
+  first = e.line;
+}
+
+bool is_units_key(const std::string& key) { return key == "units" || key == "position_units" || key == "unit"; }
+bool is_angle_units_key(const std::string& key) { return key == "angle_units" || key == "angles"; }
+
+LengthUnit parse_units_entry(const CommentEntry& e, const std::string& source) {
+  const std::optional<LengthUnit> u = parse_length_unit(e.value);
+  if (!u) {
+    throw ParseError(garrt::detail::concat(source, ":", e.line, ": unknown units ", io::quote_for_message(e.value),
+                                           " (mm, cm, m, in)"));
+  }
+  return *u;
+}
+
+bool parse_angle_units_entry(const CommentEntry& e, const std::string& source) {
+  const std::string v = normalise_key(e.value);
+  if (v == "deg" || v == "degrees" || v == "degree") return false;
+  if (v == "rad" || v == "radians" || v == "radian") return true;
+  throw ParseError(garrt::detail::concat(source, ":", e.line, ": unknown angle units ", io::quote_for_message(e.value),
+                                         " (deg, rad)"));
 }
 
 }  // namespace garrt::motion::detail

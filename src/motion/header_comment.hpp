@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "garrt/motion/units.hpp"
+
 namespace garrt::motion::detail {
 
 struct CommentEntry {
@@ -28,5 +30,22 @@ std::string normalise_key(std::string_view key);
 /// Entries of the leading comment block of `text` (comment and blank lines before the first
 /// other line). A UTF-8 byte-order mark is skipped.
 std::vector<CommentEntry> leading_comments(std::string_view text);
+
+/// Refuses a second entry of one setting (it would silently replace the first): throws
+/// "<source>:<line>: <what> given a second time (first on line <first>)" if `first` is set, else
+/// sets it to e.line.
+void once(std::size_t& first, const CommentEntry& e, const std::string& source, const char* what);
+
+/// Keys of the position unit (`units`, `position_units`, `unit`) and of the angle unit
+/// (`angle_units`, `angles`), shared by recordings and targets files.
+bool is_units_key(const std::string& key);
+bool is_angle_units_key(const std::string& key);
+
+/// The value of a units entry: mm, cm, m, in; throws "<source>:<line>: unknown units 'x' (mm, cm, m, in)".
+LengthUnit parse_units_entry(const CommentEntry& e, const std::string& source);
+
+/// The value of an angle-units entry: true for rad/radians/radian, false for deg/degrees/degree;
+/// throws "<source>:<line>: unknown angle units 'x' (deg, rad)".
+bool parse_angle_units_entry(const CommentEntry& e, const std::string& source);
 
 }  // namespace garrt::motion::detail

@@ -72,36 +72,16 @@ struct HeaderComment {
 HeaderComment read_header_comment(std::string_view text, const std::string& source, RecordingHeader& header) {
   HeaderComment h;
   std::size_t rate_line = 0, units_line = 0, angles_line = 0;
-  // A second entry of one setting silently replaced the first: refused, naming both lines.
-  auto once = [&](std::size_t& first, const detail::CommentEntry& e, const char* what) {
-    if (first != 0) {
-      throw ParseError(garrt::detail::concat(source, ":", e.line, ": ", what, " given a second time (first on line ",
-                                             first, ")"));
-    }
-    first = e.line;
-  };
   for (const detail::CommentEntry& e : detail::leading_comments(text)) {
     if (e.key == "sampling_rate_hz" || e.key == "sampling_rate" || e.key == "sample_rate_hz" || e.key == "sample_rate") {
-      once(rate_line, e, "the sampling rate");
+      detail::once(rate_line, e, source, "the sampling rate");
       h.rate = parse_rate(e.value, source, e.line);
-    } else if (e.key == "units" || e.key == "position_units" || e.key == "unit") {
-      once(units_line, e, "the units");
-      h.units = parse_length_unit(e.value);
-      if (!h.units) {
-        throw ParseError(garrt::detail::concat(source, ":", e.line, ": unknown units ", io::quote_for_message(e.value),
-                                               " (mm, cm, m, in)"));
-      }
-    } else if (e.key == "angle_units" || e.key == "angles") {
-      once(angles_line, e, "the angle units");
-      const std::string v = detail::normalise_key(e.value);
-      if (v == "deg" || v == "degrees" || v == "degree") {
-        h.radians = false;
-      } else if (v == "rad" || v == "radians" || v == "radian") {
-        h.radians = true;
-      } else {
-        throw ParseError(garrt::detail::concat(source, ":", e.line, ": unknown angle units ",
-                                               io::quote_for_message(e.value), " (deg, rad)"));
-      }
+    } else if (detail::is_units_key(e.key)) {
+      detail::once(units_line, e, source, "the units");
+      h.units = detail::parse_units_entry(e, source);
+    } else if (detail::is_angle_units_key(e.key)) {
+      detail::once(angles_line, e, source, "the angle units");
+      h.radians = detail::parse_angle_units_entry(e, source);
     } else {
       header.comments.emplace_back(e.key, e.value);
     }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <utility>
 
+#include "garrt/constants.hpp"
 #include "garrt/error.hpp"
 #include "garrt/io/atomic_file.hpp"
 #include "garrt/io/csv.hpp"
@@ -73,8 +74,31 @@ double parse_coordinate(std::string_view field, const std::string& source, std::
   return x;
 }
 
+/// What the header comment of a targets file gives: the position unit and whether Euler angles
+/// are in radians, read as a recordings file's (the same keys and values; each at most once).
+struct TargetComment {
+  std::optional<LengthUnit> units;
+  bool radians = false;
+};
+
+TargetComment read_target_comment(std::string_view text, const std::string& source) {
+  TargetComment c;
+  std::size_t units_line = 0, angles_line = 0;
+  for (const detail::CommentEntry& e : detail::leading_comments(text)) {
+    if (detail::is_units_key(e.key)) {
+      detail::once(units_line, e, source, "the units");
+      c.units = detail::parse_units_entry(e, source);
+    } else if (detail::is_angle_units_key(e.key)) {
+      detail::once(angles_line, e, source, "the angle units");
+      c.radians = detail::parse_angle_units_entry(e, source);
+    }
+  }
+  return c;
+}
+
 TargetEntry parse_row(const std::vector<std::string>& row, std::size_t line, const TargetLayout& l,
-                      const std::string& source, const std::optional<LengthUnit>& units) {
+                      const std::string& source, const TargetComment& comment) {
+  const std::optional<LengthUnit>& units = comment.units;
   TargetEntry e;
   e.line = line;
   e.target = row[l.target];
@@ -94,7 +118,8 @@ TargetEntry parse_row(const std::vector<std::string>& row, std::size_t line, con
     e.world_T_target.orientation = q / length;
   } else if (l.euler_found == 3) {
     double a[3];
-    for (int k = 0; k < 3; ++k) a[k] = io::parse_double(row[l.euler[k]], source, line, kEulerNames[k]);
+    const double to_degrees = comment.radians ? kDegPerRad : 1.0;
+    for (int k = 0; k < 3; ++k) a[k] = io::parse_double(row[l.euler[k]], source, line, kEulerNames[k]) * to_degrees;
     e.world_T_target.orientation = quaternion_from_az_el_ro(a[0], a[1], a[2]);
   }
   return e;
@@ -125,20 +150,13 @@ std::vector<std::string> TargetTable::target_names() const {
 TargetTable parse_targets(std::string_view text, const std::string& source) {
   TargetTable table;
   table.source = source;
-  for (const detail::CommentEntry& e : detail::leading_comments(text)) {
-    if (e.key == "units" || e.key == "position_units" || e.key == "unit") {
-      table.units = parse_length_unit(e.value);
-      if (!table.units) {
-        throw ParseError(garrt::detail::concat(source, ":", e.line, ": unknown units ", io::quote_for_message(e.value),
-                                               " (mm, cm, m, in)"));
-      }
-    }
-  }
+  const TargetComment comment = read_target_comment(text, source);
+  table.units = comment.units;
   const io::CsvTable csv = io::parse_csv(text, source);
   if (csv.header.empty()) throw ParseError(garrt::detail::concat(source, ": empty file: no header row"));
   const TargetLayout layout = map_header(io::CsvColumns(csv));
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
-    TargetEntry e = parse_row(csv.rows[r], csv.row_lines[r], layout, source, table.units);
+    TargetEntry e = parse_row(csv.rows[r], csv.row_lines[r], layout, source, comment);
     for (const TargetEntry& other : table.entries) {
       if (other.subject == e.subject && other.target == e.target) {
         throw ParseError(garrt::detail::concat(source, ":", e.line, ": duplicate target ", io::quote_for_message(e.target),

@@ -52,6 +52,23 @@ TEST(Targets, OptionalColumns) {
             1e-14);
 }
 
+// "# angle_units: rad" was ignored (the angles read as degrees) and a second units line replaced
+// the first: both as the recordings' header comment now, with the same keys and values.
+TEST(Targets, AngleUnitsAndRepeatedUnitsAsInRecordings) {
+  const garrt::geometry::Quaternion rz = garrt::geometry::from_axis_angle(Eigen::Vector3d::UnitZ(), 3.141592653589793 / 2);
+  for (const char* comment : {"# angle_units: rad\n", "# Angles: Radians\n", "# units: cm; angle_units: radian\n"}) {
+    const TargetTable t = parse_targets(std::string(comment) + "target,x,y,z,az,el,ro\nNC,1,2,3,1.5707963267948966,0,0\n", "t.csv");
+    EXPECT_LT(garrt::geometry::rotation_angle(t.find("s", "NC")->orientation, rz), 1e-14) << comment;
+  }
+  const TargetTable deg = parse_targets("# angle_units: deg\ntarget,x,y,z,az,el,ro\nNC,1,2,3,90,0,0\n", "t.csv");
+  EXPECT_LT(garrt::geometry::rotation_angle(deg.find("s", "NC")->orientation, rz), 1e-14);
+  EXPECT_EQ(error_of("# angle_units: grad\ntarget,x,y,z\n"), "targets.csv:1: unknown angle units 'grad' (deg, rad)");
+  EXPECT_EQ(error_of("# units: cm\n# units: mm\ntarget,x,y,z\n"),
+            "targets.csv:2: the units given a second time (first on line 1)");
+  EXPECT_EQ(error_of("# angle_units: rad\n# angles: deg\ntarget,x,y,z\n"),
+            "targets.csv:2: the angle units given a second time (first on line 1)");
+}
+
 TEST(Targets, Errors) {
   EXPECT_EQ(error_of(""), "targets.csv: empty file: no header row");
   EXPECT_EQ(error_of("subject,x,y,z\n"), "targets.csv:1: missing required column 'target'");

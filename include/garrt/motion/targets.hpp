@@ -13,7 +13,9 @@
 /// means every subject); orientation optional, as `qw,qx,qy,qz` or Polhemus `az,el,ro` in degrees
 /// (identity when absent: the target-centred frame is then the world frame translated to the
 /// target, as in the thesis, §5.2.4). `# units:` in the header comment is optional; when given,
-/// positions are converted to the recording's units by the analysis. Other columns are ignored.
+/// positions are converted to the recording's units by the analysis; `# angle_units: rad` makes
+/// az,el,ro radians. Both are read as in a recordings file (same keys and values, each at most
+/// once). Other columns are ignored.
 
 #include <cstddef>
 #include <filesystem>
@@ -57,7 +59,10 @@ struct TargetTable {
 ///   "<source>:<line>: column target: empty"; "<source>:<line>: column y: not a number: 'abc'";
 ///   "<source>:<line>: columns qw,qx,qy,qz: quaternion length 0.5 is not within 1e-3 of 1";
 ///   "<source>:<line>: duplicate target 'NC' for subject 'P01' (first on line 4)";
-///   "<source>:<line>: unknown units 'furlong' (mm, cm, m, in)"; and the errors of io::parse_csv().
+///   "<source>:<line>: unknown units 'furlong' (mm, cm, m, in)";
+///   "<source>:<line>: unknown angle units 'grad' (deg, rad)";
+///   "<source>:<line>: the units given a second time (first on line 1)" (so the angle units);
+///   and the errors of io::parse_csv().
 TargetTable parse_targets(std::string_view text, const std::string& source);
 
 /// Reads a targets file; messages name the path as given.
