@@ -39,6 +39,9 @@ std::int64_t parse_frame(std::string_view field, const std::string& source, std:
   if (first != last && *first == '+') ++first;
   const std::from_chars_result r = std::from_chars(first, last, v);
   if (field.empty()) io::throw_column_error(source, line, "frame", "empty");
+  if (r.ec == std::errc::result_out_of_range) {
+    io::throw_column_error(source, line, "frame", "out of range (beyond 64-bit integers): " + io::quote_for_message(field));
+  }
   if (r.ec != std::errc() || r.ptr != last || first == last) {
     io::throw_column_error(source, line, "frame", "not an integer: " + io::quote_for_message(field));
   }

@@ -149,6 +149,11 @@ TEST(Recording, ErrorsNameFileLineAndColumn) {
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,0,1,abc,3,1,0,0,0\n"), "rec.csv:4: column y: not a number: 'abc'");
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,0,1,2,3,1,0,0,0\nS,g,,1,NC,M2,1.5,0,1,2,3,1,0,0,0\n"),
             "rec.csv:5: column frame: not an integer: '1.5'");
+  // 2⁶³ is an integer, beyond int64: it used to be called "not an integer".
+  EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,9223372036854775808,0,1,2,3,1,0,0,0\n"),
+            "rec.csv:4: column frame: out of range (beyond 64-bit integers): '9223372036854775808'");
+  EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,-9223372036854775809,0,1,2,3,1,0,0,0\n"),
+            "rec.csv:4: column frame: out of range (beyond 64-bit integers): '-9223372036854775809'");
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,,1,2,3,1,0,0,0\n"), "rec.csv:4: column time_s: empty");
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,0,1,2,3,1,0,0,inf\n"), "rec.csv:4: column qz: not finite: 'inf'");
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,0,1,2,3,1,0,0\n"), "rec.csv:4: expected 15 fields, found 14");

@@ -121,7 +121,8 @@ struct RecordingReadOptions {
 ///   "<source>:<line>: duplicate column 'x' (columns 9 and 16)";
 ///   "<source>:<line>: expected 15 fields, found 14";
 ///   "<source>:<line>: column subject: empty" (labels other than affected_side must be given);
-///   "<source>:<line>: column frame: not an integer: '1.5'";
+///   "<source>:<line>: column frame: not an integer: '1.5'" (or "out of range (beyond 64-bit
+///   integers): '9223372036854775808'");
 ///   "<source>:<line>: column x: not a number: 'abc'" (parse_double(); empty and "nan" in x..qz
 ///   mean a missing sample instead); and the quoting errors of io::parse_csv().
 Recording parse_recording(std::string_view text, const std::string& source,
