@@ -216,6 +216,27 @@ void add_subjects(const GroupFit& gf, const TrialAnalysis& analysis, int K, Grou
   }
 }
 
+/// A row with trials = 0 for each subject with trials in a group but none accepted there, after
+/// the group's other rows (at the end for a group with no density); cluster counts 0.
+void add_unaccepted_subjects(const TrialAnalysis& analysis, GroupAnalysis& out) {
+  for (const TrialResult& t : analysis.trials) {
+    const std::string& g = group_key(t, out.group_by);
+    auto in_group = [&](const SubjectRow& r) { return r.group == g; };
+    if (std::any_of(out.subjects.begin(), out.subjects.end(),
+                    [&](const SubjectRow& r) { return in_group(r) && r.subject == t.subject; }))
+      continue;
+    SubjectRow row{t.subject, g, {}, 0, {}, 0, 0};
+    std::set<std::string> sides;
+    for (const TrialResult& u : analysis.trials)
+      if (u.subject == t.subject && group_key(u, out.group_by) == g) sides.insert(u.affected_side);
+    for (const std::string& side : sides) row.affected_side += (row.affected_side.empty() ? "" : "/") + side;
+    for (const GroupFit& gf : out.groups)
+      if (gf.group == g) row.counts.assign(gf.fit.summary.mixture.size(), 0);
+    const auto last = std::find_if(out.subjects.rbegin(), out.subjects.rend(), in_group);
+    out.subjects.insert(last.base(), std::move(row));
+  }
+}
+
 }  // namespace
 
 GroupAnalysis analyse_groups(const TrialAnalysis& analysis, const GroupAnalysisOptions& options,
@@ -253,6 +274,7 @@ GroupAnalysis analyse_groups(const TrialAnalysis& analysis, const GroupAnalysisO
     add_subjects(gf, analysis, K, out);
     out.groups.push_back(std::move(gf));
   }
+  add_unaccepted_subjects(analysis, out);
   return out;
 }
 

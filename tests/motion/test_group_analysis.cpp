@@ -282,6 +282,45 @@ TEST(GroupAnalysis, SummaryEscapesMarkupInLabelsAndFencesFileNames) {
   fs::remove_all(dir);
 }
 
+std::string summary_of(const TrialAnalysis& a, const GroupAnalysis& g) {
+  std::ostringstream os;
+  write_summary_md(os, a, g);
+  return os.str();
+}
+
+// A subject whose trials were all rejected vanished from subjects.csv and the Subjects table.
+TEST(GroupAnalysis, ASubjectWithNoAcceptedTrialIsListedWithZeroTrials) {
+  TrialAnalysis a = fixture().trials;
+  const std::string gone = a.trials.front().subject;
+  for (TrialResult& t : a.trials) {
+    if (t.subject != gone) continue;
+    t.status = TrialStatus::no_movement;
+    t.target_T_wrist.reset();
+  }
+  GroupAnalysisOptions o;
+  o.fit.iterations = 50;
+  o.fit.chains = 1;
+  const GroupAnalysis g = analyse_groups(a, o);
+  std::size_t found = 0;
+  for (const SubjectRow& s : g.subjects) {
+    if (s.subject != gone) continue;
+    ++found;
+    EXPECT_EQ(s.trials, 0u);
+    EXPECT_EQ(s.group, a.trials.front().group);
+    EXPECT_EQ(s.affected_side, a.trials.front().affected_side);
+    EXPECT_EQ(s.dominant, 0);
+  }
+  EXPECT_EQ(found, 1u);
+  EXPECT_EQ(g.subjects.size(), fixture().groups.subjects.size());
+  std::ostringstream csv;
+  write_subjects_csv(csv, g);
+  EXPECT_NE(csv.str().find("\n" + gone + "," + a.trials.front().group + "," + a.trials.front().affected_side + ",0,"),
+            std::string::npos) << csv.str();
+  const std::string md = summary_of(a, g);
+  EXPECT_NE(md.find("| " + gone + " | " + a.trials.front().group + " | " + a.trials.front().affected_side + " | 0 |"),
+            std::string::npos) << md;
+}
+
 TEST(GroupAnalysis, BadOptionsAndNoAcceptedTrialThrow) {
   GroupAnalysisOptions o;
   o.group_by = "colour";

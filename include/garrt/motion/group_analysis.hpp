@@ -63,7 +63,7 @@ struct CompositionRow {
 /// One subject's trials by cluster of their group's density.
 struct SubjectRow {
   std::string subject, group, affected_side;
-  std::size_t trials = 0;           ///< accepted trials
+  std::size_t trials = 0;           ///< accepted trials (0: the subject's trials in the group were all rejected)
   std::vector<std::size_t> counts;  ///< per cluster 1..K of the group
   std::size_t unassigned = 0;
   int dominant = 0;                 ///< cluster with most trials (lowest number on ties), 0 if none
