@@ -61,6 +61,9 @@ std::string md(const std::string& label) {
   return out;
 }
 
+// A group label in summary.md: md(label), or "(none)" for an empty one (in every list and table).
+std::string md_label(const std::string& label) { return label.empty() ? std::string("(none)") : md(label); }
+
 // A file name in summary.md as a code span (its text shown as it is, '\' too): control bytes
 // escaped, fenced by one backtick more than its longest run of them, spaced when it starts or ends
 // with one; an empty name is "(none)".
@@ -101,7 +104,7 @@ std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysi
   for (const GroupFit& gf : g.groups) fitted[gf.group] = 1;
   for (const auto& [group, n] : all)
     if (!fitted.count(group))
-      notes.push_back(g.group_by + " **" + (group.empty() ? "(none)" : md(group)) + "**: no accepted trial of " + std::to_string(n) +
+      notes.push_back(g.group_by + " **" + md_label(group) + "**: no accepted trial of " + std::to_string(n) +
                       " (reasons in `trials.csv`), no density");
   std::map<std::string, std::set<std::string>> groups_of, sides_of;
   for (const TrialResult& t : a.trials) {
@@ -110,7 +113,7 @@ std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysi
   }
   auto list = [](const std::set<std::string>& v) {
     std::string out;
-    for (const auto& x : v) out += (out.empty() ? "" : ", ") + (x.empty() ? std::string("(none)") : md(x));
+    for (const auto& x : v) out += (out.empty() ? "" : ", ") + md_label(x);
     return out;
   };
   for (const auto& [subject, v] : groups_of)
@@ -369,7 +372,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
     os << " details in `trials.csv`.\n\n";
   }
   for (const GroupFit& gf : g.groups) {
-    os << "- " << g.group_by << " **" << (gf.group.empty() ? "(none)" : md(gf.group)) << "**: " << gf.trials.size() << " poses, K = "
+    os << "- " << g.group_by << " **" << md_label(gf.group) << "**: " << gf.trials.size() << " poses, K = "
        << gf.fit.summary.mixture.size() << ", " << gf.fit.iterations << " iterations per chain"
        << (gf.fit.converged ? "" : " (did **not** converge: split R̂ ≥ target)") << "\n";
   }
@@ -380,7 +383,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
   std::size_t few = 0;
   for (const ClusterSummary& c : g.clusters) {
     few += c.count < kFewPoses;
-    os << "| " << md(c.group) << " | " << c.cluster << " | " << fmt(c.weight, 3) << " | " << c.count << " | ["
+    os << "| " << md_label(c.group) << " | " << c.cluster << " | " << fmt(c.weight, 3) << " | " << c.count << " | ["
        << fmt(c.mean[0], ld) << ", " << fmt(c.mean[1], ld) << ", " << fmt(c.mean[2], ld) << "] | "
        << fmt(c.covariance(0, 0), ad) << ", " << fmt(c.covariance(1, 1), ad) << ", "
        << fmt(c.covariance(2, 2), ad) << " | " << fmt(c.position_variance, ad) << " | "
@@ -395,11 +398,11 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
   os << "\n## Distances between cluster means\n\n| " << g.group_by << " | clusters | position (" << u
      << ") | orientation (deg) |\n|---|---|---|---|\n";
   for (const ClusterDistance& d : g.distances)
-    os << "| " << md(d.group) << " | " << d.a << "–" << d.b << " | " << fmt(d.position, ld) << " | "
+    os << "| " << md_label(d.group) << " | " << d.a << "–" << d.b << " | " << fmt(d.position, ld) << " | "
        << fmt(d.orientation_deg, 1) << " |\n";
   os << "\n## Composition by target\n\n| " << g.group_by << " | cluster | target | trials |\n|---|---|---|---|\n";
   for (const CompositionRow& r : g.composition)
-    os << "| " << md(r.group) << " | " << (r.cluster > 0 ? std::to_string(r.cluster) : "unassigned") << " | " << md(r.target)
+    os << "| " << md_label(r.group) << " | " << (r.cluster > 0 ? std::to_string(r.cluster) : "unassigned") << " | " << md(r.target)
        << " | " << r.count << " |\n";
   const int K = max_clusters(g);
   os << "\n## Subjects\n\n| subject | " << g.group_by << " | affected side | trials |";
@@ -408,7 +411,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
   for (int j = 0; j <= K + 1; ++j) os << "---|";
   os << "\n";
   for (const SubjectRow& s : g.subjects) {
-    os << "| " << md(s.subject) << " | " << md(s.group) << " | " << md(s.affected_side) << " | " << s.trials << " |";
+    os << "| " << md(s.subject) << " | " << md_label(s.group) << " | " << md(s.affected_side) << " | " << s.trials << " |";
     for (int j = 0; j < K; ++j)
       os << " " << (j < static_cast<int>(s.counts.size()) ? std::to_string(s.counts[static_cast<std::size_t>(j)]) : "") << " |";
     os << " " << s.unassigned << " | " << dominant_text(s) << " |\n";

@@ -321,6 +321,26 @@ TEST(GroupAnalysis, ASubjectWithNoAcceptedTrialIsListedWithZeroTrials) {
             std::string::npos) << md;
 }
 
+// An empty group label was "(none)" in summary.md's list but an empty cell in its tables.
+TEST(GroupAnalysis, AnEmptyGroupLabelIsNoneInEveryTable) {
+  TrialAnalysis a = fixture().trials;
+  GroupAnalysis g = fixture().groups;
+  auto blank = [](std::string& s) {
+    if (s == "control") s.clear();
+  };
+  for (TrialResult& t : a.trials) blank(t.group);
+  for (GroupFit& x : g.groups) blank(x.group);
+  for (ClusterSummary& x : g.clusters) blank(x.group);
+  for (ClusterDistance& x : g.distances) blank(x.group);
+  for (CompositionRow& x : g.composition) blank(x.group);
+  for (SubjectRow& x : g.subjects) blank(x.group);
+  const std::string md = summary_of(a, g);
+  EXPECT_NE(md.find("- group **(none)**: "), std::string::npos) << md;
+  EXPECT_NE(md.find("\n| (none) | 1 | "), std::string::npos) << md;                // Clusters, Composition
+  EXPECT_NE(md.find(" | (none) |  | "), std::string::npos) << md;                  // Subjects (controls: no side)
+  EXPECT_EQ(md.find("\n|  |"), std::string::npos) << md;
+}
+
 TEST(GroupAnalysis, BadOptionsAndNoAcceptedTrialThrow) {
   GroupAnalysisOptions o;
   o.group_by = "colour";
