@@ -82,19 +82,51 @@ Rejection check_increasing(const SensorTrack& s) {
   return {};
 }
 
-Rejection check_sampling(const SensorTrack& s, const TrackLimits& k) {
-  const double frame_dt = 1.0 / k.fs;
-  for (std::size_t i = 1; i < s.size(); ++i) {
-    const double df = frame_step(s.frame[i - 1], s.frame[i]);
-    const double dt = s.time_s[i] - s.time_s[i - 1];
-    if (!(std::abs(dt - df * frame_dt) <= 0.5 * frame_dt)) {
+/// Largest relative difference between the rate the time stamps show and the header's.
+constexpr double kRateTolerance = 0.01;
+
+/// The overall rate of a sensor's time stamps, (last − first frame) / (last − first time), must be
+/// the header's within kRateTolerance, or the span within one frame for tracks under 100 frames
+/// (half a frame of allowed jitter at either end is more than 1 % there).
+Rejection check_rate(const SensorTrack& s, const TrackLimits& k) {
+  const double frames = frame_step(s.frame.front(), s.frame.back());
+  const double span = s.time_s.back() - s.time_s.front();
+  const double nominal = frames / k.fs;
+  if (std::abs(span - nominal) <= std::max(kRateTolerance * nominal, 1.0 / k.fs)) return {};
+  return {TrialStatus::sampling_mismatch,
+          garrt::detail::concat("sensor ", s.name, ": the time stamps show ", short_number(frames / span), " Hz (",
+                                short_number(span), " s for frames ", s.frame.front(), line_ref(s.line.front()), " to ",
+                                s.frame.back(), line_ref(s.line.back()), "), the header ", short_number(k.fs),
+                                " Hz (more than 1 % apart)")};
+}
+
+/// Each time stamp within half a frame of the least-squares line through the sensor's (frame, time)
+/// pairs: jitter is not accumulated, as it was comparing consecutive steps, and the rate is
+/// check_rate()'s.
+Rejection check_jitter(const SensorTrack& s, const TrackLimits& k) {
+  const auto n = static_cast<double>(s.size());
+  auto x = [&](std::size_t i) { return frame_step(s.frame.front(), s.frame[i]); };
+  auto y = [&](std::size_t i) { return s.time_s[i] - s.time_s.front(); };
+  double mx = 0.0, my = 0.0, sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) mx += x(i) / n, my += y(i) / n;
+  for (std::size_t i = 0; i < s.size(); ++i) sxy += (x(i) - mx) * (y(i) - my), sxx += (x(i) - mx) * (x(i) - mx);
+  const double slope = sxy / sxx;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double off = (y(i) - my - slope * (x(i) - mx)) * k.fs;
+    if (!(std::abs(off) <= 0.5)) {
       return {TrialStatus::sampling_mismatch,
-              garrt::detail::concat("sensor ", s.name, ": ", short_number(dt), " s between frames ", s.frame[i - 1], " and ",
-                                    s.frame[i], line_ref(s.line[i]), ", expected ", short_number(df * frame_dt),
-                                    " s at ", short_number(k.fs), " Hz")};
+              garrt::detail::concat("sensor ", s.name, ": time ", short_number(s.time_s[i], 8), " s of frame ", s.frame[i],
+                                    line_ref(s.line[i]), " is ", short_number(off), " frames from the line fitted to the "
+                                    "sensor's time stamps (at most 0.5 at ", short_number(k.fs), " Hz)")};
     }
   }
   return {};
+}
+
+Rejection check_sampling(const SensorTrack& s, const TrackLimits& k) {
+  if (s.size() < 2) return {};
+  if (Rejection why = check_rate(s, k)) return why;
+  return check_jitter(s, k);
 }
 
 Rejection check_gaps(const SensorTrack& s, const TrackLimits& k) {
@@ -256,6 +288,30 @@ Rejection check_tracks(const std::vector<const SensorTrack*>& tracks, const Trac
     }
   }
   return {};
+}
+
+/// A header rate that the file's time stamps contradict is refused, not each trial rejected: when
+/// more than half of its sensor tracks fail check_rate(), the header is wrong and every time and
+/// speed computed from it would be. The message gives the median rate of the tracks.
+void check_header_rate(const Recording& rec) {
+  TrackLimits limits;
+  limits.fs = rec.header.sampling_rate_hz;
+  std::vector<double> rates;
+  std::size_t failing = 0;
+  for (const TrialRecording& t : rec.trials) {
+    for (const SensorTrack& s : t.sensors) {
+      if (s.size() < 2) continue;
+      rates.push_back(frame_step(s.frame.front(), s.frame.back()) / (s.time_s.back() - s.time_s.front()));
+      failing += static_cast<bool>(check_rate(s, limits));
+    }
+  }
+  if (2 * failing <= rates.size()) return;
+  const auto mid = rates.begin() + static_cast<std::ptrdiff_t>(rates.size() / 2);
+  std::nth_element(rates.begin(), mid, rates.end());
+  throw ParseError(garrt::detail::concat(rec.source, ": the header's sampling rate, ", short_number(limits.fs),
+                                         " Hz, disagrees with the time stamps, which show ", short_number(*mid),
+                                         " Hz (median of ", rates.size(), " sensor tracks; ", failing,
+                                         " more than 1 % from the header): correct '# sampling_rate_hz'"));
 }
 
 /// The measures over onset..offset (inclusive) of step 5.
@@ -442,6 +498,7 @@ TrialAnalysis analyse_recording(const Recording& recording, const TargetTable& t
                                            " Hz low-pass filter (the rate must exceed ", short_number(2.0 * options.cutoff_hz),
                                            " Hz)"));
   }
+  check_header_rate(recording);
   TrialAnalysis a;
   a.recordings_source = recording.source;
   a.targets_source = targets.source;

@@ -122,6 +122,58 @@ TEST(Analysis, FrameNumbersBeyondTwoToThe53AreExact) {
   EXPECT_DOUBLE_EQ(far.measures.movement_time_s, from_zero.measures.movement_time_s);
 }
 
+// Timestamp jitter of ±0.3 frame (±2.5 ms at 120 Hz) rejected every trial: consecutive steps were
+// compared, so two stamps 0.3 frame off either way made a step 0.6 frame off. Each stamp is now
+// compared with the line fitted to the sensor's time stamps.
+TEST(Analysis, TimeStampJitterWithinHalfAFrameIsAccepted) {
+  TrialRecording t = syn::make_trial({});
+  for (SensorTrack& s : t.sensors)
+    for (std::size_t i = 0; i < s.size(); ++i) s.time_s[i] += (i % 2 == 0 ? 0.3 : -0.3) / 120.0;
+  const TrialResult r = analyse(t);
+  EXPECT_TRUE(r.accepted()) << status_code(r.status) << ": " << r.detail;
+  track(t, "M2").time_s[50] += 0.35 / 120.0;  // 0.65 frame late, still before frame 51's stamp
+  const TrialResult late = analyse(t);
+  EXPECT_EQ(late.status, TrialStatus::sampling_mismatch);
+  EXPECT_THAT(late.detail, HasSubstr("sensor M2: time 0.42208333 s of frame 50 is 0.6"));
+  EXPECT_THAT(late.detail, HasSubstr(" frames from the line fitted to the sensor's time stamps (at most 0.5 at 120 Hz)"));
+}
+
+// A header rate 25 % off the time stamps' was accepted (each step within half a frame): every time
+// and speed was wrong. The overall rate must now be the header's within 1 %.
+TEST(Analysis, TimeStampsAtAnotherRateThanTheHeadersAreRejected) {
+  const TrialRecording t = syn::make_trial({});
+  const TrialResult r = analyse_trial(t, syn::header(150.0), targets());
+  EXPECT_EQ(r.status, TrialStatus::sampling_mismatch) << r.detail;
+  EXPECT_EQ(r.detail, "sensor M2: the time stamps show 120 Hz (2.492 s for frames 0 to 299), the header 150 Hz "
+                      "(more than 1 % apart)");
+  EXPECT_TRUE(analyse_trial(t, syn::header(120.0 * 1.008), targets()).accepted());  // within 1 %
+  EXPECT_EQ(analyse_trial(t, syn::header(120.0 * 1.012), targets()).status, TrialStatus::sampling_mismatch);
+}
+
+// The same as a property of the file: when most of its sensor tracks disagree with the header,
+// the header is wrong and the recording is refused (ParseError: exit 2 in garrt-stroke); a trial
+// whose clock alone disagrees is rejected.
+TEST(Analysis, AHeaderRateTheTimeStampsContradictIsRefused) {
+  Recording rec;
+  rec.source = "rec.csv";
+  rec.header = syn::header(150.0);
+  rec.trials = {syn::make_trial({}, "S1", "1"), syn::make_trial({}, "S1", "2")};
+  try {
+    analyse_recording(rec, targets());
+    ADD_FAILURE() << "no ParseError";
+  } catch (const garrt::ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), "rec.csv: the header's sampling rate, 150 Hz, disagrees with the time stamps, which "
+                                     "show 120 Hz (median of 6 sensor tracks; 6 more than 1 % from the header): correct "
+                                     "'# sampling_rate_hz'");
+  }
+  rec.header = syn::header(120.0);
+  for (SensorTrack& s : rec.trials[1].sensors)
+    for (double& x : s.time_s) x *= 0.8;
+  const TrialAnalysis a = analyse_recording(rec, targets());
+  EXPECT_TRUE(a.trials[0].accepted());
+  EXPECT_EQ(a.trials[1].status, TrialStatus::sampling_mismatch);
+}
+
 TEST(Analysis, RejectsWithReasons) {
   struct Case {
     const char* what;
@@ -151,7 +203,7 @@ TEST(Analysis, RejectsWithReasons) {
          SensorTrack& s = track(t, "M1");
          erase_frames(s, s.size() - 40, s.size());
        }},
-      {"sampling", TrialStatus::sampling_mismatch, "sensor M2: 0.01667 s between frames 0 and 1",
+      {"sampling", TrialStatus::sampling_mismatch, "sensor M2: the time stamps show 60 Hz (4.983 s for frames 0 to 299), the header 120 Hz",
        [](TrialRecording& t) {
          for (double& x : track(t, "M2").time_s) x *= 2.0;
        }},

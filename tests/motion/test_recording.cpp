@@ -360,7 +360,13 @@ TEST(Recording, MutatedFilesParseOrThrowParseErrorAndNeverBreakTheAnalysis) {
     }
     ++parsed;
     garrt::motion::TrialAnalysis a;
-    ASSERT_NO_THROW(a = garrt::motion::analyse_recording(r, targets)) << "iteration " << iter;
+    try {
+      a = garrt::motion::analyse_recording(r, targets);
+    } catch (const garrt::ParseError& e) {  // the file contradicts itself (a rate its time stamps do not show)
+      ++rejected_by_parser;
+      EXPECT_THAT(e.what(), ::testing::StartsWith("mutant.csv")) << e.what();
+      continue;
+    }
     for (const auto& t : a.trials) ++statuses[garrt::motion::status_code(t.status)];
   }
   // The fuzzer reaches both sides and several kinds of rejection.

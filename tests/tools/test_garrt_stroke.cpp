@@ -215,4 +215,19 @@ TEST_F(GarrtStroke, SummaryNotesMissingGroupsMixedSubjectsAndKeepsMetresPrecise)
   EXPECT_EQ(md.find("| 0.00, 0.00, 0.00 |"), std::string::npos) << md;
 }
 
+// A '# sampling_rate_hz' the time stamps contradict was accepted (any rate 60–180 Hz for 120 Hz
+// data), every time and speed wrong: the file is refused, exit 2, naming it and both rates.
+TEST_F(GarrtStroke, AHeaderRateTheTimeStampsContradictExitsTwo) {
+  auto c = cohort(1, 1);
+  c.recording.header.sampling_rate_hz = 150.0;
+  garrt::motion::write_recording(dir_ / "rec.csv", c.recording, garrt::motion::cohort_write_options());
+  const auto r = stroke(path("rec.csv") + " --targets " + path("targets.csv") + " -o " + path("report") + " -q");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(path("rec.csv") + ": the header's sampling rate, 150 Hz, disagrees with the time stamps, which "
+                                         "show 120 Hz"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "report" / "trials.csv"));
+}
+
 }  // namespace

@@ -11,8 +11,9 @@
 ///     the targets file for this subject [unknown_target];
 ///  2. the wrist, hand and trunk sensors are present [missing_sensor] with at least one valid
 ///     sample [recording_failure];
-///  3. per sensor, in file order: frames and times strictly increase [time_not_increasing]; each
-///     time step matches its frame step at the header's sampling rate within half a frame
+///  3. per sensor, in file order: frames and times strictly increase [time_not_increasing]; the
+///     time stamps' overall rate is the header's within 1 % (the span within a frame for tracks
+///     under 100 frames) and each stamp lies within half a frame of the line fitted to them
 ///     [sampling_mismatch]; no more than `max_gap_s` of consecutive frames is missing, also at
 ///     the start and end relative to the other sensors [gap]; no position or orientation moves
 ///     faster than a hand can between two samples [recording_failure];
@@ -84,7 +85,8 @@ struct AnalysisOptions {
   double peak_min_prominence_m_s = 0.0;  ///< velocity peaks: minimum prominence (0 = every local maximum)
 };
 
-/// Event times of a trial, seconds on the recording's clock (NaN when not reached).
+/// Event times of a trial, seconds: grid times, the wrist sensor's first time stamp plus the
+/// frames since its first frame at the header's rate (docs/motion.md; NaN when not reached).
 struct TrialEvents {
   double onset_s = std::numeric_limits<double>::quiet_NaN();
   double peak_speed_s = std::numeric_limits<double>::quiet_NaN();
@@ -124,7 +126,7 @@ struct TrialResult {
 
 /// The filtered signals of a trial, for figures (speed profiles with their events).
 struct TrialSignals {
-  std::vector<double> time_s;                     ///< grid times, recording clock
+  std::vector<double> time_s;                     ///< grid times (as TrialEvents)
   std::vector<double> wrist_speed;                ///< units/s
   std::vector<double> hand_angular_speed_deg_s;   ///< deg/s
 };
@@ -160,6 +162,10 @@ TrialResult analyse_trial(const TrialRecording& trial, const RecordingHeader& he
 
 /// Analyses every trial of a recording, in file order.
 /// @throws InvalidArgument for invalid options (see analyse_trial()).
+/// @throws ParseError naming recording.source when the header's sampling rate is too low for the
+///         filter, or when the time stamps contradict it: more than half of the sensor tracks show
+///         a rate more than 1 % from it ("rec.csv: the header's sampling rate, 150 Hz, disagrees with
+///         the time stamps, which show 120 Hz (...)"); the file, not a trial, is then wrong.
 TrialAnalysis analyse_recording(const Recording& recording, const TargetTable& targets,
                                 const AnalysisOptions& options = {});
 
