@@ -129,6 +129,16 @@ Rejection check_sampling(const SensorTrack& s, const TrackLimits& k) {
   return check_jitter(s, k);
 }
 
+/// "; 3 rows of the sensor dropped for a quaternion length not within 1e-3 of 1, the first (line 12)
+/// of length 0", or nothing: why rows behind a gap may be missing.
+std::string dropped_rows(const SensorTrack& s) {
+  if (s.bad_quaternion == 0) return {};
+  return garrt::detail::concat("; ", s.bad_quaternion, s.bad_quaternion == 1 ? " row" : " rows",
+                               " of the sensor dropped for a quaternion length not within 1e-3 of 1, the first",
+                               line_ref(s.first_bad_quaternion_line), " of length ",
+                               short_number(s.first_bad_quaternion_length));
+}
+
 Rejection check_gaps(const SensorTrack& s, const TrackLimits& k) {
   const double frame_dt = 1.0 / k.fs;
   for (std::size_t i = 1; i < s.size(); ++i) {
@@ -136,7 +146,8 @@ Rejection check_gaps(const SensorTrack& s, const TrackLimits& k) {
     if (missing > static_cast<double>(k.max_gap_frames)) {
       return {TrialStatus::gap, garrt::detail::concat("sensor ", s.name, ": ", short_number(missing, 15), " frames (",
                                                      short_number(missing * frame_dt), " s) missing after t = ",
-                                                     short_number(s.time_s[i - 1], 6), " s", line_ref(s.line[i - 1]))};
+                                                     short_number(s.time_s[i - 1], 6), " s", line_ref(s.line[i - 1]),
+                                                     dropped_rows(s))};
     }
   }
   return {};
@@ -284,7 +295,8 @@ Rejection check_tracks(const std::vector<const SensorTrack*>& tracks, const Trac
       const double frames = starts ? late : early;
       return {TrialStatus::gap, garrt::detail::concat("sensor ", s->name, starts ? " starts " : " ends ",
                                                      short_number(frames, 15), " frames (", short_number(frames / limits.fs),
-                                                     " s) ", starts ? "after" : "before", " the other sensors")};
+                                                     " s) ", starts ? "after" : "before", " the other sensors",
+                                                     dropped_rows(*s))};
     }
   }
   return {};

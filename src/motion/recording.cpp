@@ -240,12 +240,7 @@ class RecordingBuilder {
         q = quaternion_from_az_el_ro(v[3] * s, v[4] * s, v[5] * s);
       } else {
         q = geometry::Quaternion(v[3], v[4], v[5], v[6]);
-        const double length = q.norm();
-        if (!(std::abs(length - 1.0) <= 1e-3)) {
-          missing = true;
-        } else {
-          q /= length;
-        }
+        missing = !unit_quaternion(q, track, line);
       }
     }
     if (missing) {
@@ -254,6 +249,20 @@ class RecordingBuilder {
       return;
     }
     track.push_back(frame, time, Eigen::Vector3d(v[0], v[1], v[2]), q, line);
+  }
+
+  /// Normalises q if its length is within 1e-3 of 1; else counts the row in track.bad_quaternion.
+  static bool unit_quaternion(geometry::Quaternion& q, SensorTrack& track, std::size_t line) {
+    const double length = q.norm();
+    if (std::abs(length - 1.0) <= 1e-3) {
+      q /= length;
+      return true;
+    }
+    if (track.bad_quaternion++ == 0) {
+      track.first_bad_quaternion_line = line;
+      track.first_bad_quaternion_length = length;
+    }
+    return false;
   }
 
   Recording& rec_;

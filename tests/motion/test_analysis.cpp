@@ -174,6 +174,30 @@ TEST(Analysis, AHeaderRateTheTimeStampsContradictIsRefused) {
   EXPECT_EQ(a.trials[1].status, TrialStatus::sampling_mismatch);
 }
 
+// Rows dropped for their quaternion's length were reported only as "N frames missing".
+TEST(Analysis, AGapSaysHowManyRowsWereDroppedForTheQuaternionLength) {
+  TrialRecording t = syn::make_trial({});
+  SensorTrack& s = track(t, "M2");
+  erase_frames(s, 100, 120);
+  s.missing = s.bad_quaternion = 20;
+  s.first_missing_line = s.first_bad_quaternion_line = 304;
+  s.first_bad_quaternion_length = 0.0;
+  const TrialResult r = analyse(t);
+  EXPECT_EQ(r.status, TrialStatus::gap);
+  EXPECT_THAT(r.detail, HasSubstr("missing after t = 0.825 s; 20 rows of the sensor dropped for a quaternion length not "
+                                  "within 1e-3 of 1, the first (line 304) of length 0"));
+  TrialRecording u = syn::make_trial({});
+  SensorTrack& hand = track(u, "M1");
+  erase_frames(hand, 0, 30);
+  hand.missing = hand.bad_quaternion = 30;
+  hand.first_missing_line = hand.first_bad_quaternion_line = 7;
+  hand.first_bad_quaternion_length = 2.5;
+  hand.bad_quaternion = 1;  // the other 29 rows were empty
+  EXPECT_THAT(analyse(u).detail, HasSubstr("sensor M1 starts 30 frames (0.25 s) after the other sensors; 1 row of the "
+                                           "sensor dropped for a quaternion length not within 1e-3 of 1, the first (line "
+                                           "7) of length 2.5"));
+}
+
 TEST(Analysis, RejectsWithReasons) {
   struct Case {
     const char* what;

@@ -122,6 +122,21 @@ TEST(Recording, MissingValuesAndBrokenQuaternionsAreMissingSamples) {
   EXPECT_NEAR(s.orientation[1].norm(), 1.0, 1e-15);  // within 1e-3 of unit length: normalised
 }
 
+// Rows dropped for their quaternion's length were reported later only as "N frames missing":
+// the reader counts them apart, with the first one's line and length, for the analysis to say so.
+TEST(Recording, RowsDroppedForTheQuaternionLengthAreCountedWithTheFirstLineAndLength) {
+  const std::string text = std::string("# sampling_rate_hz: 120\n# units: cm\n") + kHeaderRow +
+                           "S,g,,1,NC,M2,0,0,1,2,3,1,0,0,0\n"
+                           "S,g,,1,NC,M2,1,0.00833,,,,,,,\n"
+                           "S,g,,1,NC,M2,2,0.01667,1,2,3,0.5,0,0,0\n"
+                           "S,g,,1,NC,M2,3,0.025,1,2,3,0,0,0,0\n";
+  const auto& s = parse_recording(text, "rec.csv").trials[0].sensors[0];
+  EXPECT_EQ(s.missing, 3u);
+  EXPECT_EQ(s.bad_quaternion, 2u);
+  EXPECT_EQ(s.first_bad_quaternion_line, 6u);
+  EXPECT_EQ(s.first_bad_quaternion_length, 0.5);
+}
+
 TEST(Recording, InconsistentLabelsWithinATrialAreRecordedNotThrown) {
   const std::string text = std::string("# sampling_rate_hz: 120\n# units: cm\n") + kHeaderRow +
                            "S,g,,1,NC,M2,0,0,1,2,3,1,0,0,0\n"

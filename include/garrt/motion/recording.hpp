@@ -67,6 +67,9 @@ struct SensorTrack {
   std::vector<std::size_t> line;                 ///< source line of each sample (0 if built in code)
   std::size_t missing = 0;                       ///< rows with empty/nan values or a broken quaternion
   std::size_t first_missing_line = 0;            ///< line of the first such row (0 if none)
+  std::size_t bad_quaternion = 0;                ///< of the missing rows, those with a quaternion not of unit length
+  std::size_t first_bad_quaternion_line = 0;     ///< line of the first such row (0 if none)
+  double first_bad_quaternion_length = 0.0;      ///< its quaternion's length
 
   std::size_t size() const { return frame.size(); }
   /// Appends one sample.
