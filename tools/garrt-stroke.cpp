@@ -67,6 +67,20 @@ void check_sensors(const garrt::motion::AnalysisOptions& ao) {
                                      *roles[i].second + "' (each role needs its own sensor)");
 }
 
+/// Warns of the targets file's per-subject rows that no trial used (TrialAnalysis::unused_target_rows):
+/// a subject spelt otherwise in the recordings silently had the shared row. The first 10 are listed.
+void warn_unused_targets(const garrt::motion::TrialAnalysis& a) {
+  const auto& rows = a.unused_target_rows;
+  if (rows.empty()) return;
+  std::cerr << "garrt-stroke: warning: " << rows.size() << (rows.size() == 1 ? " row" : " rows") << " of " << a.targets_source
+            << " used by no trial (subject, target, line):";
+  for (std::size_t i = 0; i < rows.size() && i < 10; ++i)
+    std::cerr << (i > 0 ? ";" : "") << ' ' << garrt::io::quote_for_message(rows[i].subject) << ", "
+              << garrt::io::quote_for_message(rows[i].target) << ", line " << rows[i].line;
+  if (rows.size() > 10) std::cerr << "; and " << rows.size() - 10 << " more";
+  std::cerr << " (its subject or target is not in the recordings; a subject spelt otherwise there had the shared row)\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -138,6 +152,7 @@ int main(int argc, char** argv) {
     const auto rec = garrt::tools::read_input([&] { return garrt::motion::read_recording(recordings); });
     if (rec.trials.empty()) throw garrt::ParseError(recordings + ": no trials (a header and no data rows)");
     const garrt::motion::TrialAnalysis trials = garrt::motion::analyse_recording(rec, table, ao);
+    if (!quiet) warn_unused_targets(trials);
     if (trials.accepted_count() == 0) return report_all_rejected(trials, output);
     const bool tty = !quiet && ::isatty(STDERR_FILENO);
     const auto groups = garrt::motion::analyse_groups(trials, o, [&](const garrt::dpmm::Progress& p) {

@@ -326,6 +326,19 @@ void check_header_rate(const Recording& rec) {
                                          " more than 1 % from the header): correct '# sampling_rate_hz'"));
 }
 
+/// TrialAnalysis::unused_target_rows: the per-subject rows no trial's lookup returns.
+std::vector<TargetEntry> unused_target_rows(const Recording& rec, const TargetTable& targets) {
+  std::vector<bool> used(targets.entries.size(), false);
+  for (const TrialRecording& t : rec.trials) {
+    if (const TargetEntry* e = targets.find_entry(t.subject, t.target)) used[static_cast<std::size_t>(e - targets.entries.data())] = true;
+  }
+  std::vector<TargetEntry> out;
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    if (!used[i] && !targets.entries[i].subject.empty()) out.push_back(targets.entries[i]);
+  }
+  return out;
+}
+
 /// The measures over onset..offset (inclusive) of step 5.
 void compute_measures(const std::vector<double>& speed, const std::vector<Eigen::Vector3d>& wrist_p,
                       const GridTrack* trunk, const MovementEvents& ev, double fs, double per_metre,
@@ -517,6 +530,7 @@ TrialAnalysis analyse_recording(const Recording& recording, const TargetTable& t
   a.sampling_rate_hz = recording.header.sampling_rate_hz;
   a.units = recording.header.units;
   a.options = options;
+  a.unused_target_rows = unused_target_rows(recording, targets);
   a.trials.reserve(recording.trials.size());
   for (const TrialRecording& t : recording.trials) a.trials.push_back(analyse_trial(t, recording.header, targets, options));
   return a;

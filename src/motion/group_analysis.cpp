@@ -96,7 +96,20 @@ std::string dominant_text(const SubjectRow& s) {
   return tied.empty() ? std::to_string(s.dominant) : "tie: " + std::to_string(s.dominant) + tied;
 }
 
-// Lines of summary.md's notes: groups with no accepted trial, subjects under two groups or sides.
+// summary.md's note on TrialAnalysis::unused_target_rows (the first 10 listed).
+std::string unused_targets_note(const TrialAnalysis& a) {
+  constexpr std::size_t kListed = 10;
+  const std::vector<TargetEntry>& rows = a.unused_target_rows;
+  std::string out = std::to_string(rows.size()) + (rows.size() == 1 ? " row" : " rows") + " of " + md_code(a.targets_source) +
+                    " used by no trial (subject, target, line): ";
+  for (std::size_t i = 0; i < rows.size() && i < kListed; ++i)
+    out += (i > 0 ? "; " : "") + md(rows[i].subject) + ", " + md(rows[i].target) + ", line " + std::to_string(rows[i].line);
+  if (rows.size() > kListed) out += "; and " + std::to_string(rows.size() - kListed) + " more";
+  return out + " (a subject spelt otherwise in the recordings had the shared row)";
+}
+
+// Lines of summary.md's notes: groups with no accepted trial, target rows no trial used, subjects
+// under two groups or sides.
 std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysis& g) {
   std::vector<std::string> notes;
   std::map<std::string, std::size_t> all, fitted;
@@ -106,6 +119,7 @@ std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysi
     if (!fitted.count(group))
       notes.push_back(g.group_by + " **" + md_label(group) + "**: no accepted trial of " + std::to_string(n) +
                       " (reasons in `trials.csv`), no density");
+  if (!a.unused_target_rows.empty()) notes.push_back(unused_targets_note(a));
   std::map<std::string, std::set<std::string>> groups_of, sides_of;
   for (const TrialResult& t : a.trials) {
     groups_of[t.subject].insert(t.group);

@@ -127,14 +127,19 @@ TargetEntry parse_row(const std::vector<std::string>& row, std::size_t line, con
 
 }  // namespace
 
-const geometry::Pose* TargetTable::find(std::string_view subject, std::string_view target) const {
-  const geometry::Pose* shared = nullptr;
+const TargetEntry* TargetTable::find_entry(std::string_view subject, std::string_view target) const {
+  const TargetEntry* shared = nullptr;
   for (const TargetEntry& e : entries) {
     if (e.target != target) continue;
-    if (e.subject == subject) return &e.world_T_target;
-    if (e.subject.empty()) shared = &e.world_T_target;
+    if (e.subject == subject) return &e;
+    if (e.subject.empty()) shared = &e;
   }
   return shared;
+}
+
+const geometry::Pose* TargetTable::find(std::string_view subject, std::string_view target) const {
+  const TargetEntry* e = find_entry(subject, target);
+  return e == nullptr ? nullptr : &e->world_T_target;
 }
 
 std::vector<std::string> TargetTable::target_names() const {

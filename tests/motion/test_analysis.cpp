@@ -198,6 +198,25 @@ TEST(Analysis, AGapSaysHowManyRowsWereDroppedForTheQuaternionLength) {
                                            "7) of length 2.5"));
 }
 
+// A per-subject target row whose subject the recordings spell otherwise (P1 for P01) was silently
+// passed over for the shared row: such rows are listed.
+TEST(Analysis, PerSubjectTargetRowsNoTrialUsesAreListed) {
+  Recording rec;
+  rec.header = syn::header();
+  rec.trials = {syn::make_trial({}, "S01", "1")};
+  TargetTable t = targets();
+  t.entries.push_back({"S1", "NC", {}, 3});
+  t.entries.push_back({"S01", "FC", {}, 4});
+  t.entries.push_back({"", "FC", {}, 5});  // shared rows are defaults: never listed
+  t.entries.push_back({"S01", "NC", {Eigen::Vector3d(5.0, 40.0, 0.0), garrt::geometry::identity_quaternion()}, 6});
+  const TrialAnalysis a = analyse_recording(rec, t);
+  ASSERT_EQ(a.unused_target_rows.size(), 2u);
+  EXPECT_EQ(a.unused_target_rows[0].subject, "S1");
+  EXPECT_EQ(a.unused_target_rows[0].line, 3u);
+  EXPECT_EQ(a.unused_target_rows[1].target, "FC");
+  EXPECT_EQ(a.unused_target_rows[1].line, 4u);
+}
+
 TEST(Analysis, RejectsWithReasons) {
   struct Case {
     const char* what;

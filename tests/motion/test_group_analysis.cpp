@@ -341,6 +341,17 @@ TEST(GroupAnalysis, AnEmptyGroupLabelIsNoneInEveryTable) {
   EXPECT_EQ(md.find("\n|  |"), std::string::npos) << md;
 }
 
+// Per-subject target rows no trial used (a subject spelt P1 there, P01 in the recordings).
+TEST(GroupAnalysis, SummaryNotesTargetRowsNoTrialUsed) {
+  TrialAnalysis a = fixture().trials;
+  a.targets_source = "targets.csv";
+  a.unused_target_rows = {{"P1", "NC", {}, 7}, {"P1", "FC", {}, 8}};
+  EXPECT_NE(summary_of(a, fixture().groups)
+                .find("- **Note**: 2 rows of `targets.csv` used by no trial (subject, target, line): P1, NC, line 7; P1, "
+                      "FC, line 8 (a subject spelt otherwise in the recordings had the shared row)\n"),
+            std::string::npos);
+}
+
 TEST(GroupAnalysis, BadOptionsAndNoAcceptedTrialThrow) {
   GroupAnalysisOptions o;
   o.group_by = "colour";

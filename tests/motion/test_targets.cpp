@@ -38,6 +38,8 @@ TEST(Targets, SubjectRowsOverrideSharedRows) {
   EXPECT_EQ(t.find("P02", "NC")->position, Eigen::Vector3d(0, 35, 0));
   EXPECT_EQ(t.find("P01", "FC")->position, Eigen::Vector3d(0, 52, 0));  // "*" is shared
   EXPECT_EQ(t.find("P01", "FL"), nullptr);
+  EXPECT_EQ(t.find_entry("P01", "NC"), &t.entries[2]);
+  EXPECT_EQ(t.find_entry("P02", "NC"), &t.entries[0]);
   EXPECT_EQ(t.target_names(), (std::vector<std::string>{"NC", "FC"}));
 }
 

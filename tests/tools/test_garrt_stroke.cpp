@@ -230,4 +230,21 @@ TEST_F(GarrtStroke, AHeaderRateTheTimeStampsContradictExitsTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "report" / "trials.csv"));
 }
 
+// A per-subject target row of a subject the recordings spell otherwise was silently passed over
+// (its trials had the shared row): stderr and summary.md name it.
+TEST_F(GarrtStroke, TargetRowsNoTrialUsedAreWarnedOf) {
+  write_cohort();
+  std::string targets = slurp(dir_ / "targets.csv");
+  const auto line = std::count(targets.begin(), targets.end(), '\n') + 1;
+  write("targets.csv", targets + "P1,NC,0,22,0,1,0,0,0\n");
+  const auto r = stroke(path("rec.csv") + " --targets " + path("targets.csv") + " -o " + path("report") +
+                        " --iterations 50 --chains 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string row = "1 row of " + path("targets.csv") + " used by no trial (subject, target, line): 'P1', 'NC', line " +
+                          std::to_string(line) + " (its subject or target is not in the recordings";
+  EXPECT_NE(r.err.find("garrt-stroke: warning: " + row), std::string::npos) << r.err;
+  EXPECT_NE(slurp(dir_ / "report" / "summary.md").find("used by no trial (subject, target, line): P1, NC, line " + std::to_string(line)),
+            std::string::npos);
+}
+
 }  // namespace

@@ -139,6 +139,10 @@ struct TrialAnalysis {
   LengthUnit units = LengthUnit::cm;
   AnalysisOptions options;
   std::vector<TrialResult> trials;  ///< in the order of the recordings file
+  /// The per-subject rows of the targets file that no trial looks up (its subject or target is not
+  /// in the recordings: a subject spelt "P1" there and "P01" in the recordings leaves the trials of
+  /// P01 on the shared row), in file order. Shared rows are defaults and never listed.
+  std::vector<TargetEntry> unused_target_rows;
 
   /// Number of accepted trials.
   std::size_t accepted_count() const;
@@ -160,7 +164,8 @@ struct TrialAnalysis {
 TrialResult analyse_trial(const TrialRecording& trial, const RecordingHeader& header, const TargetTable& targets,
                           const AnalysisOptions& options = {}, TrialSignals* signals = nullptr);
 
-/// Analyses every trial of a recording, in file order.
+/// Analyses every trial of a recording, in file order; also lists the targets' per-subject rows no
+/// trial uses (TrialAnalysis::unused_target_rows).
 /// @throws InvalidArgument for invalid options (see analyse_trial()).
 /// @throws ParseError naming recording.source when the header's sampling rate is too low for the
 ///         filter, or when the time stamps contradict it: more than half of the sensor tracks show

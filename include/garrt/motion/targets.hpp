@@ -48,6 +48,8 @@ struct TargetTable {
   /// The pose of `target` for `subject`: the subject's own row if there is one, else the shared
   /// row; nullptr if neither exists.
   const geometry::Pose* find(std::string_view subject, std::string_view target) const;
+  /// The row find() takes the pose from, or nullptr.
+  const TargetEntry* find_entry(std::string_view subject, std::string_view target) const;
   /// The distinct target names, in file order.
   std::vector<std::string> target_names() const;
 };
