@@ -61,6 +61,9 @@ std::string md(const std::string& label) {
   return out;
 }
 
+// A group label in summary.md: md(label), or "(none)" for an empty one (in every list and table).
+std::string md_label(const std::string& label) { return label.empty() ? std::string("(none)") : md(label); }
+
 // A file name in summary.md as a code span (its text shown as it is, '\' too): control bytes
 // escaped, fenced by one backtick more than its longest run of them, spaced when it starts or ends
 // with one; an empty name is "(none)".
@@ -93,7 +96,20 @@ std::string dominant_text(const SubjectRow& s) {
   return tied.empty() ? std::to_string(s.dominant) : "tie: " + std::to_string(s.dominant) + tied;
 }
 
-// Lines of summary.md's notes: groups with no accepted trial, subjects under two groups or sides.
+// summary.md's note on TrialAnalysis::unused_target_rows (the first 10 listed).
+std::string unused_targets_note(const TrialAnalysis& a) {
+  constexpr std::size_t kListed = 10;
+  const std::vector<TargetEntry>& rows = a.unused_target_rows;
+  std::string out = std::to_string(rows.size()) + (rows.size() == 1 ? " row" : " rows") + " of " + md_code(a.targets_source) +
+                    " used by no trial (subject, target, line): ";
+  for (std::size_t i = 0; i < rows.size() && i < kListed; ++i)
+    out += (i > 0 ? "; " : "") + md(rows[i].subject) + ", " + md(rows[i].target) + ", line " + std::to_string(rows[i].line);
+  if (rows.size() > kListed) out += "; and " + std::to_string(rows.size() - kListed) + " more";
+  return out + " (a subject spelt otherwise in the recordings had the shared row)";
+}
+
+// Lines of summary.md's notes: groups with no accepted trial, target rows no trial used, subjects
+// under two groups or sides.
 std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysis& g) {
   std::vector<std::string> notes;
   std::map<std::string, std::size_t> all, fitted;
@@ -101,8 +117,9 @@ std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysi
   for (const GroupFit& gf : g.groups) fitted[gf.group] = 1;
   for (const auto& [group, n] : all)
     if (!fitted.count(group))
-      notes.push_back(g.group_by + " **" + (group.empty() ? "(none)" : md(group)) + "**: no accepted trial of " + std::to_string(n) +
+      notes.push_back(g.group_by + " **" + md_label(group) + "**: no accepted trial of " + std::to_string(n) +
                       " (reasons in `trials.csv`), no density");
+  if (!a.unused_target_rows.empty()) notes.push_back(unused_targets_note(a));
   std::map<std::string, std::set<std::string>> groups_of, sides_of;
   for (const TrialResult& t : a.trials) {
     groups_of[t.subject].insert(t.group);
@@ -110,7 +127,7 @@ std::vector<std::string> report_notes(const TrialAnalysis& a, const GroupAnalysi
   }
   auto list = [](const std::set<std::string>& v) {
     std::string out;
-    for (const auto& x : v) out += (out.empty() ? "" : ", ") + (x.empty() ? std::string("(none)") : md(x));
+    for (const auto& x : v) out += (out.empty() ? "" : ", ") + md_label(x);
     return out;
   };
   for (const auto& [subject, v] : groups_of)
@@ -216,6 +233,27 @@ void add_subjects(const GroupFit& gf, const TrialAnalysis& analysis, int K, Grou
   }
 }
 
+/// A row with trials = 0 for each subject with trials in a group but none accepted there, after
+/// the group's other rows (at the end for a group with no density); cluster counts 0.
+void add_unaccepted_subjects(const TrialAnalysis& analysis, GroupAnalysis& out) {
+  for (const TrialResult& t : analysis.trials) {
+    const std::string& g = group_key(t, out.group_by);
+    auto in_group = [&](const SubjectRow& r) { return r.group == g; };
+    if (std::any_of(out.subjects.begin(), out.subjects.end(),
+                    [&](const SubjectRow& r) { return in_group(r) && r.subject == t.subject; }))
+      continue;
+    SubjectRow row{t.subject, g, {}, 0, {}, 0, 0};
+    std::set<std::string> sides;
+    for (const TrialResult& u : analysis.trials)
+      if (u.subject == t.subject && group_key(u, out.group_by) == g) sides.insert(u.affected_side);
+    for (const std::string& side : sides) row.affected_side += (row.affected_side.empty() ? "" : "/") + side;
+    for (const GroupFit& gf : out.groups)
+      if (gf.group == g) row.counts.assign(gf.fit.summary.mixture.size(), 0);
+    const auto last = std::find_if(out.subjects.rbegin(), out.subjects.rend(), in_group);
+    out.subjects.insert(last.base(), std::move(row));
+  }
+}
+
 }  // namespace
 
 GroupAnalysis analyse_groups(const TrialAnalysis& analysis, const GroupAnalysisOptions& options,
@@ -253,6 +291,7 @@ GroupAnalysis analyse_groups(const TrialAnalysis& analysis, const GroupAnalysisO
     add_subjects(gf, analysis, K, out);
     out.groups.push_back(std::move(gf));
   }
+  add_unaccepted_subjects(analysis, out);
   return out;
 }
 
@@ -347,7 +386,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
     os << " details in `trials.csv`.\n\n";
   }
   for (const GroupFit& gf : g.groups) {
-    os << "- " << g.group_by << " **" << (gf.group.empty() ? "(none)" : md(gf.group)) << "**: " << gf.trials.size() << " poses, K = "
+    os << "- " << g.group_by << " **" << md_label(gf.group) << "**: " << gf.trials.size() << " poses, K = "
        << gf.fit.summary.mixture.size() << ", " << gf.fit.iterations << " iterations per chain"
        << (gf.fit.converged ? "" : " (did **not** converge: split R̂ ≥ target)") << "\n";
   }
@@ -358,7 +397,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
   std::size_t few = 0;
   for (const ClusterSummary& c : g.clusters) {
     few += c.count < kFewPoses;
-    os << "| " << md(c.group) << " | " << c.cluster << " | " << fmt(c.weight, 3) << " | " << c.count << " | ["
+    os << "| " << md_label(c.group) << " | " << c.cluster << " | " << fmt(c.weight, 3) << " | " << c.count << " | ["
        << fmt(c.mean[0], ld) << ", " << fmt(c.mean[1], ld) << ", " << fmt(c.mean[2], ld) << "] | "
        << fmt(c.covariance(0, 0), ad) << ", " << fmt(c.covariance(1, 1), ad) << ", "
        << fmt(c.covariance(2, 2), ad) << " | " << fmt(c.position_variance, ad) << " | "
@@ -373,11 +412,11 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
   os << "\n## Distances between cluster means\n\n| " << g.group_by << " | clusters | position (" << u
      << ") | orientation (deg) |\n|---|---|---|---|\n";
   for (const ClusterDistance& d : g.distances)
-    os << "| " << md(d.group) << " | " << d.a << "–" << d.b << " | " << fmt(d.position, ld) << " | "
+    os << "| " << md_label(d.group) << " | " << d.a << "–" << d.b << " | " << fmt(d.position, ld) << " | "
        << fmt(d.orientation_deg, 1) << " |\n";
   os << "\n## Composition by target\n\n| " << g.group_by << " | cluster | target | trials |\n|---|---|---|---|\n";
   for (const CompositionRow& r : g.composition)
-    os << "| " << md(r.group) << " | " << (r.cluster > 0 ? std::to_string(r.cluster) : "unassigned") << " | " << md(r.target)
+    os << "| " << md_label(r.group) << " | " << (r.cluster > 0 ? std::to_string(r.cluster) : "unassigned") << " | " << md(r.target)
        << " | " << r.count << " |\n";
   const int K = max_clusters(g);
   os << "\n## Subjects\n\n| subject | " << g.group_by << " | affected side | trials |";
@@ -386,7 +425,7 @@ void write_summary_md(std::ostream& os, const TrialAnalysis& a, const GroupAnaly
   for (int j = 0; j <= K + 1; ++j) os << "---|";
   os << "\n";
   for (const SubjectRow& s : g.subjects) {
-    os << "| " << md(s.subject) << " | " << md(s.group) << " | " << md(s.affected_side) << " | " << s.trials << " |";
+    os << "| " << md(s.subject) << " | " << md_label(s.group) << " | " << md(s.affected_side) << " | " << s.trials << " |";
     for (int j = 0; j < K; ++j)
       os << " " << (j < static_cast<int>(s.counts.size()) ? std::to_string(s.counts[static_cast<std::size_t>(j)]) : "") << " |";
     os << " " << s.unassigned << " | " << dominant_text(s) << " |\n";

@@ -122,6 +122,101 @@ TEST(Analysis, FrameNumbersBeyondTwoToThe53AreExact) {
   EXPECT_DOUBLE_EQ(far.measures.movement_time_s, from_zero.measures.movement_time_s);
 }
 
+// Timestamp jitter of ±0.3 frame (±2.5 ms at 120 Hz) rejected every trial: consecutive steps were
+// compared, so two stamps 0.3 frame off either way made a step 0.6 frame off. Each stamp is now
+// compared with the line fitted to the sensor's time stamps.
+TEST(Analysis, TimeStampJitterWithinHalfAFrameIsAccepted) {
+  TrialRecording t = syn::make_trial({});
+  for (SensorTrack& s : t.sensors)
+    for (std::size_t i = 0; i < s.size(); ++i) s.time_s[i] += (i % 2 == 0 ? 0.3 : -0.3) / 120.0;
+  const TrialResult r = analyse(t);
+  EXPECT_TRUE(r.accepted()) << status_code(r.status) << ": " << r.detail;
+  track(t, "M2").time_s[50] += 0.35 / 120.0;  // 0.65 frame late, still before frame 51's stamp
+  const TrialResult late = analyse(t);
+  EXPECT_EQ(late.status, TrialStatus::sampling_mismatch);
+  EXPECT_THAT(late.detail, HasSubstr("sensor M2: time 0.42208333 s of frame 50 is 0.6"));
+  EXPECT_THAT(late.detail, HasSubstr(" frames from the line fitted to the sensor's time stamps (at most 0.5 at 120 Hz)"));
+}
+
+// A header rate 25 % off the time stamps' was accepted (each step within half a frame): every time
+// and speed was wrong. The overall rate must now be the header's within 1 %.
+TEST(Analysis, TimeStampsAtAnotherRateThanTheHeadersAreRejected) {
+  const TrialRecording t = syn::make_trial({});
+  const TrialResult r = analyse_trial(t, syn::header(150.0), targets());
+  EXPECT_EQ(r.status, TrialStatus::sampling_mismatch) << r.detail;
+  EXPECT_EQ(r.detail, "sensor M2: the time stamps show 120 Hz (2.492 s for frames 0 to 299), the header 150 Hz "
+                      "(more than 1 % apart)");
+  EXPECT_TRUE(analyse_trial(t, syn::header(120.0 * 1.008), targets()).accepted());  // within 1 %
+  EXPECT_EQ(analyse_trial(t, syn::header(120.0 * 1.012), targets()).status, TrialStatus::sampling_mismatch);
+}
+
+// The same as a property of the file: when most of its sensor tracks disagree with the header,
+// the header is wrong and the recording is refused (ParseError: exit 2 in garrt-stroke); a trial
+// whose clock alone disagrees is rejected.
+TEST(Analysis, AHeaderRateTheTimeStampsContradictIsRefused) {
+  Recording rec;
+  rec.source = "rec.csv";
+  rec.header = syn::header(150.0);
+  rec.trials = {syn::make_trial({}, "S1", "1"), syn::make_trial({}, "S1", "2")};
+  try {
+    analyse_recording(rec, targets());
+    ADD_FAILURE() << "no ParseError";
+  } catch (const garrt::ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), "rec.csv: the header's sampling rate, 150 Hz, disagrees with the time stamps, which "
+                                     "show 120 Hz (median of 6 sensor tracks; 6 more than 1 % from the header): correct "
+                                     "'# sampling_rate_hz'");
+  }
+  rec.header = syn::header(120.0);
+  for (SensorTrack& s : rec.trials[1].sensors)
+    for (double& x : s.time_s) x *= 0.8;
+  const TrialAnalysis a = analyse_recording(rec, targets());
+  EXPECT_TRUE(a.trials[0].accepted());
+  EXPECT_EQ(a.trials[1].status, TrialStatus::sampling_mismatch);
+}
+
+// Rows dropped for their quaternion's length were reported only as "N frames missing".
+TEST(Analysis, AGapSaysHowManyRowsWereDroppedForTheQuaternionLength) {
+  TrialRecording t = syn::make_trial({});
+  SensorTrack& s = track(t, "M2");
+  erase_frames(s, 100, 120);
+  s.missing = s.bad_quaternion = 20;
+  s.first_missing_line = s.first_bad_quaternion_line = 304;
+  s.first_bad_quaternion_length = 0.0;
+  const TrialResult r = analyse(t);
+  EXPECT_EQ(r.status, TrialStatus::gap);
+  EXPECT_THAT(r.detail, HasSubstr("missing after t = 0.825 s; 20 rows of the sensor dropped for a quaternion length not "
+                                  "within 1e-3 of 1, the first (line 304) of length 0"));
+  TrialRecording u = syn::make_trial({});
+  SensorTrack& hand = track(u, "M1");
+  erase_frames(hand, 0, 30);
+  hand.missing = hand.bad_quaternion = 30;
+  hand.first_missing_line = hand.first_bad_quaternion_line = 7;
+  hand.first_bad_quaternion_length = 2.5;
+  hand.bad_quaternion = 1;  // the other 29 rows were empty
+  EXPECT_THAT(analyse(u).detail, HasSubstr("sensor M1 starts 30 frames (0.25 s) after the other sensors; 1 row of the "
+                                           "sensor dropped for a quaternion length not within 1e-3 of 1, the first (line "
+                                           "7) of length 2.5"));
+}
+
+// A per-subject target row whose subject the recordings spell otherwise (P1 for P01) was silently
+// passed over for the shared row: such rows are listed.
+TEST(Analysis, PerSubjectTargetRowsNoTrialUsesAreListed) {
+  Recording rec;
+  rec.header = syn::header();
+  rec.trials = {syn::make_trial({}, "S01", "1")};
+  TargetTable t = targets();
+  t.entries.push_back({"S1", "NC", {}, 3});
+  t.entries.push_back({"S01", "FC", {}, 4});
+  t.entries.push_back({"", "FC", {}, 5});  // shared rows are defaults: never listed
+  t.entries.push_back({"S01", "NC", {Eigen::Vector3d(5.0, 40.0, 0.0), garrt::geometry::identity_quaternion()}, 6});
+  const TrialAnalysis a = analyse_recording(rec, t);
+  ASSERT_EQ(a.unused_target_rows.size(), 2u);
+  EXPECT_EQ(a.unused_target_rows[0].subject, "S1");
+  EXPECT_EQ(a.unused_target_rows[0].line, 3u);
+  EXPECT_EQ(a.unused_target_rows[1].target, "FC");
+  EXPECT_EQ(a.unused_target_rows[1].line, 4u);
+}
+
 TEST(Analysis, RejectsWithReasons) {
   struct Case {
     const char* what;
@@ -151,7 +246,7 @@ TEST(Analysis, RejectsWithReasons) {
          SensorTrack& s = track(t, "M1");
          erase_frames(s, s.size() - 40, s.size());
        }},
-      {"sampling", TrialStatus::sampling_mismatch, "sensor M2: 0.01667 s between frames 0 and 1",
+      {"sampling", TrialStatus::sampling_mismatch, "sensor M2: the time stamps show 60 Hz (4.983 s for frames 0 to 299), the header 120 Hz",
        [](TrialRecording& t) {
          for (double& x : track(t, "M2").time_s) x *= 2.0;
        }},

@@ -282,6 +282,76 @@ TEST(GroupAnalysis, SummaryEscapesMarkupInLabelsAndFencesFileNames) {
   fs::remove_all(dir);
 }
 
+std::string summary_of(const TrialAnalysis& a, const GroupAnalysis& g) {
+  std::ostringstream os;
+  write_summary_md(os, a, g);
+  return os.str();
+}
+
+// A subject whose trials were all rejected vanished from subjects.csv and the Subjects table.
+TEST(GroupAnalysis, ASubjectWithNoAcceptedTrialIsListedWithZeroTrials) {
+  TrialAnalysis a = fixture().trials;
+  const std::string gone = a.trials.front().subject;
+  for (TrialResult& t : a.trials) {
+    if (t.subject != gone) continue;
+    t.status = TrialStatus::no_movement;
+    t.target_T_wrist.reset();
+  }
+  GroupAnalysisOptions o;
+  o.fit.iterations = 50;
+  o.fit.chains = 1;
+  const GroupAnalysis g = analyse_groups(a, o);
+  std::size_t found = 0;
+  for (const SubjectRow& s : g.subjects) {
+    if (s.subject != gone) continue;
+    ++found;
+    EXPECT_EQ(s.trials, 0u);
+    EXPECT_EQ(s.group, a.trials.front().group);
+    EXPECT_EQ(s.affected_side, a.trials.front().affected_side);
+    EXPECT_EQ(s.dominant, 0);
+  }
+  EXPECT_EQ(found, 1u);
+  EXPECT_EQ(g.subjects.size(), fixture().groups.subjects.size());
+  std::ostringstream csv;
+  write_subjects_csv(csv, g);
+  EXPECT_NE(csv.str().find("\n" + gone + "," + a.trials.front().group + "," + a.trials.front().affected_side + ",0,"),
+            std::string::npos) << csv.str();
+  const std::string md = summary_of(a, g);
+  EXPECT_NE(md.find("| " + gone + " | " + a.trials.front().group + " | " + a.trials.front().affected_side + " | 0 |"),
+            std::string::npos) << md;
+}
+
+// An empty group label was "(none)" in summary.md's list but an empty cell in its tables.
+TEST(GroupAnalysis, AnEmptyGroupLabelIsNoneInEveryTable) {
+  TrialAnalysis a = fixture().trials;
+  GroupAnalysis g = fixture().groups;
+  auto blank = [](std::string& s) {
+    if (s == "control") s.clear();
+  };
+  for (TrialResult& t : a.trials) blank(t.group);
+  for (GroupFit& x : g.groups) blank(x.group);
+  for (ClusterSummary& x : g.clusters) blank(x.group);
+  for (ClusterDistance& x : g.distances) blank(x.group);
+  for (CompositionRow& x : g.composition) blank(x.group);
+  for (SubjectRow& x : g.subjects) blank(x.group);
+  const std::string md = summary_of(a, g);
+  EXPECT_NE(md.find("- group **(none)**: "), std::string::npos) << md;
+  EXPECT_NE(md.find("\n| (none) | 1 | "), std::string::npos) << md;                // Clusters, Composition
+  EXPECT_NE(md.find(" | (none) |  | "), std::string::npos) << md;                  // Subjects (controls: no side)
+  EXPECT_EQ(md.find("\n|  |"), std::string::npos) << md;
+}
+
+// Per-subject target rows no trial used (a subject spelt P1 there, P01 in the recordings).
+TEST(GroupAnalysis, SummaryNotesTargetRowsNoTrialUsed) {
+  TrialAnalysis a = fixture().trials;
+  a.targets_source = "targets.csv";
+  a.unused_target_rows = {{"P1", "NC", {}, 7}, {"P1", "FC", {}, 8}};
+  EXPECT_NE(summary_of(a, fixture().groups)
+                .find("- **Note**: 2 rows of `targets.csv` used by no trial (subject, target, line): P1, NC, line 7; P1, "
+                      "FC, line 8 (a subject spelt otherwise in the recordings had the shared row)\n"),
+            std::string::npos);
+}
+
 TEST(GroupAnalysis, BadOptionsAndNoAcceptedTrialThrow) {
   GroupAnalysisOptions o;
   o.group_by = "colour";

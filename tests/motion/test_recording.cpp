@@ -122,6 +122,21 @@ TEST(Recording, MissingValuesAndBrokenQuaternionsAreMissingSamples) {
   EXPECT_NEAR(s.orientation[1].norm(), 1.0, 1e-15);  // within 1e-3 of unit length: normalised
 }
 
+// Rows dropped for their quaternion's length were reported later only as "N frames missing":
+// the reader counts them apart, with the first one's line and length, for the analysis to say so.
+TEST(Recording, RowsDroppedForTheQuaternionLengthAreCountedWithTheFirstLineAndLength) {
+  const std::string text = std::string("# sampling_rate_hz: 120\n# units: cm\n") + kHeaderRow +
+                           "S,g,,1,NC,M2,0,0,1,2,3,1,0,0,0\n"
+                           "S,g,,1,NC,M2,1,0.00833,,,,,,,\n"
+                           "S,g,,1,NC,M2,2,0.01667,1,2,3,0.5,0,0,0\n"
+                           "S,g,,1,NC,M2,3,0.025,1,2,3,0,0,0,0\n";
+  const auto& s = parse_recording(text, "rec.csv").trials[0].sensors[0];
+  EXPECT_EQ(s.missing, 3u);
+  EXPECT_EQ(s.bad_quaternion, 2u);
+  EXPECT_EQ(s.first_bad_quaternion_line, 6u);
+  EXPECT_EQ(s.first_bad_quaternion_length, 0.5);
+}
+
 TEST(Recording, InconsistentLabelsWithinATrialAreRecordedNotThrown) {
   const std::string text = std::string("# sampling_rate_hz: 120\n# units: cm\n") + kHeaderRow +
                            "S,g,,1,NC,M2,0,0,1,2,3,1,0,0,0\n"
@@ -149,6 +164,11 @@ TEST(Recording, ErrorsNameFileLineAndColumn) {
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,0,1,abc,3,1,0,0,0\n"), "rec.csv:4: column y: not a number: 'abc'");
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,0,1,2,3,1,0,0,0\nS,g,,1,NC,M2,1.5,0,1,2,3,1,0,0,0\n"),
             "rec.csv:5: column frame: not an integer: '1.5'");
+  // 2⁶³ is an integer, beyond int64: it used to be called "not an integer".
+  EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,9223372036854775808,0,1,2,3,1,0,0,0\n"),
+            "rec.csv:4: column frame: out of range (beyond 64-bit integers): '9223372036854775808'");
+  EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,-9223372036854775809,0,1,2,3,1,0,0,0\n"),
+            "rec.csv:4: column frame: out of range (beyond 64-bit integers): '-9223372036854775809'");
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,,1,2,3,1,0,0,0\n"), "rec.csv:4: column time_s: empty");
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,0,1,2,3,1,0,0,inf\n"), "rec.csv:4: column qz: not finite: 'inf'");
   EXPECT_EQ(error_of(head + "S,g,,1,NC,M2,0,0,1,2,3,1,0,0\n"), "rec.csv:4: expected 15 fields, found 14");
@@ -355,7 +375,13 @@ TEST(Recording, MutatedFilesParseOrThrowParseErrorAndNeverBreakTheAnalysis) {
     }
     ++parsed;
     garrt::motion::TrialAnalysis a;
-    ASSERT_NO_THROW(a = garrt::motion::analyse_recording(r, targets)) << "iteration " << iter;
+    try {
+      a = garrt::motion::analyse_recording(r, targets);
+    } catch (const garrt::ParseError& e) {  // the file contradicts itself (a rate its time stamps do not show)
+      ++rejected_by_parser;
+      EXPECT_THAT(e.what(), ::testing::StartsWith("mutant.csv")) << e.what();
+      continue;
+    }
     for (const auto& t : a.trials) ++statuses[garrt::motion::status_code(t.status)];
   }
   // The fuzzer reaches both sides and several kinds of rejection.

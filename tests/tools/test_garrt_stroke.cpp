@@ -215,4 +215,36 @@ TEST_F(GarrtStroke, SummaryNotesMissingGroupsMixedSubjectsAndKeepsMetresPrecise)
   EXPECT_EQ(md.find("| 0.00, 0.00, 0.00 |"), std::string::npos) << md;
 }
 
+// A '# sampling_rate_hz' the time stamps contradict was accepted (any rate 60–180 Hz for 120 Hz
+// data), every time and speed wrong: the file is refused, exit 2, naming it and both rates.
+TEST_F(GarrtStroke, AHeaderRateTheTimeStampsContradictExitsTwo) {
+  auto c = cohort(1, 1);
+  c.recording.header.sampling_rate_hz = 150.0;
+  garrt::motion::write_recording(dir_ / "rec.csv", c.recording, garrt::motion::cohort_write_options());
+  const auto r = stroke(path("rec.csv") + " --targets " + path("targets.csv") + " -o " + path("report") + " -q");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(path("rec.csv") + ": the header's sampling rate, 150 Hz, disagrees with the time stamps, which "
+                                         "show 120 Hz"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "report" / "trials.csv"));
+}
+
+// A per-subject target row of a subject the recordings spell otherwise was silently passed over
+// (its trials had the shared row): stderr and summary.md name it.
+TEST_F(GarrtStroke, TargetRowsNoTrialUsedAreWarnedOf) {
+  write_cohort();
+  std::string targets = slurp(dir_ / "targets.csv");
+  const auto line = std::count(targets.begin(), targets.end(), '\n') + 1;
+  write("targets.csv", targets + "P1,NC,0,22,0,1,0,0,0\n");
+  const auto r = stroke(path("rec.csv") + " --targets " + path("targets.csv") + " -o " + path("report") +
+                        " --iterations 50 --chains 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string row = "1 row of " + path("targets.csv") + " used by no trial (subject, target, line): 'P1', 'NC', line " +
+                          std::to_string(line) + " (its subject or target is not in the recordings";
+  EXPECT_NE(r.err.find("garrt-stroke: warning: " + row), std::string::npos) << r.err;
+  EXPECT_NE(slurp(dir_ / "report" / "summary.md").find("used by no trial (subject, target, line): P1, NC, line " + std::to_string(line)),
+            std::string::npos);
+}
+
 }  // namespace

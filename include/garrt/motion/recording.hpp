@@ -67,6 +67,9 @@ struct SensorTrack {
   std::vector<std::size_t> line;                 ///< source line of each sample (0 if built in code)
   std::size_t missing = 0;                       ///< rows with empty/nan values or a broken quaternion
   std::size_t first_missing_line = 0;            ///< line of the first such row (0 if none)
+  std::size_t bad_quaternion = 0;                ///< of the missing rows, those with a quaternion not of unit length
+  std::size_t first_bad_quaternion_line = 0;     ///< line of the first such row (0 if none)
+  double first_bad_quaternion_length = 0.0;      ///< its quaternion's length
 
   std::size_t size() const { return frame.size(); }
   /// Appends one sample.
@@ -121,7 +124,8 @@ struct RecordingReadOptions {
 ///   "<source>:<line>: duplicate column 'x' (columns 9 and 16)";
 ///   "<source>:<line>: expected 15 fields, found 14";
 ///   "<source>:<line>: column subject: empty" (labels other than affected_side must be given);
-///   "<source>:<line>: column frame: not an integer: '1.5'";
+///   "<source>:<line>: column frame: not an integer: '1.5'" (or "out of range (beyond 64-bit
+///   integers): '9223372036854775808'");
 ///   "<source>:<line>: column x: not a number: 'abc'" (parse_double(); empty and "nan" in x..qz
 ///   mean a missing sample instead); and the quoting errors of io::parse_csv().
 Recording parse_recording(std::string_view text, const std::string& source,
