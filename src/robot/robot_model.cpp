@@ -14,6 +14,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "garrt/constants.hpp"
 #include "garrt/error.hpp"
@@ -90,7 +91,7 @@ constexpr double kMaxUrdfMagnitude = 1e6;
 bool numeric_attribute(const std::string& tag, const std::string& attribute) {
   static const std::map<std::string, std::vector<std::string>> kNumeric = {
       {"origin", {"xyz", "rpy"}}, {"axis", {"xyz"}},     {"limit", {"lower", "upper", "effort", "velocity"}},
-      {"box", {"size"}},          {"sphere", {"radius"}}, {"cylinder", {"radius", "length"}}};
+      {"box", {"size"}},          {"sphere", {"radius"}}, {"cylinder", {"radius", "length"}}, {"mesh", {"scale"}}};
   const auto it = kNumeric.find(tag);
   return it != kNumeric.end() && std::find(it->second.begin(), it->second.end(), attribute) != it->second.end();
 }
@@ -124,10 +125,13 @@ void check_numbers(const TiXmlElement* e, const std::string& owner, const std::s
         // effort or velocity of 1e9 may stand for "none".)
         if (tag != "limit" && std::abs(v) > kMaxUrdfMagnitude) throw ParseError(at + ": " + w + " is beyond ±1e6 (m or rad)");
       }
-      const bool vector = std::string(a->Name()) == "xyz" || std::string(a->Name()) == "rpy" || tag == "box";
+      const bool vector = std::string(a->Name()) == "xyz" || std::string(a->Name()) == "rpy" || tag == "box" || tag == "mesh";
       if (vector && count != 3) {
         throw ParseError(detail::concat(at, ": needs 3 numbers, got ", count, ": '", a->Value(), "'"));
       }
+    }
+    if (tag == "mesh" && e->Attribute("filename") == nullptr) {
+      throw ParseError(detail::concat(source, ":", e->Row(), ": ", here.empty() ? "" : here + ": ", "<mesh>: no filename attribute"));
     }
     check_numbers(e->FirstChildElement(), here, source);
   }
@@ -303,8 +307,7 @@ class MeshCache {
     }
     const internal::MeshLocation where = internal::locate_urdf_mesh(m.filename, options_.base_directory, options_.package_dirs);
     if (!where.problem.empty()) throw ParseError(at + ": mesh: filename '" + m.filename + "': " + where.problem);
-    const std::string key = where.path.lexically_normal().string() + " " + std::to_string(scale.x()) + " " +
-                            std::to_string(scale.y()) + " " + std::to_string(scale.z());
+    const Key key{where.path.lexically_normal().string(), scale.x(), scale.y(), scale.z()};
     if (const auto it = meshes_.find(key); it != meshes_.end()) return it->second;
     try {
       shape::TriangleMesh mesh = internal::read_urdf_mesh(where.path, scale);
@@ -318,8 +321,9 @@ class MeshCache {
   std::vector<std::filesystem::path> files;
 
  private:
+  using Key = std::tuple<std::string, double, double, double>;  // the file and the exact scale
   const RobotModelOptions& options_;
-  std::map<std::string, shape::TriangleMesh> meshes_;
+  std::map<Key, shape::TriangleMesh> meshes_;
 };
 
 }  // namespace

@@ -376,5 +376,5 @@ def test_a_robot_with_package_meshes_loads_and_collides_like_its_primitives(tmp_
     # Outside the package (no folder above it holds up6_description) the package is not found.
     (tmp_path / "up6.urdf").write_text(urdf[:at] + mesh + urdf[at + len(box):])
     (tmp_path / "t.yaml").write_text(text.replace(str(pkg / "urdf" / "up6.urdf"), str(tmp_path / "up6.urdf")).replace("../", str(data_dir) + "/"))
-    with pytest.raises(ValueError, match="package 'up6_description' with meshes/base.stl not found"):
+    with pytest.raises(ValueError, match="package 'up6_description' not found"):
         garrt.Scene.load(tmp_path / "t.yaml")

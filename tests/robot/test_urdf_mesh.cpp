@@ -85,8 +85,8 @@ TEST(UrdfMesh, PackageUrisAreFoundAboveTheUrdfInTheOptionsAndInRosPackagePath) {
   const std::string elsewhere = dir.write("arm.urdf", text);
   ::unsetenv("ROS_PACKAGE_PATH");
   const std::string e = load_error(elsewhere);
-  EXPECT_NE(e.find("arm.urdf:4: link 'b': collision: mesh: filename 'package://my_arm/meshes/b.stl': package 'my_arm' with "
-                   "meshes/b.stl not found (looked in: "),
+  EXPECT_NE(e.find("arm.urdf:4: link 'b': collision: mesh: filename 'package://my_arm/meshes/b.stl': package 'my_arm' not "
+                   "found (looked in and below: "),
             std::string::npos)
       << e;
   EXPECT_NE(e.find("robot.packages"), std::string::npos) << e;
@@ -100,6 +100,41 @@ TEST(UrdfMesh, PackageUrisAreFoundAboveTheUrdfInTheOptionsAndInRosPackagePath) {
   ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + (dir.path() / "ws").string()).c_str(), 1);
   EXPECT_EQ(RobotModel::load(elsewhere).mesh_files().at(0), dir.path() / "ws/my_arm/meshes/b.stl");
   ::unsetenv("ROS_PACKAGE_PATH");
+}
+
+TEST(UrdfMesh, PackagesAreFoundByTheirPackageXmlNameAndBelowTheFoldersGiven) {
+  const test::TempDir dir("urdf_mesh_ros");
+  // A repository folder holding packages (ws/src/vendor_repo/arm_meshes), the package's folder not
+  // named after it: found by its package.xml, from ws/src, with or without a trailing slash.
+  const std::filesystem::path pkg = dir.path() / "ws" / "src" / "vendor_repo" / "arm_meshes-main";
+  write_box_stl(pkg / "meshes" / "b.stl", Eigen::Vector3d(0.1, 0.1, 0.1));
+  dir.write("ws/src/vendor_repo/arm_meshes-main/package.xml", "<package format=\"2\">\n  <name> arm_meshes </name>\n</package>\n");
+  const std::string urdf = dir.write("arm.urdf", two_links(R"(<mesh filename="package://arm_meshes/meshes/b.stl"/>)"));
+  ::unsetenv("ROS_PACKAGE_PATH");
+  for (const std::string folder : {"ws/src", "ws/src/", "ws/src/vendor_repo/arm_meshes-main/."}) {
+    RobotModelOptions o;
+    o.package_dirs = {dir.path() / folder};
+    EXPECT_EQ(RobotModel::load(urdf, o).mesh_files().at(0), pkg / "meshes/b.stl") << folder;
+  }
+  // The package found, the file not: the message says where the package is.
+  RobotModelOptions o;
+  o.package_dirs = {dir.path() / "ws"};
+  const std::string typo = dir.write("typo.urdf", two_links(R"(<mesh filename="package://arm_meshes/mesh/b.stl"/>)"));
+  const std::string e = load_error(typo, o);
+  EXPECT_NE(e.find((pkg / "mesh/b.stl").string() + ": does not exist (package 'arm_meshes' found at " + pkg.string() + ")"),
+            std::string::npos)
+      << e;
+}
+
+TEST(UrdfMesh, OneFileAtTwoScalesIsTwoMeshes) {
+  const test::TempDir dir("urdf_mesh_scales");
+  write_box_stl(dir.path() / "b.stl", Eigen::Vector3d(1e5, 1e5, 1e5));
+  std::string text = two_links(R"(<mesh filename="b.stl" scale="1e-6 1e-6 1e-6"/>)", true);
+  text.replace(text.rfind("1e-6 1e-6 1e-6"), 14, "1.4e-6 1e-6 1e-6");
+  const RobotModel m = RobotModel::load(dir.write("r.urdf", text));
+  EXPECT_NEAR(mesh_of(m, 0).bounds().sizes().x(), 0.1, 1e-9);
+  EXPECT_NEAR(mesh_of(m, 1).bounds().sizes().x(), 0.14, 1e-9);
+  EXPECT_EQ(m.mesh_files().size(), 1u);
 }
 
 TEST(UrdfMesh, FileUrisAreAbsolutePaths) {
@@ -116,6 +151,8 @@ TEST(UrdfMesh, FileUrisAreAbsolutePaths) {
 TEST(UrdfMesh, AMeshThatCannotBeUsedIsRefusedAtItsLine) {
   const test::TempDir dir("urdf_mesh_bad");
   write_box_stl(dir.path() / "mm.stl", Eigen::Vector3d(100, 200, 300));
+  write_box_stl(dir.path() / "m.stl", Eigen::Vector3d(0.1, 0.2, 0.3));
+  std::filesystem::create_directories(dir.path() / "meshes");
   dir.write("junk.stl", "this is not a mesh\n");
   struct Case {
     std::string geometry, message;
@@ -126,8 +163,16 @@ TEST(UrdfMesh, AMeshThatCannotBeUsedIsRefusedAtItsLine) {
       {R"(<mesh filename="package://nopath"/>)", "not of the form package://NAME/path/to/file"},
       {R"(<mesh filename="mm.stl"/>)",
        "collision: mesh: " + (dir.path() / "mm.stl").string() +
-           ": mesh is 300 m across after the URDF's scale (allowed 0.0001 to 10 m): are its coordinates millimetres? "
-           "(give the <mesh> scale=\"0.001 0.001 0.001\")"},
+           ": mesh is 300 m across after the URDF's scale (allowed 0.001 to 10 m): are its coordinates mm? "
+           "(scale=\"0.001 0.001 0.001\"); or cm? (scale=\"0.01 0.01 0.01\")"},
+      {R"(<mesh filename="m.stl" scale="0.001 0.001 0.001"/>)",
+       "mesh is 0.0003 m across after the URDF's scale (allowed 0.001 to 10 m): is it scaled twice (a file in metres given a "
+       "scale for millimetres)? (scale=\"1 1 1\")"},
+      {R"(<mesh filename="m.stl" scale="1 1"/>)", "<mesh> scale: needs 3 numbers, got 2: '1 1'"},
+      {R"(<mesh filename="m.stl" scale="1 nan 1"/>)", "<mesh> scale: not a finite number: 'nan'"},
+      {R"(<mesh scale="1 1 1"/>)", "<mesh>: no filename attribute"},
+      {R"(<mesh filename="package://dev/zero"/>)", "/dev/zero: not a regular file"},
+      {R"(<mesh filename="meshes"/>)", "meshes: is a folder, not a mesh file"},
       {R"(<mesh filename="mm.stl" scale="0.001 0 0.001"/>)", "collision: mesh: scale: each factor finite, non-zero"},
       {R"(<mesh filename="junk.stl"/>)", "collision: mesh: " + (dir.path() / "junk.stl").string() + ": "},
       {R"(<mesh filename="/dev/zero"/>)", "filename '/dev/zero': /dev/zero: not a regular file"},
