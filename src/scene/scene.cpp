@@ -368,6 +368,9 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
 }
 
 std::string limit_violation(const robot::RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  // First: first_violated_limit() answers 0 (the first joint) for a wrong size.
+  check_arg(static_cast<std::size_t>(q.size()) == model.dof(), "garrt::scene::limit_violation", "q has ", q.size(),
+            " values, the robot has ", model.dof(), " active joints");
   const int bad = model.first_violated_limit(q, 1e-12);
   if (bad < 0) return {};
   const auto& j = model.active_joint(static_cast<std::size_t>(bad));
@@ -410,7 +413,9 @@ Eigen::VectorXd parse_joint_values(std::string_view text, const robot::RobotMode
     const bool signed_twice = token[0] == '+' && first != last && *first == '-';  // "+-1"
     const bool number = first != last && !signed_twice && r.ptr == last &&
                         (r.ec == std::errc() || r.ec == std::errc::result_out_of_range);
-    check_arg(number && std::isfinite(x), what.c_str(), "not a number: '", token, "'");
+    // The joint the value is for, when there is one (a value too many is left to the count).
+    const std::string joint = v.size() < model.dof() ? model.active_joint(v.size()).name + ": " : "";
+    check_arg(number && std::isfinite(x), what.c_str(), joint, "not a number: '", token, "'");
     v.push_back(x);
   }
   check_arg(v.size() == model.dof(), what.c_str(), "expected ", model.dof(), " joint values, got ", v.size());

@@ -394,14 +394,36 @@ TEST(ParseJointValues, CountsUnitsAndLimits) {
     return std::string("(no error)");
   };
   EXPECT_EQ(what("0,0,0"), "--joints: expected 6 joint values, got 3");
-  EXPECT_EQ(what("0,0,0,0,x,0"), "--joints: not a number: 'x'");
+  EXPECT_EQ(what("0,0,0,0,x,0"), "--joints: joint_b: not a number: 'x'");
+  EXPECT_EQ(what("nan,0,0,0,0,0"), "--joints: joint_s: not a number: 'nan'");
+  EXPECT_EQ(what("0,0,0,0,0,0,x"), "--joints: not a number: 'x'");  // no joint: the seventh value
   // Decimal only, as in the scene file (std::stod read "0x1" as 1); an underflow reads as 0.
-  EXPECT_EQ(what("0x1,0,0,0,90,0"), "--joints: not a number: '0x1'");
-  EXPECT_EQ(what("+-1,0,0,0,90,0"), "--joints: not a number: '+-1'");
-  EXPECT_EQ(what("1e999,0,0,0,90,0"), "--joints: not a number: '1e999'");
+  EXPECT_EQ(what("0x1,0,0,0,90,0"), "--joints: joint_s: not a number: '0x1'");
+  EXPECT_EQ(what("+-1,0,0,0,90,0"), "--joints: joint_s: not a number: '+-1'");
+  EXPECT_EQ(what("1e999,0,0,0,90,0"), "--joints: joint_s: not a number: '1e999'");
   EXPECT_EQ(parse_joint_values("1e-400,+2,0,0,-90,0", m, "--joints")[0], 0.0);
   EXPECT_NEAR(parse_joint_values("1e-400,+2,0,0,-90,0", m, "--joints")[1], deg(2), 1e-15);
   EXPECT_EQ(what("0,0,0,0,0,351"), "--joints: joint_t = 351 deg is outside its limits [-350 deg, 350 deg]");
+}
+
+// limit_violation() of a q of the wrong size: an empty q crashed (q[0] read), a short one blamed
+// joint_s (RobotModel::first_violated_limit answers 0 for a wrong size).
+TEST(LimitViolation, AWrongSizeIsRefusedWithBothSizes) {
+  const robot::RobotModel m = robot::RobotModel::load(test::up6_urdf());
+  EXPECT_EQ(limit_violation(m, Eigen::VectorXd::Zero(6)), "");
+  auto what = [&](const Eigen::VectorXd& q) {
+    try {
+      limit_violation(m, q);
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(what(Eigen::VectorXd()), "garrt::scene::limit_violation: q has 0 values, the robot has 6 active joints");
+  EXPECT_EQ(what(Eigen::VectorXd::Zero(2)), "garrt::scene::limit_violation: q has 2 values, the robot has 6 active joints");
+  Eigen::VectorXd far = Eigen::VectorXd::Zero(6);
+  far[4] = 10.0;
+  EXPECT_NE(limit_violation(m, far).find("joint_b = "), std::string::npos);
 }
 
 // A continuous joint is planned within [-180, 180] deg: a start or --joints outside was accepted and

@@ -110,12 +110,15 @@ Scene parse_scene(std::string_view yaml, const std::filesystem::path& source, co
 
 /// "" when `q` (radians; metres for prismatic joints) is within the robot's joint limits (to 1e-12),
 /// else "<joint> = <value> is outside its limits [<lower>, <upper>]" in file units, for messages.
+/// @throws InvalidArgument if q.size() != model.dof() (the message names both sizes).
 std::string limit_violation(const robot::RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q);
 
 /// Joint values for `model` from comma- or space-separated numbers in file units (degrees for
 /// revolute joints, metres for prismatic ones), e.g. "0,0,0,0,-90,0".
-/// @throws InvalidArgument "<what>: ..." naming the joint for a wrong count, a non-number, an
-///         empty value between commas ("0,0,0,0,0,0,") or a value outside the limits.
+/// @throws InvalidArgument "<what>: ..." for a wrong count ("<what>: expected 6 joint values, got
+///         3"), an empty value between commas ("0,0,0,0,0,0,"), and, naming the joint, a non-number
+///         ("<what>: joint_s: not a number: 'nan'"; a value beyond the joint count is left to the
+///         count message) or a value outside the limits ("<what>: joint_t = 351 deg is outside ...").
 Eigen::VectorXd parse_joint_values(std::string_view text, const robot::RobotModel& model, const std::string& what);
 
 }  // namespace garrt::scene
