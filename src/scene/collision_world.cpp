@@ -77,6 +77,21 @@ std::unique_ptr<fcl::CollisionObjectd> obb_mesh(const shape::TriangleMesh& m, co
 void* encode(std::intptr_t id) { return reinterpret_cast<void*>(id); }
 std::intptr_t decode(const fcl::CollisionObjectd* o) { return reinterpret_cast<std::intptr_t>(o->getUserData()); }
 
+// A q for a query: the model's size and finite (FCL's GJK asserts on a NaN pose; a NaN placement
+// answered "no collision").
+void check_q(const Eigen::Ref<const Eigen::VectorXd>& q, std::size_t dof, const char* where) {
+  check_arg(static_cast<std::size_t>(q.size()) == dof, where, "q has ", q.size(), " entries, the model has ", dof,
+            " active joints");
+  check_arg(q.allFinite(), where, "q must be finite, got [", q.transpose(), "]");
+}
+
+// The state of a world; a moved-from one has none (it may only be assigned to or destroyed).
+template <typename Impl>
+Impl& alive(const std::unique_ptr<Impl>& impl, const char* where) {
+  check_arg(impl != nullptr, where, "the world was moved from (it may only be assigned to or destroyed)");
+  return *impl;
+}
+
 }  // namespace
 
 struct CollisionWorld::Impl {
@@ -402,12 +417,11 @@ CollisionWorld::~CollisionWorld() = default;
 CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
-CollisionWorld::CollisionWorld(const CollisionWorld& other)
-    : impl_(std::make_unique<Impl>(other.impl_->model, other.impl_->world_T_base, other.impl_->options)) {
-  for (std::size_t e = 0; e < other.impl_->env_names.size(); ++e) {
-    impl_->add_environment(other.impl_->env_names[e], other.impl_->env_shapes[e]);
-  }
-  for (const auto& c : other.impl_->allow_calls) impl_->allow(c.a, c.b, c.allowed);
+CollisionWorld::CollisionWorld(const CollisionWorld& other) {
+  const Impl& o = alive(other.impl_, "garrt::scene::CollisionWorld (copy)");
+  impl_ = std::make_unique<Impl>(o.model, o.world_T_base, o.options);
+  for (std::size_t e = 0; e < o.env_names.size(); ++e) impl_->add_environment(o.env_names[e], o.env_shapes[e]);
+  for (const auto& c : o.allow_calls) impl_->allow(c.a, c.b, c.allowed);
 }
 
 CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
@@ -416,28 +430,32 @@ CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
 }
 
 void CollisionWorld::add_environment(const std::string& name, const std::vector<shape::Shape>& world_shapes) {
-  impl_->add_environment(name, world_shapes);
+  alive(impl_, "garrt::scene::CollisionWorld::add_environment").add_environment(name, world_shapes);
 }
 
-void CollisionWorld::allow(std::string_view a, std::string_view b, bool allowed) { impl_->allow(a, b, allowed); }
+void CollisionWorld::allow(std::string_view a, std::string_view b, bool allowed) {
+  alive(impl_, "garrt::scene::CollisionWorld::allow").allow(a, b, allowed);
+}
 
 bool CollisionWorld::is_allowed(std::string_view a, std::string_view b) const {
-  const int la = impl_->model.find_link(a), lb = impl_->model.find_link(b);
-  if (la >= 0 && lb >= 0) return impl_->self(la, lb) != 0;
+  const Impl& w = alive(impl_, "garrt::scene::CollisionWorld::is_allowed");
+  const int la = w.model.find_link(a), lb = w.model.find_link(b);
+  if (la >= 0 && lb >= 0) return w.self(la, lb) != 0;
   const int link = la >= 0 ? la : lb;
   const std::string_view other = la >= 0 ? b : a;
-  const auto it = std::find(impl_->env_names.begin(), impl_->env_names.end(), other);
-  if (link < 0 || it == impl_->env_names.end()) return false;
-  return impl_->with_env(link, static_cast<int>(it - impl_->env_names.begin())) != 0;
+  const auto it = std::find(w.env_names.begin(), w.env_names.end(), other);
+  if (link < 0 || it == w.env_names.end()) return false;
+  return w.with_env(link, static_cast<int>(it - w.env_names.begin())) != 0;
 }
 
 std::vector<std::pair<std::string, std::string>> CollisionWorld::allowed_link_pairs() const {
+  const Impl& w = alive(impl_, "garrt::scene::CollisionWorld::allowed_link_pairs");
   std::vector<std::pair<std::string, std::string>> out;
-  const auto& links = impl_->model.links();
+  const auto& links = w.model.links();
   for (std::size_t a = 0; a < links.size(); ++a) {
     for (std::size_t b = a + 1; b < links.size(); ++b) {
       if (links[a].collision.empty() || links[b].collision.empty()) continue;
-      if (impl_->self(static_cast<int>(a), static_cast<int>(b))) {
+      if (w.self(static_cast<int>(a), static_cast<int>(b))) {
         out.emplace_back(std::min(links[a].name, links[b].name), std::max(links[a].name, links[b].name));
       }
     }
@@ -446,31 +464,40 @@ std::vector<std::pair<std::string, std::string>> CollisionWorld::allowed_link_pa
   return out;
 }
 
-const robot::RobotModel& CollisionWorld::model() const { return impl_->model; }
-const Eigen::Isometry3d& CollisionWorld::world_T_base() const { return impl_->world_T_base; }
-std::vector<std::string> CollisionWorld::environment_names() const { return impl_->env_names; }
-std::size_t CollisionWorld::collision_checks() const { return impl_->checks; }
-const CollisionOptions& CollisionWorld::options() const { return impl_->options; }
+const robot::RobotModel& CollisionWorld::model() const { return alive(impl_, "garrt::scene::CollisionWorld::model").model; }
+const Eigen::Isometry3d& CollisionWorld::world_T_base() const {
+  return alive(impl_, "garrt::scene::CollisionWorld::world_T_base").world_T_base;
+}
+std::vector<std::string> CollisionWorld::environment_names() const {
+  return alive(impl_, "garrt::scene::CollisionWorld::environment_names").env_names;
+}
+std::size_t CollisionWorld::collision_checks() const {
+  return alive(impl_, "garrt::scene::CollisionWorld::collision_checks").checks;
+}
+const CollisionOptions& CollisionWorld::options() const {
+  return alive(impl_, "garrt::scene::CollisionWorld::options").options;
+}
 
 const std::vector<shape::Shape>& CollisionWorld::environment_shapes(std::size_t e) const {
-  check_arg(e < impl_->env_shapes.size(), "garrt::scene::CollisionWorld::environment_shapes", "index ", e,
-            " out of range (", impl_->env_shapes.size(), " objects)");
-  return impl_->env_shapes[e];
+  constexpr const char* kWhere = "garrt::scene::CollisionWorld::environment_shapes";
+  const Impl& w = alive(impl_, kWhere);
+  check_arg(e < w.env_shapes.size(), kWhere, "index ", e, " out of range (", w.env_shapes.size(), " objects)");
+  return w.env_shapes[e];
 }
 
 bool CollisionWorld::in_collision(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  check_arg(static_cast<std::size_t>(q.size()) == impl_->model.dof(), "garrt::scene::CollisionWorld::in_collision",
-            "q has ", q.size(), " entries, the model has ", impl_->model.dof(), " active joints");
-  ++impl_->checks;
-  impl_->place(q);
-  return impl_->any_collision();
+  constexpr const char* kWhere = "garrt::scene::CollisionWorld::in_collision";
+  Impl& w = alive(impl_, kWhere);
+  check_q(q, w.model.dof(), kWhere);
+  ++w.checks;
+  w.place(q);
+  return w.any_collision();
 }
 
 bool CollisionWorld::pairs_in_collision(const Eigen::Ref<const Eigen::VectorXd>& q, const ShapePair* pairs, std::size_t n) {
   constexpr const char* kWhere = "garrt::scene::CollisionWorld::pairs_in_collision";
-  Impl& w = *impl_;
-  check_arg(static_cast<std::size_t>(q.size()) == w.model.dof(), kWhere, "q has ", q.size(), " entries, the model has ",
-            w.model.dof(), " active joints");
+  Impl& w = alive(impl_, kWhere);
+  check_q(q, w.model.dof(), kWhere);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t others = pairs[i].other_is_robot ? w.robot.size() : w.env.size();
     check_arg(pairs[i].robot < w.robot.size() && pairs[i].other < others, kWhere, "shape index out of range");
@@ -497,21 +524,22 @@ bool CollisionWorld::pairs_in_collision(const Eigen::Ref<const Eigen::VectorXd>&
 }
 
 std::vector<Contact> CollisionWorld::contacts(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  check_arg(static_cast<std::size_t>(q.size()) == impl_->model.dof(), "garrt::scene::CollisionWorld::contacts",
-            "q has ", q.size(), " entries, the model has ", impl_->model.dof(), " active joints");
-  impl_->place(q);
+  constexpr const char* kWhere = "garrt::scene::CollisionWorld::contacts";
+  Impl& w = alive(impl_, kWhere);
+  check_q(q, w.model.dof(), kWhere);
+  w.place(q);
   std::vector<std::pair<int, int>> env_pairs, self_pairs;
-  if (!impl_->env.empty()) {
+  if (!w.env.empty()) {
     Impl::CollideData d;
-    d.world = impl_.get();
+    d.world = &w;
     d.stop_at_first = false;
     d.pairs = &env_pairs;
-    impl_->robot_manager.collide(&impl_->env_manager, &d, &Impl::collide_callback);
+    w.robot_manager.collide(&w.env_manager, &d, &Impl::collide_callback);
   }
-  impl_->self_pairs(self_pairs, false);
+  w.self_pairs(self_pairs, false);
   std::vector<Contact> out;
   for (const auto* list : {&env_pairs, &self_pairs}) {
-    for (const auto& [a, b] : *list) out.push_back({impl_->name_of(a), impl_->name_of(b)});
+    for (const auto& [a, b] : *list) out.push_back({w.name_of(a), w.name_of(b)});
   }
   return out;
 }
@@ -519,10 +547,11 @@ std::vector<Contact> CollisionWorld::contacts(const Eigen::Ref<const Eigen::Vect
 double CollisionWorld::clearance(const Eigen::Ref<const Eigen::VectorXd>& q) { return closest(q).distance; }
 
 Proximity CollisionWorld::closest(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  check_arg(static_cast<std::size_t>(q.size()) == impl_->model.dof(), "garrt::scene::CollisionWorld::closest", "q has ",
-            q.size(), " entries, the model has ", impl_->model.dof(), " active joints");
-  impl_->place(q);
-  if (impl_->any_collision()) {
+  constexpr const char* kWhere = "garrt::scene::CollisionWorld::closest";
+  Impl& w = alive(impl_, kWhere);
+  check_q(q, w.model.dof(), kWhere);
+  w.place(q);
+  if (w.any_collision()) {
     Proximity p;
     const auto hits = contacts(q);
     if (!hits.empty()) {
@@ -531,16 +560,17 @@ Proximity CollisionWorld::closest(const Eigen::Ref<const Eigen::VectorXd>& q) {
     }
     return p;
   }
-  Proximity p = impl_->closest();
+  Proximity p = w.closest();
   if (!std::isfinite(p.distance)) p.distance = std::numeric_limits<double>::infinity();
   return p;
 }
 
 void CollisionWorld::link_poses(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Eigen::Isometry3d>& world_T_link) const {
-  check_arg(static_cast<std::size_t>(q.size()) == impl_->model.dof(), "garrt::scene::CollisionWorld::link_poses",
-            "q has ", q.size(), " entries, the model has ", impl_->model.dof(), " active joints");
-  impl_->model.forward_kinematics(q, world_T_link);
-  for (auto& t : world_T_link) t = impl_->world_T_base * t;
+  constexpr const char* kWhere = "garrt::scene::CollisionWorld::link_poses";
+  const Impl& w = alive(impl_, kWhere);
+  check_q(q, w.model.dof(), kWhere);
+  w.model.forward_kinematics(q, world_T_link);
+  for (auto& t : world_T_link) t = w.world_T_base * t;
 }
 
 }  // namespace garrt::scene

@@ -795,6 +795,7 @@ void SphereChecker::classify(const Eigen::Ref<const Eigen::MatrixXd>& states, Br
             "states have ", states.rows(), " rows, the model has ", impl_->model.dof(), " active joints");
   check_arg(static_cast<std::size_t>(states.cols()) <= kBatch, "garrt::scene::SphereChecker::classify", "at most ",
             kBatch, " states at once, got ", states.cols());
+  check_arg(states.allFinite(), "garrt::scene::SphereChecker::classify", "states must be finite");
   if (states.cols() > 0) impl_->classify(states, nullptr, out);
 }
 
@@ -806,7 +807,8 @@ void SphereChecker::classify(const Eigen::Ref<const Eigen::MatrixXd>& states, co
   check_arg(static_cast<std::size_t>(states.cols()) <= kBatch, kWhere, "at most ", kBatch, " states at once, got ", states.cols());
   check_arg(half_widths.rows() == states.rows() && half_widths.cols() == states.cols(), kWhere,
             "half_widths must have the shape of states");
-  check_arg((half_widths.array() >= 0.0).all(), kWhere, "half_widths must be >= 0");
+  check_arg(states.allFinite(), kWhere, "states must be finite");
+  check_arg((half_widths.array() >= 0.0).all() && half_widths.allFinite(), kWhere, "half_widths must be finite and >= 0");
   if (states.cols() > 0) impl_->classify(states, &half_widths, out);
 }
 
@@ -814,6 +816,7 @@ BroadVerdict SphereChecker::classify_rigid_with(const Eigen::Ref<const Eigen::Ve
   constexpr const char* kWhere = "garrt::scene::SphereChecker::classify_rigid_with";
   check_arg(static_cast<std::size_t>(q.size()) == impl_->model.dof(), kWhere, "q has ", q.size(),
             " entries, the model has ", impl_->model.dof(), " active joints");
+  check_arg(q.allFinite(), kWhere, "q must be finite, got [", q.transpose(), "]");
   check_arg(link >= 0 && static_cast<std::size_t>(link) < impl_->link_frame.size(), kWhere, "link ", link, " out of range");
   BroadVerdict v = BroadVerdict::kUnknown;
   impl_->only_frame = impl_->link_frame[static_cast<std::size_t>(link)];
@@ -842,6 +845,7 @@ void SphereChecker::world_balls(const Eigen::Ref<const Eigen::VectorXd>& q, std:
                                 std::vector<int>& links) const {
   check_arg(static_cast<std::size_t>(q.size()) == impl_->model.dof(), "garrt::scene::SphereChecker::world_balls", "q has ",
             q.size(), " entries, the model has ", impl_->model.dof(), " active joints");
+  check_arg(q.allFinite(), "garrt::scene::SphereChecker::world_balls", "q must be finite, got [", q.transpose(), "]");
   std::vector<Eigen::Isometry3d> poses;
   impl_->frame_poses(q, poses);
   balls.clear();

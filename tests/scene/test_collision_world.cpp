@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <tuple>
 
 #include "garrt/error.hpp"
@@ -146,6 +147,62 @@ TEST(CollisionCases, CopiesAreIndependent) {
   CollisionWorld c = std::move(b);
   EXPECT_TRUE(c.in_collision(x(1.0)));
   EXPECT_EQ(c.environment_names(), std::vector<std::string>{"obstacle"});
+}
+
+// A non-finite q: in_collision answered false and contacts nothing (FCL placed the links at NaN),
+// clearance and closest aborted inside FCL's GJK. Every query refuses it.
+TEST(CollisionCases, EveryQueryRefusesANonFiniteQ) {
+  CollisionWorld w = slider(R"(<box size="0.2 0.2 0.2"/>)", at(Box{Eigen::Vector3d::Constant(0.2)}, 1.0));
+  const ShapePair pair{0, 0, false};
+  std::vector<Eigen::Isometry3d> poses;
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    const Eigen::VectorXd q = x(bad);
+    EXPECT_THROW(w.in_collision(q), InvalidArgument);
+    EXPECT_THROW(w.pairs_in_collision(q, &pair, 1), InvalidArgument);
+    EXPECT_THROW(w.contacts(q), InvalidArgument);
+    EXPECT_THROW(w.clearance(q), InvalidArgument);
+    EXPECT_THROW(w.closest(q), InvalidArgument);
+    EXPECT_THROW(w.link_poses(q, poses), InvalidArgument);
+  }
+  try {
+    w.clearance(x(std::numeric_limits<double>::quiet_NaN()));
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("garrt::scene::CollisionWorld::closest: q must be finite", 0), 0u) << e.what();
+  }
+  EXPECT_EQ(w.collision_checks(), 0u);
+  EXPECT_TRUE(w.in_collision(x(1.0)));
+}
+
+// A moved-from world crashed on environment_names() and the other accessors (its state is gone):
+// they throw, and assigning to it makes it a world again.
+TEST(CollisionCases, AMovedFromWorldThrowsUntilAssigned) {
+  CollisionWorld a = slider(R"(<box size="0.2 0.2 0.2"/>)", at(Box{Eigen::Vector3d::Constant(0.2)}, 1.0));
+  CollisionWorld b = std::move(a);
+  auto what = [&](auto f) {
+    try {
+      f();
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(what([&] { a.environment_names(); }),
+            "garrt::scene::CollisionWorld::environment_names: the world was moved from (it may only be assigned to or "
+            "destroyed)");
+  EXPECT_NE(what([&] { a.model(); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { a.world_T_base(); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { a.options(); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { a.collision_checks(); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { a.environment_shapes(0); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { a.is_allowed("body", "obstacle"); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { a.allowed_link_pairs(); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { a.allow("body", "obstacle"); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { a.in_collision(x(1.0)); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { a.clearance(x(1.0)); }).find("moved from"), std::string::npos);
+  EXPECT_NE(what([&] { CollisionWorld c(a); }).find("moved from"), std::string::npos);
+  a = b;
+  EXPECT_EQ(a.environment_names(), std::vector<std::string>{"obstacle"});
+  EXPECT_TRUE(a.in_collision(x(1.0)));
 }
 
 // ---- the UP6 ------------------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <set>
 #include <string>
@@ -165,6 +166,32 @@ TEST(SphereChecker, ConstructedCases) {
       }
     }
   }
+}
+
+// A non-finite state is refused by every query (as by CollisionWorld's), not classified.
+TEST(SphereChecker, NonFiniteStatesAreRefused) {
+  const Scene scene = load_scene(std::string(GARRT_DATA_DIR) + "/scenes/env1.yaml");
+  CollisionWorld w(scene);
+  SphereChecker c(w);
+  Eigen::VectorXd q = scene.start;
+  EXPECT_NO_THROW(c.classify(q));
+  q[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(c.classify(q), InvalidArgument);
+  EXPECT_THROW(c.classify_rigid_with(q, scene.robot.tip_link()), InvalidArgument);
+  std::vector<Ball> balls;
+  std::vector<int> links;
+  EXPECT_THROW(c.world_balls(q, balls, links), InvalidArgument);
+  Eigen::MatrixXd states(6, 2);
+  states.col(0) = scene.start;
+  states.col(1) = q;
+  BroadVerdict out[2];
+  EXPECT_THROW(c.classify(states, out), InvalidArgument);
+  EXPECT_THROW(c.classify(states, Eigen::MatrixXd::Zero(6, 2), out), InvalidArgument);
+  states.col(1) = scene.start;
+  Eigen::MatrixXd widths = Eigen::MatrixXd::Zero(6, 2);
+  widths(0, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(c.classify(states, widths, out), InvalidArgument);
+  EXPECT_THROW(in_collision_broad_first(c, w, q), InvalidArgument);
 }
 
 TEST(SphereChecker, BatchAgreesWithOneByOne) {

@@ -69,7 +69,12 @@ struct Proximity {
 
 /// A robot, its base pose, and static environment objects, checked with FCL. Queries mutate FCL's
 /// internal state, so one world must not be queried from two threads at once; copies are
-/// independent (a copy rebuilds its FCL objects).
+/// independent (a copy rebuilds its FCL objects). A moved-from world may only be assigned to or
+/// destroyed: every other member function (and copying it) throws InvalidArgument ("... the world
+/// was moved from").
+///
+/// Every query taking q (in_collision, pairs_in_collision, contacts, clearance, closest,
+/// link_poses) throws InvalidArgument if q.size() != model().dof() or q has a non-finite entry.
 class CollisionWorld {
  public:
   /// @param model the robot (copied); @param world_T_base where its base sits in the world.
@@ -109,13 +114,13 @@ class CollisionWorld {
   /// goes to FCL's narrow phase in one order, the robot shape first and the lower robot shape first
   /// (FCL's GJK can answer differently in the two orders at a grazing contact), so the answer
   /// depends on q only, not on the broadphase's traversal.
-  /// @throws InvalidArgument if q.size() != model().dof().
+  /// @throws InvalidArgument if q.size() != model().dof() or q is not finite.
   bool in_collision(const Eigen::Ref<const Eigen::VectorXd>& q);
   /// FCL on the given shape pairs only: true when one of them touches at q. Allowed pairs are not
   /// looked up (pass pairs that matter); the same answer as in_collision() when every other
   /// non-allowed pair is known to be apart (a broad phase's undecided pairs, SphereChecker).
-  /// Counts as one query of collision_checks(). @throws InvalidArgument for a wrong q size or a
-  /// shape index out of range.
+  /// Counts as one query of collision_checks(). @throws InvalidArgument for a wrong q size, a
+  /// non-finite q or a shape index out of range.
   bool pairs_in_collision(const Eigen::Ref<const Eigen::VectorXd>& q, const ShapePair* pairs, std::size_t n);
   /// Every colliding pair at q (first the robot–environment pairs, then self-collisions).
   std::vector<Contact> contacts(const Eigen::Ref<const Eigen::VectorXd>& q);

@@ -83,10 +83,10 @@ class SphereChecker {
   SphereChecker(SphereChecker&&) noexcept;
   SphereChecker& operator=(SphereChecker&&) noexcept;
 
-  /// Verdict of one state. @throws InvalidArgument if q.size() != dof.
+  /// Verdict of one state. @throws InvalidArgument if q.size() != dof or q is not finite.
   BroadVerdict classify(const Eigen::Ref<const Eigen::VectorXd>& q);
   /// Verdicts of the columns of `states` (dof × n, n ≤ kBatch) into out[0..n).
-  /// @throws InvalidArgument for a wrong row count or n > kBatch.
+  /// @throws InvalidArgument for a wrong row count, n > kBatch or a non-finite state.
   void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, BroadVerdict* out);
   /// Verdicts of joint-space boxes: lane k is the box states.col(k) ± half_widths.col(k) (rad,
   /// every entry ≥ 0). Each ball is grown by how far its centre can move within the box (travel();
@@ -94,7 +94,7 @@ class SphereChecker {
   /// configuration of the box is free (FCL reports no collision anywhere in it); kCollision: the
   /// centre configuration states.col(k) collides; kUnknown otherwise (undecided_pairs() as for a
   /// state: FCL on them gives the centre configuration's answer). Zero widths: classify(states, out).
-  /// @throws InvalidArgument as classify(), or for half-widths of another shape or below 0.
+  /// @throws InvalidArgument as classify(), or for half-widths of another shape, below 0 or not finite.
   void classify(const Eigen::Ref<const Eigen::MatrixXd>& states, const Eigen::Ref<const Eigen::MatrixXd>& half_widths,
                 BroadVerdict* out);
   /// The verdict of the robot shapes that ride rigidly with link `link` (those placed by the same
@@ -103,7 +103,7 @@ class SphereChecker {
   /// collides; kFree: none of them does; kUnknown: undecided_pairs(0, …) names the pairs for FCL. These
   /// shapes sit at the same world poses at every q that puts `link` at one pose (every IK solution
   /// of a tip pose), so one answer serves all of them (PlanningContext::tool_in_collision()).
-  /// @throws InvalidArgument if q.size() != dof or for a link index out of range.
+  /// @throws InvalidArgument if q.size() != dof, q is not finite or for a link index out of range.
   BroadVerdict classify_rigid_with(const Eigen::Ref<const Eigen::VectorXd>& q, int link);
   /// A bound (m) on how far any ball centre moves between q and q + d for every d with
   /// |d_i| ≤ |dq_i|, whatever q: Σ_i arm_i · |dq_i|, arm_i bounding a centre's distance to joint i's
@@ -123,6 +123,7 @@ class SphereChecker {
   /// Number of robot balls (all shapes).
   std::size_t ball_count() const;
   /// The robot's balls at q in the world frame, with the index of their link.
+  /// @throws InvalidArgument if q.size() != dof or q is not finite.
   void world_balls(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<Ball>& balls, std::vector<int>& links) const;
 
  private:
