@@ -107,6 +107,10 @@ class WorkspaceMotionValidator : public ompl::base::MotionValidator {
 // scenes about equally fast, spans of 3 5–15 % slower (docs/benchmarks.md).
 constexpr std::size_t kSpan = 8;
 
+// Most segments motion_segments() returns (2^53, exactly a double): only a motion to or from a state
+// far outside the limits (or a motion_step far below a nanometre) asks for more.
+constexpr double kMaxSegments = 9007199254740992.0;
+
 // The interior steps 1..n−1 of a motion of n segments, midpoints first (breadth-first halving).
 void bisection_order(std::size_t n, std::vector<std::size_t>& out) {
   out.clear();
@@ -135,7 +139,9 @@ std::size_t PlanningContext::motion_segments(const robot::Joints6& a, const robo
   for (int i = 0; i < 6; ++i) d += lever_arms_[static_cast<std::size_t>(i)] * std::fabs(b[i] - a[i]);
   if (!(options_.motion_step > 0.0)) return 1;
   const double n = std::ceil(d / options_.motion_step);
-  return n >= 1.0 ? static_cast<std::size_t>(n) : 1;
+  if (!(n >= 1.0)) return 1;  // no motion, or NaN
+  // A count beyond size_t (an end far outside the limits) was an undefined cast (it gave 0).
+  return n < kMaxSegments ? static_cast<std::size_t>(n) : static_cast<std::size_t>(kMaxSegments);
 }
 
 PlanningContext::PlanningContext(const scene::Scene& scene, const ContextOptions& options)
@@ -213,6 +219,8 @@ bool PlanningContext::lane_valid(scene::BroadVerdict v, std::size_t lane, const 
 }
 
 bool PlanningContext::tool_in_collision(const robot::Joints6& q) {
+  check_arg(q.allFinite(), "garrt::planning::PlanningContext::tool_in_collision", "q must be finite, got [",
+            q.transpose(), "]");
   if (!broad_) return false;
   ++states_checked_;
   const scene::BroadVerdict v = broad_->classify_rigid_with(q, scene_->robot.tip_link());
@@ -245,6 +253,10 @@ std::size_t PlanningContext::valid_states(const robot::Joints6* qs, std::size_t 
       return valid;
     }
     for (std::size_t j = 0; j < m; ++j) batch.col(static_cast<Eigen::Index>(j)) = qs[first + j];
+    if (!batch.leftCols(static_cast<Eigen::Index>(m)).allFinite()) {  // is_valid() answers for those
+      for (std::size_t j = 0; j < m; ++j) valid += (ok[first + j] = is_valid(qs[first + j])) ? 1 : 0;
+      continue;
+    }
     states_checked_ += m;
     broad_->classify(batch.leftCols(static_cast<Eigen::Index>(m)), verdict.data());
     for (std::size_t j = 0; j < m; ++j) {
@@ -270,6 +282,7 @@ std::size_t PlanningContext::first_invalid(const Eigen::Ref<const Eigen::MatrixX
 }
 
 bool PlanningContext::motion_valid(const robot::Joints6& a, const robot::Joints6& b) {
+  if (!a.allFinite() || !b.allFinite()) return false;  // no state of it is finite
   const std::size_t n = motion_segments(a, b);
   if (!broad_) {
     for (std::size_t k = 0; k < n; ++k) {  // the end first, then in order from a
@@ -350,6 +363,7 @@ bool PlanningContext::motion_valid_spans(const robot::Joints6& a, const robot::J
 }
 
 std::size_t PlanningContext::motion_valid_prefix(const robot::Joints6& a, const robot::Joints6& b) {
+  if (!a.allFinite() || !b.allFinite()) return 0;  // no state of it is finite
   const std::size_t n = motion_segments(a, b);
   for (std::size_t k = 1; k <= n && !broad_; ++k) {
     if (!is_valid(a + (b - a) * (static_cast<double>(k) / static_cast<double>(n)))) return k - 1;

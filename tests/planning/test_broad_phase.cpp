@@ -8,10 +8,13 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "garrt/constants.hpp"
+#include "garrt/error.hpp"
 #include "garrt/planning/experiment.hpp"
 #include "garrt/planning/planning_context.hpp"
 #include "garrt/scene/sphere_checker.hpp"
@@ -57,6 +60,46 @@ TEST(BroadPhase, MotionChecksAnswerAsFcl) {
     std::printf("%s: %d motions (%d valid); states checked %zu broad-first (%zu by FCL), %zu FCL only\n", name, kMotions,
                 valid, fast.collision_checks(), fast.fcl_checks(), exact.collision_checks());
   }
+}
+
+// Non-finite states: invalid for every check, with or without the broad phase (the SphereChecker
+// refuses them), and motion_segments() of a motion far outside the limits was an undefined cast
+// (it gave 0, below the promised 1).
+TEST(BroadPhase, NonFiniteAndFarStatesAreInvalid) {
+  const auto scene = testing::load_test_scene("env1");
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (const bool broad : {true, false}) {
+    PlanningContext c(scene, ContextOptions{1.0, 0.01, 0.0, broad});
+    const robot::Joints6 a = scene.start;
+    robot::Joints6 bad = a, far = a;
+    bad[1] = nan;
+    far[1] = 1e300;
+    EXPECT_FALSE(c.is_valid(bad));
+    EXPECT_FALSE(c.motion_valid(a, bad));
+    EXPECT_FALSE(c.motion_valid(bad, a));
+    EXPECT_EQ(c.motion_valid_prefix(a, bad), 0u);
+    EXPECT_EQ(c.motion_valid_prefix(bad, a), 0u);
+    const robot::Joints6 qs[3] = {a, bad, a};
+    bool ok[3] = {false, true, false};
+    EXPECT_EQ(c.valid_states(qs, 3, ok), 2u);
+    EXPECT_TRUE(ok[0] && !ok[1] && ok[2]);
+    EXPECT_THROW(c.tool_in_collision(bad), InvalidArgument);
+    EXPECT_EQ(c.motion_segments(a, far), std::size_t{1} << 53);
+    robot::Joints6 infinite = a;
+    infinite[0] = inf;
+    EXPECT_EQ(c.motion_segments(a, infinite), std::size_t{1} << 53);
+    EXPECT_EQ(c.motion_segments(a, bad), 1u);
+    EXPECT_FALSE(c.motion_valid(a, far));
+    EXPECT_EQ(c.motion_valid_prefix(a, far), 0u);
+  }
+}
+
+// A context keeps a reference to its scene: a temporary scene would dangle, so it does not compile.
+TEST(BroadPhase, AContextRefusesATemporaryScene) {
+  static_assert(std::is_constructible_v<PlanningContext, const scene::Scene&>);
+  static_assert(!std::is_constructible_v<PlanningContext, scene::Scene>);
+  static_assert(!std::is_constructible_v<PlanningContext, scene::Scene&&, const ContextOptions&>);
+  EXPECT_FALSE((std::is_constructible_v<PlanningContext, scene::Scene>));
 }
 
 TEST(BroadPhase, ValidStatesAnswersAsIsValid) {

@@ -1,23 +1,23 @@
 #pragma once
 /// @file
 /// The joint-space planning problem of a scene, set up for OMPL: a RealVectorStateSpace with the
-/// robot's joint limits (radians), state validity by the scene's CollisionWorld, motion checking by
-/// OMPL's DiscreteMotionValidator, and the inverse kinematics that turns a grasp pose in the object
+/// robot's joint limits (radians), state validity by the scene's CollisionWorld, motion checking
+/// (workspace-bounded, or OMPL's DiscreteMotionValidator), and the inverse kinematics that turns a grasp pose in the object
 /// frame into goal configurations: analytic (OPW) when the arm's geometry fits it, multi-start
 /// damped least squares otherwise (robot::InverseKinematics decides from the URDF).
 ///
-/// Motion checking (default): OMPL's DiscreteMotionValidator checks a straight joint-space segment
-/// at states no more than ContextOptions::resolution_deg apart (Euclidean joint distance, default
-/// 1°; setStateValidityCheckingResolution(resolution / getMaximumExtent())), with every robot shape
-/// grown by ContextOptions::padding (default 5 mm) while planning. 1° of shoulder motion moves the
-/// arm's far end ~3 cm, so between two checked states a link can graze an obstacle; the margin
-/// makes such grazes contacts of the grown shapes only: on env4, 60 of 60 paths planned this way
-/// passed the unpadded re-check at 0.1° (without the margin, 57 of 60; at 0.5° without it, 59 of 60).
+/// Motion checking (default, ContextOptions::motion_step > 0, 1 cm): a workspace-bounded check,
+/// n = ⌈Σ_i r_i |Δq_i| / motion_step⌉ segments, where r_i bounds the distance of any robot collision
+/// shape from joint axis i (its lever arm, from the model's geometry over 256 spread configurations,
+/// plus 5 %): no robot point moves more than motion_step between two checks.
 ///
-/// Alternative (motion_step > 0): a workspace-bounded check, n = ⌈Σ_i r_i |Δq_i| / motion_step⌉
-/// segments, where r_i bounds the distance of any robot collision shape from joint axis i (its
-/// lever arm, from the model's geometry over 256 spread configurations, plus 5 %): no robot point
-/// moves more than motion_step between two checks. It is slower for the same re-check success.
+/// Alternative (motion_step ≤ 0): OMPL's DiscreteMotionValidator checks a straight joint-space
+/// segment at states no more than ContextOptions::resolution_deg apart (Euclidean joint distance,
+/// default 1°; setStateValidityCheckingResolution(resolution / getMaximumExtent())). 1° of shoulder
+/// motion moves the arm's far end ~3 cm, so between two checked states a link can graze an
+/// obstacle; a planning margin (ContextOptions::padding, default 0: none; e.g. 5 mm) makes such
+/// grazes contacts of the grown shapes only: on env4, 60 of 60 paths planned this way with 5 mm
+/// passed the unpadded re-check at 0.1° (without the margin, 57 of 60; at 0.5° without it, 59 of 60).
 ///
 /// Broad phase (ContextOptions::broad_phase, default on): the workspace-bounded motion check
 /// classifies a motion by a scene::SphereChecker of the planning world (free / in collision /
@@ -84,9 +84,12 @@ struct ContextOptions {
 /// One scene's planning problem for one thread.
 class PlanningContext {
  public:
+  /// The context keeps a reference to `scene` (scene()): the scene must outlive the context, so a
+  /// temporary is refused at compile time.
   /// @throws InvalidArgument if the scene has no object, the robot's chain is not 6 revolute joints
   ///         (robot::why_not_six_revolute(); the message names the URDF), or resolution_deg is not > 0.
   explicit PlanningContext(const scene::Scene& scene, const ContextOptions& options = {});
+  explicit PlanningContext(const scene::Scene&& scene, const ContextOptions& options = {}) = delete;
   ~PlanningContext();
   PlanningContext(const PlanningContext&) = delete;
   PlanningContext& operator=(const PlanningContext&) = delete;
@@ -115,7 +118,7 @@ class PlanningContext {
   /// it leaves undecided with primitives (not meshes: those are left to the full check). True
   /// means q collides, and so, up to rounding, does every q that puts the tip at the same pose:
   /// GoalSampler rejects all IK solutions of a pose at once by it. Without the broad phase: false.
-  /// Counts as one collision check.
+  /// Counts as one collision check. @throws InvalidArgument for a non-finite q.
   bool tool_in_collision(const robot::Joints6& q);
   /// Validity without the planning margin (the scene's own padding only): for re-checking paths.
   bool is_valid_exact(const robot::Joints6& q);
@@ -127,10 +130,11 @@ class PlanningContext {
 
   /// The workspace-bounded motion check of the planner's motion validator (motion_step > 0): every
   /// state a + (b − a)·k/n, k = 1..n, n = motion_segments(a, b), valid (the start a is not checked).
-  /// With broad_phase: the end first, then the others in bisection order, in batches.
+  /// With broad_phase: the end first, then the others in bisection order, in batches. A non-finite
+  /// a or b: false (no state of the motion is within the limits), as is_valid() of a non-finite q.
   bool motion_valid(const robot::Joints6& a, const robot::Joints6& b);
   /// As motion_valid(), in order from a: the largest k such that the states 1..k are valid
-  /// (n when the motion is valid).
+  /// (n when the motion is valid; 0 for a non-finite a or b).
   std::size_t motion_valid_prefix(const robot::Joints6& a, const robot::Joints6& b);
 
   /// While a deadline is set, validity and motion checks made after it answer "invalid" at once, so
@@ -163,7 +167,8 @@ class PlanningContext {
   /// The lever arms r_i (m) of the motion check (see the file comment).
   const std::array<double, 6>& lever_arms() const { return lever_arms_; }
   /// Number of segments the workspace-bounded check splits a motion from a to b into (≥ 1; 1 when
-  /// motion_step ≤ 0).
+  /// motion_step ≤ 0 or a, b are not finite; at most 2^53, the count of a motion far beyond the
+  /// joint limits, which cannot be checked step by step anyway).
   std::size_t motion_segments(const robot::Joints6& a, const robot::Joints6& b) const;
 
   /// Conversions between OMPL states and joint vectors.
