@@ -1,6 +1,7 @@
 #include "garrt/planning/ga_rrt.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <ompl/base/PlannerData.h>
@@ -23,6 +24,21 @@ std::string_view to_string(PlanStatus status) {
   }
   return "unknown";
 }
+
+namespace {
+
+// The text of a count parameter: decimal digits only. OMPL reads a std::size_t parameter with
+// std::stoul, which takes "-5" for 2^64 − 5; an InvalidArgument makes setParam() answer false.
+std::size_t parse_count(const std::string& text, const char* name) {
+  std::size_t n = 0;
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, n);
+  check_arg(!text.empty() && r.ec == std::errc() && r.ptr == end, "garrt::planning::GaRrt", name,
+            ": not a count: '", text, "'");
+  return n;
+}
+
+}  // namespace
 
 ompl::base::PlannerStatus to_ompl_status(PlanStatus status) {
   using S = ompl::base::PlannerStatus;
@@ -97,8 +113,10 @@ GaRrt::GaRrt(const ompl::base::SpaceInformationPtr& si, const GaRrtOptions& opti
   scratch_b_ = si_->allocState();
   declareParam<double>("range", this, &GaRrt::setRange, &GaRrt::getRange, "0.:1.:10000.");
   declareParam<double>("p_sample", this, &GaRrt::setPSample, &GaRrt::getPSample, "0.:.05:1.");
-  declareParam<std::size_t>("max_iterations", this, &GaRrt::setMaxIterations, &GaRrt::getMaxIterations,
-                            "1:1000:1000000");
+  params_.declareParam<std::string>(
+      "max_iterations", [this](const std::string& text) { setMaxIterations(parse_count(text, "max_iterations")); },
+      [this] { return std::to_string(getMaxIterations()); });
+  params_["max_iterations"].setRangeSuggestion("1:1000:1000000");
   declareParam<bool>("connect_new_goals", this, &GaRrt::setConnectNewGoals, &GaRrt::getConnectNewGoals, "0,1");
 }
 
@@ -252,6 +270,8 @@ ompl::base::PlannerStatus GaRrt::solve(const ompl::base::PlannerTerminationCondi
     OMPL_ERROR("%s: the goal must be a GoalSampleableRegion", getName().c_str());
     return ompl::base::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
   }
+  // The problem's start states from the first: a solve() before this one consumed them.
+  pis_.restart();
   while (const ompl::base::State* st = pis_.nextStart()) start_->add(PlanningContext::from_state(st), -1);
   if (start_->q.empty()) {
     // Past the time limit every validity check answers "invalid" (PlanningContext's deadline).

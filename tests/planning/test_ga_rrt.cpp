@@ -127,8 +127,37 @@ TEST(GaRrt, SettingsAreOmplParameters) {
   EXPECT_FALSE(planner.options().connect_new_goals);
   EXPECT_EQ(planner.getPSample(), 0.4);
   EXPECT_FALSE(planner.params().setParam("p_sample", "1.5"));  // InvalidArgument, caught by OMPL
+  // OMPL's std::size_t parameter read "-5" as 2^64 − 5.
+  for (const char* bad : {"-5", "-0", "0", "", "12x", " 7", "1e3", "99999999999999999999999"}) {
+    EXPECT_FALSE(planner.params().setParam("max_iterations", bad)) << bad;
+    EXPECT_EQ(planner.options().max_iterations, 123u) << bad;
+  }
+  EXPECT_EQ(planner.params()["max_iterations"].getValue(), "123");
   EXPECT_EQ(planner.options().p_sample, 0.4);
   EXPECT_THROW(planner.setPSample(1.5), InvalidArgument);
+}
+
+// A second solve() without clear() plans again (it reported invalid_start: the first had consumed
+// the problem's start states).
+TEST(GaRrt, SolvingTwiceWithoutClearPlansTwice) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto scene = testing::load_test_scene("env1");
+  PlanningContext ctx(scene);
+  const auto& si = ctx.space_information();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(si->getStateSpace());
+  PlanningContext::to_state(scene.start, start.get());
+  pdef->addStartState(start);
+  pdef->setGoal(std::make_shared<DensityGoalRegion>(ctx, testing::handle_density()));
+  GaRrt planner(si, {}, 5);
+  planner.setProblemDefinition(pdef);
+  planner.setup();
+  for (int run = 0; run < 2; ++run) {
+    EXPECT_EQ(planner.solve(ob::timedPlannerTerminationCondition(30.0)), ob::PlannerStatus::EXACT_SOLUTION) << run;
+    ASSERT_EQ(planner.status(), PlanStatus::kExactSolution) << run;
+    ASSERT_GE(planner.solution().size(), 2u);
+    EXPECT_EQ((planner.solution().front() - scene.start).norm(), 0.0) << run;
+  }
 }
 
 // The iteration cap set as an OMPL parameter: a caged object ends after exactly that many.

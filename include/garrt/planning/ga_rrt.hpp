@@ -39,7 +39,8 @@
 
 namespace garrt::planning {
 
-/// How a plan ended. Converts to bool: true for an exact solution.
+/// How a plan ended (an enum class: compare with PlanStatus::kExactSolution for success;
+/// to_ompl_status() gives OMPL's status, which converts to bool).
 enum class PlanStatus {
   kExactSolution,   ///< a collision-free path from the start to a goal configuration
   kNoGoal,          ///< no collision-free goal configuration was ever found
@@ -72,7 +73,7 @@ struct GaRrtOptions {
 ///
 /// OMPL parameters (params(), for OMPL's benchmarking tools; the same settings as GaRrtOptions):
 /// "range" (double, rad; ≤ 0: 0.2 × the space's maximum extent), "p_sample" (double in [0, 1]),
-/// "max_iterations" (unsigned integer ≥ 1), "connect_new_goals" (bool). E.g.
+/// "max_iterations" (decimal digits only, ≥ 1: "-5" is refused), "connect_new_goals" (bool). E.g.
 /// `planner.params().setParam("range", "0.5")`. A value out of range is refused (the setters throw
 /// InvalidArgument, which OMPL's setParam() turns into a warning and a false return).
 class GaRrt : public ompl::base::Planner {
@@ -81,6 +82,8 @@ class GaRrt : public ompl::base::Planner {
   explicit GaRrt(const ompl::base::SpaceInformationPtr& si, const GaRrtOptions& options = {}, std::uint64_t seed = 1);
   ~GaRrt() override;
 
+  /// Plans from every start state of the problem definition; each call starts afresh (new trees,
+  /// the engine continuing), so solve() may be called again without clear().
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
   void setup() override;
