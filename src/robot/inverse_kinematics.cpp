@@ -258,6 +258,17 @@ void add_with_copies(Listing& listing, const Eigen::VectorXd& q, const Eigen::Ve
   for (const auto& c : copies) listing.add(c);
 }
 
+// A target for solve(): finite, its rotation a rotation (RᵀR = I and det R = +1 to
+// kRotationTolerance); the OPW solver took a sheared "rotation" for 16 solutions.
+void check_target(const Eigen::Isometry3d& base_T_tip, const char* where) {
+  check_arg(base_T_tip.matrix().allFinite(), where, "base_T_tip is not finite");
+  const Eigen::Matrix3d r = base_T_tip.linear();
+  const double off = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  check_arg(off <= InverseKinematics::kRotationTolerance && std::abs(r.determinant() - 1.0) <= InverseKinematics::kRotationTolerance,
+            where, "base_T_tip's rotation is not orthonormal (|RᵀR − I| = ", off, ", det R = ", r.determinant(),
+            "; tolerance ", InverseKinematics::kRotationTolerance, ")");
+}
+
 }  // namespace
 
 InverseKinematics::InverseKinematics(RobotModel model, const OpwExtractionOptions& opw,
@@ -330,6 +341,10 @@ std::size_t InverseKinematics::solve_refined(const Eigen::Isometry3d& base_T_tip
 
 std::vector<Eigen::VectorXd> InverseKinematics::solve(const Eigen::Isometry3d& base_T_tip,
                                                       const Eigen::VectorXd* seed) const {
+  constexpr const char* kWhere = "garrt::robot::InverseKinematics::solve";
+  check_target(base_T_tip, kWhere);
+  check_arg(seed == nullptr || static_cast<std::size_t>(seed->size()) == model_.dof(), kWhere, "seed has ",
+            seed ? seed->size() : 0, " entries, the model has ", model_.dof(), " active joints");
   std::vector<Eigen::VectorXd> out;
   if (opw_) {
     IkSolutions s;
@@ -348,6 +363,7 @@ std::vector<Eigen::VectorXd> InverseKinematics::solve(const Eigen::Isometry3d& b
 std::size_t InverseKinematics::solve(const Eigen::Isometry3d& base_T_tip, IkSolutions& out) const {
   check_arg(model_.dof() == 6, "garrt::robot::InverseKinematics::solve", "a list of 6-joint solutions needs a 6-joint ",
             "model; ", model_.source(), " has ", model_.dof(), " active joints");
+  check_target(base_T_tip, "garrt::robot::InverseKinematics::solve");
   if (refined_) return solve_refined(base_T_tip, out);
   if (opw_) return opw_->solve(base_T_tip, out);
   out.clear();

@@ -10,11 +10,13 @@
 #include <algorithm>
 #include <cstring>
 #include <iomanip>
+#include <limits>
 #include <optional>
 #include <random>
 #include <sstream>
 
 #include "garrt/constants.hpp"
+#include "garrt/error.hpp"
 #include "robot/robot_test_util.hpp"
 
 namespace garrt::robot {
@@ -45,6 +47,39 @@ TEST(InverseKinematics, UsesOpwForTheUp6) {
   const auto sols = ik.solve(ik.model().tip_pose(q));
   ASSERT_FALSE(sols.empty());
   EXPECT_TRUE(std::any_of(sols.begin(), sols.end(), [&](const Eigen::VectorXd& s) { return (s - q).norm() < 1e-6; }));
+}
+
+// Every solver refuses a bad target and a seed of the wrong size; the OPW path checked neither (a
+// sheared rotation gave 16 "solutions", a NaN pose none, a 2-entry seed was ignored).
+TEST(InverseKinematics, BadTargetsAndSeedsAreRefusedOnEveryPath) {
+  const InverseKinematics opw(RobotModel::load(test::up6_urdf()));
+  const InverseKinematics numerical(RobotModel::parse(kOffsetWrist, "offset.urdf"));
+  ASSERT_TRUE(opw.analytic());
+  ASSERT_FALSE(numerical.analytic());
+  for (const InverseKinematics* ik : {&opw, &numerical}) {
+    const Eigen::Isometry3d good = ik->model().tip_pose(Eigen::VectorXd::Constant(6, 0.3));
+    Eigen::Isometry3d sheared = good, scaled = good, mirrored = good, nan = good, nudged = good;
+    sheared.linear()(0, 1) += 0.3;
+    scaled.linear() *= 1.001;
+    mirrored.linear().col(2) *= -1.0;  // orthogonal, det −1
+    nan.translation().x() = std::numeric_limits<double>::quiet_NaN();
+    nudged.linear()(0, 1) += 1e-8;  // within kRotationTolerance: solved
+    IkSolutions list;
+    for (const Eigen::Isometry3d& bad : {sheared, scaled, mirrored, nan}) {
+      EXPECT_THROW(ik->solve(bad), InvalidArgument);
+      EXPECT_THROW(ik->solve(bad, list), InvalidArgument);
+    }
+    EXPECT_FALSE(ik->solve(nudged).empty());
+    const Eigen::VectorXd short_seed = Eigen::VectorXd::Zero(2);
+    try {
+      ik->solve(good, &short_seed);
+      ADD_FAILURE() << "a 2-entry seed was accepted";
+    } catch (const InvalidArgument& e) {
+      EXPECT_STREQ(e.what(), "garrt::robot::InverseKinematics::solve: seed has 2 entries, the model has 6 active joints");
+    }
+    const Eigen::VectorXd seed = Eigen::VectorXd::Constant(6, 0.3);
+    EXPECT_FALSE(ik->solve(good, &seed).empty());
+  }
 }
 
 TEST(InverseKinematics, FallsBackToDampedLeastSquares) {

@@ -58,14 +58,19 @@ class InverseKinematics {
   const KinematicChain& chain() const { return chain_; }
   const MultiStartIkOptions& numerical_options() const { return numerical_; }
 
+  /// How far a target's rotation R may be from one (every entry of RᵀR − I, and det R − 1).
+  static constexpr double kRotationTolerance = 1e-6;
+
   /// Solutions for a tip pose in the base frame. Analytic: every solution within the limits (refined:
   /// every one the ideal arm's solutions converge to).
   /// Numerical: the distinct converged solutions of solve_multi_start_ik() (the one from `seed`
-  /// first, if given) — a sample of the solutions, not all of them.
-  /// @throws InvalidArgument if `seed` has the wrong size.
+  /// first, if given; the analytic solvers do not use it) — a sample of the solutions, not all.
+  /// @throws InvalidArgument, whichever solver is used, if `seed` has the wrong size, or the pose
+  ///         is not finite or its rotation not orthonormal within kRotationTolerance.
   std::vector<Eigen::VectorXd> solve(const Eigen::Isometry3d& base_T_tip, const Eigen::VectorXd* seed = nullptr) const;
   /// The same for a 6-joint model into a fixed-capacity list (cleared first). Allocation-free on
-  /// the exact analytic path. @returns out.size(). @throws InvalidArgument if dof() != 6.
+  /// the exact analytic path. @returns out.size(). @throws InvalidArgument if dof() != 6, or for a
+  /// pose as above.
   std::size_t solve(const Eigen::Isometry3d& base_T_tip, IkSolutions& out) const;
 
   /// Tip pose in the base frame at q.
