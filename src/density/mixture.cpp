@@ -51,6 +51,8 @@ Mixture::Mixture(std::vector<Component> components, OrientationModel model, std:
 }
 
 double Mixture::log_pdf(const Eigen::Vector3d& p, const geometry::Quaternion& q) const {
+  // std::max below drops a NaN term: a NaN pose came out as −∞ (no density there).
+  if (!p.allFinite() || !q.allFinite()) return std::numeric_limits<double>::quiet_NaN();
   double m = -std::numeric_limits<double>::infinity();
   thread_local std::vector<double> terms;
   terms.resize(components_.size());

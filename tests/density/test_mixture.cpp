@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <boost/math/distributions/chi_squared.hpp>
+#include <cmath>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "stat_test_util.hpp"
@@ -51,6 +54,19 @@ TEST(Mixture, LogPdfIsTheLogOfTheWeightedSum) {
       sum += c.weight() * std::exp(c.position().log_pdf(p)) * f;
     }
     EXPECT_NEAR(m.log_pdf(p, q), std::log(sum), 1e-12 * std::fabs(std::log(sum)));
+  }
+}
+
+// A non-finite pose has no density: NaN (std::max in the log-sum dropped the NaN terms: −∞).
+TEST(Mixture, LogPdfOfANonFinitePoseIsNaN) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (auto model : {OrientationModel::kVmf, OrientationModel::kAntipodalVmf}) {
+    const Mixture m = three(model);
+    const Eigen::Vector4d q = Eigen::Vector4d(0.7, 0.4, -0.2, 0.5).normalized();
+    EXPECT_TRUE(std::isfinite(m.log_pdf(Eigen::Vector3d(1, 1, 1), q)));
+    EXPECT_TRUE(std::isnan(m.log_pdf(Eigen::Vector3d(nan, 1, 1), q)));
+    EXPECT_TRUE(std::isnan(m.log_pdf(Eigen::Vector3d(inf, 1, 1), q)));
+    EXPECT_TRUE(std::isnan(m.log_pdf(Eigen::Vector3d(1, 1, 1), Eigen::Vector4d(nan, 0, 0, 1))));
   }
 }
 

@@ -98,6 +98,7 @@ class Mixture {
   }
 
   /// log f(p, q) = log Σ_j π_j N_j(p) f_j(q), computed in log space. q must be unit length.
+  /// NaN when p or q has a non-finite entry (not −∞: that would say the pose was weighed).
   double log_pdf(const Eigen::Vector3d& p, const geometry::Quaternion& q) const;
 
   /// Component index with probability π_j.
