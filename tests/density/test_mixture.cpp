@@ -123,6 +123,14 @@ TEST(TruncatedSampler, ThresholdsAreTheRightQuantiles) {
   EXPECT_THROW(TruncatedSampler(m, 3.0, 1.0), garrt::InvalidArgument);
 }
 
+// The sampler keeps a pointer to its mixture: a temporary one would dangle, so it does not compile.
+TEST(TruncatedSampler, RefusesATemporaryMixture) {
+  static_assert(std::is_constructible_v<TruncatedSampler, const Mixture&>);
+  static_assert(!std::is_constructible_v<TruncatedSampler, Mixture>);
+  static_assert(!std::is_constructible_v<TruncatedSampler, Mixture&&, double>);
+  EXPECT_FALSE((std::is_constructible_v<TruncatedSampler, Mixture>));
+}
+
 TEST(TruncatedSampler, SamplesStayInsideAndHaveTheTruncatedLaw) {
   for (auto model : {OrientationModel::kVmf, OrientationModel::kAntipodalVmf}) {
     const Mixture m = three(model);

@@ -144,8 +144,11 @@ class Mixture {
 /// κ ≥ 50, so it is not used; docs/sampling.md gives the numbers.
 class TruncatedSampler {
  public:
+  /// The sampler keeps a pointer to `mixture`, which must outlive it (a temporary is refused at
+  /// compile time).
   /// @throws InvalidArgument unless sigma > 0 and orientation_mass in (0, 1).
   explicit TruncatedSampler(const Mixture& mixture, double sigma = 3.0, double orientation_mass = 0.997);
+  explicit TruncatedSampler(const Mixture&& mixture, double sigma = 3.0, double orientation_mass = 0.997) = delete;
 
   /// The orientation threshold of component j: the 4-vector angle (radians) from its mean.
   double max_angle(std::size_t j) const { return max_angle_.at(j); }

@@ -91,7 +91,10 @@ class Chain {
   static constexpr int kBroadMinPoints = 20;
 
   /// `data`, `kappa_prior` must outlive the chain; `chain` is its index (it names the shard streams).
+  /// Temporaries for `data` or `kappa_prior` would dangle: refused at compile time.
   Chain(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior, std::uint64_t chain);
+  Chain(const FitData&& data, const FitOptions& options, const KappaPrior& kappa_prior, std::uint64_t chain) = delete;
+  Chain(const FitData& data, const FitOptions& options, const KappaPrior&& kappa_prior, std::uint64_t chain) = delete;
 
   /// GibbsSampler::initialize(g, clusters).
   void initialize(stats::Engine& g, int clusters);

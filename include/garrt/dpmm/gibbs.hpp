@@ -66,6 +66,9 @@ class GibbsSampler {
   static constexpr int kD = 3;
 
   GibbsSampler(const FitData& data, const FitOptions& options, const KappaPrior& kappa_prior);
+  /// Temporaries would dangle: refused at compile time.
+  GibbsSampler(const FitData&& data, const FitOptions& options, const KappaPrior& kappa_prior) = delete;
+  GibbsSampler(const FitData& data, const FitOptions& options, const KappaPrior&& kappa_prior) = delete;
 
   /// The default start (docs/fitting.md, `--initial-clusters 1`): every point in one component, parameters at their ML values
   /// (μ = μ_y, S = Σ_y⁻¹, m = m₀, κ = t), λ = μ_y, R = Σ_y⁻¹, W = Σ_y, β = D, α = 1.

@@ -62,7 +62,10 @@ class CsvScanner {
  public:
   /// @param text the whole file; must outlive the scanner.
   /// @param source name used in messages; must outlive the scanner (it is not copied).
+  /// Temporaries (a std::string text, a source made from a literal) are refused at compile time.
   CsvScanner(std::string_view text, const std::string& source);
+  CsvScanner(const std::string&& text, const std::string& source) = delete;
+  CsvScanner(std::string_view text, const std::string&& source) = delete;
 
   /// Reads the next record (skipping comments and blank lines).
   /// @param fields receives the fields of the record (cleared first).
