@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -17,8 +18,9 @@ namespace {
 constexpr std::size_t kBlock = 4096;      // poses per random stream
 constexpr std::size_t kChunkBlocks = 64;  // blocks drawn together before they are handed on
 
-/// Blocks [b0, b1) of the draw into `out` (resized to their poses), on opt.threads threads.
-std::size_t draw_blocks(const Mixture& mixture, const TruncatedSampler& truncated, const SampleOptions& opt,
+/// Blocks [b0, b1) of the draw into `out` (resized to their poses), on opt.threads threads;
+/// `truncated` is used (and set) when opt.truncate.
+std::size_t draw_blocks(const Mixture& mixture, const TruncatedSampler* truncated, const SampleOptions& opt,
                         std::size_t b0, std::size_t b1, std::vector<MixtureSample>& out) {
   const std::size_t first = b0 * kBlock;
   out.resize(std::min(opt.count, b1 * kBlock) - first);
@@ -31,7 +33,7 @@ std::size_t draw_blocks(const Mixture& mixture, const TruncatedSampler& truncate
       std::size_t& n = proposals[b - b0];
       for (std::size_t i = b * kBlock; i < end; ++i) {
         if (opt.truncate) {
-          out[i - first] = truncated.sample(g, &n);
+          out[i - first] = truncated->sample(g, &n);
         } else {
           out[i - first] = mixture.sample(g);
           ++n;
@@ -54,12 +56,14 @@ std::size_t draw_blocks(const Mixture& mixture, const TruncatedSampler& truncate
 std::size_t sample_poses_chunked(const Mixture& mixture, const SampleOptions& opt,
                                  const std::function<void(const std::vector<MixtureSample>&)>& sink) {
   check_arg(opt.threads >= 1, "garrt::density::sample_poses", "threads must be >= 1");
-  const TruncatedSampler truncated(mixture, opt.sigma, opt.orientation_mass);
+  // The truncation settings are checked only when they are used.
+  std::optional<TruncatedSampler> truncated;
+  if (opt.truncate) truncated.emplace(mixture, opt.sigma, opt.orientation_mass);
   const std::size_t blocks = opt.count / kBlock + (opt.count % kBlock != 0);
   std::vector<MixtureSample> chunk;
   std::size_t proposals = 0;
   for (std::size_t b0 = 0; b0 < blocks; b0 += kChunkBlocks) {
-    proposals += draw_blocks(mixture, truncated, opt, b0, std::min(blocks, b0 + kChunkBlocks), chunk);
+    proposals += draw_blocks(mixture, truncated ? &*truncated : nullptr, opt, b0, std::min(blocks, b0 + kChunkBlocks), chunk);
     sink(chunk);
   }
   return proposals;

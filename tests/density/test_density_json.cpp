@@ -101,6 +101,8 @@ TEST(DensityJson, BadInputNamesTheField) {
   expect_error(replace(kValid, "\"weight\": 1.5", "\"weight\": -1"), "components[1].weight", "must be > 0");
   expect_error(replace(kValid, "\"weight\": 0.5", "\"weight\": \"a\""), "components[0].weight", "expected a number");
   expect_error(replace(kValid, "\"kappa\": 200", "\"kappa\": -1"), "components[0].orientation.kappa", "must be >= 0");
+  // The example of density_json.hpp's file comment, word for word.
+  expect_error(replace(kValid, "\"kappa\": 200", "\"kappa\": -1"), "components[0].orientation.kappa: must be >= 0, got -1", "");
   expect_error(replace(kValid, "[0, 0.707, 0.707, 0]", "[0, 0, 0, 0]"), "components[0].orientation.mean",
                "zero-length");
   expect_error(replace(kValid, "[0, 0.707, 0.707, 0]", "[0, 0.707, 0.707]"), "components[0].orientation.mean",

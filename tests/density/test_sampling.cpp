@@ -67,4 +67,20 @@ TEST(Sampling, ZeroSamplesAndBadThreads) {
   EXPECT_THROW(garrt::density::sample_poses(m, o), garrt::InvalidArgument);
 }
 
+// The truncation settings are checked only when truncating (sigma = 0 refused a plain draw).
+TEST(Sampling, TruncationSettingsAreCheckedOnlyWhenTruncating) {
+  const auto m = validation();
+  garrt::density::SampleOptions o;
+  o.count = 10;
+  o.sigma = 0.0;
+  o.orientation_mass = 1.5;
+  EXPECT_EQ(garrt::density::sample_poses(m, o).samples.size(), 10u);
+  o.truncate = true;
+  EXPECT_THROW(garrt::density::sample_poses(m, o), garrt::InvalidArgument);
+  o.sigma = 3.0;
+  EXPECT_THROW(garrt::density::sample_poses(m, o), garrt::InvalidArgument);
+  o.orientation_mass = 0.9;
+  EXPECT_EQ(garrt::density::sample_poses(m, o).samples.size(), 10u);
+}
+
 }  // namespace

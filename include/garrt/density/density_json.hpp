@@ -2,7 +2,7 @@
 /// @file
 /// Reading and writing the density JSON of docs/formats.md ("format": "garrt-density", version 1).
 /// Every field is validated on read; an error names the file, the component and the field:
-/// "density.json: components[2].orientation.kappa: must be finite and >= 0, got -1".
+/// "density.json: components[2].orientation.kappa: must be >= 0, got -1".
 
 #include <filesystem>
 #include <nlohmann/json.hpp>

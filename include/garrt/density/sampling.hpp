@@ -35,7 +35,8 @@ struct SampleResult {
 
 /// Draws `count` poses. Sample i belongs to block i / 4096, and block b has its own stream
 /// make_engine(seed, b), so the output is the same, bit for bit, whatever the thread count.
-/// @throws InvalidArgument for threads < 1 or bad truncation settings.
+/// @throws InvalidArgument for threads < 1 or, with truncate, bad truncation settings (sigma,
+///         orientation_mass: as TruncatedSampler; not looked at without truncate).
 SampleResult sample_poses(const Mixture& mixture, const SampleOptions& opt);
 
 /// Draws the same poses as sample_poses(), handing them to `sink` in order in chunks of at most
