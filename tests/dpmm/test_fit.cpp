@@ -388,7 +388,8 @@ TEST(FitOptions, TheDefaultMinimumFollowsTheMaximum) {
     ADD_FAILURE() << "a floor above the cap was accepted";
   } catch (const garrt::InvalidArgument& e) {
     const std::string m = e.what();
-    for (const char* part : {"--min-iterations", "--max-iterations", "300", "200", "100"})
+    // The fields, for C++ callers (garrt-fit names its options: tests/tools).
+    for (const char* part : {"min_iterations", "max_iterations", "300", "200", "100"})
       EXPECT_NE(m.find(part), std::string::npos) << part << " in: " << m;
   }
   // And a fit with the cap below the default floor runs to the cap.
@@ -411,7 +412,7 @@ TEST(FitOptions, KappaPriorBeyondItsRangeIsRefusedNamingTheOption) {
     o.validate();
     ADD_FAILURE() << "a = 1e300 was accepted";
   } catch (const garrt::InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("--kappa-prior"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("garrt::dpmm::FitOptions: kappa_prior: "), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("at most"), std::string::npos) << e.what();
   }
   o.kappa_prior_a = std::numeric_limits<double>::infinity();
@@ -494,4 +495,34 @@ TEST(Fit, OneGraspFamilyIsOneComponentWithTheDefaults) {
   o.iterations = 1000;
   const auto r = garrt::dpmm::fit(one_family(30, 100.0, 5), o);
   EXPECT_GE(r.summary.mixture.size(), 10u);
+}
+
+// FitOptions::validate() names the field for C++ callers (it named garrt-fit's options, which a
+// caller of the library has not got); garrt-fit translates them back (tests/tools).
+TEST(FitOptions, ValidateNamesTheFields) {
+  auto what = [](const FitOptions& o) {
+    try {
+      o.validate();
+    } catch (const garrt::InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  FitOptions o;
+  EXPECT_EQ(what(o), "(no error)");
+  o.burn_in = -1;
+  EXPECT_EQ(what(o), "garrt::dpmm::FitOptions: burn_in: must be >= 0, got -1");
+  o.burn_in = 20;
+  o.iterations = 20;
+  EXPECT_EQ(what(o), "garrt::dpmm::FitOptions: burn_in: must be smaller than iterations: got burn_in 20 and iterations 20");
+  o = FitOptions();
+  o.max_iterations = 0;
+  EXPECT_EQ(what(o), "garrt::dpmm::FitOptions: max_iterations: must be >= 1, got 0");
+  o = FitOptions();
+  o.kappa_prior_a = 4.7;
+  o.kappa_prior_b = 5.0;
+  EXPECT_EQ(what(o), "garrt::dpmm::FitOptions: kappa_prior: needs a > b > 0 (the prior is improper otherwise), got a = 4.7, b = 5");
+  o = FitOptions();
+  o.min_weight = 1.5;
+  EXPECT_EQ(what(o), "garrt::dpmm::FitOptions: min_weight: must be auto or in [0, 1), got 1.5");
 }

@@ -119,7 +119,8 @@ TEST(KappaPrior, RefusesPriorsBeyondTheSamplersRange) {
     o.validate();
     ADD_FAILURE() << "no error";
   } catch (const garrt::InvalidArgument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("--kappa-prior: ", 0), 0u) << e.what();
+    // The field, for C++ callers (it named garrt-fit's --kappa-prior; garrt-fit still does).
+    EXPECT_EQ(std::string(e.what()).rfind("garrt::dpmm::FitOptions: kappa_prior: ", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find("a = 1e-320, b = 1e-321"), std::string::npos) << e.what();
   }
   o.kappa_prior_a = 4.7;  // as given, not 4.7000000000000002

@@ -142,7 +142,9 @@ struct FitOptions {
   /// 100 under gibbs, 50 under split–merge.
   int check_every_or_default() const;
 
-  /// @throws InvalidArgument naming the option that is out of range.
+  /// @throws InvalidArgument "garrt::dpmm::FitOptions: <field>: ..." naming the field that is out of
+  ///         range (kappa_prior for kappa_prior_a and kappa_prior_b), e.g. "garrt::dpmm::FitOptions:
+  ///         burn_in: must be >= 0, got -1"; garrt-fit reports them under its option names.
   void validate() const;
 };
 
