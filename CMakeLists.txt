@@ -121,14 +121,44 @@ endif()
 
 # ---------------------------------------------------------------------------------------------
 # Install and export: find_package(garrt) then target_link_libraries(app garrt::core).
+# One export set per dependency group, so that garrtConfig.cmake looks for a group's third-party
+# packages only when its targets are loaded (README, "Using the library from CMake"):
+#   core     base stats geometry io density dpmm motion, garrt::core  Eigen, Boost headers, nlohmann-json
+#   robot    shape robot                                              + assimp, urdfdom
+#   scene    grasp scene view                                         + yaml-cpp, FCL
+#   planning planning                                                 + OMPL
+set(GARRT_GROUP_core garrt_base garrt_stats garrt_geometry garrt_io garrt_density garrt_dpmm garrt_motion garrt_core)
+set(GARRT_GROUP_robot garrt_shape garrt_robot)
+set(GARRT_GROUP_scene garrt_grasp garrt_scene garrt_view)
+set(GARRT_GROUP_planning garrt_planning)
 get_property(GARRT_EXPORT_TARGETS GLOBAL PROPERTY GARRT_MODULES)
-list(APPEND GARRT_EXPORT_TARGETS garrt_core)
-install(TARGETS ${GARRT_EXPORT_TARGETS} EXPORT garrtTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT garrtTargets NAMESPACE garrt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/garrt)
-set(GARRT_HAS_ROBOT ${GARRT_BUILD_ROBOT})
-set(GARRT_HAS_PLANNING ${GARRT_BUILD_PLANNING})
+foreach(target IN LISTS GARRT_EXPORT_TARGETS)
+  set(grouped OFF)
+  foreach(group core robot scene planning)
+    if(target IN_LIST GARRT_GROUP_${group})
+      set(grouped ON)
+    endif()
+  endforeach()
+  if(NOT grouped)
+    message(FATAL_ERROR "${target}: not in an export group (GARRT_GROUP_* in ${CMAKE_CURRENT_LIST_FILE})")
+  endif()
+endforeach()
+set(GARRT_GROUPS "")  # the groups this build installs, for garrtConfig.cmake
+foreach(group core robot scene planning)
+  set(targets "")
+  foreach(target IN LISTS GARRT_GROUP_${group})
+    if(TARGET ${target})
+      list(APPEND targets ${target})
+    endif()
+  endforeach()
+  if(targets)
+    install(TARGETS ${targets} EXPORT garrt-${group}-targets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(EXPORT garrt-${group}-targets NAMESPACE garrt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/garrt)
+    list(APPEND GARRT_GROUPS ${group})
+  endif()
+endforeach()
 configure_package_config_file(cmake/garrtConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/garrtConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/garrt)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/garrtConfigVersion.cmake

@@ -7,10 +7,16 @@ garrt_module(planning
     build_info.cpp planning_context.cpp goal_sampler.cpp density_goal_region.cpp ga_rrt.cpp smoothing.cpp
     metrics.cpp gr_rrt_goals.cpp experiment.cpp benchmark_log.cpp ${GARRT_PLANNER_SOURCES}
   DEPS garrt::scene garrt::grasp garrt::robot garrt::density
-  PRIVATE_DEPS ${OMPL_LIBRARIES} fcl)
-# PUBLIC: the planning headers derive from OMPL classes. The installed package adds the OMPL
-# include directories in garrtConfig.cmake (after find_dependency(ompl)).
-target_include_directories(garrt_planning SYSTEM PUBLIC $<BUILD_INTERFACE:${OMPL_INCLUDE_DIR}>)
+  PRIVATE_DEPS fcl)
+# OMPL (PUBLIC: the planning headers derive from OMPL classes). Its CMake package gives variables
+# (OMPL_INCLUDE_DIR, OMPL_LIBRARIES: absolute paths of libompl and Boost's libraries), not a
+# target: here a build-tree target holds them; the installed package links garrt::ompl instead,
+# which garrtConfig.cmake makes from the consumer's own find_package(ompl), so that no path of
+# this machine is baked into the export.
+add_library(garrt_ompl_build INTERFACE)
+target_include_directories(garrt_ompl_build SYSTEM INTERFACE ${OMPL_INCLUDE_DIR})
+target_link_libraries(garrt_ompl_build INTERFACE ${OMPL_LIBRARIES})
+target_link_libraries(garrt_planning PUBLIC $<BUILD_INTERFACE:garrt_ompl_build> $<INSTALL_INTERFACE:garrt::ompl>)
 
 # urdfdom's CMake package has no version file: take the version from its pkg-config file.
 set(GARRT_URDFDOM_VERSION "unknown")
