@@ -13,6 +13,7 @@
 #include <map>
 #include <set>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "garrt/density/density_json.hpp"
@@ -521,6 +522,17 @@ TEST_P(SplitMergeMoves, SignFlippedInputGivesTheSameChain) {
     ASSERT_EQ(a.log_posterior(a.log_likelihood()), b.log_posterior(b.log_likelihood())) << it;
   }
   EXPECT_GE(a.splits_accepted(), 2);
+}
+
+// Both keep pointers to the data and the κ prior: temporaries would dangle, so they do not compile.
+TEST(Chain, RefusesTemporaryDataAndPrior) {
+  static_assert(std::is_constructible_v<Chain, const FitData&, const FitOptions&, const KappaPrior&, std::uint64_t>);
+  static_assert(!std::is_constructible_v<Chain, FitData, const FitOptions&, const KappaPrior&, std::uint64_t>);
+  static_assert(!std::is_constructible_v<Chain, const FitData&, const FitOptions&, KappaPrior, std::uint64_t>);
+  static_assert(std::is_constructible_v<GibbsSampler, const FitData&, const FitOptions&, const KappaPrior&>);
+  static_assert(!std::is_constructible_v<GibbsSampler, FitData, const FitOptions&, const KappaPrior&>);
+  static_assert(!std::is_constructible_v<GibbsSampler, const FitData&, const FitOptions&, KappaPrior>);
+  EXPECT_FALSE((std::is_constructible_v<GibbsSampler, FitData, const FitOptions&, const KappaPrior&>));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -421,4 +422,16 @@ TEST(CsvColumns, ControlBytesInQuotedFieldsAreEscaped) {
   const std::string what = columns_error([] { garrt::io::parse_double(std::string("0\0", 2), "n.csv", 2, "qz"); });
   EXPECT_EQ(what, "n.csv:2: column qz: not a number: '0\\0'");
   EXPECT_EQ(std::strlen(what.c_str()), what.size());
+}
+
+// The scanner keeps the text's view and a reference to the source name: a temporary std::string
+// for either (a name from a literal) would dangle, so it does not compile.
+TEST(CsvScanner, RefusesTemporaryTextAndSource) {
+  using garrt::io::CsvScanner;
+  static_assert(std::is_constructible_v<CsvScanner, std::string_view, const std::string&>);
+  static_assert(std::is_constructible_v<CsvScanner, const char*, const std::string&>);  // a literal text
+  static_assert(!std::is_constructible_v<CsvScanner, std::string, const std::string&>);
+  static_assert(!std::is_constructible_v<CsvScanner, std::string_view, std::string>);
+  static_assert(!std::is_constructible_v<CsvScanner, std::string_view, const char*>);
+  EXPECT_FALSE((std::is_constructible_v<CsvScanner, std::string_view, const char*>));
 }

@@ -64,6 +64,7 @@ class CsvScanner {
   /// @param source name used in messages; must outlive the scanner (it is not copied).
   /// Temporaries (a std::string text, a source made from a literal) are refused at compile time.
   CsvScanner(std::string_view text, const std::string& source);
+  CsvScanner(const char* text, const std::string& source) : CsvScanner(std::string_view(text), source) {}
   CsvScanner(const std::string&& text, const std::string& source) = delete;
   CsvScanner(std::string_view text, const std::string&& source) = delete;
 
