@@ -134,9 +134,11 @@ TEST(Ur5, UnreachablePosesGiveNoSolutionQuickly) {
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = Eigen::Vector3d(3.0, 0.0, 0.0);
   EXPECT_TRUE(ik.solve(far).empty());
+  // A NaN pose is a misuse on every path (InverseKinematics::solve; it gave no solutions here and
+  // went unchecked on the OPW path).
   Eigen::Isometry3d nan = Eigen::Isometry3d::Identity();
   nan.translation().x() = std::nan("");
-  EXPECT_TRUE(ik.solve(nan).empty());
+  EXPECT_THROW(ik.solve(nan), InvalidArgument);
 }
 
 TEST(Ur5, MultiStartOptionsAreChecked) {
