@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -17,6 +16,7 @@
 #include "garrt/io/csv.hpp"
 #include "garrt/io/pose_csv.hpp"
 #include "garrt/io/sha256.hpp"
+#include "fit_options.hpp"
 #include "tool_common.hpp"
 
 namespace {
@@ -29,35 +29,6 @@ std::string rhat_text(const nlohmann::json& r) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(3) << r.get<double>();
   return out.str();
-}
-
-/// FitOptions::validate() with this tool's option names in its messages: "garrt::dpmm::FitOptions:
-/// burn_in: ..." is "--burn-in: ..." (each field named as its option, '_' for '-').
-void validate(const garrt::dpmm::FitOptions& o) {
-  try {
-    o.validate();
-  } catch (const garrt::InvalidArgument& e) {
-    std::string m = e.what();
-    const std::string prefix = "garrt::dpmm::FitOptions: ";
-    if (m.rfind(prefix, 0) == 0) m.erase(0, prefix.size());
-    auto part = [&](std::size_t i) { return std::isalnum(static_cast<unsigned char>(m[i])) || m[i] == '_' || m[i] == '-'; };
-    for (const std::string field : {"max_iterations", "min_iterations", "iterations", "burn_in", "moves", "mode", "combine",
-                                    "singletons", "kappa_prior", "min_weight", "chains", "threads", "auxiliary",
-                                    "initial_clusters"}) {
-      std::string option = "--" + field;
-      std::replace(option.begin(), option.end(), '_', '-');
-      for (std::size_t at = m.find(field); at != std::string::npos; at = m.find(field, at)) {
-        const std::size_t end = at + field.size();
-        if ((at > 0 && part(at - 1)) || (end < m.size() && part(end))) {  // part of a longer word
-          at = end;
-          continue;
-        }
-        m.replace(at, field.size(), option);
-        at += option.size();
-      }
-    }
-    throw garrt::InvalidArgument(m);
-  }
 }
 
 }  // namespace
@@ -171,7 +142,7 @@ int main(int argc, char** argv) {
       o.kappa_prior_a = kappa_prior[0];
       o.kappa_prior_b = kappa_prior[1];
     }
-    validate(o);
+    garrt::tools::validate_fit_options(o);
     const std::string text = garrt::tools::read_input([&] { return garrt::io::read_text_file(input); });
     const auto table = garrt::io::parse_pose_csv(text, input);
     const auto rows = garrt::dpmm::select_rows(table, min_quality, input);

@@ -14,6 +14,7 @@
 #include "garrt/motion/analysis.hpp"
 #include "garrt/motion/group_analysis.hpp"
 #include "garrt/motion/trials_csv.hpp"
+#include "fit_options.hpp"
 #include "tool_common.hpp"
 
 namespace {
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
       o.fit.kappa_prior_a = kappa_prior[0];
       o.fit.kappa_prior_b = kappa_prior[1];
     }
+    garrt::tools::validate_fit_options(o.fit);  // with this tool's option names
     const auto table = garrt::tools::read_input([&] { return garrt::motion::read_targets(targets); });
     const auto rec = garrt::tools::read_input([&] { return garrt::motion::read_recording(recordings); });
     if (rec.trials.empty()) throw garrt::ParseError(recordings + ": no trials (a header and no data rows)");
