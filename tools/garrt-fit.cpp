@@ -16,6 +16,7 @@
 #include "garrt/io/csv.hpp"
 #include "garrt/io/pose_csv.hpp"
 #include "garrt/io/sha256.hpp"
+#include "fit_options.hpp"
 #include "tool_common.hpp"
 
 namespace {
@@ -141,6 +142,7 @@ int main(int argc, char** argv) {
       o.kappa_prior_a = kappa_prior[0];
       o.kappa_prior_b = kappa_prior[1];
     }
+    garrt::tools::validate_fit_options(o);
     const std::string text = garrt::tools::read_input([&] { return garrt::io::read_text_file(input); });
     const auto table = garrt::io::parse_pose_csv(text, input);
     const auto rows = garrt::dpmm::select_rows(table, min_quality, input);

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <boost/math/distributions/chi_squared.hpp>
+#include <cmath>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "stat_test_util.hpp"
@@ -51,6 +54,19 @@ TEST(Mixture, LogPdfIsTheLogOfTheWeightedSum) {
       sum += c.weight() * std::exp(c.position().log_pdf(p)) * f;
     }
     EXPECT_NEAR(m.log_pdf(p, q), std::log(sum), 1e-12 * std::fabs(std::log(sum)));
+  }
+}
+
+// A non-finite pose has no density: NaN (std::max in the log-sum dropped the NaN terms: −∞).
+TEST(Mixture, LogPdfOfANonFinitePoseIsNaN) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (auto model : {OrientationModel::kVmf, OrientationModel::kAntipodalVmf}) {
+    const Mixture m = three(model);
+    const Eigen::Vector4d q = Eigen::Vector4d(0.7, 0.4, -0.2, 0.5).normalized();
+    EXPECT_TRUE(std::isfinite(m.log_pdf(Eigen::Vector3d(1, 1, 1), q)));
+    EXPECT_TRUE(std::isnan(m.log_pdf(Eigen::Vector3d(nan, 1, 1), q)));
+    EXPECT_TRUE(std::isnan(m.log_pdf(Eigen::Vector3d(inf, 1, 1), q)));
+    EXPECT_TRUE(std::isnan(m.log_pdf(Eigen::Vector3d(1, 1, 1), Eigen::Vector4d(nan, 0, 0, 1))));
   }
 }
 
@@ -105,6 +121,14 @@ TEST(TruncatedSampler, ThresholdsAreTheRightQuantiles) {
   EXPECT_DOUBLE_EQ(t.max_mahalanobis_squared(), 9.0);
   EXPECT_THROW(TruncatedSampler(m, -1.0), garrt::InvalidArgument);
   EXPECT_THROW(TruncatedSampler(m, 3.0, 1.0), garrt::InvalidArgument);
+}
+
+// The sampler keeps a pointer to its mixture: a temporary one would dangle, so it does not compile.
+TEST(TruncatedSampler, RefusesATemporaryMixture) {
+  static_assert(std::is_constructible_v<TruncatedSampler, const Mixture&>);
+  static_assert(!std::is_constructible_v<TruncatedSampler, Mixture>);
+  static_assert(!std::is_constructible_v<TruncatedSampler, Mixture&&, double>);
+  EXPECT_FALSE((std::is_constructible_v<TruncatedSampler, Mixture>));
 }
 
 TEST(TruncatedSampler, SamplesStayInsideAndHaveTheTruncatedLaw) {
