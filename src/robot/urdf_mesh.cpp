@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -30,7 +31,11 @@ fs::path normal_folder(const fs::path& p) {
 
 /// The <name> of a folder's package.xml, or "" (no file, no name).
 std::string package_xml_name(const fs::path& folder) {
-  std::ifstream in(folder / "package.xml");
+  std::error_code ec;
+  const fs::path file = folder / "package.xml";
+  // A regular file of ROS's size only: a FIFO named package.xml would block the read.
+  if (!fs::is_regular_file(file, ec) || fs::file_size(file, ec) > (std::uintmax_t{1} << 20) || ec) return {};
+  std::ifstream in(file);
   if (!in) return {};
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const auto open = text.find("<name>"), close = text.find("</name>");
@@ -45,22 +50,33 @@ bool is_package(const fs::path& folder, const std::string& name) {
   return folder.filename() == name || package_xml_name(folder) == name;
 }
 
+/// Folders find_below() looks into at most per search root (a ROS_PACKAGE_PATH of / stays quick).
+constexpr int kMaxFoldersSearched = 20000;
+
 /// The package `name` inside `root` as ROS finds it: `root` itself, or a folder below it (at most
-/// four levels, hidden folders skipped) that is the package; the search does not enter a package.
-std::optional<fs::path> find_below(const fs::path& root, const std::string& name, int depth = 4) {
+/// four levels, links followed; hidden folders and /proc, /sys, /dev skipped; at most `budget`
+/// folders) that is the package; the search does not enter a package.
+std::optional<fs::path> find_below(const fs::path& root, const std::string& name, int& budget, int depth = 4) {
   std::error_code ec;
-  if (!fs::is_directory(root, ec)) return std::nullopt;
+  if (--budget < 0 || !fs::is_directory(root, ec)) return std::nullopt;
   if (is_package(root, name)) return root;
   if (depth == 0 || fs::exists(root / "package.xml", ec)) return std::nullopt;
   std::vector<fs::path> children;
   for (fs::directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->is_directory(ec) && it->path().filename().string().rfind('.', 0) != 0) children.push_back(it->path());
+    const fs::path& c = it->path();
+    const bool system = c == "/proc" || c == "/sys" || c == "/dev";
+    if (!system && it->is_directory(ec) && c.filename().string().rfind('.', 0) != 0) children.push_back(c);
   }
   std::sort(children.begin(), children.end());  // the same answer on every file system
   for (const fs::path& c : children) {
-    if (auto found = find_below(c, name, depth - 1)) return found;
+    if (auto found = find_below(c, name, budget, depth - 1)) return found;
   }
   return std::nullopt;
+}
+
+std::optional<fs::path> find_below(const fs::path& root, const std::string& name) {
+  int budget = kMaxFoldersSearched;
+  return find_below(root, name, budget);
 }
 
 std::vector<fs::path> ros_package_path() {

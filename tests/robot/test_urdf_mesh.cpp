@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 
@@ -116,6 +119,16 @@ TEST(UrdfMesh, PackagesAreFoundByTheirPackageXmlNameAndBelowTheFoldersGiven) {
     o.package_dirs = {dir.path() / folder};
     EXPECT_EQ(RobotModel::load(urdf, o).mesh_files().at(0), pkg / "meshes/b.stl") << folder;
   }
+  // A FIFO named package.xml is not read (the search blocked on it), and a search from / ends.
+  std::filesystem::create_directories(dir.path() / "ws2" / "other");
+  ASSERT_EQ(::mkfifo((dir.path() / "ws2" / "other" / "package.xml").c_str(), 0600), 0);
+  ::setenv("ROS_PACKAGE_PATH", "/", 1);
+  RobotModelOptions fifo;
+  fifo.package_dirs = {dir.path() / "ws2"};
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_NE(load_error(urdf, fifo).find("package 'arm_meshes' not found"), std::string::npos);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
+  ::unsetenv("ROS_PACKAGE_PATH");
   // The package found, the file not: the message says where the package is.
   RobotModelOptions o;
   o.package_dirs = {dir.path() / "ws"};
