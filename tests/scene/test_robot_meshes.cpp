@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
-#include <regex>
+#include <optional>
 #include <sstream>
 
 #include "garrt/error.hpp"
@@ -29,48 +29,72 @@ constexpr int kConfigurations = 1000;
 constexpr int kConfigurations = 20000;
 #endif
 
+/// The text between `open` and the next `close` after `from`, and where it ends; npos when absent.
+std::string between(const std::string& s, const std::string& open, const std::string& close, std::size_t& at) {
+  const std::size_t a = s.find(open, at);
+  if (a == std::string::npos) return at = std::string::npos, std::string();
+  const std::size_t b = s.find(close, a + open.size());
+  at = b + close.size();
+  return s.substr(a + open.size(), b - a - open.size());
+}
+
+/// The geometry of one URDF line's <collision> primitive (a box or a cylinder), if it has one.
+std::optional<shape::Geometry> collision_primitive(const std::string& line, std::string& element) {
+  std::size_t at = line.find("<collision>");
+  if (at == std::string::npos) return std::nullopt;
+  std::size_t from = at;
+  if (const std::string size = between(line, "<box size=\"", "\"", from); from != std::string::npos) {
+    element = "<box size=\"" + size + "\"/>";
+    std::istringstream words(size);
+    Eigen::Vector3d v;
+    words >> v.x() >> v.y() >> v.z();
+    return shape::Geometry{shape::Box{v}};
+  }
+  from = at;
+  const std::string radius = between(line, "<cylinder radius=\"", "\"", from);
+  if (from == std::string::npos) return std::nullopt;
+  const std::string length = between(line, " length=\"", "\"", from);
+  element = "<cylinder radius=\"" + radius + "\" length=\"" + length + "\"/>";
+  return shape::Geometry{shape::Cylinder{std::stod(radius), std::stod(length)}};
+}
+
 /// The UP6 URDF with every arm <collision> primitive (not the gripper's, whose boxes the gripper
-/// file checks) replaced by a mesh file `meshes/arm_K.stl` written beside it.
+/// file checks) replaced by a mesh file `meshes/arm_K.stl` written beside it. (String search, not
+/// std::regex: GCC 12's regex warns of uninitialised members under the sanitizers.)
 std::string meshed_up6(const test::TempDir& dir) {
-  const std::string text = test::read_text(test::up6_urdf());
-  const std::regex box(R"re(<collision>(<origin[^>]*>)<geometry><box size="([^"]+)"/></geometry></collision>)re");
-  const std::regex cylinder(
-      R"re(<collision>(<origin[^>]*>)<geometry><cylinder radius="([^"]+)" length="([^"]+)"/></geometry></collision>)re");
   std::filesystem::create_directories(dir.path() / "meshes");
   std::string out;
   int k = 0;
-  std::istringstream lines(text);
+  std::istringstream lines(test::read_text(test::up6_urdf()));
   for (std::string line; std::getline(lines, line);) {
-    std::smatch m;
     const bool gripper = line.find("0.046 0.15 0.07") != std::string::npos || line.find("0.02 0.012 0.09") != std::string::npos;
-    shape::Geometry g;
-    if (!gripper && std::regex_search(line, m, box)) {
-      std::istringstream s(m[2].str());
-      Eigen::Vector3d size;
-      s >> size.x() >> size.y() >> size.z();
-      g = shape::Box{size};
-    } else if (!gripper && std::regex_search(line, m, cylinder)) {
-      g = shape::Cylinder{std::stod(m[2].str()), std::stod(m[3].str())};
-    } else {
-      out += line + "\n";
-      continue;
+    std::string element;
+    const auto g = gripper ? std::nullopt : collision_primitive(line, element);
+    if (g) {
+      const std::string name = "meshes/arm_" + std::to_string(k++) + ".stl";
+      std::ofstream stl(dir.path() / name, std::ios::binary);
+      shape::write_mesh(stl, {{"part", shape::tessellate(*g, 32)}}, shape::MeshFormat::kStlBinary);
+      line.replace(line.find(element), element.size(), "<mesh filename=\"" + name + "\"/>");
     }
-    const std::string name = "meshes/arm_" + std::to_string(k++) + ".stl";
-    std::ofstream stl(dir.path() / name, std::ios::binary);
-    shape::write_mesh(stl, {{"part", shape::tessellate(g, 32)}}, shape::MeshFormat::kStlBinary);
-    out += m.prefix().str() + "<collision>" + m[1].str() + "<geometry><mesh filename=\"" + name + "\"/></geometry></collision>" +
-           m.suffix().str() + "\n";
+    out += line + "\n";
   }
   EXPECT_EQ(k, 10);  // the arm's ten primitives
   return dir.write("up6_meshes.urdf", out);
 }
 
+/// `text` with every "../" made absolute (GARRT_DATA_DIR/) and `meshes/` of the obstacles too.
+std::string absolute_paths(std::string text) {
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"../", std::string(GARRT_DATA_DIR) + "/"},
+                                 {"mesh: meshes/", "mesh: " + std::string(GARRT_DATA_DIR) + "/scenes/meshes/"}}) {
+    for (std::size_t p = 0; (p = text.find(from, p)) != std::string::npos; p += to.size()) text.replace(p, from.size(), to);
+  }
+  return text;
+}
+
 /// A shipped scene with its paths made absolute and its URDF replaced by `urdf`.
 Scene scene_with(const test::TempDir& dir, const std::string& name, const std::string& urdf) {
   std::string text = test::read_text(std::string(GARRT_DATA_DIR) + "/scenes/" + name + ".yaml");
-  text = test::replaced(text, "../robots/up6/up6.urdf", urdf);
-  text = std::regex_replace(text, std::regex(R"(\.\./)"), std::string(GARRT_DATA_DIR) + "/");
-  text = std::regex_replace(text, std::regex(R"(mesh: meshes/)"), "mesh: " + std::string(GARRT_DATA_DIR) + "/scenes/meshes/");
+  text = absolute_paths(test::replaced(text, "../robots/up6/up6.urdf", urdf));
   return load_scene(dir.write(name + "_meshes.yaml", text));
 }
 
@@ -127,8 +151,7 @@ TEST(RobotMeshes, PaddingIsRefusedWithMeshLinksAndPackagesAreFolders) {
   const test::TempDir dir("robot_meshes_padding");
   const std::string urdf = meshed_up6(dir);
   std::string text = test::read_text(std::string(GARRT_DATA_DIR) + "/scenes/env1.yaml");
-  text = test::replaced(text, "../robots/up6/up6.urdf", urdf);
-  text = std::regex_replace(text, std::regex(R"(\.\./)"), std::string(GARRT_DATA_DIR) + "/");
+  text = absolute_paths(test::replaced(text, "../robots/up6/up6.urdf", urdf));
   const std::string padded = dir.write("padded.yaml", text + "collision: { padding: 0.01 }\n");
   try {
     load_scene(padded);
