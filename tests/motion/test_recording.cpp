@@ -130,7 +130,8 @@ TEST(Recording, RowsDroppedForTheQuaternionLengthAreCountedWithTheFirstLineAndLe
                            "S,g,,1,NC,M2,1,0.00833,,,,,,,\n"
                            "S,g,,1,NC,M2,2,0.01667,1,2,3,0.5,0,0,0\n"
                            "S,g,,1,NC,M2,3,0.025,1,2,3,0,0,0,0\n";
-  const auto& s = parse_recording(text, "rec.csv").trials[0].sensors[0];
+  const Recording r = parse_recording(text, "rec.csv");  // kept: a reference into a temporary dangled
+  const auto& s = r.trials[0].sensors[0];
   EXPECT_EQ(s.missing, 3u);
   EXPECT_EQ(s.bad_quaternion, 2u);
   EXPECT_EQ(s.first_bad_quaternion_line, 6u);
